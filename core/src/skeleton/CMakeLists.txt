@@ -1,0 +1,1 @@
+target_sources(segue_core PRIVATE JointSet.cpp)

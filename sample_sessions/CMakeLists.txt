@@ -1,0 +1,1 @@
+# The sample sessions' frames are generated from committed recipes (see synth).

@@ -1,0 +1,10 @@
+# segue: the command-line tool. Each subcommand lives in its own commands/<Name>Command.cpp.
+add_executable(segue
+  main.cpp
+  CliSupport.cpp
+)
+target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(segue PRIVATE segue_core CLI11::CLI11 spdlog::spdlog)
+segue_target_warnings(segue)
+file(GLOB SEGUE_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+target_sources(segue PRIVATE ${SEGUE_CLI_COMMANDS})

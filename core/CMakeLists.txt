@@ -1,16 +1,28 @@
-# segue_core: the data model and algorithms. No Qt, no VTK. Eigen is public; PCL, JSON, PNG and
-# logging stay private so that users of core compile fast.
-add_library(segue_core)
-add_library(Segue::core ALIAS segue_core)
-target_include_directories(segue_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(segue_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE PNG::PNG nlohmann_json::nlohmann_json spdlog::spdlog OpenMP::OpenMP_CXX)
-segue_target_warnings(segue_core)
+# Core: the data model and algorithms, one static library per area (core/src/<area>), each
+# declaring the areas it depends on. No Qt, no VTK. Eigen is public; PCL, JSON, PNG and logging
+# stay private so that users of core compile fast. segue_core links every area.
 
-# Each area lists its own sources.
-foreach(area util skeleton capture session synth io cloud analysis animation plugin)
+# segue_add_module(<area> SOURCES ... [DEPENDS <areas>] [PRIVATE_LIBS <targets>])
+function(segue_add_module area)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_LIBS" ${ARGN})
+  set(target segue_${area})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE ${ARG_PRIVATE_LIBS})
+  foreach(dependency ${ARG_DEPENDS})
+    target_link_libraries(${target} PUBLIC segue_${dependency})
+  endforeach()
+  segue_target_warnings(${target})
+  set_property(GLOBAL APPEND PROPERTY SEGUE_CORE_MODULES ${target})
+endfunction()
+
+# Areas in dependency order.
+foreach(area util skeleton capture session synth cloud analysis animation plugin)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     add_subdirectory(src/${area})
   endif()
 endforeach()
+
+add_library(segue_core INTERFACE)
+get_property(modules GLOBAL PROPERTY SEGUE_CORE_MODULES)
+target_link_libraries(segue_core INTERFACE ${modules})

@@ -1,1 +1,3 @@
-target_sources(segue_core PRIVATE Capture.cpp DepthFrame.cpp SkeletonTrack.cpp)
+segue_add_module(capture
+  SOURCES Capture.cpp DepthFrame.cpp SkeletonTrack.cpp
+  DEPENDS skeleton util)

@@ -1,1 +1,1 @@
-target_sources(segue_core PRIVATE JointSet.cpp)
+segue_add_module(skeleton SOURCES JointSet.cpp DEPENDS util)

@@ -1,1 +1,1 @@
-target_sources(segue_core PRIVATE Status.cpp)
+segue_add_module(util SOURCES Status.cpp)

@@ -1,2 +1,2 @@
 segue_add_test(test_capture_model SOURCES SkeletonTrackTest.cpp DepthFrameTest.cpp CaptureTest.cpp
-               LIBS segue_core)
+               LIBS segue_capture)

@@ -1,1 +1,1 @@
-segue_add_test(test_skeleton SOURCES JointSetTest.cpp LIBS segue_core)
+segue_add_test(test_skeleton SOURCES JointSetTest.cpp LIBS segue_skeleton)

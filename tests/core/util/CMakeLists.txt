@@ -1,1 +1,1 @@
-segue_add_test(test_util SOURCES StatusTest.cpp LIBS segue_core)
+segue_add_test(test_util SOURCES StatusTest.cpp LIBS segue_util)

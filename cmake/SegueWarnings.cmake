@@ -1,8 +1,9 @@
 # segue_target_warnings(<target>): the project's warning set, errors when SEGUE_STRICT_WARNINGS.
 function(segue_target_warnings target)
+  # No -Wnull-dereference: GCC 12 at -O2 reports false positives inside libstdc++ (via CLI11).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wold-style-cast -Wcast-align -Woverloaded-virtual
-                                           -Wnull-dereference -Wimplicit-fallthrough
+                                           -Wimplicit-fallthrough
                                            # designated initializers may leave members at their defaults
                                            -Wno-missing-field-initializers)
   if(SEGUE_STRICT_WARNINGS)

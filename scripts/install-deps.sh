@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth mesa-utils
   python3 python3-numpy python3-scipy
+  libexpat1-dev
+  clang libclang-rt-14-dev  # libFuzzer targets of the plugin parsers (SEGUE_FUZZ)
 )
 
 missing=()

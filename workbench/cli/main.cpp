@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "CliSupport.h"
+#include "segue/plugin/PluginRegistry.h"
 
 int main(int argc, char** argv) {
   using namespace segue::cli;
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);
   installInterruptHandler();
+  segue::installPluginCaptureOpener();  // openCapture reads every plugin format
 
   for (const Command& command : commands) {
     if (command.app->parsed()) return command.run();

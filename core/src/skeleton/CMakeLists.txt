@@ -1,1 +1,1 @@
-segue_add_module(skeleton SOURCES JointSet.cpp DEPENDS util)
+segue_add_module(skeleton SOURCES JointSet.cpp Rig.cpp DEPENDS util)

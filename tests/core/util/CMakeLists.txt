@@ -1,1 +1,2 @@
 segue_add_test(test_util SOURCES StatusTest.cpp LIBS segue_util)
+segue_add_test(test_npy_writer SOURCES NpyWriterTest.cpp LIBS segue_util LABELS io)

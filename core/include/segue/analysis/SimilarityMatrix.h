@@ -3,6 +3,7 @@
 // tiled mode for clips too large to hold N x N: tiles stream to a visitor that keeps only what
 // it needs (motion-graph candidates, a min-pooled overview for display).
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -18,6 +19,11 @@ struct SimilarityOptions {
   int window = 5;  // N of eq. 3
   // Tile edge for the streamed computation; the full matrix is tiled the same way.
   int tileSize = 1024;
+  // computeSimilarityMatrix refuses a matrix larger than this (use the tiled visitor instead).
+  std::size_t maxMatrixBytes = std::size_t{8} << 30U;
+  // When >= 0, visitSimilarityTiles visits only tiles holding a pair with |p - q| <= maxLag
+  // (self-loop searches need only a band around the diagonal).
+  std::int64_t maxLag = -1;
   Status validate() const;
 };
 

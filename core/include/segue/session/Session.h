@@ -4,6 +4,8 @@
 // the session file; saved atomically so a crash never loses the previous save.
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -77,7 +79,8 @@ class Session {
   std::map<std::string, SessionResult>& results() { return results_; }
   const std::map<std::string, SessionResult>& results() const { return results_; }
 
-  // Absolute path of a capture entry, resolved against the session file's folder.
+  // Absolute path of a capture entry, resolved against the session file's folder (the current
+  // folder for a session not yet read or saved).
   std::filesystem::path resolve(const std::filesystem::path& relative) const;
 
   friend Result<Session> readSession(const std::filesystem::path&, const ProgressReporter&);
@@ -103,5 +106,19 @@ Status writeSession(Session& session, const std::filesystem::path& file);
 // Opens whatever `path` names: a native capture folder or any other capture format core knows.
 Result<Capture> openCapture(const std::filesystem::path& path,
                             std::size_t cacheBytes = Capture::kDefaultCacheBytes);
+
+// The session file `path` names: a .json file other than capture.json, or in a folder its
+// session.segue.json, session.json or only *.segue.json. nullopt when it names no session.
+std::optional<std::filesystem::path> findSessionFile(const std::filesystem::path& path);
+
+// Formats beyond the native one come from plugins, which session cannot depend on: the plugin
+// host installs this hook (installPluginCaptureOpener) and openCapture consults it for paths
+// the native reader does not take. It returns nullopt when no importer claims the path.
+using CaptureOpenerHook =
+    std::function<std::optional<Result<Capture>>(const std::filesystem::path&, std::size_t)>;
+inline CaptureOpenerHook& captureOpenerHook() {
+  static CaptureOpenerHook hook;
+  return hook;
+}
 
 }  // namespace segue

@@ -1,0 +1,5 @@
+segue_add_benchmark(bench_similarity SOURCES bench_similarity.cpp LIBS segue_analysis)
+segue_add_benchmark(bench_reestimation SOURCES bench_reestimation.cpp LIBS segue_analysis)
+target_include_directories(bench_reestimation PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
+segue_add_benchmark(bench_motion_graph SOURCES bench_motion_graph.cpp LIBS segue_analysis)
+target_include_directories(bench_motion_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)

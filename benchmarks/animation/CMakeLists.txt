@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_animation SOURCES bench_animation.cpp LIBS segue_animation)

@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_capture_io SOURCES CaptureIoBenchmark.cpp LIBS segue_capture)

@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_segmentation SOURCES bench_segmentation.cpp LIBS segue_cloud)

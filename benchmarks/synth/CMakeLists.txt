@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_synth SOURCES SynthBenchmark.cpp LIBS segue_synth)

@@ -1,0 +1,34 @@
+#pragma once
+// Motion graph files: JSON (Segue's own schema, docs/motion-graph.md; read back too), GraphML
+// and Graphviz DOT for graph tools. Files are written atomically: a temporary file beside the
+// target, flushed to disk, then renamed over it, so a failed write never leaves half a file.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "segue/analysis/MotionGraph.h"
+#include "segue/util/Status.h"
+
+namespace segue {
+
+inline constexpr int kMotionGraphFormatVersion = 1;
+
+// `pruning`, when given, is written as the "pruning" object (what the graph lost on the way).
+std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruning = nullptr);
+std::string motionGraphToGraphML(const MotionGraph& graph);
+std::string motionGraphToDot(const MotionGraph& graph);
+
+Status writeMotionGraphJson(const MotionGraph& graph, const std::filesystem::path& file,
+                            const PruneReport* pruning = nullptr);
+Status writeMotionGraphGraphML(const MotionGraph& graph, const std::filesystem::path& file);
+Status writeMotionGraphDot(const MotionGraph& graph, const std::filesystem::path& file);
+
+// `sourceName` names the text in messages (usually the file).
+Result<MotionGraph> parseMotionGraphJson(std::string_view text, const std::string& sourceName);
+Result<MotionGraph> readMotionGraphJson(const std::filesystem::path& file);
+
+// Writes `contents` to `file` atomically (see above).
+Status writeFileAtomically(const std::filesystem::path& file, std::string_view contents);
+
+}  // namespace segue

@@ -1,0 +1,43 @@
+#pragma once
+// Segments every frame of a capture (in parallel, in batches so memory stays bounded) and
+// caches the result beside the capture, keyed by the parameters.
+
+#include <filesystem>
+
+#include "segue/capture/Capture.h"
+#include "segue/cloud/PersonCloudSequence.h"
+#include "segue/cloud/PersonSegmenter.h"
+#include "segue/util/Progress.h"
+
+namespace segue {
+
+// The text that identifies what produced a sequence: every segmentation parameter and the
+// seed track's name. Two runs with the same key produce the same clouds.
+std::string segmentationKey(const PersonSegmenterOptions& options, const std::string& seedTrack);
+
+struct CaptureSegmentationStatistics {
+  std::int64_t frames = 0;
+  std::int64_t failedFrames = 0;      // outcome other than Ok
+  double millisecondsPerFrame = 0.0;  // wall time (all threads) per frame, depth reading included
+};
+
+// Seeds for frame f are the seed track's tracked joints; a frame without any takes the last
+// earlier frame that has some (a sensor loses a person for a moment, the person stays put).
+// A frame that cannot be segmented gets no points and an outcome saying why.
+Result<PersonCloudSequence> segmentCapture(const Capture& capture, const SkeletonTrack& seedTrack,
+                                           const PersonSegmenterOptions& options,
+                                           const ProgressReporter& progress = {},
+                                           CaptureSegmentationStatistics* statistics = nullptr);
+
+// The cache file the CLI uses for a capture: <capture folder>/cache/person-clouds-<hash>.bin.
+std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
+                                           const std::string& key);
+
+// Reads the cache when it exists and its key matches, else segments and writes it. `fromCache`
+// tells which happened. A cache that cannot be written is not an error (a read-only capture).
+Result<PersonCloudSequence> loadOrSegmentCapture(
+    const Capture& capture, const SkeletonTrack& seedTrack, const PersonSegmenterOptions& options,
+    const std::filesystem::path& cacheFile, const ProgressReporter& progress,
+    bool* fromCache = nullptr, CaptureSegmentationStatistics* statistics = nullptr);
+
+}  // namespace segue

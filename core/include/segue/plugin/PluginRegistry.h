@@ -1,0 +1,100 @@
+#pragma once
+// The host side of the plugin API: loads plugin libraries from a search path, keeps what they
+// register, and reports every library that could not be used and why.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "segue/plugin/PluginApi.h"
+
+namespace segue {
+
+// A plugin that registered successfully.
+struct LoadedPlugin {
+  std::string name;
+  std::string version;
+  std::string description;
+  std::filesystem::path library;       // empty for a plugin compiled into the program
+  std::vector<std::string> importers;  // names of what it registered
+  std::vector<std::string> exporters;
+  std::vector<std::string> metrics;
+};
+
+// A library that was found but not used: missing entry point, wrong API version, dlopen
+// error, registration threw, duplicate name.
+struct PluginFailure {
+  std::filesystem::path library;
+  std::string reason;
+};
+
+class PluginRegistry {
+ public:
+  PluginRegistry() = default;
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  // Loads every shared library (*.so) in each folder, in order; folders that do not exist are
+  // skipped. Failures are recorded, never thrown. A plugin name already loaded is skipped.
+  void loadFrom(const std::vector<std::filesystem::path>& folders);
+  // One library. The Status also goes to failures() when it is not Ok.
+  Status loadLibrary(const std::filesystem::path& library);
+  // A plugin compiled into the program (tests, the host's own formats).
+  Status addBuiltIn(const SeguePluginDescriptor& descriptor);
+
+  const std::vector<LoadedPlugin>& plugins() const { return plugins_; }
+  const std::vector<PluginFailure>& failures() const { return failures_; }
+  const std::vector<std::filesystem::path>& searchedFolders() const { return searched_; }
+
+  const std::vector<std::shared_ptr<const CaptureImporter>>& importers() const {
+    return importers_;
+  }
+  const std::vector<std::shared_ptr<const CaptureExporter>>& exporters() const {
+    return exporters_;
+  }
+  const std::vector<std::shared_ptr<const PoseMetric>>& metrics() const { return metrics_; }
+
+  const CaptureImporter* importer(std::string_view name) const;
+  const CaptureExporter* exporter(std::string_view name) const;
+  const PoseMetric* metric(std::string_view name) const;
+  // The first importer whose canOpen() accepts the path; null when none does.
+  const CaptureImporter* importerFor(const std::filesystem::path& path) const;
+  // The first exporter listing the path's extension; null when none does.
+  const CaptureExporter* exporterFor(const std::filesystem::path& path) const;
+
+  // Opens with the importer that claims the path (or the named one). An importer that throws
+  // becomes a Status; the path must exist.
+  Result<Capture> open(const std::filesystem::path& path, const PluginOptions& options = {},
+                       std::string_view importerName = {}) const;
+  // Writes with the exporter for the path's extension (or the named one).
+  Status write(const Capture& capture, const SkeletonTrack* track,
+               const std::filesystem::path& path, const PluginOptions& options = {},
+               std::string_view exporterName = {}) const;
+
+ private:
+  Status registerDescriptor(const SeguePluginDescriptor* descriptor,
+                            const std::filesystem::path& library);
+  Status fail(const std::filesystem::path& library, Status status);
+
+  std::vector<LoadedPlugin> plugins_;
+  std::vector<PluginFailure> failures_;
+  std::vector<std::filesystem::path> searched_;
+  std::vector<std::shared_ptr<const CaptureImporter>> importers_;
+  std::vector<std::shared_ptr<const CaptureExporter>> exporters_;
+  std::vector<std::shared_ptr<const PoseMetric>> metrics_;
+};
+
+// Where plugins are looked for, in order: the folders of SEGUE_PLUGIN_PATH (colon-separated),
+// <executable folder>/../lib/segue/plugins, and the build tree's plugin folder.
+std::vector<std::filesystem::path> defaultPluginSearchPath();
+
+// The program's registry (the CLI's and the GUI's): loaded from defaultPluginSearchPath() on
+// first use.
+PluginRegistry& processPluginRegistry();
+
+// Makes openCapture() consult processPluginRegistry() for anything the native reader does not
+// open. Cheap: plugins are loaded on the first such call.
+void installPluginCaptureOpener();
+
+}  // namespace segue

@@ -1,0 +1,112 @@
+#pragma once
+// Synthetic captures with ground truth: a person performing one of the papers' motions in
+// front of a Kinect v1-like camera. The capture holds the truth skeleton (role truth, name
+// "truth"), a sensor-like skeleton (role sensor, name "sensor"), a marker at the first frame of
+// every repetition (label "repetition") and depth frames rendered on demand. Everything follows
+// from the SynthSpec and its seed.
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "segue/capture/Capture.h"
+#include "segue/synth/BodyKinematics.h"
+#include "segue/synth/BodyModel.h"
+#include "segue/synth/DepthRenderer.h"
+#include "segue/synth/Motion.h"
+#include "segue/synth/SensorSkeletonModel.h"
+#include "segue/synth/StageGeometry.h"
+#include "segue/util/Progress.h"
+#include "segue/util/Status.h"
+
+namespace segue {
+
+// Version of what synth generates from a spec; bump it whenever the same spec would produce
+// different frames or tracks, so generated sample sessions know they are stale.
+inline constexpr int kSynthFormatVersion = 1;
+
+struct SynthSpec {
+  std::string name;                        // capture name; empty: the motion's name
+  std::string motion = "stretching_arms";  // a name from motionCatalogue()
+  double durationSeconds = 20.0;
+  std::uint64_t seed = 1;
+  BodyParameters body;
+  MotionVariation variation;
+  CameraRig camera;
+  StageLayout stage;
+  DepthNoiseParameters depthNoise;
+  SensorErrorParameters sensorErrors;
+
+  Status validate() const;
+  std::int64_t frameCount() const;  // duration x fps, rounded
+  std::string captureName() const { return name.empty() ? motion : name; }
+};
+
+// The posed scene of every frame, computed on demand. Immutable and thread-safe.
+class SynthScene {
+ public:
+  static Result<std::shared_ptr<const SynthScene>> create(const SynthSpec& spec);
+
+  const SynthSpec& spec() const { return spec_; }
+  const BodyModel& body() const { return body_; }
+  const MotionTimeline& timeline() const { return timeline_; }
+  const StageGeometry& stage() const { return stage_; }
+  std::int64_t frameCount() const { return frameCount_; }
+  double fps() const { return spec_.camera.fps; }
+
+  // The body posed at `frame`, in the stage frame of BodyKinematics.h.
+  void stagePose(std::int64_t frame, BodyPose& pose) const;
+  // Truth joints at `frame` in the camera frame (Kinect v1 order, 20 entries).
+  void truthJoints(std::int64_t frame, std::span<Eigen::Vector3d> out) const;
+  // The flesh at `frame`, camera frame, as the renderer sees it.
+  void bodyPrimitivesAt(std::int64_t frame, std::vector<BodyPrimitive>& out) const;
+  // Floor then wall, camera frame.
+  std::array<Plane, 2> planes() const { return {stage_.floor, stage_.wall}; }
+
+  // Renders one depth frame; the workspace keeps what was hit (see RenderWorkspace).
+  Result<DepthFrame> renderFrame(std::int64_t frame, RenderWorkspace& workspace) const;
+  Result<DepthFrame> renderFrame(std::int64_t frame) const;
+
+ private:
+  SynthScene(SynthSpec spec, BodyModel body, MotionTimeline timeline, std::int64_t frames);
+
+  SynthSpec spec_;
+  BodyModel body_;
+  MotionTimeline timeline_;
+  StageGeometry stage_;
+  std::int64_t frameCount_ = 0;
+};
+
+// Depth frames of a SynthScene, rendered when read; nothing is held but a few workspaces.
+class SyntheticDepthSource final : public DepthSource {
+ public:
+  explicit SyntheticDepthSource(std::shared_ptr<const SynthScene> scene);
+  ~SyntheticDepthSource() override;
+  std::int64_t frameCount() const override { return scene_->frameCount(); }
+  Intrinsics intrinsics() const override { return scene_->spec().camera.intrinsics; }
+  Result<DepthFrame> read(std::int64_t frame) const override;
+  std::string describe() const override;
+
+ private:
+  std::shared_ptr<const SynthScene> scene_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<RenderWorkspace>> spare_;  // reused between reads
+};
+
+struct SyntheticCapture {
+  Capture capture;
+  std::shared_ptr<const SynthScene> scene;
+  std::vector<SensorErrorRun> sensorErrorRuns;  // what went wrong in the sensor track, where
+};
+
+// Builds the tracks (all frames, in memory) and attaches the lazily rendered depth stream.
+Result<SyntheticCapture> makeSyntheticCapture(const SynthSpec& spec,
+                                              const ProgressReporter& progress = {});
+
+// The truth track of a scene alone (role truth, name "truth").
+SkeletonTrack makeTruthTrack(const SynthScene& scene);
+
+}  // namespace segue

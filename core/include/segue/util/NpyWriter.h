@@ -1,0 +1,22 @@
+#pragma once
+// NumPy .npy files (format version 1.0) for matrices handed to Python: float32, little-endian
+// ('<f4'), C order, 2-D. Written atomically: a temporary file beside the target is filled,
+// flushed to disk and renamed, so a reader never sees half a matrix.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "segue/util/Status.h"
+
+namespace segue {
+
+// `values` holds rows * cols floats, row-major. NaN and infinities are written as they are.
+Status writeNpyFloat32(const std::filesystem::path& file, std::span<const float> values,
+                       std::int64_t rows, std::int64_t cols);
+
+// The header alone (magic, version, length, dictionary padded to a multiple of 64 bytes).
+std::string npyFloat32Header(std::int64_t rows, std::int64_t cols);
+
+}  // namespace segue

@@ -1,0 +1,387 @@
+#include "segue/analysis/ExemplarReestimator.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "ExemplarSearch.h"
+#include "ReestimationTruth.h"
+
+namespace segue {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct PoolMember {
+  int capture = 0;
+  std::int64_t frame = 0;
+};
+
+// A failing frame that has points to fit.
+struct Query {
+  int capture = 0;
+  std::int64_t frame = 0;
+  int pool = 0;
+};
+
+bool completeSkeleton(const SkeletonTrack& track, std::int64_t frame) {
+  const auto positions = track.positions(frame);
+  const auto states = track.states(frame);
+  for (std::size_t j = 0; j < positions.size(); ++j) {
+    if (states[j] == TrackingState::NotTracked || !positions[j].allFinite()) return false;
+  }
+  return true;
+}
+
+Eigen::Vector3f centroid(PointSetView points) {
+  double sx = 0, sy = 0, sz = 0;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    sx += points.x[i];
+    sy += points.y[i];
+    sz += points.z[i];
+  }
+  const auto n = static_cast<double>(std::max<std::size_t>(points.size, 1));
+  return {static_cast<float>(sx / n), static_cast<float>(sy / n), static_cast<float>(sz / n)};
+}
+
+// The query's points as scored: shifted to their centroid when aligning (the pool's
+// skeletons are shifted likewise), else the caller's arrays unchanged.
+PointSetView queryPoints(PointSetView cloud, bool align, const Eigen::Vector3f& centre,
+                         PointSet& buffer) {
+  if (!align) return cloud;
+  buffer.x.resize(cloud.size);
+  buffer.y.resize(cloud.size);
+  buffer.z.resize(cloud.size);
+  for (std::size_t i = 0; i < cloud.size; ++i) {
+    buffer.x[i] = cloud.x[i] - centre.x();
+    buffer.y[i] = cloud.y[i] - centre.y();
+    buffer.z[i] = cloud.z[i] - centre.z();
+  }
+  return buffer.view();
+}
+
+}  // namespace
+
+const char* toString(ExemplarPool pool) {
+  return pool == ExemplarPool::Session ? "session" : "capture";
+}
+const char* toString(ExemplarSearch search) {
+  return search == ExemplarSearch::BruteForce ? "brute-force" : "pruned";
+}
+const char* toString(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::Valid:
+      return "valid";
+    case FrameStatus::Exemplar:
+      return "exemplar";
+    case FrameStatus::Reestimated:
+      return "reestimated";
+    case FrameStatus::Rejected:
+      return "rejected";
+  }
+  return "rejected";
+}
+const char* toString(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::None:
+      return "none";
+    case RejectReason::NoPoints:
+      return "no person points";
+    case RejectReason::NoExemplars:
+      return "no exemplar in the pool";
+    case RejectReason::AboveThreshold:
+      return "best exemplar above the threshold";
+  }
+  return "none";
+}
+
+double CaptureReestimationSummary::fractionValidBefore() const {
+  return frames == 0 ? kNaN : static_cast<double>(valid + exemplar) / static_cast<double>(frames);
+}
+double CaptureReestimationSummary::fractionValidAfter() const {
+  return frames == 0
+             ? kNaN
+             : static_cast<double>(valid + exemplar + reestimated) / static_cast<double>(frames);
+}
+double CaptureReestimationSummary::fractionRejected() const {
+  return frames == 0 ? kNaN : static_cast<double>(rejected) / static_cast<double>(frames);
+}
+
+Status ExemplarReestimatorOptions::validate() const {
+  SEGUE_RETURN_IF_ERROR((FitOptions{measure, thresholdMetres}.validate()));
+  for (double cell : {coarseCellMetres, fineCellMetres}) {
+    if (!(std::isfinite(cell) && cell >= 0.005 && cell <= 10.0)) {
+      return Status(StatusCode::InvalidArgument,
+                    "bound cell edges must lie in 0.005..10 m, found " + std::to_string(cell));
+    }
+  }
+  return Status::ok();
+}
+
+Status ExemplarReestimator::validate(std::span<const ReestimationInput> inputs) const {
+  SEGUE_RETURN_IF_ERROR(options_.validate());
+  if (inputs.empty()) return Status(StatusCode::InvalidArgument, "no capture to re-estimate");
+  const JointSet* poolJoints = nullptr;
+  for (const ReestimationInput& input : inputs) {
+    const Location where{.file = input.captureName};
+    if (input.sensor == nullptr) {
+      return Status(StatusCode::InvalidArgument, "no sensor skeleton track", where);
+    }
+    const std::int64_t frames = input.sensor->frameCount();
+    if (static_cast<std::int64_t>(input.clouds.size()) != frames) {
+      return Status(StatusCode::InvalidArgument,
+                    "sensor track has " + std::to_string(frames) + " frames but " +
+                        std::to_string(input.clouds.size()) + " person point sets were given",
+                    where);
+    }
+    if (input.truth != nullptr && input.truth->frameCount() != frames) {
+      return Status(StatusCode::InvalidArgument,
+                    "ground-truth track has " + std::to_string(input.truth->frameCount()) +
+                        " frames, the sensor track " + std::to_string(frames),
+                    where);
+    }
+    if (options_.pool == ExemplarPool::Session) {
+      if (poolJoints == nullptr) poolJoints = &input.sensor->jointSet();
+      if (!(input.sensor->jointSet() == *poolJoints)) {
+        return Status(StatusCode::InvalidArgument,
+                      "a session-wide exemplar pool needs one joint set: this capture uses '" +
+                          input.sensor->jointSet().name() + "', an earlier one '" +
+                          poolJoints->name() + "'",
+                      where);
+      }
+    }
+    for (std::int64_t f = 0; f < frames; ++f) {
+      const PointSetView cloud = input.clouds[static_cast<std::size_t>(f)];
+      for (std::size_t i = 0; i < cloud.size; ++i) {
+        if (!(std::isfinite(cloud.x[i]) && std::isfinite(cloud.y[i]) &&
+              std::isfinite(cloud.z[i]))) {
+          return Status(StatusCode::InvalidArgument,
+                        "person point " + std::to_string(i) + " is NaN or infinite",
+                        Location{.file = input.captureName, .frame = f});
+        }
+      }
+    }
+  }
+  return Status::ok();
+}
+
+Result<ReestimationResult> ExemplarReestimator::run(std::span<const ReestimationInput> inputs,
+                                                    const ProgressReporter& progress) const {
+  SEGUE_RETURN_IF_ERROR(validate(inputs));
+  const int captureCount = static_cast<int>(inputs.size());
+  const bool align = options_.alignTranslation;
+  const FitOptions fitOptions{options_.measure, options_.thresholdMetres};
+
+  // Step 1: every frame scored with its own sensor skeleton.
+  std::vector<std::vector<FrameFit>> fits(inputs.size());
+  std::vector<std::vector<Eigen::Vector3f>> centres(inputs.size());
+  for (int c = 0; c < captureCount; ++c) {
+    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
+    auto fitted = fitTrack(*input.sensor, input.clouds, fitOptions);
+    if (!fitted) return fitted.status();
+    fits[static_cast<std::size_t>(c)] = std::move(fitted).value();
+    if (align) {
+      auto& centre = centres[static_cast<std::size_t>(c)];
+      centre.resize(input.clouds.size());
+      for (std::size_t f = 0; f < input.clouds.size(); ++f)
+        centre[f] = centroid(input.clouds[f]);
+    }
+  }
+  progress.report(0.05, "scored the sensor skeletons");
+  if (progress.cancelled()) return Status(StatusCode::Cancelled, "re-estimation cancelled");
+
+  // Step 2: exemplar pools, in capture then frame order (the order ties are broken in).
+  const int poolCount = options_.pool == ExemplarPool::Session ? 1 : captureCount;
+  std::vector<std::vector<PoolMember>> members(static_cast<std::size_t>(poolCount));
+  std::vector<std::vector<SkeletonGeometry>> geometries(static_cast<std::size_t>(poolCount));
+  std::vector<std::int64_t> candidates(inputs.size(), 0);
+  for (int c = 0; c < captureCount; ++c) {
+    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
+    const auto pool = static_cast<std::size_t>(poolCount == 1 ? 0 : c);
+    for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
+      if (!fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)].passes(
+              options_.thresholdMetres) ||
+          !completeSkeleton(*input.sensor, f)) {
+        continue;
+      }
+      ++candidates[static_cast<std::size_t>(c)];
+      members[pool].push_back({c, f});
+      const Eigen::Vector3f offset =
+          align
+              ? Eigen::Vector3f(-centres[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)])
+              : Eigen::Vector3f::Zero();
+      geometries[pool].push_back(SkeletonGeometry::fromPositions(
+          input.sensor->jointSet(), input.sensor->positions(f), offset));
+    }
+  }
+  std::vector<detail::ExemplarPoolLayout> pools;
+  pools.reserve(static_cast<std::size_t>(poolCount));
+  for (auto& g : geometries)
+    pools.emplace_back(std::move(g), options_.measure);
+
+  // Step 3: the failing frames that have points, searched in parallel.
+  std::vector<Query> queries;
+  for (int c = 0; c < captureCount; ++c) {
+    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
+    for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
+      const FrameFit& fit = fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)];
+      if (fit.passes(options_.thresholdMetres) || fit.problem == FitProblem::NoPoints) continue;
+      queries.push_back({c, f, poolCount == 1 ? 0 : c});
+    }
+  }
+  std::vector<detail::SearchOutcome> outcomes(queries.size());
+  const detail::PrunedSearchOptions pruned{options_.coarseCellMetres, options_.fineCellMetres};
+  const bool bruteForce = options_.search == ExemplarSearch::BruteForce;
+  constexpr std::int64_t kChunk = 32;  // consecutive frames per task: the previous answer is a hint
+  const auto queryCount = static_cast<std::int64_t>(queries.size());
+  const std::int64_t chunks = (queryCount + kChunk - 1) / kChunk;
+  std::atomic<std::int64_t> done{0};
+  std::atomic<bool> cancelled{false};
+  detail::SearchCounters totals;
+  const auto started = std::chrono::steady_clock::now();
+#pragma omp parallel
+  {
+    detail::SearchScratch scratch;
+    detail::SearchCounters counters;
+    PointSet buffer;
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+      if (cancelled.load(std::memory_order_relaxed)) continue;
+      std::int64_t hint = -1;
+      const std::int64_t end = std::min(queryCount, (chunk + 1) * kChunk);
+      for (std::int64_t q = chunk * kChunk; q < end; ++q) {
+        const Query& query = queries[static_cast<std::size_t>(q)];
+        const ReestimationInput& input = inputs[static_cast<std::size_t>(query.capture)];
+        const PointSetView cloud = input.clouds[static_cast<std::size_t>(query.frame)];
+        const Eigen::Vector3f centre = align ? centres[static_cast<std::size_t>(query.capture)]
+                                                      [static_cast<std::size_t>(query.frame)]
+                                             : Eigen::Vector3f::Zero();
+        const PointSetView points = queryPoints(cloud, align, centre, buffer);
+        const auto& pool = pools[static_cast<std::size_t>(query.pool)];
+        if (q > chunk * kChunk && queries[static_cast<std::size_t>(q - 1)].pool != query.pool)
+          hint = -1;
+        auto& outcome = outcomes[static_cast<std::size_t>(q)];
+        outcome = bruteForce ? detail::searchBruteForce(points, pool)
+                             : detail::searchPruned(points, pool, pruned, hint, scratch, counters);
+        hint = outcome.exemplar;
+      }
+      const std::int64_t finished = done.fetch_add(end - chunk * kChunk) + (end - chunk * kChunk);
+      if (progress.cancelled()) cancelled.store(true, std::memory_order_relaxed);
+      if (omp_get_thread_num() == 0) {
+        progress.report(
+            0.05 + 0.9 * static_cast<double>(finished) / static_cast<double>(queryCount),
+            "searched " + std::to_string(finished) + " of " + std::to_string(queryCount) +
+                " failing frames");
+      }
+    }
+#pragma omp critical(segueReestimationCounters)
+    {
+      totals.coarseBounds += counters.coarseBounds;
+      totals.fineBounds += counters.fineBounds;
+      totals.exactScores += counters.exactScores;
+      totals.abandonedScores += counters.abandonedScores;
+    }
+  }
+  if (cancelled.load()) return Status(StatusCode::Cancelled, "re-estimation cancelled");
+
+  ReestimationResult result;
+  result.options = options_;
+  result.search.queries = queryCount;
+  for (const Query& query : queries) {
+    result.search.poolPairs += pools[static_cast<std::size_t>(query.pool)].size();
+  }
+  result.search.coarseBounds = totals.coarseBounds;
+  result.search.fineBounds = totals.fineBounds;
+  result.search.exactScores = bruteForce ? result.search.poolPairs : totals.exactScores;
+  result.search.abandonedScores = totals.abandonedScores;
+  result.search.searchSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  // Step 4: statuses, the re-estimated tracks and the summaries.
+  result.captures.reserve(inputs.size());
+  for (int c = 0; c < captureCount; ++c) {
+    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
+    result.captures.push_back(CaptureReestimation{
+        .captureName = input.captureName,
+        .track =
+            SkeletonTrack("reestimated", TrackRole::Reestimated, input.sensor->jointSetPtr())});
+    auto& capture = result.captures.back();
+    capture.frames.resize(static_cast<std::size_t>(input.sensor->frameCount()));
+    for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
+      const FrameFit& fit = fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)];
+      FrameReestimation& frame = capture.frames[static_cast<std::size_t>(f)];
+      frame.sensorProblem = fit.problem;
+      frame.fitBefore = fit.distance;
+      frame.fitAfter = fit.distance;
+      if (fit.passes(options_.thresholdMetres)) {
+        frame.status = FrameStatus::Valid;
+      } else {
+        frame.status = FrameStatus::Rejected;
+        frame.reason = fit.problem == FitProblem::NoPoints ? RejectReason::NoPoints
+                                                           : RejectReason::NoExemplars;
+        if (fit.problem == FitProblem::NoPoints) frame.fitAfter = kNaN;
+      }
+    }
+    capture.summary.exemplarCandidates = candidates[static_cast<std::size_t>(c)];
+  }
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const Query& query = queries[q];
+    const detail::SearchOutcome& outcome = outcomes[q];
+    if (outcome.exemplar < 0) continue;  // empty pool: stays NoExemplars
+    const PoolMember& member =
+        members[static_cast<std::size_t>(query.pool)][static_cast<std::size_t>(outcome.exemplar)];
+    auto& frame = result.captures[static_cast<std::size_t>(query.capture)]
+                      .frames[static_cast<std::size_t>(query.frame)];
+    const auto points = inputs[static_cast<std::size_t>(query.capture)]
+                            .clouds[static_cast<std::size_t>(query.frame)]
+                            .size;
+    frame.fitAfter = outcome.sum / static_cast<double>(points);
+    frame.exemplarCapture = member.capture;
+    frame.exemplarFrame = member.frame;
+    if (frame.fitAfter <= options_.thresholdMetres) {
+      frame.status = FrameStatus::Reestimated;
+      frame.reason = RejectReason::None;
+      result.captures[static_cast<std::size_t>(member.capture)]
+          .frames[static_cast<std::size_t>(member.frame)]
+          .status = FrameStatus::Exemplar;
+    } else {
+      frame.reason = RejectReason::AboveThreshold;
+    }
+  }
+  for (int c = 0; c < captureCount; ++c) {
+    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
+    auto& capture = result.captures[static_cast<std::size_t>(c)];
+    capture.track = detail::buildReestimatedTrack(c, inputs, capture.frames, align, centres);
+    auto& summary = capture.summary;
+    summary.frames = input.sensor->frameCount();
+    for (const FrameReestimation& frame : capture.frames) {
+      switch (frame.status) {
+        case FrameStatus::Valid:
+          ++summary.valid;
+          break;
+        case FrameStatus::Exemplar:
+          ++summary.exemplar;
+          break;
+        case FrameStatus::Reestimated:
+          ++summary.reestimated;
+          break;
+        case FrameStatus::Rejected:
+          ++summary.rejected;
+          break;
+      }
+      if (frame.sensorProblem == FitProblem::NoPoints) ++summary.noPoints;
+      if (frame.sensorProblem == FitProblem::NoUsableJoints) ++summary.noSensorSkeleton;
+    }
+    if (input.truth != nullptr) {
+      capture.truth =
+          detail::compareWithTruth(*input.sensor, capture.track, *input.truth, capture.frames);
+    }
+  }
+  progress.report(1.0, "re-estimation done");
+  return result;
+}
+
+}  // namespace segue

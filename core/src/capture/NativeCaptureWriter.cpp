@@ -1,0 +1,306 @@
+// Writes a native capture folder (docs/native-format.md). Everything goes into a temporary
+// sibling folder that is synced and renamed into place at the end, so the target is either the
+// complete new capture or whatever was there before.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <system_error>
+
+#include "FrameFilePattern.h"
+#include "JointSetJson.h"
+#include "TrackCsv.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue {
+namespace {
+
+constexpr const char* kDepthFolder = "depth";
+constexpr const char* kDepthPattern = "%06d.png";
+
+// Flushes a file's or folder's contents to the disk (rename is only durable after this).
+Status syncToDisk(const std::filesystem::path& path, bool directory) {
+  const int descriptor = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (directory ? O_DIRECTORY : 0));
+  if (descriptor < 0) {
+    return Status(StatusCode::IoError, std::string("cannot open to sync: ") + std::strerror(errno),
+                  Location{.file = path.string()});
+  }
+  const bool synced = ::fsync(descriptor) == 0;
+  const int syncError = errno;
+  ::close(descriptor);
+  if (synced) return Status::ok();
+  return Status(StatusCode::IoError, std::string("fsync failed: ") + std::strerror(syncError),
+                Location{.file = path.string()});
+}
+
+// Removes the temporary folder unless the write was committed.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(std::filesystem::path path) : path_(std::move(path)) {}
+  ~TemporaryFolder() {
+    if (path_.empty()) return;
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  void release() { path_.clear(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// ".name.writing-<pid>-<n>" beside the target: same file system, so rename is atomic.
+Result<std::filesystem::path> createSiblingFolder(const std::filesystem::path& target,
+                                                  const char* purpose) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path parent = target.parent_path();
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::filesystem::path candidate =
+        parent / ("." + target.filename().string() + "." + purpose + "-" +
+                  std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)));
+    std::error_code error;
+    if (std::filesystem::create_directory(candidate, error)) return candidate;
+    if (error) {
+      return Status(StatusCode::IoError, "cannot create a temporary folder: " + error.message(),
+                    Location{.file = candidate.string()});
+    }
+  }
+  return Status(StatusCode::IoError, "cannot find a free temporary folder name",
+                Location{.file = target.string()});
+}
+
+// Safe, unique file names for the track CSVs ("sensor.csv", "ground_truth.csv").
+std::vector<std::string> trackFileNames(const Capture& capture) {
+  std::vector<std::string> names;
+  std::set<std::string> used;
+  for (const SkeletonTrack& track : capture.tracks()) {
+    std::string stem;
+    for (const char c : track.name()) {
+      const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                        (c >= '0' && c <= '9') || c == '-' || c == '_';
+      stem += safe ? c : '_';
+    }
+    if (stem.empty()) stem = "track";
+    std::string name = stem + ".csv";
+    for (int n = 2; !used.insert(name).second; ++n)
+      name = stem + "_" + std::to_string(n) + ".csv";
+    names.push_back(name);
+  }
+  return names;
+}
+
+Status checkWritable(const Capture& capture) {
+  if (Status valid = capture.validate(); !valid) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' is not consistent: " + valid.describe());
+  }
+  const std::int64_t frames = capture.frameCount();
+  for (const FrameMarker& marker : capture.markers()) {
+    if (marker.frame < 0 || marker.frame >= frames) {
+      return Status(StatusCode::InvalidArgument,
+                    "marker '" + marker.label + "' lies outside the capture's frames",
+                    Location{.frame = marker.frame});
+    }
+  }
+  for (const FrameSegment& segment : capture.segments()) {
+    if (segment.first < 0 || segment.last < segment.first || segment.last >= frames) {
+      return Status(StatusCode::InvalidArgument,
+                    "segment '" + segment.label + "' is not a frame range of the capture",
+                    Location{.frame = segment.first});
+    }
+  }
+  return Status::ok();
+}
+
+Status writeDepthFrames(const DepthSource& source, const std::filesystem::path& folder,
+                        int compressionLevel, std::int64_t totalUnits,
+                        const ProgressReporter& progress) {
+  const FrameFilePattern pattern = FrameFilePattern::parse(kDepthPattern).value();
+  const Intrinsics intrinsics = source.intrinsics();
+  const std::int64_t frames = source.frameCount();
+  for (std::int64_t f = 0; f < frames; ++f) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "capture write cancelled");
+    progress.report(
+        static_cast<double>(f) / static_cast<double>(totalUnits),
+        "writing depth frame " + std::to_string(f + 1) + " of " + std::to_string(frames));
+    auto depth = source.read(f);
+    if (!depth) {
+      Status status = depth.status();
+      return status.within(Location{.file = source.describe(), .frame = f});
+    }
+    if (depth->intrinsics() != intrinsics) {
+      return Status(StatusCode::InvalidArgument,
+                    "frame's intrinsics differ from the depth stream's; the format stores one "
+                    "set of intrinsics per capture",
+                    Location{.file = source.describe(), .frame = f});
+    }
+    const std::filesystem::path file = folder / pattern.fileName(f);
+    SEGUE_RETURN_IF_ERROR(writeDepthPng(*depth, file, compressionLevel));
+    SEGUE_RETURN_IF_ERROR(syncToDisk(file, false));
+  }
+  return Status::ok();
+}
+
+nlohmann::ordered_json describeCapture(const Capture& capture,
+                                       const std::vector<std::string>& trackFiles) {
+  nlohmann::ordered_json json;
+  json["format"] = "segue-capture";
+  json["version"] = kNativeFormatVersion;
+  json["name"] = capture.name();
+  json["fps"] = capture.fps();
+  json["frame_count"] = capture.frameCount();
+  const JointSet* captureJoints =
+      capture.tracks().empty() ? nullptr : &capture.tracks().front().jointSet();
+  if (captureJoints != nullptr) json["joint_set"] = jointSetToJson(*captureJoints);
+  if (const auto k = capture.intrinsics()) {
+    json["intrinsics"] = {{"width", k->width}, {"height", k->height}, {"fx", k->fx},
+                          {"fy", k->fy},       {"cx", k->cx},         {"cy", k->cy}};
+  }
+  nlohmann::ordered_json streams = nlohmann::ordered_json::object();
+  if (capture.hasDepth()) streams["depth"] = {{"folder", kDepthFolder}, {"pattern", kDepthPattern}};
+  nlohmann::ordered_json tracks = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < capture.tracks().size(); ++i) {
+    const SkeletonTrack& track = capture.tracks()[i];
+    nlohmann::ordered_json entry = {
+        {"name", track.name()}, {"role", toString(track.role())}, {"file", trackFiles[i]}};
+    if (!(track.jointSet() == *captureJoints))
+      entry["joint_set"] = jointSetToJson(track.jointSet());
+    tracks.push_back(std::move(entry));
+  }
+  streams["tracks"] = std::move(tracks);
+  json["streams"] = std::move(streams);
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  for (const FrameMarker& marker : capture.markers()) {
+    markers.push_back({{"frame", marker.frame}, {"label", marker.label}});
+  }
+  json["markers"] = std::move(markers);
+  nlohmann::ordered_json segments = nlohmann::ordered_json::array();
+  for (const FrameSegment& segment : capture.segments()) {
+    segments.push_back(
+        {{"first", segment.first}, {"last", segment.last}, {"label", segment.label}});
+  }
+  json["segments"] = std::move(segments);
+  return json;
+}
+
+Status writeTextFile(const std::filesystem::path& file, const std::string& text) {
+  {
+    std::ofstream stream(file, std::ios::binary | std::ios::trunc);
+    stream.write(text.data(), static_cast<std::streamsize>(text.size()));
+    stream.close();
+    if (!stream) {
+      return Status(StatusCode::IoError, "cannot write", Location{.file = file.string()});
+    }
+  }
+  return syncToDisk(file, false);
+}
+
+// Puts the finished folder in place of `target`, keeping the old one until the new one is in.
+Status commit(const std::filesystem::path& finished, const std::filesystem::path& target) {
+  std::error_code error;
+  if (!std::filesystem::exists(target, error)) {
+    std::filesystem::rename(finished, target, error);
+    if (error) {
+      return Status(StatusCode::IoError, "cannot move the capture into place: " + error.message(),
+                    Location{.file = target.string()});
+    }
+    return syncToDisk(target.parent_path(), true);
+  }
+  auto old = createSiblingFolder(target, "replaced");
+  if (!old) return old.status();
+  std::filesystem::rename(target, *old, error);  // onto the empty placeholder: POSIX allows it
+  if (error) {
+    return Status(StatusCode::IoError, "cannot move the old capture aside: " + error.message(),
+                  Location{.file = target.string()});
+  }
+  std::filesystem::rename(finished, target, error);
+  if (error) {
+    std::error_code restoreError;
+    std::filesystem::rename(*old, target, restoreError);
+    return Status(StatusCode::IoError, "cannot move the capture into place: " + error.message(),
+                  Location{.file = target.string()});
+  }
+  Status synced = syncToDisk(target.parent_path(), true);
+  std::filesystem::remove_all(*old, error);
+  return synced;
+}
+
+}  // namespace
+
+Status writeNativeCapture(const Capture& capture, const std::filesystem::path& folder,
+                          const NativeWriteOptions& options, const ProgressReporter& progress) {
+  std::filesystem::path target = std::filesystem::absolute(folder).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "out/capture/"
+  const Location here{.file = target.string()};
+  SEGUE_RETURN_IF_ERROR(checkWritable(capture));
+  if (options.pngCompressionLevel < 0 || options.pngCompressionLevel > 9) {
+    return Status(StatusCode::InvalidArgument, "PNG compression level " +
+                                                   std::to_string(options.pngCompressionLevel) +
+                                                   " is outside 0..9");
+  }
+  std::error_code error;
+  if (std::filesystem::exists(target, error)) {
+    if (!options.overwrite) {
+      return Status(StatusCode::InvalidArgument, "already exists; set overwrite to replace it",
+                    here);
+    }
+    // Replacing is for captures only: a wrong path must never wipe an unrelated folder.
+    const bool replaceable =
+        isNativeCapture(target) ||
+        (std::filesystem::is_directory(target, error) && std::filesystem::is_empty(target, error));
+    if (!replaceable) {
+      return Status(StatusCode::InvalidArgument,
+                    "exists and is not a native capture folder; refusing to replace it", here);
+    }
+  }
+  std::filesystem::create_directories(target.parent_path(), error);
+  if (error) {
+    return Status(StatusCode::IoError, "cannot create the parent folder: " + error.message(), here);
+  }
+  auto temporaryPath = createSiblingFolder(target, "writing");
+  if (!temporaryPath) return temporaryPath.status();
+  TemporaryFolder temporary(*temporaryPath);
+
+  const std::int64_t depthFrames = capture.hasDepth() ? capture.depthSource()->frameCount() : 0;
+  const std::int64_t totalUnits =
+      std::max<std::int64_t>(1, depthFrames + static_cast<std::int64_t>(capture.tracks().size()));
+  if (capture.hasDepth()) {
+    const std::filesystem::path depthFolder = temporary.path() / kDepthFolder;
+    std::filesystem::create_directory(depthFolder, error);
+    if (error) {
+      return Status(StatusCode::IoError, "cannot create the depth folder: " + error.message(),
+                    Location{.file = depthFolder.string()});
+    }
+    SEGUE_RETURN_IF_ERROR(writeDepthFrames(*capture.depthSource(), depthFolder,
+                                           options.pngCompressionLevel, totalUnits, progress));
+    SEGUE_RETURN_IF_ERROR(syncToDisk(depthFolder, true));
+  }
+  const std::vector<std::string> trackFiles = trackFileNames(capture);
+  for (std::size_t i = 0; i < capture.tracks().size(); ++i) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "capture write cancelled");
+    progress.report(static_cast<double>(depthFrames + static_cast<std::int64_t>(i)) /
+                        static_cast<double>(totalUnits),
+                    "writing track " + capture.tracks()[i].name());
+    const std::filesystem::path file = temporary.path() / trackFiles[i];
+    SEGUE_RETURN_IF_ERROR(writeTrackCsv(capture.tracks()[i], file));
+    SEGUE_RETURN_IF_ERROR(syncToDisk(file, false));
+  }
+  SEGUE_RETURN_IF_ERROR(writeTextFile(temporary.path() / "capture.json",
+                                      describeCapture(capture, trackFiles).dump(2) + "\n"));
+  SEGUE_RETURN_IF_ERROR(syncToDisk(temporary.path(), true));
+  if (progress.cancelled()) return Status(StatusCode::Cancelled, "capture write cancelled");
+  SEGUE_RETURN_IF_ERROR(commit(temporary.path(), target));
+  temporary.release();
+  progress.report(1.0, "capture written");
+  return Status::ok();
+}
+
+}  // namespace segue

@@ -1,0 +1,177 @@
+#include "segue/synth/SyntheticCapture.h"
+
+#include <cmath>
+
+namespace segue {
+
+Status SynthSpec::validate() const {
+  if (!motionFromName(motion)) {
+    std::string names;
+    for (const MotionInfo& info : motionCatalogue()) {
+      names += names.empty() ? "" : ", ";
+      names += info.name;
+    }
+    return Status(StatusCode::InvalidArgument,
+                  "unknown motion '" + motion + "'; expected one of: " + names,
+                  Location{.field = "motion"});
+  }
+  if (!(durationSeconds > 0.0 && durationSeconds <= 3600.0)) {
+    return Status(StatusCode::InvalidArgument, "duration must be in (0, 3600] s",
+                  Location{.field = "duration"});
+  }
+  SEGUE_RETURN_IF_ERROR(camera.validate());
+  if (frameCount() < 2) {
+    return Status(StatusCode::InvalidArgument, "a capture needs at least 2 frames",
+                  Location{.field = "duration"});
+  }
+  SEGUE_RETURN_IF_ERROR(body.validate());
+  SEGUE_RETURN_IF_ERROR(variation.validate());
+  SEGUE_RETURN_IF_ERROR(stage.validate());
+  SEGUE_RETURN_IF_ERROR(depthNoise.validate());
+  SEGUE_RETURN_IF_ERROR(sensorErrors.validate());
+  return Status::ok();
+}
+
+std::int64_t SynthSpec::frameCount() const {
+  return static_cast<std::int64_t>(std::llround(durationSeconds * camera.fps));
+}
+
+SynthScene::SynthScene(SynthSpec spec, BodyModel body, MotionTimeline timeline, std::int64_t frames)
+    : spec_(std::move(spec)),
+      body_(std::move(body)),
+      timeline_(std::move(timeline)),
+      stage_(StageGeometry::from(spec_.camera, spec_.stage)),
+      frameCount_(frames) {}
+
+Result<std::shared_ptr<const SynthScene>> SynthScene::create(const SynthSpec& spec) {
+  SEGUE_RETURN_IF_ERROR(spec.validate());
+  auto body = BodyModel::create(spec.body);
+  if (!body) return body.status();
+  const MotionKind kind = *motionFromName(spec.motion);
+  MotionTimeline timeline =
+      MotionTimeline::build(kind, spec.durationSeconds, spec.variation, spec.seed);
+  return std::shared_ptr<const SynthScene>(
+      new SynthScene(spec, std::move(body).value(), std::move(timeline), spec.frameCount()));
+}
+
+void SynthScene::stagePose(std::int64_t frame, BodyPose& pose) const {
+  const double seconds = static_cast<double>(frame) / spec_.camera.fps;
+  poseBody(body_, timeline_.pose(body_, seconds), pose);
+}
+
+void SynthScene::truthJoints(std::int64_t frame, std::span<Eigen::Vector3d> out) const {
+  BodyPose pose;
+  stagePose(frame, pose);
+  for (std::size_t j = 0; j < out.size() && j < pose.joints.size(); ++j) {
+    out[j] = stage_.toCamera(pose.joints[j]);
+  }
+}
+
+void SynthScene::bodyPrimitivesAt(std::int64_t frame, std::vector<BodyPrimitive>& out) const {
+  std::array<Eigen::Vector3d, SynthJoint::Count> joints;
+  truthJoints(frame, joints);
+  bodyPrimitives(body_, std::span<const Eigen::Vector3d>(joints), out);
+}
+
+Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame, RenderWorkspace& workspace) const {
+  if (frame < 0 || frame >= frameCount_) {
+    return Status(
+        StatusCode::InvalidArgument,
+        "frame " + std::to_string(frame) + " is outside 0.." + std::to_string(frameCount_ - 1),
+        Location{.frame = frame});
+  }
+  std::vector<BodyPrimitive> primitives;
+  bodyPrimitivesAt(frame, primitives);
+  const auto planeList = planes();
+  const RenderScene scene{primitives, planeList};
+  DepthFrame depth(spec_.camera.intrinsics);
+  renderDepth(spec_.camera.intrinsics, scene, spec_.depthNoise, spec_.seed, frame, workspace,
+              depth);
+  return depth;
+}
+
+Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame) const {
+  RenderWorkspace workspace;
+  return renderFrame(frame, workspace);
+}
+
+SyntheticDepthSource::SyntheticDepthSource(std::shared_ptr<const SynthScene> scene)
+    : scene_(std::move(scene)) {}
+SyntheticDepthSource::~SyntheticDepthSource() = default;
+
+Result<DepthFrame> SyntheticDepthSource::read(std::int64_t frame) const {
+  // Borrow a workspace (or make one) so concurrent reads never share buffers.
+  std::unique_ptr<RenderWorkspace> workspace;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_.empty()) {
+      workspace = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  if (!workspace) workspace = std::make_unique<RenderWorkspace>();
+  auto depth = scene_->renderFrame(frame, *workspace);
+  {
+    std::lock_guard lock(mutex_);
+    if (spare_.size() < 4) spare_.push_back(std::move(workspace));
+  }
+  if (!depth) {
+    Status status = depth.status();
+    status.within(Location{.file = describe()});
+    return status;
+  }
+  return depth;
+}
+
+std::string SyntheticDepthSource::describe() const {
+  return "synthetic depth of '" + scene_->spec().captureName() + "' (seed " +
+         std::to_string(scene_->spec().seed) + ")";
+}
+
+SkeletonTrack makeTruthTrack(const SynthScene& scene) {
+  const std::int64_t frames = scene.frameCount();
+  SkeletonTrack track = SkeletonTrack::zeros(
+      "truth", TrackRole::GroundTruth, sharedJointSet(JointSet::kinectV1()), frames, scene.fps());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < frames; ++f) {
+    std::array<Eigen::Vector3d, SynthJoint::Count> joints;
+    scene.truthJoints(f, joints);
+    auto positions = track.positions(f);
+    auto states = track.states(f);
+    auto confidences = track.confidences(f);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      positions[j] = joints[j].cast<float>();
+      states[j] = TrackingState::Tracked;
+      confidences[j] = 1.0F;
+    }
+  }
+  return track;
+}
+
+Result<SyntheticCapture> makeSyntheticCapture(const SynthSpec& spec,
+                                              const ProgressReporter& progress) {
+  auto created = SynthScene::create(spec);
+  if (!created) return created.status();
+  std::shared_ptr<const SynthScene> scene = std::move(created).value();
+  progress.report(0.0, "posing " + spec.captureName());
+  SkeletonTrack truth = makeTruthTrack(*scene);
+  if (progress.cancelled()) return Status(StatusCode::Cancelled, "cancelled");
+  progress.report(0.5, "sensor skeleton of " + spec.captureName());
+  SensorSkeleton sensor =
+      makeSensorSkeleton(truth, scene->body(), spec.sensorErrors, spec.seed, "sensor");
+
+  SyntheticCapture result{Capture(spec.captureName(), spec.camera.fps), scene,
+                          std::move(sensor.runs)};
+  result.capture.addTrack(std::move(truth));
+  result.capture.addTrack(std::move(sensor.track));
+  // A repetition's marker is the first frame at or after its start.
+  for (double start : scene->timeline().repetitionStarts(spec.durationSeconds)) {
+    const auto frame = static_cast<std::int64_t>(std::ceil(start * spec.camera.fps - 1e-9));
+    if (frame < scene->frameCount()) result.capture.markers().push_back({frame, "repetition"});
+  }
+  result.capture.setDepthSource(std::make_shared<SyntheticDepthSource>(scene));
+  progress.report(1.0, "built " + spec.captureName());
+  return result;
+}
+
+}  // namespace segue

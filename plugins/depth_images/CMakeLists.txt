@@ -1,0 +1,1 @@
+segue_add_plugin(depth_images SOURCES DepthImageFolder.cpp ENTRY DepthImagesPlugin.cpp)

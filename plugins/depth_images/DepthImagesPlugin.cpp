@@ -1,0 +1,179 @@
+// The depth_images plugin: folders of raw uint16 frames and of 16-bit PNGs (TUM RGB-D style).
+
+#include <cmath>
+
+#include "DepthImageFolder.h"
+#include "TextScanner.h"
+#include "segue/plugin/PluginApi.h"
+
+namespace segue::plugins {
+namespace {
+
+const char* const kIntrinsicsFile = "intrinsics.txt";
+
+bool isDirectory(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::is_directory(path, error);
+}
+bool isFile(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error);
+}
+
+std::vector<PluginOptionInfo> settingOptions(const std::string& scaleDefault) {
+  return {{"width", "frame width in pixels (default 640)"},
+          {"height", "frame height in pixels (default 480)"},
+          {"fx", "focal length in pixels (default 525)"},
+          {"fy", "focal length in pixels (default 525)"},
+          {"cx", "principal point (default 319.5)"},
+          {"cy", "principal point (default 239.5)"},
+          {"depth_scale", "stored units per metre (default " + scaleDefault + ")"},
+          {"fps", "frame rate (default 30)"}};
+}
+
+// Defaults, then the folder's intrinsics.txt, then the user's options.
+Result<DepthFolderSettings> settingsFor(const std::filesystem::path& folder,
+                                        DepthFolderSettings settings,
+                                        const PluginOptions& options) {
+  if (isFile(folder / kIntrinsicsFile)) {
+    auto read = readIntrinsicsFile(folder / kIntrinsicsFile, settings);
+    if (!read) return read.status();
+    settings = *read;
+  }
+  Intrinsics& k = settings.intrinsics;
+  for (auto [key, target] : {std::pair{"fx", &k.fx},
+                             {"fy", &k.fy},
+                             {"cx", &k.cx},
+                             {"cy", &k.cy},
+                             {"depth_scale", &settings.unitsPerMetre},
+                             {"fps", &settings.fps}}) {
+    auto value = options.number(key, *target);
+    if (!value) return value.status();
+    *target = *value;
+  }
+  for (auto [key, target] : {std::pair{"width", &k.width}, {"height", &k.height}}) {
+    auto value = options.number(key, *target);
+    if (!value) return value.status();
+    if (*value < 1.0 || *value > 65536.0 || *value != std::floor(*value)) {
+      return Status(StatusCode::InvalidArgument,
+                    std::string("option ") + key + " must be an integer 1..65536");
+    }
+    *target = static_cast<int>(*value);
+  }
+  return settings;
+}
+
+class RawDepthImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "raw_depth"; }
+  std::string description() const override {
+    return "raw uint16 little-endian depth frames (a .raw file or a folder of them), "
+           "millimetres, size and intrinsics from options or intrinsics.txt";
+  }
+  std::vector<std::string> extensions() const override { return {".raw", "/"}; }
+  std::vector<PluginOptionInfo> options() const override { return settingOptions("1000"); }
+  bool canOpen(const std::filesystem::path& path) const override {
+    if (isFile(path)) return path.extension() == ".raw";
+    return isDirectory(path) && !frameFiles(path, ".raw").empty();
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    const bool folder = isDirectory(path);
+    const std::filesystem::path directory = folder ? path : path.parent_path();
+    auto settings = settingsFor(directory, {}, options);
+    if (!settings) return Status(settings.status()).within(Location{.file = path.string()});
+    auto files = folder ? frameFiles(path, ".raw") : std::vector<std::filesystem::path>{path};
+    const std::string name = (folder ? path.filename() : path.stem()).string();
+    auto capture = openRawDepthFrames(std::move(files), *settings, name, options.cacheBytes);
+    if (capture) capture->setSourcePath(path);
+    if (!capture) return Status(capture.status()).within(Location{.file = path.string()});
+    return capture;
+  }
+};
+
+// TUM RGB-D: <sequence>/depth.txt lists "timestamp depth/<file>.png" lines.
+Result<std::vector<std::filesystem::path>> tumFrames(const std::filesystem::path& sequence,
+                                                     double& fps) {
+  const auto list = sequence / "depth.txt";
+  auto text = readTextFile(list, std::uint64_t{64} << 20U);
+  if (!text) return text.status();
+  TextScanner lines(*text, list.string());
+  std::vector<std::filesystem::path> files;
+  std::vector<double> times;
+  while (!lines.atEnd()) {
+    const std::int64_t line = lines.line();
+    std::string_view content = lines.restOfLine();
+    if (content.empty() || content.front() == '#') continue;
+    TextScanner words(content, list.string());
+    double time = 0.0;
+    if (!parseDouble(words.token(), time)) {
+      return Status(StatusCode::Malformed, "expected '<timestamp> <file>'",
+                    Location{.file = list.string(), .line = line});
+    }
+    const std::string_view file = words.token();
+    if (file.empty() || !words.atEnd() || (!times.empty() && !(time > times.back()))) {
+      return Status(StatusCode::Malformed,
+                    "expected '<timestamp> <file>' with increasing timestamps",
+                    Location{.file = list.string(), .line = line});
+    }
+    times.push_back(time);
+    files.push_back(sequence / std::string(file));
+  }
+  if (times.size() > 1) {
+    fps = static_cast<double>(times.size() - 1) / (times.back() - times.front());
+  }
+  return files;
+}
+
+class PngDepthImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "png_depth"; }
+  std::string description() const override {
+    return "16-bit PNG depth folders: a TUM RGB-D sequence (depth.txt, scale 5000) or a folder "
+           "of PNGs with intrinsics.txt";
+  }
+  std::vector<std::string> extensions() const override { return {"/"}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return settingOptions("5000 for TUM sequences, else 1000");
+  }
+  bool canOpen(const std::filesystem::path& path) const override {
+    if (!isDirectory(path) || isFile(path / "capture.json")) return false;  // native captures
+    if (isFile(path / "depth.txt")) return true;
+    return isFile(path / kIntrinsicsFile) && !frameFiles(path, ".png").empty();
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    const Location where{.file = path.string()};
+    DepthFolderSettings defaults;
+    std::vector<std::filesystem::path> files;
+    if (isFile(path / "depth.txt")) {
+      defaults.unitsPerMetre = 5000.0;
+      auto listed = tumFrames(path, defaults.fps);
+      if (!listed) return listed.status();
+      files = std::move(*listed);
+    } else {
+      files = frameFiles(path, ".png");
+    }
+    auto settings = settingsFor(path, defaults, options);
+    if (!settings) return Status(settings.status()).within(where);
+    auto capture = openPngDepthFrames(std::move(files), *settings, path.filename().string(),
+                                      options.cacheBytes);
+    if (!capture) return Status(capture.status()).within(where);
+    capture->setSourcePath(path);
+    // A PNG that does not decode is found now rather than in the middle of the work.
+    auto first = capture->depthFrame(0);
+    if (!first) return first.status();
+    return capture;
+  }
+};
+
+void registerDepthImages(PluginRegistrar* registrar) {
+  registrar->addImporter(std::make_shared<RawDepthImporter>());
+  registrar->addImporter(std::make_shared<PngDepthImporter>());
+}
+
+}  // namespace
+}  // namespace segue::plugins
+
+SEGUE_PLUGIN("depth_images", "1.0", "Depth image folders: raw uint16 frames, 16-bit PNG (TUM)",
+             &segue::plugins::registerDepthImages)

@@ -1,0 +1,126 @@
+// The openni2 plugin: .oni recordings (frame-accurate access to every depth frame) and live
+// OpenNI2 devices opened as "openni2://<device URI>" (recorded into a capture, optionally to
+// an .oni file through openni::Recorder).
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+
+#include "OniRecording.h"
+#include "OpenNi2Device.h"
+#include "segue/plugin/PluginApi.h"
+
+namespace segue::plugins {
+namespace {
+
+constexpr std::string_view kLivePrefix = "openni2://";
+
+class OniDepthSource final : public DepthSource {
+ public:
+  OniDepthSource(std::shared_ptr<const OniRecording> recording, Intrinsics intrinsics)
+      : recording_(std::move(recording)), intrinsics_(intrinsics) {}
+  std::int64_t frameCount() const override {
+    return static_cast<std::int64_t>(recording_->depth()->frames.size());
+  }
+  Intrinsics intrinsics() const override { return intrinsics_; }
+  std::string describe() const override { return "depth of " + recording_->file.string(); }
+  Result<DepthFrame> read(std::int64_t frame) const override {
+    return readOniDepthFrame(*recording_, *recording_->depth(), frame, intrinsics_);
+  }
+
+ private:
+  std::shared_ptr<const OniRecording> recording_;
+  Intrinsics intrinsics_;
+};
+
+class OniImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "oni"; }
+  std::string description() const override {
+    return "OpenNI2 .oni recordings: depth frames with the recorded frame rate and field of "
+           "view (colour streams are noted, not imported)";
+  }
+  std::vector<std::string> extensions() const override { return {".oni"}; }
+  bool canOpen(const std::filesystem::path& path) const override {
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".oni") return false;
+    std::ifstream in(path, std::ios::binary);
+    char magic[4] = {};
+    return in.read(magic, 4) && std::string_view(magic, 4) == "NI10";
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    auto scanned = scanOniFile(path);
+    if (!scanned) return scanned.status();
+    auto recording = std::make_shared<const OniRecording>(std::move(scanned).value());
+    const OniStream& depth = *recording->depth();
+    const Intrinsics intrinsics = intrinsicsFromFieldOfView(depth.width, depth.height,
+                                                            depth.horizontalFov, depth.verticalFov);
+    // The recorder's timestamps give the true rate; the stream's mode says what was asked for.
+    double fps = depth.fps > 0 ? depth.fps : 30.0;
+    if (depth.frames.size() > 1) {
+      const double span = static_cast<double>(depth.frames.back().timestampMicroseconds -
+                                              depth.frames.front().timestampMicroseconds) *
+                          1e-6;
+      if (span > 0.0) fps = static_cast<double>(depth.frames.size() - 1) / span;
+    }
+    Capture capture(path.stem().string(), fps);
+    capture.setSourcePath(path);
+    capture.setDepthSource(std::make_shared<OniDepthSource>(recording, intrinsics),
+                           options.cacheBytes);
+    return capture;
+  }
+};
+
+class LiveImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "openni2_live"; }
+  std::string description() const override {
+    return "live OpenNI2 devices: openni2://<URI> (openni2://Dummy for OpenNI2's test device) "
+           "records depth frames";
+  }
+  std::vector<std::string> extensions() const override { return {std::string(kLivePrefix)}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return {{"frames", "depth frames to record (default 30)"},
+            {"record_oni", "also write the frames to this .oni file through openni::Recorder"}};
+  }
+  std::vector<std::string> liveSources() const override {
+    std::vector<std::string> sources;
+    auto devices = listOpenNi2Devices();
+    if (!devices) return sources;
+    for (const auto& device : *devices) {
+      sources.push_back(std::string(kLivePrefix) + device.uri + "  (" + device.vendor + " " +
+                        device.name + ")");
+    }
+    return sources;
+  }
+  bool canOpen(const std::filesystem::path& path) const override {
+    return path.string().rfind(kLivePrefix, 0) == 0;
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    LiveRecordingOptions recording;
+    auto frames = options.number("frames", 30.0);
+    if (!frames) return frames.status();
+    if (*frames < 1.0 || *frames > 1e6 || *frames != std::floor(*frames)) {
+      return Status(StatusCode::InvalidArgument, "option frames must be an integer 1..1000000");
+    }
+    recording.frames = static_cast<std::int64_t>(*frames);
+    if (auto oni = options.text("record_oni")) recording.oniFile = *oni;
+    return recordOpenNi2Device(path.string().substr(kLivePrefix.size()), recording);
+  }
+};
+
+void registerOpenNi2(PluginRegistrar* registrar) {
+  registrar->addImporter(std::make_shared<OniImporter>());
+  registrar->addImporter(std::make_shared<LiveImporter>());
+}
+
+}  // namespace
+}  // namespace segue::plugins
+
+SEGUE_PLUGIN("openni2", "1.0", "OpenNI2 .oni recordings and live devices",
+             &segue::plugins::registerOpenNi2)

@@ -1,0 +1,205 @@
+#include "PointCloudSequence.h"
+
+#include "CloudHeaderCheck.h"
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+
+namespace segue::plugins {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+bool usable(const Eigen::Vector3f& p) {
+  return p.allFinite() && p.z() > 0.0F;
+}
+
+class PointCloudDepthSource final : public DepthSource {
+ public:
+  PointCloudDepthSource(std::vector<std::filesystem::path> files, Intrinsics intrinsics)
+      : files_(std::move(files)), intrinsics_(intrinsics) {}
+  std::int64_t frameCount() const override { return static_cast<std::int64_t>(files_.size()); }
+  Intrinsics intrinsics() const override { return intrinsics_; }
+  std::string describe() const override {
+    return std::to_string(files_.size()) + " point clouds in " +
+           files_.front().parent_path().string();
+  }
+  Result<DepthFrame> read(std::int64_t frame) const override {
+    if (frame < 0 || frame >= frameCount()) {
+      return Status(StatusCode::InvalidArgument, "frame out of range", Location{.frame = frame});
+    }
+    auto cloud = readPointCloudFile(files_[static_cast<std::size_t>(frame)]);
+    if (!cloud) return Status(cloud.status()).within(Location{.frame = frame});
+    if (cloud->organised() &&
+        (cloud->width != intrinsics_.width || cloud->height != intrinsics_.height)) {
+      return Status(
+          StatusCode::Malformed,
+          "organised cloud is " + std::to_string(cloud->width) + " x " +
+              std::to_string(cloud->height) + ", the sequence's first is " +
+              std::to_string(intrinsics_.width) + " x " + std::to_string(intrinsics_.height),
+          Location{.file = files_[static_cast<std::size_t>(frame)].string(), .frame = frame});
+    }
+    return cloudToDepth(*cloud, intrinsics_);
+  }
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  Intrinsics intrinsics_;
+};
+
+}  // namespace
+
+std::int64_t PointCloudFrame::finiteCount() const {
+  return std::count_if(points.begin(), points.end(),
+                       [](const Eigen::Vector3f& p) { return p.allFinite(); });
+}
+
+Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
+  const Location where{.file = file.string()};
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) {
+    return Status(StatusCode::NotFound, "no such point cloud file", where);
+  }
+  const std::string extension = lowerExtension(file);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  int result = -1;
+  // PCL trusts headers; refuse inconsistent ones before it reads anything.
+  if (extension == ".pcd") SEGUE_RETURN_IF_ERROR(checkPcdHeader(file));
+  if (extension == ".ply") SEGUE_RETURN_IF_ERROR(checkPlyHeader(file));
+  try {
+    if (extension == ".pcd") {
+      pcl::PCDReader reader;
+      result = reader.read(file.string(), cloud);
+    } else if (extension == ".ply") {
+      pcl::PLYReader reader;
+      result = reader.read(file.string(), cloud);
+    } else {
+      return Status(StatusCode::Unsupported, "point clouds must be .pcd or .ply", where);
+    }
+  } catch (const std::exception& thrown) {
+    return Status(StatusCode::Malformed, std::string("PCL could not read it: ") + thrown.what(),
+                  where);
+  }
+  if (result < 0) {
+    return Status(StatusCode::Malformed,
+                  "PCL could not read it (header or data do not follow the " + extension.substr(1) +
+                      " format)",
+                  where);
+  }
+  const std::size_t count = cloud.points.size();
+  if (count == 0) return Status(StatusCode::Malformed, "cloud has no points", where);
+  PointCloudFrame frame;
+  const bool organised = cloud.height > 1 &&
+                         static_cast<std::size_t>(cloud.width) * cloud.height == count &&
+                         cloud.width <= 65536U && cloud.height <= 65536U;
+  frame.width = organised ? static_cast<int>(cloud.width) : static_cast<int>(count);
+  frame.height = organised ? static_cast<int>(cloud.height) : 1;
+  frame.points.reserve(count);
+  for (const pcl::PointXYZ& p : cloud.points)
+    frame.points.emplace_back(p.x, p.y, p.z);
+  return frame;
+}
+
+Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud) {
+  if (!cloud.organised()) {
+    return Status(StatusCode::InvalidArgument, "an unorganised cloud has no pixel grid");
+  }
+  // Two independent 1-D least-squares fits: u against x/z, v against y/z.
+  double su = 0, sa = 0, saa = 0, sau = 0, sv = 0, sb = 0, sbb = 0, sbv = 0;
+  std::int64_t n = 0;
+  for (int v = 0; v < cloud.height; ++v) {
+    for (int u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p =
+          cloud.points[static_cast<std::size_t>(v) * static_cast<std::size_t>(cloud.width) +
+                       static_cast<std::size_t>(u)];
+      if (!usable(p)) continue;
+      const double a = p.x() / p.z(), b = p.y() / p.z();
+      su += u;
+      sa += a;
+      saa += a * a;
+      sau += a * u;
+      sv += v;
+      sb += b;
+      sbb += b * b;
+      sbv += b * v;
+      ++n;
+    }
+  }
+  const double count = static_cast<double>(n);
+  const double denomA = count * saa - sa * sa, denomB = count * sbb - sb * sb;
+  if (n < 3 || !(denomA > 1e-12) || !(denomB > 1e-12)) {
+    return Status(StatusCode::Malformed, "too few distinct points to fit the camera");
+  }
+  Intrinsics k;
+  k.width = cloud.width;
+  k.height = cloud.height;
+  k.fx = (count * sau - sa * su) / denomA;
+  k.cx = (su - k.fx * sa) / count;
+  k.fy = (count * sbv - sb * sv) / denomB;
+  k.cy = (sv - k.fy * sb) / count;
+  SEGUE_RETURN_IF_ERROR(k.validate());
+  return k;
+}
+
+DepthFrame cloudToDepth(const PointCloudFrame& cloud, const Intrinsics& intrinsics) {
+  DepthFrame depth(intrinsics);
+  const auto toMillimetres = [](float z) -> std::uint16_t {
+    const double mm = std::round(static_cast<double>(z) * 1000.0);
+    return mm >= 1.0 && mm <= 65535.0 ? static_cast<std::uint16_t>(mm) : 0;
+  };
+  if (cloud.organised() && cloud.width == intrinsics.width && cloud.height == intrinsics.height) {
+    auto pixels = depth.millimetres();
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      pixels[i] = usable(cloud.points[i]) ? toMillimetres(cloud.points[i].z()) : 0;
+    }
+    return depth;
+  }
+  for (const Eigen::Vector3f& p : cloud.points) {
+    if (!usable(p)) continue;
+    const Eigen::Vector2d pixel = intrinsics.project(p);
+    const long u = std::lround(pixel.x()), v = std::lround(pixel.y());
+    if (u < 0 || v < 0 || u >= intrinsics.width || v >= intrinsics.height) continue;
+    const std::uint16_t mm = toMillimetres(p.z());
+    std::uint16_t& target = depth.at(static_cast<int>(u), static_cast<int>(v));
+    if (mm != 0 && (target == 0 || mm < target)) target = mm;
+  }
+  return depth;
+}
+
+Result<Capture> openPointCloudSequence(std::vector<std::filesystem::path> files,
+                                       const PointCloudSequenceOptions& options, std::string name,
+                                       std::size_t cacheBytes) {
+  if (files.empty()) return Status(StatusCode::NotFound, "no point cloud files");
+  if (!(options.fps > 0.0) || !std::isfinite(options.fps)) {
+    return Status(StatusCode::InvalidArgument, "fps must be positive");
+  }
+  auto first = readPointCloudFile(files.front());
+  if (!first) return Status(first.status()).within(Location{.frame = 0});
+  Intrinsics intrinsics = Intrinsics::kinectV1();
+  if (options.intrinsics) {
+    intrinsics = *options.intrinsics;
+  } else if (first->organised()) {
+    auto fitted = fitIntrinsics(*first);
+    if (!fitted) return Status(fitted.status()).within(Location{.file = files.front().string()});
+    intrinsics = *fitted;
+  }
+  SEGUE_RETURN_IF_ERROR(intrinsics.validate());
+  Capture capture(std::move(name), options.fps);
+  capture.setSourcePath(files.front().parent_path());
+  capture.setDepthSource(std::make_shared<PointCloudDepthSource>(std::move(files), intrinsics),
+                         cacheBytes);
+  return capture;
+}
+
+}  // namespace segue::plugins

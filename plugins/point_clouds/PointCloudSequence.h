@@ -1,0 +1,46 @@
+#pragma once
+// Point cloud sequences (one PCD or PLY file per frame, organised or not) read through PCL io
+// and presented as depth frames, core's depth stream: an organised cloud keeps its pixel grid
+// (intrinsics fitted to its points); an unorganised one is projected through a pinhole camera
+// keeping the nearest point per pixel.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "segue/capture/Capture.h"
+
+namespace segue::plugins {
+
+struct PointCloudFrame {
+  std::vector<Eigen::Vector3f> points;  // metres, optical frame; NaN where a pixel has none
+  int width = 0;                        // organised: grid width; unorganised: point count
+  int height = 0;                       // organised: grid height; unorganised: 1
+  bool organised() const { return height > 1; }
+  std::int64_t finiteCount() const;
+};
+
+// One .pcd or .ply file. PCL's own reader; its failures become a Status.
+Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file);
+
+// Pinhole intrinsics that best explain an organised cloud's grid (least squares of
+// u = fx x / z + cx and v = fy y / z + cy over its finite points).
+Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud);
+
+// The depth image of a cloud seen through `intrinsics`: organised clouds pixel for pixel,
+// unorganised ones projected (nearest point wins). Depths beyond 65.535 m are no reading.
+DepthFrame cloudToDepth(const PointCloudFrame& cloud, const Intrinsics& intrinsics);
+
+struct PointCloudSequenceOptions {
+  std::optional<Intrinsics> intrinsics;  // default: fitted (organised) or Kinect v1
+  double fps = 30.0;
+};
+
+// `files` are the frames in order; the first is read at once (to fix the intrinsics and fail
+// early), the rest lazily.
+Result<Capture> openPointCloudSequence(std::vector<std::filesystem::path> files,
+                                       const PointCloudSequenceOptions& options, std::string name,
+                                       std::size_t cacheBytes);
+
+}  // namespace segue::plugins

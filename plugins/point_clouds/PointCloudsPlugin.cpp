@@ -1,0 +1,122 @@
+// The point_clouds plugin: PCD and PLY sequences, one file per frame, through PCL io.
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "PointCloudSequence.h"
+#include "segue/plugin/PluginApi.h"
+
+namespace segue::plugins {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+bool isCloudFile(const std::filesystem::path& path) {
+  const std::string extension = lowerExtension(path);
+  std::error_code error;
+  return (extension == ".pcd" || extension == ".ply") &&
+         std::filesystem::is_regular_file(path, error);
+}
+
+// Cloud files of a folder in natural order (frame9 before frame10).
+std::vector<std::filesystem::path> cloudFiles(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> files;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    if (isCloudFile(entry.path())) files.push_back(entry.path());
+  }
+  const auto key = [](const std::filesystem::path& p) {
+    std::string name = p.filename().string(), padded;
+    // Pad digit runs so that text order equals numeric order.
+    for (std::size_t i = 0; i < name.size();) {
+      if (std::isdigit(static_cast<unsigned char>(name[i])) == 0) {
+        padded += name[i++];
+        continue;
+      }
+      std::size_t end = i;
+      while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end])))
+        ++end;
+      padded += std::string(end - i < 20 ? 20 - (end - i) : 0, '0') + name.substr(i, end - i);
+      i = end;
+    }
+    return padded;
+  };
+  std::sort(files.begin(), files.end(),
+            [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  return files;
+}
+
+class PointCloudImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "point_cloud"; }
+  std::string description() const override {
+    return "PCD/PLY point clouds (a file, or a folder with one file per frame), organised or "
+           "not, as depth frames";
+  }
+  std::vector<std::string> extensions() const override { return {".pcd", ".ply", "/"}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return {{"fx, fy, cx, cy, width, height",
+             "camera for unorganised clouds (default: fitted for organised clouds, else Kinect "
+             "v1 640x480, 525 px)"},
+            {"fps", "frame rate (default 30)"}};
+  }
+  bool canOpen(const std::filesystem::path& path) const override {
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) {
+      return !std::filesystem::exists(path / "capture.json", error) && !cloudFiles(path).empty();
+    }
+    return isCloudFile(path);
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    const Location where{.file = path.string()};
+    std::error_code error;
+    const bool folder = std::filesystem::is_directory(path, error);
+    PointCloudSequenceOptions settings;
+    auto fps = options.number("fps", 30.0);
+    if (!fps) return fps.status();
+    settings.fps = *fps;
+    if (options.contains("fx")) {
+      Intrinsics k = Intrinsics::kinectV1();
+      for (auto [key, target] :
+           {std::pair{"fx", &k.fx}, {"fy", &k.fy}, {"cx", &k.cx}, {"cy", &k.cy}}) {
+        auto value = options.number(key, *target);
+        if (!value) return value.status();
+        *target = *value;
+      }
+      for (auto [key, target] : {std::pair{"width", &k.width}, {"height", &k.height}}) {
+        auto value = options.number(key, *target);
+        if (!value) return value.status();
+        if (*value < 1.0 || *value > 65536.0 || *value != std::floor(*value)) {
+          return Status(StatusCode::InvalidArgument,
+                        std::string("option ") + key + " must be an integer 1..65536");
+        }
+        *target = static_cast<int>(*value);
+      }
+      settings.intrinsics = k;
+    }
+    auto files = folder ? cloudFiles(path) : std::vector<std::filesystem::path>{path};
+    auto capture = openPointCloudSequence(std::move(files), settings,
+                                          (folder ? path.filename() : path.stem()).string(),
+                                          options.cacheBytes);
+    if (!capture) return Status(capture.status()).within(where);
+    capture->setSourcePath(path);
+    return capture;
+  }
+};
+
+void registerPointClouds(PluginRegistrar* registrar) {
+  registrar->addImporter(std::make_shared<PointCloudImporter>());
+}
+
+}  // namespace
+}  // namespace segue::plugins
+
+SEGUE_PLUGIN("point_clouds", "1.0", "PCD and PLY point cloud sequences (PCL io)",
+             &segue::plugins::registerPointClouds)

@@ -1,0 +1,155 @@
+// Re-estimation and the plots in the workbench: run on opening, shown in the timeline strips,
+// the capture views and the plots, rerun (without segmenting again) when the fit threshold
+// moves, and exported like any figure.
+#include <gtest/gtest.h>
+
+#include <QSlider>
+
+#include <cmath>
+
+#include "AppTestSupport.h"
+#include "CaptureView.h"
+#include "MainWindow.h"
+#include "ParametersPanel.h"
+#include "PlotsPanel.h"
+#include "ReestimationController.h"
+#include "SyntheticSession.h"
+#include "TestPaths.h"
+#include "TimelinePanel.h"
+#include "segue/analysis/Smoothness.h"
+
+namespace segue::app {
+namespace {
+
+using test::waitUntil;
+
+class AnalysisPanelsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto written = test::cachedSyntheticSession(
+        "workbench", {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},
+                      {.motion = "swinging_arms", .seconds = 1.5, .seed = 4}});
+    ASSERT_TRUE(written.isOk()) << written.status().describe();
+    sessionFile_ = *written;
+  }
+
+  void SetUp() override {
+    window_ = std::make_unique<MainWindow>(
+        MainWindow::Options{.interactive = false, .restoreLayout = false});
+    window_->resize(1280, 900);
+    window_->show();
+    window_->session().openSession(sessionFile_);
+    ASSERT_TRUE(waitUntil(
+        [this] {
+          return window_->session().captureCount() == 2 && window_->settled() &&
+                 window_->reestimation().outcome() != nullptr;
+        },
+        180000))
+        << window_->lastError().toStdString();
+    const auto& outcome = window_->reestimation().outcome();
+    ASSERT_TRUE(outcome->status.isOk()) << outcome->status.describe();
+  }
+
+  static std::filesystem::path sessionFile_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+std::filesystem::path AnalysisPanelsTest::sessionFile_;
+
+TEST_F(AnalysisPanelsTest, ReestimationReachesTheTimelineAndTheViews) {
+  ReestimationController& reestimation = window_->reestimation();
+  for (int k = 0; k < 2; ++k) {
+    const auto result = reestimation.capture(k);
+    ASSERT_NE(result, nullptr);
+    const auto capture = window_->session().capture(k);
+    EXPECT_EQ(static_cast<std::int64_t>(result->frames.size()), capture->frameCount());
+    EXPECT_EQ(result->track.frameCount(), capture->frameCount());
+    EXPECT_GE(result->summary.fractionValidAfter(), result->summary.fractionValidBefore());
+    // The strip shows one status per frame, in FrameStatus order.
+    const StripData& strip = window_->timeline().strips().strip(k);
+    ASSERT_EQ(static_cast<std::int64_t>(strip.statuses.size()), capture->frameCount());
+    for (std::size_t f = 0; f < strip.statuses.size(); ++f) {
+      EXPECT_EQ(strip.statuses[f], static_cast<std::uint8_t>(result->frames[f].status));
+    }
+    EXPECT_DOUBLE_EQ(strip.fitThreshold, 0.1);
+  }
+  // The main view draws the re-estimated skeleton of its frame, and names the frame's status.
+  window_->session().setPrimaryFrame(20);
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+  const auto result = reestimation.capture(0);
+  const FrameReestimation& frame = result->frames[20];
+  int present = 0;
+  for (const TrackingState state : result->track.states(20)) {
+    present += state != TrackingState::NotTracked ? 1 : 0;
+  }
+  EXPECT_EQ(window_->mainView().scene().skeletonJointCount(TrackRole::Reestimated), present);
+  const QString note = reestimation.frameNote({.capture = 0, .frame = 20});
+  EXPECT_TRUE(note.contains(QString::fromUtf8(toString(frame.status)))) << note.toStdString();
+}
+
+TEST_F(AnalysisPanelsTest, AThresholdChangeRerunsReestimationOnTheSameClouds) {
+  ReestimationController& reestimation = window_->reestimation();
+  const auto before = reestimation.outcome();
+  const double validBefore = before->captures[0]->summary.fractionValidBefore();
+  QSlider* slider = window_->parametersPanel().slider(QStringLiteral("fit.threshold"));
+  ASSERT_NE(slider, nullptr);
+  slider->setValue(slider->maximum());  // 0.5 m: almost every sensor skeleton passes
+  EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("fit.threshold")), 0.5);
+  ASSERT_TRUE(
+      waitUntil([&] { return window_->settled() && reestimation.outcome() != before; }, 180000));
+  const auto after = reestimation.outcome();
+  ASSERT_TRUE(after->status.isOk()) << after->status.describe();
+  EXPECT_EQ(after->clouds, before->clouds);  // not segmented again
+  EXPECT_DOUBLE_EQ(after->options.thresholdMetres, 0.5);
+  EXPECT_GE(after->captures[0]->summary.fractionValidBefore(), validBefore);
+  EXPECT_DOUBLE_EQ(window_->timeline().strips().strip(0).fitThreshold, 0.5);
+}
+
+TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {
+  PlotsPanel& plots = window_->plots();
+  const auto result = window_->reestimation().capture(0);
+  plots.setPlot(PlotsPanel::Plot::FitAccuracy);
+  ASSERT_EQ(plots.lineSeries().size(), 3U);
+  const render::PlotSeries& sensor = plots.lineSeries()[0];
+  ASSERT_EQ(sensor.y.size(), result->frames.size());
+  for (std::size_t f = 0; f < sensor.y.size(); ++f) {
+    const double expected = result->frames[f].fitBefore;
+    if (std::isnan(expected)) {
+      EXPECT_TRUE(std::isnan(sensor.y[f]));
+    } else {
+      EXPECT_DOUBLE_EQ(sensor.y[f], expected);
+    }
+  }
+  EXPECT_DOUBLE_EQ(plots.lineSeries()[2].y[0], 0.1);  // the threshold line
+
+  plots.setPlot(PlotsPanel::Plot::Validity);
+  ASSERT_TRUE(plots.isBarChart());
+  ASSERT_EQ(plots.barData().categories.size(), 2U);
+  EXPECT_DOUBLE_EQ(plots.barData().series[0].values[0], result->summary.fractionValidBefore());
+  EXPECT_DOUBLE_EQ(plots.barData().series[1].values[0], result->summary.fractionValidAfter());
+
+  plots.setPlot(PlotsPanel::Plot::Smoothness);
+  ASSERT_TRUE(waitUntil([&] { return plots.settled() && !plots.barData().series.empty(); }));
+  const render::BarChartData& bars = plots.barData();
+  ASSERT_EQ(bars.series.size(), 4U);
+  EXPECT_EQ(bars.series[0].name, "Kinect (sensor)");
+  EXPECT_EQ(bars.series[3].name, "ground truth");
+  const auto truth = smoothness(*window_->session().capture(0)->track(TrackRole::GroundTruth),
+                                SmoothnessOptions{});
+  ASSERT_TRUE(truth.isOk());
+  EXPECT_DOUBLE_EQ(bars.series[3].values[0], truth->meanDistMotion);
+  // The simulated sensor jitters: its skeleton moves less smoothly than the truth.
+  EXPECT_GT(bars.series[0].values[0], bars.series[3].values[0]);
+
+  test::ScratchDir dir("plots-export");
+  QString error;
+  ASSERT_TRUE(plots.exportTo(QString::fromStdString((dir / "s.svg").string()), &error))
+      << error.toStdString();
+  const std::string svg = test::readText(dir / "s.svg");
+  for (const char* text : {"Kinect (sensor)", "Holt filter", "ground truth", "stretching_arms"}) {
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  }
+}
+
+}  // namespace
+}  // namespace segue::app

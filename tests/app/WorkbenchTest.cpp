@@ -1,0 +1,224 @@
+// The workbench driven as a user would: open a session, scrub, step with the keyboard, play,
+// open a bad file, save. Each check looks at what the views actually hold.
+#include <gtest/gtest.h>
+
+#include <vtkPolyData.h>
+#include <QKeyEvent>
+#include <QSlider>
+#include <QTest>
+
+#include <fstream>
+
+#include "AppTestSupport.h"
+#include "CaptureView.h"
+#include "MainWindow.h"
+#include "SyntheticSession.h"
+#include "TestPaths.h"
+#include "TimelinePanel.h"
+#include "segue/capture/DepthFrame.h"
+
+namespace segue::app {
+namespace {
+
+using test::waitUntil;
+
+class WorkbenchTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto written = test::cachedSyntheticSession(
+        "workbench", {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},
+                      {.motion = "swinging_arms", .seconds = 1.5, .seed = 4}});
+    ASSERT_TRUE(written.isOk()) << written.status().describe();
+    sessionFile_ = *written;
+  }
+
+  void SetUp() override {
+    window_ = std::make_unique<MainWindow>(
+        MainWindow::Options{.interactive = false, .restoreLayout = false});
+    window_->resize(1280, 900);
+    window_->show();
+  }
+
+  void openSession() {
+    window_->session().openSession(sessionFile_);
+    ASSERT_TRUE(waitUntil([this] {
+      return window_->session().captureCount() == 2 && window_->settled();
+    })) << window_->lastError().toStdString();
+  }
+
+  std::shared_ptr<const Capture> primaryCapture() {
+    return window_->session().capture(window_->session().primary().capture);
+  }
+
+  // Points the view should show for `frame`: every depth pixel on its stride grid.
+  std::int64_t expectedCloudPoints(const Capture& capture, std::int64_t frame) {
+    auto depth = capture.depthFrame(frame);
+    EXPECT_TRUE(depth.isOk());
+    return static_cast<std::int64_t>(depthToCloud(**depth, CloudOptions{.stride = 2}).size());
+  }
+
+  static Eigen::Vector3f shownJoint(const CaptureView& view, TrackRole role, vtkIdType index) {
+    double p[3];
+    view.scene().skeletonData(role)->GetPoint(index, p);
+    return {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
+  }
+
+  static std::filesystem::path sessionFile_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+std::filesystem::path WorkbenchTest::sessionFile_;
+
+TEST_F(WorkbenchTest, OpensASessionAndShowsItsFirstFrame) {
+  openSession();
+  SessionController& session = window_->session();
+  EXPECT_EQ(session.captureName(0), "stretching_arms");
+  EXPECT_EQ(session.captureName(1), "swinging_arms");
+  EXPECT_EQ(session.primary(), (FrameRef{.capture = 0, .frame = 0}));
+  // The second view starts on the other capture.
+  EXPECT_EQ(session.secondary(), (FrameRef{.capture = 1, .frame = 0}));
+
+  CaptureView& view = window_->mainView();
+  EXPECT_EQ(view.shownFrame(), 0);
+  const auto capture = primaryCapture();
+  EXPECT_EQ(view.scene().cloudPointCount(), expectedCloudPoints(*capture, 0));
+  EXPECT_GT(view.scene().cloudPointCount(), 1000);
+  EXPECT_EQ(view.scene().skeletonJointCount(TrackRole::GroundTruth), 20);
+  EXPECT_GT(view.scene().skeletonJointCount(TrackRole::Sensor), 0);
+  EXPECT_EQ(window_->secondView().scene().cloudPointCount(),
+            expectedCloudPoints(*session.capture(1), 0));
+}
+
+TEST_F(WorkbenchTest, ScrubbingTheSliderShowsThatFrame) {
+  openSession();
+  const auto capture = primaryCapture();
+  const SkeletonTrack* truth = capture->track(TrackRole::GroundTruth);
+  ASSERT_NE(truth, nullptr);
+  QSlider& slider = window_->timeline().slider();
+  EXPECT_EQ(slider.maximum(), capture->frameCount() - 1);
+  // Drag through several positions quickly, as a user scrubbing does; the view ends on the last.
+  for (const int value : {5, 12, 19, 33, 41}) {
+    slider.setValue(value);
+    QApplication::processEvents();
+  }
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+  CaptureView& view = window_->mainView();
+  EXPECT_EQ(window_->session().primary().frame, 41);
+  EXPECT_EQ(view.shownFrame(), 41);
+  EXPECT_EQ(view.scene().cloudPointCount(), expectedCloudPoints(*capture, 41));
+  // The ground-truth skeleton drawn is frame 41's (every truth joint is tracked: ids = joints).
+  const vtkIdType head = 3;
+  EXPECT_TRUE(
+      shownJoint(view, TrackRole::GroundTruth, head).isApprox(truth->position(41, 3), 1e-5F));
+  EXPECT_FALSE(truth->position(41, 7).isApprox(truth->position(0, 7), 1e-3F))
+      << "the left hand should move over 41 frames of stretching";
+}
+
+void pressKey(QWidget& window, Qt::Key key) {
+  QTest::keyClick(&window, key);
+  QApplication::processEvents();
+}
+
+TEST_F(WorkbenchTest, KeyboardStepsAndJumps) {
+  openSession();
+  const std::int64_t last = primaryCapture()->frameCount() - 1;
+  SessionController& session = window_->session();
+  window_->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_.get()));
+  pressKey(*window_, Qt::Key_Right);
+  pressKey(*window_, Qt::Key_Right);
+  pressKey(*window_, Qt::Key_Right);
+  EXPECT_EQ(session.primary().frame, 3);
+  pressKey(*window_, Qt::Key_Left);
+  EXPECT_EQ(session.primary().frame, 2);
+  pressKey(*window_, Qt::Key_End);
+  EXPECT_EQ(session.primary().frame, last);
+  pressKey(*window_, Qt::Key_Right);  // clamped at the end
+  EXPECT_EQ(session.primary().frame, last);
+  pressKey(*window_, Qt::Key_Home);
+  EXPECT_EQ(session.primary().frame, 0);
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+  EXPECT_EQ(window_->mainView().shownFrame(), 0);
+  pressKey(*window_, Qt::Key_Space);
+  EXPECT_TRUE(window_->timeline().playing());
+  pressKey(*window_, Qt::Key_Space);
+  EXPECT_FALSE(window_->timeline().playing());
+}
+
+TEST_F(WorkbenchTest, PlaybackAdvancesPausesAndLoops) {
+  openSession();
+  TimelinePanel& timeline = window_->timeline();
+  SessionController& session = window_->session();
+  const std::int64_t frames = primaryCapture()->frameCount();
+  timeline.setSpeed(4.0);
+  timeline.setLooping(false);
+  timeline.play();
+  ASSERT_TRUE(waitUntil([&] { return session.primary().frame >= 10; }, 20000));
+  timeline.pause();
+  const std::int64_t paused = session.primary().frame;
+  test::settleFor(300);
+  EXPECT_EQ(session.primary().frame, paused);
+  // Without looping, playback stops on the last frame.
+  timeline.play();
+  ASSERT_TRUE(waitUntil([&] { return !timeline.playing(); }, 20000));
+  EXPECT_EQ(session.primary().frame, frames - 1);
+  // With looping, it wraps round to the start.
+  timeline.setLooping(true);
+  session.setPrimaryFrame(frames - 3);
+  timeline.play();
+  ASSERT_TRUE(waitUntil([&] { return session.primary().frame < frames / 2; }, 20000));
+  EXPECT_TRUE(timeline.playing());
+  timeline.pause();
+}
+
+TEST_F(WorkbenchTest, TimelineStripClickSelectsCaptureAndFrame) {
+  openSession();
+  TimelineStrips& strips = window_->timeline().strips();
+  ASSERT_EQ(strips.stripCount(), 2);
+  EXPECT_EQ(strips.strip(0).frames, primaryCapture()->frameCount());
+  // The middle of the second strip: half-way through the second capture.
+  const int y = strips.sizeHint().height() * 3 / 4;
+  const int x0 = 130;
+  const int x1 = strips.width() - 8;
+  QTest::mouseClick(&strips, Qt::LeftButton, Qt::NoModifier, QPoint((x0 + x1) / 2, y));
+  const auto second = window_->session().capture(1);
+  EXPECT_EQ(window_->session().primary().capture, 1);
+  EXPECT_NEAR(static_cast<double>(window_->session().primary().frame),
+              (second->frameCount() - 1) / 2.0, 1.0);
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+  EXPECT_EQ(window_->mainView().shownFrame(), window_->session().primary().frame);
+}
+
+TEST_F(WorkbenchTest, ABadSessionFileLeavesTheOpenSessionAsItWas) {
+  openSession();
+  test::ScratchDir dir("bad-session");
+  const auto bad = dir / "broken.segue.json";
+  std::ofstream(bad) << "{\"format\": \"segue-session\", \"version\": 1, \"captures\": [";
+  window_->session().openSession(bad);
+  ASSERT_TRUE(waitUntil([this] { return !window_->session().busy(); }));
+  EXPECT_NE(window_->lastError().toStdString().find("broken.segue.json"), std::string::npos)
+      << window_->lastError().toStdString();
+  EXPECT_EQ(window_->session().captureCount(), 2);
+  EXPECT_EQ(window_->session().session().filePath(), sessionFile_);
+}
+
+TEST_F(WorkbenchTest, SaveAsWritesASessionThatReopens) {
+  openSession();
+  test::ScratchDir dir("save-as");
+  // Elsewhere: the copy refers to the captures by paths relative to its own folder.
+  const auto copy = dir / "copy.segue.json";
+  ASSERT_TRUE(window_->session().saveAs(copy));
+  EXPECT_EQ(window_->session().session().filePath(), copy);
+  EXPECT_FALSE(window_->session().modified());
+  const Result<Session> reread = readSession(copy);
+  ASSERT_TRUE(reread.isOk()) << reread.status().describe();
+  ASSERT_EQ(reread->captures().size(), 2U);
+  EXPECT_EQ(reread->captures()[1].capture->frameCount(),
+            window_->session().capture(1)->frameCount());
+  // A folder that does not exist: a message, and the session keeps its file.
+  EXPECT_FALSE(window_->session().saveAs(dir / "missing" / "x.segue.json"));
+  EXPECT_EQ(window_->session().session().filePath(), copy);
+}
+
+}  // namespace
+}  // namespace segue::app

@@ -1,0 +1,14 @@
+# Runs the built `segue` program as a user would and checks its output and exit codes.
+segue_add_test(test_cli_info SOURCES InfoCommandTest.cpp
+               LIBS segue_capture segue_session nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_info PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_info segue)
+segue_add_test(test_cli_transition SOURCES TransitionCommandTest.cpp
+               LIBS segue_capture segue_skeleton nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_transition PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_transition segue)
+segue_add_test(test_cli_graph SOURCES GraphCommandTest.cpp
+               LIBS segue_analysis segue_capture nlohmann_json::nlohmann_json LABELS io)
+target_include_directories(test_cli_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
+target_compile_definitions(test_cli_graph PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_graph segue)

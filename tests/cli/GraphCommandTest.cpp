@@ -1,0 +1,161 @@
+// `segue graph` run as a user would: captures in, graph files and a stitched walk out.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "MotionTestClips.h"
+#include "TestPaths.h"
+#include "segue/analysis/MotionGraphExport.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue {
+namespace {
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  std::stringstream text;
+  text << stream.rdbuf();
+  return text.str();
+}
+
+std::string quoted(const std::filesystem::path& path) {
+  return "'" + path.string() + "'";
+}
+
+class GraphCommand : public ::testing::Test {
+ protected:
+  // Two takes of one motion with sensor jitter: "first" plays motion time 0..8 s, "second"
+  // plays 4..8 s then 0..4 s, so transitions exist both ways and form cycles.
+  void SetUp() override {
+    const test::ArticulatedMotion motion(7);
+    const SkeletonTrack first = test::sampleMotion(motion, "sensor", 240, 0.0, 30.0, 0.002, 1);
+    const SkeletonTrack late = test::sampleMotion(motion, "late", 120, 120.0, 30.0, 0.002, 2);
+    const SkeletonTrack early = test::sampleMotion(motion, "early", 120, 0.0, 30.0, 0.002, 3);
+    SkeletonTrack second("sensor", TrackRole::Sensor, first.jointSetPtr());
+    for (const SkeletonTrack* half : {&late, &early}) {
+      for (std::int64_t f = 0; f < half->frameCount(); ++f) {
+        second.appendFrame(static_cast<double>(second.frameCount()) / 30.0, half->positions(f),
+                           half->states(f), half->confidences(f));
+      }
+    }
+    for (const auto& [name, track] :
+         {std::pair{"first", &first},
+          std::pair{"second", static_cast<const SkeletonTrack*>(&second)}}) {
+      Capture capture(name, 30.0);
+      capture.addTrack(*track);
+      ASSERT_TRUE(writeNativeCapture(capture, scratch_ / name).isOk());
+    }
+  }
+
+  RunResult run(const std::string& arguments) const {
+    const auto out = scratch_ / "stdout.txt";
+    const auto err = scratch_ / "stderr.txt";
+    const std::string command =
+        quoted(SEGUE_CLI_BINARY) + " graph " + arguments + " >" + quoted(out) + " 2>" + quoted(err);
+    const int status = std::system(command.c_str());
+    RunResult result;
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = readText(out);
+    result.err = readText(err);
+    return result;
+  }
+
+  std::string captures() const {
+    return quoted(scratch_ / "first") + " " + quoted(scratch_ / "second");
+  }
+
+  test::ScratchDir scratch_{"cli-graph"};
+};
+
+TEST_F(GraphCommand, WritesTheGraphInEveryFormatAndAStitchedWalk) {
+  const auto graphFile = scratch_ / "graph.json";
+  const RunResult result =
+      run(captures() + " --all-minima --radius 10 --threshold 0.15 --no-loops -q --out " +
+          quoted(graphFile) + " --graphml " + quoted(scratch_ / "graph.graphml") + " --dot " +
+          quoted(scratch_ / "graph.dot") + " --walk 4 --seed 2 --smooth-frames 3 --stitched " +
+          quoted(scratch_ / "walk") + " --walk-report " + quoted(scratch_ / "walk.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.out.find("2 clips; 0 self-loops"), std::string::npos) << result.out;
+
+  auto graph = readMotionGraphJson(graphFile);
+  ASSERT_TRUE(graph.isOk()) << graph.status().describe();
+  EXPECT_FALSE(graph->empty());
+  EXPECT_GT(graph->edgeCount(EdgeKind::Transition), 0);
+  EXPECT_EQ(graph->clips()[0].name, "first");
+  EXPECT_EQ(std::get<double>(graph->parameters().at("threshold")), 0.15);
+  EXPECT_EQ(std::get<std::string>(graph->parameters().at("transition_mode")), "all_local_minima");
+  EXPECT_NE(readText(scratch_ / "graph.graphml").find("<graphml"), std::string::npos);
+  EXPECT_NE(readText(scratch_ / "graph.dot").find("digraph motion_graph"), std::string::npos);
+
+  const auto report = nlohmann::json::parse(readText(scratch_ / "walk.json"));
+  EXPECT_EQ(report["segments"].size(), 4U);
+  EXPECT_EQ(report["seams"].size(), 3U);
+  auto walk = readNativeCapture(scratch_ / "walk");
+  ASSERT_TRUE(walk.isOk()) << walk.status().describe();
+  ASSERT_EQ(walk->tracks().size(), 1U);
+  EXPECT_EQ(walk->tracks()[0].frameCount(), report["frames"].get<std::int64_t>());
+  EXPECT_EQ(walk->tracks()[0].jointCount(), 20);
+  // True matches of one motion: every seam is about as smooth as the motion itself.
+  for (const auto& seam : report["seams"]) {
+    EXPECT_LT(seam["jump_raw_m"].get<double>(), 3.0 * report["typical_step_m"].get<double>());
+  }
+}
+
+TEST_F(GraphCommand, StitchedCsvIsTheNativeTrackCsv) {
+  const RunResult result =
+      run(captures() + " --all-minima --radius 10 --threshold 0.15 -q --out " +
+          quoted(scratch_ / "g.json") + " --walk 3 --stitched " + quoted(scratch_ / "walk.csv"));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const std::string csv = readText(scratch_ / "walk.csv");
+  EXPECT_EQ(csv.rfind("frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,HipCenter_state", 0),
+            0U);
+  // Only the CSV is left: the capture it came from is gone.
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(scratch_.path())) {
+    entries += entry.path().filename().string().rfind(".walk.csv", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(entries, 0);
+}
+
+TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
+  const auto out = quoted(scratch_ / "g.json");
+  RunResult negative = run(captures() + " --threshold -1 -q --out " + out);
+  EXPECT_EQ(negative.exitCode, 2);
+  EXPECT_NE(negative.err.find("threshold"), std::string::npos) << negative.err;
+
+  RunResult walkless = run(captures() + " -q --out " + out + " --stitched x.csv");
+  EXPECT_EQ(walkless.exitCode, 2);
+  EXPECT_NE(walkless.err.find("need --walk"), std::string::npos) << walkless.err;
+
+  RunResult missing = run(quoted(scratch_ / "nothing") + " -q --out " + out);
+  EXPECT_EQ(missing.exitCode, 1);
+  EXPECT_NE(missing.err.find("nothing"), std::string::npos) << missing.err;
+
+  RunResult badWalk = run(captures() + " --threshold 0.15 --all-minima -q --out " + out +
+                          " --walk first:0-10,second:50-60");
+  EXPECT_EQ(badWalk.exitCode, 2);
+  EXPECT_NE(badWalk.err.find("--walk"), std::string::npos) << badWalk.err;
+
+  // Nothing below a tiny threshold and no loops: the graph files are written (empty) and the
+  // command says why it cannot go on.
+  RunResult empty = run(captures() + " --threshold 0.0001 --no-loops -q --out " + out);
+  EXPECT_EQ(empty.exitCode, 1);
+  EXPECT_NE(empty.err.find("no cycle"), std::string::npos) << empty.err;
+  auto graph = readMotionGraphJson(scratch_ / "g.json");
+  ASSERT_TRUE(graph.isOk());
+  EXPECT_TRUE(graph->empty());
+}
+
+}  // namespace
+}  // namespace segue

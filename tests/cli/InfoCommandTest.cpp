@@ -1,0 +1,173 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "RandomCapture.h"
+#include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue {
+namespace {
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  std::stringstream text;
+  text << stream.rdbuf();
+  return text.str();
+}
+
+std::string quoted(const std::string& text) {
+  return "'" + text + "'";
+}
+
+class InfoCommand : public ::testing::Test {
+ protected:
+  // A capture whose statistics are known by hand: 3 frames of 20 joints; frames 0 and 1 fully
+  // tracked, frame 2 with 6 joints inferred and 3 not tracked. Sensor: 51 of 60 samples
+  // tracked (85%), 6 inferred (10%), 3 not tracked (5%), 2 of 3 frames fully tracked.
+  void SetUp() override {
+    test::RandomCaptureSpec spec;
+    spec.name = "stretching_arms";
+    spec.frames = 3;
+    spec.width = 8;
+    spec.height = 6;
+    Capture capture = test::makeRandomCapture(spec);
+    for (SkeletonTrack& track : capture.tracks()) {
+      for (std::int64_t f = 0; f < 3; ++f) {
+        for (auto& state : track.states(f))
+          state = TrackingState::Tracked;
+      }
+    }
+    SkeletonTrack& sensor = capture.tracks()[0];
+    for (int j = 0; j < 6; ++j)
+      sensor.states(2)[static_cast<std::size_t>(j)] = TrackingState::Inferred;
+    for (int j = 6; j < 9; ++j) {
+      sensor.states(2)[static_cast<std::size_t>(j)] = TrackingState::NotTracked;
+    }
+    ASSERT_TRUE(writeNativeCapture(capture, capturePath_).isOk());
+  }
+
+  RunResult run(const std::string& arguments) const {
+    const auto out = scratch_ / "stdout.txt";
+    const auto err = scratch_ / "stderr.txt";
+    const std::string command = quoted(SEGUE_CLI_BINARY) + " " + arguments + " >" +
+                                quoted(out.string()) + " 2>" + quoted(err.string());
+    const int status = std::system(command.c_str());
+    RunResult result;
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = readText(out);
+    result.err = readText(err);
+    return result;
+  }
+
+  void writeSessionFile() const {
+    std::ofstream(scratch_ / "session.segue.json") << R"({"format": "segue-session", "version": 1,
+      "name": "gymnastics",
+      "captures": [{"name": "stretching_arms", "path": "captures/stretching_arms"}],
+      "parameters": {"fit.threshold_m": 0.1, "similarity.window": 5,
+                     "graph.features": ["Head", "HandLeft"]},
+      "results": {}})";
+  }
+
+  test::ScratchDir scratch_{"cli-info"};
+  std::filesystem::path capturePath_ = scratch_ / "captures" / "stretching_arms";
+};
+
+TEST_F(InfoCommand, PrintsTheCountsOfACapture) {
+  const RunResult result = run("info " + quoted(capturePath_.string()));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  for (const char* expected :
+       {"capture stretching_arms\n", "  frames      3\n", "  fps         30\n",
+        "  duration    0.100 s\n", "  joint set   kinect_v1 (20 joints)\n",
+        "  depth       8x6, fx 36.25 fy 36.5 cx 3.5 cy 2.75\n", "  tracks      2\n",
+        "    sensor (sensor, kinect_v1): tracked 85.0%, inferred 10.0%, not tracked 5.0%; 2 of 3 "
+        "frames fully tracked\n",
+        "    truth (truth, kinect_v1): tracked 100.0%, inferred 0.0%, not tracked 0.0%; 3 of 3 "
+        "frames fully tracked\n",
+        "  markers     2\n", "  segments    1\n"}) {
+    EXPECT_NE(result.out.find(expected), std::string::npos) << expected << "in:\n" << result.out;
+  }
+}
+
+TEST_F(InfoCommand, JsonReportHasTheSameNumbers) {
+  const RunResult result = run("info --json " + quoted(capturePath_.string()));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const auto report = nlohmann::json::parse(result.out);
+  EXPECT_EQ(report["kind"], "capture");
+  EXPECT_EQ(report["frames"], 3);
+  EXPECT_EQ(report["fps"], 30.0);
+  EXPECT_EQ(report["depth"]["width"], 8);
+  EXPECT_EQ(report["depth"]["frames"], 3);
+  EXPECT_EQ(report["joint_set"]["joints"], 20);
+  ASSERT_EQ(report["tracks"].size(), 2U);
+  const auto& sensor = report["tracks"][0];
+  EXPECT_EQ(sensor["role"], "sensor");
+  EXPECT_DOUBLE_EQ(sensor["tracked_percent"].get<double>(), 85.0);
+  EXPECT_DOUBLE_EQ(sensor["inferred_percent"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(sensor["not_tracked_percent"].get<double>(), 5.0);
+  EXPECT_EQ(sensor["frames_fully_tracked"], 2);
+  EXPECT_EQ(report["markers"], 2);
+}
+
+TEST_F(InfoCommand, PrintsASessionWithItsParametersAndCaptures) {
+  writeSessionFile();
+  for (const std::string& target :
+       {(scratch_ / "session.segue.json").string(), scratch_.path().string()}) {
+    const RunResult result = run("info " + quoted(target));
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    for (const char* expected :
+         {"session gymnastics\n", "  captures    1\n", "  parameters  3\n",
+          "    fit.threshold_m = 0.1\n", "    graph.features = [Head, HandLeft]\n",
+          "    similarity.window = 5\n", "capture stretching_arms\n", "  frames      3\n",
+          "2 of 3 frames fully tracked"}) {
+      EXPECT_NE(result.out.find(expected), std::string::npos) << expected << "in:\n" << result.out;
+    }
+  }
+  const RunResult json = run("info --json " + quoted((scratch_ / "session.segue.json").string()));
+  ASSERT_EQ(json.exitCode, 0) << json.err;
+  const auto report = nlohmann::json::parse(json.out);
+  EXPECT_EQ(report["kind"], "session");
+  EXPECT_EQ(report["captures"][0]["frames"], 3);
+  EXPECT_EQ(report["parameters"]["similarity.window"], 5);
+}
+
+TEST_F(InfoCommand, MissingPathIsADataError) {
+  const RunResult result = run("info " + quoted((scratch_ / "nowhere").string()));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.err.find("segue info: "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("nowhere"), std::string::npos) << result.err;
+  EXPECT_TRUE(result.out.empty());
+}
+
+TEST_F(InfoCommand, DamagedCaptureNamesTheFileAndLine) {
+  std::ofstream(capturePath_ / "truth.csv", std::ios::app) << "3,9,oops\n";
+  const RunResult result = run("info " + quoted(capturePath_.string()));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.err.find("truth.csv, line 5"), std::string::npos) << result.err;
+}
+
+TEST_F(InfoCommand, BadCommandLinesAreUsageErrors) {
+  EXPECT_EQ(run("info --bogus " + quoted(capturePath_.string())).exitCode, 2);
+  EXPECT_EQ(run("info").exitCode, 2);
+  EXPECT_EQ(run("info a b").exitCode, 2);
+}
+
+TEST_F(InfoCommand, HelpDescribesTheCommand) {
+  const RunResult result = run("info --help");
+  EXPECT_EQ(result.exitCode, 0);
+  EXPECT_NE(result.out.find("--json"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("session"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace segue

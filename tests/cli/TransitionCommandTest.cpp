@@ -1,0 +1,185 @@
+// segue transition and segue transition-lab, run as a user would: on native captures written
+// from procedural motions, checking files, determinism and the exit codes of bad input.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "../core/animation/AnimationFixtures.h"
+#include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue {
+namespace {
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  std::stringstream text;
+  text << stream.rdbuf();
+  return text.str();
+}
+
+std::string quoted(const std::string& text) {
+  return "'" + text + "'";
+}
+
+class TransitionCommand : public ::testing::Test {
+ protected:
+  // Three captures of procedural motion (truth tracks, 30 fps) with two repetition markers each:
+  // the clips are the frames between the markers.
+  void SetUp() override {
+    const Rig rig = test::kinectLikeRig(JointSet::kinectV1());
+    const char* names[] = {"ready", "greeting", "hurray"};
+    for (int c = 0; c < 3; ++c) {
+      const auto poses = test::swingPoses(
+          rig, 4.0, 30.0,
+          {.amplitude = 0.3F + 0.2F * c, .seed = static_cast<std::uint64_t>(c + 1)});
+      Capture capture(names[c], 30.0);
+      SkeletonTrack track("truth", TrackRole::GroundTruth, sharedJointSet(JointSet::kinectV1()));
+      for (std::size_t f = 0; f < poses.size(); ++f) {
+        track.appendFrame(static_cast<double>(f) / 30.0, rig.toPositions(poses[f]),
+                          std::vector<TrackingState>(20, TrackingState::Tracked),
+                          std::vector<float>(20, 1.0F));
+      }
+      capture.addTrack(std::move(track));
+      capture.markers().push_back({15, "repetition"});
+      capture.markers().push_back({90, "repetition"});
+      const auto folder = scratch_ / names[c];
+      ASSERT_TRUE(writeNativeCapture(capture, folder).isOk());
+      captures_ += " " + quoted(folder.string());
+    }
+    std::ofstream(scratch_ / "events.json") << R"([{"time": 1.0, "clip": "hurray"},
+                                                   {"time": 2.5, "clip": "greeting"}])";
+  }
+
+  RunResult run(const std::string& arguments) const {
+    const auto out = scratch_ / "stdout.txt";
+    const auto err = scratch_ / "stderr.txt";
+    const std::string command = quoted(SEGUE_CLI_BINARY) + " " + arguments + " >" +
+                                quoted(out.string()) + " 2>" + quoted(err.string());
+    const int status = std::system(command.c_str());
+    RunResult result;
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = readText(out);
+    result.err = readText(err);
+    return result;
+  }
+
+  std::string transition(const std::string& script, const std::string& stem,
+                         const std::string& extra = "") const {
+    return "transition" + captures_ + " --script " + quoted((scratch_ / script).string()) +
+           " --start ready --out " + quoted((scratch_ / (stem + ".bvh")).string()) + " --csv " +
+           quoted((scratch_ / (stem + ".csv")).string()) + " --metrics " +
+           quoted((scratch_ / (stem + ".json")).string()) + " " + extra;
+  }
+
+  test::ScratchDir scratch_{"cli-transition"};
+  std::string captures_;
+};
+
+TEST_F(TransitionCommand, WritesTheAnimationAndItsMetrics) {
+  const RunResult result = run(transition("events.json", "a"));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.out.find("ready -> hurray"), std::string::npos) << result.out;
+  const auto metrics = nlohmann::json::parse(readText(scratch_ / "a.json"));
+  ASSERT_EQ(metrics["transitions"].size(), 2U);
+  // The clips are frames 15..89: 2.467 s. At t = 1 s, s = 0.405 -> blend.
+  EXPECT_EQ(metrics["transitions"][0]["applied"], "blend");
+  EXPECT_NEAR(metrics["transitions"][0]["s"].get<double>(), 1.0 / (74.0 / 30.0), 1e-9);
+  EXPECT_EQ(metrics["clips"][0]["frames"], 75);
+  EXPECT_LT(metrics["transitions"][1]["metrics"]["boneLengthError"].get<double>(), 1e-5);
+  const std::string bvh = readText(scratch_ / "a.bvh");
+  EXPECT_EQ(bvh.rfind("HIERARCHY\nROOT HipCenter", 0), 0U);
+  // 2.5 s + 2.467 s of greeting at 30 fps: frames 0 .. 149.
+  EXPECT_NE(bvh.find("Frames: 150\n"), std::string::npos);
+  EXPECT_NE(readText(scratch_ / "a.csv").find("weight_hurray"), std::string::npos);
+}
+
+TEST_F(TransitionCommand, ReplaysBitIdentically) {
+  for (const char* method : {"policy", "inertialization", "spline"}) {
+    const std::string option = std::string("--method ") + method;
+    ASSERT_EQ(run(transition("events.json", "first", option)).exitCode, 0);
+    ASSERT_EQ(run(transition("events.json", "second", option)).exitCode, 0);
+    for (const char* extension : {".bvh", ".csv", ".json"}) {
+      EXPECT_EQ(readText(scratch_ / (std::string("first") + extension)),
+                readText(scratch_ / (std::string("second") + extension)))
+          << method << extension;
+    }
+  }
+}
+
+TEST_F(TransitionCommand, BadInputFailsClearlyAndWritesNothing) {
+  auto expectFailure = [&](const std::string& script, const std::string& extra, int code,
+                           const char* fragment) {
+    const RunResult result = run(transition(script, "bad", extra));
+    EXPECT_EQ(result.exitCode, code) << result.err;
+    EXPECT_NE(result.err.find(fragment), std::string::npos) << result.err;
+    for (const char* extension : {".bvh", ".csv", ".json"}) {
+      EXPECT_FALSE(std::filesystem::exists(scratch_ / (std::string("bad") + extension)))
+          << fragment;
+    }
+  };
+  std::ofstream(scratch_ / "unknown.json") << R"([{"time": 1.0, "clip": "hurra"}])";
+  expectFailure("unknown.json", "", 1, "unknown clip 'hurra'");
+  std::ofstream(scratch_ / "order.json")
+      << R"([{"time": 2.0, "clip": "hurray"}, {"time": 1.0, "clip": "ready"}])";
+  expectFailure("order.json", "", 1, "increasing time order");
+  std::ofstream(scratch_ / "broken.json") << "[{\"time\": 1.0,\n \"clip\": }]";
+  expectFailure("broken.json", "", 1, "line 2");
+  expectFailure("events.json", "--threshold nan", 1, "threshold");
+  expectFailure("events.json", "--min-weight nan", 1, "blend weights");
+  expectFailure("events.json", "--method teleport", 2, "teleport");
+  expectFailure("events.json", "--pose-space positions --method spline", 1, "local rotations");
+  expectFailure("missing.json", "", 1, "cannot open");
+  // A one-frame clip has no length.
+  Capture still("still", 30.0);
+  SkeletonTrack track("truth", TrackRole::GroundTruth, sharedJointSet(JointSet::kinectV1()));
+  track.appendFrame(
+      0.0, test::kinectLikeRig(JointSet::kinectV1()).toPositions(LocalPose::identity(20)),
+      std::vector<TrackingState>(20, TrackingState::Tracked), std::vector<float>(20, 1.0F));
+  still.addTrack(std::move(track));
+  ASSERT_TRUE(writeNativeCapture(still, scratch_ / "still").isOk());
+  const RunResult zero =
+      run(transition("events.json", "bad", quoted((scratch_ / "still").string())));
+  EXPECT_EQ(zero.exitCode, 1);
+  EXPECT_NE(zero.err.find("'still'"), std::string::npos) << zero.err;
+  // An output folder that does not exist: nothing is written anywhere.
+  const RunResult folder =
+      run("transition" + captures_ + " --script " + quoted((scratch_ / "events.json").string()) +
+          " --start ready --out " + quoted((scratch_ / "nowhere" / "a.bvh").string()) + " --csv " +
+          quoted((scratch_ / "bad.csv").string()));
+  EXPECT_EQ(folder.exitCode, 1);
+  EXPECT_FALSE(std::filesystem::exists(scratch_ / "bad.csv"));
+}
+
+TEST_F(TransitionCommand, LabWritesItsTables) {
+  const auto out = scratch_ / "lab";
+  const RunResult result =
+      run("transition-lab" + captures_ + " --out " + quoted(out.string()) +
+          " --fractions 0.3,0.9 --methods crossfade,blend,immediate --no-plots -q");
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const std::string table = readText(out / "transition-lab.csv");
+  // 6 ordered pairs x 2 fractions x 3 methods, plus the header.
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 1 + 36);
+  const auto summary = nlohmann::json::parse(readText(out / "transition-lab.json"));
+  EXPECT_EQ(summary["crossovers"].size(), 6U);
+  EXPECT_EQ(summary["meansOverPairs"]["crossfade"]["bounce"].size(), 2U);
+  EXPECT_TRUE(std::filesystem::exists(out / "transition-lab-summary.csv"));
+  const RunResult unknown =
+      run("transition-lab" + captures_ + " --out " + quoted(out.string()) + " --methods warp");
+  EXPECT_EQ(unknown.exitCode, 1);
+  EXPECT_NE(unknown.err.find("unknown method 'warp'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace segue

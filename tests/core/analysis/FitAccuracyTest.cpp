@@ -1,0 +1,106 @@
+#include "segue/analysis/FitAccuracy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace segue {
+namespace {
+
+// A two-joint chain: root at the origin, child at (0, 1, 0). Built on a real joint set by
+// leaving the other joints untracked.
+SkeletonTrack twoJointTrack(const std::vector<Eigen::Vector3f>& pair,
+                            TrackingState childState = TrackingState::Tracked) {
+  SkeletonTrack track("sensor", TrackRole::Sensor, sharedJointSet(JointSet::kinectV1()));
+  std::vector<Eigen::Vector3f> positions(20, Eigen::Vector3f(9, 9, 9));
+  std::vector<TrackingState> states(20, TrackingState::NotTracked);
+  std::vector<float> confidences(20, 0.0F);
+  positions[0] = pair[0];  // HipCenter
+  positions[1] = pair[1];  // Spine, child of HipCenter
+  states[0] = TrackingState::Tracked;
+  states[1] = childState;
+  track.appendFrame(0.0, positions, states, confidences);
+  return track;
+}
+
+TEST(FitAccuracy, NearestJointAndNearestBoneMatchHandComputedValues) {
+  const auto track = twoJointTrack({{0, 0, 0}, {0, 1, 0}});
+  const auto skeleton =
+      SkeletonGeometry::fromFrame(track.jointSet(), track.positions(0), track.states(0));
+  EXPECT_EQ(skeleton.jointCount(), 2);
+  EXPECT_EQ(skeleton.boneCount(), 1);
+  // (1,0,0): joints at 1 and sqrt(2), bone at 1. (0,2,0): joints at 2 and 1, bone at 1.
+  // (0.5,0.5,0): joints at sqrt(0.5) each, bone at 0.5.
+  const PointSet points =
+      PointSet::fromPoints(std::vector<Eigen::Vector3f>{{1, 0, 0}, {0, 2, 0}, {0.5F, 0.5F, 0}});
+  EXPECT_NEAR(fitDistance(points.view(), skeleton, FitMeasure::NearestJoint),
+              (1.0 + 1.0 + std::sqrt(0.5)) / 3.0, 1e-6);
+  EXPECT_NEAR(fitDistance(points.view(), skeleton, FitMeasure::NearestBone),
+              (1.0 + 1.0 + 0.5) / 3.0, 1e-6);
+}
+
+TEST(FitAccuracy, ManyPointsAcrossBlocksSumExactly) {
+  // 130 points (two full blocks and a tail) all 0.25 m from the only joint.
+  std::vector<Eigen::Vector3f> raw;
+  for (int i = 0; i < 130; ++i) {
+    const double a = 0.1 * i;
+    raw.emplace_back(static_cast<float>(0.25 * std::cos(a)), static_cast<float>(0.25 * std::sin(a)),
+                     0.0F);
+  }
+  const auto track = twoJointTrack({{0, 0, 0}, {5, 5, 5}}, TrackingState::NotTracked);
+  const auto skeleton =
+      SkeletonGeometry::fromFrame(track.jointSet(), track.positions(0), track.states(0));
+  EXPECT_EQ(skeleton.jointCount(), 1);
+  EXPECT_EQ(skeleton.boneCount(), 0);
+  const PointSet points = PointSet::fromPoints(raw);
+  EXPECT_NEAR(fitDistanceSum(points.view(), skeleton, FitMeasure::NearestJoint), 130 * 0.25, 1e-4);
+  // Abandoning stops past the bound and returns a partial sum already above it.
+  const double partial = fitDistanceSum(points.view(), skeleton, FitMeasure::NearestJoint, 10.0);
+  EXPECT_GT(partial, 10.0);
+  EXPECT_LT(partial, 130 * 0.25);
+  // No bone: the bone measure is undefined, not zero.
+  EXPECT_TRUE(std::isnan(fitDistance(points.view(), skeleton, FitMeasure::NearestBone)));
+}
+
+TEST(FitAccuracy, UntrackedAndNaNJointsAreLeftOut) {
+  auto track = twoJointTrack({{0, 0, 0}, {0, 1, 0}});
+  track.position(0, 1) = Eigen::Vector3f(NAN, 0, 0);
+  const auto skeleton =
+      SkeletonGeometry::fromFrame(track.jointSet(), track.positions(0), track.states(0));
+  EXPECT_EQ(skeleton.jointCount(), 1);
+  const PointSet points = PointSet::fromPoints(std::vector<Eigen::Vector3f>{{0, 2, 0}});
+  EXPECT_NEAR(fitDistance(points.view(), skeleton, FitMeasure::NearestJoint), 2.0, 1e-6);
+}
+
+TEST(FitAccuracy, FitTrackReportsWhyAFrameHasNoFit) {
+  SkeletonTrack track("sensor", TrackRole::Sensor, sharedJointSet(JointSet::kinectV1()));
+  const std::vector<Eigen::Vector3f> positions(20, Eigen::Vector3f(0, 0, 2));
+  const std::vector<float> confidences(20, 1.0F);
+  track.appendFrame(0.0, positions, std::vector<TrackingState>(20, TrackingState::Tracked),
+                    confidences);
+  track.appendFrame(0.1, positions, std::vector<TrackingState>(20, TrackingState::NotTracked),
+                    confidences);
+  track.appendFrame(0.2, positions, std::vector<TrackingState>(20, TrackingState::Tracked),
+                    confidences);
+  const PointSet near = PointSet::fromPoints(std::vector<Eigen::Vector3f>{{0, 0, 2.05F}});
+  const PointSet empty;
+  const std::vector<PointSetView> clouds{near.view(), near.view(), empty.view()};
+  auto fits = fitTrack(track, clouds, FitOptions{});
+  ASSERT_TRUE(fits.isOk()) << fits.status().describe();
+  EXPECT_EQ((*fits)[0].problem, FitProblem::None);
+  EXPECT_NEAR((*fits)[0].distance, 0.05, 1e-6);
+  EXPECT_TRUE((*fits)[0].passes(0.1));
+  EXPECT_EQ((*fits)[1].problem, FitProblem::NoUsableJoints);
+  EXPECT_TRUE(std::isnan((*fits)[1].distance));
+  EXPECT_FALSE((*fits)[1].passes(0.1));
+  EXPECT_EQ((*fits)[2].problem, FitProblem::NoPoints);
+
+  const std::vector<PointSetView> tooFew{near.view()};
+  auto mismatch = fitTrack(track, tooFew, FitOptions{});
+  ASSERT_FALSE(mismatch.isOk());
+  EXPECT_NE(mismatch.status().message().find("3 frames but 1 point sets"), std::string::npos);
+  EXPECT_FALSE(fitTrack(track, clouds, FitOptions{.thresholdMetres = -1}).isOk());
+}
+
+}  // namespace
+}  // namespace segue

@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/Smoothness.h"
+
+namespace segue {
+namespace {
+
+SkeletonTrack trackOf(std::int64_t frames,
+                      const std::function<Eigen::Vector3f(std::int64_t, int)>& at) {
+  SkeletonTrack track("sensor", TrackRole::Sensor, sharedJointSet(JointSet::kinectV1()));
+  std::vector<Eigen::Vector3f> p(20);
+  const std::vector<TrackingState> tracked(20, TrackingState::Tracked);
+  const std::vector<float> confidences(20, 1.0F);
+  for (std::int64_t f = 0; f < frames; ++f) {
+    for (int j = 0; j < 20; ++j)
+      p[static_cast<std::size_t>(j)] = at(f, j);
+    track.appendFrame(static_cast<double>(f) / 30.0, p, tracked, confidences);
+  }
+  return track;
+}
+
+TEST(HoltJointFilter, FollowsTheSdkAlgorithmOnAStep) {
+  // x jumps from 0 to 1 at frame 1. Frame 0 passes through. Frame 1: level (0 + 1) / 2 = 0.5,
+  // trend 0.5 * 0.5 = 0.25, forecast 0.5 + 0.5 * 0.25 = 0.625, which is 0.375 from the raw 1:
+  // more than the 0.04 m allowed, so it is pulled to 1 - 0.04 = 0.96.
+  const auto track =
+      trackOf(3, [](std::int64_t f, int) { return Eigen::Vector3f(f == 0 ? 0.0F : 1.0F, 0, 2); });
+  auto filtered = HoltJointFilter{}.run(track);
+  ASSERT_TRUE(filtered.isOk());
+  EXPECT_EQ(filtered->role(), TrackRole::Derived);
+  EXPECT_FLOAT_EQ(filtered->position(0, 3).x(), 0.0F);
+  EXPECT_NEAR(filtered->position(1, 3).x(), 0.96F, 1e-6F);
+  // Frame 2: step 1 - 0.5 = 0.5 > jitter radius, so the raw 1 enters; level
+  // 0.5 * 1 + 0.5 * (0.5 + 0.25) = 0.875, trend 0.5 * 0.375 + 0.5 * 0.25 = 0.3125, forecast
+  // 0.875 + 0.15625 = 1.03125, within 0.04 of 1: kept.
+  EXPECT_NEAR(filtered->position(2, 3).x(), 1.03125F, 1e-6F);
+  EXPECT_NEAR(filtered->position(2, 3).z(), 2.0F, 1e-6F);
+}
+
+TEST(HoltJointFilter, UntrackedJointsRestartAndBadParametersAreRefused) {
+  auto track =
+      trackOf(4, [](std::int64_t f, int) { return Eigen::Vector3f(static_cast<float>(f), 0, 2); });
+  track.states(2)[0] = TrackingState::NotTracked;
+  auto filtered = HoltJointFilter{}.run(track);
+  ASSERT_TRUE(filtered.isOk());
+  EXPECT_FLOAT_EQ(filtered->position(2, 0).x(), 2.0F);  // passed through
+  EXPECT_FLOAT_EQ(filtered->position(3, 0).x(), 3.0F);  // first sample after the restart
+  EXPECT_FALSE(HoltJointFilter{.smoothing = 1.0F}.run(track).isOk());
+  EXPECT_FALSE(HoltJointFilter{.jitterRadius = 0.0F}.run(track).isOk());
+}
+
+TEST(Smoothness, ConstantVelocityGivesTheStepTimesTheFeatureCount) {
+  // The five feature joints move 1 cm per frame along x, the hip centre stays: every
+  // DistPose(t, t + 1) is 5 x 0.01 m, and so is their mean.
+  const auto track = trackOf(40, [](std::int64_t f, int j) {
+    const bool feature = j == 3 || j == 7 || j == 11 || j == 15 || j == 19;
+    return Eigen::Vector3f(feature ? 0.01F * static_cast<float>(f) : 0.0F,
+                           0.1F * static_cast<float>(j), 2.0F);
+  });
+  auto result = smoothness(track, {});
+  ASSERT_TRUE(result.isOk()) << result.status().describe();
+  EXPECT_NEAR(result->meanDistMotion, 0.05, 1e-5);
+  EXPECT_EQ(result->terms, 40 - 2 * 5);  // t = 4 .. 33
+  EXPECT_EQ(result->skippedTerms, 0);
+}
+
+TEST(Smoothness, JitterIsLessSmoothAndTheHoltFilterSmoothsIt) {
+  std::uint64_t state = 1;
+  auto noise = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<float>(static_cast<double>(state >> 11U) * 0x1.0p-53 - 0.5) * 0.04F;
+  };
+  std::vector<float> jitter(60 * 20 * 3);
+  for (float& v : jitter)
+    v = noise();
+  const auto clean = trackOf(60, [](std::int64_t f, int j) {
+    return Eigen::Vector3f(0.005F * static_cast<float>(f), 0.1F * static_cast<float>(j), 2.0F);
+  });
+  const auto noisy = trackOf(60, [&](std::int64_t f, int j) {
+    const std::size_t at = static_cast<std::size_t>(f * 20 + j) * 3;
+    return Eigen::Vector3f(0.005F * static_cast<float>(f) + jitter[at],
+                           0.1F * static_cast<float>(j) + jitter[at + 1], 2.0F + jitter[at + 2]);
+  });
+  const auto holt = HoltJointFilter{}.run(noisy);
+  ASSERT_TRUE(holt.isOk());
+  const double cleanValue = smoothness(clean, {})->meanDistMotion;
+  const double noisyValue = smoothness(noisy, {})->meanDistMotion;
+  const double holtValue = smoothness(*holt, {})->meanDistMotion;
+  EXPECT_LT(cleanValue, holtValue);
+  EXPECT_LT(holtValue, noisyValue);
+}
+
+TEST(Smoothness, UntrackedFramesAreSkippedAndShortClipsRefused) {
+  auto track = trackOf(40, [](std::int64_t f, int j) {
+    return Eigen::Vector3f(0.01F * static_cast<float>(f), 0.1F * static_cast<float>(j), 2.0F);
+  });
+  for (auto& s : track.states(20))
+    s = TrackingState::NotTracked;
+  auto result = smoothness(track, {});
+  ASSERT_TRUE(result.isOk());
+  // Frame 20 lies in the windows of pairs t = 14 .. 24 (t + 1 - 5 <= 20 <= t + 1 + 5).
+  EXPECT_EQ(result->skippedTerms, 11);
+  EXPECT_EQ(result->terms, 30 - 11);
+  const auto tooShort = trackOf(10, [](std::int64_t, int) { return Eigen::Vector3f(0, 0, 2); });
+  auto refused = smoothness(tooShort, {});
+  ASSERT_FALSE(refused.isOk());
+  EXPECT_NE(refused.status().message().find("too short"), std::string::npos);
+  auto lost = track;
+  for (std::int64_t f = 0; f < lost.frameCount(); ++f) {
+    for (auto& s : lost.states(f))
+      s = TrackingState::NotTracked;
+  }
+  auto none = smoothness(lost, {});
+  ASSERT_FALSE(none.isOk());
+  EXPECT_NE(none.status().message().find("no frame pair"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace segue

@@ -1,0 +1,4 @@
+# Person segmentation on real Kinect frames (shared/data, skipped when absent) and synthetic
+# stages; the person-cloud cache and point cloud files.
+segue_add_test(test_cloud SOURCES PersonSegmenterTest.cpp PersonCloudSequenceTest.cpp
+               LIBS segue_cloud LABELS unit io)

@@ -1,0 +1,183 @@
+// Recipes: parsing with located errors, generation with a stamp that makes reruns free, and
+// captures that read back as what was synthesised.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
+#include "segue/synth/SynthRecipe.h"
+
+namespace segue {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kTinyRecipe = R"({
+  "format": "segue-synth-recipe", "version": 1,
+  "defaults": {"duration": 1.0, "width": 80, "height": 60, "severity": 1.5},
+  "captures": [
+    {"name": "wave", "motion": "greeting", "seed": 3},
+    {"motion": "hurray", "seed": 4, "duration": 0.5, "noise": false}
+  ]
+})";
+
+SynthRecipe tiny(const std::string& text = kTinyRecipe) {
+  auto recipe = parseSynthRecipe(text, "tiny.json");
+  EXPECT_TRUE(recipe.isOk()) << recipe.status().describe();
+  return std::move(recipe).value();
+}
+
+TEST(SynthRecipe, ParsesEntriesOverDefaults) {
+  const SynthRecipe recipe = tiny();
+  ASSERT_EQ(recipe.captures.size(), 2U);
+  const SynthSpec& wave = recipe.captures[0];
+  EXPECT_EQ(wave.captureName(), "wave");
+  EXPECT_EQ(wave.motion, "greeting");
+  EXPECT_EQ(wave.seed, 3U);
+  EXPECT_DOUBLE_EQ(wave.durationSeconds, 1.0);
+  EXPECT_DOUBLE_EQ(wave.sensorErrors.severity, 1.5);
+  EXPECT_EQ(wave.camera.intrinsics.width, 80);
+  EXPECT_DOUBLE_EQ(wave.camera.intrinsics.fx, 525.0 / 8.0);
+  EXPECT_DOUBLE_EQ(wave.camera.intrinsics.cy, 29.5);
+  const SynthSpec& hurray = recipe.captures[1];
+  EXPECT_EQ(hurray.captureName(), "hurray");  // named after its motion
+  EXPECT_DOUBLE_EQ(hurray.durationSeconds, 0.5);
+  EXPECT_FALSE(hurray.depthNoise.enabled);
+}
+
+TEST(SynthRecipe, ErrorsNameTheFileLineAndKey) {
+  auto broken =
+      parseSynthRecipe("{\n  \"format\": \"segue-synth-recipe\",\n  \"version\": 1,,\n}", "r.json");
+  ASSERT_FALSE(broken.isOk());
+  EXPECT_EQ(broken.status().code(), StatusCode::Malformed);
+  EXPECT_EQ(broken.status().where().file, "r.json");
+  EXPECT_EQ(broken.status().where().line, 3);
+
+  auto future = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 7, "captures": []})", "r.json");
+  EXPECT_EQ(future.status().code(), StatusCode::Unsupported);
+
+  auto typo = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready", "sede": 1}]})",
+      "r.json");
+  ASSERT_FALSE(typo.isOk());
+  EXPECT_EQ(typo.status().where().field, "captures[0].sede");
+
+  auto motion = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready"}, {"motion": "jog"}]})",
+      "r.json");
+  ASSERT_FALSE(motion.isOk());
+  EXPECT_EQ(motion.status().where().field, "captures[1].motion");
+
+  auto twice = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready"}, {"motion": "ready"}]})",
+      "r.json");
+  ASSERT_FALSE(twice.isOk());
+  EXPECT_NE(twice.status().message().find("twice"), std::string::npos);
+
+  auto badName = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready", "name": "../x"}]})",
+      "r.json");
+  EXPECT_FALSE(badName.isOk());
+  auto wrongType = parseSynthRecipe(
+      R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready", "duration": "long"}]})",
+      "r.json");
+  EXPECT_FALSE(wrongType.isOk());
+  EXPECT_EQ(readSynthRecipe("/nonexistent/recipe.json").status().code(), StatusCode::NotFound);
+}
+
+TEST(SynthRecipe, GeneratesOnceThenIsUpToDate) {
+  test::ScratchDir scratch("synth-recipe");
+  const fs::path out = scratch / "captures";
+  const SynthRecipe recipe = tiny();
+  EXPECT_FALSE(recipeIsUpToDate(recipe, out));
+  auto first = generateRecipe(recipe, out);
+  ASSERT_TRUE(first.isOk()) << first.status().describe();
+  EXPECT_FALSE(first->upToDate);
+  EXPECT_EQ(first->written, (std::vector<std::string>{"wave", "hurray"}));
+  EXPECT_TRUE(fs::exists(out / kSynthStampFile));
+  EXPECT_TRUE(recipeIsUpToDate(recipe, out));
+
+  auto second = generateRecipe(recipe, out);
+  ASSERT_TRUE(second.isOk());
+  EXPECT_TRUE(second->upToDate);
+  EXPECT_TRUE(second->written.empty());
+
+  // Another recipe content (one seed changed) regenerates; a missing capture too.
+  std::string changed = kTinyRecipe;
+  changed.replace(changed.find("\"seed\": 3"), 9, "\"seed\": 5");
+  EXPECT_FALSE(recipeIsUpToDate(tiny(changed), out));
+  fs::remove_all(out / "hurray");
+  EXPECT_FALSE(recipeIsUpToDate(recipe, out));
+  auto third = generateRecipe(recipe, out);
+  ASSERT_TRUE(third.isOk());
+  EXPECT_EQ(third->written.size(), 2U);
+
+  // Dropping a capture from the recipe removes its folder on the next run.
+  const std::string one = R"({"format": "segue-synth-recipe", "version": 1,
+    "defaults": {"duration": 1.0, "width": 80, "height": 60},
+    "captures": [{"name": "wave", "motion": "greeting", "seed": 3}]})";
+  ASSERT_TRUE(generateRecipe(tiny(one), out).isOk());
+  EXPECT_FALSE(fs::exists(out / "hurray"));
+  EXPECT_TRUE(isNativeCapture(out / "wave"));
+}
+
+TEST(SynthRecipe, WrittenCapturesReadBackAsSynthesised) {
+  test::ScratchDir scratch("synth-readback");
+  const SynthRecipe recipe = tiny();
+  ASSERT_TRUE(generateRecipe(recipe, scratch.path()).isOk());
+  auto read = readNativeCapture(scratch / "wave");
+  ASSERT_TRUE(read.isOk()) << read.status().describe();
+  auto made = makeSyntheticCapture(recipe.captures[0]);
+  ASSERT_TRUE(made.isOk());
+  const Capture& original = made->capture;
+  EXPECT_EQ(read->frameCount(), 30);
+  EXPECT_EQ(read->markers(), original.markers());
+  for (TrackRole role : {TrackRole::GroundTruth, TrackRole::Sensor}) {
+    const SkeletonTrack* a = read->track(role);
+    const SkeletonTrack* b = original.track(role);
+    ASSERT_NE(a, nullptr) << toString(role);
+    EXPECT_EQ(a->name(), b->name());
+    ASSERT_EQ(a->frameCount(), b->frameCount());
+    for (std::int64_t f = 0; f < a->frameCount(); ++f) {
+      for (int j = 0; j < a->jointCount(); ++j) {
+        EXPECT_NEAR((a->position(f, j) - b->position(f, j)).norm(), 0.0, 1e-5);
+        EXPECT_EQ(a->states(f)[static_cast<std::size_t>(j)],
+                  b->states(f)[static_cast<std::size_t>(j)]);
+      }
+    }
+  }
+  for (std::int64_t f : {0, 17, 29}) {
+    auto stored = read->depthFrame(f);
+    auto rendered = original.depthFrame(f);
+    ASSERT_TRUE(stored.isOk() && rendered.isOk());
+    EXPECT_TRUE((*stored)->millimetres().size() == (*rendered)->millimetres().size());
+    EXPECT_TRUE(std::equal((*stored)->millimetres().begin(), (*stored)->millimetres().end(),
+                           (*rendered)->millimetres().begin()))
+        << f;
+  }
+}
+
+TEST(SynthRecipe, CancelledGenerationLeavesNothingHalfDone) {
+  test::ScratchDir scratch("synth-cancel");
+  CancellationToken token;
+  int reports = 0;
+  ProgressReporter progress(
+      [&](double, std::string_view) {
+        if (++reports == 5) token.cancel();
+      },
+      token);
+  auto outcome = generateRecipe(tiny(), scratch.path(), {}, progress);
+  ASSERT_FALSE(outcome.isOk());
+  EXPECT_EQ(outcome.status().code(), StatusCode::Cancelled);
+  EXPECT_FALSE(fs::exists(scratch / kSynthStampFile));
+  EXPECT_FALSE(fs::exists(scratch / "wave"));
+  for (const auto& entry : fs::directory_iterator(scratch.path())) {
+    ADD_FAILURE() << "left behind: " << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace segue

@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "TestPaths.h"
+#include "segue/plugin/PluginRegistry.h"
+
+namespace segue {
+namespace {
+
+// Every plugin of the tree loads from the build tree's plugin folder, with no failures.
+TEST(InstalledPlugins, EveryPluginLoads) {
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  for (const auto& failure : registry.failures()) {
+    ADD_FAILURE() << failure.library << ": " << failure.reason;
+  }
+  std::vector<std::string> names;
+  for (const auto& plugin : registry.plugins())
+    names.push_back(plugin.name);
+  for (const char* expected :
+       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "openni2"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const char* importer : {"utkinect", "ntu_skeleton", "kinect_csv", "column_csv", "raw_depth",
+                               "png_depth", "point_cloud", "bvh", "oni", "openni2_live"}) {
+    EXPECT_NE(registry.importer(importer), nullptr) << importer;
+  }
+}
+
+TEST(InstalledPlugins, EachRealCaptureIsClaimedByItsImporter) {
+  SEGUE_REQUIRE_SHARED_DATA("utkinect/joints_s01_e01.txt", utkinect);
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  const CaptureImporter* importer = registry.importerFor(utkinect);
+  ASSERT_NE(importer, nullptr);
+  EXPECT_EQ(importer->name(), "utkinect");
+  auto capture = registry.open(utkinect);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_EQ(capture->frameCount(), 545);
+  EXPECT_EQ(registry.importerFor(test::testDataDir() / "ntu" / "two_bodies.skeleton")->name(),
+            "ntu_skeleton");
+  const std::vector<std::pair<const char*, const char*>> claims = {
+      {"skeltrack_depth", "raw_depth"},
+      {"pcl_cloud/five_people.pcd", "point_cloud"},
+      {"cmu_bvh/01_01.bvh", "bvh"},
+  };
+  for (const auto& [relative, expected] : claims) {
+    const CaptureImporter* claimer = registry.importerFor(test::sharedDataDir() / relative);
+    ASSERT_NE(claimer, nullptr) << relative;
+    EXPECT_EQ(claimer->name(), expected) << relative;
+  }
+  EXPECT_EQ(registry.importerFor("openni2://Dummy")->name(), "openni2_live");
+  // Opening through the registry (as openCapture does) gives the importers' results.
+  auto bvh = registry.open(test::sharedDataDir() / "cmu_bvh" / "01_01.bvh");
+  ASSERT_TRUE(bvh) << bvh.status().describe();
+  EXPECT_EQ(bvh->frameCount(), 2752);
+  PluginOptions skeltrack;
+  skeltrack.set("fx", "580");
+  skeltrack.set("fy", "580");
+  skeltrack.set("cx", "320");
+  skeltrack.set("cy", "240");
+  auto depth = registry.open(test::sharedDataDir() / "skeltrack_depth", skeltrack);
+  ASSERT_TRUE(depth) << depth.status().describe();
+  EXPECT_EQ(depth->frameCount(), 12);
+  EXPECT_DOUBLE_EQ(depth->intrinsics()->fx, 580.0);
+  auto cloud = registry.open(test::sharedDataDir() / "pcl_cloud" / "five_people.pcd");
+  ASSERT_TRUE(cloud) << cloud.status().describe();
+  auto frame = cloud->depthFrame(0);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ((*frame)->validPixelCount(), 239075);
+}
+
+}  // namespace
+}  // namespace segue
+
+namespace segue {
+namespace {
+
+// MSRC-12 goes through the kinect_skeletons plugin, which wraps core's readMsrc12.
+TEST(InstalledPlugins, Msrc12CountsMarkersAndConvertedPositions) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12/P2_2_1_p05.csv", lift);
+  SEGUE_REQUIRE_SHARED_DATA("msrc12/P3_1_12_p01.csv", kick);
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  ASSERT_NE(registry.importerFor(lift), nullptr);
+  EXPECT_EQ(registry.importerFor(lift)->name(), "msrc12");
+  for (const auto& [file, frames] : {std::pair{lift, 652}, {kick, 606}}) {
+    auto capture = registry.open(file);
+    ASSERT_TRUE(capture) << capture.status().describe();
+    const SkeletonTrack& track = capture->tracks().at(0);
+    EXPECT_EQ(track.frameCount(), frames) << file;
+    EXPECT_EQ(track.jointSet().name(), "kinect_v1");
+    EXPECT_GE(capture->markers().size(), 9U) << file;  // about ten repetitions each
+    EXPECT_LE(capture->markers().size(), 12U) << file;
+    const int head = *track.jointSet().indexOf("Head");
+    const int hip = *track.jointSet().indexOf("HipCenter");
+    const int leftShoulder = *track.jointSet().indexOf("ShoulderLeft");
+    const int rightShoulder = *track.jointSet().indexOf("ShoulderRight");
+    std::int64_t tracked = 0;
+    for (std::int64_t f = 0; f < track.frameCount(); ++f) {
+      if (track.states(f)[static_cast<std::size_t>(head)] == TrackingState::NotTracked) continue;
+      ++tracked;
+      // Optical frame: the head has the smaller y; facing the sensor, the left shoulder is on
+      // the image's right.
+      EXPECT_LT(track.position(f, head).y(), track.position(f, hip).y() - 0.3F) << f;
+      EXPECT_GT(track.position(f, leftShoulder).x(), track.position(f, rightShoulder).x()) << f;
+      EXPECT_GT(track.position(f, hip).z(), 1.0F) << f;
+    }
+    EXPECT_GT(tracked, frames - 40) << file;  // only the first ~20 frames have no skeleton
+  }
+}
+
+}  // namespace
+}  // namespace segue
+
+namespace segue {
+namespace {
+
+// BVH out (the animation area's writer behind the bvh plugin's exporter) and back in.
+TEST(InstalledPlugins, BvhExportReimportKeepsTheLandmarks) {
+  SEGUE_REQUIRE_SHARED_DATA("cmu_bvh/01_01.bvh", file);
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  auto full = registry.open(file);
+  ASSERT_TRUE(full) << full.status().describe();
+  // Sixty frames of the jump are enough and keep the test quick.
+  const SkeletonTrack& source = full->tracks().front();
+  SkeletonTrack shortTrack("bvh", TrackRole::Sensor, source.jointSetPtr());
+  for (std::int64_t f = 100; f < 160; ++f) {
+    shortTrack.appendFrame(source.timestamp(f), source.positions(f), source.states(f),
+                           source.confidences(f));
+  }
+  Capture capture("jump", full->fps());
+  capture.addTrack(std::move(shortTrack));
+  test::ScratchDir scratch("bvh-export");
+  const auto out = scratch / "jump.bvh";
+  ASSERT_EQ(registry.exporterFor(out)->name(), "bvh_writer");
+  const Status written = registry.write(capture, nullptr, out);
+  ASSERT_TRUE(written.isOk()) << written.describe();
+
+  PluginOptions metres;
+  metres.set("scale", "0.01");  // the exporter writes centimetres
+  // The export keeps the capture's camera-frame position (3 m out, from the first import), so
+  // the second import must not move it again.
+  metres.set("camera_distance", "0");
+  auto again = registry.open(out, metres);
+  ASSERT_TRUE(again) << again.status().describe();
+  const SkeletonTrack& back = again->tracks().front();
+  ASSERT_EQ(back.frameCount(), 60);
+  EXPECT_NEAR(again->fps(), 120.0, 0.01);
+  double worst = 0.0;
+  for (Anatomy landmark : {Anatomy::Head, Anatomy::WristLeft, Anatomy::WristRight,
+                           Anatomy::AnkleLeft, Anatomy::AnkleRight, Anatomy::KneeLeft}) {
+    const int before = *capture.tracks()[0].jointSet().indexOf(landmark);
+    const int after = *back.jointSet().indexOf(landmark);
+    for (std::int64_t f = 0; f < 60; ++f) {
+      worst = std::max(
+          worst, static_cast<double>(
+                     (back.position(f, after) - capture.tracks()[0].position(f, before)).norm()));
+    }
+  }
+  std::cout << "BVH round trip: largest landmark error " << worst * 1000.0 << " mm\n";
+  EXPECT_LT(worst, 0.001);  // measured: well under a millimetre
+}
+
+}  // namespace
+}  // namespace segue

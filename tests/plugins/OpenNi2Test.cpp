@@ -1,0 +1,160 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "OniRecording.h"
+#include "OpenNi2Device.h"
+#include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue::plugins {
+namespace {
+
+std::vector<std::uint16_t> pixelsOf(const DepthFrame& frame) {
+  return {frame.millimetres().begin(), frame.millimetres().end()};
+}
+
+TEST(Oni16z, DecodesTableDifferencesEscapesAndRuns) {
+  // Table {0, 1000, 1001, 2000}; first index 1; then: nibbles (index -= nibble - 6: 5 -> +1,
+  // 6 -> +0) = 0x56,
+  // a run 0xE1 (two more of the last), 0xFF escape with a full index 0x0000, and a nibble
+  // byte whose low half pads (0xD).
+  const std::vector<std::uint8_t> bytes = {4,    0, 0, 0,    0xE8, 0x03, 0xE9, 0x03, 0xD0,
+                                           0x07, 1, 0, 0x56, 0xE1, 0xFF, 0x00, 0x00, 0x3D};
+  std::vector<std::uint16_t> out;
+  ASSERT_TRUE(decodeDepth16zWithTable(bytes.data(), bytes.size(), out, 7).isOk());
+  // 1000, 1001 (+1), 1001 (+0), 1001, 1001 (run), 0 (index 0), 2000 (+3).
+  EXPECT_EQ(out, (std::vector<std::uint16_t>{1000, 1001, 1001, 1001, 1001, 0, 2000}));
+  // One pixel too many, or an index past the table, is refused.
+  EXPECT_FALSE(decodeDepth16zWithTable(bytes.data(), bytes.size(), out, 6).isOk());
+  std::vector<std::uint8_t> outside = bytes;
+  outside[10] = 9;
+  EXPECT_FALSE(decodeDepth16zWithTable(outside.data(), outside.size(), out, 7).isOk());
+}
+
+TEST(OpenNi2, DummyRecordToOniThenPlaybackAndSeekFrameAccurately) {
+  test::ScratchDir scratch("oni");
+  const auto oni = scratch / "dummy.oni";
+  LiveRecordingOptions options;
+  options.frames = 20;
+  options.oniFile = oni;
+  auto live = recordOpenNi2Device("Dummy", options);
+  if (!live && live.status().code() == StatusCode::NotFound) {
+    GTEST_SKIP() << "OpenNI2 Dummy device unavailable: " << live.status().describe();
+  }
+  ASSERT_TRUE(live) << live.status().describe();
+  ASSERT_EQ(live->frameCount(), 20);
+  const Intrinsics k = *live->intrinsics();
+  EXPECT_EQ(k.width, 320);
+  EXPECT_EQ(k.height, 240);
+  EXPECT_DOUBLE_EQ(k.cx, 160.0);
+
+  auto recording = scanOniFile(oni);
+  ASSERT_TRUE(recording) << recording.status().describe();
+  const OniStream* depth = recording->depth();
+  ASSERT_NE(depth, nullptr);
+  EXPECT_EQ(depth->codec, "16zT");
+  EXPECT_EQ(depth->width, 320);
+  EXPECT_EQ(depth->fps, 30);
+  // The recorder starts and stops around the reads: it holds the live frames give or take
+  // one at either end.
+  const auto recorded = static_cast<std::int64_t>(depth->frames.size());
+  ASSERT_GE(recorded, 18);
+  ASSERT_LE(recorded, 22);
+
+  // Sequential decode; the recorded frames' numbers and timestamps are consecutive.
+  std::vector<std::vector<std::uint16_t>> sequential;
+  for (std::int64_t f = 0; f < recorded; ++f) {
+    auto frame = readOniDepthFrame(*recording, *depth, f, k);
+    ASSERT_TRUE(frame) << frame.status().describe();
+    sequential.push_back(pixelsOf(*frame));
+    if (f > 0) {
+      EXPECT_EQ(depth->frames[static_cast<std::size_t>(f)].frameId,
+                depth->frames[static_cast<std::size_t>(f - 1)].frameId + 1);
+      EXPECT_GT(depth->frames[static_cast<std::size_t>(f)].timestampMicroseconds,
+                depth->frames[static_cast<std::size_t>(f - 1)].timestampMicroseconds);
+    }
+  }
+  // The Dummy device's frames differ from one another, so equality below identifies a frame.
+  EXPECT_NE(sequential[0], sequential[5]);
+  // Live frame i is recorded frame i - shift, for one shift, wherever both exist.
+  const auto liveFrame = [&](std::int64_t f) { return pixelsOf(**live->depthFrame(f)); };
+  std::int64_t shift = 99;
+  for (std::int64_t candidate = -2; candidate <= 2 && shift == 99; ++candidate) {
+    if (candidate >= 0 && candidate < recorded && sequential[0] == liveFrame(candidate)) {
+      shift = candidate;
+    }
+    if (candidate < 0 && sequential[static_cast<std::size_t>(-candidate)] == liveFrame(0)) {
+      shift = candidate;
+    }
+  }
+  ASSERT_NE(shift, 99) << "the recording and the live frames do not line up";
+  std::int64_t matched = 0;
+  for (std::int64_t f = 0; f < 20; ++f) {
+    const std::int64_t r = f - shift;
+    if (r < 0 || r >= recorded) continue;
+    EXPECT_EQ(liveFrame(f), sequential[static_cast<std::size_t>(r)]) << "frame " << f;
+    ++matched;
+  }
+  EXPECT_GE(matched, 18);
+  // Seeks in any order return exactly the frame asked for.
+  for (std::int64_t f : std::initializer_list<std::int64_t>{17, 3, recorded - 1, 0, 11, 11}) {
+    auto frame = readOniDepthFrame(*recording, *depth, f, k);
+    ASSERT_TRUE(frame);
+    EXPECT_EQ(pixelsOf(*frame), sequential[static_cast<std::size_t>(f)]) << "seek to " << f;
+  }
+  EXPECT_FALSE(readOniDepthFrame(*recording, *depth, recorded, k));
+
+  // Live -> native format -> read back: the same frames.
+  const auto native = scratch / "dummy_native";
+  ASSERT_TRUE(writeNativeCapture(*live, native).isOk());
+  auto reread = readNativeCapture(native);
+  ASSERT_TRUE(reread) << reread.status().describe();
+  ASSERT_EQ(reread->frameCount(), 20);
+  EXPECT_EQ(pixelsOf(**reread->depthFrame(13)), pixelsOf(**live->depthFrame(13)));
+}
+
+TEST(OpenNi2, BadOniFilesAreDiagnosed) {
+  test::ScratchDir scratch("bad-oni");
+  std::ofstream(scratch / "short.oni") << "NI1";
+  auto truncated = scanOniFile(scratch / "short.oni");
+  ASSERT_FALSE(truncated);
+  EXPECT_EQ(truncated.status().code(), StatusCode::Truncated);
+  std::ofstream(scratch / "other.oni") << std::string(64, 'x');
+  auto other = scanOniFile(scratch / "other.oni");
+  ASSERT_FALSE(other);
+  EXPECT_NE(other.status().message().find("NI10"), std::string::npos);
+}
+
+TEST(OpenNi2, IntrinsicsFromFieldOfView) {
+  // OpenNI2's PS1080 depth: 58.5 x 45.6 degrees; at 640 x 480, fx = 320 / tan(29.25 deg).
+  const Intrinsics k = intrinsicsFromFieldOfView(640, 480, 1.0210176, 0.7958701);
+  EXPECT_NEAR(k.fx, 571.4, 0.2);
+  EXPECT_NEAR(k.fy, 570.9, 0.1);  // 240 / tan(22.8 deg)
+  EXPECT_DOUBLE_EQ(k.cx, 320.0);
+  EXPECT_DOUBLE_EQ(k.cy, 240.0);
+}
+
+}  // namespace
+}  // namespace segue::plugins
+
+// OpenNI::shutdown() can hang with the Dummy driver: never reach it (no static destructor
+// calls it either), and fail rather than hang if a driver stops answering.
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  std::thread watchdog([] {
+    std::this_thread::sleep_for(std::chrono::seconds(90));
+    std::fputs("openni2_test: watchdog: OpenNI2 did not answer within 90 s\n", stderr);
+    std::fflush(stderr);
+    _exit(3);
+  });
+  watchdog.detach();
+  const int result = RUN_ALL_TESTS();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  _exit(result);
+}

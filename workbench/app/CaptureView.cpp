@@ -1,0 +1,313 @@
+#include "CaptureView.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QPixmap>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "segue/capture/DepthFrame.h"
+
+namespace segue::app {
+
+namespace {
+
+QIcon swatch(render::Rgb colour) {
+  QPixmap pixmap(12, 12);
+  pixmap.fill(QColor(colour.r, colour.g, colour.b));
+  return QIcon(pixmap);
+}
+
+const SkeletonTrack* trackFor(const Capture& capture, TrackRole role,
+                              const std::shared_ptr<const SkeletonTrack>& reestimated) {
+  if (role == TrackRole::Reestimated && reestimated) return reestimated.get();
+  return capture.track(role);
+}
+
+// What a worker hands back for one frame: plain data, no VTK.
+struct CloudContent {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<render::Rgb> colours;
+  render::ValueRange range;
+  Status status;
+};
+
+constexpr std::array<TrackRole, 3> kToggledRoles = {TrackRole::Sensor, TrackRole::Reestimated,
+                                                    TrackRole::GroundTruth};
+
+}  // namespace
+
+CaptureView::CaptureView(QString title, QWidget* parent)
+    : QWidget(parent), title_(std::move(title)) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+  auto* captionRow = new QHBoxLayout;
+  auto* header = new QHBoxLayout;
+  caption_ = new QLabel(this);
+  caption_->setObjectName(QStringLiteral("caption"));
+  // Long capture names must not widen the window: the caption gives way first.
+  caption_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  caption_->setMinimumWidth(60);
+  note_ = new QLabel(this);
+  note_->setObjectName(QStringLiteral("frameNote"));
+  captionRow->addWidget(caption_, 1);
+  captionRow->addWidget(note_);
+  header->addStretch(1);
+
+  cloudButton_ = new QToolButton(this);
+  cloudButton_->setText(tr("Cloud"));
+  cloudButton_->setCheckable(true);
+  cloudButton_->setChecked(true);
+  cloudButton_->setToolTip(tr("Show the depth frame's point cloud"));
+  header->addWidget(cloudButton_);
+  connect(cloudButton_, &QToolButton::toggled, this, &CaptureView::setCloudVisible);
+  const std::array<QString, 3> names = {tr("Sensor"), tr("Re-est."), tr("Truth")};
+  const std::array<QString, 3> tips = {tr("The sensor's skeleton"),
+                                       tr("The re-estimated skeleton (exemplar re-estimation)"),
+                                       tr("The ground-truth skeleton (synthetic captures)")};
+  for (std::size_t k = 0; k < kToggledRoles.size(); ++k) {
+    const TrackRole role = kToggledRoles[k];
+    auto* button = new QToolButton(this);
+    button->setText(names[k]);
+    button->setIcon(swatch(render::trackColour(role)));
+    button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    button->setCheckable(true);
+    button->setChecked(true);
+    button->setToolTip(tips[k]);
+    header->addWidget(button);
+    trackButtons_[static_cast<std::size_t>(role)] = button;
+    connect(button, &QToolButton::toggled, this,
+            [this, role](bool visible) { setTrackVisible(role, visible); });
+  }
+  colouringBox_ = new QComboBox(this);
+  colouringBox_->addItem(tr("Depth"), static_cast<int>(render::CloudColouring::Depth));
+  colouringBox_->addItem(tr("Distance"),
+                         static_cast<int>(render::CloudColouring::DistanceToSkeleton));
+  colouringBox_->addItem(tr("Uniform"), static_cast<int>(render::CloudColouring::Uniform));
+  colouringBox_->setToolTip(
+      tr("Colour of the cloud's points: by depth, by distance to the skeleton (0 to 0.2 m), "
+         "or uniform"));
+  header->addWidget(colouringBox_);
+  connect(colouringBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
+    setColouring(static_cast<render::CloudColouring>(colouringBox_->currentData().toInt()));
+  });
+  layout->addLayout(captionRow);
+  layout->addLayout(header);
+
+  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
+  vtkWidget_->setRenderWindow(window_);
+  window_->AddRenderer(renderer_);
+  renderer_->SetBackground(0.08, 0.08, 0.1);
+  renderer_->GradientBackgroundOn();
+  renderer_->SetBackground2(0.2, 0.21, 0.25);
+  render::attachOverlay(*renderer_, *overlay_);
+  scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
+  layout->addWidget(vtkWidget_, 1);
+
+  connect(&cloudJob_, &JobSlot::finished, this, [this] {
+    if (pending_) requestCloud();
+  });
+  connect(&cloudJob_, &JobSlot::cancelled, this, [this] {
+    if (pending_) requestCloud();
+  });
+  updateCaption();
+}
+
+CaptureView::~CaptureView() = default;
+
+void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t frame) {
+  if (capture != capture_) {
+    capture_ = std::move(capture);
+    reestimated_.reset();
+    depthRange_.reset();
+    cameraPlaced_ = false;
+    shownFrame_ = -1;
+  } else if (frame == requestedFrame_) {
+    return;
+  }
+  requestedFrame_ = capture_ ? frame : -1;
+  updateCaption();
+  requestCloud();
+}
+
+void CaptureView::setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track) {
+  reestimated_ = std::move(track);
+  if (shownFrame_ >= 0) {
+    updateSkeletons();
+    render();
+  }
+}
+
+void CaptureView::setFrameNote(const QString& note) {
+  note_->setText(note);
+}
+
+void CaptureView::setColouring(render::CloudColouring colouring) {
+  if (colouring == colouring_) return;
+  colouring_ = colouring;
+  const int index = colouringBox_->findData(static_cast<int>(colouring));
+  if (index >= 0 && colouringBox_->currentIndex() != index) colouringBox_->setCurrentIndex(index);
+  shownFrame_ = -1;  // same frame, new colours
+  requestCloud();
+}
+
+void CaptureView::setCloudVisible(bool visible) {
+  if (cloudButton_->isChecked() != visible) cloudButton_->setChecked(visible);
+  scene_->setCloudVisible(visible);
+  render();
+}
+
+void CaptureView::setTrackVisible(TrackRole role, bool visible) {
+  QToolButton* button = trackButtons_[static_cast<std::size_t>(role)];
+  if (button != nullptr && button->isChecked() != visible) button->setChecked(visible);
+  scene_->setSkeletonVisible(role, visible);
+  render();
+}
+
+bool CaptureView::trackVisible(TrackRole role) const {
+  return scene_->skeletonVisible(role);
+}
+
+void CaptureView::setStride(int stride) {
+  stride_ = std::max(1, stride);
+  shownFrame_ = -1;
+  requestCloud();
+}
+
+void CaptureView::requestCloud() {
+  if (!capture_ || requestedFrame_ < 0) {
+    pending_ = false;
+    scene_->clearCloud();
+    for (const TrackRole role :
+         {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+      scene_->clearSkeleton(role);
+    }
+    shownFrame_ = -1;
+    render();
+    return;
+  }
+  if (!capture_->hasDepth()) {
+    pending_ = false;
+    scene_->clearCloud();
+    shownFrame_ = requestedFrame_;
+    updateSkeletons();
+    render();
+    emit frameShown(shownFrame_);
+    return;
+  }
+  // While a frame is being read, remember only that a newer one is wanted: scrubbing then
+  // costs one read at a time and always ends on the last frame asked for.
+  if (cloudJob_.running()) {
+    pending_ = true;
+    return;
+  }
+  pending_ = false;
+  const std::int64_t frame = requestedFrame_;
+  std::shared_ptr<const Capture> capture = capture_;
+  std::shared_ptr<const SkeletonTrack> reestimated = reestimated_;
+  const render::CloudColouring colouring = colouring_;
+  const int stride = stride_;
+  const std::optional<render::ValueRange> fixedRange = depthRange_;
+  cloudJob_.start([this, frame, capture, reestimated, colouring, stride,
+                   fixedRange](const ProgressReporter&) -> std::function<void()> {
+    auto content = std::make_shared<CloudContent>();
+    auto depth = capture->depthFrame(frame);
+    if (!depth) {
+      content->status = depth.status();
+    } else {
+      depthToCloud(**depth, content->points, CloudOptions{.stride = stride});
+      content->range = fixedRange.value_or(render::depthRange(content->points));
+      switch (colouring) {
+        case render::CloudColouring::DistanceToSkeleton: {
+          const SkeletonTrack* skeleton = trackFor(*capture, TrackRole::Reestimated, reestimated);
+          if (skeleton == nullptr) skeleton = capture->track(TrackRole::Sensor);
+          if (skeleton == nullptr) skeleton = capture->track(TrackRole::GroundTruth);
+          if (skeleton != nullptr && frame < skeleton->frameCount()) {
+            content->colours = render::colourByDistance(
+                render::distanceToBones(content->points, skeleton->positions(frame),
+                                        skeleton->states(frame), skeleton->jointSet()),
+                0.2F);
+            break;
+          }
+          [[fallthrough]];  // no skeleton at this frame: depth colours say at least where
+        }
+        case render::CloudColouring::Depth:
+        case render::CloudColouring::SegmentLabel:
+          content->colours = render::colourByDepth(content->points, content->range);
+          break;
+        case render::CloudColouring::Uniform:
+          content->colours.assign(content->points.size(), render::Rgb{205, 205, 205});
+          break;
+      }
+    }
+    return [this, content, frame, capture] {
+      if (capture != capture_) return;
+      if (!content->status) {
+        scene_->clearCloud();
+        note_->setText(tr("depth: %1").arg(QString::fromStdString(content->status.describe())));
+      } else {
+        scene_->setCloud(content->points, content->colours);
+        if (!depthRange_ && content->range.valid()) depthRange_ = content->range;
+      }
+      shownFrame_ = frame;
+      updateSkeletons();
+      render();
+      emit frameShown(frame);
+    };
+  });
+}
+
+void CaptureView::updateSkeletons() {
+  for (const TrackRole role :
+       {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+    const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
+    if (track == nullptr || shownFrame_ < 0 || shownFrame_ >= track->frameCount()) {
+      scene_->clearSkeleton(role);
+      continue;
+    }
+    scene_->setSkeleton(role, track->positions(shownFrame_), track->states(shownFrame_),
+                        track->jointSet());
+  }
+  for (const TrackRole role : kToggledRoles) {
+    const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
+    trackButtons_[static_cast<std::size_t>(role)]->setEnabled(track != nullptr);
+  }
+}
+
+void CaptureView::updateCaption() {
+  if (!capture_) {
+    caption_->setText(QStringLiteral("<b>%1</b>: %2").arg(title_, tr("no capture")));
+    return;
+  }
+  const double seconds = static_cast<double>(requestedFrame_) / capture_->fps();
+  caption_->setText(QStringLiteral("<b>%1</b>: %2 · frame %3 / %4 · %5 s")
+                        .arg(title_, QString::fromStdString(capture_->name()))
+                        .arg(requestedFrame_)
+                        .arg(capture_->frameCount() - 1)
+                        .arg(seconds, 0, 'f', 2));
+}
+
+void CaptureView::render() {
+  if (!cameraPlaced_ &&
+      (scene_->cloudPointCount() > 0 || scene_->skeletonJointCount(TrackRole::Sensor) > 0 ||
+       scene_->skeletonJointCount(TrackRole::GroundTruth) > 0)) {
+    scene_->resetCamera();
+    // From the sensor, a little to the side and above: the cloud reads as 3D at once.
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    camera->Azimuth(-20.0);
+    camera->Elevation(-12.0);  // the optical frame's y points down
+    camera->OrthogonalizeViewUp();
+    renderer_->ResetCameraClippingRange();
+    cameraPlaced_ = true;
+  }
+  window_->Render();
+}
+
+}  // namespace segue::app

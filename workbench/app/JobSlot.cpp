@@ -1,0 +1,89 @@
+#include "JobSlot.h"
+
+#include <QMetaObject>
+#include <QThreadPool>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <atomic>
+#include <chrono>
+
+namespace segue::app {
+
+struct JobSlot::Shared {
+  // Two threads: a superseded job may still be winding down while its successor starts.
+  QThreadPool pool;
+};
+
+namespace {
+
+// Posts at most one progress update per interval from whichever worker thread reports.
+struct ProgressThrottle {
+  std::atomic<std::int64_t> lastPostNs{0};
+  static std::int64_t nowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  bool admit(double fraction) {
+    const std::int64_t now = nowNs();
+    std::int64_t last = lastPostNs.load(std::memory_order_relaxed);
+    if (fraction < 1.0 && now - last < 100'000'000) return false;
+    return lastPostNs.compare_exchange_strong(last, now, std::memory_order_relaxed);
+  }
+};
+
+}  // namespace
+
+JobSlot::JobSlot(QString name, QObject* parent)
+    : QObject(parent), name_(std::move(name)), shared_(std::make_shared<Shared>()) {
+  shared_->pool.setMaxThreadCount(2);
+}
+
+JobSlot::~JobSlot() {
+  current_.cancel();
+  shared_->pool.waitForDone();
+}
+
+void JobSlot::cancel() {
+  if (running_ == 0) return;
+  current_.cancel();
+}
+
+void JobSlot::start(Work work) {
+  current_.cancel();
+  current_ = CancellationToken();
+  const std::uint64_t generation = ++generation_;
+  ++running_;
+  emit started(name_);
+  const CancellationToken token = current_;
+  auto throttle = std::make_shared<ProgressThrottle>();
+  ProgressSink sink = [this, generation, throttle](double fraction, std::string_view message) {
+    if (!throttle->admit(fraction)) return;
+    const QString text = QString::fromUtf8(message.data(), static_cast<int>(message.size()));
+    QMetaObject::invokeMethod(
+        this,
+        [this, generation, fraction, text] {
+          if (generation == generation_) emit progress(fraction, text);
+        },
+        Qt::QueuedConnection);
+  };
+  (void)QtConcurrent::run(
+      &shared_->pool, [this, work = std::move(work), token, generation, sink = std::move(sink)] {
+        const ProgressReporter reporter(sink, token);
+        std::function<void()> deliver = work(reporter);
+        QMetaObject::invokeMethod(
+            this,
+            [this, deliver = std::move(deliver), token, generation] {
+              --running_;
+              if (token.isCancelled() || generation != generation_) {
+                emit cancelled(name_);
+                return;
+              }
+              if (deliver) deliver();
+              emit finished(name_);
+            },
+            Qt::QueuedConnection);
+      });
+}
+
+}  // namespace segue::app

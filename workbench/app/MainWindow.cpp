@@ -1,0 +1,372 @@
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QKeySequence>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSettings>
+#include <QSignalBlocker>
+#include <QStatusBar>
+#include <QToolButton>
+
+#include <cstdio>
+
+#include "CaptureView.h"
+#include "ParametersPanel.h"
+#include "PlotsPanel.h"
+#include "ReestimationController.h"
+#include "SessionPanel.h"
+#include "SimilarityPanel.h"
+#include "TimelinePanel.h"
+
+namespace segue::app {
+
+MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), options_(options) {
+  setObjectName(QStringLiteral("workbenchWindow"));
+  setAcceptDrops(true);
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
+                 QMainWindow::AllowTabbedDocks);
+
+  mainView_ = new CaptureView(tr("Main view"), this);
+  mainView_->setObjectName(QStringLiteral("mainCaptureView"));
+  setCentralWidget(mainView_);
+  panels_.emplace_back(QStringLiteral("capture"), mainView_);
+
+  secondView_ = new CaptureView(tr("Second view"), this);
+  secondView_->setObjectName(QStringLiteral("secondCaptureView"));
+  addPanel(QStringLiteral("capture2"), tr("Second capture view"), secondView_,
+           Qt::RightDockWidgetArea);
+  similarity_ = new SimilarityPanel(session_, parameters_, this);
+  addPanel(QStringLiteral("similarity"), tr("Similarity"), similarity_, Qt::RightDockWidgetArea);
+  sessionPanel_ = new SessionPanel(session_, this);
+  addPanel(QStringLiteral("session"), tr("Session"), sessionPanel_, Qt::LeftDockWidgetArea);
+  parametersPanel_ = new ParametersPanel(parameters_, undo_, this);
+  addPanel(QStringLiteral("parameters"), tr("Parameters"), parametersPanel_,
+           Qt::LeftDockWidgetArea);
+  timeline_ = new TimelinePanel(session_, this);
+  addPanel(QStringLiteral("timeline"), tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
+  reestimation_ = new ReestimationController(session_, parameters_, this);
+  plots_ = new PlotsPanel(session_, *reestimation_, this);
+  QDockWidget* plotsDock =
+      addPanel(QStringLiteral("plots"), tr("Plots"), plots_, Qt::BottomDockWidgetArea);
+  splitDockWidget(findChild<QDockWidget*>(QStringLiteral("timelineDock")), plotsDock,
+                  Qt::Horizontal);
+  settledChecks_.push_back([this] { return plots_->settled(); });
+  watchJobs(plots_->job());
+  parametersPanel_->watch(similarity_->job());
+  parametersPanel_->watch(reestimation_->job());
+  settledChecks_.push_back([this] { return similarity_->settled(); });
+  settledChecks_.push_back([this] { return reestimation_->settled(); });
+  similarity_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
+  connect(reestimation_, &ReestimationController::updated, this, &MainWindow::showReestimation);
+
+  // The bottom dock spans the full width; side docks keep their corners.
+  setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  progress_->setMaximumWidth(220);
+  progress_->hide();
+  cancelButton_ = new QToolButton(this);
+  cancelButton_->setText(tr("Cancel"));
+  cancelButton_->hide();
+  statusText_ = new QLabel(this);
+  statusBar()->addWidget(statusText_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  statusBar()->addPermanentWidget(cancelButton_);
+  watchJobs(session_.loader());
+  watchJobs(similarity_->job());
+  watchJobs(reestimation_->job());
+
+  // Parameters live in the session: loaded with it, stored when it is saved.
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    const QSignalBlocker block(&parameters_);  // the panels recompute on the new session anyway
+    parameters_.load(session_.parameters());
+    parametersPanel_->refresh();
+    undo_.clear();
+  });
+  connect(&parameters_, &PipelineParameters::changed, this, [this] { session_.markModified(); });
+
+  connect(&session_, &SessionController::primaryChanged, this,
+          [this](FrameRef ref) { showInView(*mainView_, ref); });
+  connect(&session_, &SessionController::secondaryChanged, this,
+          [this](FrameRef ref) { showInView(*secondView_, ref); });
+  connect(&session_, &SessionController::failed, this, &MainWindow::showFailure);
+  connect(&session_, &SessionController::sessionChanged, this, &MainWindow::updateTitle);
+  connect(&session_, &SessionController::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(&session_, &SessionController::recentFilesChanged, this, &MainWindow::rebuildRecentMenu);
+  connect(&session_, &SessionController::saved, this, [this](const QString& file) {
+    statusText_->setText(tr("Saved %1").arg(file));
+    updateTitle();
+  });
+
+  buildMenus();
+  resize(1280, 900);
+  // Default proportions: the main view widest, the right column split between the second
+  // view and the similarity heatmap.
+  auto dock = [this](const char* name) {
+    return findChild<QDockWidget*>(QString::fromLatin1(name) + QStringLiteral("Dock"));
+  };
+  resizeDocks({dock("session"), dock("capture2")}, {240, 520}, Qt::Horizontal);
+  resizeDocks({dock("capture2"), dock("similarity")}, {330, 420}, Qt::Vertical);
+  resizeDocks({dock("session"), dock("parameters")}, {300, 360}, Qt::Vertical);
+  resizeDocks({dock("timeline")}, {210}, Qt::Vertical);
+  resizeDocks({dock("timeline"), dock("plots")}, {760, 520}, Qt::Horizontal);
+  mainView_->setFocus();  // not the capture list: arrows step frames
+  if (options_.restoreLayout) {
+    QSettings settings;
+    restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+    restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  }
+  updateTitle();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::showInView(CaptureView& view, FrameRef ref) {
+  view.showFrame(session_.capture(ref.capture), ref.frame);
+  view.setReestimatedTrack(reestimation_->track(ref.capture));
+  view.setFrameNote(reestimation_->frameNote(ref));
+}
+
+void MainWindow::showReestimation() {
+  const auto& outcome = reestimation_->outcome();
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    const auto result = reestimation_->capture(k);
+    std::vector<std::uint8_t> statuses;
+    std::vector<double> fit;
+    if (result) {
+      for (const FrameReestimation& frame : result->frames) {
+        statuses.push_back(static_cast<std::uint8_t>(frame.status));
+        fit.push_back(frame.fitBefore);
+      }
+    }
+    timeline_->strips().setStatuses(k, std::move(statuses), std::move(fit),
+                                    reestimation_->threshold());
+  }
+  showInView(*mainView_, session_.primary());
+  showInView(*secondView_, session_.secondary());
+  similarity_->tracksChanged();
+  if (outcome && !outcome->status && outcome->status.code() != StatusCode::Cancelled) {
+    statusText_->setText(
+        tr("re-estimation: %1").arg(QString::fromStdString(outcome->status.describe())));
+  }
+}
+
+QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWidget* widget,
+                                  Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(name + QStringLiteral("Dock"));  // the key restoreState() finds it by
+  dock->setWidget(widget);
+  addDockWidget(area, dock);
+  panels_.emplace_back(name, widget);
+  return dock;
+}
+
+QWidget* MainWindow::panel(const QString& name) const {
+  for (const auto& [key, widget] : panels_) {
+    if (key == name) return widget;
+  }
+  return nullptr;
+}
+
+void MainWindow::watchJobs(JobSlot& slot) {
+  jobs_.push_back(&slot);
+  connect(&slot, &JobSlot::progress, this, [this, &slot](double fraction, const QString& message) {
+    progress_->show();
+    cancelButton_->show();
+    progress_->setValue(static_cast<int>(fraction * 1000.0));
+    statusText_->setText(message);
+    cancelButton_->disconnect();
+    connect(cancelButton_, &QToolButton::clicked, &slot, &JobSlot::cancel);
+  });
+  auto hideWhenIdle = [this] {
+    for (const JobSlot* job : jobs_) {
+      if (job->running()) return;
+    }
+    progress_->hide();
+    cancelButton_->hide();
+  };
+  connect(&slot, &JobSlot::finished, this, hideWhenIdle);
+  connect(&slot, &JobSlot::cancelled, this, [this, hideWhenIdle](const QString& name) {
+    statusText_->setText(tr("%1: cancelled").arg(name));
+    hideWhenIdle();
+  });
+}
+
+bool MainWindow::settled() const {
+  if (session_.busy() || !mainView_->settled() || !secondView_->settled()) return false;
+  for (const auto& check : settledChecks_) {
+    if (!check()) return false;
+  }
+  for (const JobSlot* job : jobs_) {
+    if (job->running()) return false;
+  }
+  return true;
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(
+      tr("&New session"), this,
+      [this] {
+        if (confirmDiscard()) session_.newSession();
+      },
+      QKeySequence::New);
+  file->addAction(tr("&Open session..."), this, &MainWindow::openSessionDialog, QKeySequence::Open);
+  file->addAction(tr("Open &capture..."), this, &MainWindow::openCaptureDialog,
+                  QKeySequence(tr("Ctrl+Shift+O")));
+  recentMenu_ = file->addMenu(tr("Open &recent"));
+  file->addSeparator();
+  file->addAction(
+      tr("&Save"), this,
+      [this] {
+        if (!session_.save()) saveAsDialog();
+      },
+      QKeySequence::Save);
+  file->addAction(tr("Save &as..."), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+  rebuildRecentMenu();
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undoAction = undo_.createUndoAction(this, tr("&Undo"));
+  undoAction->setShortcut(QKeySequence::Undo);
+  QAction* redoAction = undo_.createRedoAction(this, tr("&Redo"));
+  redoAction->setShortcut(QKeySequence::Redo);
+  edit->addAction(undoAction);
+  edit->addAction(redoAction);
+
+  QMenu* playback = menuBar()->addMenu(tr("&Playback"));
+  auto shortcut = [this, playback](const QString& text, const QKeySequence& keys, auto slot) {
+    QAction* action = playback->addAction(text, timeline_, slot);
+    action->setShortcut(keys);
+    action->setShortcutContext(Qt::WindowShortcut);
+    addAction(action);  // stays active while the menu bar is hidden
+    return action;
+  };
+  shortcut(tr("Play / pause"), QKeySequence(Qt::Key_Space), &TimelinePanel::togglePlay);
+  shortcut(tr("Next frame"), QKeySequence(Qt::Key_Right), &TimelinePanel::stepForward);
+  shortcut(tr("Previous frame"), QKeySequence(Qt::Key_Left), &TimelinePanel::stepBack);
+  shortcut(tr("First frame"), QKeySequence(Qt::Key_Home), &TimelinePanel::goToStart);
+  shortcut(tr("Last frame"), QKeySequence(Qt::Key_End), &TimelinePanel::goToEnd);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* dock : findChildren<QDockWidget*>())
+    viewMenu_->addAction(dock->toggleViewAction());
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(tr("Reset layout"), this, [this] {
+    QSettings().remove(QStringLiteral("window/state"));
+    for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+      dock->setFloating(false);
+      dock->show();
+    }
+  });
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = SessionController::recentFiles();
+  for (const QString& file : files) {
+    recentMenu_->addAction(file, this, [this, file] {
+      if (confirmDiscard()) session_.open(file.toStdString());
+    });
+  }
+  recentMenu_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::updateTitle() {
+  const Session& session = session_.session();
+  const QString name =
+      session.filePath().empty()
+          ? QString::fromStdString(session.name())
+          : QFileInfo(QString::fromStdString(session.filePath().string())).fileName();
+  setWindowTitle(QStringLiteral("%1%2 - Segue workbench")
+                     .arg(name, session_.modified() ? QStringLiteral(" *") : QString()));
+}
+
+void MainWindow::showFailure(const QString& title, const QString& message) {
+  lastError_ = message;
+  statusText_->setText(title);
+  if (options_.interactive) {
+    QMessageBox::warning(this, title, message);
+  } else {
+    std::fprintf(stderr, "segue-workbench: %s: %s\n", qPrintable(title), qPrintable(message));
+  }
+}
+
+bool MainWindow::confirmDiscard() {
+  if (!session_.modified() || !options_.interactive) return true;
+  const auto answer = QMessageBox::question(
+      this, tr("Unsaved changes"), tr("The session has unsaved changes. Discard them?"),
+      QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+  return answer == QMessageBox::Discard;
+}
+
+void MainWindow::openSessionDialog() {
+  if (!confirmDiscard()) return;
+  const QString file = QFileDialog::getOpenFileName(this, tr("Open session"), QString(),
+                                                    tr("Segue sessions (*.json);;All files (*)"));
+  if (!file.isEmpty()) session_.openSession(file.toStdString());
+}
+
+void MainWindow::openCaptureDialog() {
+  // Native captures are folders; plugin formats are files.
+  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open capture folder"));
+  if (!folder.isEmpty()) session_.openCapture(folder.toStdString());
+}
+
+bool MainWindow::saveAsDialog() {
+  const QString file = QFileDialog::getSaveFileName(this, tr("Save session as"), QString(),
+                                                    tr("Segue sessions (*.segue.json *.json)"));
+  if (file.isEmpty()) return false;
+  return saveTo(file.toStdString());
+}
+
+bool MainWindow::saveTo(const std::filesystem::path& file) {
+  parameters_.store(session_.parameters());
+  return session_.saveAs(file);
+}
+
+void MainWindow::saveLayout() {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!confirmDiscard()) {
+    event->ignore();
+    return;
+  }
+  if (options_.restoreLayout) saveLayout();
+  event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (!event->mimeData()->hasUrls()) return;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (!url.isLocalFile()) return;
+  }
+  event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls()) {
+    session_.open(url.toLocalFile().toStdString());
+  }
+  event->acceptProposedAction();
+}
+
+}  // namespace segue::app

@@ -1,0 +1,110 @@
+#pragma once
+// The workbench window: the main capture view in the middle, every other panel in a dock
+// (moved, stacked, floated; the layout is kept between runs), the File menu with open / save /
+// save as / recent files, and drag and drop of sessions and captures.
+
+#include <QMainWindow>
+#include <QString>
+
+#include <functional>
+#include <map>
+#include <vector>
+
+#include <QUndoStack>
+
+#include "PipelineParameters.h"
+#include "SessionController.h"
+
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QProgressBar;
+class QToolButton;
+
+namespace segue::app {
+
+class CaptureView;
+class ParametersPanel;
+class PlotsPanel;
+class ReestimationController;
+class SessionPanel;
+class SimilarityPanel;
+class TimelinePanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  struct Options {
+    bool interactive = true;    // false: errors go to stderr instead of message boxes
+    bool restoreLayout = true;  // false: the default layout (screenshots, tests)
+  };
+  explicit MainWindow(Options options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  SessionController& session() { return session_; }
+  CaptureView& mainView() { return *mainView_; }
+  CaptureView& secondView() { return *secondView_; }
+  TimelinePanel& timeline() { return *timeline_; }
+  SimilarityPanel& similarity() { return *similarity_; }
+  ParametersPanel& parametersPanel() { return *parametersPanel_; }
+  PipelineParameters& parameters() { return parameters_; }
+  ReestimationController& reestimation() { return *reestimation_; }
+  PlotsPanel& plots() { return *plots_; }
+  QUndoStack& undoStack() { return undo_; }
+
+  // Panels by name ("capture", "capture2", "timeline", "session", ...), in display order.
+  const std::vector<std::pair<QString, QWidget*>>& panels() const { return panels_; }
+  QWidget* panel(const QString& name) const;
+  // True when nothing is loading or computing and every view shows what was asked for.
+  bool settled() const;
+
+  // The last message shown for a failure (for tests and the screenshot mode).
+  const QString& lastError() const { return lastError_; }
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void buildMenus();
+  void showInView(CaptureView& view, FrameRef ref);
+  void showReestimation();
+  QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
+                        Qt::DockWidgetArea area);
+  void watchJobs(JobSlot& slot);
+  void rebuildRecentMenu();
+  void updateTitle();
+  void showFailure(const QString& title, const QString& message);
+  bool confirmDiscard();
+  void openSessionDialog();
+  void openCaptureDialog();
+  bool saveAsDialog();
+  bool saveTo(const std::filesystem::path& file);
+  void saveLayout();
+
+  Options options_;
+  SessionController session_;
+  PipelineParameters parameters_;
+  QUndoStack undo_;
+  CaptureView* mainView_ = nullptr;
+  CaptureView* secondView_ = nullptr;
+  TimelinePanel* timeline_ = nullptr;
+  SessionPanel* sessionPanel_ = nullptr;
+  SimilarityPanel* similarity_ = nullptr;
+  ParametersPanel* parametersPanel_ = nullptr;
+  ReestimationController* reestimation_ = nullptr;
+  PlotsPanel* plots_ = nullptr;
+  std::vector<std::function<bool()>> settledChecks_;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QToolButton* cancelButton_ = nullptr;
+  QLabel* statusText_ = nullptr;
+  std::vector<std::pair<QString, QWidget*>> panels_;
+  std::vector<JobSlot*> jobs_;
+  QString lastError_;
+};
+
+}  // namespace segue::app

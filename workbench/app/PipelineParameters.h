@@ -1,0 +1,54 @@
+#pragma once
+// The tunable thresholds of the pipeline, with their ranges and the paper's defaults, shared by
+// the parameters panel (which edits them) and the panels that recompute from them. Values are
+// kept in the session's ParameterSet so that saving the session keeps them.
+
+#include <QObject>
+#include <QString>
+
+#include <vector>
+
+namespace segue {
+class ParameterSet;
+}
+
+namespace segue::app {
+
+struct ParameterSpec {
+  QString key;      // as stored in the session: "similarity.window"
+  QString label;    // as shown: "DistMotion window N"
+  QString unit;     // "frames", "m", "s"
+  QString tooltip;  // what it does and where its default comes from
+  double minimum = 0.0;
+  double maximum = 1.0;
+  double step = 0.01;
+  double defaultValue = 0.0;
+  int decimals = 2;  // 0: an integer parameter
+};
+
+class PipelineParameters : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit PipelineParameters(QObject* parent = nullptr);
+
+  const std::vector<ParameterSpec>& specs() const { return specs_; }
+  const ParameterSpec* spec(const QString& key) const;
+  double value(const QString& key) const;
+  int intValue(const QString& key) const;
+  // Clamped to the spec's range; emits changed() when the value moves.
+  void setValue(const QString& key, double value);
+
+  // From and to a session's parameters (unknown keys are left alone; missing ones default).
+  void load(const ParameterSet& parameters);
+  void store(ParameterSet& parameters) const;
+
+ signals:
+  void changed(const QString& key, double value);
+
+ private:
+  std::vector<ParameterSpec> specs_;
+  std::vector<double> values_;
+};
+
+}  // namespace segue::app

@@ -1,0 +1,115 @@
+#include "ReestimationController.h"
+
+#include <cmath>
+
+namespace segue::app {
+
+QString frameStatusColour(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::Valid:
+      return QStringLiteral("#5aaa5a");
+    case FrameStatus::Exemplar:
+      return QStringLiteral("#4682dc");
+    case FrameStatus::Reestimated:
+      return QStringLiteral("#ebaa32");
+    case FrameStatus::Rejected:
+      return QStringLiteral("#d23c3c");
+  }
+  return QStringLiteral("#888888");
+}
+
+ReestimationController::ReestimationController(SessionController& session,
+                                               PipelineParameters& parameters, QObject* parent)
+    : QObject(parent), session_(session), parameters_(parameters) {
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(300);
+  connect(&debounce_, &QTimer::timeout, this, &ReestimationController::run);
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    job_.cancel();
+    clouds_.reset();
+    outcome_.reset();
+    emit updated();
+    if (session_.captureCount() > 0) scheduleRun();
+  });
+  connect(&parameters_, &PipelineParameters::changed, this, [this](const QString& key) {
+    if (key.startsWith(QStringLiteral("fit."))) scheduleRun();
+  });
+}
+
+double ReestimationController::threshold() const {
+  return parameters_.value(QStringLiteral("fit.threshold"));
+}
+
+void ReestimationController::scheduleRun() {
+  debounce_.start();
+}
+
+void ReestimationController::run() {
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k)
+    captures.push_back(session_.capture(k));
+  if (captures.empty()) return;
+  ExemplarReestimatorOptions options;
+  options.thresholdMetres = threshold();
+  const std::shared_ptr<const PersonClouds> clouds = clouds_;
+  job_.start(
+      [this, captures, clouds, options](const ProgressReporter& progress) -> std::function<void()> {
+        auto outcome = std::make_shared<const ReestimationOutcome>(
+            runReestimation(captures, clouds, options, progress));
+        return [this, outcome, captures] {
+          // A session opened meanwhile cancels this job; the captures are checked all the same.
+          for (std::size_t k = 0; k < captures.size(); ++k) {
+            if (session_.capture(static_cast<int>(k)) != captures[k]) return;
+          }
+          if (outcome->clouds) clouds_ = outcome->clouds;
+          outcome_ = outcome;
+          emit updated();
+        };
+      });
+}
+
+std::shared_ptr<const CaptureReestimation> ReestimationController::capture(int index) const {
+  if (!outcome_ || index < 0 || index >= static_cast<int>(outcome_->captures.size())) {
+    return nullptr;
+  }
+  return outcome_->captures[static_cast<std::size_t>(index)];
+}
+
+std::shared_ptr<const SkeletonTrack> ReestimationController::track(int index) const {
+  auto result = capture(index);
+  if (!result) return nullptr;
+  return {result, &result->track};  // aliasing: lives as long as the result
+}
+
+QString ReestimationController::frameNote(FrameRef ref) const {
+  const auto result = capture(ref.capture);
+  if (!result || ref.frame < 0 || ref.frame >= static_cast<std::int64_t>(result->frames.size())) {
+    return {};
+  }
+  const FrameReestimation& frame = result->frames[static_cast<std::size_t>(ref.frame)];
+  auto metres = [](double value) {
+    return std::isfinite(value) ? QStringLiteral("%1 m").arg(value, 0, 'f', 3)
+                                : QStringLiteral("-");
+  };
+  QString text =
+      QStringLiteral("<span style=\"color:%1\"><b>%2</b></span>")
+          .arg(frameStatusColour(frame.status), QString::fromUtf8(toString(frame.status)));
+  switch (frame.status) {
+    case FrameStatus::Valid:
+    case FrameStatus::Exemplar:
+      text += tr(" · fit %1").arg(metres(frame.fitBefore));
+      break;
+    case FrameStatus::Reestimated:
+      text += tr(" from frame %1 · fit %2 → %3")
+                  .arg(frame.exemplarFrame)
+                  .arg(metres(frame.fitBefore), metres(frame.fitAfter));
+      break;
+    case FrameStatus::Rejected:
+      text += tr(" (%1) · fit %2")
+                  .arg(QString::fromUtf8(toString(frame.reason)), metres(frame.fitBefore));
+      break;
+  }
+  return text;
+}
+
+}  // namespace segue::app

@@ -1,0 +1,37 @@
+#pragma once
+// Exemplar re-estimation of every capture of a session as the workbench runs it: person
+// clouds segmented once (from the capture's cache when its parameters match) and kept, then the
+// re-estimation itself, which is all that reruns when the fit threshold changes. Plain data,
+// computed on a worker.
+
+#include <memory>
+#include <vector>
+
+#include "segue/analysis/ExemplarReestimator.h"
+#include "segue/capture/Capture.h"
+#include "segue/cloud/PersonCloudSequence.h"
+#include "segue/util/Progress.h"
+#include "segue/util/Status.h"
+
+namespace segue::app {
+
+// The person clouds of the captures, index for index (null where a capture has no depth or
+// no sensor track: it is left out of re-estimation).
+using PersonClouds = std::vector<std::shared_ptr<const PersonCloudSequence>>;
+
+struct ReestimationOutcome {
+  Status status;
+  std::shared_ptr<const PersonClouds> clouds;  // reusable by the next run
+  // Per capture of the session (null where it was left out).
+  std::vector<std::shared_ptr<const CaptureReestimation>> captures;
+  ExemplarReestimatorOptions options;
+};
+
+// `clouds` from an earlier run of the same captures, or null to segment. The capture folders
+// (for the person-cloud cache) come from each capture's sourcePath().
+ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capture>>& captures,
+                                    std::shared_ptr<const PersonClouds> clouds,
+                                    const ExemplarReestimatorOptions& options,
+                                    const ProgressReporter& progress = {});
+
+}  // namespace segue::app

@@ -1,0 +1,69 @@
+#pragma once
+// One strip per capture under the timeline: its labelled segments and markers, the per-frame
+// status of re-estimation (valid, exemplar, re-estimated, rejected) and the fit-accuracy curve
+// once they are computed, and the playhead. Clicking or dragging in a strip selects that
+// capture and frame.
+
+#include <QString>
+#include <QWidget>
+
+#include <cstdint>
+#include <vector>
+
+namespace segue::app {
+
+// What one strip shows; statuses and fit are empty until re-estimation has run.
+struct StripData {
+  QString name;
+  std::int64_t frames = 0;
+  struct Span {
+    std::int64_t first = 0;
+    std::int64_t last = 0;
+    QString label;
+  };
+  std::vector<Span> segments;
+  std::vector<std::int64_t> markers;
+  // Per frame: 0 valid, 1 exemplar, 2 re-estimated, 3 rejected (FrameStatus order).
+  std::vector<std::uint8_t> statuses;
+  std::vector<double> fit;  // per-frame fit distance (metres); NaN where undefined
+  double fitThreshold = 0.1;
+};
+
+class TimelineStrips : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit TimelineStrips(QWidget* parent = nullptr);
+
+  void setStrips(std::vector<StripData> strips);
+  void setStatuses(int strip, std::vector<std::uint8_t> statuses, std::vector<double> fit,
+                   double threshold);
+  void setPlayhead(int strip, std::int64_t frame);
+  int stripCount() const { return static_cast<int>(strips_.size()); }
+  const StripData& strip(int index) const { return strips_[static_cast<std::size_t>(index)]; }
+
+  // The strip and frame under a widget position (strip -1 when none).
+  std::pair<int, std::int64_t> hit(QPoint position) const;
+
+  QSize sizeHint() const override;
+  QSize minimumSizeHint() const override;
+
+ signals:
+  void frameClicked(int strip, std::int64_t frame);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+
+ private:
+  QRect stripRect(int index) const;
+  double xOf(const QRect& rect, std::int64_t frame, std::int64_t frames) const;
+
+  std::vector<StripData> strips_;
+  int playheadStrip_ = -1;
+  std::int64_t playheadFrame_ = 0;
+  int dragStrip_ = -1;
+};
+
+}  // namespace segue::app

@@ -1,0 +1,115 @@
+#pragma once
+// The clips the animation commands (transition, transition-lab) play: one clip per capture of
+// the inputs (captures or sessions), named after the capture, all solved onto one rig.
+// A clip is one repetition of the capture's motion by default (the captures' "repetition"
+// markers), which is what paper 000 calls an animation; --clip-frames whole takes it all.
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "CaptureInputs.h"
+#include "segue/animation/Clip.h"
+#include "segue/animation/TransitionPolicy.h"
+
+namespace segue::cli {
+
+struct ClipInputOptions {
+  std::vector<std::string> inputs;
+  std::string track;                      // role or name; empty: reestimated, truth, sensor
+  std::string clipFrames = "repetition";  // or "whole"
+  int repetition = 0;
+  std::string wrap = "clamp";
+};
+
+inline void addClipInputOptions(CLI::App& app, ClipInputOptions& options) {
+  app.add_option("inputs", options.inputs, "Captures or sessions whose captures are the clips")
+      ->required();
+  app.add_option("--track", options.track,
+                 "Skeleton track by role (reestimated, truth, sensor, derived) or name; default: "
+                 "reestimated, else truth, else sensor");
+  app.add_option("--clip-frames", options.clipFrames,
+                 "repetition: one repetition of each capture (between its 'repetition' markers); "
+                 "whole: every frame")
+      ->check(CLI::IsMember({"repetition", "whole"}));
+  app.add_option("--repetition", options.repetition, "Which repetition (0-based)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--wrap", options.wrap, "What a clip does past its end: once, loop, clamp")
+      ->check(CLI::IsMember({"once", "loop", "clamp"}));
+}
+
+inline Result<const SkeletonTrack*> animationTrack(const Capture& capture,
+                                                   const std::string& selector) {
+  if (capture.tracks().empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no skeleton track");
+  }
+  if (selector.empty()) {
+    for (TrackRole role : {TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Sensor}) {
+      if (const SkeletonTrack* t = capture.track(role)) return t;
+    }
+    return &capture.tracks().front();
+  }
+  if (const auto role = trackRoleFromString(selector)) {
+    if (const SkeletonTrack* t = capture.track(*role)) return t;
+  }
+  if (const SkeletonTrack* t = capture.track(selector)) return t;
+  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
+                                                 selector + "' (by role or name)");
+}
+
+// Builds the library; `notes` receives what the user should know (a capture without markers
+// played whole).
+inline Result<std::shared_ptr<const ClipLibrary>> buildClipLibrary(
+    const ClipInputOptions& options, const ProgressReporter& progress,
+    std::vector<std::string>& notes) {
+  auto loaded = loadCaptureInputs(options.inputs, progress);
+  if (!loaded) return loaded.status();
+  const WrapMode wrap = wrapModeFromString(options.wrap).value_or(WrapMode::Clamp);
+  std::vector<ClipSource> sources;
+  for (const LoadedCapture& entry : *loaded) {
+    const Capture& capture = *entry.capture;
+    auto track = animationTrack(capture, options.track);
+    if (!track) return track.status();
+    ClipSource source{.name = capture.name(), .track = *track, .fps = capture.fps(), .wrap = wrap};
+    if (options.clipFrames == "repetition") {
+      std::vector<std::int64_t> starts;
+      for (const FrameMarker& marker : capture.markers()) {
+        if (marker.label == "repetition") starts.push_back(marker.frame);
+      }
+      std::sort(starts.begin(), starts.end());
+      const auto k = static_cast<std::size_t>(options.repetition);
+      if (k < starts.size()) {
+        source.firstFrame = starts[k];
+        source.lastFrame = k + 1 < starts.size() ? starts[k + 1] - 1 : (*track)->frameCount() - 1;
+      } else {
+        notes.push_back("capture '" + capture.name() + "' has " + std::to_string(starts.size()) +
+                        " repetition markers: using all its frames");
+      }
+    }
+    sources.push_back(source);
+  }
+  auto library = ClipLibrary::build(sources);
+  if (!library) return library.status();
+  return std::make_shared<const ClipLibrary>(std::move(library).value());
+}
+
+// The transition constants every animation command exposes.
+inline void addTransitionOptions(CLI::App& app, TransitionParameters& p, bool& unitySourceEnd) {
+  app.add_option("--threshold", p.threshold, "T: cross-fade when s > T, else blend (paper: 0.6)");
+  app.add_option("--min-fade", p.minimumFadeLength, "Shortest fade, s");
+  app.add_option("--fixed-fade", p.fixedFadeLength,
+                 "Fade length in s instead of target length x (1 - s); negative: the rule");
+  app.add_flag("--unity-source-end", unitySourceEnd,
+               "Blend: let the source stop at its end (Unity) instead of fading it out over its "
+               "remaining time");
+  app.add_option("--min-weight", p.minimumBlendWeight, "Smallest blend weight");
+  app.add_option("--max-weight", p.maximumBlendWeight, "Largest blend weight");
+  app.add_option("--knot-spacing", p.splineKnotSpacing, "Spline knot spacing, s");
+  app.add_option("--half-life", p.inertializationHalfLife, "Inertialization half-life, s");
+}
+
+}  // namespace segue::cli

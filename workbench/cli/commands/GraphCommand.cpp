@@ -1,0 +1,479 @@
+// segue graph <session|captures...>: self-loops and transition edges of a set of captures, the
+// motion graph they make (pruned to its largest strongly connected component) as JSON, GraphML
+// and DOT; optionally a walk through it, stitched (and smoothed) into one animation, with the
+// seam and smoothness metrics of that walk.
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "CliSupport.h"
+#include "segue/analysis/GraphWalk.h"
+#include "segue/analysis/MotionGraphExport.h"
+#include "segue/analysis/SelfLoop.h"
+#include "segue/analysis/TransitionEdges.h"
+#include "segue/analysis/WalkMetrics.h"
+#include "segue/capture/NativeFormat.h"
+#include "segue/plugin/PluginRegistry.h"
+#include "segue/session/Session.h"
+
+namespace segue::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr const char* kCommand = "graph";
+
+struct GraphOptions {
+  std::vector<std::string> inputs;
+  std::string track;  // role or track name; empty: re-estimated, else sensor, else the first
+  int window = 5;
+  double threshold = kDefaultTransitionThreshold;
+  bool allMinima = false;
+  int radius = 1;
+  int maxPerPair = 0;
+  std::vector<std::string> features;  // landmark names; empty: the default five
+  std::string featureFrame = "root";
+  bool noLoops = false;
+  std::string loopRule = "repetition";
+  double loopThreshold = SelfLoopOptions{}.threshold;
+  double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
+  bool noPrune = false;
+  std::string out;
+  std::string graphml;
+  std::string dot;
+  std::string walk;  // a segment count or a walk spec
+  std::uint64_t seed = 1;
+  int startNode = 0;
+  std::string stitched;
+  int smoothFrames = kDefaultSmoothedFrames;
+  std::string walkReport;
+  std::string bvh;
+  bool quiet = false;
+};
+
+struct Clip {
+  std::string name;
+  std::shared_ptr<const Capture> capture;
+  const SkeletonTrack* track = nullptr;
+};
+
+// Session parameters fill in what the command line did not say.
+void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOptions& o) {
+  const auto unset = [&app](const char* option) { return app.count(option) == 0; };
+  if (unset("--track")) o.track = p.getString("graph.track", o.track);
+  if (unset("--window")) {
+    o.window = static_cast<int>(p.getInt("graph.window", p.getInt("similarity.window", o.window)));
+  }
+  if (unset("--threshold")) o.threshold = p.getDouble("graph.threshold", o.threshold);
+  if (unset("--all-minima")) o.allMinima = p.getBool("graph.all_minima", o.allMinima);
+  if (unset("--radius")) o.radius = static_cast<int>(p.getInt("graph.radius", o.radius));
+  if (unset("--max-per-pair")) {
+    o.maxPerPair = static_cast<int>(p.getInt("graph.max_per_pair", o.maxPerPair));
+  }
+  if (unset("--features")) o.features = p.getStrings("graph.features", o.features);
+  if (unset("--feature-frame")) o.featureFrame = p.getString("graph.feature_frame", o.featureFrame);
+  if (unset("--no-loops")) o.noLoops = !p.getBool("graph.loops", !o.noLoops);
+  if (unset("--loop-rule")) o.loopRule = p.getString("loop.rule", o.loopRule);
+  if (unset("--loop-threshold")) o.loopThreshold = p.getDouble("loop.threshold", o.loopThreshold);
+  if (unset("--min-loop")) o.minLoopSeconds = p.getDouble("loop.min_seconds", o.minLoopSeconds);
+  if (unset("--no-prune")) o.noPrune = !p.getBool("graph.prune", !o.noPrune);
+  if (unset("--smooth-frames")) {
+    o.smoothFrames = static_cast<int>(p.getInt("graph.smooth_frames", o.smoothFrames));
+  }
+}
+
+Result<const SkeletonTrack*> chooseTrack(const Capture& capture, const std::string& selector) {
+  if (capture.tracks().empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no skeleton track");
+  }
+  if (selector.empty()) {
+    if (const SkeletonTrack* t = capture.track(TrackRole::Reestimated)) return t;
+    if (const SkeletonTrack* t = capture.track(TrackRole::Sensor)) return t;
+    return &capture.tracks().front();
+  }
+  if (const auto role = trackRoleFromString(selector)) {
+    if (const SkeletonTrack* t = capture.track(*role)) return t;
+  }
+  if (const SkeletonTrack* t = capture.track(selector)) return t;
+  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
+                                                 selector + "' (by role or name)");
+}
+
+// Sessions and captures, in the order given; clip names made unique.
+Result<std::vector<Clip>> loadClips(GraphOptions& options, const CLI::App& app,
+                                    const ProgressReporter& progress) {
+  std::vector<Clip> clips;
+  bool sessionApplied = false;
+  for (const std::string& input : options.inputs) {
+    const std::filesystem::path path(input);
+    const auto sessionFile = isNativeCapture(path) ? std::nullopt : findSessionFile(path);
+    if (sessionFile) {
+      auto session = readSession(*sessionFile, progress);
+      if (!session) return session.status();
+      if (!sessionApplied) applySessionParameters(session->parameters(), app, options);
+      sessionApplied = true;
+      for (const SessionCapture& entry : session->captures()) {
+        clips.push_back({entry.name, entry.capture, nullptr});
+      }
+    } else {
+      auto capture = openCapture(path);
+      if (!capture) return capture.status();
+      auto shared = std::make_shared<const Capture>(std::move(capture).value());
+      clips.push_back({shared->name(), shared, nullptr});
+    }
+  }
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    for (std::size_t earlier = 0; earlier < c; ++earlier) {
+      if (clips[earlier].name == clips[c].name) clips[c].name += "#" + std::to_string(c);
+    }
+    auto track = chooseTrack(*clips[c].capture, options.track);
+    if (!track) return track.status();
+    clips[c].track = *track;
+  }
+  return clips;
+}
+
+Result<FeatureSpec> featureSpec(const GraphOptions& options) {
+  FeatureSpec spec;
+  if (!options.features.empty()) {
+    spec.joints.clear();
+    for (const std::string& name : options.features) {
+      const auto landmark = anatomyFromString(name);
+      if (!landmark) {
+        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
+      }
+      spec.joints.push_back(*landmark);
+    }
+  }
+  if (options.featureFrame == "camera") {
+    spec.frame = FeatureFrame::Camera;
+  } else if (options.featureFrame != "root") {
+    return Status(StatusCode::InvalidArgument,
+                  "--feature-frame must be root or camera, got '" + options.featureFrame + "'");
+  }
+  return spec;
+}
+
+std::string fixed(double value, int decimals) {
+  char text[48];
+  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
+  return text;
+}
+
+// A track CSV (native format) when the path ends in .csv, else a native capture folder.
+Status writeStitched(const SkeletonTrack& track, double fps, const std::filesystem::path& path) {
+  Capture capture("walk", fps);
+  capture.addTrack(track);
+  if (path.extension() != ".csv") {
+    return writeNativeCapture(capture, path, NativeWriteOptions{.overwrite = true});
+  }
+  // The track CSV is the one a native capture holds: write the capture beside the target,
+  // then move its CSV into place (a rename: atomic) and drop the rest.
+  std::random_device device;
+  const std::filesystem::path folder =
+      (path.has_parent_path() ? path.parent_path() : std::filesystem::path(".")) /
+      ("." + path.filename().string() + ".capture-" + std::to_string(device()));
+  Status written = writeNativeCapture(capture, folder);
+  std::error_code error;
+  if (written) {
+    std::filesystem::rename(folder / (track.name() + ".csv"), path, error);
+    if (error) {
+      written = Status(StatusCode::IoError, "cannot move the CSV into place: " + error.message(),
+                       Location{.file = path.string()});
+    }
+  }
+  std::filesystem::remove_all(folder, error);
+  return written;
+}
+
+Json walkReport(const GraphWalk& walk, const MotionGraph& graph, const WalkMetrics& metrics,
+                int smoothFrames) {
+  Json segments = Json::array();
+  for (const WalkSegment& s : walk.segments) {
+    segments.push_back({{"clip", graph.clips()[static_cast<std::size_t>(s.clip)].name},
+                        {"first_frame", s.firstFrame},
+                        {"last_frame", s.lastFrame}});
+  }
+  Json seams = Json::array();
+  for (const SeamMetrics& s : metrics.seams) {
+    seams.push_back({{"frame", s.frame},
+                     {"kind", toString(s.kind)},
+                     {"edge_cost", s.edgeCost},
+                     {"replaced_each_side", s.replacedEachSide},
+                     {"joints_smoothed", s.jointsSmoothed},
+                     {"jump_raw_m", s.jumpRaw},
+                     {"jump_smoothed_m", s.jumpSmoothed},
+                     {"max_bone_length_change_m", s.maxBoneLengthChange}});
+  }
+  return {{"walk", walk.describe(graph)},
+          {"frames", walk.frameCount()},
+          {"window", metrics.window},
+          {"smooth_frames", smoothFrames},
+          {"segments", segments},
+          {"seams", seams},
+          {"typical_step_m", metrics.typicalStep},
+          {"smoothness_raw_m", metrics.smoothnessRaw},
+          {"smoothness_smoothed_m", metrics.smoothnessSmoothed}};
+}
+
+int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::vector<Clip>& clips,
+            const FeatureSpec& spec) {
+  Result<GraphWalk> walk = Status(StatusCode::InvalidArgument, "no walk");
+  std::int64_t count = 0;
+  const auto [end, error] =
+      std::from_chars(options.walk.data(), options.walk.data() + options.walk.size(), count);
+  if (error == std::errc() && end == options.walk.data() + options.walk.size()) {
+    walk = randomGraphWalk(graph, {.segments = static_cast<int>(count),
+                                   .seed = options.seed,
+                                   .startNode = options.startNode});
+  } else {
+    walk = parseGraphWalk(options.walk, graph);
+  }
+  if (!walk) {
+    std::cerr << "segue graph: --walk: " << walk.status().describe() << "\n";
+    return walk.status().code() == StatusCode::InvalidArgument ? kExitUsageError : kExitDataError;
+  }
+  std::vector<const SkeletonTrack*> tracks;
+  for (const Clip& clip : clips)
+    tracks.push_back(clip.track);
+  StitchOptions stitch;
+  stitch.smoothing.replacedFrames = options.smoothFrames;
+  auto stitched = stitchGraphWalk(*walk, graph, tracks, stitch);
+  if (!stitched) return reportFailure(kCommand, stitched.status());
+  auto metrics = measureStitchedWalk(*stitched, *walk, spec, options.window);
+  if (!metrics) return reportFailure(kCommand, metrics.status());
+
+  std::cout << "walk: " << walk->describe(graph) << " (" << walk->frameCount() << " frames)\n";
+  for (const SeamMetrics& seam : metrics->seams) {
+    std::cout << "  seam after frame " << seam.frame << " (" << toString(seam.kind) << ", cost "
+              << fixed(seam.edgeCost, 3) << "): jump " << fixed(seam.jumpRaw, 3) << " m -> "
+              << fixed(seam.jumpSmoothed, 3) << " m, " << seam.replacedEachSide
+              << " frames smoothed each side (" << seam.jointsSmoothed << " joints)\n";
+  }
+  std::cout << "  typical step " << fixed(metrics->typicalStep, 4) << " m; smoothness "
+            << fixed(metrics->smoothnessRaw, 4) << " m raw, "
+            << fixed(metrics->smoothnessSmoothed, 4) << " m smoothed\n";
+
+  const double fps = graph.clips()[static_cast<std::size_t>(walk->segments.front().clip)].fps;
+  if (!options.stitched.empty()) {
+    if (Status s = writeStitched(stitched->smoothed, fps, options.stitched); !s) {
+      return reportFailure(kCommand, s);
+    }
+  }
+  if (!options.walkReport.empty()) {
+    const std::string text =
+        walkReport(*walk, graph, *metrics, options.smoothFrames).dump(2) + "\n";
+    if (Status s = writeFileAtomically(options.walkReport, text); !s) {
+      return reportFailure(kCommand, s);
+    }
+  }
+  if (!options.bvh.empty()) {
+    const CaptureExporter* exporter = processPluginRegistry().exporterFor(options.bvh);
+    if (exporter == nullptr) {
+      return reportFailure(kCommand,
+                           Status(StatusCode::Unsupported,
+                                  "no installed exporter writes BVH; the walk was not written "
+                                  "as BVH (use --stitched for CSV)",
+                                  Location{.file = options.bvh}));
+    }
+    Capture capture("walk", fps);
+    capture.addTrack(stitched->smoothed);
+    if (Status s = exporter->write(capture, &capture.tracks().front(), options.bvh, {}); !s) {
+      return reportFailure(kCommand, s);
+    }
+  }
+  return kExitOk;
+}
+
+int runGraph(GraphOptions options, const CLI::App& app) {
+  const ProgressReporter progress = stderrProgress(options.quiet);
+  auto clips = loadClips(options, app, progress);
+  if (!clips) return reportFailure(kCommand, clips.status());
+  if (clips->empty()) {
+    return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
+  }
+
+  TransitionOptions transitions;
+  transitions.threshold = options.threshold;
+  transitions.window = options.window;
+  transitions.mode = options.allMinima ? TransitionMode::AllLocalMinima : TransitionMode::BestPair;
+  transitions.neighbourhoodRadius = options.radius;
+  transitions.maxEdgesPerPair = options.maxPerPair;
+  SelfLoopOptions loops;
+  loops.window = options.window;
+  loops.threshold = options.loopThreshold;
+  loops.minLoopSeconds = options.minLoopSeconds;
+  const auto rule = selfLoopRuleFromString(options.loopRule);
+  auto spec = featureSpec(options);
+  Status valid = transitions.validate();
+  if (valid && !rule) {
+    valid = Status(StatusCode::InvalidArgument, "--loop-rule must be paper or repetition");
+  }
+  if (valid && rule) {
+    loops.rule = *rule;
+    valid = loops.validate();
+  }
+  if (valid && !spec) valid = spec.status();
+  if (valid) valid = ConnectionSmoothingOptions{options.smoothFrames}.validate();
+  if (valid && options.walk.empty() &&
+      !(options.stitched.empty() && options.walkReport.empty() && options.bvh.empty())) {
+    valid = Status(StatusCode::InvalidArgument, "--stitched, --walk-report and --bvh need --walk");
+  }
+  if (!valid) {
+    std::cerr << "segue graph: " << valid.describe() << "\n";
+    return kExitUsageError;
+  }
+
+  std::vector<PoseFeatures> features;
+  std::vector<MotionGraphClip> graphClips;
+  for (const Clip& clip : *clips) {
+    // Features carry their track's name into messages: name it after the clip.
+    SkeletonTrack named = *clip.track;
+    named.setName(clip.name);
+    auto extracted = PoseFeatures::extract(named, *spec);
+    if (!extracted) {
+      return reportFailure(kCommand,
+                           Status(extracted.status().code(),
+                                  "clip '" + clip.name + "': " + extracted.status().describe()));
+    }
+    features.push_back(std::move(extracted).value());
+    graphClips.push_back({clip.name, clip.track->frameCount(), clip.capture->fps()});
+  }
+
+  std::vector<GraphConnection> connections;
+  if (!options.noLoops) {
+    for (std::size_t c = 0; c < features.size(); ++c) {
+      auto loop = detectSelfLoop(features[c], graphClips[c].fps, loops, progress);
+      if (loop) {
+        connections.push_back(
+            selfLoopConnection(static_cast<int>(c), loop->to, loop->from, loop->cost));
+      } else if (loop.status().code() == StatusCode::NotFound) {
+        std::cerr << "segue graph: no self-loop in '" << graphClips[c].name
+                  << "': " << loop.status().message() << "\n";
+      } else {
+        return reportFailure(kCommand,
+                             Status(loop.status().code(), "self-loop of '" + graphClips[c].name +
+                                                              "': " + loop.status().message()));
+      }
+    }
+  }
+  auto edges = findTransitionEdges(features, transitions, progress);
+  if (!edges) return reportFailure(kCommand, edges.status());
+  for (const TransitionEdge& edge : *edges)
+    connections.push_back(transitionConnection(edge));
+
+  auto built = MotionGraph::build(graphClips, connections);
+  if (!built) return reportFailure(kCommand, built.status());
+  auto& parameters = built->parameters();
+  parameters["window"] = std::int64_t{options.window};
+  parameters["threshold"] = options.threshold;
+  parameters["transition_mode"] = std::string(toString(transitions.mode));
+  parameters["neighbourhood_radius"] = std::int64_t{options.radius};
+  parameters["max_edges_per_pair"] = std::int64_t{options.maxPerPair};
+  parameters["features"] = spec->describe();
+  parameters["self_loops"] = !options.noLoops;
+  parameters["loop_rule"] = options.loopRule;
+  parameters["loop_threshold"] = options.loopThreshold;
+  parameters["min_loop_seconds"] = options.minLoopSeconds;
+  parameters["pruned"] = !options.noPrune;
+  parameters["track"] = options.track.empty() ? std::string("default") : options.track;
+
+  PruneReport report;
+  const MotionGraph graph =
+      options.noPrune ? *built : built->largestStronglyConnectedComponent(&report);
+  const PruneReport* pruning = options.noPrune ? nullptr : &report;
+  std::cout << clips->size() << " clips; " << built->edgeCount(EdgeKind::SelfLoop)
+            << " self-loops, " << built->edgeCount(EdgeKind::Transition)
+            << " transitions; graph of " << built->nodeCount() << " nodes, " << built->edgeCount()
+            << " edges\n";
+  if (pruning != nullptr) {
+    std::cout << "kept the largest strongly connected component: " << report.keptNodes << " nodes, "
+              << report.keptEdges << " edges, " << report.keptFrames << " frames; pruned "
+              << report.prunedNodes.size() << " nodes (" << report.prunedFrames << " frames), "
+              << report.prunedEdges << " edges\n";
+  }
+  if (Status s = writeMotionGraphJson(graph, options.out, pruning); !s) {
+    return reportFailure(kCommand, s);
+  }
+  if (!options.graphml.empty()) {
+    if (Status s = writeMotionGraphGraphML(graph, options.graphml); !s) {
+      return reportFailure(kCommand, s);
+    }
+  }
+  if (!options.dot.empty()) {
+    if (Status s = writeMotionGraphDot(graph, options.dot); !s) return reportFailure(kCommand, s);
+  }
+  if (graph.empty()) {
+    return reportFailure(kCommand,
+                         Status(StatusCode::InvalidArgument,
+                                "the motion graph has no cycle, so no walk can go on: nothing "
+                                "is left after pruning (raise --threshold or use --all-minima)"));
+  }
+  if (options.walk.empty()) return kExitOk;
+  return runWalk(options, graph, *clips, *spec);
+}
+
+Command makeGraphCommand(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "graph",
+      "Build the motion graph of captures: self-loops, transition edges (DistMotion below a "
+      "threshold), pruned to its largest strongly connected component; optionally stitch a "
+      "walk through it");
+  auto o = std::make_shared<GraphOptions>();
+  app->add_option("inputs", o->inputs, "A session (file or folder) or captures")->required();
+  app->add_option("--track", o->track,
+                  "Skeleton track: a role (sensor, reestimated, truth) or a track name "
+                  "[default: reestimated, else sensor]");
+  app->add_option("--window", o->window, "DistMotion window N (eq. 3)")->capture_default_str();
+  app->add_option("--threshold", o->threshold, "Transition threshold: DistMotion in metres")
+      ->capture_default_str();
+  app->add_flag("--all-minima", o->allMinima,
+                "Every local minimum below the threshold, not only the best pair per clip pair");
+  app->add_option("--radius", o->radius, "Local-minimum neighbourhood radius, frames")
+      ->capture_default_str();
+  app->add_option("--max-per-pair", o->maxPerPair,
+                  "Keep the cheapest K edges per clip pair (0: all)")
+      ->capture_default_str();
+  app->add_option("--features", o->features,
+                  "Feature landmarks [default: Head HandLeft HandRight FootLeft FootRight]");
+  app->add_option("--feature-frame", o->featureFrame, "root (hip-relative) or camera")
+      ->capture_default_str();
+  app->add_flag("--no-loops", o->noLoops, "Do not detect self-loops");
+  app->add_option("--loop-rule", o->loopRule, "Self-loop rule: repetition or paper")
+      ->capture_default_str();
+  app->add_option("--loop-threshold", o->loopThreshold, "Self-loop DistMotion threshold, metres")
+      ->capture_default_str();
+  app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
+      ->capture_default_str();
+  app->add_flag("--no-prune", o->noPrune,
+                "Keep every node (no strongly connected component pruning)");
+  app->add_option("--out", o->out, "Motion graph JSON (docs/motion-graph.md)")->required();
+  app->add_option("--graphml", o->graphml, "Also write GraphML");
+  app->add_option("--dot", o->dot, "Also write Graphviz DOT");
+  app->add_option("--walk", o->walk,
+                  "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...");
+  app->add_option("--seed", o->seed, "Random walk seed")->capture_default_str();
+  app->add_option("--start-node", o->startNode, "Random walk start node")->capture_default_str();
+  app->add_option("--stitched", o->stitched,
+                  "Write the stitched walk: a track CSV (.csv) or a native capture folder");
+  app->add_option("--smooth-frames", o->smoothFrames,
+                  "Frames replaced by the spline on each side of a seam (0: off)")
+      ->capture_default_str();
+  app->add_option("--walk-report", o->walkReport,
+                  "Write the walk's seam and smoothness metrics (JSON)");
+  app->add_option("--bvh", o->bvh, "Write the stitched walk as BVH (needs a BVH exporter)");
+  app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
+  app->footer(
+      "Exit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command line, "
+      "130 interrupted.");
+  return {app, [o, app] { return runGraph(*o, *app); }};
+}
+
+SEGUE_REGISTER_COMMAND(makeGraphCommand);
+
+}  // namespace
+}  // namespace segue::cli

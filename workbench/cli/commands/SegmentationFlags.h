@@ -1,0 +1,27 @@
+#pragma once
+// Command-line flags of person segmentation, shared by segment and reestimate.
+
+#include <CLI/CLI.hpp>
+
+#include "segue/cloud/PersonSegmenter.h"
+
+namespace segue::cli {
+
+inline void addSegmentationFlags(CLI::App* app, PersonSegmenterOptions& options) {
+  app->add_option("--leaf", options.voxelLeafMetres,
+                  "Voxel leaf of the person cloud, metres (0: none)")
+      ->capture_default_str();
+  app->add_option("--max-depth", options.maxDepthMetres, "Drop readings farther than this, metres")
+      ->capture_default_str();
+  app->add_option("--stride", options.pixelStride, "Use every n-th depth pixel in u and v")
+      ->capture_default_str();
+  app->add_option("--cluster-tolerance", options.clusterToleranceMetres,
+                  "Euclidean clustering distance, metres")
+      ->capture_default_str();
+  app->add_flag("!--keep-floor", options.removeFloor, "Do not remove the floor plane");
+  app->add_flag("!--keep-wall", options.removeWall, "Do not remove a wall plane");
+  app->add_flag("--split-people", options.splitPeople,
+                "Split clusters of people standing close at their heads");
+}
+
+}  // namespace segue::cli

@@ -1,0 +1,91 @@
+// segue smoothness <capture|session>...: paper 001 §4.1's smoothness (mean DistMotion between
+// consecutive frames) of the raw sensor track, the re-estimated track (when the capture has
+// one, e.g. written by `segue reestimate --out`), the Kinect SDK's Holt filter of the raw
+// track, and the ground truth where present.
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "CaptureInputs.h"
+#include "CliSupport.h"
+#include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/Smoothness.h"
+
+namespace segue::cli {
+namespace {
+
+constexpr const char* kCommand = "smoothness";
+
+struct SmoothnessCommandOptions {
+  std::vector<std::string> inputs;
+  int window = 5;
+  bool json = false;
+  bool quiet = false;
+};
+
+int runSmoothness(const SmoothnessCommandOptions& options) {
+  const ProgressReporter progress = stderrProgress(options.quiet || options.json);
+  auto loaded = loadCaptureInputs(options.inputs, progress);
+  if (!loaded) return reportFailure(kCommand, loaded.status());
+  SmoothnessOptions smoothnessOptions;
+  smoothnessOptions.window = options.window;
+  nlohmann::json report = nlohmann::json::array();
+  for (const LoadedCapture& entry : *loaded) {
+    const Capture& capture = *entry.capture;
+    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
+    if (sensor == nullptr) {
+      return reportFailure(kCommand,
+                           Status(StatusCode::InvalidArgument,
+                                  "capture '" + capture.name() + "' has no sensor track"));
+    }
+    auto holt = HoltJointFilter{}.run(*sensor);
+    if (!holt) return reportFailure(kCommand, holt.status());
+    const std::pair<const char*, const SkeletonTrack*> rows[] = {
+        {"raw sensor", sensor},
+        {"re-estimated", capture.track(TrackRole::Reestimated)},
+        {"holt filter (Kinect SDK defaults)", &*holt},
+        {"ground truth", capture.track(TrackRole::GroundTruth)}};
+    nlohmann::json entryJson = {{"capture", capture.name()}, {"window", options.window}};
+    if (!options.json) std::printf("%s (window %d):\n", capture.name().c_str(), options.window);
+    for (const auto& [label, track] : rows) {
+      if (track == nullptr) continue;
+      auto result = smoothness(*track, smoothnessOptions);
+      if (!result) {
+        if (!options.json) std::printf("  %-36s %s\n", label, result.status().describe().c_str());
+        entryJson["tracks"][label] = {{"error", result.status().describe()}};
+        continue;
+      }
+      if (!options.json) {
+        std::printf("  %-36s %.5f m  (%lld pairs, %lld skipped)\n", label, result->meanDistMotion,
+                    static_cast<long long>(result->terms),
+                    static_cast<long long>(result->skippedTerms));
+      }
+      entryJson["tracks"][label] = {{"mean_dist_motion_m", result->meanDistMotion},
+                                    {"pairs", result->terms},
+                                    {"skipped_pairs", result->skippedTerms}};
+    }
+    report.push_back(std::move(entryJson));
+  }
+  if (options.json) std::cout << report.dump(1) << "\n";
+  return kExitOk;
+}
+
+Command makeSmoothnessCommand(CLI::App& parent) {
+  auto options = std::make_shared<SmoothnessCommandOptions>();
+  CLI::App* app = parent.add_subcommand(
+      kCommand, "Temporal smoothness of raw, re-estimated, Holt-filtered and true skeletons");
+  app->add_option("inputs", options->inputs, "Captures or sessions")->required();
+  app->add_option("--window", options->window, "DistMotion window N")->capture_default_str();
+  app->add_flag("--json", options->json, "Print JSON instead of a table");
+  app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
+  return {app, [options] { return runSmoothness(*options); }};
+}
+
+}  // namespace
+
+SEGUE_REGISTER_COMMAND(makeSmoothnessCommand);
+
+}  // namespace segue::cli

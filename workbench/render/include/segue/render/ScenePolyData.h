@@ -1,0 +1,55 @@
+#pragma once
+// VTK polydata for one capture frame: the point cloud (coloured by depth, by segment label or
+// by distance to the skeleton) and skeletons (joints as points drawn as spheres, bones as lines
+// drawn as tubes). The colouring functions are plain data so workers can run them; building
+// polydata happens where the VTK objects live (the GUI thread or an offscreen renderer).
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "segue/capture/SkeletonTrack.h"
+#include "segue/render/ColorMap.h"
+#include "segue/skeleton/JointSet.h"
+
+class vtkPolyData;
+
+namespace segue::render {
+
+enum class CloudColouring : std::uint8_t {
+  Depth,               // near to far through the colour map
+  SegmentLabel,        // one categorical colour per label (label < 0: background grey)
+  DistanceToSkeleton,  // 0 m (low colour) to maxDistance (high colour)
+  Uniform,
+};
+const char* toString(CloudColouring colouring);
+
+// z range of the points, for colouring by depth consistently over a capture.
+ValueRange depthRange(std::span<const Eigen::Vector3f> points);
+
+std::vector<Rgb> colourByDepth(std::span<const Eigen::Vector3f> points, const ValueRange& range,
+                               ColorMapKind map = ColorMapKind::Viridis);
+std::vector<Rgb> colourByLabel(std::span<const int> labels);
+std::vector<Rgb> colourByDistance(std::span<const float> distances, float maxDistance,
+                                  ColorMapKind map = ColorMapKind::Viridis);
+
+// Distance of each point to the nearest bone segment of the skeleton (joints that are not
+// tracked are left out, and bones touching them). Display only: the fit-accuracy measure of
+// the analysis library is what numbers are reported from. Empty skeleton: +infinity.
+std::vector<float> distanceToBones(std::span<const Eigen::Vector3f> points,
+                                   std::span<const Eigen::Vector3f> joints,
+                                   std::span<const TrackingState> states, const JointSet& set);
+
+// Vertices with a "Colors" RGB point array (colours.size() == points.size(), or empty for none).
+vtkSmartPointer<vtkPolyData> makeCloudPolyData(std::span<const Eigen::Vector3f> points,
+                                               std::span<const Rgb> colours);
+
+// One vertex per joint that is tracked or inferred (inferred ones darker), one line per bone
+// whose ends are both present. Point ids follow the joints that are kept, in joint order.
+vtkSmartPointer<vtkPolyData> makeSkeletonPolyData(std::span<const Eigen::Vector3f> joints,
+                                                  std::span<const TrackingState> states,
+                                                  const JointSet& set, Rgb colour);
+
+}  // namespace segue::render

@@ -12,3 +12,7 @@ segue_add_test(test_cli_graph SOURCES GraphCommandTest.cpp
 target_include_directories(test_cli_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
 target_compile_definitions(test_cli_graph PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_graph segue)
+segue_add_test(test_cli_similarity SOURCES SimilarityCommandTest.cpp
+               LIBS segue_analysis segue_capture LABELS io)
+target_compile_definitions(test_cli_similarity PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_similarity segue)

@@ -1,5 +1,9 @@
 // Best pair and local minima of a DistMotion field, from whole fields or streamed tiles.
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,12 +27,34 @@ float floatThreshold(double threshold) {
   return rounded;
 }
 
-// The smallest value of a row; NaN entries are skipped (v < m is false for NaN).
+// The smallest value of a row; NaN entries are skipped. MINPS(v, m) is v < m ? v : m, the
+// same NaN-skipping rule as the scalar tail; compilers do not vectorise this reduction on
+// their own without fast-math.
 float rowMinimum(const float* row, std::int64_t count) {
   float minimum = std::numeric_limits<float>::infinity();
-  for (std::int64_t j = 0; j < count; ++j)
+  std::int64_t j = 0;
+#if defined(__SSE2__)
+  __m128 m0 = _mm_set1_ps(minimum);
+  __m128 m1 = m0;
+  for (; j + 8 <= count; j += 8) {
+    m0 = _mm_min_ps(_mm_loadu_ps(row + j), m0);
+    m1 = _mm_min_ps(_mm_loadu_ps(row + j + 4), m1);
+  }
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, _mm_min_ps(m0, m1));
+  for (const float lane : lanes)
+    minimum = lane < minimum ? lane : minimum;
+#endif
+  for (; j < count; ++j)
     minimum = row[j] < minimum ? row[j] : minimum;
   return minimum;
+}
+
+// beats() inlined for the scans: (cost, row, col) ordered lexicographically.
+inline bool beatsCell(float cost, std::int64_t row, std::int64_t col,
+                      const TransitionCandidate& cell) {
+  if (cost != cell.cost) return cost < cell.cost;  // NaN: false either way
+  return row != cell.row ? row < cell.row : col < cell.col;
 }
 
 // The rectangle of a tile, as half-open index ranges.
@@ -56,11 +82,15 @@ bool minimalWithinTile(const SimilarityTile& tile, const TransitionCandidate& ce
   const std::int64_t colFirst = std::max(cell.col - radius, tile.colBegin);
   const std::int64_t colLast = std::min(cell.col + radius, tile.colBegin + tile.colCount - 1);
   for (std::int64_t i = rowFirst; i <= rowLast; ++i) {
+    const float* row = tile.values + static_cast<std::size_t>(i - tile.rowBegin) *
+                                         static_cast<std::size_t>(tile.colCount);
     for (std::int64_t j = colFirst; j <= colLast; ++j) {
-      if (i == cell.row && j == cell.col) continue;
-      const float value = tile.at(i, j);
-      if (std::isnan(value)) continue;
-      if (beats(TransitionCandidate{i, j, value}, cell)) return false;
+      const float value = row[j - tile.colBegin];
+      // Most rejections are a strictly smaller neighbour; ties need the index order.
+      if (value < cell.cost) return false;
+      if (value == cell.cost && (i != cell.row || j != cell.col) && beatsCell(value, i, j, cell)) {
+        return false;
+      }
     }
   }
   return true;
@@ -86,9 +116,7 @@ const char* toString(TransitionMode mode) {
 }
 
 bool beats(const TransitionCandidate& a, const TransitionCandidate& b) {
-  if (a.cost != b.cost) return a.cost < b.cost;
-  if (a.row != b.row) return a.row < b.row;
-  return a.col < b.col;
+  return beatsCell(a.cost, a.row, a.col, b);
 }
 
 Status TransitionOptions::validate() const {
@@ -170,21 +198,22 @@ void TransitionCandidateSearch::consume(const SimilarityTile& tile) {
   std::vector<TransitionCandidate> confirmed;
   std::vector<TransitionCandidate> border;
   std::vector<TransitionCandidate> band;
+  const auto visitCell = [&](std::int64_t i, std::int64_t c, float value) {
+    const std::int64_t j = bounds.colBegin + c;
+    const TransitionCandidate cell{i, j, value};
+    // Only below-threshold cells can beat a candidate (a candidate is below the threshold
+    // itself), so they are all another tile may need from this one.
+    const bool nearEdge = neighbourhoodLeavesTile(i, j, radius, bounds, s.rows, s.cols);
+    if (nearEdge) band.push_back(cell);
+    if (!minimalWithinTile(tile, cell, radius)) return;
+    (nearEdge ? border : confirmed).push_back(cell);
+  };
   for (std::int64_t i = bounds.rowBegin; i < bounds.rowEnd; ++i) {
     const float* row = rowOf(i);
     // Below-threshold cells are rare: most rows are passed over by one vectorised minimum.
     if (!(rowMinimum(row, tile.colCount) < threshold)) continue;
     for (std::int64_t c = 0; c < tile.colCount; ++c) {
-      const float value = row[c];
-      if (!(value < threshold)) continue;
-      const std::int64_t j = bounds.colBegin + c;
-      const TransitionCandidate cell{i, j, value};
-      // Only below-threshold cells can beat a candidate (a candidate is below the threshold
-      // itself), so they are all another tile may need from this one.
-      const bool nearEdge = neighbourhoodLeavesTile(i, j, radius, bounds, s.rows, s.cols);
-      if (nearEdge) band.push_back(cell);
-      if (!minimalWithinTile(tile, cell, radius)) continue;
-      (nearEdge ? border : confirmed).push_back(cell);
+      if (row[c] < threshold) visitCell(i, c, row[c]);
     }
   }
   if (confirmed.empty() && border.empty() && band.empty()) return;

@@ -174,9 +174,11 @@ Status writeStitched(const SkeletonTrack& track, double fps, const std::filesyst
   // The track CSV is the one a native capture holds: write the capture beside the target,
   // then move its CSV into place (a rename: atomic) and drop the rest.
   std::random_device device;
+  std::string folderName = ".";  // piece by piece: GCC 12 misreports "." + string (-Wrestrict)
+  folderName += path.filename().string();
+  folderName += ".capture-" + std::to_string(device());
   const std::filesystem::path folder =
-      (path.has_parent_path() ? path.parent_path() : std::filesystem::path(".")) /
-      ("." + path.filename().string() + ".capture-" + std::to_string(device()));
+      (path.has_parent_path() ? path.parent_path() : std::filesystem::path(".")) / folderName;
   Status written = writeNativeCapture(capture, folder);
   std::error_code error;
   if (written) {

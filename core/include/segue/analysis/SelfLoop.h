@@ -46,7 +46,7 @@ struct SelfLoopOptions {
   double minMovingFraction = 0.25;   // of the loop's frames that must be moving (a loop inside
                                      // a long still stretch matches itself perfectly)
 
-  int tileSize = 1024;  // of the streamed similarity computation
+  int tileSize = 512;  // of the streamed similarity computation (SimilarityOptions::tileSize)
   Status validate() const;
 };
 

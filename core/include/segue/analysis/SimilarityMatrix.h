@@ -17,8 +17,10 @@ namespace segue {
 
 struct SimilarityOptions {
   int window = 5;  // N of eq. 3
-  // Tile edge for the streamed computation; the full matrix is tiled the same way.
-  int tileSize = 1024;
+  // Tile edge for the streamed computation; the full matrix is tiled the same way. 512 keeps a
+  // tile (1 MiB) in a core's L2 while the visitor reads it: about 20 % faster than 1024 on the
+  // benchmark machine (docs/benchmarks.md).
+  int tileSize = 512;
   // computeSimilarityMatrix refuses a matrix larger than this (use the tiled visitor instead).
   std::size_t maxMatrixBytes = std::size_t{8} << 30U;
   // When >= 0, visitSimilarityTiles visits only tiles holding a pair with |p - q| <= maxLag

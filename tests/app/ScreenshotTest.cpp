@@ -75,8 +75,10 @@ TEST_P(ScreenshotTest, PanelMatchesItsBaseline) {
 
 INSTANTIATE_TEST_SUITE_P(Panels, ScreenshotTest,
                          ::testing::Values("capture", "capture2", "similarity", "parameters",
-                                           "timeline", "session", "window"),
-                         [](const auto& info) { return std::string(info.param); });
+                                           "plots", "timeline", "session", "window"),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           return std::string(param.param);
+                         });
 
 }  // namespace
 }  // namespace segue::app

@@ -451,11 +451,15 @@ void Animator::sampleBase(double time, LocalPose& out, AnimatorScratch& scratch)
   const int count = gatherLayers(time, scratch);
   if (count == 0) {
     const int hold = holdInstance(time);
-    if (hold < 0) {
+    if (hold >= 0) {
+      sampleInstance(hold, instances_[static_cast<std::size_t>(hold)].silentFrom, out);
+    } else if (!instances_.empty()) {
+      // Before anything plays the pose is the first clip's first frame, so that a switch at
+      // the very start measures no velocity from a pose nobody saw.
+      sampleInstance(0, instances_[0].startTime, out);
+    } else {
       out = LocalPose::identity(n);
-      return;
     }
-    sampleInstance(hold, instances_[static_cast<std::size_t>(hold)].silentFrom, out);
     return;
   }
   if (count == 1) {

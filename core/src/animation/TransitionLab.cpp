@@ -19,6 +19,25 @@ constexpr LabMetric kMetrics[kLabMetricCount] = {
     LabMetric::Bounce,      LabMetric::JerkEnergy,      LabMetric::BoneLengthError,
     LabMetric::FootSliding, LabMetric::NaturalnessMean, LabMetric::NaturalnessMax};
 
+// Differences below these are noise (float rounding of positions, a tenth of a millimetre of
+// foot travel), not one method beating another.
+double metricTolerance(LabMetric metric) {
+  switch (metric) {
+    case LabMetric::Bounce:
+      return 1e-4;  // m/s
+    case LabMetric::JerkEnergy:
+      return 1e-3;  // m^2/s^5
+    case LabMetric::BoneLengthError:
+      return 1e-5;  // m
+    case LabMetric::FootSliding:
+      return 1e-4;  // m
+    case LabMetric::NaturalnessMean:
+    case LabMetric::NaturalnessMax:
+      return 1e-5;  // m
+  }
+  return 0.0;
+}
+
 int findVariant(const std::vector<LabVariant>& variants, TransitionMethod method) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
     if (variants[v].method == method && variants[v].space == PoseSpace::LocalRotations) {
@@ -73,13 +92,15 @@ std::vector<LabCrossover> labCrossovers(const TransitionLabResult& result) {
   for (LabMetric metric : kMetrics) {
     LabCrossover crossover;
     crossover.metric = metric;
+    crossover.tolerance = metricTolerance(metric);
     crossover.compared = count;
     std::vector<int> verdict(
         static_cast<std::size_t>(count));  // 1 cross-fade better, 0 tie, -1 worse
     for (int f = 0; f < count; ++f) {
       const double a = result.mean(crossFade, f, metric);
       const double b = result.mean(blend, f, metric);
-      const double tolerance = 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+      const double tolerance =
+          std::max(1e-9 * std::max(std::abs(a), std::abs(b)), metricTolerance(metric));
       verdict[static_cast<std::size_t>(f)] = a < b - tolerance ? 1 : (a > b + tolerance ? -1 : 0);
       crossover.crossFadeWins += verdict[static_cast<std::size_t>(f)] == 1 ? 1 : 0;
     }
@@ -89,6 +110,12 @@ std::vector<LabCrossover> labCrossovers(const TransitionLabResult& result) {
     for (int f = count - 1; f >= 0 && verdict[static_cast<std::size_t>(f)] >= 0; --f) {
       first = f;
       won = won || verdict[static_cast<std::size_t>(f)] == 1;
+    }
+    for (int f = count - 1; f >= 0; --f) {
+      if (verdict[static_cast<std::size_t>(f)] < 0) {
+        crossover.lastBlendWin = result.fractions[static_cast<std::size_t>(f)];
+        break;
+      }
     }
     if (won) {
       // The run starts at its first win, not at ties before it.
@@ -363,10 +390,13 @@ std::string formatLabJson(const TransitionLabResult& result,
   }
   json crossoverList = json::array();
   for (const LabCrossover& c : result.crossovers) {
-    crossoverList.push_back({{"metric", toString(c.metric)},
-                             {"crossFadeBeatsBlendFrom", c.s ? json(*c.s) : json(nullptr)},
-                             {"crossFadeWins", c.crossFadeWins},
-                             {"compared", c.compared}});
+    crossoverList.push_back(
+        {{"metric", toString(c.metric)},
+         {"crossFadeBeatsBlendFrom", c.s ? json(*c.s) : json(nullptr)},
+         {"lastBlendWin", c.lastBlendWin ? json(*c.lastBlendWin) : json(nullptr)},
+         {"tolerance", c.tolerance},
+         {"crossFadeWins", c.crossFadeWins},
+         {"compared", c.compared}});
   }
   json variants = json::array();
   for (const LabVariant& v : result.variants) {

@@ -332,6 +332,18 @@ TEST(Inertialization, ContinuousAtTheSwitchAndDecaysToTheTarget) {
   }
 }
 
+TEST(Inertialization, ASwitchAtTheVeryStartSeesNoPhantomVelocity) {
+  // Before the first clip starts there is nothing to have moved from: the switch measures the
+  // first clip standing still, not a jump from the origin.
+  auto library = greetingsLibrary();
+  Animator animator(library);
+  ASSERT_TRUE(animator.play(0.0, kGreeting).isOk());
+  const SeamJump jump =
+      jumpAcrossSwitch(animator, 0.0, [&] { return animator.inertialize(0.0, kHandshake, 0.1); });
+  EXPECT_LT(jump.position, 1e-5F);
+  EXPECT_LT(jump.velocity, 2.0F);  // the clips' own speeds, not metres per millisecond
+}
+
 TEST(Inertialization, InterruptingAnInertializationStaysContinuous) {
   auto library = greetingsLibrary();
   Animator animator(library);

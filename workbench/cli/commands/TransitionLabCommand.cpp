@@ -118,6 +118,8 @@ int runLab(const LabCommandOptions& o) {
     if (Status plotted =
             writePlots(*result, parameters, std::filesystem::path(o.out) / "plots", o.plotFormat);
         !plotted.isOk()) {
+      std::cerr << "segue " << kCommand << ": the tables are in " << o.out
+                << "; the plots were not drawn (--no-plots skips them)\n";
       return reportFailure(kCommand, plotted);
     }
   }
@@ -128,8 +130,10 @@ int runLab(const LabCommandOptions& o) {
       std::ostringstream from;
       if (c.s) {
         from << "from s = " << *c.s;
+      } else if (c.lastBlendWin) {
+        from << "nowhere late: blend still wins at s = " << *c.lastBlendWin;
       } else {
-        from << "never (from the end down)";
+        from << "nowhere: they tie within " << c.tolerance;
       }
       std::cout << "  " << toString(c.metric) << ": cross-fade beats blend " << from.str() << " ("
                 << c.crossFadeWins << " of " << c.compared << " trigger times)\n";

@@ -116,7 +116,9 @@ class Animator {
   // --- queries
   double lastCommandTime() const { return lastCommandTime_; }
   AnimatorScratch makeScratch() const;
-  // The pose at `time` (layers blended as local rotations, corrections applied). In
+  // The pose at `time` (layers blended as local rotations, corrections applied). When no
+  // layer holds weight it is where the last layer left it; before the first command, the first
+  // clip's first frame; with no command at all, the rest pose at the origin. In
   // PoseSpace::Positions this is the rotation-space blend; use samplePositions.
   void sample(double time, LocalPose& out, AnimatorScratch& scratch) const;
   // Joint positions at `time` in the animator's pose space.

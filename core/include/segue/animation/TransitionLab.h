@@ -67,10 +67,13 @@ struct LabRow {
 struct LabCrossover {
   LabMetric metric = LabMetric::Bounce;
   // The smallest sampled s from which on cross-fade is never worse than blend (and better at
-  // least once); none when blend wins at the last fractions.
+  // least once); none when blend wins at the last fractions or everything ties.
   std::optional<double> s;
   int crossFadeWins = 0;  // fractions where cross-fade is strictly better
   int compared = 0;
+  std::optional<double> lastBlendWin;  // the largest s where blend is strictly better
+  // Differences within this count as ties (metric units): float noise is not a win.
+  double tolerance = 0.0;
 };
 
 struct TransitionLabResult {

@@ -261,15 +261,18 @@ Result<ScriptResult> runTriggerScript(std::shared_ptr<const ClipLibrary> library
                        options.artifacts.postMargin;
     if (i + 1 < events.size()) windowEnd = std::min(windowEnd, events[i + 1].time);
     const double windowStart = std::max(0.0, decision.time - options.artifacts.preWindow);
-    const auto first = static_cast<std::size_t>(std::clamp<std::int64_t>(
-        static_cast<std::int64_t>(std::ceil(windowStart * rate - 1e-9)), 0, frames - 1));
-    const auto last = static_cast<std::size_t>(std::clamp<std::int64_t>(
-        static_cast<std::int64_t>(std::floor(windowEnd * rate + 1e-9)), 0, frames - 1));
+    // Frames inside the window; a window past the end of the output (--duration) is empty.
+    const auto first =
+        std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(windowStart * rate - 1e-9)));
+    const auto last = std::min<std::int64_t>(
+        frames - 1, static_cast<std::int64_t>(std::floor(windowEnd * rate + 1e-9)));
     if (last < first) continue;
-    const std::span<const double> times(result.times.data() + first, last - first + 1);
+    const std::span<const double> times(result.times.data() + first,
+                                        static_cast<std::size_t>(last - first + 1));
     const auto planted = plantedFlags(*library, feet, decision, times);
     result.transitions[i].metrics = measureArtifacts(
-        std::span<const Eigen::Vector3f>(result.positions.data() + first * n, times.size() * n),
+        std::span<const Eigen::Vector3f>(
+            result.positions.data() + static_cast<std::size_t>(first) * n, times.size() * n),
         rate, times.front(), rig, planted, feet, database);
   }
   return result;

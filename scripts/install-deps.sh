@@ -11,7 +11,8 @@ packages=(
   xvfb xauth mesa-utils
   python3 python3-numpy python3-scipy
   libexpat1-dev
-  clang libclang-rt-14-dev  # libFuzzer targets of the plugin parsers (SEGUE_FUZZ)
+  graphviz  # checks that exported DOT files parse
+  clang libclang-rt-14-dev libomp-dev  # libFuzzer targets of the plugin parsers (preset fuzz)
 )
 
 missing=()

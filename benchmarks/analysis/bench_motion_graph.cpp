@@ -70,6 +70,18 @@ void runSearch(benchmark::State& state, TransitionMode mode) {
     found = search.finish().size();
   }
   setPairRate(state, frames);
+  // How dense the work is: the share of the field below the threshold (counted outside timing).
+  std::atomic<std::int64_t> below{0};
+  (void)visitSimilarityTiles(t.a, t.b, {.window = 5, .tileSize = options.tileSize}, false,
+                             [&below, &options](const SimilarityTile& tile) {
+                               std::int64_t count = 0;
+                               for (std::int64_t k = 0; k < tile.rowCount * tile.colCount; ++k) {
+                                 count += tile.values[k] < options.threshold ? 1 : 0;
+                               }
+                               below += count;
+                             });
+  state.counters["below_threshold"] = static_cast<double>(below.load()) /
+                                      (static_cast<double>(frames) * static_cast<double>(frames));
   state.counters["retained_cells"] = static_cast<double>(retained);
   state.counters["edges"] = static_cast<double>(found);
 }

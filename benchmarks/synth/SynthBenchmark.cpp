@@ -9,6 +9,7 @@
 #include <random>
 
 #include "segue/capture/NativeFormat.h"
+#include "segue/synth/SynthRecipe.h"
 #include "segue/synth/SyntheticCapture.h"
 
 namespace segue {
@@ -110,6 +111,38 @@ void BM_WriteSyntheticCapture(benchmark::State& state) {
   fs::remove_all(folder);
 }
 BENCHMARK(BM_WriteSyntheticCapture)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// Both sample sessions from their committed recipes, as the build's sample_sessions target does
+// (`segue synth --recipe` is a thin wrapper over generateRecipe). Slow: one iteration.
+void BM_GenerateSampleSessions(benchmark::State& state) {
+  const fs::path folder = scratchFolder("samples");
+  std::int64_t frames = 0;
+  std::uintmax_t bytes = 0;
+  for (auto _ : state) {
+    for (const char* session : {"gymnastics", "greetings"}) {
+      auto recipe = readSynthRecipe(fs::path(SEGUE_SAMPLE_SESSIONS_DIR) / session / "recipe.json");
+      if (!recipe) {
+        state.SkipWithError("cannot read a sample recipe");
+        break;
+      }
+      RecipeOptions options;
+      options.force = true;
+      if (!generateRecipe(*recipe, folder / session, options).isOk()) {
+        state.SkipWithError("generation failed");
+      }
+      for (const SynthSpec& spec : recipe->captures)
+        frames += spec.frameCount();
+    }
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) bytes += entry.file_size();
+  }
+  state.SetItemsProcessed(frames);
+  state.counters["disk_MB"] = benchmark::Counter(static_cast<double>(bytes) / 1e6 /
+                                                 static_cast<double>(state.iterations()));
+  fs::remove_all(folder);
+}
+BENCHMARK(BM_GenerateSampleSessions)->UseRealTime()->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace segue

@@ -33,7 +33,7 @@ class BvhImporter final : public CaptureImporter {
   }
   Result<Capture> open(const std::filesystem::path& path,
                        const PluginOptions& options) const override {
-    BvhImportOptions settings;
+    BvhCaptureOptions settings;
     if (options.contains("scale")) {
       auto scale = options.number("scale", 0.0);
       if (!scale) return scale.status();
@@ -42,7 +42,7 @@ class BvhImporter final : public CaptureImporter {
     auto distance = options.number("camera_distance", settings.cameraDistance);
     if (!distance) return distance.status();
     settings.cameraDistance = *distance;
-    auto bvh = readBvhFile(path);
+    auto bvh = readBvh(path);
     if (!bvh) return bvh.status();
     auto capture = bvhToCapture(*bvh, settings, path.stem().string());
     if (!capture) return Status(capture.status()).within(Location{.file = path.string()});

@@ -1,7 +1,6 @@
 #pragma once
-// BVH motion capture files: any hierarchy, any channel order. Rotations are applied in the
-// order the CHANNELS line lists them (the BVH convention: "Zrotation Xrotation Yrotation"
-// means R = Rz Rx Ry), positions by forward kinematics from the OFFSETs.
+// BVH motion capture files as captures: any hierarchy, any channel order, positions by forward
+// kinematics from the OFFSETs (rotations applied in the order CHANNELS lists them).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -12,52 +11,25 @@
 #include <string_view>
 #include <vector>
 
+#include "segue/animation/Bvh.h"
 #include "segue/capture/Capture.h"
 
 namespace segue::plugins {
 
-enum class BvhChannel : std::uint8_t {
-  Xposition,
-  Yposition,
-  Zposition,
-  Xrotation,
-  Yrotation,
-  Zrotation
-};
+// Parsing is the animation area's (segue/animation/Bvh.h: parseBvh, readBvh); this adds what
+// importing a BVH as a capture needs: End Sites as points, the length unit, the landmarks.
 
-struct BvhJoint {
-  std::string name;
-  int parent = -1;
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // file units, parent frame
-  std::vector<BvhChannel> channels;
-  int firstChannel = 0;  // index of its first value in a frame's row
-  bool endSite = false;
-};
-
-struct BvhFile {
-  std::vector<BvhJoint> joints;  // depth-first, as written; End Sites included
-  int channelCount = 0;
-  std::int64_t frameCount = 0;
-  double frameTime = 0.0;      // seconds
-  std::vector<double> motion;  // frameCount x channelCount, degrees and file units
-  std::span<const double> frame(std::int64_t f) const {
-    return std::span(motion).subspan(static_cast<std::size_t>(f * channelCount),
-                                     static_cast<std::size_t>(channelCount));
-  }
-};
-
-// Sizes are checked against the text before anything is allocated.
-Result<BvhFile> parseBvh(std::string_view text, const std::string& fileName);
-Result<BvhFile> readBvhFile(const std::filesystem::path& file);
-
-// Every joint's position in frame `f`, file units and axes. `out` holds joints.size().
-void bvhPositions(const BvhFile& bvh, std::int64_t f, std::span<Eigen::Vector3d> out);
+// Joints plus End Sites: the points bvhPositions writes.
+std::size_t bvhPointCount(const BvhDocument& bvh);
+// Every joint's position in frame `f`, each followed by its End Site when it has one; file
+// units and axes. A document without frames gives the rest pose. `out` holds bvhPointCount.
+void bvhPositions(const BvhDocument& bvh, std::int64_t f, std::span<Eigen::Vector3d> out);
 
 // Known BVH length units: metres, centimetres, millimetres, inches, CMU's (about 5.64 cm).
 // "auto" picks the one that makes the first frame's figure closest to 1.7 m tall.
-double guessMetresPerUnit(const BvhFile& bvh);
+double guessMetresPerUnit(const BvhDocument& bvh);
 
-struct BvhImportOptions {
+struct BvhCaptureOptions {
   std::optional<double> metresPerUnit;  // default: guessMetresPerUnit
   // BVH is Y-up facing +z; the optical frame is y-down looking along +z. (x, y, z) becomes
   // (x, -y, -z) (a half turn about x, so the figure faces the camera with its left at +x), then
@@ -68,7 +40,8 @@ struct BvhImportOptions {
 // One track named "bvh" (role Sensor) over a joint set built from the hierarchy (End Sites are
 // joints named <parent>End); joints whose names match common conventions (CMU, Daz, Mixamo)
 // get their anatomical landmark so they map onto the Kinect sets.
-Result<Capture> bvhToCapture(const BvhFile& bvh, const BvhImportOptions& options, std::string name);
+Result<Capture> bvhToCapture(const BvhDocument& bvh, const BvhCaptureOptions& options,
+                             std::string name);
 
 // The landmark each joint of a hierarchy stands for (Other where none), from its name and the
 // names around it: CMU's LeftShoulder is a clavicle when a LeftArm exists, Daz's lShoulder is

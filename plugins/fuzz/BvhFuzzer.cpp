@@ -4,6 +4,7 @@
 #include "BvhReader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace segue;
   using namespace segue::plugins;
   auto bvh = parseBvh(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.bvh");
   if (bvh && bvh->frameCount <= 64 && bvh->joints.size() <= 256) {

@@ -35,7 +35,10 @@ function(segue_add_fuzzer name)
 endfunction()
 
 set(plugins ${PROJECT_SOURCE_DIR}/plugins)
-segue_add_fuzzer(Bvh CORPUS bvh SOURCES ${plugins}/bvh/BvhReader.cpp)
+segue_add_fuzzer(Bvh CORPUS bvh
+                 SOURCES ${plugins}/bvh/BvhReader.cpp
+                         ${PROJECT_SOURCE_DIR}/core/src/animation/BvhReader.cpp
+                 LIBS segue_animation)
 segue_add_fuzzer(UtKinect CORPUS utkinect SOURCES ${plugins}/kinect_skeletons/UtKinectReader.cpp)
 segue_add_fuzzer(NtuSkeleton CORPUS ntu_skeleton
                  SOURCES ${plugins}/kinect_skeletons/NtuSkeletonReader.cpp)

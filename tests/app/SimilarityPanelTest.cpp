@@ -5,6 +5,7 @@
 
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSlider>
 #include <QTest>
 
@@ -76,7 +77,8 @@ TEST_F(SimilarityPanelTest, HeatmapHoldsDistMotionOfTheTwoClips) {
   EXPECT_EQ(result.frameRows, a.frameCount());
   EXPECT_EQ(result.frameCols, b.frameCount());
   HeatmapWidget& heatmap = panel.heatmap();
-  for (const auto& [i, j] : {std::pair<std::int64_t, std::int64_t>{10, 20}, {30, 5}, {45, 40}}) {
+  // Clip B has 45 frames: DistMotion is defined for columns 4 .. 39.
+  for (const auto& [i, j] : {std::pair<std::int64_t, std::int64_t>{10, 20}, {30, 5}, {45, 36}}) {
     const float expected = distMotion(a, i, b, j, 5);
     EXPECT_NEAR(heatmap.valueAt(i, j), expected, 1e-4F * std::max(1.0F, expected))
         << i << ", " << j;
@@ -91,8 +93,10 @@ TEST_F(SimilarityPanelTest, HoverReadsOutAndClickShowsBothFrames) {
   HeatmapWidget& heatmap = panel.heatmap();
   const QPoint at = heatmap.positionOf(40, 25).toPoint();
   ASSERT_EQ(heatmap.cellAt(at), (std::pair<std::int64_t, std::int64_t>{40, 25}));
-  QTest::mouseMove(&heatmap, at);
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(&heatmap, &move);
   QApplication::processEvents();
+  ASSERT_EQ(heatmap.cellAt(at), (std::pair<std::int64_t, std::int64_t>{40, 25}));
   const QString readout = panel.findChild<QLabel*>(QStringLiteral("readout"))->text();
   EXPECT_TRUE(readout.startsWith(QStringLiteral("i = 40, j = 25, DistMotion = ")))
       << readout.toStdString();

@@ -16,3 +16,7 @@ segue_add_test(test_cli_similarity SOURCES SimilarityCommandTest.cpp
                LIBS segue_analysis segue_capture LABELS io)
 target_compile_definitions(test_cli_similarity PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_similarity segue)
+segue_add_test(test_cli_analyze SOURCES AnalyzeCommandTest.cpp
+               LIBS segue_synth segue_session nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_analyze PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_analyze segue)

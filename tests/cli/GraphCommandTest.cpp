@@ -1,13 +1,13 @@
 // `segue graph` run as a user would: captures in, graph files and a stitched walk out.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "CliRun.h"
 #include "MotionTestClips.h"
 #include "TestPaths.h"
 #include "segue/analysis/MotionGraphExport.h"
@@ -16,22 +16,8 @@
 namespace segue {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  std::stringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
-
-std::string quoted(const std::filesystem::path& path) {
-  return "'" + path.string() + "'";
-}
+using test::readText;
+using test::shellQuoted;
 
 class GraphCommand : public ::testing::Test {
  protected:
@@ -58,21 +44,12 @@ class GraphCommand : public ::testing::Test {
     }
   }
 
-  RunResult run(const std::string& arguments) const {
-    const auto out = scratch_ / "stdout.txt";
-    const auto err = scratch_ / "stderr.txt";
-    const std::string command =
-        quoted(SEGUE_CLI_BINARY) + " graph " + arguments + " >" + quoted(out) + " 2>" + quoted(err);
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readText(out);
-    result.err = readText(err);
-    return result;
+  test::CliRunResult run(const std::string& arguments) const {
+    return test::runSegue("graph " + arguments, scratch_.path());
   }
 
   std::string captures() const {
-    return quoted(scratch_ / "first") + " " + quoted(scratch_ / "second");
+    return shellQuoted(scratch_ / "first") + " " + shellQuoted(scratch_ / "second");
   }
 
   test::ScratchDir scratch_{"cli-graph"};
@@ -80,11 +57,11 @@ class GraphCommand : public ::testing::Test {
 
 TEST_F(GraphCommand, WritesTheGraphInEveryFormatAndAStitchedWalk) {
   const auto graphFile = scratch_ / "graph.json";
-  const RunResult result =
-      run(captures() + " --all-minima --radius 10 --threshold 0.15 --no-loops -q --out " +
-          quoted(graphFile) + " --graphml " + quoted(scratch_ / "graph.graphml") + " --dot " +
-          quoted(scratch_ / "graph.dot") + " --walk 4 --seed 2 --smooth-frames 3 --stitched " +
-          quoted(scratch_ / "walk") + " --walk-report " + quoted(scratch_ / "walk.json"));
+  const test::CliRunResult result = run(
+      captures() + " --all-minima --radius 10 --threshold 0.15 --no-loops -q --out " +
+      shellQuoted(graphFile) + " --graphml " + shellQuoted(scratch_ / "graph.graphml") + " --dot " +
+      shellQuoted(scratch_ / "graph.dot") + " --walk 4 --seed 2 --smooth-frames 3 --stitched " +
+      shellQuoted(scratch_ / "walk") + " --walk-report " + shellQuoted(scratch_ / "walk.json"));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("2 clips; 0 self-loops"), std::string::npos) << result.out;
 
@@ -113,9 +90,10 @@ TEST_F(GraphCommand, WritesTheGraphInEveryFormatAndAStitchedWalk) {
 }
 
 TEST_F(GraphCommand, StitchedCsvIsTheNativeTrackCsv) {
-  const RunResult result =
+  const test::CliRunResult result =
       run(captures() + " --all-minima --radius 10 --threshold 0.15 -q --out " +
-          quoted(scratch_ / "g.json") + " --walk 3 --stitched " + quoted(scratch_ / "walk.csv"));
+          shellQuoted(scratch_ / "g.json") + " --walk 3 --stitched " +
+          shellQuoted(scratch_ / "walk.csv"));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   const std::string csv = readText(scratch_ / "walk.csv");
   EXPECT_EQ(csv.rfind("frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,HipCenter_state", 0),
@@ -129,27 +107,27 @@ TEST_F(GraphCommand, StitchedCsvIsTheNativeTrackCsv) {
 }
 
 TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
-  const auto out = quoted(scratch_ / "g.json");
-  RunResult negative = run(captures() + " --threshold -1 -q --out " + out);
+  const auto out = shellQuoted(scratch_ / "g.json");
+  test::CliRunResult negative = run(captures() + " --threshold -1 -q --out " + out);
   EXPECT_EQ(negative.exitCode, 2);
   EXPECT_NE(negative.err.find("threshold"), std::string::npos) << negative.err;
 
-  RunResult walkless = run(captures() + " -q --out " + out + " --stitched x.csv");
+  test::CliRunResult walkless = run(captures() + " -q --out " + out + " --stitched x.csv");
   EXPECT_EQ(walkless.exitCode, 2);
   EXPECT_NE(walkless.err.find("need --walk"), std::string::npos) << walkless.err;
 
-  RunResult missing = run(quoted(scratch_ / "nothing") + " -q --out " + out);
+  test::CliRunResult missing = run(shellQuoted(scratch_ / "nothing") + " -q --out " + out);
   EXPECT_EQ(missing.exitCode, 1);
   EXPECT_NE(missing.err.find("nothing"), std::string::npos) << missing.err;
 
-  RunResult badWalk = run(captures() + " --threshold 0.15 --all-minima -q --out " + out +
-                          " --walk first:0-10,second:50-60");
+  test::CliRunResult badWalk = run(captures() + " --threshold 0.15 --all-minima -q --out " + out +
+                                   " --walk first:0-10,second:50-60");
   EXPECT_EQ(badWalk.exitCode, 2);
   EXPECT_NE(badWalk.err.find("--walk"), std::string::npos) << badWalk.err;
 
   // Nothing below a tiny threshold and no loops: the graph files are written (empty) and the
   // command says why it cannot go on.
-  RunResult empty = run(captures() + " --threshold 0.0001 --no-loops -q --out " + out);
+  test::CliRunResult empty = run(captures() + " --threshold 0.0001 --no-loops -q --out " + out);
   EXPECT_EQ(empty.exitCode, 1);
   EXPECT_NE(empty.err.find("no cycle"), std::string::npos) << empty.err;
   auto graph = readMotionGraphJson(scratch_ / "g.json");

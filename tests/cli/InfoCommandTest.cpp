@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "CliRun.h"
 #include "RandomCapture.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
@@ -13,22 +13,8 @@
 namespace segue {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  std::stringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
-
-std::string quoted(const std::string& text) {
-  return "'" + text + "'";
-}
+using test::readText;
+using test::shellQuoted;
 
 class InfoCommand : public ::testing::Test {
  protected:
@@ -57,17 +43,8 @@ class InfoCommand : public ::testing::Test {
     ASSERT_TRUE(writeNativeCapture(capture, capturePath_).isOk());
   }
 
-  RunResult run(const std::string& arguments) const {
-    const auto out = scratch_ / "stdout.txt";
-    const auto err = scratch_ / "stderr.txt";
-    const std::string command = quoted(SEGUE_CLI_BINARY) + " " + arguments + " >" +
-                                quoted(out.string()) + " 2>" + quoted(err.string());
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readText(out);
-    result.err = readText(err);
-    return result;
+  test::CliRunResult run(const std::string& arguments) const {
+    return test::runSegue(arguments, scratch_.path());
   }
 
   void writeSessionFile() const {
@@ -84,7 +61,7 @@ class InfoCommand : public ::testing::Test {
 };
 
 TEST_F(InfoCommand, PrintsTheCountsOfACapture) {
-  const RunResult result = run("info " + quoted(capturePath_.string()));
+  const test::CliRunResult result = run("info " + shellQuoted(capturePath_.string()));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   for (const char* expected :
        {"capture stretching_arms\n", "  frames      3\n", "  fps         30\n",
@@ -100,7 +77,7 @@ TEST_F(InfoCommand, PrintsTheCountsOfACapture) {
 }
 
 TEST_F(InfoCommand, JsonReportHasTheSameNumbers) {
-  const RunResult result = run("info --json " + quoted(capturePath_.string()));
+  const test::CliRunResult result = run("info --json " + shellQuoted(capturePath_.string()));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   const auto report = nlohmann::json::parse(result.out);
   EXPECT_EQ(report["kind"], "capture");
@@ -123,7 +100,7 @@ TEST_F(InfoCommand, PrintsASessionWithItsParametersAndCaptures) {
   writeSessionFile();
   for (const std::string& target :
        {(scratch_ / "session.segue.json").string(), scratch_.path().string()}) {
-    const RunResult result = run("info " + quoted(target));
+    const test::CliRunResult result = run("info " + shellQuoted(target));
     ASSERT_EQ(result.exitCode, 0) << result.err;
     for (const char* expected :
          {"session gymnastics\n", "  captures    1\n", "  parameters  3\n",
@@ -133,7 +110,8 @@ TEST_F(InfoCommand, PrintsASessionWithItsParametersAndCaptures) {
       EXPECT_NE(result.out.find(expected), std::string::npos) << expected << "in:\n" << result.out;
     }
   }
-  const RunResult json = run("info --json " + quoted((scratch_ / "session.segue.json").string()));
+  const test::CliRunResult json =
+      run("info --json " + shellQuoted((scratch_ / "session.segue.json").string()));
   ASSERT_EQ(json.exitCode, 0) << json.err;
   const auto report = nlohmann::json::parse(json.out);
   EXPECT_EQ(report["kind"], "session");
@@ -142,7 +120,7 @@ TEST_F(InfoCommand, PrintsASessionWithItsParametersAndCaptures) {
 }
 
 TEST_F(InfoCommand, MissingPathIsADataError) {
-  const RunResult result = run("info " + quoted((scratch_ / "nowhere").string()));
+  const test::CliRunResult result = run("info " + shellQuoted((scratch_ / "nowhere").string()));
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("segue info: "), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("nowhere"), std::string::npos) << result.err;
@@ -151,19 +129,19 @@ TEST_F(InfoCommand, MissingPathIsADataError) {
 
 TEST_F(InfoCommand, DamagedCaptureNamesTheFileAndLine) {
   std::ofstream(capturePath_ / "truth.csv", std::ios::app) << "3,9,oops\n";
-  const RunResult result = run("info " + quoted(capturePath_.string()));
+  const test::CliRunResult result = run("info " + shellQuoted(capturePath_.string()));
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("truth.csv, line 5"), std::string::npos) << result.err;
 }
 
 TEST_F(InfoCommand, BadCommandLinesAreUsageErrors) {
-  EXPECT_EQ(run("info --bogus " + quoted(capturePath_.string())).exitCode, 2);
+  EXPECT_EQ(run("info --bogus " + shellQuoted(capturePath_.string())).exitCode, 2);
   EXPECT_EQ(run("info").exitCode, 2);
   EXPECT_EQ(run("info a b").exitCode, 2);
 }
 
 TEST_F(InfoCommand, HelpDescribesTheCommand) {
-  const RunResult result = run("info --help");
+  const test::CliRunResult result = run("info --help");
   EXPECT_EQ(result.exitCode, 0);
   EXPECT_NE(result.out.find("--json"), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("session"), std::string::npos);

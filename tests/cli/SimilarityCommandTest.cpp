@@ -1,13 +1,13 @@
 // `segue similarity` run as a user would: captures in, a float32 .npy out, bad input refused.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "CliRun.h"
 #include "RandomWalkTrack.h"
 #include "TestPaths.h"
 #include "segue/analysis/SimilarityMatrix.h"
@@ -16,18 +16,8 @@
 namespace segue {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  std::stringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
+using test::readText;
+using test::shellQuoted;
 
 // A .npy written by Segue: the shape from the header and the float32 values after it.
 struct Npy {
@@ -67,16 +57,8 @@ class SimilarityCommand : public ::testing::Test {
     }
   }
 
-  RunResult run(const std::string& arguments) {
-    const std::string command = std::string("'") + SEGUE_CLI_BINARY + "' similarity " + arguments +
-                                " >'" + (scratch_ / "out.txt").string() + "' 2>'" +
-                                (scratch_ / "err.txt").string() + "'";
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readText(scratch_ / "out.txt");
-    result.err = readText(scratch_ / "err.txt");
-    return result;
+  test::CliRunResult run(const std::string& arguments) const {
+    return test::runSegue("similarity " + arguments, scratch_.path());
   }
 
   std::string path(const std::string& name) const { return "'" + (scratch_ / name).string() + "'"; }
@@ -95,7 +77,7 @@ class SimilarityCommand : public ::testing::Test {
 };
 
 TEST_F(SimilarityCommand, WritesTheSelfSimilarityAsFloat32Npy) {
-  const RunResult result = run(path("walk") + " --out " + path("m.npy") + " -q");
+  const test::CliRunResult result = run(path("walk") + " --out " + path("m.npy") + " -q");
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("DistMotion 60 x 60 frames (self-similarity)"), std::string::npos)
       << result.out;
@@ -117,7 +99,7 @@ TEST_F(SimilarityCommand, WritesTheSelfSimilarityAsFloat32Npy) {
 }
 
 TEST_F(SimilarityCommand, TwoCapturesWindowAndOverview) {
-  RunResult result =
+  test::CliRunResult result =
       run(path("walk") + " " + path("other") + " --window 3 --out " + path("x.npy") + " -q");
   ASSERT_EQ(result.exitCode, 0) << result.err;
   const Npy cross = readNpy(scratch_ / "x.npy");
@@ -138,7 +120,7 @@ TEST_F(SimilarityCommand, TwoCapturesWindowAndOverview) {
 }
 
 TEST_F(SimilarityCommand, BadInputIsAMessageAndAnExitCode) {
-  RunResult result = run(path("nowhere") + " --out " + path("m.npy"));
+  test::CliRunResult result = run(path("nowhere") + " --out " + path("m.npy"));
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("nowhere"), std::string::npos) << result.err;
   result = run(path("walk") + " --features Head,Tail --out " + path("m.npy"));
@@ -158,7 +140,8 @@ TEST_F(SimilarityCommand, BadInputIsAMessageAndAnExitCode) {
 
 TEST_F(SimilarityCommand, LoopsOnARealRepetitiveCapture) {
   SEGUE_REQUIRE_SHARED_DATA("msrc12/P2_2_1_p05.csv", csv);
-  const RunResult result = run("'" + csv.string() + "' --loops --out " + path("lift.npy") + " -q");
+  const test::CliRunResult result =
+      run("'" + csv.string() + "' --loops --out " + path("lift.npy") + " -q");
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("self-loop (repetition rule): frame 295 -> 248, 47 frames"),
             std::string::npos)

@@ -2,7 +2,6 @@
 // from procedural motions, checking files, determinism and the exit codes of bad input.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -10,28 +9,15 @@
 #include <sstream>
 
 #include "../core/animation/AnimationFixtures.h"
+#include "CliRun.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
 
 namespace segue {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  std::stringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
-
-std::string quoted(const std::string& text) {
-  return "'" + text + "'";
-}
+using test::readText;
+using test::shellQuoted;
 
 class TransitionCommand : public ::testing::Test {
  protected:
@@ -56,31 +42,22 @@ class TransitionCommand : public ::testing::Test {
       capture.markers().push_back({90, "repetition"});
       const auto folder = scratch_ / names[c];
       ASSERT_TRUE(writeNativeCapture(capture, folder).isOk());
-      captures_ += " " + quoted(folder.string());
+      captures_ += " " + shellQuoted(folder.string());
     }
     std::ofstream(scratch_ / "events.json") << R"([{"time": 1.0, "clip": "hurray"},
                                                    {"time": 2.5, "clip": "greeting"}])";
   }
 
-  RunResult run(const std::string& arguments) const {
-    const auto out = scratch_ / "stdout.txt";
-    const auto err = scratch_ / "stderr.txt";
-    const std::string command = quoted(SEGUE_CLI_BINARY) + " " + arguments + " >" +
-                                quoted(out.string()) + " 2>" + quoted(err.string());
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readText(out);
-    result.err = readText(err);
-    return result;
+  test::CliRunResult run(const std::string& arguments) const {
+    return test::runSegue(arguments, scratch_.path());
   }
 
   std::string transition(const std::string& script, const std::string& stem,
                          const std::string& extra = "") const {
-    return "transition" + captures_ + " --script " + quoted((scratch_ / script).string()) +
-           " --start ready --out " + quoted((scratch_ / (stem + ".bvh")).string()) + " --csv " +
-           quoted((scratch_ / (stem + ".csv")).string()) + " --metrics " +
-           quoted((scratch_ / (stem + ".json")).string()) + " " + extra;
+    return "transition" + captures_ + " --script " + shellQuoted((scratch_ / script).string()) +
+           " --start ready --out " + shellQuoted((scratch_ / (stem + ".bvh")).string()) +
+           " --csv " + shellQuoted((scratch_ / (stem + ".csv")).string()) + " --metrics " +
+           shellQuoted((scratch_ / (stem + ".json")).string()) + " " + extra;
   }
 
   test::ScratchDir scratch_{"cli-transition"};
@@ -88,7 +65,7 @@ class TransitionCommand : public ::testing::Test {
 };
 
 TEST_F(TransitionCommand, WritesTheAnimationAndItsMetrics) {
-  const RunResult result = run(transition("events.json", "a"));
+  const test::CliRunResult result = run(transition("events.json", "a"));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("ready -> hurray"), std::string::npos) << result.out;
   const auto metrics = nlohmann::json::parse(readText(scratch_ / "a.json"));
@@ -121,7 +98,7 @@ TEST_F(TransitionCommand, ReplaysBitIdentically) {
 TEST_F(TransitionCommand, BadInputFailsClearlyAndWritesNothing) {
   auto expectFailure = [&](const std::string& script, const std::string& extra, int code,
                            const char* fragment) {
-    const RunResult result = run(transition(script, "bad", extra));
+    const test::CliRunResult result = run(transition(script, "bad", extra));
     EXPECT_EQ(result.exitCode, code) << result.err;
     EXPECT_NE(result.err.find(fragment), std::string::npos) << result.err;
     for (const char* extension : {".bvh", ".csv", ".json"}) {
@@ -149,23 +126,23 @@ TEST_F(TransitionCommand, BadInputFailsClearlyAndWritesNothing) {
       std::vector<TrackingState>(20, TrackingState::Tracked), std::vector<float>(20, 1.0F));
   still.addTrack(std::move(track));
   ASSERT_TRUE(writeNativeCapture(still, scratch_ / "still").isOk());
-  const RunResult zero =
-      run(transition("events.json", "bad", quoted((scratch_ / "still").string())));
+  const test::CliRunResult zero =
+      run(transition("events.json", "bad", shellQuoted((scratch_ / "still").string())));
   EXPECT_EQ(zero.exitCode, 1);
   EXPECT_NE(zero.err.find("'still'"), std::string::npos) << zero.err;
   // An output folder that does not exist: nothing is written anywhere.
-  const RunResult folder =
-      run("transition" + captures_ + " --script " + quoted((scratch_ / "events.json").string()) +
-          " --start ready --out " + quoted((scratch_ / "nowhere" / "a.bvh").string()) + " --csv " +
-          quoted((scratch_ / "bad.csv").string()));
+  const test::CliRunResult folder = run(
+      "transition" + captures_ + " --script " + shellQuoted((scratch_ / "events.json").string()) +
+      " --start ready --out " + shellQuoted((scratch_ / "nowhere" / "a.bvh").string()) + " --csv " +
+      shellQuoted((scratch_ / "bad.csv").string()));
   EXPECT_EQ(folder.exitCode, 1);
   EXPECT_FALSE(std::filesystem::exists(scratch_ / "bad.csv"));
 }
 
 TEST_F(TransitionCommand, LabWritesItsTables) {
   const auto out = scratch_ / "lab";
-  const RunResult result =
-      run("transition-lab" + captures_ + " --out " + quoted(out.string()) +
+  const test::CliRunResult result =
+      run("transition-lab" + captures_ + " --out " + shellQuoted(out.string()) +
           " --fractions 0.3,0.9 --methods crossfade,blend,immediate --no-plots -q");
   ASSERT_EQ(result.exitCode, 0) << result.err;
   const std::string table = readText(out / "transition-lab.csv");
@@ -175,8 +152,8 @@ TEST_F(TransitionCommand, LabWritesItsTables) {
   EXPECT_EQ(summary["crossovers"].size(), 6U);
   EXPECT_EQ(summary["meansOverPairs"]["crossfade"]["bounce"].size(), 2U);
   EXPECT_TRUE(std::filesystem::exists(out / "transition-lab-summary.csv"));
-  const RunResult unknown =
-      run("transition-lab" + captures_ + " --out " + quoted(out.string()) + " --methods warp");
+  const test::CliRunResult unknown =
+      run("transition-lab" + captures_ + " --out " + shellQuoted(out.string()) + " --methods warp");
   EXPECT_EQ(unknown.exitCode, 1);
   EXPECT_NE(unknown.err.find("unknown method 'warp'"), std::string::npos);
 }

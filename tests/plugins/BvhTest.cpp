@@ -16,7 +16,7 @@ float boneLength(const SkeletonTrack& track, std::int64_t frame, const char* chi
 
 TEST(Bvh, CmuJumpHasPlausibleBonesInMetres) {
   SEGUE_REQUIRE_SHARED_DATA("cmu_bvh/01_01.bvh", file);
-  auto bvh = readBvhFile(file);
+  auto bvh = readBvh(file);
   ASSERT_TRUE(bvh) << bvh.status().describe();
   EXPECT_EQ(bvh->frameCount, 2752);
   EXPECT_NEAR(bvh->frameTime, 1.0 / 120.0, 1e-6);
@@ -59,7 +59,7 @@ TEST(Bvh, CmuJumpHasPlausibleBonesInMetres) {
 
 TEST(Bvh, DazWalkInCentimetresWithZxyRotations) {
   SEGUE_REQUIRE_SHARED_DATA("cmu_bvh/05_01_dazfriendly.bvh", file);
-  auto bvh = readBvhFile(file);
+  auto bvh = readBvh(file);
   ASSERT_TRUE(bvh) << bvh.status().describe();
   EXPECT_EQ(bvh->frameCount, 599);
   EXPECT_DOUBLE_EQ(guessMetresPerUnit(*bvh), 0.01);
@@ -126,7 +126,7 @@ TEST(Bvh, BadFilesNameTheLineAndWhatWasExpected) {
       "MOTION\nFrames: 4000000000000\nFrame Time: 0.1\n0 0 0\n",
       "h.bvh");
   ASSERT_FALSE(huge);
-  EXPECT_NE(huge.status().message().find("cannot hold"), std::string::npos);
+  EXPECT_NE(huge.status().message().find("the file holds"), std::string::npos);
   auto nan = parseBvh(
       "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\n"
       "MOTION\nFrames: 1\nFrame Time: 0.1\n0 nan 0\n",

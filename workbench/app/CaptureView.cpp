@@ -57,8 +57,12 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   caption_->setMinimumWidth(60);
   note_ = new QLabel(this);
   note_->setObjectName(QStringLiteral("frameNote"));
-  captionRow->addWidget(caption_, 1);
-  captionRow->addWidget(note_);
+  // The frame's status follows the caption; both give way when space is short.
+  note_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  note_->setMinimumWidth(20);
+  note_->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  captionRow->addWidget(caption_, 3);
+  captionRow->addWidget(note_, 2);
   header->addStretch(1);
 
   cloudButton_ = new QToolButton(this);
@@ -102,6 +106,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   layout->addLayout(header);
 
   vtkWidget_ = new QVTKOpenGLNativeWidget(this);
+  vtkWidget_->setMinimumSize(160, 120);
   vtkWidget_->setRenderWindow(window_);
   window_->AddRenderer(renderer_);
   renderer_->SetBackground(0.08, 0.08, 0.1);
@@ -145,8 +150,9 @@ void CaptureView::setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track
   }
 }
 
-void CaptureView::setFrameNote(const QString& note) {
+void CaptureView::setFrameNote(const QString& note, const QString& detail) {
   note_->setText(note);
+  note_->setToolTip(detail);
 }
 
 void CaptureView::setColouring(render::CloudColouring colouring) {

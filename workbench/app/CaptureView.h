@@ -39,7 +39,7 @@ class CaptureView : public QWidget {
   // A re-estimated track computed for this capture (not stored in it); null removes it.
   void setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track);
   // Short text under the title: the frame's status ("valid", "rejected"...), empty for none.
-  void setFrameNote(const QString& note);
+  void setFrameNote(const QString& note, const QString& detail = {});
 
   void setColouring(render::CloudColouring colouring);
   render::CloudColouring colouring() const { return colouring_; }

@@ -57,6 +57,7 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
     auto* label = new QLabel(spec.label, this);
     label->setToolTip(spec.tooltip);
     auto* slider = new QSlider(Qt::Horizontal, this);
+    slider->setMinimumWidth(60);
     slider->setObjectName(spec.key + QStringLiteral(".slider"));
     slider->setRange(0, sliderPosition(spec, spec.maximum));
     slider->setToolTip(spec.tooltip);
@@ -84,15 +85,17 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   grid->setColumnStretch(1, 1);
   layout->addLayout(grid);
 
-  auto* jobRow = new QHBoxLayout;
+  // What is being recomputed, on its own line: long messages must not widen the panel.
   jobLabel_ = new QLabel(this);
+  jobLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  layout->addWidget(jobLabel_);
+  auto* jobRow = new QHBoxLayout;
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1000);
   progress_->setTextVisible(false);
   cancel_ = new QToolButton(this);
   cancel_->setText(tr("Cancel"));
   cancel_->setEnabled(false);
-  jobRow->addWidget(jobLabel_, 1);
   jobRow->addWidget(progress_, 1);
   jobRow->addWidget(cancel_);
   layout->addLayout(jobRow);

@@ -81,35 +81,55 @@ std::shared_ptr<const SkeletonTrack> ReestimationController::track(int index) co
   return {result, &result->track};  // aliasing: lives as long as the result
 }
 
+namespace {
+
+QString metres(double value) {
+  return std::isfinite(value) ? QStringLiteral("%1 m").arg(value, 0, 'f', 3) : QStringLiteral("-");
+}
+
+}  // namespace
+
 QString ReestimationController::frameNote(FrameRef ref) const {
   const auto result = capture(ref.capture);
   if (!result || ref.frame < 0 || ref.frame >= static_cast<std::int64_t>(result->frames.size())) {
     return {};
   }
   const FrameReestimation& frame = result->frames[static_cast<std::size_t>(ref.frame)];
-  auto metres = [](double value) {
-    return std::isfinite(value) ? QStringLiteral("%1 m").arg(value, 0, 'f', 3)
-                                : QStringLiteral("-");
-  };
   QString text =
-      QStringLiteral("<span style=\"color:%1\"><b>%2</b></span>")
+      QStringLiteral("<span style=\"color:%1\"><b>%2</b></span> · ")
           .arg(frameStatusColour(frame.status), QString::fromUtf8(toString(frame.status)));
-  switch (frame.status) {
-    case FrameStatus::Valid:
-    case FrameStatus::Exemplar:
-      text += tr(" · fit %1").arg(metres(frame.fitBefore));
-      break;
-    case FrameStatus::Reestimated:
-      text += tr(" from frame %1 · fit %2 → %3")
-                  .arg(frame.exemplarFrame)
-                  .arg(metres(frame.fitBefore), metres(frame.fitAfter));
-      break;
-    case FrameStatus::Rejected:
-      text += tr(" (%1) · fit %2")
-                  .arg(QString::fromUtf8(toString(frame.reason)), metres(frame.fitBefore));
-      break;
+  if (frame.status == FrameStatus::Reestimated) {
+    text += QStringLiteral("%1 → %2").arg(metres(frame.fitBefore), metres(frame.fitAfter));
+  } else {
+    text += metres(frame.fitBefore);
   }
   return text;
+}
+
+QString ReestimationController::frameDetail(FrameRef ref) const {
+  const auto result = capture(ref.capture);
+  if (!result || ref.frame < 0 || ref.frame >= static_cast<std::int64_t>(result->frames.size())) {
+    return {};
+  }
+  const FrameReestimation& frame = result->frames[static_cast<std::size_t>(ref.frame)];
+  switch (frame.status) {
+    case FrameStatus::Valid:
+      return tr("The sensor skeleton fits the person's points (%1 <= %2 m).")
+          .arg(metres(frame.fitBefore))
+          .arg(threshold());
+    case FrameStatus::Exemplar:
+      return tr("The sensor skeleton fits (%1) and was taken by a failing frame.")
+          .arg(metres(frame.fitBefore));
+    case FrameStatus::Reestimated:
+      return tr("The sensor skeleton did not fit (%1); the exemplar of frame %2 does (%3).")
+          .arg(metres(frame.fitBefore))
+          .arg(frame.exemplarFrame)
+          .arg(metres(frame.fitAfter));
+    case FrameStatus::Rejected:
+      return tr("Rejected: %1 (sensor fit %2).")
+          .arg(QString::fromUtf8(toString(frame.reason)), metres(frame.fitBefore));
+  }
+  return {};
 }
 
 }  // namespace segue::app

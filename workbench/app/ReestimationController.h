@@ -31,8 +31,10 @@ class ReestimationController : public QObject {
   std::shared_ptr<const CaptureReestimation> capture(int index) const;
   // The re-estimated track of a capture, sharing the result's lifetime.
   std::shared_ptr<const SkeletonTrack> track(int index) const;
-  // "valid · fit 0.062 m", "re-estimated from frame 88 · fit 0.140 -> 0.071 m", ... (rich text)
+  // Short rich text for a view's caption ("valid · 0.062 m", "re-estimated · 0.140 → 0.071 m")
+  // and the long form for its tooltip (the exemplar frame, the reason for a rejection).
   QString frameNote(FrameRef ref) const;
+  QString frameDetail(FrameRef ref) const;
   double threshold() const;
 
   void scheduleRun();

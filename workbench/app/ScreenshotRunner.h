@@ -23,7 +23,7 @@ class ScreenshotRunner : public QObject {
 
  public:
   // `panels` empty: every panel. Gives up after `timeoutMs` (exit code 2).
-  ScreenshotRunner(MainWindow& window, QDir folder, QStringList panels, int timeoutMs = 120000);
+  ScreenshotRunner(MainWindow& window, QDir folder, QStringList panels, int timeoutMs = 600000);
 
   void start();
 

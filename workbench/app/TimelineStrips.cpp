@@ -36,7 +36,7 @@ TimelineStrips::TimelineStrips(QWidget* parent) : QWidget(parent) {
 
 QSize TimelineStrips::sizeHint() const {
   const int n = std::max(1, stripCount());
-  return {600, n * (kStripHeight + kGap) + kGap};
+  return {600, n * (kStripHeight + kGap) + kGap + 20};
 }
 QSize TimelineStrips::minimumSizeHint() const {
   return {200, kStripHeight + 2 * kGap};
@@ -70,19 +70,27 @@ QRect TimelineStrips::stripRect(int index) const {
           kStripHeight};
 }
 
-double TimelineStrips::xOf(const QRect& rect, std::int64_t frame, std::int64_t frames) const {
-  const double t = frames > 1 ? static_cast<double>(frame) / static_cast<double>(frames - 1) : 0.0;
-  return rect.left() + t * rect.width();
+double TimelineStrips::cellLeft(const QRect& rect, std::int64_t frame, std::int64_t frames) const {
+  return rect.left() + static_cast<double>(frame) * rect.width() /
+                           static_cast<double>(std::max<std::int64_t>(1, frames));
+}
+
+double TimelineStrips::cellCentre(const QRect& rect, std::int64_t frame,
+                                  std::int64_t frames) const {
+  return (cellLeft(rect, frame, frames) + cellLeft(rect, frame + 1, frames)) / 2.0;
+}
+
+std::int64_t TimelineStrips::frameAt(const QRect& rect, int x, std::int64_t frames) const {
+  const double t = (x - rect.left()) / static_cast<double>(rect.width());
+  return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(t * frames)), 0,
+                                  std::max<std::int64_t>(0, frames - 1));
 }
 
 std::pair<int, std::int64_t> TimelineStrips::hit(QPoint position) const {
   for (int k = 0; k < stripCount(); ++k) {
     const QRect rect = stripRect(k);
     if (position.y() < rect.top() - kGap / 2 || position.y() > rect.bottom() + kGap / 2) continue;
-    const std::int64_t frames = strips_[static_cast<std::size_t>(k)].frames;
-    const double t =
-        std::clamp((position.x() - rect.left()) / static_cast<double>(rect.width()), 0.0, 1.0);
-    return {k, static_cast<std::int64_t>(std::lround(t * static_cast<double>(frames - 1)))};
+    return {k, frameAt(rect, position.x(), strips_[static_cast<std::size_t>(k)].frames)};
   }
   return {-1, 0};
 }
@@ -108,8 +116,8 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
                                 entry.statuses[static_cast<std::size_t>(f)]) {
           ++g;
         }
-        const double x0 = xOf(rect, f, entry.frames);
-        const double x1 = xOf(rect, g + 1, entry.frames);
+        const double x0 = cellLeft(rect, f, entry.frames);
+        const double x1 = cellLeft(rect, g + 1, entry.frames);
         painter.fillRect(QRectF(x0, band.top(), std::max(1.0, x1 - x0), band.height()),
                          statusColour(entry.statuses[static_cast<std::size_t>(f)]));
         f = g + 1;
@@ -117,8 +125,8 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
     }
     for (std::size_t s = 0; s < entry.segments.size(); ++s) {
       const auto& span = entry.segments[s];
-      const double x0 = xOf(rect, span.first, entry.frames);
-      const double x1 = xOf(rect, span.last, entry.frames);
+      const double x0 = cellLeft(rect, span.first, entry.frames);
+      const double x1 = cellLeft(rect, span.last + 1, entry.frames);
       const QRectF box(x0, rect.top() + 2, std::max(2.0, x1 - x0), 12);
       painter.fillRect(box, QColor::fromHsv(static_cast<int>((s * 47) % 360), 110, 200));
       painter.setPen(Qt::black);
@@ -126,7 +134,7 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
     }
     painter.setPen(QPen(QColor(240, 240, 240), 1));
     for (const std::int64_t m : entry.markers) {
-      const double x = xOf(rect, m, entry.frames);
+      const double x = cellCentre(rect, m, entry.frames);
       painter.drawLine(QPointF(x, rect.top()), QPointF(x, rect.top() + 6));
     }
     // Fit accuracy as a curve over the strip, threshold dashed: where the sensor failed.
@@ -142,7 +150,7 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
           drawing = false;
           continue;
         }
-        const QPointF p(xOf(rect, static_cast<std::int64_t>(f), entry.frames), yOf(d));
+        const QPointF p(cellCentre(rect, static_cast<std::int64_t>(f), entry.frames), yOf(d));
         if (drawing)
           path.lineTo(p);
         else
@@ -155,12 +163,36 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
       painter.drawLine(QPointF(area.left(), yOf(entry.fitThreshold)),
                        QPointF(area.right(), yOf(entry.fitThreshold)));
     }
-    if (k == playheadStrip_) {
-      const double x = xOf(rect, playheadFrame_, entry.frames);
+    if (k == playheadStrip_) {  // drawn last: above the bands
+      const double x = cellCentre(rect, playheadFrame_, entry.frames);
       painter.setPen(QPen(QColor(255, 230, 0), 2));
       painter.drawLine(QPointF(x, rect.top() - 2), QPointF(x, rect.bottom() + 2));
     }
   }
+  paintLegend(painter);
+}
+
+void TimelineStrips::paintLegend(QPainter& painter) {
+  const bool anyStatus = std::any_of(strips_.begin(), strips_.end(), [](const StripData& strip) {
+    return !strip.statuses.empty();
+  });
+  if (!anyStatus) return;
+  const int y = kGap + stripCount() * (kStripHeight + kGap) + 4;
+  int x = kNameWidth;
+  painter.setPen(palette().text().color());
+  const QFontMetrics metrics = painter.fontMetrics();
+  const char* names[] = {"valid", "exemplar", "re-estimated", "rejected"};
+  for (std::uint8_t k = 0; k < 4; ++k) {
+    painter.fillRect(QRect(x, y + 3, 10, 10), statusColour(k));
+    const QString label = tr(names[k]);
+    painter.drawText(QPoint(x + 14, y + 12), label);
+    x += 14 + metrics.horizontalAdvance(label) + 16;
+  }
+  painter.setPen(QPen(QColor(120, 120, 120), 1));
+  painter.drawLine(QPoint(x, y + 8), QPoint(x + 16, y + 8));
+  painter.setPen(palette().text().color());
+  const QString fit = tr("sensor fit accuracy (threshold dashed)");
+  painter.drawText(QPoint(x + 20, y + 12), fit);
 }
 
 void TimelineStrips::mousePressEvent(QMouseEvent* event) {
@@ -171,11 +203,8 @@ void TimelineStrips::mousePressEvent(QMouseEvent* event) {
 
 void TimelineStrips::mouseMoveEvent(QMouseEvent* event) {
   if (dragStrip_ < 0 || !(event->buttons() & Qt::LeftButton)) return;
-  const QRect rect = stripRect(dragStrip_);
   const std::int64_t frames = strips_[static_cast<std::size_t>(dragStrip_)].frames;
-  const double t =
-      std::clamp((event->pos().x() - rect.left()) / static_cast<double>(rect.width()), 0.0, 1.0);
-  emit frameClicked(dragStrip_, static_cast<std::int64_t>(std::lround(t * (frames - 1))));
+  emit frameClicked(dragStrip_, frameAt(stripRect(dragStrip_), event->pos().x(), frames));
 }
 
 }  // namespace segue::app

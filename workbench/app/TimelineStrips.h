@@ -7,6 +7,8 @@
 #include <QString>
 #include <QWidget>
 
+class QPainter;
+
 #include <cstdint>
 #include <vector>
 
@@ -58,7 +60,11 @@ class TimelineStrips : public QWidget {
 
  private:
   QRect stripRect(int index) const;
-  double xOf(const QRect& rect, std::int64_t frame, std::int64_t frames) const;
+  void paintLegend(QPainter& painter);
+  // Frame f occupies the cell [cellLeft(f), cellLeft(f + 1)) of its strip.
+  double cellLeft(const QRect& rect, std::int64_t frame, std::int64_t frames) const;
+  double cellCentre(const QRect& rect, std::int64_t frame, std::int64_t frames) const;
+  std::int64_t frameAt(const QRect& rect, int x, std::int64_t frames) const;
 
   std::vector<StripData> strips_;
   int playheadStrip_ = -1;

@@ -9,6 +9,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "MainWindow.h"
@@ -44,7 +45,12 @@ int main(int argc, char** argv) {
       QStringLiteral("With --screenshot: only this panel (repeatable; 'window' for the whole "
                      "window)."),
       QStringLiteral("name"));
+  const QCommandLineOption timeoutOption(
+      QStringLiteral("timeout"),
+      QStringLiteral("With --screenshot: give up after this many seconds (default 600)."),
+      QStringLiteral("seconds"), QStringLiteral("600"));
   parser.addOption(sessionOption);
+  parser.addOption(timeoutOption);
   parser.addOption(screenshotOption);
   parser.addOption(panelOption);
   parser.addPositionalArgument(QStringLiteral("paths"),
@@ -62,8 +68,16 @@ int main(int argc, char** argv) {
   window.show();
 
   if (screenshot) {
-    auto* runner = new segue::app::ScreenshotRunner(window, QDir(parser.value(screenshotOption)),
-                                                    parser.values(panelOption));
+    bool valid = false;
+    const int seconds = parser.value(timeoutOption).toInt(&valid);
+    if (!valid) {
+      std::fprintf(stderr, "segue-workbench: --timeout expects whole seconds, got '%s'\n",
+                   qPrintable(parser.value(timeoutOption)));
+      return 2;
+    }
+    auto* runner =
+        new segue::app::ScreenshotRunner(window, QDir(parser.value(screenshotOption)),
+                                         parser.values(panelOption), 1000 * std::max(1, seconds));
     QObject::connect(runner, &segue::app::ScreenshotRunner::done, &app,
                      [](int code) { QApplication::exit(code); });
     runner->start();

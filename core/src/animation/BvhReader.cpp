@@ -85,7 +85,12 @@ class Parser {
     }
     document.values.resize(remaining);
     for (std::size_t k = 0; k < remaining; ++k) {
-      SEGUE_RETURN_IF_ERROR(number(document.values[k], "a channel value"));
+      if (Status read = number(document.values[k], "a channel value"); !read) {
+        // Name the frame as well as the line: motion lines are often wrapped.
+        Location where = read.where();
+        where.frame = static_cast<std::int64_t>(k / std::max<std::size_t>(channels, 1));
+        return Status(read.code(), read.message(), where);
+      }
     }
     return document;
   }

@@ -113,20 +113,21 @@ void castRays(const Intrinsics& k, const RenderScene& scene, const DepthNoisePar
 // the interpolation's own spread so every pixel has variance 1. The weights depend only on the
 // column (or row), so they are tabulated once per frame.
 struct GridAxis {
-  std::vector<int> cell;       // grid cell left of (above) each pixel
-  std::vector<double> weight;  // share of the next node
-  std::vector<double> spread;  // (1 - w)^2 + w^2
+  std::vector<int> cell;              // grid cell left of (above) each pixel
+  std::vector<double> weight;         // share of the next node
+  std::vector<double> inverseSpread;  // 1 / sqrt((1 - w)^2 + w^2)
 
   void build(int pixels, double spacing) {
     cell.resize(static_cast<std::size_t>(pixels));
     weight.resize(cell.size());
-    spread.resize(cell.size());
+    inverseSpread.resize(cell.size());
     for (int p = 0; p < pixels; ++p) {
       const double g = p / spacing;
       const auto i = static_cast<std::size_t>(p);
       cell[i] = static_cast<int>(g);
       weight[i] = g - cell[i];
-      spread[i] = (1.0 - weight[i]) * (1.0 - weight[i]) + weight[i] * weight[i];
+      inverseSpread[i] =
+          1.0 / std::sqrt((1.0 - weight[i]) * (1.0 - weight[i]) + weight[i] * weight[i]);
     }
   }
 };
@@ -168,12 +169,6 @@ Status DepthNoiseParameters::validate() const {
     return invalid("dropout probability must be in [0, 1)");
   }
   return Status::ok();
-}
-
-double DepthNoiseParameters::quantise(double z) const {
-  if (!disparityQuantisation || z <= 0.0) return z;
-  const double steps = roundPositive(1.0 / (z * inverseDepthStep));
-  return steps > 0.0 ? 1.0 / (steps * inverseDepthStep) : z;
 }
 
 Status RenderScene::validate() const {
@@ -239,6 +234,8 @@ void renderDepth(const Intrinsics& k, const RenderScene& scene, const DepthNoise
       node = static_cast<float>(fieldRng.normal());
   }
   const std::span<const float> field = workspace.smoothField_;
+  workspace.inverseDepth_.resize(exact.size());
+  const std::span<float> inverseDepth = workspace.inverseDepth_;
   GridAxis columns;
   GridAxis rows;
   columns.build(width, spacing);
@@ -261,10 +258,13 @@ void renderDepth(const Intrinsics& k, const RenderScene& scene, const DepthNoise
                                                static_cast<std::size_t>(gridWidth);
     const float* fieldBottom = fieldTop + gridWidth;
     const std::size_t rowStart = static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
-    float rowNearest = std::numeric_limits<float>::max();
+    // Inverse depths of the row (0 where none): the shadow test compares them many times.
+    float* inverse = inverseDepth.data() + rowStart;
+    float rowInverseMax = 0.0F;
     for (int u = 0; u < width; ++u) {
       const float z = exact[rowStart + static_cast<std::size_t>(u)];
-      if (z > 0.0F) rowNearest = std::min(rowNearest, z);
+      inverse[u] = z > 0.0F ? 1.0F / z : 0.0F;
+      rowInverseMax = std::max(rowInverseMax, inverse[u]);
     }
     for (int u = 0; u < width; ++u) {
       const std::size_t index = rowStart + static_cast<std::size_t>(u);
@@ -282,12 +282,13 @@ void renderDepth(const Intrinsics& k, const RenderScene& scene, const DepthNoise
       // it lies within f b (1/z' - 1/z) pixels on the projector's side.
       bool shadowed = false;
       if (shadowScale > 0.0) {
-        const double reach = shadowScale * (1.0 / rowNearest - 1.0 / z);
-        for (int step = 1; step <= static_cast<int>(reach) && !shadowed; ++step) {
+        // Nearer means a larger inverse depth; no reading (0) never blocks.
+        const float own = inverse[u];
+        const int reach = static_cast<int>(shadowScale * (rowInverseMax - own));
+        for (int step = 1; step <= reach && !shadowed; ++step) {
           const int other = u + shadowDirection * step;
           if (other < 0 || other >= width) break;
-          const double zOther = exact[rowStart + static_cast<std::size_t>(other)];
-          shadowed = zOther > 0.0 && zOther < z && step <= shadowScale * (1.0 / zOther - 1.0 / z);
+          shadowed = step <= shadowScale * (inverse[other] - own);
         }
       }
       if (shadowed) continue;
@@ -317,7 +318,7 @@ void renderDepth(const Intrinsics& k, const RenderScene& scene, const DepthNoise
         const double top = (1.0 - a) * fieldTop[i] + a * fieldTop[i + 1];
         const double bottom = (1.0 - a) * fieldBottom[i] + a * fieldBottom[i + 1];
         const double smooth =
-            ((1.0 - b) * top + b * bottom) / std::sqrt(columns.spread[su] * rows.spread[sv]);
+            ((1.0 - b) * top + b * bottom) * columns.inverseSpread[su] * rows.inverseSpread[sv];
         unit += smoothShare * smooth;
       }
       const double measured = noise.quantise(z + noise.sigmaAt(z) * unit);

@@ -270,9 +270,8 @@ double LimbDifficulty::overall() const {
   return std::max({torsoContact, headContact, hidden, pointing, legs});
 }
 
-LimbDifficulty limbDifficulty(const BodyModel& body, std::span<const Eigen::Vector3f> joints,
+LimbDifficulty limbDifficulty(std::span<const Eigen::Vector3f> joints,
                               const std::vector<BodyPrimitive>& primitives, SensorLimb limb) {
-  (void)body;
   LimbDifficulty d;
   auto at = [&](int j) { return joints[static_cast<std::size_t>(j)].cast<double>(); };
   const int root = limbRoot(limb);
@@ -286,11 +285,15 @@ LimbDifficulty limbDifficulty(const BodyModel& body, std::span<const Eigen::Vect
       torso = std::min(torso, primitive(primitives, part).signedDistance(hand));
     }
     const double handsApart = (hand - at(limbRoot(otherLimb(limb)) + 3)).norm();
-    d.torsoContact = std::max(ramp(torso, 0.15, 0.03), ramp(handsApart, 0.12, 0.03));
+    // Hands together read as one blob in front of the belly.
+    d.torsoContact = std::max(ramp(torso, 0.15, 0.03), 0.6 * ramp(handsApart, 0.12, 0.03));
     const BodyPrimitive& head = primitive(primitives, BodyPart::Head);
     const double toHead = std::min(
         {head.signedDistance(elbow), head.signedDistance(wrist), head.signedDistance(hand)});
-    d.headContact = ramp(toHead, 0.12, 0.02);
+    // Raised above the head, the arm's end is often taken into the head's blob.
+    const Eigen::Vector3d up = (at(J::Head) - at(J::ShoulderCenter)).normalized();
+    const double aboveHead = (hand - at(J::Head)).dot(up);
+    d.headContact = std::max(ramp(toHead, 0.12, 0.02), 0.5 * ramp(aboveHead, 0.05, 0.25));
     d.hidden = hiddenByBody(primitives, hand) || hiddenByBody(primitives, wrist) ? 1.0 : 0.0;
     // An arm along the line of sight shows the camera little more than a blob.
     const Vector3d view = elbow.normalized();
@@ -366,7 +369,7 @@ SensorSkeleton makeSensorSkeleton(const SkeletonTrack& truth, const BodyModel& b
           activeRun[l] = -1;
         }
         if (f <= busyUntil[l]) continue;
-        const LimbDifficulty difficulty = limbDifficulty(body, joints, primitives, limb);
+        const LimbDifficulty difficulty = limbDifficulty(joints, primitives, limb);
         const double rate = severity * (parameters.spontaneousRunsPerSecond +
                                         parameters.poseRunsPerSecond * difficulty.overall());
         if (draw >= 1.0 - std::exp(-rate * dt)) continue;

@@ -310,7 +310,9 @@ Result<RecipeOutcome> generateRecipe(const SynthRecipe& recipe, const fs::path& 
           double done = 0.0;
           for (double f : fractions)
             done += f;
-          progress.report(done / static_cast<double>(count), name + ": " + std::string(message));
+          // 100% is kept for the end, so a log shows "done" once.
+          progress.report(std::min(0.99, done / static_cast<double>(count)),
+                          name + ": " + std::string(message));
         },
         stop);
     Status status;

@@ -19,6 +19,8 @@ struct MotionRates {
   double sensorFit = 0.0;
   double truthMean = 0.0;  // that distance, averaged over the sampled frames
   double sensorMean = 0.0;
+  double sensorMeanBad = 0.0;   // the sensor's fit distance on frames with a badly wrong joint
+  double sensorMeanGood = 0.0;  // and on the others
   std::size_t runs = 0;
 };
 
@@ -48,11 +50,13 @@ MotionRates measure(const std::string& motion, std::uint64_t seed) {
   MotionRates rates;
   rates.runs = c.sensorErrorRuns.size();
   const std::int64_t frames = truth.frameCount();
+  std::vector<bool> badFrame(static_cast<std::size_t>(frames), false);
   for (std::int64_t f = 0; f < frames; ++f) {
     bool bad = false;
     for (int j = 0; j < truth.jointCount(); ++j) {
       bad = bad || (sensor.position(f, j) - truth.position(f, j)).norm() > 0.1F;
     }
+    badFrame[static_cast<std::size_t>(f)] = bad;
     rates.badFrames += bad ? 1.0 : 0.0;
   }
   rates.badFrames /= static_cast<double>(frames);
@@ -65,7 +69,8 @@ MotionRates measure(const std::string& motion, std::uint64_t seed) {
   std::vector<Eigen::Vector3f> person;
   const Intrinsics k = spec.camera.intrinsics;
   int sampled = 0;
-  for (std::int64_t f = 0; f < frames; f += 10) {
+  int sampledBad = 0;
+  for (std::int64_t f = 0; f < frames; f += 5) {
     auto depth = c.scene->renderFrame(f, workspace);
     EXPECT_TRUE(depth.isOk());
     person.clear();
@@ -84,8 +89,12 @@ MotionRates measure(const std::string& motion, std::uint64_t seed) {
     rates.sensorMean += s;
     rates.truthFit += t < 0.1 ? 1.0 : 0.0;
     rates.sensorFit += s < 0.1 ? 1.0 : 0.0;
+    (badFrame[static_cast<std::size_t>(f)] ? rates.sensorMeanBad : rates.sensorMeanGood) += s;
+    sampledBad += badFrame[static_cast<std::size_t>(f)] ? 1 : 0;
     ++sampled;
   }
+  rates.sensorMeanBad /= std::max(1, sampledBad);
+  rates.sensorMeanGood /= std::max(1, sampled - sampledBad);
   rates.truthMean /= sampled;
   rates.sensorMean /= sampled;
   rates.truthFit /= sampled;
@@ -94,19 +103,21 @@ MotionRates measure(const std::string& motion, std::uint64_t seed) {
 }
 
 TEST(SynthRates, DefaultSeverityGivesReestimationWorkToDo) {
-  std::printf("%-27s %6s %9s %9s %10s %10s %9s %9s\n", "motion", "runs", "bad_frm%", "inferred%",
-              "truth<0.1%", "sensor<0.1%", "truth_m", "sensor_m");
+  std::printf("%-27s %5s %8s %9s %10s %11s %7s %8s %8s %8s\n", "motion", "runs", "bad_frm%",
+              "inferred%", "truth<0.1%", "sensor<0.1%", "truth_m", "sensor_m", "s_bad_m",
+              "s_good_m");
   double badSum = 0.0;
   std::uint64_t seed = 1001;
   for (const MotionInfo& info : motionCatalogue()) {
     const MotionRates r = measure(info.name, seed++);
-    std::printf("%-27s %6zu %9.1f %9.1f %10.1f %10.1f %9.3f %9.3f\n", info.name, r.runs,
+    std::printf("%-27s %5zu %8.1f %9.1f %10.1f %11.1f %7.3f %8.3f %8.3f %8.3f\n", info.name, r.runs,
                 100.0 * r.badFrames, 100.0 * r.inferredSamples, 100.0 * r.truthFit,
-                100.0 * r.sensorFit, r.truthMean, r.sensorMean);
+                100.0 * r.sensorFit, r.truthMean, r.sensorMean, r.sensorMeanBad, r.sensorMeanGood);
     EXPECT_GE(r.runs, 2U) << info.name;
     EXPECT_GT(r.badFrames, 0.05) << info.name;
     EXPECT_LT(r.badFrames, 0.9) << info.name;
-    EXPECT_GT(r.sensorMean, r.truthMean) << info.name;  // the sensor fits its cloud worse
+    // Badly wrong frames fit their cloud worse: the signal exemplar re-estimation relies on.
+    EXPECT_GT(r.sensorMeanBad, r.sensorMeanGood) << info.name;
     badSum += r.badFrames;
   }
   EXPECT_GT(badSum / static_cast<double>(motionCatalogue().size()), 0.2);

@@ -12,12 +12,14 @@
 
 #include "CliSupport.h"
 #include "segue/analysis/GraphWalk.h"
+#include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/analysis/WalkMetrics.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 
 namespace segue::cli {
@@ -65,9 +67,11 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
   const auto unset = [&app](const char* option) { return app.count(option) == 0; };
   if (unset("--track")) o.track = p.getString("graph.track", o.track);
   if (unset("--window")) {
-    o.window = static_cast<int>(p.getInt("graph.window", p.getInt("similarity.window", o.window)));
+    o.window = static_cast<int>(
+        p.getInt("graph.window", p.getInt(parameter_keys::kSimilarityWindow, o.window)));
   }
-  if (unset("--threshold")) o.threshold = p.getDouble("graph.threshold", o.threshold);
+  if (unset("--threshold"))
+    o.threshold = p.getDouble(parameter_keys::kTransitionThreshold, o.threshold);
   if (unset("--all-minima")) o.allMinima = p.getBool("graph.all_minima", o.allMinima);
   if (unset("--radius")) o.radius = static_cast<int>(p.getInt("graph.radius", o.radius));
   if (unset("--max-per-pair")) {
@@ -76,9 +80,11 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
   if (unset("--features")) o.features = p.getStrings("graph.features", o.features);
   if (unset("--feature-frame")) o.featureFrame = p.getString("graph.feature_frame", o.featureFrame);
   if (unset("--no-loops")) o.noLoops = !p.getBool("graph.loops", !o.noLoops);
-  if (unset("--loop-rule")) o.loopRule = p.getString("loop.rule", o.loopRule);
-  if (unset("--loop-threshold")) o.loopThreshold = p.getDouble("loop.threshold", o.loopThreshold);
-  if (unset("--min-loop")) o.minLoopSeconds = p.getDouble("loop.min_seconds", o.minLoopSeconds);
+  if (unset("--loop-rule")) o.loopRule = p.getString(parameter_keys::kSelfLoopRule, o.loopRule);
+  if (unset("--loop-threshold"))
+    o.loopThreshold = p.getDouble(parameter_keys::kSelfLoopThreshold, o.loopThreshold);
+  if (unset("--min-loop"))
+    o.minLoopSeconds = p.getDouble(parameter_keys::kSelfLoopMinSeconds, o.minLoopSeconds);
   if (unset("--no-prune")) o.noPrune = !p.getBool("graph.prune", !o.noPrune);
   if (unset("--smooth-frames")) {
     o.smoothFrames = static_cast<int>(p.getInt("graph.smooth_frames", o.smoothFrames));
@@ -330,68 +336,35 @@ int runGraph(GraphOptions options, const CLI::App& app) {
     return kExitUsageError;
   }
 
-  std::vector<PoseFeatures> features;
-  std::vector<MotionGraphClip> graphClips;
-  for (const Clip& clip : *clips) {
-    // Features carry their track's name into messages: name it after the clip.
-    SkeletonTrack named = *clip.track;
-    named.setName(clip.name);
-    auto extracted = PoseFeatures::extract(named, *spec);
-    if (!extracted) {
-      return reportFailure(kCommand,
-                           Status(extracted.status().code(),
-                                  "clip '" + clip.name + "': " + extracted.status().describe()));
-    }
-    features.push_back(std::move(extracted).value());
-    graphClips.push_back({clip.name, clip.track->frameCount(), clip.capture->fps()});
-  }
-
-  std::vector<GraphConnection> connections;
-  if (!options.noLoops) {
-    for (std::size_t c = 0; c < features.size(); ++c) {
-      auto loop = detectSelfLoop(features[c], graphClips[c].fps, loops, progress);
-      if (loop) {
-        connections.push_back(
-            selfLoopConnection(static_cast<int>(c), loop->to, loop->from, loop->cost));
-      } else if (loop.status().code() == StatusCode::NotFound) {
-        std::cerr << "segue graph: no self-loop in '" << graphClips[c].name
-                  << "': " << loop.status().message() << "\n";
-      } else {
-        return reportFailure(kCommand,
-                             Status(loop.status().code(), "self-loop of '" + graphClips[c].name +
-                                                              "': " + loop.status().message()));
-      }
+  std::vector<MotionGraphClipInput> inputs;
+  for (const Clip& clip : *clips)
+    inputs.push_back({clip.name, clip.track, clip.capture->fps()});
+  MotionGraphBuildOptions build;
+  build.features = *spec;
+  build.transitions = transitions;
+  build.selfLoops = !options.noLoops;
+  build.loops = loops;
+  auto made = buildMotionGraph(inputs, build, progress);
+  if (!made) return reportFailure(kCommand, made.status());
+  for (std::size_t c = 0; c < inputs.size() && !options.noLoops; ++c) {
+    if (!made->loopStatus[c]) {
+      std::cerr << "segue graph: no self-loop in '" << inputs[c].name
+                << "': " << made->loopStatus[c].message() << "\n";
     }
   }
-  auto edges = findTransitionEdges(features, transitions, progress);
-  if (!edges) return reportFailure(kCommand, edges.status());
-  for (const TransitionEdge& edge : *edges)
-    connections.push_back(transitionConnection(edge));
-
-  auto built = MotionGraph::build(graphClips, connections);
-  if (!built) return reportFailure(kCommand, built.status());
-  auto& parameters = built->parameters();
-  parameters["window"] = std::int64_t{options.window};
-  parameters["threshold"] = options.threshold;
-  parameters["transition_mode"] = std::string(toString(transitions.mode));
-  parameters["neighbourhood_radius"] = std::int64_t{options.radius};
-  parameters["max_edges_per_pair"] = std::int64_t{options.maxPerPair};
-  parameters["features"] = spec->describe();
-  parameters["self_loops"] = !options.noLoops;
+  MotionGraph& built = made->graph;
+  auto& parameters = built.parameters();
   parameters["loop_rule"] = options.loopRule;
-  parameters["loop_threshold"] = options.loopThreshold;
-  parameters["min_loop_seconds"] = options.minLoopSeconds;
   parameters["pruned"] = !options.noPrune;
   parameters["track"] = options.track.empty() ? std::string("default") : options.track;
 
   PruneReport report;
   const MotionGraph graph =
-      options.noPrune ? *built : built->largestStronglyConnectedComponent(&report);
+      options.noPrune ? built : built.largestStronglyConnectedComponent(&report);
   const PruneReport* pruning = options.noPrune ? nullptr : &report;
-  std::cout << clips->size() << " clips; " << built->edgeCount(EdgeKind::SelfLoop)
-            << " self-loops, " << built->edgeCount(EdgeKind::Transition)
-            << " transitions; graph of " << built->nodeCount() << " nodes, " << built->edgeCount()
-            << " edges\n";
+  std::cout << clips->size() << " clips; " << built.edgeCount(EdgeKind::SelfLoop) << " self-loops, "
+            << built.edgeCount(EdgeKind::Transition) << " transitions; graph of "
+            << built.nodeCount() << " nodes, " << built.edgeCount() << " edges\n";
   if (pruning != nullptr) {
     std::cout << "kept the largest strongly connected component: " << report.keptNodes << " nodes, "
               << report.keptEdges << " edges, " << report.keptFrames << " frames; pruned "

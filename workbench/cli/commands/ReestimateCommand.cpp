@@ -4,7 +4,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +11,7 @@
 
 #include "CaptureInputs.h"
 #include "CliSupport.h"
+#include "PersonClouds.h"
 #include "SegmentationFlags.h"
 #include "segue/analysis/ExemplarReestimator.h"
 #include "segue/capture/NativeFormat.h"
@@ -173,56 +173,11 @@ int runReestimate(ReestimateCommandOptions options) {
     std::cerr << "segue reestimate: --out writes one capture; give a single capture\n";
     return kExitUsageError;
   }
-  // Person clouds, from the cache when it holds these parameters.
-  std::vector<PersonCloudSequence> sequences;
-  std::vector<std::vector<PointSetView>> views;
-  std::vector<ReestimationInput> inputs;
-  const auto segmentStart = std::chrono::steady_clock::now();
-  for (const LoadedCapture& entry : *loaded) {
-    const Capture& capture = *entry.capture;
-    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
-    if (sensor == nullptr) {
-      return reportFailure(kCommand,
-                           Status(StatusCode::InvalidArgument,
-                                  "capture '" + capture.name() + "' has no sensor skeleton track"));
-    }
-    const std::string key = segmentationKey(options.segmentation, sensor->name());
-    const auto cacheFile = entry.folder.empty() || options.noCache
-                               ? std::filesystem::path()
-                               : personCloudCachePath(entry.folder, key);
-    bool fromCache = false;
-    CaptureSegmentationStatistics stats;
-    auto sequence = loadOrSegmentCapture(capture, *sensor, options.segmentation, cacheFile,
-                                         progress, &fromCache, &stats);
-    if (!sequence) {
-      Status status = sequence.status();
-      return reportFailure(kCommand, status.within(Location{.file = capture.name()}));
-    }
-    if (!options.quiet) {
-      if (fromCache) {
-        std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
-                     cacheFile.string().c_str());
-      } else {
-        std::fprintf(stderr, "%s: segmented %lld frames at %.1f ms/frame (%lld without a person)\n",
-                     capture.name().c_str(), static_cast<long long>(stats.frames),
-                     stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames));
-      }
-    }
-    sequences.push_back(std::move(sequence).value());
-  }
-  const double segmentationSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - segmentStart).count();
-  views.resize(sequences.size());
-  for (std::size_t c = 0; c < sequences.size(); ++c) {
-    const PersonCloudSequence& sequence = sequences[c];
-    for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-      views[c].push_back({sequence.xs(f).data(), sequence.ys(f).data(), sequence.zs(f).data(),
-                          sequence.pointCount(f)});
-    }
-    const Capture& capture = *(*loaded)[c].capture;
-    inputs.push_back({capture.name(), capture.track(TrackRole::Sensor), views[c],
-                      capture.track(TrackRole::GroundTruth)});
-  }
+  auto clouds =
+      loadPersonClouds(*loaded, options.segmentation, !options.noCache, options.quiet, progress);
+  if (!clouds) return reportFailure(kCommand, clouds.status());
+  const double segmentationSeconds = clouds->seconds;
+  const std::vector<ReestimationInput> inputs = reestimationInputs(*loaded, *clouds);
   auto result = ExemplarReestimator(options.reestimation).run(inputs, progress);
   if (!result) return reportFailure(kCommand, result.status());
   printSummary(*result);

@@ -2,6 +2,7 @@
 // capture of a recipe (skipped when the folder's stamp says it is current).
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -80,19 +81,18 @@ int runSingle(const SynthOptions& options) {
     std::cerr << "segue synth: " << valid.describe() << "\n";
     return kExitUsageError;
   }
-  const ProgressReporter progress = stderrProgress(options.quiet);
-  auto made = makeSyntheticCapture(spec, progress);
+  if (!options.force && std::filesystem::exists(options.out)) {
+    std::cerr << "segue synth: " << options.out << " already exists (use --force to replace it)\n";
+    return kExitDataError;
+  }
+  auto made = makeSyntheticCapture(spec);
   if (!made) return reportFailure("synth", made.status());
   NativeWriteOptions write;
   write.pngCompressionLevel = options.compression;
   write.overwrite = options.force;
-  if (Status written = writeNativeCapture(made->capture, options.out, write, progress); !written) {
-    if (!options.force && written.code() == StatusCode::InvalidArgument) {
-      std::cerr << "segue synth: " << written.describe() << " (use --force to replace it)\n";
-      return kExitDataError;
-    }
-    return reportFailure("synth", written);
-  }
+  const Status written =
+      writeNativeCapture(made->capture, options.out, write, stderrProgress(options.quiet));
+  if (!written) return reportFailure("synth", written);
   std::printf("wrote %s: %lld frames, %zu repetitions, %zu bad sensor runs\n", options.out.c_str(),
               static_cast<long long>(made->capture.frameCount()), made->capture.markers().size(),
               made->sensorErrorRuns.size());

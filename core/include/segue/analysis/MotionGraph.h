@@ -50,7 +50,8 @@ struct GraphConnection {
 
 // A self-loop over frames loopStart < loopEnd of one clip (DistMotion(loopStart, loopEnd)
 // small): after loopEnd playback continues at loopStart + 1, so the loop plays
-// loopStart + 1 .. loopEnd, loopEnd - loopStart frames.
+// loopStart + 1 .. loopEnd, loopEnd - loopStart frames. A detected SelfLoop (SelfLoop.h) maps
+// as selfLoopConnection(clip, loop.to, loop.from, loop.cost).
 GraphConnection selfLoopConnection(int clip, std::int64_t loopStart, std::int64_t loopEnd,
                                    float cost);
 GraphConnection transitionConnection(const TransitionEdge& edge);

@@ -12,6 +12,7 @@
 
 namespace segue {
 
+inline constexpr const char* kMotionGraphFormatName = "segue.motion_graph";
 inline constexpr int kMotionGraphFormatVersion = 1;
 
 // `pruning`, when given, is written as the "pruning" object (what the graph lost on the way).

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -46,7 +47,11 @@ struct DepthNoiseParameters {
   // The model's noise sigma at depth z, metres.
   double sigmaAt(double z) const { return axialNoisePerMetre * z * z; }
   // Depth after quantisation to the disparity grid (z itself when quantisation is off).
-  double quantise(double z) const;
+  double quantise(double z) const {
+    if (!disparityQuantisation || z <= 0.0) return z;
+    const double steps = std::floor(1.0 / (z * inverseDepthStep) + 0.5);
+    return steps > 0.0 ? 1.0 / (steps * inverseDepthStep) : z;
+  }
 };
 
 // What a render sees: body primitives then planes; pixel surface labels index this order.
@@ -84,6 +89,7 @@ class RenderWorkspace {
   std::vector<float> incidence_;
   std::vector<std::array<int, 4>> primitiveBoxes_;  // u0, u1, v0, v1 per body primitive
   std::vector<float> smoothField_;                  // grid of the correlated noise
+  std::vector<float> inverseDepth_;                 // 1 / exact depth, for the shadow test
 };
 
 // Renders frame `frame` into `out` (resized to the intrinsics). The scene must be valid

@@ -8,6 +8,8 @@
 // flagged Inferred. Rates rise with the poses that cause them, scaled by one severity.
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "segue/capture/SkeletonTrack.h"
@@ -75,7 +77,7 @@ struct LimbDifficulty {
   double legs = 0.0;
   double overall() const;
 };
-LimbDifficulty limbDifficulty(const BodyModel& body, std::span<const Eigen::Vector3f> joints,
+LimbDifficulty limbDifficulty(std::span<const Eigen::Vector3f> joints,
                               const std::vector<BodyPrimitive>& primitives, SensorLimb limb);
 
 }  // namespace segue

@@ -1,0 +1,50 @@
+#pragma once
+// Paper 001 §3.2 from skeleton tracks to a motion graph, in one call: pose features of every
+// clip, a self-loop per clip, the transition edges between every ordered pair of clips, and
+// the MotionGraph they cut the clips into (with the parameters recorded in it). The command
+// line, the report and the workbench all build their graphs here.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "segue/analysis/MotionGraph.h"
+#include "segue/analysis/PoseFeatures.h"
+#include "segue/analysis/SelfLoop.h"
+#include "segue/analysis/TransitionEdges.h"
+#include "segue/capture/SkeletonTrack.h"
+#include "segue/util/Progress.h"
+#include "segue/util/Status.h"
+
+namespace segue {
+
+struct MotionGraphClipInput {
+  std::string name;  // unique within the graph; used in messages and exports
+  const SkeletonTrack* track = nullptr;
+  double fps = 30.0;
+};
+
+struct MotionGraphBuildOptions {
+  FeatureSpec features;
+  TransitionOptions transitions;  // its window is the window of the self-loops too
+  bool selfLoops = true;
+  SelfLoopOptions loops;  // window taken from `transitions`
+  Status validate() const;
+};
+
+struct MotionGraphBuild {
+  MotionGraph graph;                           // unpruned
+  std::vector<std::optional<SelfLoop>> loops;  // by clip; empty when the clip has none
+  std::vector<Status> loopStatus;              // by clip: Ok, or why it has no self-loop
+  std::int64_t transitionCount = 0;
+};
+
+// A clip without a self-loop (none below the threshold, or too short for one) stays a clip of
+// the graph, its reason in loopStatus. Cancellation through `progress` returns Cancelled.
+Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> clips,
+                                          const MotionGraphBuildOptions& options,
+                                          const ProgressReporter& progress = {});
+
+}  // namespace segue

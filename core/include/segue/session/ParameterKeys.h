@@ -1,0 +1,15 @@
+#pragma once
+// The names under which the pipeline's parameters are stored in a session file
+// ("parameters" object). The workbench's sliders and every command read the same keys, so a
+// threshold tuned in the GUI and saved is what `segue graph` or `segue analyze` uses.
+
+namespace segue::parameter_keys {
+
+inline constexpr const char* kFitThreshold = "fit.threshold";                // metres
+inline constexpr const char* kSimilarityWindow = "similarity.window";        // frames (N)
+inline constexpr const char* kTransitionThreshold = "transition.threshold";  // metres
+inline constexpr const char* kSelfLoopThreshold = "selfloop.threshold";      // metres
+inline constexpr const char* kSelfLoopMinSeconds = "selfloop.minLoopSeconds";
+inline constexpr const char* kSelfLoopRule = "selfloop.rule";  // "repetition" or "paper"
+
+}  // namespace segue::parameter_keys

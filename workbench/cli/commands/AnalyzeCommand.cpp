@@ -1,0 +1,511 @@
+// segue analyze <session|captures...> --out <folder>: the whole pipeline of paper 001 on a
+// session, written as a report folder: exemplar re-estimation (valid fractions before and
+// after, error against the ground truth where there is one), smoothness of the raw,
+// re-estimated, Holt-filtered and true skeletons (the paper's Figure 4 as a bar chart), the
+// self-loop of every clip against its marked repetitions, and the motion graph.
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "CaptureInputs.h"
+#include "CliSupport.h"
+#include "PersonClouds.h"
+#include "SegmentationFlags.h"
+#include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/MotionGraphBuilder.h"
+#include "segue/analysis/MotionGraphExport.h"
+#include "segue/analysis/Smoothness.h"
+#include "segue/render/Figure.h"
+#include "segue/render/Plot.h"
+#include "segue/session/ParameterKeys.h"
+
+namespace segue::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+constexpr const char* kCommand = "analyze";
+
+struct AnalyzeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  ExemplarReestimatorOptions reestimation;
+  PersonSegmenterOptions segmentation;
+  std::string pool = "capture";
+  int window = 5;
+  double transitionThreshold = kDefaultTransitionThreshold;
+  std::string loopRule = "repetition";
+  double loopThreshold = SelfLoopOptions{}.threshold;
+  double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
+  std::string graphTrack = "reestimated";  // or "sensor"
+  bool noCache = false;
+  bool noPlots = false;
+  bool force = false;
+  bool quiet = false;
+};
+
+// The first session given supplies what the command line left unsaid.
+Status applySessionParameters(const AnalyzeOptions& given, const CLI::App& app,
+                              AnalyzeOptions& options) {
+  for (const std::string& input : given.inputs) {
+    const auto sessionFile = findSessionFile(input);
+    if (!sessionFile) continue;
+    auto session = readSession(*sessionFile);
+    if (!session) return session.status();
+    const ParameterSet& p = session->parameters();
+    const auto unset = [&app](const char* option) { return app.count(option) == 0; };
+    namespace keys = parameter_keys;
+    if (unset("--threshold")) {
+      options.reestimation.thresholdMetres =
+          p.getDouble(keys::kFitThreshold, options.reestimation.thresholdMetres);
+    }
+    if (unset("--window")) {
+      options.window = static_cast<int>(p.getInt(keys::kSimilarityWindow, options.window));
+    }
+    if (unset("--transition-threshold")) {
+      options.transitionThreshold =
+          p.getDouble(keys::kTransitionThreshold, options.transitionThreshold);
+    }
+    if (unset("--loop-rule")) options.loopRule = p.getString(keys::kSelfLoopRule, options.loopRule);
+    if (unset("--loop-threshold")) {
+      options.loopThreshold = p.getDouble(keys::kSelfLoopThreshold, options.loopThreshold);
+    }
+    if (unset("--min-loop")) {
+      options.minLoopSeconds = p.getDouble(keys::kSelfLoopMinSeconds, options.minLoopSeconds);
+    }
+    return Status::ok();
+  }
+  return Status::ok();
+}
+
+Json number(double value) {
+  return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+
+// Median interval between consecutive "repetition" markers, in frames; 0 when fewer than two.
+double medianRepetitionFrames(const Capture& capture) {
+  std::vector<std::int64_t> starts;
+  for (const FrameMarker& marker : capture.markers()) {
+    if (marker.label == "repetition") starts.push_back(marker.frame);
+  }
+  std::sort(starts.begin(), starts.end());
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < starts.size(); ++k)
+    gaps.push_back(static_cast<double>(starts[k] - starts[k - 1]));
+  if (gaps.empty()) return 0.0;
+  std::sort(gaps.begin(), gaps.end());
+  const std::size_t mid = gaps.size() / 2;
+  return gaps.size() % 2 == 1 ? gaps[mid] : 0.5 * (gaps[mid - 1] + gaps[mid]);
+}
+
+// The rows of the smoothness figure, in the paper's order.
+struct SmoothnessRow {
+  const char* key;
+  const char* label;
+};
+constexpr SmoothnessRow kSmoothnessRows[] = {{"raw", "raw sensor"},
+                                             {"reestimated", "re-estimated"},
+                                             {"holt", "Holt filter (Kinect SDK)"},
+                                             {"truth", "ground truth"}};
+
+struct CaptureAnalysis {
+  Json json;
+  std::array<double, 4> smoothness{NAN, NAN, NAN, NAN};  // by kSmoothnessRows
+  const CaptureReestimation* reestimation = nullptr;
+};
+
+Status writePlots(const std::vector<CaptureAnalysis>& analyses,
+                  const std::vector<LoadedCapture>& loaded, double threshold,
+                  const fs::path& folder, Json& figures) {
+  SEGUE_RETURN_IF_ERROR(render::checkDisplayAvailable());
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) {
+    return Status(StatusCode::IoError, "cannot create the plots folder: " + error.message(),
+                  Location{.file = folder.string()});
+  }
+  render::BarChartData bars;
+  for (const LoadedCapture& entry : loaded)
+    bars.categories.push_back(entry.capture->name());
+  for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
+    render::BarSeries series{.name = kSmoothnessRows[r].label, .values = {}, .colour = {}};
+    bool any = false;
+    for (const CaptureAnalysis& analysis : analyses) {
+      series.values.push_back(analysis.smoothness[r]);
+      any = any || std::isfinite(analysis.smoothness[r]);
+    }
+    if (any) bars.series.push_back(std::move(series));
+  }
+  render::PlotStyle style;
+  style.title = "Smoothness: mean DistMotion(t, t+1), lower is smoother (paper 001 Fig. 4)";
+  style.yAxisTitle = "mean DistMotion (m)";
+  for (const char* extension : {".svg", ".png"}) {
+    const fs::path file = folder / (std::string("smoothness") + extension);
+    SEGUE_RETURN_IF_ERROR(render::writeBarChart(bars, style, file));
+    figures.push_back(fs::relative(file, folder.parent_path()).string());
+  }
+
+  render::BarChartData fractions;
+  fractions.categories = bars.categories;
+  render::BarSeries before{.name = "valid before", .values = {}, .colour = {}};
+  render::BarSeries after{.name = "valid after", .values = {}, .colour = {}};
+  render::BarSeries rejected{.name = "rejected", .values = {}, .colour = {}};
+  bool anyReestimation = false;
+  for (const CaptureAnalysis& analysis : analyses) {
+    const CaptureReestimation* r = analysis.reestimation;
+    anyReestimation = anyReestimation || r != nullptr;
+    before.values.push_back(r ? r->summary.fractionValidBefore() : NAN);
+    after.values.push_back(r ? r->summary.fractionValidAfter() : NAN);
+    rejected.values.push_back(r ? r->summary.fractionRejected() : NAN);
+  }
+  if (!anyReestimation) return Status::ok();
+  fractions.series = {before, after, rejected};
+  render::PlotStyle fractionStyle;
+  fractionStyle.title = "Frames whose skeleton fits its points (threshold " +
+                        std::to_string(threshold).substr(0, 5) + " m)";
+  fractionStyle.yAxisTitle = "fraction of frames";
+  fractionStyle.yRange = render::PlotRange{0.0, 1.0};
+  const fs::path fractionFile = folder / "valid-fractions.svg";
+  SEGUE_RETURN_IF_ERROR(render::writeBarChart(fractions, fractionStyle, fractionFile));
+  figures.push_back(fs::relative(fractionFile, folder.parent_path()).string());
+
+  for (std::size_t c = 0; c < analyses.size(); ++c) {
+    const CaptureReestimation* r = analyses[c].reestimation;
+    if (r == nullptr) continue;
+    const double fps = loaded[c].capture->fps();
+    render::PlotSeries sensor{.name = "sensor skeleton", .x = {}, .y = {}};
+    render::PlotSeries kept{.name = "after re-estimation", .x = {}, .y = {}};
+    render::PlotSeries line{.name = "threshold", .x = {}, .y = {}};
+    for (std::size_t f = 0; f < r->frames.size(); ++f) {
+      const double t = static_cast<double>(f) / fps;
+      sensor.x.push_back(t);
+      sensor.y.push_back(r->frames[f].fitBefore);
+      kept.x.push_back(t);
+      kept.y.push_back(r->frames[f].status == FrameStatus::Rejected ? NAN : r->frames[f].fitAfter);
+    }
+    line.x = {0.0, sensor.x.empty() ? 0.0 : sensor.x.back()};
+    line.y = {threshold, threshold};
+    line.lineWidth = 1.0F;
+    render::PlotStyle fitStyle;
+    fitStyle.title = "Fit accuracy of " + r->captureName;
+    fitStyle.xAxisTitle = "time (s)";
+    fitStyle.yAxisTitle = "mean distance of the points to the nearest joint (m)";
+    const render::PlotSeries curves[] = {sensor, kept, line};
+    const fs::path file = folder / ("fit-" + r->captureName + ".svg");
+    SEGUE_RETURN_IF_ERROR(render::writeLinePlot(curves, fitStyle, file));
+    figures.push_back(fs::relative(file, folder.parent_path()).string());
+  }
+  return Status::ok();
+}
+
+std::string smoothnessCsv(const std::vector<CaptureAnalysis>& analyses,
+                          const std::vector<LoadedCapture>& loaded) {
+  std::ostringstream csv;
+  csv << "capture";
+  for (const SmoothnessRow& row : kSmoothnessRows)
+    csv << "," << row.key << "_m";
+  csv << "\n";
+  csv.precision(6);
+  for (std::size_t c = 0; c < analyses.size(); ++c) {
+    csv << loaded[c].capture->name();
+    for (double value : analyses[c].smoothness) {
+      csv << ",";
+      if (std::isfinite(value)) csv << std::fixed << value;
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
+int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
+  if (Status s = applySessionParameters(options, app, options); !s) {
+    return reportFailure(kCommand, s);
+  }
+  options.reestimation.pool =
+      options.pool == "session" ? ExemplarPool::Session : ExemplarPool::Capture;
+  MotionGraphBuildOptions graphOptions;
+  graphOptions.transitions.window = options.window;
+  graphOptions.transitions.threshold = options.transitionThreshold;
+  graphOptions.loops.threshold = options.loopThreshold;
+  graphOptions.loops.minLoopSeconds = options.minLoopSeconds;
+  const auto rule = selfLoopRuleFromString(options.loopRule);
+  Status valid = options.pool == "capture" || options.pool == "session"
+                     ? Status::ok()
+                     : Status(StatusCode::InvalidArgument, "--pool must be capture or session");
+  if (valid && !rule) {
+    valid = Status(StatusCode::InvalidArgument, "--loop-rule must be repetition or paper");
+  }
+  if (valid && options.graphTrack != "reestimated" && options.graphTrack != "sensor") {
+    valid = Status(StatusCode::InvalidArgument, "--graph-track must be reestimated or sensor");
+  }
+  if (rule) graphOptions.loops.rule = *rule;
+  if (valid) valid = options.reestimation.validate();
+  if (valid) valid = options.segmentation.validate();
+  if (valid) valid = graphOptions.validate();
+  if (!valid) {
+    std::cerr << "segue analyze: " << valid.describe() << "\n";
+    return kExitUsageError;
+  }
+  const fs::path out(options.out);
+  if (fs::exists(out) && !options.force) {
+    std::cerr << "segue analyze: " << out.string()
+              << " already exists (use --force to replace its files)\n";
+    return kExitDataError;
+  }
+  const ProgressReporter progress = stderrProgress(options.quiet);
+  auto loaded = loadCaptureInputs(options.inputs, progress);
+  if (!loaded) return reportFailure(kCommand, loaded.status());
+  if (loaded->empty()) {
+    return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
+  }
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) {
+    return reportFailure(kCommand, Status(StatusCode::IoError, "cannot create the report folder",
+                                          Location{.file = out.string()}));
+  }
+
+  // 1. Exemplar re-estimation, when every capture has depth to fit against.
+  const bool allDepth = std::all_of(loaded->begin(), loaded->end(), [](const LoadedCapture& e) {
+    return e.capture->hasDepth() && e.capture->track(TrackRole::Sensor) != nullptr;
+  });
+  std::optional<ReestimationResult> reestimation;
+  std::optional<PersonClouds> clouds;
+  if (allDepth) {
+    auto segmented =
+        loadPersonClouds(*loaded, options.segmentation, !options.noCache, options.quiet, progress);
+    if (!segmented) return reportFailure(kCommand, segmented.status());
+    clouds.emplace(std::move(segmented).value());
+    auto result = ExemplarReestimator(options.reestimation)
+                      .run(reestimationInputs(*loaded, *clouds), progress);
+    if (!result) return reportFailure(kCommand, result.status());
+    reestimation.emplace(std::move(result).value());
+  } else if (!options.quiet) {
+    std::fprintf(stderr,
+                 "segue analyze: not every capture has depth and a sensor skeleton; "
+                 "re-estimation is skipped\n");
+  }
+
+  // 2. Smoothness of every track a capture has (and of the re-estimated one).
+  std::vector<CaptureAnalysis> analyses(loaded->size());
+  SmoothnessOptions smoothnessOptions;
+  smoothnessOptions.window = options.window;
+  std::vector<MotionGraphClipInput> clips;
+  for (std::size_t c = 0; c < loaded->size(); ++c) {
+    const Capture& capture = *(*loaded)[c].capture;
+    CaptureAnalysis& analysis = analyses[c];
+    analysis.json = {
+        {"name", capture.name()}, {"frames", capture.frameCount()}, {"fps", capture.fps()}};
+    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
+    const SkeletonTrack* reestimated = nullptr;
+    if (reestimation) {
+      const CaptureReestimation& r = reestimation->captures[c];
+      analysis.reestimation = &r;
+      reestimated = &r.track;
+      const auto& s = r.summary;
+      Json entry = {{"valid", s.valid},
+                    {"exemplar", s.exemplar},
+                    {"reestimated", s.reestimated},
+                    {"rejected", s.rejected},
+                    {"no_points", s.noPoints},
+                    {"fraction_valid_before", number(s.fractionValidBefore())},
+                    {"fraction_valid_after", number(s.fractionValidAfter())},
+                    {"fraction_rejected", number(s.fractionRejected())}};
+      if (r.truth) {
+        entry["truth_error_m"] = {
+            {"sensor_accepted", number(r.truth->sensorAccepted.overallMetres)},
+            {"reestimated_accepted", number(r.truth->reestimatedAccepted.overallMetres)},
+            {"sensor_on_reestimated_frames", number(r.truth->sensorChanged.overallMetres)},
+            {"reestimated_on_reestimated_frames",
+             number(r.truth->reestimatedChanged.overallMetres)}};
+      }
+      analysis.json["reestimation"] = std::move(entry);
+    }
+    std::optional<SkeletonTrack> holt;
+    if (sensor != nullptr) {
+      auto filtered = HoltJointFilter{}.run(*sensor);
+      if (!filtered) return reportFailure(kCommand, filtered.status());
+      holt.emplace(std::move(filtered).value());
+    }
+    const SkeletonTrack* tracks[] = {sensor, reestimated, holt ? &*holt : nullptr,
+                                     capture.track(TrackRole::GroundTruth)};
+    Json smooth = Json::object();
+    for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
+      if (tracks[r] == nullptr) continue;
+      auto result = smoothness(*tracks[r], smoothnessOptions);
+      if (!result) {
+        smooth[kSmoothnessRows[r].key] = {{"error", result.status().describe()}};
+        continue;
+      }
+      analysis.smoothness[r] = result->meanDistMotion;
+      smooth[kSmoothnessRows[r].key] = {{"mean_dist_motion_m", result->meanDistMotion},
+                                        {"pairs", result->terms},
+                                        {"skipped_pairs", result->skippedTerms}};
+    }
+    analysis.json["smoothness"] = std::move(smooth);
+    const SkeletonTrack* graphTrack =
+        reestimated != nullptr && options.graphTrack == "reestimated" ? reestimated : sensor;
+    if (graphTrack == nullptr && !capture.tracks().empty()) graphTrack = &capture.tracks().front();
+    clips.push_back({capture.name(), graphTrack, capture.fps()});
+  }
+
+  // 3. Self-loops and the motion graph, on the re-estimated skeletons where there are some.
+  auto graph = buildMotionGraph(clips, graphOptions, progress);
+  if (!graph) return reportFailure(kCommand, graph.status());
+  const bool graphOnReestimated = reestimation && options.graphTrack == "reestimated";
+  graph->graph.parameters()["track"] = std::string(graphOnReestimated ? "reestimated" : "sensor");
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    const double fps = clips[c].fps;
+    const double marked = medianRepetitionFrames(*(*loaded)[c].capture);
+    Json loop = {{"marked_repetition_s", marked > 0.0 ? Json(marked / fps) : Json(nullptr)}};
+    if (const auto& found = graph->loops[c]) {
+      loop["from_frame"] = found->from;
+      loop["to_frame"] = found->to;
+      loop["length_s"] = found->lengthSeconds;
+      loop["cost_m"] = found->cost;
+      if (marked > 0.0) {
+        loop["length_vs_marked"] = static_cast<double>(found->length) / marked;
+      }
+    } else {
+      loop["none"] = graph->loopStatus[c].message();
+    }
+    analyses[c].json["self_loop"] = std::move(loop);
+  }
+  PruneReport pruning;
+  const MotionGraph pruned = graph->graph.largestStronglyConnectedComponent(&pruning);
+  for (Status written : {writeMotionGraphJson(pruned, out / "graph.json", &pruning),
+                         writeMotionGraphGraphML(pruned, out / "graph.graphml"),
+                         writeMotionGraphDot(pruned, out / "graph.dot")}) {
+    if (!written) return reportFailure(kCommand, written);
+  }
+
+  Json report;
+  report["format"] = "segue.analysis_report";
+  report["version"] = 1;
+  report["parameters"] = {{"fit_threshold_m", options.reestimation.thresholdMetres},
+                          {"fit_measure", toString(options.reestimation.measure)},
+                          {"exemplar_pool", options.pool},
+                          {"window", options.window},
+                          {"features", graphOptions.features.describe()},
+                          {"transition_threshold_m", options.transitionThreshold},
+                          {"graph_track", graphOnReestimated ? "reestimated" : "sensor"},
+                          {"loop_rule", options.loopRule},
+                          {"loop_threshold_m", options.loopThreshold},
+                          {"min_loop_s", options.minLoopSeconds},
+                          {"segmentation", segmentationKey(options.segmentation, "sensor")}};
+  Json captures = Json::array();
+  for (CaptureAnalysis& analysis : analyses)
+    captures.push_back(std::move(analysis.json));
+  report["captures"] = std::move(captures);
+  report["graph"] = {{"clips", graph->graph.clips().size()},
+                     {"nodes", graph->graph.nodeCount()},
+                     {"edges", graph->graph.edgeCount()},
+                     {"self_loops", graph->graph.edgeCount(EdgeKind::SelfLoop)},
+                     {"transitions", graph->graph.edgeCount(EdgeKind::Transition)},
+                     {"kept_nodes", pruning.keptNodes},
+                     {"kept_edges", pruning.keptEdges},
+                     {"kept_frames", pruning.keptFrames},
+                     {"pruned_frames", pruning.prunedFrames}};
+  if (reestimation) {
+    report["reestimation_search"] = {{"failing_frames", reestimation->search.queries},
+                                     {"pool_pairs", reestimation->search.poolPairs},
+                                     {"exact_scores", reestimation->search.exactScores},
+                                     {"search_s", reestimation->search.searchSeconds},
+                                     {"segmentation_s", clouds->seconds}};
+  }
+  Json files =
+      Json::array({"report.json", "smoothness.csv", "graph.json", "graph.graphml", "graph.dot"});
+  Status plotted = Status::ok();
+  if (!options.noPlots) {
+    plotted =
+        writePlots(analyses, *loaded, options.reestimation.thresholdMetres, out / "plots", files);
+  }
+  report["files"] = files;
+  // The tables first: a missing display costs the plots only.
+  if (Status s = writeFileAtomically(out / "smoothness.csv", smoothnessCsv(analyses, *loaded));
+      !s) {
+    return reportFailure(kCommand, s);
+  }
+  if (Status s = writeFileAtomically(out / "report.json", report.dump(1) + "\n"); !s) {
+    return reportFailure(kCommand, s);
+  }
+
+  std::printf("%-28s %9s %9s %9s %9s %9s %9s\n", "capture", "valid%", "after%", "raw_m", "reest_m",
+              "holt_m", "truth_m");
+  for (std::size_t c = 0; c < analyses.size(); ++c) {
+    const CaptureReestimation* r = analyses[c].reestimation;
+    auto cell = [](double v, double scale) {
+      char text[32];
+      if (std::isfinite(v)) {
+        std::snprintf(text, sizeof(text), "%9.3f", v * scale);
+      } else {
+        std::snprintf(text, sizeof(text), "%9s", "-");
+      }
+      return std::string(text);
+    };
+    std::printf(
+        "%-28s %s %s %s %s %s %s\n", (*loaded)[c].capture->name().c_str(),
+        cell(r ? r->summary.fractionValidBefore() : NAN, 100.0).c_str(),
+        cell(r ? r->summary.fractionValidAfter() : NAN, 100.0).c_str(),
+        cell(analyses[c].smoothness[0], 1.0).c_str(), cell(analyses[c].smoothness[1], 1.0).c_str(),
+        cell(analyses[c].smoothness[2], 1.0).c_str(), cell(analyses[c].smoothness[3], 1.0).c_str());
+  }
+  std::printf("motion graph: %d nodes, %d edges (%d self-loops, %d transitions); wrote %s\n",
+              graph->graph.nodeCount(), graph->graph.edgeCount(),
+              graph->graph.edgeCount(EdgeKind::SelfLoop),
+              graph->graph.edgeCount(EdgeKind::Transition), out.string().c_str());
+  if (!plotted) {
+    std::cerr << "segue analyze: the plots were not written: " << plotted.describe()
+              << " (the tables are; --no-plots skips the plots)\n";
+    return kExitDataError;
+  }
+  return kExitOk;
+}
+
+Command makeAnalyzeCommand(CLI::App& parent) {
+  auto options = std::make_shared<AnalyzeOptions>();
+  CLI::App* app = parent.add_subcommand(
+      kCommand,
+      "Run the whole pipeline (re-estimation, smoothness, self-loops, motion graph) and write a "
+      "report folder with its figures");
+  app->add_option("inputs", options->inputs, "A session (file or folder) or captures")->required();
+  app->add_option("--out", options->out, "Report folder")->required();
+  app->add_option("--threshold", options->reestimation.thresholdMetres,
+                  "Fit threshold, metres (session: fit.threshold)")
+      ->capture_default_str();
+  app->add_option("--pool", options->pool, "Exemplars from the same capture or the session")
+      ->capture_default_str();
+  app->add_option("--window", options->window, "DistMotion window N (session: similarity.window)")
+      ->capture_default_str();
+  app->add_option("--transition-threshold", options->transitionThreshold,
+                  "DistMotion below which two clips connect (session: transition.threshold)")
+      ->capture_default_str();
+  app->add_option("--loop-rule", options->loopRule, "Self-loop rule: repetition or paper")
+      ->capture_default_str();
+  app->add_option("--loop-threshold", options->loopThreshold, "Self-loop DistMotion threshold")
+      ->capture_default_str();
+  app->add_option("--min-loop", options->minLoopSeconds, "Shortest self-loop, seconds")
+      ->capture_default_str();
+  app->add_option("--graph-track", options->graphTrack,
+                  "Build self-loops and the graph on the re-estimated skeletons (the paper; "
+                  "rejected frames are holes) or on the sensor's")
+      ->capture_default_str();
+  addSegmentationFlags(app, options->segmentation);
+  app->add_flag("--no-cache", options->noCache, "Segment again and do not write the cache");
+  app->add_flag("--no-plots", options->noPlots, "Write the tables only (no display needed)");
+  app->add_flag("--force", options->force, "Write into an existing --out folder");
+  app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
+  return {app, [options, app] { return runAnalyze(*options, *app); }};
+}
+
+}  // namespace
+
+SEGUE_REGISTER_COMMAND(makeAnalyzeCommand);
+
+}  // namespace segue::cli

@@ -1,0 +1,86 @@
+#pragma once
+// The person clouds of loaded captures, from the segmentation cache beside each capture
+// (segmented and cached on first use), and the re-estimation inputs over them. Shared by
+// reestimate and analyze.
+
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "CaptureInputs.h"
+#include "segue/analysis/ExemplarReestimator.h"
+#include "segue/cloud/CaptureSegmentation.h"
+
+namespace segue::cli {
+
+struct PersonClouds {
+  std::vector<PersonCloudSequence> sequences;    // by capture
+  std::vector<std::vector<PointSetView>> views;  // by capture, by frame: into `sequences`
+  double seconds = 0.0;                          // segmentation (or cache reading) time
+  PersonClouds() = default;
+  PersonClouds(const PersonClouds&) = delete;  // views point into sequences
+  PersonClouds(PersonClouds&&) = default;
+};
+
+inline Result<PersonClouds> loadPersonClouds(const std::vector<LoadedCapture>& loaded,
+                                             const PersonSegmenterOptions& segmentation,
+                                             bool useCache, bool quiet,
+                                             const ProgressReporter& progress) {
+  PersonClouds clouds;
+  const auto start = std::chrono::steady_clock::now();
+  for (const LoadedCapture& entry : loaded) {
+    const Capture& capture = *entry.capture;
+    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
+    if (sensor == nullptr) {
+      return Status(StatusCode::InvalidArgument,
+                    "capture '" + capture.name() + "' has no sensor skeleton track");
+    }
+    const std::string key = segmentationKey(segmentation, sensor->name());
+    const auto cacheFile = entry.folder.empty() || !useCache
+                               ? std::filesystem::path()
+                               : personCloudCachePath(entry.folder, key);
+    bool fromCache = false;
+    CaptureSegmentationStatistics stats;
+    auto sequence = loadOrSegmentCapture(capture, *sensor, segmentation, cacheFile, progress,
+                                         &fromCache, &stats);
+    if (!sequence) {
+      Status status = sequence.status();
+      return status.within(Location{.file = capture.name()});
+    }
+    if (!quiet) {
+      if (fromCache) {
+        std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
+                     cacheFile.string().c_str());
+      } else {
+        std::fprintf(stderr, "%s: segmented %lld frames at %.1f ms/frame (%lld without a person)\n",
+                     capture.name().c_str(), static_cast<long long>(stats.frames),
+                     stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames));
+      }
+    }
+    clouds.sequences.push_back(std::move(sequence).value());
+  }
+  clouds.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  clouds.views.resize(clouds.sequences.size());
+  for (std::size_t c = 0; c < clouds.sequences.size(); ++c) {
+    const PersonCloudSequence& sequence = clouds.sequences[c];
+    for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
+      clouds.views[c].push_back({sequence.xs(f).data(), sequence.ys(f).data(),
+                                 sequence.zs(f).data(), sequence.pointCount(f)});
+    }
+  }
+  return clouds;
+}
+
+// Capture c's sensor track over clouds.views[c], with its ground truth when it has one.
+inline std::vector<ReestimationInput> reestimationInputs(const std::vector<LoadedCapture>& loaded,
+                                                         const PersonClouds& clouds) {
+  std::vector<ReestimationInput> inputs;
+  for (std::size_t c = 0; c < loaded.size(); ++c) {
+    const Capture& capture = *loaded[c].capture;
+    inputs.push_back({capture.name(), capture.track(TrackRole::Sensor), clouds.views[c],
+                      capture.track(TrackRole::GroundTruth)});
+  }
+  return inputs;
+}
+
+}  // namespace segue::cli

@@ -1,5 +1,6 @@
 #include "CloudHeaderCheck.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -179,6 +180,7 @@ Status checkPlyHeader(const std::filesystem::path& file) {
   std::string format;
   std::uint64_t vertices = 0, vertexBytes = 0;
   bool inVertex = false, sawVertex = false;
+  std::vector<std::string> vertexProperties;
   std::int64_t lineNumber = 0;
   for (const std::string& line : header->lines) {
     ++lineNumber;
@@ -208,12 +210,21 @@ Status checkPlyHeader(const std::filesystem::path& file) {
       }
       if (size == 0) return Status(StatusCode::Malformed, "unknown property type " + w[1], at);
       vertexBytes += static_cast<std::uint64_t>(size);
+      vertexProperties.push_back(w[2]);
     }
   }
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
     return Status(StatusCode::Malformed, "format must be ascii or binary", where);
   }
   if (!sawVertex || vertices == 0) return Status(StatusCode::Malformed, "no vertices", where);
+  // PCL converts a vertex without x, y or z into undefined behaviour, not an error.
+  for (const char* axis : {"x", "y", "z"}) {
+    if (std::find(vertexProperties.begin(), vertexProperties.end(), axis) ==
+        vertexProperties.end()) {
+      return Status(StatusCode::Malformed,
+                    std::string("the vertex element has no '") + axis + "' property", where);
+    }
+  }
   const std::uint64_t remaining = header->fileSize - header->dataOffset;
   if (format != "ascii" && remaining < vertices * vertexBytes) {
     return Status(StatusCode::Truncated,

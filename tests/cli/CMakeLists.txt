@@ -1,6 +1,6 @@
 # Runs the built `segue` program as a user would and checks its output and exit codes.
 segue_add_test(test_cli_info SOURCES InfoCommandTest.cpp
-               LIBS segue_capture segue_session nlohmann_json::nlohmann_json LABELS io)
+               LIBS segue_capture segue_session segue_synth nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_info PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_info segue)
 segue_add_test(test_cli_transition SOURCES TransitionCommandTest.cpp

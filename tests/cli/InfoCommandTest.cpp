@@ -9,6 +9,7 @@
 #include "RandomCapture.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
+#include "segue/synth/SynthRecipe.h"
 
 namespace segue {
 namespace {
@@ -145,6 +146,57 @@ TEST_F(InfoCommand, HelpDescribesTheCommand) {
   EXPECT_EQ(result.exitCode, 0);
   EXPECT_NE(result.out.find("--json"), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("session"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace segue
+
+namespace segue {
+namespace {
+
+// The generated sample sessions, as a user first meets them: `segue info --json` on each gives
+// every capture with its frames, depth stream and both tracks.
+TEST(InfoCommandOnSamples, EachSampleSessionReportsItsCapturesAndCounts) {
+  const struct {
+    const char* name;
+    std::size_t captures;
+    int frames;
+  } samples[] = {{"gymnastics", 4, 600}, {"greetings", 4, 450}};
+  for (const auto& sample : samples) {
+    SCOPED_TRACE(sample.name);
+    const auto folder = test::sampleSessionsDir() / sample.name;
+    auto recipe = readSynthRecipe(folder / "recipe.json");
+    ASSERT_TRUE(recipe.isOk()) << recipe.status().describe();
+    if (!recipeIsUpToDate(*recipe, folder / "captures")) {
+      GTEST_SKIP() << "sample frames not generated (build the sample_sessions target)";
+    }
+    test::ScratchDir scratch("cli-info-samples");
+    const auto result = test::runSegue("info --json " + test::shellQuoted(folder), scratch.path());
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    const auto report = nlohmann::json::parse(result.out);
+    EXPECT_EQ(report["kind"], "session");
+    EXPECT_EQ(report["name"], sample.name);
+    ASSERT_EQ(report["captures"].size(), sample.captures);
+    for (const auto& capture : report["captures"]) {
+      EXPECT_EQ(capture["frames"], sample.frames) << capture["name"];
+      EXPECT_EQ(capture["fps"], 30.0);
+      EXPECT_EQ(capture["depth"]["frames"], sample.frames);
+      EXPECT_EQ(capture["depth"]["width"], 640);
+      EXPECT_EQ(capture["depth"]["height"], 480);
+      EXPECT_EQ(capture["joint_set"]["joints"], 20);
+      EXPECT_GE(capture["markers"].get<int>(), 2);  // repetitions
+      ASSERT_EQ(capture["tracks"].size(), 2U);
+      for (const auto& track : capture["tracks"]) {
+        EXPECT_EQ(track["frames"], sample.frames);
+        if (track["role"] == "truth") {
+          EXPECT_EQ(track["tracked_percent"], 100.0);
+        } else {  // the simulated sensor infers or loses some joints, as a Kinect does
+          EXPECT_EQ(track["role"], "sensor");
+          EXPECT_LT(track["tracked_percent"].get<double>(), 100.0);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -9,3 +9,22 @@ segue_add_test(test_app_workbench
   LABELS gui)
 target_compile_definitions(test_app_workbench PRIVATE
   SEGUE_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+
+# The motion-graph panel and its graph player, in their own program (a session of its own).
+segue_add_test(test_app_motion_graph
+  SOURCES main.cpp MotionGraphPanelTest.cpp
+  LIBS segue_workbench_app segue_synth Qt5::Test
+  LABELS gui)
+segue_add_test(test_app_transition_preview
+  SOURCES main.cpp TransitionPreviewPanelTest.cpp
+  LIBS segue_workbench_app segue_synth Qt5::Test
+  LABELS gui)
+
+# What the File menu offers: every importer plugin of the build tree.
+segue_add_test(test_app_import_filters
+  SOURCES main.cpp CaptureFileFiltersTest.cpp
+  LIBS segue_workbench_app Qt5::Test
+  LABELS gui)
+target_compile_definitions(test_app_import_filters PRIVATE
+  SEGUE_BUILD_PLUGIN_FOLDER="${PROJECT_BINARY_DIR}/plugins")
+add_dependencies(test_app_import_filters segue_all_plugins)

@@ -49,6 +49,10 @@ TEST_P(ScreenshotTest, PanelMatchesItsBaseline) {
   }));
   QWidget* widget = panel == QStringLiteral("window") ? &window : window.panel(panel);
   ASSERT_NE(widget, nullptr) << panel.toStdString();
+  if (widget != &window) {
+    window.showPanel(panel);  // tabbed panels draw only at the front
+    test::settleFor(300);
+  }
   const QImage shot = grabPanel(*widget);
   const QString baseline =
       QDir(QStringLiteral(SEGUE_APP_BASELINE_DIR)).filePath(panel + QStringLiteral(".png"));
@@ -75,7 +79,8 @@ TEST_P(ScreenshotTest, PanelMatchesItsBaseline) {
 
 INSTANTIATE_TEST_SUITE_P(Panels, ScreenshotTest,
                          ::testing::Values("capture", "capture2", "similarity", "parameters",
-                                           "plots", "timeline", "session", "window"),
+                                           "plots", "timeline", "session", "graph", "transition",
+                                           "window"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                            return std::string(param.param);
                          });

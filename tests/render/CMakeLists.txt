@@ -7,3 +7,5 @@ segue_add_test(test_render_figures SOURCES HeatmapTest.cpp PlotTest.cpp
                LIBS segue_render VTK::IOImage VTK::IOXMLParser LABELS render)
 segue_add_test(test_render_scene SOURCES SceneTest.cpp
                LIBS segue_render VTK::IOImage VTK::FiltersCore LABELS render)
+segue_add_test(test_render_character SOURCES CharacterSceneTest.cpp
+               LIBS segue_render VTK::IOImage LABELS render)

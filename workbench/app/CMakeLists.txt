@@ -8,10 +8,16 @@ set(CMAKE_AUTOMOC ON)
 
 # Everything but main(): the GUI tests drive these classes directly.
 add_library(segue_workbench_app STATIC
+  CaptureFileFilters.cpp
   CaptureView.cpp
+  GraphPlayer.cpp
+  GraphPlayerView.cpp
   HeatmapWidget.cpp
   JobSlot.cpp
   MainWindow.cpp
+  MotionGraphJob.cpp
+  MotionGraphPanel.cpp
+  MotionGraphView.cpp
   ParametersPanel.cpp
   PipelineParameters.cpp
   PlotsPanel.cpp
@@ -23,10 +29,13 @@ add_library(segue_workbench_app STATIC
   SimilarityJob.cpp
   SimilarityPanel.cpp
   TimelinePanel.cpp
-  TimelineStrips.cpp)
+  TimelineStrips.cpp
+  TransitionCurves.cpp
+  TransitionPreview.cpp
+  TransitionPreviewPanel.cpp)
 target_include_directories(segue_workbench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue_workbench_app PUBLIC
-  segue_render segue_session segue_plugin segue_analysis segue_cloud
+  segue_render segue_session segue_plugin segue_analysis segue_cloud segue_animation
   Qt5::Widgets Qt5::Concurrent VTK::GUISupportQt VTK::RenderingOpenGL2 VTK::InteractionStyle
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
 segue_target_warnings(segue_workbench_app)

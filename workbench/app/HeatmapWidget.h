@@ -29,6 +29,9 @@ class HeatmapWidget : public QWidget {
   void clear();
   void setMarks(std::vector<render::HeatmapMark> marks);  // in frame coordinates
   void setSelection(std::optional<std::pair<std::int64_t, std::int64_t>> cell);
+  const std::optional<std::pair<std::int64_t, std::int64_t>>& selection() const {
+    return selection_;
+  }
   void resetView();
 
   bool hasMatrix() const { return rows_ > 0; }

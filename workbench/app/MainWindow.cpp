@@ -15,19 +15,24 @@
 #include <QMimeData>
 #include <QProgressBar>
 #include <QSettings>
+#include <QShowEvent>
 #include <QSignalBlocker>
 #include <QStatusBar>
 #include <QToolButton>
 
 #include <cstdio>
 
+#include "CaptureFileFilters.h"
 #include "CaptureView.h"
+#include "MotionGraphPanel.h"
 #include "ParametersPanel.h"
 #include "PlotsPanel.h"
 #include "ReestimationController.h"
 #include "SessionPanel.h"
 #include "SimilarityPanel.h"
 #include "TimelinePanel.h"
+#include "TransitionPreviewPanel.h"
+#include "segue/plugin/PluginRegistry.h"
 
 namespace segue::app {
 
@@ -63,6 +68,32 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
                   Qt::Horizontal);
   settledChecks_.push_back([this] { return plots_->settled(); });
   watchJobs(plots_->job());
+  graph_ = new MotionGraphPanel(session_, parameters_, this);
+  QDockWidget* graphDock =
+      addPanel(QStringLiteral("graph"), tr("Motion graph"), graph_, Qt::BottomDockWidgetArea);
+  settledChecks_.push_back([this] { return graph_->settled(); });
+  watchJobs(graph_->job());
+  parametersPanel_->watch(graph_->job());
+  graph_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
+  connect(reestimation_, &ReestimationController::updated, graph_,
+          &MotionGraphPanel::tracksChanged);
+  // The selected edge's frame pair is marked in the similarity heatmap.
+  connect(graph_, &MotionGraphPanel::connectionSelected, similarity_,
+          [this](int a, qint64 s, int b, qint64 t) { similarity_->highlightCell(a, s, b, t); });
+  transition_ = new TransitionPreviewPanel(session_, *reestimation_, this);
+  QDockWidget* transitionDock = addPanel(QStringLiteral("transition"), tr("Transition preview"),
+                                         transition_, Qt::BottomDockWidgetArea);
+  // Bottom row: timeline | plots and motion graph as tabs | transition preview, so a selected
+  // graph edge and its preview are on screen together at 1280 px.
+  splitDockWidget(plotsDock, transitionDock, Qt::Horizontal);
+  tabifyDockWidget(plotsDock, graphDock);
+  plotsDock->raise();
+  connect(graph_, &MotionGraphPanel::connectionSelected, transition_,
+          &TransitionPreviewPanel::previewConnection);
+  settledChecks_.push_back([this] { return transition_->settled(); });
+  watchJobs(transition_->libraryJob());
+  watchJobs(transition_->sweepJob());
+  watchJobs(transition_->previewJob());
   parametersPanel_->watch(similarity_->job());
   parametersPanel_->watch(reestimation_->job());
   settledChecks_.push_back([this] { return similarity_->settled(); });
@@ -113,21 +144,12 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
 
   buildMenus();
   resize(1280, 900);
-  // Default proportions: the main view widest, the right column split between the second
-  // view and the similarity heatmap.
-  auto dock = [this](const char* name) {
-    return findChild<QDockWidget*>(QString::fromLatin1(name) + QStringLiteral("Dock"));
-  };
-  resizeDocks({dock("session"), dock("capture2")}, {240, 520}, Qt::Horizontal);
-  resizeDocks({dock("capture2"), dock("similarity")}, {330, 420}, Qt::Vertical);
-  resizeDocks({dock("session"), dock("parameters")}, {300, 360}, Qt::Vertical);
-  resizeDocks({dock("timeline")}, {210}, Qt::Vertical);
-  resizeDocks({dock("timeline"), dock("plots")}, {760, 520}, Qt::Horizontal);
+
   mainView_->setFocus();  // not the capture list: arrows step frames
   if (options_.restoreLayout) {
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-    restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+    layoutRestored_ = restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   }
   updateTitle();
 }
@@ -137,7 +159,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::showInView(CaptureView& view, FrameRef ref) {
   view.showFrame(session_.capture(ref.capture), ref.frame);
   view.setReestimatedTrack(reestimation_->track(ref.capture));
-  view.setFrameNote(reestimation_->frameNote(ref));
+  view.setFrameNote(reestimation_->frameNote(ref), reestimation_->frameDetail(ref));
 }
 
 void MainWindow::showReestimation() {
@@ -174,6 +196,16 @@ QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWi
   return dock;
 }
 
+void MainWindow::showPanel(const QString& name) {
+  QWidget* widget = panel(name);
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->widget() == widget) {
+      dock->show();
+      dock->raise();  // the front tab when it shares its place with others
+    }
+  }
+}
+
 QWidget* MainWindow::panel(const QString& name) const {
   for (const auto& [key, widget] : panels_) {
     if (key == name) return widget;
@@ -193,12 +225,15 @@ void MainWindow::watchJobs(JobSlot& slot) {
   });
   auto hideWhenIdle = [this] {
     for (const JobSlot* job : jobs_) {
-      if (job->running()) return;
+      if (job->running()) return false;
     }
     progress_->hide();
     cancelButton_->hide();
+    return true;
   };
-  connect(&slot, &JobSlot::finished, this, hideWhenIdle);
+  connect(&slot, &JobSlot::finished, this, [this, hideWhenIdle] {
+    if (hideWhenIdle()) statusText_->setText(tr("up to date"));
+  });
   connect(&slot, &JobSlot::cancelled, this, [this, hideWhenIdle](const QString& name) {
     statusText_->setText(tr("%1: cancelled").arg(name));
     hideWhenIdle();
@@ -225,8 +260,10 @@ void MainWindow::buildMenus() {
       },
       QKeySequence::New);
   file->addAction(tr("&Open session..."), this, &MainWindow::openSessionDialog, QKeySequence::Open);
-  file->addAction(tr("Open &capture..."), this, &MainWindow::openCaptureDialog,
+  file->addAction(tr("Open &capture folder..."), this, &MainWindow::openCaptureDialog,
                   QKeySequence(tr("Ctrl+Shift+O")));
+  file->addAction(tr("&Import capture file..."), this, &MainWindow::importCaptureDialog,
+                  QKeySequence(tr("Ctrl+I")));
   recentMenu_ = file->addMenu(tr("Open &recent"));
   file->addSeparator();
   file->addAction(
@@ -272,6 +309,7 @@ void MainWindow::buildMenus() {
       dock->setFloating(false);
       dock->show();
     }
+    applyDefaultLayout();
   });
 }
 
@@ -321,6 +359,14 @@ void MainWindow::openSessionDialog() {
   if (!file.isEmpty()) session_.openSession(file.toStdString());
 }
 
+void MainWindow::importCaptureDialog() {
+  // Every format an importer plugin reads (MSRC-12, UTKinect, NTU, BVH, PCD/PLY, ONI, ...).
+  const QStringList filters = captureFileFilters(processPluginRegistry());
+  const QString file = QFileDialog::getOpenFileName(this, tr("Import capture file"), QString(),
+                                                    filters.join(QStringLiteral(";;")));
+  if (!file.isEmpty()) session_.openCapture(file.toStdString());
+}
+
 void MainWindow::openCaptureDialog() {
   // Native captures are folders; plugin formats are files.
   const QString folder = QFileDialog::getExistingDirectory(this, tr("Open capture folder"));
@@ -343,6 +389,29 @@ void MainWindow::saveLayout() {
   QSettings settings;
   settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
   settings.setValue(QStringLiteral("window/state"), saveState());
+}
+
+void MainWindow::applyDefaultLayout() {
+  // Default proportions: the main view widest, the right column split between the second
+  // view and the similarity heatmap.
+  auto dock = [this](const char* name) {
+    return findChild<QDockWidget*>(QString::fromLatin1(name) + QStringLiteral("Dock"));
+  };
+  resizeDocks({dock("session"), dock("capture2")}, {240, 520}, Qt::Horizontal);
+  resizeDocks({dock("capture2"), dock("similarity")}, {330, 420}, Qt::Vertical);
+  resizeDocks({dock("session"), dock("parameters")}, {300, 360}, Qt::Vertical);
+  resizeDocks({dock("timeline")}, {300}, Qt::Vertical);
+  resizeDocks({dock("timeline"), dock("plots"), dock("transition")}, {380, 450, 450},
+              Qt::Horizontal);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  // Dock proportions only take once the window has its real size.
+  if (!layoutRestored_ && !layoutApplied_) {
+    layoutApplied_ = true;
+    applyDefaultLayout();
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -24,12 +24,14 @@ class QToolButton;
 namespace segue::app {
 
 class CaptureView;
+class MotionGraphPanel;
 class ParametersPanel;
 class PlotsPanel;
 class ReestimationController;
 class SessionPanel;
 class SimilarityPanel;
 class TimelinePanel;
+class TransitionPreviewPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -51,11 +53,15 @@ class MainWindow : public QMainWindow {
   PipelineParameters& parameters() { return parameters_; }
   ReestimationController& reestimation() { return *reestimation_; }
   PlotsPanel& plots() { return *plots_; }
+  TransitionPreviewPanel& transitionPreview() { return *transition_; }
+  MotionGraphPanel& motionGraph() { return *graph_; }
   QUndoStack& undoStack() { return undo_; }
 
   // Panels by name ("capture", "capture2", "timeline", "session", ...), in display order.
   const std::vector<std::pair<QString, QWidget*>>& panels() const { return panels_; }
   QWidget* panel(const QString& name) const;
+  // Shows the panel's dock and brings it to the front of its tab group (screenshots, links).
+  void showPanel(const QString& name);
   // True when nothing is loading or computing and every view shows what was asked for.
   bool settled() const;
 
@@ -64,6 +70,7 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
 
@@ -80,9 +87,11 @@ class MainWindow : public QMainWindow {
   bool confirmDiscard();
   void openSessionDialog();
   void openCaptureDialog();
+  void importCaptureDialog();
   bool saveAsDialog();
   bool saveTo(const std::filesystem::path& file);
   void saveLayout();
+  void applyDefaultLayout();
 
   Options options_;
   SessionController session_;
@@ -96,6 +105,8 @@ class MainWindow : public QMainWindow {
   ParametersPanel* parametersPanel_ = nullptr;
   ReestimationController* reestimation_ = nullptr;
   PlotsPanel* plots_ = nullptr;
+  MotionGraphPanel* graph_ = nullptr;
+  TransitionPreviewPanel* transition_ = nullptr;
   std::vector<std::function<bool()>> settledChecks_;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
@@ -105,6 +116,8 @@ class MainWindow : public QMainWindow {
   std::vector<std::pair<QString, QWidget*>> panels_;
   std::vector<JobSlot*> jobs_;
   QString lastError_;
+  bool layoutRestored_ = false;
+  bool layoutApplied_ = false;
 };
 
 }  // namespace segue::app

@@ -1,6 +1,7 @@
 #include "ScreenshotRunner.h"
 
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QOpenGLWidget>
 #include <QPainter>
 #include <QWidget>
@@ -57,6 +58,14 @@ void ScreenshotRunner::poll() {
   emit done(capture());
 }
 
+void ScreenshotRunner::settle() {
+  // Let the raised dock lay out and its VTK views render before grabbing.
+  QElapsedTimer clock;
+  clock.start();
+  while (clock.elapsed() < 300)
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+}
+
 int ScreenshotRunner::capture() {
   if (!folder_.mkpath(QStringLiteral("."))) {
     std::fprintf(stderr, "segue-workbench: cannot create %s\n", qPrintable(folder_.path()));
@@ -72,12 +81,16 @@ int ScreenshotRunner::capture() {
   for (const auto& [name, widget] : window_.panels()) {
     if (!panels_.isEmpty() && !panels_.contains(name)) continue;
     const QString file = folder_.filePath(name + QStringLiteral(".png"));
+    window_.showPanel(name);  // a tabbed panel is drawn only when it is the front tab
+    settle();
     if (!grabPanel(*widget).save(file)) {
       std::fprintf(stderr, "segue-workbench: cannot write %s\n", qPrintable(file));
       ++failures;
     }
   }
   if (panels_.isEmpty() || panels_.contains(QStringLiteral("window"))) {
+    window_.showPanel(QStringLiteral("plots"));  // the default front tab
+    settle();
     const QString file = folder_.filePath(QStringLiteral("window.png"));
     if (!grabPanel(window_).save(file)) {
       std::fprintf(stderr, "segue-workbench: cannot write %s\n", qPrintable(file));

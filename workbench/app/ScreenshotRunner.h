@@ -33,6 +33,7 @@ class ScreenshotRunner : public QObject {
  private:
   void poll();
   int capture();
+  void settle();
 
   MainWindow& window_;
   QDir folder_;

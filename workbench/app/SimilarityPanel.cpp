@@ -91,8 +91,13 @@ SimilarityPanel::SimilarityPanel(SessionController& session, PipelineParameters&
   layout->addWidget(heatmap_, 1);
   readout_ = new QLabel(this);
   readout_->setObjectName(QStringLiteral("readout"));
+  // Fixed heights: a readout that changes length while hovering must not move the heatmap.
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   summary_ = new QLabel(this);
   summary_->setWordWrap(true);
+  summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  summary_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  summary_->setFixedHeight(3 * summary_->fontMetrics().lineSpacing() + 4);
   layout->addWidget(readout_);
   layout->addWidget(summary_);
 
@@ -150,6 +155,17 @@ void SimilarityPanel::setClips(int a, int b) {
 
 void SimilarityPanel::setRole(TrackRole role) {
   roleBox_->setCurrentIndex(roleBox_->findData(static_cast<int>(role)));
+}
+
+void SimilarityPanel::highlightCell(int a, std::int64_t row, int b, std::int64_t col) {
+  highlight_ = PendingHighlight{.a = a, .b = b, .row = row, .col = col};
+  if (result_ && result_->status && a == resultA_ && b == resultB_ && a == clipA() &&
+      b == clipB()) {
+    heatmap_->setSelection(std::pair{row, col});
+    highlight_.reset();
+    return;
+  }
+  setClips(a, b);  // recomputes; showResult() marks the cell
 }
 
 void SimilarityPanel::rebuildClipLists() {
@@ -221,6 +237,10 @@ void SimilarityPanel::showResult(std::shared_ptr<const SimilarityResult> result)
   heatmap_->setMatrix(result_->values, result_->rows, result_->cols, result_->blockRows,
                       result_->blockCols);
   heatmap_->setMarks(marksOf(*result_));
+  if (highlight_ && highlight_->a == resultA_ && highlight_->b == resultB_) {
+    heatmap_->setSelection(std::pair{highlight_->row, highlight_->col});
+    highlight_.reset();
+  }
   QStringList lines;
   const QString pooled = result_->blockRows > 1 || result_->blockCols > 1
                              ? tr(" (min-pooled, %1 x %2 frames per cell)")

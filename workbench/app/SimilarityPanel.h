@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "JobSlot.h"
 #include "PipelineParameters.h"
@@ -40,6 +41,9 @@ class SimilarityPanel : public QWidget {
   int clipB() const;
   void setClips(int a, int b);
   void setRole(TrackRole role);
+  // Highlights frame pair (row, col) of clips (a, b), switching the clips first when others
+  // are shown; the cell is marked once their matrix is on display.
+  void highlightCell(int a, std::int64_t row, int b, std::int64_t col);
   const QString& readout() const;
 
   // Figure export: .png, .svg or .pdf; matrices: .npy or .csv. False with a message on failure.
@@ -75,6 +79,13 @@ class SimilarityPanel : public QWidget {
   std::shared_ptr<const SimilarityResult> result_;
   int resultA_ = -1;
   int resultB_ = -1;
+  struct PendingHighlight {
+    int a = -1;
+    int b = -1;
+    std::int64_t row = 0;
+    std::int64_t col = 0;
+  };
+  std::optional<PendingHighlight> highlight_;
   std::function<std::shared_ptr<const SkeletonTrack>(int capture)> trackSource_;
   QTimer debounce_;
   JobSlot job_{QStringLiteral("similarity")};

@@ -8,6 +8,7 @@ find_package(VTK REQUIRED COMPONENTS
   IOExportGL2PS         # SVG with text kept as text
   IOExportPDF           # PDF with embedded images (heatmap cells)
   IOImage               # PNG writer
+  IOOggTheora           # animation videos (.ogv; Debian's VTK has no FFMPEG writer)
   InteractionStyle      # the default interactor style a context view asks for
   RenderingContext2D
   RenderingContextOpenGL2
@@ -18,7 +19,9 @@ find_package(VTK REQUIRED COMPONENTS
   ViewsContext2D)
 
 add_library(segue_render STATIC
+  src/AnimationExport.cpp
   src/CaptureScene.cpp
+  src/CharacterScene.cpp
   src/ColorMap.cpp
   src/ContextExport.cpp
   src/Figure.cpp
@@ -27,7 +30,7 @@ add_library(segue_render STATIC
   src/Plot.cpp
   src/ScenePolyData.cpp)
 target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(segue_render PUBLIC segue_capture VTK::CommonCore VTK::CommonDataModel
+target_link_libraries(segue_render PUBLIC segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
                       PRIVATE ${VTK_LIBRARIES} OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
 # Registers the OpenGL and font back ends (VTK's object factories) in whatever links this.

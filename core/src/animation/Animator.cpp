@@ -104,7 +104,7 @@ float Animator::Instance::weightAt(double time) const {
 }
 
 double Animator::Instance::clipTime(double time, const Clip& source) const {
-  const double local = std::max(0.0, (time - startTime) * speed);
+  const double local = startClipTime + std::max(0.0, (time - startTime) * speed);
   if (wrap == WrapMode::Loop) return std::fmod(local, source.length());
   return std::min(local, source.length());
 }
@@ -128,6 +128,12 @@ Status Animator::checkCommand(double time, int clip, const PlayOptions& options)
   }
   if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
     return commandError("playback speed must be positive and finite", time);
+  }
+  const double length = library_->clip(clip).length();
+  if (!(options.clipTime >= 0.0 && options.clipTime <= length)) {
+    return commandError("start clip time " + std::to_string(options.clipTime) +
+                            " s is outside the clip's 0.." + std::to_string(length) + " s",
+                        time);
   }
   return Status::ok();
 }
@@ -153,9 +159,12 @@ int Animator::targetInstance(double time, int clip, const PlayOptions& options) 
   Instance instance;
   instance.clip = clip;
   instance.startTime = time;
+  instance.startClipTime = options.clipTime;
   instance.speed = options.speed;
   instance.wrap = options.wrap.value_or(source.wrapMode());
-  if (instance.wrap == WrapMode::Once) instance.stopTime = time + source.length() / options.speed;
+  if (instance.wrap == WrapMode::Once) {
+    instance.stopTime = time + (source.length() - options.clipTime) / options.speed;
+  }
   instance.keys.push_back({time, 0.0F});
   instance.refresh();
   instances_.push_back(std::move(instance));

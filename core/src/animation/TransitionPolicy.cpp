@@ -145,8 +145,8 @@ TransitionDecision TransitionPolicy::decide(TransitionMethod method, double sour
 }
 
 Result<TransitionDecision> TransitionPolicy::trigger(Animator& animator, double time,
-                                                     int targetClip,
-                                                     TransitionMethod method) const {
+                                                     int targetClip, TransitionMethod method,
+                                                     const PlayOptions& targetOptions) const {
   const ClipLibrary& library = animator.library();
   if (targetClip < 0 || targetClip >= library.size()) {
     return Status(StatusCode::InvalidArgument,
@@ -170,7 +170,8 @@ Result<TransitionDecision> TransitionPolicy::trigger(Animator& animator, double 
     start.time = time;
     start.targetClip = targetClip;
     start.targetLength = target.length();
-    SEGUE_RETURN_IF_ERROR(animator.play(time, targetClip));
+    start.targetClipTime = targetOptions.clipTime;
+    SEGUE_RETURN_IF_ERROR(animator.play(time, targetClip, targetOptions));
     return start;
   }
 
@@ -181,18 +182,20 @@ Result<TransitionDecision> TransitionPolicy::trigger(Animator& animator, double 
   decision.time = time;
   decision.sourceClip = source->clip;
   decision.targetClip = targetClip;
+  decision.targetClipTime = targetOptions.clipTime;
 
   switch (decision.applied) {
     case AppliedTransition::CrossFade:
-      SEGUE_RETURN_IF_ERROR(animator.crossFade(time, targetClip, decision.fadeLength));
+      SEGUE_RETURN_IF_ERROR(
+          animator.crossFade(time, targetClip, decision.fadeLength, targetOptions));
       break;
     case AppliedTransition::Blend: {
       // Layers heading for a non-zero weight, the source among them, fade out over the
       // source's remaining time, so that the blend ends on the target alone.
       std::vector<LayerState> others(static_cast<std::size_t>(animator.instanceCount()));
       others.resize(static_cast<std::size_t>(animator.layers(time, others)));
-      SEGUE_RETURN_IF_ERROR(
-          animator.blend(time, targetClip, decision.targetWeight, decision.fadeLength));
+      SEGUE_RETURN_IF_ERROR(animator.blend(time, targetClip, decision.targetWeight,
+                                           decision.fadeLength, targetOptions));
       if (parameters_.fadeSourceOverRemainder) {
         for (const LayerState& layer : others) {
           if (layer.targetWeight <= 0.0F) continue;
@@ -206,15 +209,16 @@ Result<TransitionDecision> TransitionPolicy::trigger(Animator& animator, double 
       break;
     }
     case AppliedTransition::Spline:
-      SEGUE_RETURN_IF_ERROR(animator.splineSwitch(time, targetClip, parameters_.splineKnotSpacing));
+      SEGUE_RETURN_IF_ERROR(
+          animator.splineSwitch(time, targetClip, parameters_.splineKnotSpacing, targetOptions));
       break;
     case AppliedTransition::Inertialization:
-      SEGUE_RETURN_IF_ERROR(
-          animator.inertialize(time, targetClip, parameters_.inertializationHalfLife));
+      SEGUE_RETURN_IF_ERROR(animator.inertialize(
+          time, targetClip, parameters_.inertializationHalfLife, targetOptions));
       break;
     case AppliedTransition::Immediate:
     case AppliedTransition::Start:
-      SEGUE_RETURN_IF_ERROR(animator.play(time, targetClip));
+      SEGUE_RETURN_IF_ERROR(animator.play(time, targetClip, targetOptions));
       break;
   }
   return decision;

@@ -34,6 +34,7 @@ json decisionJson(const TransitionDecision& d, const ClipLibrary& library) {
               {"sourceTime", d.sourceTime},
               {"sourceLength", d.sourceLength},
               {"targetLength", d.targetLength},
+              {"targetClipTime", d.targetClipTime},
               {"s", d.normalizedTime},
               {"fadeLength", d.fadeLength},
               {"similarity", d.similarity},
@@ -79,9 +80,10 @@ Result<std::vector<TriggerEvent>> parseTriggerScript(std::string_view text,
     if (!item.is_object())
       return eventError(fileName, i, "an event is an object with \"time\" and \"clip\"");
     for (const auto& [key, value] : item.items()) {
-      if (key != "time" && key != "clip") {
+      if (key != "time" && key != "clip" && key != "clipTime") {
         return eventError(fileName, i,
-                          "unknown key \"" + key + "\" (an event has \"time\" and \"clip\")");
+                          "unknown key \"" + key +
+                              "\" (an event has \"time\", \"clip\" and optionally \"clipTime\")");
       }
     }
     if (!item.contains("time") || !item["time"].is_number()) {
@@ -90,7 +92,11 @@ Result<std::vector<TriggerEvent>> parseTriggerScript(std::string_view text,
     if (!item.contains("clip") || !item["clip"].is_string()) {
       return eventError(fileName, i, "\"clip\" must be the name of a clip");
     }
-    events.push_back({item["time"].get<double>(), item["clip"].get<std::string>()});
+    if (item.contains("clipTime") && !item["clipTime"].is_number()) {
+      return eventError(fileName, i, "\"clipTime\" must be a number of seconds into the clip");
+    }
+    events.push_back(
+        {item["time"].get<double>(), item["clip"].get<std::string>(), item.value("clipTime", 0.0)});
   }
   return events;
 }
@@ -120,9 +126,17 @@ Status validateTriggerEvents(std::span<const TriggerEvent> events, const ClipLib
                         " s follows t = " + std::to_string(events[i - 1].time) + " s",
                     Location{.file = fileName, .field = "event " + std::to_string(i)});
     }
-    if (!library.find(event.clip)) {
+    const auto clip = library.find(event.clip);
+    if (!clip) {
       return Status(StatusCode::NotFound,
                     "unknown clip '" + event.clip + "'; the clips are " + library.names(),
+                    Location{.file = fileName, .field = "event " + std::to_string(i)});
+    }
+    const double length = library.clip(*clip).length();
+    if (!(event.clipTime >= 0.0 && event.clipTime <= length)) {
+      return Status(StatusCode::InvalidArgument,
+                    "clipTime " + std::to_string(event.clipTime) + " s is outside clip '" +
+                        event.clip + "' (0.." + std::to_string(length) + " s)",
                     Location{.file = fileName, .field = "event " + std::to_string(i)});
     }
   }
@@ -181,7 +195,10 @@ std::vector<std::uint8_t> plantedFlags(const ClipLibrary& library, const FootCon
         planted =
             feet.planted(decision.sourceClip, source.wrapTime(decision.sourceTime + elapsed), foot);
       }
-      if (elapsed >= 0.0) planted = planted && feet.planted(decision.targetClip, elapsed, foot);
+      if (elapsed >= 0.0) {
+        planted =
+            planted && feet.planted(decision.targetClip, decision.targetClipTime + elapsed, foot);
+      }
       flags[k * footCount + f] = planted ? 1 : 0;
     }
   }
@@ -206,8 +223,8 @@ Result<ScriptResult> runTriggerScript(std::shared_ptr<const ClipLibrary> library
   SEGUE_RETURN_IF_ERROR(animator.play(0.0, *start));
   ScriptResult result;
   for (std::size_t i = 0; i < events.size(); ++i) {
-    auto decision =
-        policy.trigger(animator, events[i].time, *library->find(events[i].clip), options.method);
+    auto decision = policy.trigger(animator, events[i].time, *library->find(events[i].clip),
+                                   options.method, PlayOptions{.clipTime = events[i].clipTime});
     if (!decision.isOk()) {
       Status status = decision.status();
       return status.within(Location{.field = "event " + std::to_string(i)});

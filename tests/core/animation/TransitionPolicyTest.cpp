@@ -182,6 +182,67 @@ TEST(TransitionPolicy, FirstTriggerStartsTheClip) {
   EXPECT_EQ(animator.dominantLayer(0.1)->clip, kHurray);
 }
 
+TEST(TransitionPolicy, TargetEntersAtTheGivenClipTime) {
+  // A motion-graph edge enters its target mid-clip: handshake at 1.2 s of its 3 s.
+  auto library = greetingsLibrary();
+  const Clip& handshake = library->clip(kHandshake);
+  const int n = library->rig().jointCount();
+  for (const TransitionMethod method :
+       {TransitionMethod::CrossFade, TransitionMethod::Blend, TransitionMethod::Immediate,
+        TransitionMethod::Inertialization, TransitionMethod::Spline}) {
+    Animator animator(library);
+    ASSERT_TRUE(animator.play(0.0, kGreeting).isOk());
+    const auto d =
+        paperPolicy().trigger(animator, 1.0, kHandshake, method, PlayOptions{.clipTime = 1.2});
+    ASSERT_TRUE(d.isOk()) << toString(method);
+    EXPECT_EQ(d->targetClipTime, 1.2);
+    // The fade rule is the paper's, from the source's s = 1/3: 3 x (2/3) = 2 s.
+    if (method == TransitionMethod::CrossFade) {
+      EXPECT_NEAR(d->fadeLength, 2.0, 1e-12);
+    }
+    std::vector<LayerState> layers(8);
+    const int count = animator.layers(1.5, layers);
+    bool found = false;
+    for (int k = 0; k < count; ++k) {
+      if (layers[static_cast<std::size_t>(k)].clip != kHandshake) continue;
+      found = true;
+      // Half a second after entering at 1.2 s the target is at clip time 1.7 s.
+      EXPECT_NEAR(layers[static_cast<std::size_t>(k)].clipTime, 1.7, 1e-9) << toString(method);
+    }
+    EXPECT_TRUE(found) << toString(method);
+  }
+  // An immediate switch shows the target's own pose at once: clip time 1.2 + 0.25.
+  Animator animator(library);
+  ASSERT_TRUE(animator.play(0.0, kGreeting).isOk());
+  ASSERT_TRUE(paperPolicy()
+                  .trigger(animator, 1.0, kHandshake, TransitionMethod::Immediate,
+                           PlayOptions{.clipTime = 1.2})
+                  .isOk());
+  AnimatorScratch scratch = animator.makeScratch();
+  LocalPose played;
+  LocalPose expected = LocalPose::identity(n);
+  animator.sample(1.25, played, scratch);
+  handshake.sample(1.45, expected);
+  EXPECT_LT((played.rootTranslation - expected.rootTranslation).norm(), 1e-6F);
+  for (int j = 0; j < n; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    EXPECT_GT(std::abs(played.localRotations[ju].dot(expected.localRotations[ju])), 1.0F - 1e-6F);
+  }
+  // A clip that plays once stops at its end, counted from where it entered.
+  Animator once(library);
+  ASSERT_TRUE(
+      once.play(0.0, kHandshake, PlayOptions{.wrap = WrapMode::Once, .clipTime = 2.0}).isOk());
+  EXPECT_TRUE(once.dominantLayer(0.9).has_value());
+  EXPECT_FALSE(once.dominantLayer(1.1).has_value());
+  // Outside the clip, or not a number: refused, nothing changed.
+  const int instances = animator.instanceCount();
+  EXPECT_FALSE(animator.play(2.0, kHandshake, PlayOptions{.clipTime = 3.5}).isOk());
+  EXPECT_FALSE(animator.play(2.0, kHandshake, PlayOptions{.clipTime = -0.1}).isOk());
+  EXPECT_FALSE(
+      animator.crossFade(2.0, kHandshake, 0.5, PlayOptions{.clipTime = std::nan("")}).isOk());
+  EXPECT_EQ(animator.instanceCount(), instances);
+}
+
 TEST(ClipSimilarity, CosineWithSquareRoots) {
   const std::vector<float> a{1, 2, 3};
   const std::vector<float> b{2, 4, 6};

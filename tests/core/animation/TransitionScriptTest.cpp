@@ -68,6 +68,33 @@ TEST(TriggerScript, ValidatesAgainstTheLibrary) {
   EXPECT_FALSE(validateTriggerEvents(negative, *library).isOk());
   const std::vector<TriggerEvent> nan{{std::nan(""), "hurray"}};
   EXPECT_FALSE(validateTriggerEvents(nan, *library).isOk());
+  // The clip time a target enters at lies inside that clip (hurray is 2.5 s long).
+  const std::vector<TriggerEvent> inside{{1.0, "hurray", 2.5}};
+  EXPECT_TRUE(validateTriggerEvents(inside, *library).isOk());
+  const std::vector<TriggerEvent> past{{1.0, "hurray", 2.6}};
+  EXPECT_NE(validateTriggerEvents(past, *library).describe().find("outside clip 'hurray'"),
+            std::string::npos);
+}
+
+TEST(TriggerScript, EventsMayEnterTheTargetMidClip) {
+  auto events = parseTriggerScript(R"([{"time": 1.0, "clip": "hurray", "clipTime": 0.75}])");
+  ASSERT_TRUE(events.isOk()) << events.status().describe();
+  EXPECT_EQ((*events)[0].clipTime, 0.75);
+  EXPECT_FALSE(parseTriggerScript(R"([{"time": 1.0, "clip": "hurray", "clipTime": "x"}])").isOk());
+  // Played with an immediate switch, the output at 1.5 s is hurray at 0.75 + 0.5 s.
+  auto library = greetingsLibrary();
+  ScriptOptions options;
+  options.startClip = "greeting";
+  options.method = TransitionMethod::Immediate;
+  auto result = runTriggerScript(library, nullptr, *events, options);
+  ASSERT_TRUE(result.isOk()) << result.status().describe();
+  EXPECT_EQ(result->transitions[0].decision.targetClipTime, 0.75);
+  LocalPose expected;
+  library->clip(2).sample(1.25, expected);
+  const LocalPose& played = result->poses[45];  // 1.5 s at 30 fps
+  EXPECT_LT((played.rootTranslation - expected.rootTranslation).norm(), 1e-6F);
+  for (std::size_t j = 0; j < expected.localRotations.size(); ++j)
+    EXPECT_GT(std::abs(played.localRotations[j].dot(expected.localRotations[j])), 1.0F - 1e-6F);
 }
 
 TEST(TriggerScript, ReplaysBitIdentically) {

@@ -55,6 +55,9 @@ struct PlayOptions {
   double speed = 1.0;            // clip seconds per second, positive
   std::optional<WrapMode> wrap;  // default: the clip's
   ClipStart start = ClipStart::Restart;
+  // Clip time a new instance enters at, in [0, clip length] (a motion-graph edge enters its
+  // target mid-clip); ignored when an instance continues.
+  double clipTime = 0.0;
 };
 
 // One playing clip at one time, as sampling sees it (Unity's AnimationState).
@@ -138,6 +141,7 @@ class Animator {
   struct Instance {
     int clip = -1;
     double startTime = 0.0;
+    double startClipTime = 0.0;  // clip time at startTime
     double speed = 1.0;
     WrapMode wrap = WrapMode::Clamp;
     double stopTime = std::numeric_limits<double>::infinity();

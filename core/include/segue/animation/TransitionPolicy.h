@@ -66,6 +66,7 @@ struct TransitionDecision {
   double sourceTime = 0.0;  // the source's clip time at the trigger
   double sourceLength = 0.0;
   double targetLength = 0.0;
+  double targetClipTime = 0.0;    // where the target entered (0: its start)
   double normalizedTime = 0.0;    // s, eq. 1
   double remainingTime = 1.0;     // 1 - s, eq. 2
   double fadeLength = 0.0;        // eq. 3 (or the fixed length); 0 for switches
@@ -89,9 +90,11 @@ class TransitionPolicy {
   TransitionDecision decide(TransitionMethod method, double sourceTime, double sourceLength,
                             double sourceSpeed, double targetLength, double cosine) const;
   // Applies a trigger at `time` to `animator`: finds the source, decides, issues the commands.
-  // A refused trigger leaves the animator as it was.
+  // `target` says how the target plays (speed, wrap, the clip time it enters at: a motion-graph
+  // edge enters mid-clip); the fade rule is the paper's either way. A refused trigger leaves
+  // the animator as it was.
   Result<TransitionDecision> trigger(Animator& animator, double time, int targetClip,
-                                     TransitionMethod method) const;
+                                     TransitionMethod method, const PlayOptions& target = {}) const;
 
  private:
   TransitionParameters parameters_;

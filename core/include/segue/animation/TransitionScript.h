@@ -24,6 +24,7 @@ namespace segue {
 struct TriggerEvent {
   double time = 0.0;  // s from the start of the playback
   std::string clip;
+  double clipTime = 0.0;  // clip time the target enters at ("clipTime" in JSON; default 0)
 };
 
 // Parses the JSON text of a script; errors name the file, the line (syntax) or the event.

@@ -1,0 +1,99 @@
+#pragma once
+// Offscreen export of a skeleton animation (the transition preview, a played trigger script):
+// a PNG per frame, or an Ogg Theora video. The character is drawn by CharacterScene with the
+// camera fixed on the whole animation's bounds. Needs an X display (checkDisplayAvailable()).
+//
+// Video: Debian 12's VTK has no FFMPEG writer (vtkFFMPEGWriter is not built); it has
+// vtkOggTheoraWriter, so videos are .ogv (Theora in Ogg), which common players read.
+// BVH of an animation is core's writeBvh (animation/Bvh.h).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "segue/skeleton/JointSet.h"
+#include "segue/util/Progress.h"
+#include "segue/util/Status.h"
+
+class vtkRenderWindow;
+
+namespace segue::render {
+
+struct AnimationRenderOptions {
+  int width = 640;
+  int height = 480;
+  bool showBody = true;
+  bool showSkeleton = true;
+  double azimuthDegrees = 25.0;
+  Status validate() const;  // 16..8192 pixels; even sizes (video codecs need them)
+};
+
+// Renders frames of an animation one at a time (a GUI can spread an export over its event
+// loop; the functions below loop over every frame).
+class AnimationRenderer {
+ public:
+  // `positions` holds frames x joints of `set`, in the optical frame (metres).
+  static Result<std::unique_ptr<AnimationRenderer>> create(const JointSet& set,
+                                                           std::vector<Eigen::Vector3f> positions,
+                                                           const AnimationRenderOptions& options);
+  ~AnimationRenderer();
+  AnimationRenderer(const AnimationRenderer&) = delete;
+  AnimationRenderer& operator=(const AnimationRenderer&) = delete;
+
+  std::int64_t frameCount() const { return frames_; }
+  // Draws `frame` and writes it as a PNG (atomically).
+  Status writeFramePng(std::int64_t frame, const std::filesystem::path& file);
+  // Draws `frame` (in range) into the offscreen window.
+  void draw(std::int64_t frame);
+  vtkRenderWindow* renderWindow() const;
+
+ private:
+  struct Impl;
+  AnimationRenderer() = default;
+  std::unique_ptr<Impl> impl_;
+  std::int64_t frames_ = 0;
+};
+
+// An Ogg Theora video (.ogv) written frame by frame from an AnimationRenderer (which must
+// outlive it). Written beside `file` and renamed over it by finish(); abandoned (destroyed
+// before finish()) it leaves nothing.
+class AnimationVideoWriter {
+ public:
+  static Result<std::unique_ptr<AnimationVideoWriter>> open(AnimationRenderer& frames,
+                                                            const std::filesystem::path& file,
+                                                            double fps);
+  ~AnimationVideoWriter();
+  AnimationVideoWriter(const AnimationVideoWriter&) = delete;
+  AnimationVideoWriter& operator=(const AnimationVideoWriter&) = delete;
+
+  Status writeFrame(std::int64_t frame);
+  Status finish();
+
+ private:
+  struct Impl;
+  AnimationVideoWriter() = default;
+  std::unique_ptr<Impl> impl_;
+};
+
+// folder / "<prefix>_00042.png": the name of frame 42 of a sequence.
+std::filesystem::path sequenceFramePath(const std::filesystem::path& folder,
+                                        const std::string& prefix, std::int64_t frame);
+
+// Writes every frame as folder/<prefix>_NNNNN.png (the folder is created). Cancellable through
+// `progress`; a failure names the frame.
+Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3f> positions,
+                                 const AnimationRenderOptions& options,
+                                 const std::filesystem::path& folder,
+                                 const std::string& prefix = "frame",
+                                 const ProgressReporter& progress = {});
+
+// Writes the animation as an Ogg Theora video (.ogv) at `fps`.
+Status writeAnimationVideo(const JointSet& set, std::vector<Eigen::Vector3f> positions, double fps,
+                           const AnimationRenderOptions& options, const std::filesystem::path& file,
+                           const ProgressReporter& progress = {});
+
+}  // namespace segue::render

@@ -1,0 +1,225 @@
+#include "segue/render/AnimationExport.h"
+
+#include <vtkNew.h>
+#include <vtkOggTheoraWriter.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+#include "ContextExport.h"
+#include "segue/render/CaptureScene.h"
+#include "segue/render/CharacterScene.h"
+#include "segue/render/Figure.h"
+
+namespace segue::render {
+
+struct AnimationRenderer::Impl {
+  const JointSet set;
+  const std::vector<Eigen::Vector3f> positions;
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderer> overlay;
+  std::unique_ptr<CharacterScene> scene;
+
+  Impl(const JointSet& joints, std::vector<Eigen::Vector3f> frames)
+      : set(joints), positions(std::move(frames)) {}
+
+  void draw(std::int64_t frame) {
+    const auto n = static_cast<std::size_t>(set.size());
+    scene->setPose(
+        std::span<const Eigen::Vector3f>(positions.data() + static_cast<std::size_t>(frame) * n, n),
+        set);
+    window->Render();
+  }
+};
+
+Status AnimationRenderOptions::validate() const {
+  if (width < 16 || height < 16 || width > 8192 || height > 8192 || width % 2 != 0 ||
+      height % 2 != 0) {
+    return Status(StatusCode::InvalidArgument, "animation image size " + std::to_string(width) +
+                                                   "x" + std::to_string(height) +
+                                                   " must be even and within 16..8192 pixels");
+  }
+  if (!std::isfinite(azimuthDegrees)) {
+    return Status(StatusCode::InvalidArgument, "camera azimuth must be finite");
+  }
+  return Status::ok();
+}
+
+Result<std::unique_ptr<AnimationRenderer>> AnimationRenderer::create(
+    const JointSet& set, std::vector<Eigen::Vector3f> positions,
+    const AnimationRenderOptions& options) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  const auto n = static_cast<std::size_t>(set.size());
+  if (n == 0 || positions.empty() || positions.size() % n != 0) {
+    return Status(StatusCode::InvalidArgument, std::to_string(positions.size()) +
+                                                   " joint positions are not whole frames of " +
+                                                   std::to_string(n) + " joints of " + set.name());
+  }
+  SEGUE_RETURN_IF_ERROR(checkDisplayAvailable());
+  std::unique_ptr<AnimationRenderer> renderer(new AnimationRenderer());
+  renderer->frames_ = static_cast<std::int64_t>(positions.size() / n);
+  renderer->impl_ = std::make_unique<Impl>(set, std::move(positions));
+  Impl& impl = *renderer->impl_;
+  impl.window->SetOffScreenRendering(1);
+  impl.window->SetSize(options.width, options.height);
+  impl.window->AddRenderer(impl.renderer);
+  impl.renderer->SetBackground(0.08, 0.08, 0.1);
+  impl.renderer->GradientBackgroundOn();
+  impl.renderer->SetBackground2(0.2, 0.21, 0.25);
+  attachOverlay(*impl.renderer, *impl.overlay);
+  impl.scene = std::make_unique<CharacterScene>(impl.renderer, impl.overlay);
+  impl.scene->setBodyVisible(options.showBody);
+  impl.scene->setSkeletonVisible(options.showSkeleton);
+  Eigen::Vector3f low;
+  Eigen::Vector3f high;
+  animationBounds(impl.positions, 0.15F, low, high);
+  impl.scene->frame(low, high, options.azimuthDegrees);
+  return renderer;
+}
+
+AnimationRenderer::~AnimationRenderer() = default;
+
+Status AnimationRenderer::writeFramePng(std::int64_t frame, const std::filesystem::path& file) {
+  if (frame < 0 || frame >= frames_) {
+    return Status(
+        StatusCode::InvalidArgument,
+        "frame " + std::to_string(frame) + " is outside 0.." + std::to_string(frames_ - 1),
+        {.file = file.string(), .frame = frame});
+  }
+  impl_->draw(frame);
+  return detail::writeWindowPng(*impl_->window, file);
+}
+
+void AnimationRenderer::draw(std::int64_t frame) {
+  impl_->draw(frame);
+}
+
+vtkRenderWindow* AnimationRenderer::renderWindow() const {
+  return impl_->window;
+}
+
+std::filesystem::path sequenceFramePath(const std::filesystem::path& folder,
+                                        const std::string& prefix, std::int64_t frame) {
+  char number[32];
+  std::snprintf(number, sizeof number, "_%05lld.png", static_cast<long long>(frame));
+  return folder / (prefix + number);
+}
+
+Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3f> positions,
+                                 const AnimationRenderOptions& options,
+                                 const std::filesystem::path& folder, const std::string& prefix,
+                                 const ProgressReporter& progress) {
+  auto renderer = AnimationRenderer::create(set, std::move(positions), options);
+  if (!renderer) return renderer.status();
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) {
+    return Status(StatusCode::IoError, "cannot create the folder: " + error.message(),
+                  {.file = folder.string()});
+  }
+  const std::int64_t frames = (*renderer)->frameCount();
+  for (std::int64_t f = 0; f < frames; ++f) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "PNG sequence export cancelled");
+    SEGUE_RETURN_IF_ERROR((*renderer)->writeFramePng(f, sequenceFramePath(folder, prefix, f)));
+    progress.report(static_cast<double>(f + 1) / static_cast<double>(frames), "PNG frames");
+  }
+  return Status::ok();
+}
+
+struct AnimationVideoWriter::Impl {
+  AnimationRenderer* frames = nullptr;
+  std::filesystem::path file;
+  std::filesystem::path partial;
+  vtkNew<vtkWindowToImageFilter> grab;
+  vtkNew<vtkOggTheoraWriter> writer;
+  bool open = false;
+};
+
+Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
+    AnimationRenderer& frames, const std::filesystem::path& file, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps) || fps > 240.0) {
+    return Status(StatusCode::InvalidArgument,
+                  "video frame rate must be in (0, 240], got " + std::to_string(fps));
+  }
+  std::unique_ptr<AnimationVideoWriter> video(new AnimationVideoWriter());
+  video->impl_ = std::make_unique<Impl>();
+  Impl& impl = *video->impl_;
+  impl.frames = &frames;
+  impl.file = file;
+  impl.partial = detail::partialPathFor(file);
+  impl.grab->SetInput(frames.renderWindow());
+  impl.grab->SetInputBufferTypeToRGB();
+  impl.grab->ReadFrontBufferOff();
+  impl.writer->SetInputConnection(impl.grab->GetOutputPort());
+  impl.writer->SetFileName(impl.partial.c_str());
+  impl.writer->SetRate(static_cast<int>(std::lround(fps)));
+  impl.writer->SetQuality(2);  // the best of 0..2
+  frames.draw(0);
+  impl.grab->Update();
+  impl.writer->Start();
+  if (impl.writer->GetError() != 0) {
+    return Status(StatusCode::IoError, "cannot start the video", {.file = file.string()});
+  }
+  impl.open = true;
+  return video;
+}
+
+AnimationVideoWriter::~AnimationVideoWriter() {
+  if (impl_ && impl_->open) {
+    impl_->writer->End();
+    std::error_code ignored;
+    std::filesystem::remove(impl_->partial, ignored);
+  }
+}
+
+Status AnimationVideoWriter::writeFrame(std::int64_t frame) {
+  if (!impl_->open) return Status(StatusCode::InvalidArgument, "the video is finished");
+  if (frame < 0 || frame >= impl_->frames->frameCount()) {
+    return Status(StatusCode::InvalidArgument,
+                  "frame " + std::to_string(frame) + " is outside the animation",
+                  {.file = impl_->file.string(), .frame = frame});
+  }
+  impl_->frames->draw(frame);
+  impl_->grab->Modified();
+  impl_->writer->Write();
+  if (impl_->writer->GetError() != 0) {
+    return Status(StatusCode::IoError, "cannot write the video",
+                  {.file = impl_->file.string(), .frame = frame});
+  }
+  return Status::ok();
+}
+
+Status AnimationVideoWriter::finish() {
+  if (!impl_->open) return Status(StatusCode::InvalidArgument, "the video is finished");
+  impl_->writer->End();
+  impl_->open = false;
+  if (impl_->writer->GetError() != 0) {
+    std::error_code ignored;
+    std::filesystem::remove(impl_->partial, ignored);
+    return Status(StatusCode::IoError, "cannot write the video", {.file = impl_->file.string()});
+  }
+  return detail::commitPartial(impl_->partial, impl_->file);
+}
+
+Status writeAnimationVideo(const JointSet& set, std::vector<Eigen::Vector3f> positions, double fps,
+                           const AnimationRenderOptions& options, const std::filesystem::path& file,
+                           const ProgressReporter& progress) {
+  auto renderer = AnimationRenderer::create(set, std::move(positions), options);
+  if (!renderer) return renderer.status();
+  auto video = AnimationVideoWriter::open(**renderer, file, fps);
+  if (!video) return video.status();
+  const std::int64_t count = (*renderer)->frameCount();
+  for (std::int64_t f = 0; f < count; ++f) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "video export cancelled");
+    SEGUE_RETURN_IF_ERROR((*video)->writeFrame(f));
+    progress.report(static_cast<double>(f + 1) / static_cast<double>(count), "video frames");
+  }
+  return (*video)->finish();
+}
+
+}  // namespace segue::render

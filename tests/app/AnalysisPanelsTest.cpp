@@ -16,6 +16,7 @@
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "TimelinePanel.h"
+#include "WorkbenchWindow.h"
 #include "segue/analysis/Smoothness.h"
 
 namespace segue::app {
@@ -26,26 +27,16 @@ using test::waitUntil;
 class AnalysisPanelsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto written = test::cachedSyntheticSession(
-        "workbench", {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},
-                      {.motion = "swinging_arms", .seconds = 1.5, .seed = 4}});
+    auto written = test::workbenchSession();
     ASSERT_TRUE(written.isOk()) << written.status().describe();
     sessionFile_ = *written;
   }
 
   void SetUp() override {
-    window_ = std::make_unique<MainWindow>(
-        MainWindow::Options{.interactive = false, .restoreLayout = false});
-    window_->resize(1280, 900);
-    window_->show();
-    window_->session().openSession(sessionFile_);
-    ASSERT_TRUE(waitUntil(
-        [this] {
-          return window_->session().captureCount() == 2 && window_->settled() &&
-                 window_->reestimation().outcome() != nullptr;
-        },
-        180000))
-        << window_->lastError().toStdString();
+    window_ = test::makeTestWindow();
+    ASSERT_TRUE(test::openAndSettle(
+        *window_, sessionFile_, 2, [this] { return window_->reestimation().outcome() != nullptr; },
+        180000));
     const auto& outcome = window_->reestimation().outcome();
     ASSERT_TRUE(outcome->status.isOk()) << outcome->status.describe();
   }

@@ -25,6 +25,7 @@
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "TimelinePanel.h"
+#include "WorkbenchWindow.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/PoseFeatures.h"
 
@@ -45,18 +46,9 @@ class MotionGraphPanelTest : public ::testing::Test {
   }
 
   void SetUp() override {
-    window_ = std::make_unique<MainWindow>(
-        MainWindow::Options{.interactive = false, .restoreLayout = false});
-    window_->resize(1280, 900);
-    window_->show();
-    window_->session().openSession(sessionFile_);
-    ASSERT_TRUE(waitUntil(
-        [this] {
-          return window_->session().captureCount() == 2 && window_->settled() &&
-                 panel().result() != nullptr;
-        },
-        120000))
-        << window_->lastError().toStdString();
+    window_ = test::makeTestWindow();
+    ASSERT_TRUE(test::openAndSettle(*window_, sessionFile_, 2,
+                                    [this] { return panel().result() != nullptr; }));
     ASSERT_TRUE(panel().result()->status.isOk()) << panel().result()->status.describe();
   }
 

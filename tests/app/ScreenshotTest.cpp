@@ -10,6 +10,7 @@
 #include "ScreenshotRunner.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
+#include "WorkbenchWindow.h"
 
 namespace segue::app {
 namespace {
@@ -23,9 +24,7 @@ constexpr double kMaxDifferentFraction = 0.02;
 class ScreenshotTest : public ::testing::TestWithParam<const char*> {
  protected:
   static void SetUpTestSuite() {
-    auto written = test::cachedSyntheticSession(
-        "workbench", {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},
-                      {.motion = "swinging_arms", .seconds = 1.5, .seed = 4}});
+    auto written = test::workbenchSession();
     ASSERT_TRUE(written.isOk()) << written.status().describe();
     sessionFile_ = *written;
   }

@@ -20,6 +20,7 @@
 #include "TimelinePanel.h"
 #include "TransitionCurves.h"
 #include "TransitionPreviewPanel.h"
+#include "WorkbenchWindow.h"
 #include "segue/animation/Bvh.h"
 #include "segue/render/AnimationExport.h"
 
@@ -40,19 +41,14 @@ class TransitionPreviewPanelTest : public ::testing::Test {
   }
 
   void SetUp() override {
-    window_ = std::make_unique<MainWindow>(
-        MainWindow::Options{.interactive = false, .restoreLayout = false});
-    window_->resize(1280, 900);
-    window_->show();
-    window_->session().openSession(sessionFile_);
-    ASSERT_TRUE(waitUntil(
+    window_ = test::makeTestWindow();
+    ASSERT_TRUE(test::openAndSettle(
+        *window_, sessionFile_, 3,
         [this] {
-          return window_->session().captureCount() == 3 && window_->settled() &&
-                 panel().library() != nullptr && panel().library()->library != nullptr &&
+          return panel().library() != nullptr && panel().library()->library != nullptr &&
                  panel().preview() != nullptr;
         },
-        300000))
-        << window_->lastError().toStdString();
+        300000));
     ASSERT_EQ(panel().library()->library->size(), 3);
   }
 

@@ -15,6 +15,7 @@
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "TimelinePanel.h"
+#include "WorkbenchWindow.h"
 #include "segue/capture/DepthFrame.h"
 
 namespace segue::app {
@@ -25,26 +26,14 @@ using test::waitUntil;
 class WorkbenchTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto written = test::cachedSyntheticSession(
-        "workbench", {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},
-                      {.motion = "swinging_arms", .seconds = 1.5, .seed = 4}});
+    auto written = test::workbenchSession();
     ASSERT_TRUE(written.isOk()) << written.status().describe();
     sessionFile_ = *written;
   }
 
-  void SetUp() override {
-    window_ = std::make_unique<MainWindow>(
-        MainWindow::Options{.interactive = false, .restoreLayout = false});
-    window_->resize(1280, 900);
-    window_->show();
-  }
+  void SetUp() override { window_ = test::makeTestWindow(); }
 
-  void openSession() {
-    window_->session().openSession(sessionFile_);
-    ASSERT_TRUE(waitUntil([this] {
-      return window_->session().captureCount() == 2 && window_->settled();
-    })) << window_->lastError().toStdString();
-  }
+  void openSession() { ASSERT_TRUE(test::openAndSettle(*window_, sessionFile_, 2)); }
 
   std::shared_ptr<const Capture> primaryCapture() {
     return window_->session().capture(window_->session().primary().capture);

@@ -7,14 +7,6 @@ namespace segue::app {
 
 namespace {
 
-ProgressReporter stage(const ProgressReporter& outer, double from, double to) {
-  return ProgressReporter(
-      [outer, from, to](double fraction, std::string_view message) {
-        outer.report(from + fraction * (to - from), message);
-      },
-      outer.token());
-}
-
 std::shared_ptr<const PersonClouds> segmentAll(
     const std::vector<std::shared_ptr<const Capture>>& captures, const ProgressReporter& progress,
     Status& status) {
@@ -32,7 +24,7 @@ std::shared_ptr<const PersonClouds> segmentAll(
     const double from = static_cast<double>(c) / static_cast<double>(captures.size());
     const double to = static_cast<double>(c + 1) / static_cast<double>(captures.size());
     Result<PersonCloudSequence> sequence =
-        loadOrSegmentCapture(capture, *sensor, options, cacheFile, stage(progress, from, to));
+        loadOrSegmentCapture(capture, *sensor, options, cacheFile, progress.stage(from, to));
     if (!sequence) {
       status = sequence.status();
       status.within({.file = capture.name()});
@@ -58,7 +50,7 @@ ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capt
   outcome.captures.resize(captures.size());
   const bool segment = clouds == nullptr || clouds->size() != captures.size();
   if (segment) {
-    clouds = segmentAll(captures, stage(progress, 0.0, 0.8), outcome.status);
+    clouds = segmentAll(captures, progress.stage(0.0, 0.8), outcome.status);
     if (!clouds) return outcome;
   }
   outcome.clouds = clouds;
@@ -87,7 +79,7 @@ ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capt
     return outcome;
   }
   Result<ReestimationResult> result =
-      ExemplarReestimator(options).run(inputs, stage(progress, segment ? 0.8 : 0.0, 1.0));
+      ExemplarReestimator(options).run(inputs, progress.stage(segment ? 0.8 : 0.0, 1.0));
   if (!result) {
     outcome.status = result.status();
     return outcome;

@@ -16,15 +16,6 @@ const SkeletonTrack* similarityTrack(const Capture& capture, TrackRole role) {
 
 namespace {
 
-// Reports a stage of the job as a part [from, to] of the whole.
-ProgressReporter stage(const ProgressReporter& outer, double from, double to) {
-  return ProgressReporter(
-      [outer, from, to](double fraction, std::string_view message) {
-        outer.report(from + fraction * (to - from), message);
-      },
-      outer.token());
-}
-
 Status cancelledStatus() {
   return Status(StatusCode::Cancelled, "similarity cancelled");
 }
@@ -70,7 +61,7 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
       result.frameRows <= request.maxDisplayCells && result.frameCols <= request.maxDisplayCells;
   if (whole) {
     Result<SimilarityMatrix> matrix =
-        computeSimilarityMatrix(fa, fb, options, stage(progress, 0.0, 0.7));
+        computeSimilarityMatrix(fa, fb, options, progress.stage(0.0, 0.7));
     if (!matrix) {
       result.status = matrix.status();
       return result;
@@ -80,7 +71,7 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
     result.values = std::move(matrix->values());
   } else {
     Result<SimilarityOverview> overview = computeSimilarityOverview(
-        fa, fb, options, request.maxDisplayCells, stage(progress, 0.0, 0.7));
+        fa, fb, options, request.maxDisplayCells, progress.stage(0.0, 0.7));
     if (!overview) {
       result.status = overview.status();
       return result;
@@ -101,7 +92,7 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
     loopOptions.window = request.window;
     loopOptions.threshold = request.selfLoopThreshold;
     loopOptions.minLoopSeconds = request.minLoopSeconds;
-    Result<SelfLoop> loop = detectSelfLoop(fa, a.fps(), loopOptions, stage(progress, 0.7, 1.0));
+    Result<SelfLoop> loop = detectSelfLoop(fa, a.fps(), loopOptions, progress.stage(0.7, 1.0));
     if (loop) {
       result.selfLoop = *loop;
     } else {
@@ -115,7 +106,7 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
     transitionOptions.neighbourhoodRadius = 5;
     transitionOptions.maxEdgesPerPair = request.maxTransitionMarks;
     Result<std::vector<TransitionCandidate>> candidates =
-        findTransitionCandidates(fa, fb, transitionOptions, stage(progress, 0.7, 1.0));
+        findTransitionCandidates(fa, fb, transitionOptions, progress.stage(0.7, 1.0));
     if (!candidates) {
       result.status = candidates.status();
       return result;

@@ -3,15 +3,6 @@
 namespace segue {
 namespace {
 
-// Reports of a sub-step, mapped onto [from, to] of the whole.
-ProgressReporter stage(const ProgressReporter& outer, double from, double to) {
-  return ProgressReporter(
-      [outer, from, to](double fraction, std::string_view message) {
-        outer.report(from + fraction * (to - from), message);
-      },
-      outer.token());
-}
-
 Status cancelled() {
   return Status(StatusCode::Cancelled, "motion graph cancelled");
 }
@@ -62,7 +53,7 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
     }
     const double from = loopShare * static_cast<double>(c);
     auto loop = detectSelfLoop(features[c], graphClips[c].fps, loopOptions,
-                               stage(progress, from, from + loopShare));
+                               progress.stage(from, from + loopShare));
     if (progress.cancelled()) return cancelled();
     if (loop) {
       connections.push_back(
@@ -79,7 +70,7 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
     }
   }
   if (features.size() > 1) {
-    auto edges = findTransitionEdges(features, options.transitions, stage(progress, 0.5, 0.95));
+    auto edges = findTransitionEdges(features, options.transitions, progress.stage(0.5, 0.95));
     if (progress.cancelled()) return cancelled();
     if (!edges) return edges.status();
     for (const TransitionEdge& edge : *edges)

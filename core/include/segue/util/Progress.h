@@ -35,6 +35,16 @@ class ProgressReporter {
   bool cancelled() const { return token_.isCancelled(); }
   const CancellationToken& token() const { return token_; }
 
+  // A reporter for one step of a longer job: its [0, 1] maps onto [from, to] of this one, and it
+  // shares this one's cancellation.
+  ProgressReporter stage(double from, double to) const {
+    return ProgressReporter(
+        [outer = *this, from, to](double fraction, std::string_view message) {
+          outer.report(from + fraction * (to - from), message);
+        },
+        token_);
+  }
+
  private:
   ProgressSink sink_;
   CancellationToken token_;

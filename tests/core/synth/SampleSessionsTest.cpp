@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -88,12 +89,21 @@ TEST(SampleSessions, GeneratedSessionsOpenWithTheirTruth) {
       const Plane floor = scene->planes()[0];
       const Plane wall = scene->planes()[1];
       double top = -1.0;
+      std::vector<double> lateral;  // x of the person's points
       for (const Eigen::Vector3f& p : depthToCloud(**stored)) {
         const Eigen::Vector3d q = p.cast<double>();
         if (floor.signedDistance(q) > 0.06 && wall.signedDistance(q) > 0.25) {
           top = std::max(top, floor.signedDistance(q));
+          lateral.push_back(q.x());
         }
       }
+      // Position: the person's points are centred left-right on the truth skeleton's pelvis.
+      ASSERT_FALSE(lateral.empty());
+      std::nth_element(lateral.begin(), lateral.begin() + lateral.size() / 2, lateral.end());
+      const SkeletonTrack& truth = *capture.track(TrackRole::GroundTruth);
+      const int pelvis = *truth.jointSet().indexOf(Anatomy::Pelvis);
+      EXPECT_NEAR(lateral[lateral.size() / 2], truth.position(frame, pelvis).x(), 0.03)
+          << spec.captureName();
       // Truth: the highest point of the flesh the truth skeleton poses (bounding boxes are exact
       // along the vertical for capsules and ellipsoids; the sample camera looks level).
       std::vector<BodyPrimitive> body;

@@ -400,8 +400,8 @@ void MainWindow::applyDefaultLayout() {
   resizeDocks({dock("session"), dock("capture2")}, {240, 520}, Qt::Horizontal);
   resizeDocks({dock("capture2"), dock("similarity")}, {330, 420}, Qt::Vertical);
   resizeDocks({dock("session"), dock("parameters")}, {300, 360}, Qt::Vertical);
-  resizeDocks({dock("timeline")}, {300}, Qt::Vertical);
-  resizeDocks({dock("timeline"), dock("plots"), dock("transition")}, {380, 450, 450},
+  resizeDocks({dock("timeline")}, {360}, Qt::Vertical);
+  resizeDocks({dock("timeline"), dock("plots"), dock("transition")}, {330, 500, 450},
               Qt::Horizontal);
 }
 

@@ -4,6 +4,7 @@
 
 #include <vtkPolyData.h>
 #include <QKeyEvent>
+#include <QMenu>
 #include <QSlider>
 #include <QTest>
 
@@ -207,6 +208,50 @@ TEST_F(WorkbenchTest, SaveAsWritesASessionThatReopens) {
   // A folder that does not exist: a message, and the session keeps its file.
   EXPECT_FALSE(window_->session().saveAs(dir / "missing" / "x.segue.json"));
   EXPECT_EQ(window_->session().session().filePath(), copy);
+}
+
+}  // namespace
+}  // namespace segue::app
+
+namespace segue::app {
+namespace {
+
+// File > Export gathers every panel's export, and a screenshot of any panel is the panel as
+// drawn, at its size.
+TEST_F(WorkbenchTest, ExportMenuOffersEveryPanelAndScreenshotsArePanelSized) {
+  openSession();
+  QMenu* exportMenu = nullptr;
+  for (QMenu* menu : window_->findChildren<QMenu*>()) {
+    if (menu->title() == QStringLiteral("&Export")) exportMenu = menu;
+  }
+  ASSERT_NE(exportMenu, nullptr);
+  QStringList entries;
+  for (QAction* action : exportMenu->actions())
+    entries << action->text();
+  for (const char* entry :
+       {"Similarity heatmap or matrix...", "Plot...", "Motion graph...",
+        "Transition preview as PNG sequence...", "Transition preview as video...",
+        "Transition preview as BVH...", "Screenshot of"}) {
+    EXPECT_TRUE(entries.contains(QString::fromLatin1(entry))) << entry;
+  }
+  const test::ScratchDir scratch("app-screenshot");
+  for (const QString& name :
+       {QStringLiteral("similarity"), QStringLiteral("graph"), QStringLiteral("window")}) {
+    const QString file = QString::fromStdString((scratch / (name.toStdString() + ".png")).string());
+    ASSERT_TRUE(window_->saveScreenshot(name, file)) << name.toStdString();
+    const QImage image(file);
+    QWidget* widget = name == QStringLiteral("window") ? window_.get() : window_->panel(name);
+    EXPECT_EQ(image.size(), widget->size() * widget->devicePixelRatioF()) << name.toStdString();
+    // Something was drawn: not one flat colour.
+    const QRgb first = image.pixel(0, 0);
+    bool varied = false;
+    for (int y = 0; y < image.height() && !varied; y += 7) {
+      for (int x = 0; x < image.width() && !varied; x += 7)
+        varied = image.pixel(x, y) != first;
+    }
+    EXPECT_TRUE(varied) << name.toStdString();
+  }
+  EXPECT_FALSE(window_->saveScreenshot(QStringLiteral("no-such-panel"), QStringLiteral("x.png")));
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include "ParametersPanel.h"
 #include "PlotsPanel.h"
 #include "ReestimationController.h"
+#include "ScreenshotRunner.h"
 #include "SessionPanel.h"
 #include "SimilarityPanel.h"
 #include "TimelinePanel.h"
@@ -274,6 +275,26 @@ void MainWindow::buildMenus() {
       QKeySequence::Save);
   file->addAction(tr("Save &as..."), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
   file->addSeparator();
+  // The panels' own Export buttons, gathered: the same code as the command line's writers.
+  QMenu* exportMenu = file->addMenu(tr("&Export"));
+  exportMenu->addAction(tr("Similarity heatmap or matrix..."), similarity_,
+                        &SimilarityPanel::chooseExport);
+  exportMenu->addAction(tr("Plot..."), plots_, &PlotsPanel::chooseExport);
+  exportMenu->addAction(tr("Motion graph..."), graph_, &MotionGraphPanel::chooseExport);
+  using Kind = TransitionPreviewPanel::ExportKind;
+  exportMenu->addAction(tr("Transition preview as PNG sequence..."), transition_,
+                        [this] { transition_->chooseExport(Kind::PngSequence); });
+  exportMenu->addAction(tr("Transition preview as video..."), transition_,
+                        [this] { transition_->chooseExport(Kind::Video); });
+  exportMenu->addAction(tr("Transition preview as BVH..."), transition_,
+                        [this] { transition_->chooseExport(Kind::Bvh); });
+  QMenu* screenshotMenu = exportMenu->addMenu(tr("Screenshot of"));
+  for (const auto& [name, widget] : panels_) {
+    screenshotMenu->addAction(name, this, [this, panelName = name] { saveScreenshot(panelName); });
+  }
+  screenshotMenu->addAction(tr("the whole window"), this,
+                            [this] { saveScreenshot(QStringLiteral("window")); });
+  file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
   rebuildRecentMenu();
 
@@ -357,6 +378,24 @@ void MainWindow::openSessionDialog() {
   const QString file = QFileDialog::getOpenFileName(this, tr("Open session"), QString(),
                                                     tr("Segue sessions (*.json);;All files (*)"));
   if (!file.isEmpty()) session_.openSession(file.toStdString());
+}
+
+bool MainWindow::saveScreenshot(const QString& name, const QString& givenFile) {
+  QWidget* widget = name == QStringLiteral("window") ? this : panel(name);
+  if (widget == nullptr) return false;
+  QString file = givenFile;
+  if (file.isEmpty()) {
+    file = QFileDialog::getSaveFileName(this, tr("Save screenshot"), name + QStringLiteral(".png"),
+                                        tr("PNG images (*.png)"));
+    if (file.isEmpty()) return false;
+  }
+  if (widget != this) showPanel(name);
+  if (grabPanel(*widget).save(file, "PNG")) {
+    statusText_->setText(tr("Saved %1").arg(file));
+    return true;
+  }
+  showFailure(tr("Screenshot"), tr("Cannot write %1").arg(file));
+  return false;
 }
 
 void MainWindow::importCaptureDialog() {

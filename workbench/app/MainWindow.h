@@ -62,6 +62,9 @@ class MainWindow : public QMainWindow {
   QWidget* panel(const QString& name) const;
   // Shows the panel's dock and brings it to the front of its tab group (screenshots, links).
   void showPanel(const QString& name);
+  // Saves a picture of a panel ("window": the whole window) as PNG; asks for the file when
+  // `file` is empty. False when nothing was written (cancelled, or the write failed).
+  bool saveScreenshot(const QString& name, const QString& file = {});
   // True when nothing is loading or computing and every view shows what was asked for.
   bool settled() const;
 

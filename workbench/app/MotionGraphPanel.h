@@ -38,6 +38,8 @@ class MotionGraphPanel : public QWidget {
   Q_OBJECT
 
  public:
+  // Asks for a file and exports the graph (.json/.graphml/.dot).
+  void chooseExport();
   MotionGraphPanel(SessionController& session, PipelineParameters& parameters,
                    QWidget* parent = nullptr);
 
@@ -84,7 +86,6 @@ class MotionGraphPanel : public QWidget {
   QString describeEdge(int edge) const;
   void playerMoved();
   void updateCandidates();
-  void chooseExport();
 
   SessionController& session_;
   PipelineParameters& parameters_;

@@ -32,6 +32,8 @@ class PlotsPanel : public QWidget {
   Q_OBJECT
 
  public:
+  // Asks for a file and exports the plot shown (.png/.svg/.pdf).
+  void chooseExport();
   enum class Plot { FitAccuracy = 0, Validity = 1, Smoothness = 2 };
 
   PlotsPanel(SessionController& session, ReestimationController& reestimation,
@@ -56,7 +58,6 @@ class PlotsPanel : public QWidget {
   void buildValidity();
   void buildSmoothness();
   void computeSmoothness();
-  void chooseExport();
 
   SessionController& session_;
   ReestimationController& reestimation_;

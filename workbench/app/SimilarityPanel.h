@@ -29,6 +29,8 @@ class SimilarityPanel : public QWidget {
   Q_OBJECT
 
  public:
+  // Asks for a file and exports the heatmap (.png/.svg/.pdf) or the matrix (.npy/.csv).
+  void chooseExport();
   SimilarityPanel(SessionController& session, PipelineParameters& parameters,
                   QWidget* parent = nullptr);
 
@@ -64,7 +66,6 @@ class SimilarityPanel : public QWidget {
   void recompute();
   void showResult(std::shared_ptr<const SimilarityResult> result);
   void showHover(std::int64_t row, std::int64_t col, float value);
-  void chooseExport();
 
   SessionController& session_;
   PipelineParameters& parameters_;

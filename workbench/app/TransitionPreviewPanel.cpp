@@ -136,9 +136,10 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   exportButton_->setText(tr("Export"));
   exportButton_->setPopupMode(QToolButton::InstantPopup);
   auto* exportMenu = new QMenu(exportButton_);
-  exportMenu->addAction(tr("PNG sequence..."), this, [this] { chooseExport(0); });
-  exportMenu->addAction(tr("Video (.ogv)..."), this, [this] { chooseExport(1); });
-  exportMenu->addAction(tr("BVH animation..."), this, [this] { chooseExport(2); });
+  exportMenu->addAction(tr("PNG sequence..."), this,
+                        [this] { chooseExport(ExportKind::PngSequence); });
+  exportMenu->addAction(tr("Video (.ogv)..."), this, [this] { chooseExport(ExportKind::Video); });
+  exportMenu->addAction(tr("BVH animation..."), this, [this] { chooseExport(ExportKind::Bvh); });
   exportButton_->setMenu(exportMenu);
   transport->addWidget(playButton_);
   transport->addWidget(triggerSlider_, 1);
@@ -724,16 +725,16 @@ bool TransitionPreviewPanel::exportBvh(const QString& file, QString* error) cons
   return written.isOk();
 }
 
-void TransitionPreviewPanel::chooseExport(int kind) {
+void TransitionPreviewPanel::chooseExport(ExportKind kind) {
   QString error;
   bool started = false;
   const QSize size = vtkWidget_->size() / 2 * 2;  // even sizes, as video codecs need
-  if (kind == 0) {
+  if (kind == ExportKind::PngSequence) {
     const QString folder = QFileDialog::getExistingDirectory(this, tr("Export PNG sequence into"));
     if (folder.isEmpty()) return;
     started =
         exportPngSequence(folder, std::max(16, size.width()), std::max(16, size.height()), &error);
-  } else if (kind == 1) {
+  } else if (kind == ExportKind::Video) {
     const QString file = QFileDialog::getSaveFileName(this, tr("Export video"), QString(),
                                                       tr("Ogg Theora video (*.ogv)"));
     if (file.isEmpty()) return;

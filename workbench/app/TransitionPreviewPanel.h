@@ -49,6 +49,9 @@ class TransitionPreviewPanel : public QWidget {
   Q_OBJECT
 
  public:
+  enum class ExportKind { PngSequence, Video, Bvh };
+  // Asks where, then exports the preview: PNG frames, an Ogg Theora video, or BVH.
+  void chooseExport(ExportKind kind);
   TransitionPreviewPanel(SessionController& session, ReestimationController& reestimation,
                          QWidget* parent = nullptr);
   ~TransitionPreviewPanel() override;
@@ -128,7 +131,6 @@ class TransitionPreviewPanel : public QWidget {
   void stepExport();
   bool startExport(const QString& folder, const QString& videoFile, int width, int height,
                    QString* error);
-  void chooseExport(int kind);
   void applyPendingConnection();
   bool handleKey(QEvent* event);
   QString sweepTitle() const;

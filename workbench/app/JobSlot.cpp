@@ -1,11 +1,13 @@
 #include "JobSlot.h"
 
+#include <QElapsedTimer>
 #include <QMetaObject>
 #include <QThreadPool>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 
 namespace segue::app {
 
@@ -67,23 +69,31 @@ void JobSlot::start(Work work) {
         },
         Qt::QueuedConnection);
   };
-  (void)QtConcurrent::run(
-      &shared_->pool, [this, work = std::move(work), token, generation, sink = std::move(sink)] {
-        const ProgressReporter reporter(sink, token);
-        std::function<void()> deliver = work(reporter);
-        QMetaObject::invokeMethod(
-            this,
-            [this, deliver = std::move(deliver), token, generation] {
-              --running_;
-              if (token.isCancelled() || generation != generation_) {
-                emit cancelled(name_);
-                return;
-              }
-              if (deliver) deliver();
-              emit finished(name_);
-            },
-            Qt::QueuedConnection);
-      });
+  (void)QtConcurrent::run(&shared_->pool, [this, work = std::move(work), token, generation,
+                                           sink = std::move(sink)] {
+    const ProgressReporter reporter(sink, token);
+    std::function<void()> deliver = work(reporter);
+    QMetaObject::invokeMethod(
+        this,
+        [this, deliver = std::move(deliver), token, generation] {
+          --running_;
+          if (token.isCancelled() || generation != generation_) {
+            emit cancelled(name_);
+            return;
+          }
+          QElapsedTimer clock;
+          clock.start();
+          if (deliver) deliver();
+          emit finished(name_);
+          // SEGUE_TRACE_GUI=1: name the results that hold the GUI thread up.
+          static const bool trace = qEnvironmentVariableIsSet("SEGUE_TRACE_GUI");
+          if (trace && clock.elapsed() > 30) {
+            std::fprintf(stderr, "segue-workbench: '%s' result took %lld ms on the GUI thread\n",
+                         qPrintable(name_), static_cast<long long>(clock.elapsed()));
+          }
+        },
+        Qt::QueuedConnection);
+  });
 }
 
 }  // namespace segue::app

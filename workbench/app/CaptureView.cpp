@@ -109,9 +109,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   vtkWidget_->setMinimumSize(160, 120);
   vtkWidget_->setRenderWindow(window_);
   window_->AddRenderer(renderer_);
-  renderer_->SetBackground(0.08, 0.08, 0.1);
-  renderer_->GradientBackgroundOn();
-  renderer_->SetBackground2(0.2, 0.21, 0.25);
+  render::applySceneBackground(*renderer_);
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
   layout->addWidget(vtkWidget_, 1);

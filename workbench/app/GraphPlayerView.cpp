@@ -11,6 +11,7 @@
 #include <QVBoxLayout>
 
 #include "MotionGraphColours.h"
+#include "segue/render/CaptureScene.h"
 #include "segue/render/ScenePolyData.h"
 
 namespace segue::app {
@@ -53,9 +54,7 @@ GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
   vtkWidget_->setRenderWindow(window_);
   window_->AddRenderer(renderer_);
-  renderer_->SetBackground(0.08, 0.08, 0.1);
-  renderer_->GradientBackgroundOn();
-  renderer_->SetBackground2(0.2, 0.21, 0.25);
+  render::applySceneBackground(*renderer_);
   pose_ = makeSkeletonActor(10.0, 4.0);
   renderer_->AddActor(pose_);
   for (std::size_t k = 0; k < kMaxGhosts; ++k) {

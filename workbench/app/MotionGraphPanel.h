@@ -38,10 +38,11 @@ class MotionGraphPanel : public QWidget {
   Q_OBJECT
 
  public:
-  // Asks for a file and exports the graph (.json/.graphml/.dot).
-  void chooseExport();
   MotionGraphPanel(SessionController& session, PipelineParameters& parameters,
                    QWidget* parent = nullptr);
+
+  // Asks for a file and exports the graph (.json/.graphml/.dot).
+  void chooseExport();
 
   MotionGraphView& view() { return *view_; }
   GraphPlayer& player() { return player_; }

@@ -32,13 +32,15 @@ class PlotsPanel : public QWidget {
   Q_OBJECT
 
  public:
-  // Asks for a file and exports the plot shown (.png/.svg/.pdf).
-  void chooseExport();
   enum class Plot { FitAccuracy = 0, Validity = 1, Smoothness = 2 };
 
   PlotsPanel(SessionController& session, ReestimationController& reestimation,
              QWidget* parent = nullptr);
+
   ~PlotsPanel() override;
+
+  // Asks for a file and exports the plot shown (.png/.svg/.pdf).
+  void chooseExport();
 
   void setPlot(Plot plot);
   Plot plot() const;

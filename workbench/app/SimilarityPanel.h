@@ -29,10 +29,11 @@ class SimilarityPanel : public QWidget {
   Q_OBJECT
 
  public:
-  // Asks for a file and exports the heatmap (.png/.svg/.pdf) or the matrix (.npy/.csv).
-  void chooseExport();
   SimilarityPanel(SessionController& session, PipelineParameters& parameters,
                   QWidget* parent = nullptr);
+
+  // Asks for a file and exports the heatmap (.png/.svg/.pdf) or the matrix (.npy/.csv).
+  void chooseExport();
 
   HeatmapWidget& heatmap() { return *heatmap_; }
   JobSlot& job() { return job_; }

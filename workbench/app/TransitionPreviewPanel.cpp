@@ -167,9 +167,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   vtkWidget_->setMinimumSize(130, 120);
   vtkWidget_->setRenderWindow(window_);
   window_->AddRenderer(renderer_);
-  renderer_->SetBackground(0.08, 0.08, 0.1);
-  renderer_->GradientBackgroundOn();
-  renderer_->SetBackground2(0.2, 0.21, 0.25);
+  render::applySceneBackground(*renderer_);
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
   scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));

@@ -49,12 +49,14 @@ class TransitionPreviewPanel : public QWidget {
   Q_OBJECT
 
  public:
+  TransitionPreviewPanel(SessionController& session, ReestimationController& reestimation,
+                         QWidget* parent = nullptr);
+
+  ~TransitionPreviewPanel() override;
+
   enum class ExportKind { PngSequence, Video, Bvh };
   // Asks where, then exports the preview: PNG frames, an Ogg Theora video, or BVH.
   void chooseExport(ExportKind kind);
-  TransitionPreviewPanel(SessionController& session, ReestimationController& reestimation,
-                         QWidget* parent = nullptr);
-  ~TransitionPreviewPanel() override;
 
   // --- choices (what the controls set)
   void setClips(int sourceClip, int targetClip);

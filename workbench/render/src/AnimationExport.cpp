@@ -68,9 +68,7 @@ Result<std::unique_ptr<AnimationRenderer>> AnimationRenderer::create(
   impl.window->SetOffScreenRendering(1);
   impl.window->SetSize(options.width, options.height);
   impl.window->AddRenderer(impl.renderer);
-  impl.renderer->SetBackground(0.08, 0.08, 0.1);
-  impl.renderer->GradientBackgroundOn();
-  impl.renderer->SetBackground2(0.2, 0.21, 0.25);
+  applySceneBackground(*impl.renderer);
   attachOverlay(*impl.renderer, *impl.overlay);
   impl.scene = std::make_unique<CharacterScene>(impl.renderer, impl.overlay);
   impl.scene->setBodyVisible(options.showBody);

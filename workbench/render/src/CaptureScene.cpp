@@ -158,6 +158,12 @@ void attachOverlay(vtkRenderer& renderer, vtkRenderer& overlay) {
   overlay.SetActiveCamera(renderer.GetActiveCamera());
 }
 
+void applySceneBackground(vtkRenderer& renderer) {
+  renderer.SetBackground(0.08, 0.08, 0.1);
+  renderer.GradientBackgroundOn();
+  renderer.SetBackground2(0.2, 0.21, 0.25);
+}
+
 Status FrameRenderOptions::validate() const {
   if (width < 16 || height < 16 || width > 16384 || height > 16384) {
     return Status(StatusCode::InvalidArgument, "frame image size " + std::to_string(width) + "x" +

@@ -82,6 +82,9 @@ struct FrameRenderOptions {
 // Puts `overlay` on layer 1 of `renderer`'s window, sharing its camera, for CaptureScene.
 void attachOverlay(vtkRenderer& renderer, vtkRenderer& overlay);
 
+// The dark gradient every 3D view of Segue is drawn on (capture views, previews, exports).
+void applySceneBackground(vtkRenderer& renderer);
+
 // Renders frame `frame` of `capture` offscreen to a PNG: its cloud (when it has depth) and the
 // skeleton of each track role present. Needs an X display (see checkDisplayAvailable()).
 Status writeCaptureFramePng(const Capture& capture, std::int64_t frame,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "DepthImageFolder.h"
+#include "IntrinsicsOptions.h"
 #include "TextScanner.h"
 #include "segue/plugin/PluginApi.h"
 
@@ -40,26 +41,13 @@ Result<DepthFolderSettings> settingsFor(const std::filesystem::path& folder,
     if (!read) return read.status();
     settings = *read;
   }
-  Intrinsics& k = settings.intrinsics;
-  for (auto [key, target] : {std::pair{"fx", &k.fx},
-                             {"fy", &k.fy},
-                             {"cx", &k.cx},
-                             {"cy", &k.cy},
-                             {"depth_scale", &settings.unitsPerMetre},
-                             {"fps", &settings.fps}}) {
+  for (auto [key, target] :
+       {std::pair{"depth_scale", &settings.unitsPerMetre}, {"fps", &settings.fps}}) {
     auto value = options.number(key, *target);
     if (!value) return value.status();
     *target = *value;
   }
-  for (auto [key, target] : {std::pair{"width", &k.width}, {"height", &k.height}}) {
-    auto value = options.number(key, *target);
-    if (!value) return value.status();
-    if (*value < 1.0 || *value > 65536.0 || *value != std::floor(*value)) {
-      return Status(StatusCode::InvalidArgument,
-                    std::string("option ") + key + " must be an integer 1..65536");
-    }
-    *target = static_cast<int>(*value);
-  }
+  SEGUE_RETURN_IF_ERROR(applyIntrinsicsOptions(options, settings.intrinsics));
   return settings;
 }
 

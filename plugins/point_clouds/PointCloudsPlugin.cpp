@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "IntrinsicsOptions.h"
 #include "PointCloudSequence.h"
 #include "segue/plugin/PluginApi.h"
 
@@ -84,21 +85,7 @@ class PointCloudImporter final : public CaptureImporter {
     settings.fps = *fps;
     if (options.contains("fx")) {
       Intrinsics k = Intrinsics::kinectV1();
-      for (auto [key, target] :
-           {std::pair{"fx", &k.fx}, {"fy", &k.fy}, {"cx", &k.cx}, {"cy", &k.cy}}) {
-        auto value = options.number(key, *target);
-        if (!value) return value.status();
-        *target = *value;
-      }
-      for (auto [key, target] : {std::pair{"width", &k.width}, {"height", &k.height}}) {
-        auto value = options.number(key, *target);
-        if (!value) return value.status();
-        if (*value < 1.0 || *value > 65536.0 || *value != std::floor(*value)) {
-          return Status(StatusCode::InvalidArgument,
-                        std::string("option ") + key + " must be an integer 1..65536");
-        }
-        *target = static_cast<int>(*value);
-      }
+      SEGUE_RETURN_IF_ERROR(applyIntrinsicsOptions(options, k));
       settings.intrinsics = k;
     }
     auto files = folder ? cloudFiles(path) : std::vector<std::filesystem::path>{path};

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Log what is done to stderr");
 
   std::vector<Command> commands;
-  for (CommandFactory factory : commandFactories()) commands.push_back(factory(app));
+  for (CommandFactory factory : commandFactories())
+    commands.push_back(factory(app));
 
   try {
     app.parse(argc, argv);

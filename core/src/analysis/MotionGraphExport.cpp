@@ -2,16 +2,13 @@
 
 #include "segue/analysis/MotionGraphExport.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
+
+#include "segue/util/AtomicFile.h"
+#include "segue/util/XmlText.h"
 
 namespace segue {
 namespace {
@@ -47,33 +44,6 @@ json nodeToJson(const GraphNode& node, std::size_t id) {
               {"clip", node.clip},
               {"first_frame", node.firstFrame},
               {"last_frame", node.lastFrame}};
-}
-
-std::string xmlEscaped(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string dotQuoted(std::string_view text) {
@@ -260,42 +230,6 @@ std::string motionGraphToDot(const MotionGraph& graph) {
   }
   out << "}\n";
   return out.str();
-}
-
-Status writeFileAtomically(const std::filesystem::path& file, std::string_view contents) {
-  const std::filesystem::path folder =
-      file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  std::random_device device;
-  // Appended piece by piece: GCC 12 misreports `"." + std::string` at -O2/-O3 (-Wrestrict).
-  std::string temporaryName = ".";
-  temporaryName += file.filename().string();
-  temporaryName += ".tmp-" + std::to_string(device());
-  const std::filesystem::path temporary = folder / temporaryName;
-  const auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return Status(StatusCode::IoError, what + ": " + reason, Location{.file = file.string()});
-  };
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return fail("cannot create a temporary file beside it");
-  std::size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      return fail("write failed");
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    return fail("fsync failed");
-  }
-  if (::close(fd) != 0) return fail("close failed");
-  if (::rename(temporary.c_str(), file.c_str()) != 0) return fail("rename failed");
-  return Status::ok();
 }
 
 Status writeMotionGraphJson(const MotionGraph& graph, const std::filesystem::path& file,

@@ -5,10 +5,10 @@
 #include <string>
 #include <utility>
 
-#include "AtomicFile.h"
 #include "NumberText.h"
 #include "segue/animation/Bvh.h"
 #include "segue/animation/Clip.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue {
 namespace {
@@ -247,7 +247,7 @@ Status writeBvh(const std::filesystem::path& file, const Rig& rig,
     Status status = text.status();
     return status.within(Location{.file = file.string()});
   }
-  return detail::writeFileAtomically(file, *text);
+  return writeFileAtomically(file, *text);
 }
 
 Status writeTrackBvh(const std::filesystem::path& file, const SkeletonTrack& track, double fps,

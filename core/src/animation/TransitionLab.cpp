@@ -1,4 +1,5 @@
 #include "segue/animation/TransitionLab.h"
+#include "segue/util/AtomicFile.h"
 
 #include <algorithm>
 #include <atomic>
@@ -6,7 +7,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "AtomicFile.h"
 #include "NumberText.h"
 #include "segue/animation/TransitionScript.h"
 
@@ -439,11 +439,11 @@ Status writeLabOutputs(const TransitionLabResult& result, const TransitionLabPar
     return Status(StatusCode::IoError, "cannot create the output folder: " + error.message(),
                   Location{.file = folder.string()});
   }
-  const std::vector<detail::PendingFile> files{
+  const std::vector<PendingFile> files{
       {folder / "transition-lab.csv", formatLabTable(result)},
       {folder / "transition-lab-summary.csv", formatLabSummary(result)},
       {folder / "transition-lab.json", formatLabJson(result, parameters)}};
-  return detail::writeFilesAtomically(files);
+  return writeFilesAtomically(files);
 }
 
 }  // namespace segue

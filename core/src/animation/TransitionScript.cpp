@@ -1,4 +1,5 @@
 #include "segue/animation/TransitionScript.h"
+#include "segue/util/AtomicFile.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "AtomicFile.h"
 #include "NumberText.h"
 
 namespace segue {
@@ -371,13 +371,13 @@ Status writeScriptOutputs(const ScriptResult& result, const ClipLibrary& library
                           const ScriptOptions& options, const ScriptOutputs& outputs) {
   auto bvh = formatBvh(library.rig(), result.poses, result.sampleRate, outputs.bvhOptions);
   if (!bvh.isOk()) return bvh.status();
-  std::vector<detail::PendingFile> files;
+  std::vector<PendingFile> files;
   files.push_back({outputs.bvh, std::move(bvh).value()});
   if (!outputs.csv.empty()) files.push_back({outputs.csv, formatAnimationCsv(result, library)});
   if (!outputs.metrics.empty()) {
     files.push_back({outputs.metrics, formatTransitionMetricsJson(result, library, options)});
   }
-  return detail::writeFilesAtomically(files);
+  return writeFilesAtomically(files);
 }
 
 }  // namespace segue

@@ -4,14 +4,22 @@ namespace segue {
 
 const char* toString(StatusCode code) {
   switch (code) {
-    case StatusCode::Ok: return "ok";
-    case StatusCode::NotFound: return "not found";
-    case StatusCode::Malformed: return "malformed";
-    case StatusCode::Truncated: return "truncated";
-    case StatusCode::Unsupported: return "unsupported";
-    case StatusCode::IoError: return "I/O error";
-    case StatusCode::InvalidArgument: return "invalid argument";
-    case StatusCode::Cancelled: return "cancelled";
+    case StatusCode::Ok:
+      return "ok";
+    case StatusCode::NotFound:
+      return "not found";
+    case StatusCode::Malformed:
+      return "malformed";
+    case StatusCode::Truncated:
+      return "truncated";
+    case StatusCode::Unsupported:
+      return "unsupported";
+    case StatusCode::IoError:
+      return "I/O error";
+    case StatusCode::InvalidArgument:
+      return "invalid argument";
+    case StatusCode::Cancelled:
+      return "cancelled";
   }
   return "unknown";
 }

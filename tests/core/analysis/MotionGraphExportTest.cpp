@@ -1,4 +1,5 @@
 #include "segue/analysis/MotionGraphExport.h"
+#include "segue/util/AtomicFile.h"
 
 #include <expat.h>
 #include <gtest/gtest.h>

@@ -24,6 +24,7 @@
 #include "segue/render/Figure.h"
 #include "segue/render/Plot.h"
 #include "segue/session/ParameterKeys.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue::cli {
 namespace {

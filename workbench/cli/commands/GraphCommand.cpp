@@ -11,6 +11,7 @@
 #include <random>
 
 #include "CliSupport.h"
+#include "TrackSelection.h"
 #include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
@@ -21,6 +22,7 @@
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue::cli {
 namespace {
@@ -91,24 +93,6 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
   }
 }
 
-Result<const SkeletonTrack*> chooseTrack(const Capture& capture, const std::string& selector) {
-  if (capture.tracks().empty()) {
-    return Status(StatusCode::InvalidArgument,
-                  "capture '" + capture.name() + "' has no skeleton track");
-  }
-  if (selector.empty()) {
-    if (const SkeletonTrack* t = capture.track(TrackRole::Reestimated)) return t;
-    if (const SkeletonTrack* t = capture.track(TrackRole::Sensor)) return t;
-    return &capture.tracks().front();
-  }
-  if (const auto role = trackRoleFromString(selector)) {
-    if (const SkeletonTrack* t = capture.track(*role)) return t;
-  }
-  if (const SkeletonTrack* t = capture.track(selector)) return t;
-  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
-                                                 selector + "' (by role or name)");
-}
-
 // Sessions and captures, in the order given; clip names made unique.
 Result<std::vector<Clip>> loadClips(GraphOptions& options, const CLI::App& app,
                                     const ProgressReporter& progress) {
@@ -141,27 +125,6 @@ Result<std::vector<Clip>> loadClips(GraphOptions& options, const CLI::App& app,
     clips[c].track = *track;
   }
   return clips;
-}
-
-Result<FeatureSpec> featureSpec(const GraphOptions& options) {
-  FeatureSpec spec;
-  if (!options.features.empty()) {
-    spec.joints.clear();
-    for (const std::string& name : options.features) {
-      const auto landmark = anatomyFromString(name);
-      if (!landmark) {
-        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
-      }
-      spec.joints.push_back(*landmark);
-    }
-  }
-  if (options.featureFrame == "camera") {
-    spec.frame = FeatureFrame::Camera;
-  } else if (options.featureFrame != "root") {
-    return Status(StatusCode::InvalidArgument,
-                  "--feature-frame must be root or camera, got '" + options.featureFrame + "'");
-  }
-  return spec;
 }
 
 std::string fixed(double value, int decimals) {
@@ -316,7 +279,7 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   loops.threshold = options.loopThreshold;
   loops.minLoopSeconds = options.minLoopSeconds;
   const auto rule = selfLoopRuleFromString(options.loopRule);
-  auto spec = featureSpec(options);
+  auto spec = featureSpecFrom(options.features, options.featureFrame, "--feature-frame");
   Status valid = transitions.validate();
   if (valid && !rule) {
     valid = Status(StatusCode::InvalidArgument, "--loop-rule must be paper or repetition");

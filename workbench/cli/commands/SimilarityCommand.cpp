@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "CliSupport.h"
+#include "TrackSelection.h"
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/SimilarityOverview.h"
 #include "segue/render/Heatmap.h"
@@ -36,45 +37,6 @@ struct SimilarityCommandOptions {
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
   bool quiet = false;
 };
-
-Result<const SkeletonTrack*> chooseTrack(const Capture& capture, const std::string& selector) {
-  if (capture.tracks().empty()) {
-    return Status(StatusCode::InvalidArgument,
-                  "capture '" + capture.name() + "' has no skeleton track");
-  }
-  if (selector.empty()) {
-    if (const SkeletonTrack* t = capture.track(TrackRole::Reestimated)) return t;
-    if (const SkeletonTrack* t = capture.track(TrackRole::Sensor)) return t;
-    return &capture.tracks().front();
-  }
-  if (const auto role = trackRoleFromString(selector)) {
-    if (const SkeletonTrack* t = capture.track(*role)) return t;
-  }
-  if (const SkeletonTrack* t = capture.track(selector)) return t;
-  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
-                                                 selector + "' (by role or name)");
-}
-
-Result<FeatureSpec> featureSpec(const SimilarityCommandOptions& options) {
-  FeatureSpec spec;
-  if (!options.features.empty()) {
-    spec.joints.clear();
-    for (const std::string& name : options.features) {
-      const auto landmark = anatomyFromString(name);
-      if (!landmark) {
-        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
-      }
-      spec.joints.push_back(*landmark);
-    }
-  }
-  if (options.frame == "camera") {
-    spec.frame = FeatureFrame::Camera;
-  } else if (options.frame != "root") {
-    return Status(StatusCode::InvalidArgument,
-                  "--frame must be root or camera, got '" + options.frame + "'");
-  }
-  return spec;
-}
 
 struct Clip {
   Capture capture;
@@ -143,7 +105,7 @@ int runSimilarity(const SimilarityCommandOptions& options) {
     std::cerr << "segue similarity: --loops needs a single capture\n";
     return kExitUsageError;
   }
-  Result<FeatureSpec> spec = featureSpec(options);
+  Result<FeatureSpec> spec = featureSpecFrom(options.features, options.frame, "--frame");
   if (!spec) return reportFailure(kCommand, spec.status());
   Result<Clip> first = loadClip(options.inputs[0], options.track, *spec);
   if (!first) return reportFailure(kCommand, first.status());

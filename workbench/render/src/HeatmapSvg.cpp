@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ContextExport.h"
+#include "segue/util/XmlText.h"
 
 namespace segue::render {
 
@@ -85,29 +86,6 @@ std::string pngBase64(const std::vector<Rgb>& pixels, int width, int height) {
 
 namespace {
 
-std::string escapeXml(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out.push_back(c);
-    }
-  }
-  return out;
-}
-
 std::string number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", value);
@@ -156,7 +134,7 @@ Status writeHeatmapSvg(std::span<const float> shown, HeatmapLayout& layout,
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!style.title.empty()) {
     svg << "<text x=\"" << width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">"
-        << escapeXml(style.title) << "</text>\n";
+        << xmlEscaped(style.title) << "</text>\n";
   }
   svg << "<image x=\"" << layout.left << "\" y=\"" << layout.top << "\" width=\"" << plotW
       << "\" height=\"" << plotH << "\" preserveAspectRatio=\"none\" "
@@ -179,11 +157,11 @@ Status writeHeatmapSvg(std::span<const float> shown, HeatmapLayout& layout,
         << y + 4 << "\" text-anchor=\"end\">" << number(t) << "</text>\n";
   }
   svg << "<text x=\"" << layout.left + plotW / 2 << "\" y=\"" << height - 20
-      << "\" text-anchor=\"middle\" font-size=\"14\">" << escapeXml(style.colAxisTitle)
+      << "\" text-anchor=\"middle\" font-size=\"14\">" << xmlEscaped(style.colAxisTitle)
       << "</text>\n";
   svg << "<text transform=\"translate(22," << layout.top + plotH / 2
-      << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"14\">" << escapeXml(style.rowAxisTitle)
-      << "</text>\n";
+      << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"14\">"
+      << xmlEscaped(style.rowAxisTitle) << "</text>\n";
 
   // Colour bar with its value ticks.
   const double barX = width - 110.0;
@@ -200,7 +178,7 @@ Status writeHeatmapSvg(std::span<const float> shown, HeatmapLayout& layout,
         << number(t) << "</text>\n";
   }
   svg << "<text x=\"" << barX + 10 << "\" y=\"" << layout.top - 6 << "\" text-anchor=\"middle\">"
-      << escapeXml(style.legendTitle) << "</text>\n";
+      << xmlEscaped(style.legendTitle) << "</text>\n";
 
   for (const HeatmapMark& mark : style.marks) {
     const double x = layout.pixelX(mark.col);

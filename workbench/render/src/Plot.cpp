@@ -211,9 +211,11 @@ void populateBarChart(vtkChartXY& chart, const BarChartData& data, const PlotSty
   }
 }
 
-Status writeLinePlot(std::span<const PlotSeries> series, const PlotStyle& style,
-                     const std::filesystem::path& path) {
-  SEGUE_RETURN_IF_ERROR(validateSeries(series));
+namespace {
+
+// Checks the style and the path, then draws `populate`'s chart offscreen into `path`.
+template <typename Populate>
+Status writeChart(const PlotStyle& style, const std::filesystem::path& path, Populate populate) {
   if (Status valid = style.validate(); !valid) return valid.within({.file = path.string()});
   if (const auto format = figureFormatFor(path); !format) return format.status();
   SEGUE_RETURN_IF_ERROR(checkDisplayAvailable());
@@ -223,24 +225,23 @@ Status writeLinePlot(std::span<const PlotSeries> series, const PlotStyle& style,
   view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
-  populateLineChart(*chart, series, style);
+  populate(*chart);
   return renderChart(*view, path);
+}
+
+}  // namespace
+
+Status writeLinePlot(std::span<const PlotSeries> series, const PlotStyle& style,
+                     const std::filesystem::path& path) {
+  SEGUE_RETURN_IF_ERROR(validateSeries(series));
+  return writeChart(style, path,
+                    [&](vtkChartXY& chart) { populateLineChart(chart, series, style); });
 }
 
 Status writeBarChart(const BarChartData& data, const PlotStyle& style,
                      const std::filesystem::path& path) {
   SEGUE_RETURN_IF_ERROR(data.validate());
-  if (Status valid = style.validate(); !valid) return valid.within({.file = path.string()});
-  if (const auto format = figureFormatFor(path); !format) return format.status();
-  SEGUE_RETURN_IF_ERROR(checkDisplayAvailable());
-  vtkNew<vtkContextView> view;
-  view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(style.width, style.height);
-  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-  vtkNew<vtkChartXY> chart;
-  view->GetScene()->AddItem(chart);
-  populateBarChart(*chart, data, style);
-  return renderChart(*view, path);
+  return writeChart(style, path, [&](vtkChartXY& chart) { populateBarChart(chart, data, style); });
 }
 
 }  // namespace segue::render

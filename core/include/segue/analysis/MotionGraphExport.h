@@ -29,7 +29,4 @@ Status writeMotionGraphDot(const MotionGraph& graph, const std::filesystem::path
 Result<MotionGraph> parseMotionGraphJson(std::string_view text, const std::string& sourceName);
 Result<MotionGraph> readMotionGraphJson(const std::filesystem::path& file);
 
-// Writes `contents` to `file` atomically (see above).
-Status writeFileAtomically(const std::filesystem::path& file, std::string_view contents);
-
 }  // namespace segue

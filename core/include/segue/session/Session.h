@@ -5,9 +5,9 @@
 
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -21,7 +21,8 @@ namespace segue {
 inline constexpr int kSessionFormatVersion = 1;
 
 // A named parameter value; every tunable of the pipeline lives in one of these.
-using ParameterValue = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>>;
+using ParameterValue =
+    std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>>;
 
 class ParameterSet {
  public:
@@ -44,8 +45,8 @@ class ParameterSet {
 // A computed result kept with the session: where its file lies (relative to the session
 // file) and the parameters that produced it, so stale results can be told from fresh ones.
 struct SessionResult {
-  std::string kind;               // "similarity", "reestimation", ...
-  std::filesystem::path file;     // relative to the session file
+  std::string kind;            // "similarity", "reestimation", ...
+  std::filesystem::path file;  // relative to the session file
   ParameterSet parameters;
   bool operator==(const SessionResult&) const = default;
 };

@@ -62,7 +62,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : state_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
   Result(Status error) : state_(std::move(error)) {  // NOLINT(google-explicit-constructor)
     assert(!std::get<Status>(state_).isOk() && "a Result error must not be Ok");
   }
@@ -99,8 +99,8 @@ class [[nodiscard]] Result {
 }  // namespace segue
 
 // Returns the Status of an expression from the enclosing function when it is not Ok.
-#define SEGUE_RETURN_IF_ERROR(expr)          \
-  do {                                       \
-    ::segue::Status segueStatus_ = (expr);   \
+#define SEGUE_RETURN_IF_ERROR(expr)                \
+  do {                                             \
+    ::segue::Status segueStatus_ = (expr);         \
     if (!segueStatus_.isOk()) return segueStatus_; \
   } while (false)

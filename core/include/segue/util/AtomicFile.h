@@ -1,6 +1,6 @@
 #pragma once
 // Whole-file writes that appear complete or not at all: a temporary file beside the target,
-// flushed to disk, then renamed over it.
+// flushed to disk, then renamed over it. Failures name the file; the old file stays as it was.
 
 #include <filesystem>
 #include <span>
@@ -9,7 +9,7 @@
 
 #include "segue/util/Status.h"
 
-namespace segue::detail {
+namespace segue {
 
 Status writeFileAtomically(const std::filesystem::path& file, std::string_view content);
 
@@ -21,4 +21,4 @@ struct PendingFile {
 };
 Status writeFilesAtomically(std::span<const PendingFile> files);
 
-}  // namespace segue::detail
+}  // namespace segue

@@ -1,14 +1,15 @@
-#include "AtomicFile.h"
+#include "segue/util/AtomicFile.h"
 
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <string>
 #include <vector>
 
-namespace segue::detail {
+namespace segue {
 namespace {
 
 Status ioError(const std::filesystem::path& file, const std::string& what) {
@@ -16,9 +17,14 @@ Status ioError(const std::filesystem::path& file, const std::string& what) {
                 Location{.file = file.string()});
 }
 
+// Unique across processes (pid) and threads of this one (counter).
 std::filesystem::path temporaryBeside(const std::filesystem::path& file) {
-  return file.parent_path() /
-         ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  static std::atomic<unsigned> counter{0};
+  // Appended piece by piece: GCC 12 misreports `"." + std::string` at -O2 (-Wrestrict).
+  std::string name = ".";
+  name += file.filename().string();
+  name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+  return file.parent_path() / name;
 }
 
 Status writeTemporary(const std::filesystem::path& file, const std::filesystem::path& temporary,
@@ -62,7 +68,7 @@ Status writeFilesAtomically(std::span<const PendingFile> files) {
     if (!std::filesystem::is_directory(folder, ec)) {
       for (const auto& t : temporaries)
         ::unlink(t.c_str());
-      return Status(StatusCode::NotFound, "folder does not exist",
+      return Status(StatusCode::IoError, "folder does not exist",
                     Location{.file = pending.file.string()});
     }
     const std::filesystem::path temporary = temporaryBeside(pending.file);
@@ -85,4 +91,4 @@ Status writeFilesAtomically(std::span<const PendingFile> files) {
   return Status::ok();
 }
 
-}  // namespace segue::detail
+}  // namespace segue

@@ -1,0 +1,58 @@
+#pragma once
+// What the similarity and graph commands share: picking a capture's skeleton track from a
+// --track selector, and DistPose's feature points from landmark names and a frame.
+
+#include <string>
+#include <vector>
+
+#include "segue/analysis/PoseFeatures.h"
+#include "segue/capture/Capture.h"
+
+namespace segue::cli {
+
+// `selector` empty: the re-estimated track, else the sensor's, else the first. Otherwise a
+// role (sensor, reestimated, truth) or a track name.
+inline Result<const SkeletonTrack*> chooseTrack(const Capture& capture,
+                                                const std::string& selector) {
+  if (capture.tracks().empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no skeleton track");
+  }
+  if (selector.empty()) {
+    if (const SkeletonTrack* t = capture.track(TrackRole::Reestimated)) return t;
+    if (const SkeletonTrack* t = capture.track(TrackRole::Sensor)) return t;
+    return &capture.tracks().front();
+  }
+  if (const auto role = trackRoleFromString(selector)) {
+    if (const SkeletonTrack* t = capture.track(*role)) return t;
+  }
+  if (const SkeletonTrack* t = capture.track(selector)) return t;
+  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
+                                                 selector + "' (by role or name)");
+}
+
+// `landmarks` empty: the default five. `frame` is "root" or "camera"; `frameFlag` names the
+// option in the message.
+inline Result<FeatureSpec> featureSpecFrom(const std::vector<std::string>& landmarks,
+                                           const std::string& frame, const char* frameFlag) {
+  FeatureSpec spec;
+  if (!landmarks.empty()) {
+    spec.joints.clear();
+    for (const std::string& name : landmarks) {
+      const auto landmark = anatomyFromString(name);
+      if (!landmark) {
+        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
+      }
+      spec.joints.push_back(*landmark);
+    }
+  }
+  if (frame == "camera") {
+    spec.frame = FeatureFrame::Camera;
+  } else if (frame != "root") {
+    return Status(StatusCode::InvalidArgument,
+                  std::string(frameFlag) + " must be root or camera, got '" + frame + "'");
+  }
+  return spec;
+}
+
+}  // namespace segue::cli

@@ -52,37 +52,27 @@ struct AnalyzeOptions {
 };
 
 // The first session given supplies what the command line left unsaid.
-Status applySessionParameters(const AnalyzeOptions& given, const CLI::App& app,
-                              AnalyzeOptions& options) {
-  for (const std::string& input : given.inputs) {
-    const auto sessionFile = findSessionFile(input);
-    if (!sessionFile) continue;
-    auto session = readSession(*sessionFile);
-    if (!session) return session.status();
-    const ParameterSet& p = session->parameters();
-    const auto unset = [&app](const char* option) { return app.count(option) == 0; };
-    namespace keys = parameter_keys;
-    if (unset("--threshold")) {
-      options.reestimation.thresholdMetres =
-          p.getDouble(keys::kFitThreshold, options.reestimation.thresholdMetres);
-    }
-    if (unset("--window")) {
-      options.window = static_cast<int>(p.getInt(keys::kSimilarityWindow, options.window));
-    }
-    if (unset("--transition-threshold")) {
-      options.transitionThreshold =
-          p.getDouble(keys::kTransitionThreshold, options.transitionThreshold);
-    }
-    if (unset("--loop-rule")) options.loopRule = p.getString(keys::kSelfLoopRule, options.loopRule);
-    if (unset("--loop-threshold")) {
-      options.loopThreshold = p.getDouble(keys::kSelfLoopThreshold, options.loopThreshold);
-    }
-    if (unset("--min-loop")) {
-      options.minLoopSeconds = p.getDouble(keys::kSelfLoopMinSeconds, options.minLoopSeconds);
-    }
-    return Status::ok();
+void applySessionParameters(const ParameterSet& p, const CLI::App& app, AnalyzeOptions& options) {
+  const auto unset = [&app](const char* option) { return app.count(option) == 0; };
+  namespace keys = parameter_keys;
+  if (unset("--threshold")) {
+    options.reestimation.thresholdMetres =
+        p.getDouble(keys::kFitThreshold, options.reestimation.thresholdMetres);
   }
-  return Status::ok();
+  if (unset("--window")) {
+    options.window = static_cast<int>(p.getInt(keys::kSimilarityWindow, options.window));
+  }
+  if (unset("--transition-threshold")) {
+    options.transitionThreshold =
+        p.getDouble(keys::kTransitionThreshold, options.transitionThreshold);
+  }
+  if (unset("--loop-rule")) options.loopRule = p.getString(keys::kSelfLoopRule, options.loopRule);
+  if (unset("--loop-threshold")) {
+    options.loopThreshold = p.getDouble(keys::kSelfLoopThreshold, options.loopThreshold);
+  }
+  if (unset("--min-loop")) {
+    options.minLoopSeconds = p.getDouble(keys::kSelfLoopMinSeconds, options.minLoopSeconds);
+  }
 }
 
 Json number(double value) {
@@ -225,9 +215,14 @@ std::string smoothnessCsv(const std::vector<CaptureAnalysis>& analyses,
 }
 
 int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
-  if (Status s = applySessionParameters(options, app, options); !s) {
-    return reportFailure(kCommand, s);
+  const ProgressReporter progress = stderrProgress(options.quiet);
+  std::optional<ParameterSet> sessionParameters;
+  auto loaded = loadCaptureInputs(options.inputs, progress, &sessionParameters);
+  if (!loaded) return reportFailure(kCommand, loaded.status());
+  if (loaded->empty()) {
+    return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
   }
+  if (sessionParameters) applySessionParameters(*sessionParameters, app, options);
   options.reestimation.pool =
       options.pool == "session" ? ExemplarPool::Session : ExemplarPool::Capture;
   MotionGraphBuildOptions graphOptions;
@@ -258,12 +253,6 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
     std::cerr << "segue analyze: " << out.string()
               << " already exists (use --force to replace its files)\n";
     return kExitDataError;
-  }
-  const ProgressReporter progress = stderrProgress(options.quiet);
-  auto loaded = loadCaptureInputs(options.inputs, progress);
-  if (!loaded) return reportFailure(kCommand, loaded.status());
-  if (loaded->empty()) {
-    return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
   }
   std::error_code error;
   fs::create_directories(out, error);

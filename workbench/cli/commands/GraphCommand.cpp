@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "CaptureInputs.h"
 #include "CliSupport.h"
 #include "TrackSelection.h"
 #include "segue/analysis/GraphWalk.h"
@@ -96,26 +97,13 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
 // Sessions and captures, in the order given; clip names made unique.
 Result<std::vector<Clip>> loadClips(GraphOptions& options, const CLI::App& app,
                                     const ProgressReporter& progress) {
+  std::optional<ParameterSet> sessionParameters;
+  auto loaded = loadCaptureInputs(options.inputs, progress, &sessionParameters);
+  if (!loaded) return loaded.status();
+  if (sessionParameters) applySessionParameters(*sessionParameters, app, options);
   std::vector<Clip> clips;
-  bool sessionApplied = false;
-  for (const std::string& input : options.inputs) {
-    const std::filesystem::path path(input);
-    const auto sessionFile = isNativeCapture(path) ? std::nullopt : findSessionFile(path);
-    if (sessionFile) {
-      auto session = readSession(*sessionFile, progress);
-      if (!session) return session.status();
-      if (!sessionApplied) applySessionParameters(session->parameters(), app, options);
-      sessionApplied = true;
-      for (const SessionCapture& entry : session->captures()) {
-        clips.push_back({entry.name, entry.capture, nullptr});
-      }
-    } else {
-      auto capture = openCapture(path);
-      if (!capture) return capture.status();
-      auto shared = std::make_shared<const Capture>(std::move(capture).value());
-      clips.push_back({shared->name(), shared, nullptr});
-    }
-  }
+  for (const LoadedCapture& entry : *loaded)
+    clips.push_back({entry.name, entry.capture, nullptr});
   for (std::size_t c = 0; c < clips.size(); ++c) {
     for (std::size_t earlier = 0; earlier < c; ++earlier) {
       if (clips[earlier].name == clips[c].name) clips[c].name += "#" + std::to_string(c);

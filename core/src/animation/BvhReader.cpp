@@ -60,6 +60,8 @@ class Parser {
     if (!(frames >= 0.0) || frames != std::floor(frames)) {
       return error(StatusCode::Malformed, "frame count must be a whole number >= 0", -1);
     }
+    // Far beyond what any file holds, and beyond what an integer count can take.
+    if (frames > 1e15) return error(StatusCode::Malformed, "frame count is impossibly large", -1);
     SEGUE_RETURN_IF_ERROR(expect("Frame"));
     SEGUE_RETURN_IF_ERROR(expect("Time:"));
     SEGUE_RETURN_IF_ERROR(number(document.frameTime, "the frame time"));

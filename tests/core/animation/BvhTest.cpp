@@ -263,6 +263,8 @@ TEST(BvhReader, ReportsWhereAFileIsWrong) {
   expectError(good.substr(0, good.find("MOTION")) + "ROOT Other\n", StatusCode::Unsupported, 16);
   expectError(good.substr(0, good.find("  }\n}")), StatusCode::Truncated, 13);
   expectError(replace("0 1 0 0 0 0 0 0 90", "0 1 0 0 nan 0 0 0 90"), StatusCode::Malformed, 19);
+  // A count no integer holds (found by the BVH fuzzer): refused, never converted.
+  expectError(replace("Frames: 2", "Frames: 1e93"), StatusCode::Malformed, 17);
   expectError("HIERARCHY\n", StatusCode::Truncated, 1);
   EXPECT_EQ(readBvh("/nonexistent/x.bvh").status().code(), StatusCode::NotFound);
 }

@@ -38,8 +38,8 @@ void run(benchmark::State& state, ExemplarSearch search) {
   for (auto _ : state) {
     // Process CPU time over all threads: on a loaded machine wall time says little.
     const std::clock_t cpuStart = std::clock();
-    auto result = ExemplarReestimator({.thresholdMetres = kThreshold, .search = search})
-                      .run(std::span(&input, 1));
+    ExemplarReestimatorOptions options{.thresholdMetres = kThreshold, .search = search};
+    auto result = ExemplarReestimator(options).run(std::span(&input, 1));
     if (!result) {
       state.SkipWithError(result.status().describe().c_str());
       return;
@@ -51,6 +51,8 @@ void run(benchmark::State& state, ExemplarSearch search) {
   state.counters["frames"] = static_cast<double>(summary.frames);
   state.counters["failing"] = static_cast<double>(last.search.queries);
   state.counters["pairs"] = static_cast<double>(last.search.poolPairs);
+  state.counters["coarse_bounds"] = static_cast<double>(last.search.coarseBounds);
+  state.counters["fine_bounds"] = static_cast<double>(last.search.fineBounds);
   state.counters["exact_scores"] = static_cast<double>(last.search.exactScores);
   state.counters["search_s"] = last.search.searchSeconds;
   state.counters["cpu_s"] = cpuSeconds / static_cast<double>(state.iterations());

@@ -20,3 +20,7 @@ segue_add_test(test_cli_analyze SOURCES AnalyzeCommandTest.cpp
                LIBS segue_synth segue_session nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_analyze PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_analyze segue)
+segue_add_test(test_cli_reestimate SOURCES ReestimateCommandTest.cpp
+               LIBS segue_synth nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_reestimate PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_reestimate segue)

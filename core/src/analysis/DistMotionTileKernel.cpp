@@ -5,19 +5,7 @@
 #include <cmath>
 #include <limits>
 
-// The row loops are compiled for AVX2+FMA as well as the baseline and picked by the CPU at load
-// time, so one binary is fast on new machines and still runs on old ones. -fno-math-errno (set
-// on this file) lets sqrt vectorise without changing its results.
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define SEGUE_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define SEGUE_KERNEL_CLONES
-#endif
-#if defined(__GNUC__)
-#define SEGUE_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define SEGUE_ALWAYS_INLINE inline
-#endif
+#include "KernelClones.h"
 
 namespace segue::detail {
 namespace {

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "KernelClones.h"
+
 namespace segue::detail {
 namespace {
 
@@ -12,12 +14,12 @@ namespace {
 constexpr double kRelativeMargin = 1.0e-4;
 constexpr double kPerPointMargin = 2.0e-5;
 
-inline double deflate(double bound, std::size_t points) {
+SEGUE_ALWAYS_INLINE double deflate(double bound, std::size_t points) {
   return bound * (1.0 - kRelativeMargin) - static_cast<double>(points) * kPerPointMargin;
 }
 
-inline float pointSegmentSquared(float mx, float my, float mz, float ax, float ay, float az,
-                                 float ux, float uy, float uz, float w) {
+SEGUE_ALWAYS_INLINE float pointSegmentSquared(float mx, float my, float mz, float ax, float ay,
+                                              float az, float ux, float uy, float uz, float w) {
   const float px = mx - ax;
   const float py = my - ay;
   const float pz = mz - az;
@@ -28,12 +30,37 @@ inline float pointSegmentSquared(float mx, float my, float mz, float ax, float a
   return dx * dx + dy * dy + dz * dz;
 }
 
-inline float boxSquared(float mx, float my, float mz, float loX, float loY, float loZ, float hiX,
-                        float hiY, float hiZ) {
+SEGUE_ALWAYS_INLINE float boxSquared(float mx, float my, float mz, float loX, float loY, float loZ,
+                                     float hiX, float hiY, float hiZ) {
   const float dx = std::max(std::max(loX - mx, mx - hiX), 0.0F);
   const float dy = std::max(std::max(loY - my, my - hiY), 0.0F);
   const float dz = std::max(std::max(loZ - mz, mz - hiZ), 0.0F);
   return dx * dx + dy * dy + dz * dz;
+}
+
+// Keeps the smallest and second-smallest of the values seen (branch-free, vectorises).
+SEGUE_ALWAYS_INLINE void keepTwoSmallest(float value, float& first, float& second) {
+  second = std::min(second, std::max(first, value));
+  first = std::min(first, value);
+}
+
+// Lower bound of the score of one cell's points from the nearest and second-nearest squared
+// distances of its centre m to the skeleton's elements. When every point within r of m has
+// the same nearest element (d2 - d1 >= 2r: each element's distance moves by at most r over the
+// cell), the cell's sum is a sum of distances to one convex set, so by Jensen's inequality it
+// is at least n * d1 (m is the points' centroid). Otherwise the triangle inequality gives
+// n * max(0, d1 - r). Jensen's bound loses only the second-order spread of the points, the
+// triangle bound up to r per point; the small guard keeps float rounding of d1 and d2 from
+// passing a cell that straddles two elements.
+constexpr float kStraddleGuard = 1.0e-5F;
+SEGUE_ALWAYS_INLINE float cellBound(float nearestSquared, float secondSquared, float radius,
+                                    float count) {
+  const float d1 = std::sqrt(nearestSquared);
+  const float d2 = std::sqrt(secondSquared);
+  // A select, not a branch, so that loops over cells or exemplars vectorise.
+  const float straddles = static_cast<float>(d2 - d1 < 2.0F * radius + kStraddleGuard);
+  const float slack = straddles * radius;
+  return count * std::max(0.0F, d1 - slack);
 }
 
 inline std::uint64_t cellKey(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
@@ -44,48 +71,82 @@ inline std::uint64_t cellKey(std::int64_t ix, std::int64_t iy, std::int64_t iz) 
 
 constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};
 
-// Bound of exemplar e (element SoA) from the cells, for the elements of one exemplar.
-double fineBound(const CellSummary& cells, const ExemplarPoolLayout& pool, std::int64_t e,
-                 std::vector<float>& nearest) {
-  const std::size_t count = cells.size();
-  nearest.assign(count, std::numeric_limits<float>::infinity());
-  const std::int64_t stride = pool.size();
-  const bool joints = pool.measure() == FitMeasure::NearestJoint;
-  for (int k = 0; k < pool.elementCount(); ++k) {
-    const auto at = static_cast<std::size_t>(k * stride + e);
-    const float ax = pool.ax[at], ay = pool.ay[at], az = pool.az[at];
-    if (joints) {
-      for (std::size_t c = 0; c < count; ++c) {
-        const float dx = cells.cx[c] - ax;
-        const float dy = cells.cy[c] - ay;
-        const float dz = cells.cz[c] - az;
-        nearest[c] = std::min(nearest[c], dx * dx + dy * dy + dz * dz);
-      }
-    } else {
-      const float ux = pool.ux[at], uy = pool.uy[at], uz = pool.uz[at], w = pool.w[at];
-      for (std::size_t c = 0; c < count; ++c) {
-        nearest[c] = std::min(nearest[c], pointSegmentSquared(cells.cx[c], cells.cy[c], cells.cz[c],
-                                                              ax, ay, az, ux, uy, uz, w));
+// Bound of one exemplar from the cells. Cells are taken in groups whose nearest and
+// second-nearest distances stay in registers while the elements are the inner loop (as
+// fitDistanceSum does with points).
+SEGUE_KERNEL_CLONES double fineBound(const CellSummary& cells, const SkeletonGeometry& skeleton,
+                                     FitMeasure measure) {
+  constexpr std::size_t kGroup = CellSummary::kPadding;
+  const bool joints = measure == FitMeasure::NearestJoint;
+  const float* jointXyz = skeleton.jointXyz().data();
+  const float* start = skeleton.boneStart().data();
+  const float* direction = skeleton.boneDirection().data();
+  const float* inverse = skeleton.boneInverseLengthSquared().data();
+  const int elements = joints ? skeleton.jointCount() : skeleton.boneCount();
+  double bound = 0.0;
+  for (std::size_t begin = 0; begin < cells.size(); begin += kGroup) {
+    const std::size_t count = std::min(kGroup, cells.size() - begin);
+    const float* cx = cells.cx.data() + begin;
+    const float* cy = cells.cy.data() + begin;
+    const float* cz = cells.cz.data() + begin;
+    float nearest[kGroup];
+    float second[kGroup];
+    std::fill(nearest, nearest + kGroup, std::numeric_limits<float>::infinity());
+    std::fill(second, second + kGroup, std::numeric_limits<float>::infinity());
+    for (int k = 0; k < elements; ++k) {
+      if (joints) {
+        const float ax = jointXyz[3 * k], ay = jointXyz[3 * k + 1], az = jointXyz[3 * k + 2];
+        for (std::size_t c = 0; c < kGroup; ++c) {
+          const float dx = cx[c] - ax;
+          const float dy = cy[c] - ay;
+          const float dz = cz[c] - az;
+          keepTwoSmallest(dx * dx + dy * dy + dz * dz, nearest[c], second[c]);
+        }
+      } else {
+        const float ax = start[3 * k], ay = start[3 * k + 1], az = start[3 * k + 2];
+        const float ux = direction[3 * k], uy = direction[3 * k + 1], uz = direction[3 * k + 2];
+        const float w = inverse[k];
+        for (std::size_t c = 0; c < kGroup; ++c) {
+          keepTwoSmallest(pointSegmentSquared(cx[c], cy[c], cz[c], ax, ay, az, ux, uy, uz, w),
+                          nearest[c], second[c]);
+        }
       }
     }
-  }
-  double bound = 0.0;
-  for (std::size_t c = 0; c < count; ++c) {
-    bound += static_cast<double>(cells.count[c] *
-                                 std::max(0.0F, std::sqrt(nearest[c]) - cells.radius[c]));
+    // Lanes past `count` read the padding of the cell arrays and are not summed.
+    float sum = 0.0F;
+    for (std::size_t c = 0; c < count; ++c)
+      sum += cellBound(nearest[c], second[c], cells.radius[begin + c], cells.count[begin + c]);
+    bound += static_cast<double>(sum);
   }
   return bound;
 }
 
-// Bounds of every block of the pool at once (loops over blocks innermost: contiguous).
-void blockBounds(const CellSummary& cells, const ExemplarPoolLayout& pool,
-                 std::vector<float>& bounds, std::vector<float>& nearest) {
+SEGUE_ALWAYS_INLINE float boxFarSquared(float mx, float my, float mz, float loX, float loY,
+                                        float loZ, float hiX, float hiY, float hiZ) {
+  const float dx = std::max(mx - loX, hiX - mx);
+  const float dy = std::max(my - loY, hiY - my);
+  const float dz = std::max(mz - loZ, hiZ - mz);
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// Bounds of every block of the pool at once (loops over blocks innermost: contiguous). Per
+// cell and block: the nearest box (each exemplar's element lies in it, so its distance is at
+// least the box's near distance and at most its far one) and the second-nearest box; when the
+// nearest box's far distance plus 2r is under the second's near distance, the cell has one
+// nearest element in every exemplar of the block and Jensen's bound applies (see cellBound).
+SEGUE_KERNEL_CLONES void blockBounds(const CellSummary& cells, const ExemplarPoolLayout& pool,
+                                     std::vector<float>& bounds, std::vector<float>& nearest,
+                                     std::vector<float>& second, std::vector<float>& nearestFar) {
   const auto blocks = static_cast<std::size_t>(pool.blockCount());
   bounds.assign(blocks, 0.0F);
   nearest.resize(blocks);
+  second.resize(blocks);
+  nearestFar.resize(blocks);
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const float mx = cells.cx[c], my = cells.cy[c], mz = cells.cz[c];
     std::fill(nearest.begin(), nearest.end(), std::numeric_limits<float>::infinity());
+    std::fill(second.begin(), second.end(), std::numeric_limits<float>::infinity());
+    std::fill(nearestFar.begin(), nearestFar.end(), std::numeric_limits<float>::infinity());
     for (int k = 0; k < pool.elementCount(); ++k) {
       const std::size_t base = static_cast<std::size_t>(k) * blocks;
       const float* loX = pool.boxLoX.data() + base;
@@ -95,23 +156,30 @@ void blockBounds(const CellSummary& cells, const ExemplarPoolLayout& pool,
       const float* hiY = pool.boxHiY.data() + base;
       const float* hiZ = pool.boxHiZ.data() + base;
       for (std::size_t b = 0; b < blocks; ++b) {
-        nearest[b] = std::min(
-            nearest[b], boxSquared(mx, my, mz, loX[b], loY[b], loZ[b], hiX[b], hiY[b], hiZ[b]));
+        const float near = boxSquared(mx, my, mz, loX[b], loY[b], loZ[b], hiX[b], hiY[b], hiZ[b]);
+        const float far = boxFarSquared(mx, my, mz, loX[b], loY[b], loZ[b], hiX[b], hiY[b], hiZ[b]);
+        nearestFar[b] = near < nearest[b] ? far : nearestFar[b];
+        keepTwoSmallest(near, nearest[b], second[b]);
       }
     }
     const float n = cells.count[c];
     const float r = cells.radius[c];
     for (std::size_t b = 0; b < blocks; ++b) {
-      bounds[b] += n * std::max(0.0F, std::sqrt(nearest[b]) - r);
+      const float d1 = std::sqrt(nearest[b]);
+      const float straddles = static_cast<float>(std::sqrt(second[b]) - std::sqrt(nearestFar[b]) <
+                                                 2.0F * r + kStraddleGuard);
+      const float slack = straddles * r;
+      bounds[b] += n * std::max(0.0F, d1 - slack);
     }
   }
 }
 
 // Bounds of the exemplars [first, first + count) of one block from the cells.
-void exemplarBounds(const CellSummary& cells, const ExemplarPoolLayout& pool, std::int64_t first,
-                    int count, double* bounds) {
+SEGUE_KERNEL_CLONES void exemplarBounds(const CellSummary& cells, const ExemplarPoolLayout& pool,
+                                        std::int64_t first, int count, double* bounds) {
   constexpr int kBlock = ExemplarPoolLayout::kBlockSize;
   float nearest[kBlock];
+  float second[kBlock];
   float sums[kBlock];
   std::fill(sums, sums + kBlock, 0.0F);
   const std::int64_t stride = pool.size();
@@ -119,6 +187,7 @@ void exemplarBounds(const CellSummary& cells, const ExemplarPoolLayout& pool, st
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const float mx = cells.cx[c], my = cells.cy[c], mz = cells.cz[c];
     std::fill(nearest, nearest + kBlock, std::numeric_limits<float>::infinity());
+    std::fill(second, second + kBlock, std::numeric_limits<float>::infinity());
     for (int k = 0; k < pool.elementCount(); ++k) {
       const auto base = static_cast<std::size_t>(k * stride + first);
       const float* ax = pool.ax.data() + base;
@@ -129,7 +198,7 @@ void exemplarBounds(const CellSummary& cells, const ExemplarPoolLayout& pool, st
           const float dx = mx - ax[t];
           const float dy = my - ay[t];
           const float dz = mz - az[t];
-          nearest[t] = std::min(nearest[t], dx * dx + dy * dy + dz * dz);
+          keepTwoSmallest(dx * dx + dy * dy + dz * dz, nearest[t], second[t]);
         }
       } else {
         const float* ux = pool.ux.data() + base;
@@ -137,15 +206,16 @@ void exemplarBounds(const CellSummary& cells, const ExemplarPoolLayout& pool, st
         const float* uz = pool.uz.data() + base;
         const float* w = pool.w.data() + base;
         for (int t = 0; t < count; ++t) {
-          nearest[t] = std::min(nearest[t], pointSegmentSquared(mx, my, mz, ax[t], ay[t], az[t],
-                                                                ux[t], uy[t], uz[t], w[t]));
+          keepTwoSmallest(
+              pointSegmentSquared(mx, my, mz, ax[t], ay[t], az[t], ux[t], uy[t], uz[t], w[t]),
+              nearest[t], second[t]);
         }
       }
     }
     const float n = cells.count[c];
     const float r = cells.radius[c];
     for (int t = 0; t < count; ++t)
-      sums[t] += n * std::max(0.0F, std::sqrt(nearest[t]) - r);
+      sums[t] += cellBound(nearest[t], second[t], r, n);
   }
   for (int t = 0; t < count; ++t)
     bounds[t] = static_cast<double>(sums[t]);
@@ -269,6 +339,12 @@ void buildCellSummary(PointSetView points, double cellMetres, SearchScratch& scr
     const float dz = points.z[i] - out.cz[c];
     out.radius[c] = std::max(out.radius[c], std::sqrt(dx * dx + dy * dy + dz * dz));
   }
+  // Padding so that kernels may read whole groups of cells past the last one.
+  out.cells = cells;
+  const std::size_t padded =
+      (cells + CellSummary::kPadding - 1) / CellSummary::kPadding * CellSummary::kPadding;
+  for (auto* v : {&out.cx, &out.cy, &out.cz, &out.radius, &out.count})
+    v->resize(padded, 0.0F);
 }
 
 SearchOutcome searchBruteForce(PointSetView query, const ExemplarPoolLayout& pool) {
@@ -303,7 +379,8 @@ SearchOutcome searchPruned(PointSetView query, const ExemplarPoolLayout& pool,
 
   // Blocks in increasing bound order: the first ones hold the likely winners, and once a
   // block's bound passes the best score every later block is out too.
-  blockBounds(scratch.coarse, pool, scratch.blockBound, scratch.nearest);
+  blockBounds(scratch.coarse, pool, scratch.blockBound, scratch.nearest, scratch.second,
+              scratch.nearestFar);
   counters.coarseBounds += pool.blockCount();
   scratch.blockOrder.resize(static_cast<std::size_t>(pool.blockCount()));
   for (std::int64_t b = 0; b < pool.blockCount(); ++b) {
@@ -324,7 +401,8 @@ SearchOutcome searchPruned(PointSetView query, const ExemplarPoolLayout& pool,
       const std::int64_t e = first + t;
       if (e == hint || deflate(bounds[t], points) > best.sum) continue;
       ++counters.fineBounds;
-      if (deflate(fineBound(scratch.fine, pool, e, scratch.nearest), points) > best.sum) continue;
+      if (deflate(fineBound(scratch.fine, pool.geometry(e), pool.measure()), points) > best.sum)
+        continue;
       score(e);
     }
   }

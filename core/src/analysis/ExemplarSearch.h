@@ -49,10 +49,13 @@ class ExemplarPoolLayout {
   std::int64_t blocks_ = 0;
 };
 
-// Points grouped into cubic cells: centre (centroid), radius and count per cell, SoA.
+// Points grouped into cubic cells: centre (centroid), radius and count per cell, SoA. The
+// arrays are padded with zeros to a multiple of kPadding entries; size() is the cell count.
 struct CellSummary {
+  static constexpr std::size_t kPadding = 32;
   std::vector<float> cx, cy, cz, radius, count;
-  std::size_t size() const { return cx.size(); }
+  std::size_t cells = 0;
+  std::size_t size() const { return cells; }
 };
 
 // Reusable buffers of one search thread; grown on demand, never shrunk.
@@ -64,7 +67,9 @@ struct SearchScratch {
   CellSummary coarse, fine;
   std::vector<float> blockBound;
   std::vector<std::pair<float, std::int32_t>> blockOrder;
-  std::vector<float> nearest;  // per-cell nearest squared distance
+  std::vector<float> nearest;     // per cell (or block): nearest squared distance
+  std::vector<float> second;      // second-nearest squared distance
+  std::vector<float> nearestFar;  // blocks: far distance of the nearest box
 };
 
 void buildCellSummary(PointSetView points, double cellMetres, SearchScratch& scratch,
@@ -87,7 +92,7 @@ SearchOutcome searchBruteForce(PointSetView query, const ExemplarPoolLayout& poo
 
 struct PrunedSearchOptions {
   double coarseCellMetres = 0.25;
-  double fineCellMetres = 0.04;
+  double fineCellMetres = 0.06;
 };
 
 // Same answer as searchBruteForce. `hint` (an exemplar likely to score well, e.g. the one the

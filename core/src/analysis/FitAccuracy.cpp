@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "KernelClones.h"
+
 namespace segue {
 namespace {
 
@@ -14,7 +16,7 @@ constexpr std::size_t kBlock = 64;
 
 // Sums the distances of one block in a fixed order (eight lanes, then a fixed tree), so the
 // result depends only on the inputs, never on who calls.
-inline float sumOfRoots(float* nearest, std::size_t count) {
+SEGUE_ALWAYS_INLINE float sumOfRoots(float* nearest, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i)
     nearest[i] = std::sqrt(nearest[i]);
   float lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
@@ -30,8 +32,8 @@ inline float sumOfRoots(float* nearest, std::size_t count) {
          ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
 }
 
-inline float blockJoints(const float* x, const float* y, const float* z, std::size_t count,
-                         const float* joints, int jointCount) {
+SEGUE_ALWAYS_INLINE float blockJoints(const float* x, const float* y, const float* z,
+                                      std::size_t count, const float* joints, int jointCount) {
   float nearest[kBlock];
   for (std::size_t i = 0; i < count; ++i)
     nearest[i] = std::numeric_limits<float>::infinity();
@@ -50,8 +52,8 @@ inline float blockJoints(const float* x, const float* y, const float* z, std::si
   return sumOfRoots(nearest, count);
 }
 
-inline float blockBones(const float* x, const float* y, const float* z, std::size_t count,
-                        const SkeletonGeometry& skeleton) {
+SEGUE_ALWAYS_INLINE float blockBones(const float* x, const float* y, const float* z,
+                                     std::size_t count, const SkeletonGeometry& skeleton) {
   float nearest[kBlock];
   for (std::size_t i = 0; i < count; ++i)
     nearest[i] = std::numeric_limits<float>::infinity();
@@ -178,8 +180,8 @@ bool SkeletonGeometry::usable(FitMeasure measure) const {
   return measure == FitMeasure::NearestJoint ? jointCount() > 0 : boneCount() > 0;
 }
 
-double fitDistanceSum(PointSetView points, const SkeletonGeometry& skeleton, FitMeasure measure,
-                      double abandonAbove) {
+SEGUE_KERNEL_CLONES double fitDistanceSum(PointSetView points, const SkeletonGeometry& skeleton,
+                                          FitMeasure measure, double abandonAbove) {
   double total = 0.0;
   const bool joints = measure == FitMeasure::NearestJoint;
   for (std::size_t begin = 0; begin < points.size; begin += kBlock) {

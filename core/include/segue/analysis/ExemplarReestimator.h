@@ -40,7 +40,7 @@ struct ExemplarReestimatorOptions {
   ExemplarSearch search = ExemplarSearch::Pruned;
   // Cell edges of the two point summaries the pruned search bounds with (metres).
   double coarseCellMetres = 0.25;
-  double fineCellMetres = 0.04;
+  double fineCellMetres = 0.06;
   Status validate() const;
 };
 

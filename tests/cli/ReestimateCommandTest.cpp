@@ -1,0 +1,58 @@
+// `segue reestimate` on a generated sample session: the fast exemplar search picks exactly the
+// exemplar the brute-force reference picks, frame by frame, on real rendered depth segmented
+// into person clouds, and scores far fewer pairs exactly.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "CliRun.h"
+#include "TestPaths.h"
+#include "segue/synth/SynthRecipe.h"
+
+namespace segue {
+namespace {
+
+nlohmann::json reestimate(const std::filesystem::path& session, const std::string& flags,
+                          const test::ScratchDir& scratch, const std::string& name) {
+  const auto report = scratch / (name + ".json");
+  const auto result =
+      test::runSegue("reestimate " + test::shellQuoted(session) + " " + flags + " --report " +
+                         test::shellQuoted(report) + " -q",
+                     scratch.path());
+  EXPECT_EQ(result.exitCode, 0) << result.err;
+  return nlohmann::json::parse(test::readText(report));
+}
+
+TEST(ReestimateOnSamples, FastSearchPicksTheBruteForceExemplarForEveryFrame) {
+  const auto folder = test::sampleSessionsDir() / "gymnastics";
+  auto recipe = readSynthRecipe(folder / "recipe.json");
+  ASSERT_TRUE(recipe.isOk()) << recipe.status().describe();
+  if (!recipeIsUpToDate(*recipe, folder / "captures")) {
+    GTEST_SKIP() << "sample frames not generated (build the sample_sessions target)";
+  }
+  test::ScratchDir scratch("cli-reestimate-samples");
+  // The paper's threshold and exemplar pool (the frame's own capture).
+  const std::string flags = "--threshold 0.1 --pool capture";
+  const auto fast = reestimate(folder, flags, scratch, "fast");
+  const auto brute = reestimate(folder, flags + " --brute-force", scratch, "brute");
+  ASSERT_EQ(fast["captures"].size(), 4U);
+  ASSERT_EQ(fast["captures"].size(), brute["captures"].size());
+  int reestimated = 0;
+  for (std::size_t c = 0; c < fast["captures"].size(); ++c) {
+    const auto& a = fast["captures"][c];
+    const auto& b = brute["captures"][c];
+    SCOPED_TRACE(a["name"].get<std::string>());
+    EXPECT_EQ(a["frames_detail"]["exemplar"], b["frames_detail"]["exemplar"]);
+    EXPECT_EQ(a["frames_detail"]["status"], b["frames_detail"]["status"]);
+    EXPECT_EQ(a["frames_detail"]["fit_after_m"], b["frames_detail"]["fit_after_m"]);
+    reestimated += a["reestimated"].get<int>();
+  }
+  EXPECT_GT(reestimated, 100);  // the comparison covers many real searches
+  const auto& search = fast["search"];
+  // Most pairs are ruled out by the lower bounds (about 37 % remain on this session).
+  EXPECT_LT(search["exact_scores"].get<double>(), 0.6 * search["pool_pairs"].get<double>());
+}
+
+}  // namespace
+}  // namespace segue

@@ -16,10 +16,9 @@ namespace {
 nlohmann::json reestimate(const std::filesystem::path& session, const std::string& flags,
                           const test::ScratchDir& scratch, const std::string& name) {
   const auto report = scratch / (name + ".json");
-  const auto result =
-      test::runSegue("reestimate " + test::shellQuoted(session) + " " + flags + " --report " +
-                         test::shellQuoted(report) + " -q",
-                     scratch.path());
+  const auto result = test::runSegue("reestimate " + test::shellQuoted(session) + " " + flags +
+                                         " --report " + test::shellQuoted(report) + " -q",
+                                     scratch.path());
   EXPECT_EQ(result.exitCode, 0) << result.err;
   return nlohmann::json::parse(test::readText(report));
 }

@@ -1,0 +1,91 @@
+// `segue import`: a capture in a plugin format, or a live OpenNI2 device (Segue's virtual
+// camera playing a capture), written as a native capture folder that reads back the same;
+// existing data is never overwritten, and bad options are refused with a message.
+
+#include <gtest/gtest.h>
+
+#include "CliRun.h"
+#include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
+
+namespace segue {
+namespace {
+
+using test::shellQuoted;
+
+TEST(ImportCommand, WritesAPluginFormatAsANativeCapture) {
+  test::ScratchDir scratch("cli-import");
+  const auto source = test::testDataDir() / "ntu" / "two_bodies.skeleton";
+  const auto out = scratch / "imported";
+  const auto result = test::runSegue(
+      "import " + shellQuoted(source) + " --out " + shellQuoted(out) + " -q", scratch.path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.out.find("skeleton track"), std::string::npos) << result.out;
+  auto capture = readNativeCapture(out);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_GT(capture->frameCount(), 0);
+  ASSERT_FALSE(capture->tracks().empty());
+  EXPECT_EQ(capture->tracks()[0].jointSet().size(), 25);  // Kinect v2 joints kept
+
+  // A second import into the same folder is refused and leaves it as it was.
+  const auto again = test::runSegue(
+      "import " + shellQuoted(source) + " --out " + shellQuoted(out) + " -q", scratch.path());
+  EXPECT_EQ(again.exitCode, 1);
+  EXPECT_NE(again.err.find("exists and is not empty"), std::string::npos) << again.err;
+  EXPECT_TRUE(readNativeCapture(out));
+}
+
+TEST(ImportCommand, BadOptionsAndSourcesAreRefusedWithAMessage) {
+  test::ScratchDir scratch("cli-import-bad");
+  const auto out = scratch / "never";
+  auto result = test::runSegue("import openni2://Dummy --option frames --out " + shellQuoted(out),
+                               scratch.path());
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.err.find("key=value"), std::string::npos) << result.err;
+  result = test::runSegue(
+      "import " + shellQuoted(scratch / "missing.bvh") + " --out " + shellQuoted(out),
+      scratch.path());
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.err.find("missing.bvh"), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+#ifdef SEGUE_VIRTUAL_CAMERA_AVAILABLE
+// The live path end to end: OpenNI2 loads Segue's virtual camera (LD_LIBRARY_PATH points at
+// the build tree's openni2/ folder), `segue import` records it, and every frame is the
+// played capture's.
+TEST(ImportCommand, RecordsALiveDeviceThroughOpenNi2) {
+  test::ScratchDir scratch("cli-import-live");
+  const Intrinsics intrinsics{
+      .width = 80, .height = 60, .fx = 70.0, .fy = 70.0, .cx = 40.0, .cy = 30.0};
+  std::vector<DepthFrame> frames;
+  for (int f = 0; f < 5; ++f) {
+    frames.emplace_back(intrinsics, std::vector<std::uint16_t>(80 * 60, 1000 + 100 * f));
+  }
+  Capture played("played", 30.0);
+  played.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, frames));
+  ASSERT_TRUE(writeNativeCapture(played, scratch / "played").isOk());
+
+  const auto out = scratch / "recorded";
+  const auto result = test::runSegue(
+      "import openni2://segue-virtual://" + (scratch / "played").string() +
+          " --option frames=12 --option record_oni=" + shellQuoted(scratch / "take.oni") +
+          " --out " + shellQuoted(out) + " -q",
+      scratch.path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  auto recorded = readNativeCapture(out);
+  ASSERT_TRUE(recorded) << recorded.status().describe();
+  ASSERT_EQ(recorded->frameCount(), 12);
+  EXPECT_EQ(recorded->intrinsics()->width, 80);
+  for (std::int64_t f = 0; f < 12; ++f) {
+    auto frame = recorded->depthFrame(f);
+    ASSERT_TRUE(frame);
+    const std::uint16_t value = (*frame)->millimetres()[0];
+    EXPECT_TRUE(value >= 1000 && value <= 1400 && value % 100 == 0) << "frame " << f;
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(scratch / "take.oni"));
+}
+#endif
+
+}  // namespace
+}  // namespace segue

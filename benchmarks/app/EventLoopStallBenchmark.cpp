@@ -80,9 +80,35 @@ BENCHMARK(BM_RecomputeStall)->UseManualTime()->Iterations(5)->Unit(benchmark::kS
 
 }  // namespace
 
+// With SEGUE_TRACE_EVENTS=1, every event delivery that holds the GUI thread for more than 25 ms
+// is printed with its receiver, to find what a stall is made of.
+class TracingApplication final : public QApplication {
+ public:
+  using QApplication::QApplication;
+  bool notify(QObject* receiver, QEvent* event) override {
+    if (!trace_) return QApplication::notify(receiver, event);
+    // Named before delivery: the event may delete its receiver (DeferredDelete).
+    const int type = event->type();
+    const QString name = QString::fromLatin1(receiver->metaObject()->className()) +
+                         QStringLiteral(" '") + receiver->objectName() + QStringLiteral("'");
+    QElapsedTimer clock;
+    clock.start();
+    const bool handled = QApplication::notify(receiver, event);
+    const qint64 ms = clock.elapsed();
+    if (ms > 25) {
+      std::fprintf(stderr, "event %d to %s took %lld ms\n", type, qPrintable(name),
+                   static_cast<long long>(ms));
+    }
+    return handled;
+  }
+
+ private:
+  bool trace_ = qEnvironmentVariableIsSet("SEGUE_TRACE_EVENTS");
+};
+
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
+  TracingApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("SegueBenchmark"));
   benchmark::Initialize(&argc, argv);
   if (argc > 1) {

@@ -18,11 +18,14 @@ add_library(segue_workbench_app STATIC
   MotionGraphJob.cpp
   MotionGraphPanel.cpp
   MotionGraphView.cpp
+  OpenGlProbe.cpp
   ParametersPanel.cpp
   PipelineParameters.cpp
   PlotsPanel.cpp
+  ProgressIndicator.cpp
   ReestimationController.cpp
   ReestimationJob.cpp
+  GuiTaskQueue.cpp
   ScreenshotRunner.cpp
   SessionController.cpp
   SessionPanel.cpp

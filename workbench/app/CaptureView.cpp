@@ -9,9 +9,13 @@
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>
+#include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <utility>
 
+#include "GuiTaskQueue.h"
+#include "OpenGlProbe.h"
 #include "segue/capture/DepthFrame.h"
 
 namespace segue::app {
@@ -108,6 +112,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   vtkWidget_ = new QVTKOpenGLNativeWidget(this);
   vtkWidget_->setMinimumSize(160, 120);
   vtkWidget_->setRenderWindow(window_);
+  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
   window_->AddRenderer(renderer_);
   render::applySceneBackground(*renderer_);
   render::attachOverlay(*renderer_, *overlay_);
@@ -202,8 +207,8 @@ void CaptureView::requestCloud() {
     scene_->clearCloud();
     shownFrame_ = requestedFrame_;
     updateSkeletons();
+    announcedFrame_ = shownFrame_;
     render();
-    emit frameShown(shownFrame_);
     return;
   }
   // While a frame is being read, remember only that a newer one is wanted: scrubbing then
@@ -262,8 +267,8 @@ void CaptureView::requestCloud() {
       }
       shownFrame_ = frame;
       updateSkeletons();
+      announcedFrame_ = frame;
       render();
-      emit frameShown(frame);
     };
   });
 }
@@ -299,6 +304,16 @@ void CaptureView::updateCaption() {
 }
 
 void CaptureView::render() {
+  if (renderQueued_) return;
+  renderQueued_ = true;
+  GuiTaskQueue::instance().enqueue(this, [this] {
+    renderQueued_ = false;
+    renderNow();
+    if (announcedFrame_ >= 0) emit frameShown(std::exchange(announcedFrame_, -1));
+  });
+}
+
+void CaptureView::renderNow() {
   if (!cameraPlaced_ &&
       (scene_->cloudPointCount() > 0 || scene_->skeletonJointCount(TrackRole::Sensor) > 0 ||
        scene_->skeletonJointCount(TrackRole::GroundTruth) > 0)) {

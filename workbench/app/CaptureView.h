@@ -53,7 +53,7 @@ class CaptureView : public QWidget {
   std::int64_t requestedFrame() const { return requestedFrame_; }
   std::int64_t shownFrame() const { return shownFrame_; }
   bool settled() const {
-    return !cloudJob_.running() && !pending_ && shownFrame_ == requestedFrame_;
+    return !cloudJob_.running() && !pending_ && shownFrame_ == requestedFrame_ && !renderQueued_;
   }
   const render::CaptureScene& scene() const { return *scene_; }
   QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
@@ -66,7 +66,11 @@ class CaptureView : public QWidget {
   void requestCloud();
   void updateSkeletons();
   void updateCaption();
+  // Renders once on the next turn of the event loop, however often it is asked for in this
+  // one: a software-GL render of a full cloud takes tens of milliseconds, so two views
+  // updated together render in two turns and input is handled in between.
   void render();
+  void renderNow();
 
   QString title_;
   QLabel* caption_ = nullptr;
@@ -86,6 +90,8 @@ class CaptureView : public QWidget {
   std::int64_t shownFrame_ = -1;
   bool pending_ = false;  // a newer frame waits for the running cloud job
   bool cameraPlaced_ = false;
+  bool renderQueued_ = false;
+  std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered
   render::CloudColouring colouring_ = render::CloudColouring::Depth;
   int stride_ = 2;
   std::optional<render::ValueRange> depthRange_;  // fixed per capture so colours do not flicker

@@ -11,6 +11,7 @@
 #include <QVBoxLayout>
 
 #include "MotionGraphColours.h"
+#include "OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/ScenePolyData.h"
 
@@ -53,6 +54,7 @@ GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   vtkWidget_->setMinimumSize(100, 70);
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
   vtkWidget_->setRenderWindow(window_);
+  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
   window_->AddRenderer(renderer_);
   render::applySceneBackground(*renderer_);
   pose_ = makeSkeletonActor(10.0, 4.0);

@@ -9,6 +9,14 @@
 #include <chrono>
 #include <cstdio>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
+#include "GuiTaskQueue.h"
+
 namespace segue::app {
 
 struct JobSlot::Shared {
@@ -33,6 +41,19 @@ struct ProgressThrottle {
     return lastPostNs.compare_exchange_strong(last, now, std::memory_order_relaxed);
   }
 };
+
+// Workers run at a lower priority than the GUI thread (nice 10 on Linux, per thread; OpenMP
+// teams started from a worker inherit it): on a 2-core machine with both cores busy, the GUI
+// thread's renders and input handling then get the CPU first instead of sharing it evenly.
+void lowerThisWorkerThread() {
+#ifdef __linux__
+  thread_local bool lowered = false;
+  if (lowered) return;
+  lowered = true;
+  constexpr int kWorkerNice = 10;
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice);
+#endif
+}
 
 }  // namespace
 
@@ -71,26 +92,31 @@ void JobSlot::start(Work work) {
   };
   (void)QtConcurrent::run(&shared_->pool, [this, work = std::move(work), token, generation,
                                            sink = std::move(sink)] {
+    lowerThisWorkerThread();
     const ProgressReporter reporter(sink, token);
     std::function<void()> deliver = work(reporter);
+    // Results are applied through the GUI task queue, one per turn of the event loop.
     QMetaObject::invokeMethod(
         this,
-        [this, deliver = std::move(deliver), token, generation] {
-          --running_;
-          if (token.isCancelled() || generation != generation_) {
-            emit cancelled(name_);
-            return;
-          }
-          QElapsedTimer clock;
-          clock.start();
-          if (deliver) deliver();
-          emit finished(name_);
-          // SEGUE_TRACE_GUI=1: name the results that hold the GUI thread up.
-          static const bool trace = qEnvironmentVariableIsSet("SEGUE_TRACE_GUI");
-          if (trace && clock.elapsed() > 30) {
-            std::fprintf(stderr, "segue-workbench: '%s' result took %lld ms on the GUI thread\n",
-                         qPrintable(name_), static_cast<long long>(clock.elapsed()));
-          }
+        [this, deliver = std::move(deliver), token, generation]() mutable {
+          GuiTaskQueue::instance().enqueue(this, [this, deliver = std::move(deliver), token,
+                                                  generation] {
+            --running_;
+            if (token.isCancelled() || generation != generation_) {
+              emit cancelled(name_);
+              return;
+            }
+            QElapsedTimer clock;
+            clock.start();
+            if (deliver) deliver();
+            emit finished(name_);
+            // SEGUE_TRACE_GUI=1: name the results that hold the GUI thread up.
+            static const bool trace = qEnvironmentVariableIsSet("SEGUE_TRACE_GUI");
+            if (trace && clock.elapsed() > 30) {
+              std::fprintf(stderr, "segue-workbench: '%s' result took %lld ms on the GUI thread\n",
+                           qPrintable(name_), static_cast<long long>(clock.elapsed()));
+            }
+          });
         },
         Qt::QueuedConnection);
   });

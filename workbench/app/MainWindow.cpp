@@ -13,7 +13,6 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QProgressBar>
 #include <QSettings>
 #include <QShowEvent>
 #include <QSignalBlocker>
@@ -27,6 +26,7 @@
 #include "MotionGraphPanel.h"
 #include "ParametersPanel.h"
 #include "PlotsPanel.h"
+#include "ProgressIndicator.h"
 #include "ReestimationController.h"
 #include "ScreenshotRunner.h"
 #include "SessionPanel.h"
@@ -106,8 +106,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
 
-  progress_ = new QProgressBar(this);
-  progress_->setRange(0, 1000);
+  progress_ = new ProgressIndicator(this);
   progress_->setMaximumWidth(220);
   progress_->hide();
   cancelButton_ = new QToolButton(this);

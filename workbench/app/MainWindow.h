@@ -18,7 +18,6 @@
 class QDockWidget;
 class QLabel;
 class QMenu;
-class QProgressBar;
 class QToolButton;
 
 namespace segue::app {
@@ -27,6 +26,7 @@ class CaptureView;
 class MotionGraphPanel;
 class ParametersPanel;
 class PlotsPanel;
+class ProgressIndicator;
 class ReestimationController;
 class SessionPanel;
 class SimilarityPanel;
@@ -113,7 +113,7 @@ class MainWindow : public QMainWindow {
   std::vector<std::function<bool()>> settledChecks_;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
-  QProgressBar* progress_ = nullptr;
+  ProgressIndicator* progress_ = nullptr;
   QToolButton* cancelButton_ = nullptr;
   QLabel* statusText_ = nullptr;
   std::vector<std::pair<QString, QWidget*>> panels_;

@@ -4,7 +4,6 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QProgressBar>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QToolButton>
@@ -15,6 +14,7 @@
 #include <cmath>
 
 #include "JobSlot.h"
+#include "ProgressIndicator.h"
 
 namespace segue::app {
 
@@ -90,8 +90,7 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   jobLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   layout->addWidget(jobLabel_);
   auto* jobRow = new QHBoxLayout;
-  progress_ = new QProgressBar(this);
-  progress_->setRange(0, 1000);
+  progress_ = new ProgressIndicator(this);
   progress_->setTextVisible(false);
   cancel_ = new QToolButton(this);
   cancel_->setText(tr("Cancel"));

@@ -12,7 +12,6 @@
 
 class QDoubleSpinBox;
 class QLabel;
-class QProgressBar;
 class QSlider;
 class QToolButton;
 class QUndoStack;
@@ -20,6 +19,7 @@ class QUndoStack;
 namespace segue::app {
 
 class JobSlot;
+class ProgressIndicator;
 
 class ParametersPanel : public QWidget {
   Q_OBJECT
@@ -48,7 +48,7 @@ class ParametersPanel : public QWidget {
   PipelineParameters& parameters_;
   QUndoStack& undo_;
   std::map<QString, Row> rows_;
-  QProgressBar* progress_ = nullptr;
+  ProgressIndicator* progress_ = nullptr;
   QLabel* jobLabel_ = nullptr;
   QToolButton* cancel_ = nullptr;
 };

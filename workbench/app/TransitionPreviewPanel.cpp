@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "OpenGlProbe.h"
 #include "ReestimationController.h"
 #include "TransitionCurves.h"
 #include "segue/animation/Bvh.h"
@@ -166,6 +167,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   vtkWidget_ = new QVTKOpenGLNativeWidget(this);
   vtkWidget_->setMinimumSize(130, 120);
   vtkWidget_->setRenderWindow(window_);
+  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
   window_->AddRenderer(renderer_);
   render::applySceneBackground(*renderer_);
   render::attachOverlay(*renderer_, *overlay_);

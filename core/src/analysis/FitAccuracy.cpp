@@ -1,4 +1,5 @@
 #include "segue/analysis/FitAccuracy.h"
+#include "segue/util/NumberText.h"
 
 #include <algorithm>
 #include <cmath>
@@ -128,7 +129,7 @@ Status FitOptions::validate() const {
   if (!(std::isfinite(thresholdMetres) && thresholdMetres > 0.0)) {
     return Status(StatusCode::InvalidArgument,
                   "fit threshold must be a positive number of metres, found " +
-                      std::to_string(thresholdMetres));
+                      shortestText(thresholdMetres));
   }
   return Status::ok();
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "segue/util/AtomicFile.h"
+#include "segue/util/NumberText.h"
 #include "segue/util/XmlText.h"
 
 namespace segue {
@@ -27,12 +28,6 @@ double shortestDecimal(float value) {
   double result = 0.0;
   std::from_chars(buffer, end, result);
   return result;
-}
-
-std::string formatNumber(double value) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return error == std::errc() ? std::string(buffer, end) : std::to_string(value);
 }
 
 json parameterToJson(const GraphParameter& parameter) {
@@ -86,7 +81,7 @@ std::string parameterText(const GraphParameter& parameter) {
   struct Visitor {
     std::string operator()(bool value) const { return value ? "true" : "false"; }
     std::string operator()(std::int64_t value) const { return std::to_string(value); }
-    std::string operator()(double value) const { return formatNumber(value); }
+    std::string operator()(double value) const { return shortestText(value); }
     std::string operator()(const std::string& value) const { return value; }
   };
   return std::visit(Visitor{}, parameter);
@@ -181,7 +176,7 @@ std::string motionGraphToGraphML(const MotionGraph& graph) {
         << "<data key=\"first_frame\">" << node.firstFrame << "</data>"
         << "<data key=\"last_frame\">" << node.lastFrame << "</data>"
         << "<data key=\"seconds\">"
-        << formatNumber(static_cast<double>(node.frameCount()) / clip.fps) << "</data>"
+        << shortestText(static_cast<double>(node.frameCount()) / clip.fps) << "</data>"
         << "</node>\n";
   }
   for (std::size_t e = 0; e < graph.edges().size(); ++e) {
@@ -189,7 +184,7 @@ std::string motionGraphToGraphML(const MotionGraph& graph) {
     out << "    <edge id=\"e" << e << "\" source=\"n" << edge.source << "\" target=\"n"
         << edge.target << "\">"
         << "<data key=\"kind\">" << toString(edge.kind) << "</data>"
-        << "<data key=\"cost\">" << formatNumber(shortestDecimal(edge.cost)) << "</data>"
+        << "<data key=\"cost\">" << shortestText(shortestDecimal(edge.cost)) << "</data>"
         << "<data key=\"source_frame\">" << edge.sourceFrame << "</data>"
         << "<data key=\"target_frame\">" << edge.targetFrame << "</data>"
         << "</edge>\n";
@@ -221,7 +216,7 @@ std::string motionGraphToDot(const MotionGraph& graph) {
     // The paper's figure: transitions solid, self-loops dotted; continuations grey.
     const char* style = edge.kind == EdgeKind::SelfLoop ? "dotted" : "solid";
     const char* color = edge.kind == EdgeKind::Continuation ? "gray50" : "black";
-    const std::string cost = formatNumber(shortestDecimal(edge.cost));
+    const std::string cost = shortestText(shortestDecimal(edge.cost));
     out << "  n" << edge.source << " -> n" << edge.target << " [kind=" << toString(edge.kind)
         << ", cost=" << cost << ", source_frame=" << edge.sourceFrame
         << ", target_frame=" << edge.targetFrame << ", style=" << style << ", color=" << color;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "segue/analysis/SimilarityMatrix.h"
+#include "segue/util/NumberText.h"
 
 namespace segue {
 namespace {
@@ -117,7 +118,7 @@ Result<SelfLoop> paperRule(const PoseFeatures& clip, double fps, const SelfLoopO
   if (best->p < 0) {
     return Status(StatusCode::NotFound,
                   "no frame pair of '" + clip.name() + "' at least " + std::to_string(minLag) +
-                      " frames apart has DistMotion below " + std::to_string(options.threshold));
+                      " frames apart has DistMotion below " + shortestText(options.threshold));
   }
   return makeLoop(*best, clip, fps, options, 0.0);
 }
@@ -140,8 +141,8 @@ Result<SelfLoop> repetitionRule(const PoseFeatures& clip, double fps,
   const std::int64_t period = profile->periodFrames;
   if (period == 0) {
     return Status(StatusCode::NotFound, "no repetition found in '" + clip.name() + "' between " +
-                                            std::to_string(options.minLoopSeconds) + " s and " +
-                                            std::to_string(options.maxPeriodSeconds) + " s");
+                                            shortestText(options.minLoopSeconds) + " s and " +
+                                            shortestText(options.maxPeriodSeconds) + " s");
   }
   const std::int64_t minLag =
       std::max<std::int64_t>({1, framesOf(options.minLoopSeconds, fps),
@@ -184,7 +185,7 @@ Result<SelfLoop> repetitionRule(const PoseFeatures& clip, double fps,
         StatusCode::NotFound,
         "'" + clip.name() + "' repeats every " + std::to_string(period) +
             " frames, but no pair that far apart over moving frames has DistMotion below " +
-            std::to_string(options.threshold));
+            shortestText(options.threshold));
   }
   return makeLoop(*best, clip, fps, options, static_cast<double>(period));
 }

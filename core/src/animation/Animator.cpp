@@ -1,4 +1,5 @@
 #include "segue/animation/Animator.h"
+#include "segue/util/NumberText.h"
 
 #include <algorithm>
 #include <cassert>
@@ -131,7 +132,7 @@ Status Animator::checkCommand(double time, int clip, const PlayOptions& options)
   }
   const double length = library_->clip(clip).length();
   if (!(options.clipTime >= 0.0 && options.clipTime <= length)) {
-    return commandError("start clip time " + std::to_string(options.clipTime) +
+    return commandError("start clip time " + shortestText(options.clipTime) +
                             " s is outside the clip's 0.." + std::to_string(length) + " s",
                         time);
   }

@@ -5,7 +5,7 @@
 #include <string>
 #include <utility>
 
-#include "NumberText.h"
+#include "segue/util/NumberText.h"
 #include "segue/animation/Bvh.h"
 #include "segue/animation/Clip.h"
 #include "segue/util/AtomicFile.h"

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "NumberText.h"
+#include "segue/util/NumberText.h"
 #include "segue/animation/TransitionScript.h"
 
 namespace segue {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "NumberText.h"
+#include "segue/util/NumberText.h"
 
 namespace segue {
 namespace {

@@ -1,4 +1,5 @@
 #include "segue/cloud/PersonSegmenter.h"
+#include "segue/util/NumberText.h"
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -334,8 +335,8 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
   stats.inputPoints = static_cast<std::int64_t>(cloud->size());
   if (cloud->empty()) {
     return Status(StatusCode::InvalidArgument, "no point within " +
-                                                   std::to_string(options_.minDepthMetres) + ".." +
-                                                   std::to_string(options_.maxDepthMetres) + " m");
+                                                   shortestText(options_.minDepthMetres) + ".." +
+                                                   shortestText(options_.maxDepthMetres) + " m");
   }
   cloud = downsample(cloud, options_.voxelLeafMetres);
   stats.voxelPoints = static_cast<std::int64_t>(cloud->size());
@@ -403,7 +404,7 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
     return Status(StatusCode::InvalidArgument,
                   "no cluster near the skeleton: the nearest lies " +
                       std::to_string(chosen.seedDistance) + " m from the seed points (at most " +
-                      std::to_string(options_.maxSeedDistanceMetres) + " allowed)");
+                      shortestText(options_.maxSeedDistanceMetres) + " allowed)");
   }
   stats.chosenCluster = best;
   result.points.reserve(clusters[static_cast<std::size_t>(best)].indices.size());

@@ -1,4 +1,5 @@
 #include "segue/synth/BodyModel.h"
+#include "segue/util/NumberText.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -74,7 +75,7 @@ bool isTorso(BodyPart part) {
 Status BodyParameters::validate() const {
   if (!(heightMetres >= 1.0 && heightMetres <= 2.3)) {
     return Status(StatusCode::InvalidArgument,
-                  "body height " + std::to_string(heightMetres) + " m is outside 1.0..2.3 m");
+                  "body height " + shortestText(heightMetres) + " m is outside 1.0..2.3 m");
   }
   if (!(girth >= 0.6 && girth <= 1.8)) {
     return Status(StatusCode::InvalidArgument,

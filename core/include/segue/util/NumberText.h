@@ -1,12 +1,22 @@
 #pragma once
-// Locale-independent number text for the files the animation area writes (BVH, CSV).
+// Locale-independent number text: for the files Segue writes (BVH, CSV, JSON) and for the
+// numbers in messages ("between 0.5 s and 10 s", not "0.500000 s").
 
 #include <array>
 #include <charconv>
 #include <string>
 #include <string_view>
 
-namespace segue::detail {
+namespace segue {
+
+// The shortest text that reads back as the same double: 0.5, 10, 0.123.
+inline std::string shortestText(double value) {
+  std::array<char, 32> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return error == std::errc() ? std::string(buffer.data(), end) : std::to_string(value);
+}
+
+namespace detail {
 
 // Fixed-point with `decimals` digits; a negative zero is written as zero.
 inline void appendFixed(std::string& out, double value, int decimals) {
@@ -21,4 +31,5 @@ inline void appendFixed(std::string& out, double value, int decimals) {
   out.append(digits);
 }
 
-}  // namespace segue::detail
+}  // namespace detail
+}  // namespace segue

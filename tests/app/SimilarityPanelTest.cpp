@@ -3,6 +3,7 @@
 // new value (and undo restores it), and every export format writes a readable file.
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMouseEvent>
@@ -42,9 +43,9 @@ class SimilarityPanelTest : public ::testing::Test {
                                     [this] { return window_->similarity().result() != nullptr; }));
   }
 
-  PoseFeatures features(int capture) {
+  PoseFeatures features(int capture, const FeatureSpec& spec = {}) {
     const SkeletonTrack* track = window_->session().capture(capture)->track(TrackRole::Sensor);
-    Result<PoseFeatures> extracted = PoseFeatures::extract(*track, FeatureSpec{});
+    Result<PoseFeatures> extracted = PoseFeatures::extract(*track, spec);
     EXPECT_TRUE(extracted.isOk());
     return std::move(extracted).value();
   }
@@ -141,6 +142,52 @@ TEST_F(SimilarityPanelTest, MovingTheWindowSliderRecomputesWithTheNewWindowAndUn
   waitForRecompute();
   EXPECT_TRUE(std::isfinite(heatmap.valueAt(5, 30)));
   EXPECT_NEAR(heatmap.valueAt(20, 40), distMotion(a, 20, a, 40, 5), 1e-4F);
+}
+
+TEST_F(SimilarityPanelTest, FeaturePointsFromTheMenuRecomputeAndUndoRestoresThem) {
+  SimilarityPanel& panel = window_->similarity();
+  HeatmapWidget& heatmap = panel.heatmap();
+  const PoseFeatures paper = features(0);
+  ASSERT_NEAR(heatmap.valueAt(20, 40), distMotion(paper, 20, paper, 40, 5), 1e-4F);
+  ParametersPanel& parameters = window_->parametersPanel();
+  // Untick both feet, tick both elbows, then take the camera frame: each is one undo step.
+  for (const char* name : {"FootLeft", "FootRight", "ElbowLeft", "ElbowRight", "camera"}) {
+    QAction* action = parameters.featureAction(QString::fromLatin1(name));
+    ASSERT_NE(action, nullptr) << name;
+    action->trigger();
+  }
+  FeatureSpec expected;
+  expected.joints = {Anatomy::Head, Anatomy::ElbowLeft, Anatomy::HandLeft, Anatomy::ElbowRight,
+                     Anatomy::HandRight};
+  expected.frame = FeatureFrame::Camera;
+  EXPECT_EQ(window_->parameters().features(), expected);
+  waitForRecompute();
+  const PoseFeatures chosen = features(0, expected);
+  EXPECT_NEAR(heatmap.valueAt(20, 40), distMotion(chosen, 20, chosen, 40, 5), 1e-4F);
+  EXPECT_GT(std::abs(distMotion(chosen, 20, chosen, 40, 5) - distMotion(paper, 20, paper, 40, 5)),
+            1e-3F);  // the check above tells the two sets apart
+  // The last landmark cannot be unticked: a DistPose needs a feature.
+  for (const char* name : {"Head", "ElbowLeft", "HandLeft", "ElbowRight", "HandRight"}) {
+    parameters.featureAction(QString::fromLatin1(name))->trigger();
+  }
+  EXPECT_EQ(window_->parameters().features().joints, std::vector<Anatomy>{Anatomy::HandRight});
+  EXPECT_TRUE(parameters.featureAction(QStringLiteral("HandRight"))->isChecked());
+  // Saved with the session as landmark names.
+  test::ScratchDir dir("features-save");
+  window_->parameters().store(window_->session().parameters());
+  ASSERT_TRUE(window_->session().saveAs(dir / "f.segue.json"));
+  const Result<Session> reread = readSession(dir / "f.segue.json");
+  ASSERT_TRUE(reread.isOk()) << reread.status().describe();
+  EXPECT_EQ(reread->parameters().getStrings("similarity.features", {}),
+            std::vector<std::string>{"HandRight"});
+  EXPECT_EQ(reread->parameters().getString("similarity.featureFrame", ""), "camera");
+  // Undo walks back to the paper's set, and the heatmap with it.
+  while (window_->undoStack().canUndo())
+    window_->undoStack().undo();
+  EXPECT_EQ(window_->parameters().features(), FeatureSpec{});
+  EXPECT_TRUE(parameters.featureAction(QStringLiteral("FootLeft"))->isChecked());
+  waitForRecompute();
+  EXPECT_NEAR(heatmap.valueAt(20, 40), distMotion(paper, 20, paper, 40, 5), 1e-4F);
 }
 
 TEST_F(SimilarityPanelTest, ParametersAreSavedWithTheSession) {

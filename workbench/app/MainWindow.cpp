@@ -126,6 +126,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     parameters_.load(session_.parameters());
     parametersPanel_->refresh();
     undo_.clear();
+    if (!parameters_.problems().isEmpty()) statusText_->setText(parameters_.problems());
   });
   connect(&parameters_, &PipelineParameters::changed, this, [this] { session_.markModified(); });
 

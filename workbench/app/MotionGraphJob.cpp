@@ -46,6 +46,7 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
   }
 
   MotionGraphBuildOptions options;
+  options.features = request.features;
   options.transitions.window = request.window;
   options.transitions.threshold = request.transitionThreshold;
   options.transitions.mode = request.mode;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "segue/analysis/MotionGraph.h"
+#include "segue/analysis/PoseFeatures.h"
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/capture/Capture.h"
@@ -21,6 +22,7 @@ namespace segue::app {
 struct MotionGraphRequest {
   TrackRole role = TrackRole::Sensor;  // the track of each capture (the sensor's when absent)
   int window = 5;
+  FeatureSpec features;  // DistPose's feature points
   double transitionThreshold = kDefaultTransitionThreshold;
   TransitionMode mode = TransitionMode::BestPair;
   int neighbourhoodRadius = 5;  // AllLocalMinima only

@@ -257,6 +257,7 @@ void MotionGraphPanel::recompute() {
   request.role = static_cast<TrackRole>(roleBox_->currentData().toInt());
   request.mode = static_cast<TransitionMode>(modeBox_->currentData().toInt());
   request.window = parameters_.intValue(QStringLiteral("similarity.window"));
+  request.features = parameters_.features();
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));

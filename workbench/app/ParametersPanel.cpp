@@ -1,9 +1,11 @@
 #include "ParametersPanel.h"
 
+#include <QActionGroup>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMenu>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QToolButton>
@@ -11,6 +13,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "JobSlot.h"
@@ -44,6 +47,30 @@ class ParameterChange : public QUndoCommand {
   double before_;
   double after_;
 };
+
+// One change of the feature points.
+class FeatureChange : public QUndoCommand {
+ public:
+  FeatureChange(PipelineParameters& parameters, FeatureSpec before, FeatureSpec after)
+      : parameters_(parameters), before_(std::move(before)), after_(std::move(after)) {
+    setText(QObject::tr("change feature points"));
+  }
+  void undo() override { parameters_.setFeatures(before_); }
+  void redo() override { parameters_.setFeatures(after_); }
+
+ private:
+  PipelineParameters& parameters_;
+  FeatureSpec before_;
+  FeatureSpec after_;
+};
+
+// The landmarks offered, in body order (every Kinect v1 and v2 joint set has these).
+const Anatomy kOfferedLandmarks[] = {
+    Anatomy::Head,       Anatomy::SpineShoulder, Anatomy::SpineMid,  Anatomy::ShoulderLeft,
+    Anatomy::ElbowLeft,  Anatomy::WristLeft,     Anatomy::HandLeft,  Anatomy::ShoulderRight,
+    Anatomy::ElbowRight, Anatomy::WristRight,    Anatomy::HandRight, Anatomy::HipLeft,
+    Anatomy::KneeLeft,   Anatomy::AnkleLeft,     Anatomy::FootLeft,  Anatomy::HipRight,
+    Anatomy::KneeRight,  Anatomy::AnkleRight,    Anatomy::FootRight};
 
 }  // namespace
 
@@ -82,6 +109,7 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
             [this, key](double value) { edit(key, value); });
     showValue(key, parameters_.value(key));
   }
+  buildFeatureRow(*grid, line);
   grid->setColumnStretch(1, 1);
   layout->addLayout(grid);
 
@@ -102,6 +130,106 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   jobLabel_->setText(tr("idle"));
 
   connect(&parameters_, &PipelineParameters::changed, this, &ParametersPanel::showValue);
+  connect(&parameters_, &PipelineParameters::changed, this, [this](const QString& key) {
+    if (key == PipelineParameters::kFeaturesKey) showFeatures();
+  });
+}
+
+void ParametersPanel::buildFeatureRow(QGridLayout& grid, int line) {
+  const QString tooltip =
+      tr("The joints DistPose compares (paper 001 eq. 2; default head, hands and feet), and "
+         "whether they are taken relative to the hip centre or in the camera frame.");
+  auto* label = new QLabel(tr("Feature points"), this);
+  label->setToolTip(tooltip);
+  featureButton_ = new QToolButton(this);
+  featureButton_->setObjectName(QStringLiteral("similarity.features.button"));
+  featureButton_->setPopupMode(QToolButton::InstantPopup);
+  featureButton_->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  featureButton_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  featureButton_->setToolTip(tooltip);
+  auto* menu = new QMenu(featureButton_);
+  for (const Anatomy landmark : kOfferedLandmarks) {
+    const QString name = QString::fromLatin1(toString(landmark));
+    QAction* action = menu->addAction(name);
+    action->setCheckable(true);
+    featureActions_[name] = action;
+    connect(action, &QAction::triggered, this, &ParametersPanel::editFeatures);
+  }
+  menu->addSeparator();
+  auto* frames = new QActionGroup(menu);
+  for (const auto& [name, text] :
+       {std::pair{QStringLiteral("root"), tr("Relative to the hip centre")},
+        std::pair{QStringLiteral("camera"), tr("In the camera frame")}}) {
+    QAction* action = menu->addAction(text);
+    action->setCheckable(true);
+    frames->addAction(action);
+    featureActions_[name] = action;
+    connect(action, &QAction::triggered, this, &ParametersPanel::editFeatures);
+  }
+  menu->addSeparator();
+  QAction* defaults = menu->addAction(tr("Paper's default (head, hands, feet)"));
+  connect(defaults, &QAction::triggered, this, [this] {
+    const FeatureSpec before = parameters_.features();
+    if (!(before == FeatureSpec{})) {
+      undo_.push(new FeatureChange(parameters_, before, FeatureSpec{}));
+    }
+  });
+  featureButton_->setMenu(menu);
+  grid.addWidget(label, line, 0);
+  grid.addWidget(featureButton_, line, 1, 1, 2);
+  showFeatures();
+}
+
+QAction* ParametersPanel::featureAction(const QString& name) const {
+  const auto it = featureActions_.find(name);
+  return it == featureActions_.end() ? nullptr : it->second;
+}
+
+void ParametersPanel::showFeatures() {
+  const FeatureSpec& spec = parameters_.features();
+  for (auto& [name, action] : featureActions_) {
+    const QSignalBlocker block(action);
+    if (name == QStringLiteral("root")) {
+      action->setChecked(spec.frame == FeatureFrame::RootRelative);
+    } else if (name == QStringLiteral("camera")) {
+      action->setChecked(spec.frame == FeatureFrame::Camera);
+    } else {
+      const auto landmark = anatomyFromString(name.toStdString());
+      action->setChecked(landmark && std::find(spec.joints.begin(), spec.joints.end(), *landmark) !=
+                                         spec.joints.end());
+    }
+  }
+  QStringList names;
+  for (const Anatomy landmark : spec.joints)
+    names << QString::fromLatin1(toString(landmark));
+  const QString frame =
+      spec.frame == FeatureFrame::RootRelative ? tr("hip-relative") : tr("camera frame");
+  // The count fits any panel width; the names are in the tooltip and the menu.
+  const QString count = names.size() == 1 ? tr("1 joint") : tr("%1 joints").arg(names.size());
+  QString text = spec.joints == FeatureSpec::defaultJoints() ? tr("head, hands, feet") : count;
+  if (spec.frame == FeatureFrame::Camera) text += tr(" · camera");
+  featureButton_->setText(text);
+  featureButton_->setToolTip(tr("DistPose compares %1 (%2). Click to choose.")
+                                 .arg(names.join(QStringLiteral(", ")), frame));
+}
+
+// The menu's ticks as a feature set; at least one landmark stays ticked.
+void ParametersPanel::editFeatures() {
+  FeatureSpec after;
+  after.joints.clear();
+  for (const Anatomy landmark : kOfferedLandmarks) {
+    const QAction* action = featureAction(QString::fromLatin1(toString(landmark)));
+    if (action != nullptr && action->isChecked()) after.joints.push_back(landmark);
+  }
+  const QAction* camera = featureAction(QStringLiteral("camera"));
+  after.frame =
+      camera != nullptr && camera->isChecked() ? FeatureFrame::Camera : FeatureFrame::RootRelative;
+  const FeatureSpec before = parameters_.features();
+  if (after.joints.empty() || after == before) {
+    showFeatures();  // back to the ticks of the current set
+    return;
+  }
+  undo_.push(new FeatureChange(parameters_, before, after));  // redo() applies it
 }
 
 int ParametersPanel::sliderPosition(const ParameterSpec& spec, double value) const {
@@ -141,6 +269,7 @@ void ParametersPanel::showValue(const QString& key, double value) {
 void ParametersPanel::refresh() {
   for (const ParameterSpec& spec : parameters_.specs())
     showValue(spec.key, parameters_.value(spec.key));
+  showFeatures();
 }
 
 void ParametersPanel::watch(JobSlot& job) {

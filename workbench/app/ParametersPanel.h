@@ -10,7 +10,9 @@
 
 #include "PipelineParameters.h"
 
+class QAction;
 class QDoubleSpinBox;
+class QGridLayout;
 class QLabel;
 class QSlider;
 class QToolButton;
@@ -34,6 +36,9 @@ class ParametersPanel : public QWidget {
 
   QSlider* slider(const QString& key) const;
   QDoubleSpinBox* spinBox(const QString& key) const;
+  // The feature-point menu's action for a landmark (e.g. "HandLeft") or frame ("root",
+  // "camera"); null when there is none.
+  QAction* featureAction(const QString& name) const;
 
  private:
   struct Row {
@@ -41,6 +46,9 @@ class ParametersPanel : public QWidget {
     QDoubleSpinBox* spin = nullptr;
   };
   void showValue(const QString& key, double value);
+  void buildFeatureRow(QGridLayout& grid, int line);
+  void showFeatures();
+  void editFeatures();
   void edit(const QString& key, double value);
   int sliderPosition(const ParameterSpec& spec, double value) const;
   double sliderValue(const ParameterSpec& spec, int position) const;
@@ -48,6 +56,8 @@ class ParametersPanel : public QWidget {
   PipelineParameters& parameters_;
   QUndoStack& undo_;
   std::map<QString, Row> rows_;
+  QToolButton* featureButton_ = nullptr;
+  std::map<QString, QAction*> featureActions_;
   ProgressIndicator* progress_ = nullptr;
   QLabel* jobLabel_ = nullptr;
   QToolButton* cancel_ = nullptr;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 
 namespace segue::app {
@@ -95,11 +96,28 @@ void PipelineParameters::setValue(const QString& key, double value) {
   }
 }
 
+void PipelineParameters::setFeatures(const FeatureSpec& features) {
+  if (features == features_) return;
+  features_ = features;
+  emit changed(kFeaturesKey, 0.0);
+}
+
 void PipelineParameters::load(const ParameterSet& parameters) {
   for (std::size_t k = 0; k < specs_.size(); ++k) {
     const std::string key = specs_[k].key.toStdString();
     setValue(specs_[k].key, parameters.getDouble(key, specs_[k].defaultValue));
   }
+  namespace keys = parameter_keys;
+  auto features =
+      FeatureSpec::fromNames(parameters.getStrings(keys::kSimilarityFeatures, {}),
+                             parameters.getString(keys::kSimilarityFeatureFrame, "root"));
+  problems_.clear();
+  if (!features) {
+    problems_ = tr("session parameter %1: %2; the default feature points are used")
+                    .arg(QString::fromLatin1(keys::kSimilarityFeatures),
+                         QString::fromStdString(features.status().message()));
+  }
+  setFeatures(features ? *features : FeatureSpec{});
 }
 
 void PipelineParameters::store(ParameterSet& parameters) const {
@@ -111,6 +129,8 @@ void PipelineParameters::store(ParameterSet& parameters) const {
       parameters.set(key, values_[k]);
     }
   }
+  parameters.set(parameter_keys::kSimilarityFeatures, features_.landmarkNames());
+  parameters.set(parameter_keys::kSimilarityFeatureFrame, std::string(toString(features_.frame)));
 }
 
 }  // namespace segue::app

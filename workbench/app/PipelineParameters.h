@@ -8,6 +8,8 @@
 
 #include <vector>
 
+#include "segue/analysis/PoseFeatures.h"
+
 namespace segue {
 class ParameterSet;
 }
@@ -39,9 +41,17 @@ class PipelineParameters : public QObject {
   // Clamped to the spec's range; emits changed() when the value moves.
   void setValue(const QString& key, double value);
 
+  // DistPose's feature points (paper 001 §3.2: head, hands and feet, hip-relative). A change
+  // emits changed(kFeaturesKey, 0).
+  static inline const QString kFeaturesKey = QStringLiteral("similarity.features");
+  const FeatureSpec& features() const { return features_; }
+  void setFeatures(const FeatureSpec& features);
+
   // From and to a session's parameters (unknown keys are left alone; missing ones default).
+  // Feature points a session names wrongly keep the defaults; problems() says why.
   void load(const ParameterSet& parameters);
   void store(ParameterSet& parameters) const;
+  const QString& problems() const { return problems_; }
 
  signals:
   void changed(const QString& key, double value);
@@ -49,6 +59,8 @@ class PipelineParameters : public QObject {
  private:
   std::vector<ParameterSpec> specs_;
   std::vector<double> values_;
+  FeatureSpec features_;
+  QString problems_;
 };
 
 }  // namespace segue::app

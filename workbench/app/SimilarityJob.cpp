@@ -37,14 +37,14 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
   }
   result.roleUsed = trackA->role();
   progress.report(0.0, "extracting pose features");
-  Result<PoseFeatures> featuresA = PoseFeatures::extract(*trackA, FeatureSpec{});
+  Result<PoseFeatures> featuresA = PoseFeatures::extract(*trackA, request.features);
   if (!featuresA) {
     result.status = featuresA.status();
     return result;
   }
   std::optional<Result<PoseFeatures>> featuresB;
   if (!same) {
-    featuresB.emplace(PoseFeatures::extract(*trackB, FeatureSpec{}));
+    featuresB.emplace(PoseFeatures::extract(*trackB, request.features));
     if (!*featuresB) {
       result.status = featuresB->status();
       return result;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "segue/analysis/PoseFeatures.h"
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/capture/Capture.h"
@@ -19,6 +20,7 @@ namespace segue::app {
 struct SimilarityRequest {
   TrackRole role = TrackRole::Sensor;  // the track compared (the sensor's when absent)
   int window = 5;
+  FeatureSpec features;  // DistPose's feature points
   double transitionThreshold = kDefaultTransitionThreshold;
   double selfLoopThreshold = 0.5;
   double minLoopSeconds = 0.5;

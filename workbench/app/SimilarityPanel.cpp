@@ -203,6 +203,7 @@ void SimilarityPanel::recompute() {
   SimilarityRequest request;
   request.role = static_cast<TrackRole>(roleBox_->currentData().toInt());
   request.window = parameters_.intValue(QStringLiteral("similarity.window"));
+  request.features = parameters_.features();
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));

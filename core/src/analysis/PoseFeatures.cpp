@@ -59,6 +59,39 @@ std::string FeatureSpec::describe() const {
   return text;
 }
 
+std::vector<std::string> FeatureSpec::landmarkNames() const {
+  std::vector<std::string> names;
+  for (const Anatomy landmark : joints)
+    names.emplace_back(toString(landmark));
+  return names;
+}
+
+Result<FeatureSpec> FeatureSpec::fromNames(const std::vector<std::string>& landmarks,
+                                           const std::string& frame) {
+  FeatureSpec spec;
+  if (!landmarks.empty()) {
+    spec.joints.clear();
+    for (const std::string& name : landmarks) {
+      const auto landmark = anatomyFromString(name);
+      if (!landmark || *landmark == Anatomy::Other) {
+        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
+      }
+      if (std::find(spec.joints.begin(), spec.joints.end(), *landmark) != spec.joints.end()) {
+        return Status(StatusCode::InvalidArgument,
+                      "feature landmark '" + name + "' is listed twice");
+      }
+      spec.joints.push_back(*landmark);
+    }
+  }
+  if (frame == "camera") {
+    spec.frame = FeatureFrame::Camera;
+  } else if (frame != "root" && !frame.empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "the feature frame must be root or camera, got '" + frame + "'");
+  }
+  return spec;
+}
+
 Result<PoseFeatures> PoseFeatures::extract(const SkeletonTrack& track, const FeatureSpec& spec) {
   SEGUE_RETURN_IF_ERROR(spec.validate(track.jointSet()));
   const Location where{.field = "track " + track.name()};

@@ -17,6 +17,7 @@
 #include "CliSupport.h"
 #include "PersonClouds.h"
 #include "SegmentationFlags.h"
+#include "TrackSelection.h"
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
@@ -226,6 +227,11 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
   options.reestimation.pool =
       options.pool == "session" ? ExemplarPool::Session : ExemplarPool::Capture;
   MotionGraphBuildOptions graphOptions;
+  if (sessionParameters) {
+    auto features = featureSpecFromSession(*sessionParameters);
+    if (!features) return reportFailure(kCommand, features.status());
+    graphOptions.features = *features;
+  }
   graphOptions.transitions.window = options.window;
   graphOptions.transitions.threshold = options.transitionThreshold;
   graphOptions.loops.threshold = options.loopThreshold;

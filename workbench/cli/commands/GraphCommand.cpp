@@ -80,8 +80,15 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
   if (unset("--max-per-pair")) {
     o.maxPerPair = static_cast<int>(p.getInt("graph.max_per_pair", o.maxPerPair));
   }
-  if (unset("--features")) o.features = p.getStrings("graph.features", o.features);
-  if (unset("--feature-frame")) o.featureFrame = p.getString("graph.feature_frame", o.featureFrame);
+  if (unset("--features")) {
+    o.features = p.getStrings("graph.features",
+                              p.getStrings(parameter_keys::kSimilarityFeatures, o.features));
+  }
+  if (unset("--feature-frame")) {
+    o.featureFrame =
+        p.getString("graph.feature_frame",
+                    p.getString(parameter_keys::kSimilarityFeatureFrame, o.featureFrame));
+  }
   if (unset("--no-loops")) o.noLoops = !p.getBool("graph.loops", !o.noLoops);
   if (unset("--loop-rule")) o.loopRule = p.getString(parameter_keys::kSelfLoopRule, o.loopRule);
   if (unset("--loop-threshold"))
@@ -90,7 +97,7 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
     o.minLoopSeconds = p.getDouble(parameter_keys::kSelfLoopMinSeconds, o.minLoopSeconds);
   if (unset("--no-prune")) o.noPrune = !p.getBool("graph.prune", !o.noPrune);
   if (unset("--smooth-frames")) {
-    o.smoothFrames = static_cast<int>(p.getInt("graph.smooth_frames", o.smoothFrames));
+    o.smoothFrames = static_cast<int>(p.getInt(parameter_keys::kSmoothFrames, o.smoothFrames));
   }
 }
 

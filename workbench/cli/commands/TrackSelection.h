@@ -7,6 +7,8 @@
 
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/capture/Capture.h"
+#include "segue/session/ParameterKeys.h"
+#include "segue/session/Session.h"
 
 namespace segue::cli {
 
@@ -35,22 +37,24 @@ inline Result<const SkeletonTrack*> chooseTrack(const Capture& capture,
 // option in the message.
 inline Result<FeatureSpec> featureSpecFrom(const std::vector<std::string>& landmarks,
                                            const std::string& frame, const char* frameFlag) {
-  FeatureSpec spec;
-  if (!landmarks.empty()) {
-    spec.joints.clear();
-    for (const std::string& name : landmarks) {
-      const auto landmark = anatomyFromString(name);
-      if (!landmark) {
-        return Status(StatusCode::InvalidArgument, "unknown feature landmark '" + name + "'");
-      }
-      spec.joints.push_back(*landmark);
-    }
-  }
-  if (frame == "camera") {
-    spec.frame = FeatureFrame::Camera;
-  } else if (frame != "root") {
+  auto spec = FeatureSpec::fromNames(landmarks, frame);
+  if (!spec && frame != "root" && frame != "camera") {
     return Status(StatusCode::InvalidArgument,
                   std::string(frameFlag) + " must be root or camera, got '" + frame + "'");
+  }
+  return spec;
+}
+
+// The feature points a session file names (what the workbench's parameters panel saves); the
+// default five relative to the hip centre when it names none.
+inline Result<FeatureSpec> featureSpecFromSession(const ParameterSet& parameters) {
+  auto spec =
+      FeatureSpec::fromNames(parameters.getStrings(parameter_keys::kSimilarityFeatures, {}),
+                             parameters.getString(parameter_keys::kSimilarityFeatureFrame, "root"));
+  if (!spec) {
+    return Status(spec.status().code(), "session parameter " +
+                                            std::string(parameter_keys::kSimilarityFeatures) +
+                                            ": " + spec.status().message());
   }
   return spec;
 }

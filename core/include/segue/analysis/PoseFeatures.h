@@ -35,6 +35,12 @@ struct FeatureSpec {
   bool operator==(const FeatureSpec&) const = default;
   // "Head,HandLeft,HandRight,FootLeft,FootRight relative to the hip centre".
   std::string describe() const;
+  // Landmark names as toString(Anatomy) writes them (what fromNames reads).
+  std::vector<std::string> landmarkNames() const;
+  // From landmark names (empty: the default five) and a frame name ("root" or "camera"), as
+  // the command line and the session file give them; unknown names are an error naming them.
+  static Result<FeatureSpec> fromNames(const std::vector<std::string>& landmarks,
+                                       const std::string& frame);
 };
 
 const char* toString(FeatureFrame frame);

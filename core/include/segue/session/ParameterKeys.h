@@ -5,11 +5,16 @@
 
 namespace segue::parameter_keys {
 
-inline constexpr const char* kFitThreshold = "fit.threshold";                // metres
-inline constexpr const char* kSimilarityWindow = "similarity.window";        // frames (N)
+inline constexpr const char* kFitThreshold = "fit.threshold";          // metres
+inline constexpr const char* kSimilarityWindow = "similarity.window";  // frames (N)
+// DistPose's feature points: landmark names (toString(Anatomy)) and "root" or "camera".
+inline constexpr const char* kSimilarityFeatures = "similarity.features";
+inline constexpr const char* kSimilarityFeatureFrame = "similarity.featureFrame";
 inline constexpr const char* kTransitionThreshold = "transition.threshold";  // metres
 inline constexpr const char* kSelfLoopThreshold = "selfloop.threshold";      // metres
 inline constexpr const char* kSelfLoopMinSeconds = "selfloop.minLoopSeconds";
 inline constexpr const char* kSelfLoopRule = "selfloop.rule";  // "repetition" or "paper"
+// Connection smoothing: frames replaced on each side of a transition (paper 001 §3.3).
+inline constexpr const char* kSmoothFrames = "graph.smooth_frames";
 
 }  // namespace segue::parameter_keys

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "AppTestSupport.h"
 #include "GraphPlayerView.h"
@@ -314,6 +315,61 @@ TEST_F(MotionGraphPanelTest, ClickingANodeBarPlaysFromThatFrame) {
   EXPECT_EQ(panel().playerView().poseJointCount(),
             std::count_if(states.begin(), states.end(),
                           [](TrackingState s) { return s != TrackingState::NotTracked; }));
+}
+
+TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {
+  test::ScratchDir dir("walk-export");
+  QString error;
+  // Nothing played yet: a clear refusal, no file.
+  EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "none.csv").string()), &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("no walk played"))) << error.toStdString();
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.csv"));
+
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  focusPanel();
+  playThrough(e, true);
+  for (int k = 0; k < 6; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);  // a few frames past the seam
+  const GraphWalk& walk = panel().player().walk();
+  ASSERT_EQ(walk.segments.size(), 2U);
+  PipelineParameters& parameters = window_->parameters();
+  const QString smoothKey = QStringLiteral("graph.smooth_frames");
+  ASSERT_EQ(parameters.intValue(smoothKey), 3);  // the default
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "smooth.csv").string()), &error))
+      << error.toStdString();
+  parameters.setValue(smoothKey, 0);
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "raw.csv").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "walk.bvh").string()), &error))
+      << error.toStdString();
+  // One CSV row per walk frame; with smoothing the rows next to the seam change, the others
+  // stay the clips' own frames.
+  auto rows = [](const std::filesystem::path& file) {
+    std::vector<std::string> lines;
+    std::istringstream text(test::readText(file));
+    for (std::string line; std::getline(text, line);)
+      lines.push_back(line);
+    return lines;
+  };
+  const auto smooth = rows(dir / "smooth.csv");
+  const auto raw = rows(dir / "raw.csv");
+  ASSERT_EQ(static_cast<std::int64_t>(raw.size()), walk.frameCount() + 1);  // + header
+  ASSERT_EQ(smooth.size(), raw.size());
+  const auto seam = static_cast<std::size_t>(walk.segments[0].frameCount());  // first row after
+  int changedNearSeam = 0;
+  for (std::size_t row = 1; row < raw.size(); ++row) {
+    const bool near = row + 3 >= seam && row <= seam + 3;
+    if (!near) {
+      EXPECT_EQ(smooth[row], raw[row]) << "row " << row;
+    } else if (smooth[row] != raw[row]) {
+      ++changedNearSeam;
+    }
+  }
+  EXPECT_GE(changedNearSeam, 2);
+  const std::string bvh = test::readText(dir / "walk.bvh");
+  EXPECT_EQ(bvh.rfind("HIERARCHY", 0), 0U);
+  EXPECT_NE(bvh.find("Frames: " + std::to_string(walk.frameCount())), std::string::npos);
 }
 
 TEST_F(MotionGraphPanelTest, ExportsJsonGraphMLAndDot) {

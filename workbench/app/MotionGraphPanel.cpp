@@ -16,7 +16,11 @@
 #include "GraphPlayerView.h"
 #include "MotionGraphColours.h"
 #include "MotionGraphView.h"
+#include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/MotionGraphExport.h"
+#include "segue/animation/Bvh.h"
+#include "segue/capture/NativeFormat.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::app {
 
@@ -524,7 +528,10 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
   }
   const std::filesystem::path path = file.toStdString();
   Status written;
-  if (file.endsWith(QStringLiteral(".graphml"), Qt::CaseInsensitive)) {
+  if (file.endsWith(QStringLiteral(".bvh"), Qt::CaseInsensitive) ||
+      file.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) {
+    written = exportWalk(path);
+  } else if (file.endsWith(QStringLiteral(".graphml"), Qt::CaseInsensitive)) {
     written = writeMotionGraphGraphML(*graph, path);
   } else if (file.endsWith(QStringLiteral(".dot"), Qt::CaseInsensitive) ||
              file.endsWith(QStringLiteral(".gv"), Qt::CaseInsensitive)) {
@@ -533,17 +540,43 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
     written = writeMotionGraphJson(*graph, path);
   } else {
     written =
-        Status(StatusCode::Unsupported, "motion graphs are written as .json, .graphml or .dot",
+        Status(StatusCode::Unsupported,
+               "motion graphs are written as .json, .graphml or .dot, the played walk as .bvh "
+               "or .csv",
                {.file = path.string()});
   }
   if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
   return written.isOk();
 }
 
+Status MotionGraphPanel::exportWalk(const std::filesystem::path& path) const {
+  const Location here{.file = path.string()};
+  const GraphWalk& walk = player_.walk();
+  if (!result_ || walk.segments.empty() || walk.frameCount() < 2) {
+    return Status(StatusCode::InvalidArgument,
+                  "no walk played yet: play through the graph (Space) before exporting it", here);
+  }
+  std::vector<const SkeletonTrack*> tracks;
+  for (const auto& track : result_->tracks)
+    tracks.push_back(track.get());
+  const int smoothFrames = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+  auto stitched = stitchGraphWalk(walk, result_->graph, tracks,
+                                  StitchOptions{.smoothing = {.replacedFrames = smoothFrames}});
+  if (!stitched) {
+    Status failed = stitched.status();
+    return failed.within(here);
+  }
+  if (path.extension() == ".csv") return exportTrackCsv(stitched->smoothed, path);
+  const auto capture = session_.capture(walk.segments.front().clip);
+  const double fps = capture ? capture->fps() : 30.0;
+  return writeTrackBvh(path, stitched->smoothed, fps);
+}
+
 void MotionGraphPanel::chooseExport() {
   const QString file = QFileDialog::getSaveFileName(
-      this, tr("Export motion graph"), QStringLiteral("motion-graph.json"),
-      tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot)"));
+      this, tr("Export motion graph or the played walk"), QStringLiteral("motion-graph.json"),
+      tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot);;"
+         "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv)"));
   if (file.isEmpty()) return;
   QString error;
   if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);

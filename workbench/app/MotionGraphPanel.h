@@ -13,6 +13,7 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -60,8 +61,10 @@ class MotionGraphPanel : public QWidget {
   // While playing, the main capture view follows the player (on by default).
   void setFollowMainView(bool follow);
 
-  // .json (docs/motion-graph.md), .graphml or .dot. False with a message on failure.
+  // .json (docs/motion-graph.md), .graphml or .dot; .bvh or .csv: the walk the player has
+  // played, stitched and smoothed with the "Smoothing frames" parameter. False with a message.
   bool exportTo(const QString& file, QString* error);
+  Status exportWalk(const std::filesystem::path& path) const;
 
   void scheduleRecompute();
   // Where the re-estimated tracks come from (see SimilarityPanel::setTrackSource).

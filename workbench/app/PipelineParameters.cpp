@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "segue/analysis/ConnectionSmoothing.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 
@@ -60,6 +61,17 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .step = 0.1,
        .defaultValue = 0.5,
        .decimals = 1},
+      {.key = QString::fromLatin1(parameter_keys::kSmoothFrames),
+       .label = tr("Smoothing frames"),
+       .unit = tr("frames"),
+       .tooltip = tr("Frames replaced on each side of every connection of an exported walk by "
+                     "a spline through five frames around it (paper 001 section 3.3); 0 keeps "
+                     "the plain cut."),
+       .minimum = 0,
+       .maximum = 15,
+       .step = 1,
+       .defaultValue = kDefaultSmoothedFrames,
+       .decimals = 0},
   };
   for (const ParameterSpec& spec : specs_)
     values_.push_back(spec.defaultValue);

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <system_error>
 #include <vector>
+
+#include "segue/capture/NativeFormat.h"
 
 namespace segue {
 namespace {
@@ -306,6 +309,25 @@ Status writeTrackCsv(const SkeletonTrack& track, const std::filesystem::path& fi
   std::filesystem::remove(file, ignored);
   return Status(StatusCode::IoError, std::string("cannot write: ") + std::strerror(writeError),
                 here);
+}
+
+Status exportTrackCsv(const SkeletonTrack& track, const std::filesystem::path& file) {
+  // Written beside the target, then renamed over it: a reader never sees half a file.
+  std::filesystem::path partial = file;
+  partial += ".partial-" + std::to_string(std::random_device{}());
+  if (Status written = writeTrackCsv(track, partial); !written) {
+    Location where = written.where();
+    where.file = file.string();
+    return Status(written.code(), written.message(), where);
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, file, error);
+  if (error) {
+    std::filesystem::remove(partial, error);
+    return Status(StatusCode::IoError, "cannot move the CSV into place: " + error.message(),
+                  Location{.file = file.string()});
+  }
+  return Status::ok();
 }
 
 }  // namespace segue

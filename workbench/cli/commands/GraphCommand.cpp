@@ -8,7 +8,6 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <random>
 
 #include "CaptureInputs.h"
 #include "CliSupport.h"
@@ -130,30 +129,10 @@ std::string fixed(double value, int decimals) {
 
 // A track CSV (native format) when the path ends in .csv, else a native capture folder.
 Status writeStitched(const SkeletonTrack& track, double fps, const std::filesystem::path& path) {
+  if (path.extension() == ".csv") return exportTrackCsv(track, path);
   Capture capture("walk", fps);
   capture.addTrack(track);
-  if (path.extension() != ".csv") {
-    return writeNativeCapture(capture, path, NativeWriteOptions{.overwrite = true});
-  }
-  // The track CSV is the one a native capture holds: write the capture beside the target,
-  // then move its CSV into place (a rename: atomic) and drop the rest.
-  std::random_device device;
-  std::string folderName = ".";  // piece by piece: GCC 12 misreports "." + string (-Wrestrict)
-  folderName += path.filename().string();
-  folderName += ".capture-" + std::to_string(device());
-  const std::filesystem::path folder =
-      (path.has_parent_path() ? path.parent_path() : std::filesystem::path(".")) / folderName;
-  Status written = writeNativeCapture(capture, folder);
-  std::error_code error;
-  if (written) {
-    std::filesystem::rename(folder / (track.name() + ".csv"), path, error);
-    if (error) {
-      written = Status(StatusCode::IoError, "cannot move the CSV into place: " + error.message(),
-                       Location{.file = path.string()});
-    }
-  }
-  std::filesystem::remove_all(folder, error);
-  return written;
+  return writeNativeCapture(capture, path, NativeWriteOptions{.overwrite = true});
 }
 
 Json walkReport(const GraphWalk& walk, const MotionGraph& graph, const WalkMetrics& metrics,

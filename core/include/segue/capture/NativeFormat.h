@@ -29,6 +29,11 @@ Status writeNativeCapture(const Capture& capture, const std::filesystem::path& f
 Result<Capture> readNativeCapture(const std::filesystem::path& folder,
                                   std::size_t cacheBytes = Capture::kDefaultCacheBytes);
 
+// One skeleton track on its own, as the CSV a native capture holds for it (a stitched walk, a
+// re-estimated track). Appears complete or not at all; refuses what the format cannot hold
+// exactly (non-finite positions, joint names with commas, quotes or line breaks).
+Status exportTrackCsv(const SkeletonTrack& track, const std::filesystem::path& file);
+
 // True when `folder` looks like a native capture (holds capture.json).
 bool isNativeCapture(const std::filesystem::path& folder);
 

@@ -28,3 +28,12 @@ segue_add_test(test_app_import_filters
 target_compile_definitions(test_app_import_filters PRIVATE
   SEGUE_BUILD_PLUGIN_FOLDER="${PROJECT_BINARY_DIR}/plugins")
 add_dependencies(test_app_import_filters segue_all_plugins)
+
+# File > Record from device against Segue's virtual camera, found by OpenNI2 in openni2/.
+if(SEGUE_OPENNI2_ROOT)
+  segue_add_test(test_app_record
+    SOURCES main.cpp RecordFromDeviceTest.cpp
+    LIBS segue_workbench_app Qt5::Test
+    LABELS gui ENVIRONMENT "LD_LIBRARY_PATH=${SEGUE_OPENNI2_ROOT}")
+  add_dependencies(test_app_record segue_all_plugins segue_virtual_camera)
+endif()

@@ -24,6 +24,7 @@ add_library(segue_workbench_app STATIC
   PlotsPanel.cpp
   ProgressIndicator.cpp
   ReestimationController.cpp
+  RecordDialog.cpp
   ReestimationJob.cpp
   GuiTaskQueue.cpp
   ScreenshotRunner.cpp

@@ -27,6 +27,7 @@
 #include "ParametersPanel.h"
 #include "PlotsPanel.h"
 #include "ProgressIndicator.h"
+#include "RecordDialog.h"
 #include "ReestimationController.h"
 #include "ScreenshotRunner.h"
 #include "SessionPanel.h"
@@ -265,6 +266,7 @@ void MainWindow::buildMenus() {
                   QKeySequence(tr("Ctrl+Shift+O")));
   file->addAction(tr("&Import capture file..."), this, &MainWindow::importCaptureDialog,
                   QKeySequence(tr("Ctrl+I")));
+  file->addAction(tr("Record from &device..."), this, &MainWindow::recordDialog);
   recentMenu_ = file->addMenu(tr("Open &recent"));
   file->addSeparator();
   file->addAction(
@@ -404,6 +406,12 @@ void MainWindow::importCaptureDialog() {
   const QString file = QFileDialog::getOpenFileName(this, tr("Import capture file"), QString(),
                                                     filters.join(QStringLiteral(";;")));
   if (!file.isEmpty()) session_.openCapture(file.toStdString());
+}
+
+void MainWindow::recordDialog() {
+  RecordDialog dialog(this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  session_.recordCapture(dialog.source(), dialog.frames(), dialog.folder(), dialog.oniFile());
 }
 
 void MainWindow::openCaptureDialog() {

@@ -91,6 +91,7 @@ class MainWindow : public QMainWindow {
   void openSessionDialog();
   void openCaptureDialog();
   void importCaptureDialog();
+  void recordDialog();
   bool saveAsDialog();
   bool saveTo(const std::filesystem::path& file);
   void saveLayout();

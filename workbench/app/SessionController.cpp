@@ -3,6 +3,10 @@
 #include <QSettings>
 
 #include <algorithm>
+#include <string>
+
+#include "segue/capture/NativeFormat.h"
+#include "segue/plugin/PluginRegistry.h"
 
 namespace segue::app {
 
@@ -38,7 +42,9 @@ void SessionController::startNextOpen() {
   if (loader_.running() || openQueue_.empty()) return;
   const OpenRequest request = openQueue_.front();
   openQueue_.pop_front();
-  if (request.session) {
+  if (request.start) {
+    request.start();
+  } else if (request.session) {
     readSessionNow(request.path);
   } else {
     readCaptureNow(request.path);
@@ -100,6 +106,49 @@ void SessionController::readCaptureNow(const std::filesystem::path& path) {
       emit sessionChanged();
       if (primary_.capture < 0) setPrimary({.capture = captureCount() - 1, .frame = 0});
       if (secondary_.capture < 0) setSecondary({.capture = captureCount() - 1, .frame = 0});
+    };
+  });
+}
+
+void SessionController::recordCapture(const QString& source, std::int64_t frames,
+                                      const std::filesystem::path& folder,
+                                      const std::filesystem::path& oniFile) {
+  openQueue_.push_back({.start = [this, uri = source.toStdString(), frames, folder, oniFile] {
+    recordCaptureNow(uri, frames, folder, oniFile);
+  }});
+  startNextOpen();
+}
+
+void SessionController::recordCaptureNow(const std::string& uri, std::int64_t frames,
+                                         const std::filesystem::path& folder,
+                                         const std::filesystem::path& oniFile) {
+  loader_.start([this, uri, frames, folder,
+                 oniFile](const ProgressReporter& progress) -> std::function<void()> {
+    auto outcome = std::make_shared<Status>();
+    std::error_code error;
+    if (std::filesystem::exists(folder, error)) {
+      *outcome =
+          Status(StatusCode::InvalidArgument, "the capture folder exists already; choose a new one",
+                 Location{.file = folder.string()});
+    } else {
+      progress.report(0.0, "recording " + std::to_string(frames) + " frames from " + uri);
+      PluginOptions options;
+      options.set("frames", std::to_string(frames));
+      if (!oniFile.empty()) options.set("record_oni", oniFile.string());
+      auto recorded = processPluginRegistry().open(uri, options);
+      if (!recorded) {
+        *outcome = recorded.status();
+      } else {
+        progress.report(0.5, "writing " + folder.filename().string());
+        *outcome = writeNativeCapture(*recorded, folder, {}, progress.stage(0.5, 1.0));
+      }
+    }
+    return [this, outcome, folder] {
+      if (!outcome->isOk()) {
+        emit failed(tr("Cannot record"), qs(outcome->describe()));
+        return;
+      }
+      openCapture(folder);  // added like any capture folder, after this job
     };
   });
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "JobSlot.h"
@@ -46,6 +47,13 @@ class SessionController : public QObject {
   void openSession(const std::filesystem::path& file);
   // Adds a capture (any format openCapture knows) to the session.
   void openCapture(const std::filesystem::path& path);
+  // Records `frames` depth frames from a live source (an importer's, e.g.
+  // "openni2://<URI>"), writes them as a native capture `folder` (which must not exist yet),
+  // and adds it to the session; with `oniFile`, OpenNI2's recorder writes that too. In the
+  // background, like opening; failed() says why nothing was added.
+  void recordCapture(const QString& source, std::int64_t frames,
+                     const std::filesystem::path& folder,
+                     const std::filesystem::path& oniFile = {});
   // Opens a session file, or adds a capture, depending on what `path` is.
   void open(const std::filesystem::path& path);
   // Atomic (Session.h). Returns false and emits failed() when the write fails.
@@ -82,9 +90,12 @@ class SessionController : public QObject {
   struct OpenRequest {
     bool session = false;
     std::filesystem::path path;
+    std::function<void()> start;  // set: a recording, started as it is
   };
   void startNextOpen();
   void readSessionNow(const std::filesystem::path& file);
+  void recordCaptureNow(const std::string& uri, std::int64_t frames,
+                        const std::filesystem::path& folder, const std::filesystem::path& oniFile);
   void readCaptureNow(const std::filesystem::path& path);
   void adoptSession(std::shared_ptr<Session> session);
   FrameRef clamped(FrameRef ref) const;

@@ -1,0 +1,43 @@
+#pragma once
+// File > Record from device: which live source (every importer's connected devices, or a URI
+// typed in), how many frames, and where the new native capture goes (optionally also an .oni
+// file through OpenNI2's recorder).
+
+#include <QDialog>
+#include <QStringList>
+
+#include <cstdint>
+#include <filesystem>
+
+class QCheckBox;
+class QComboBox;
+class QLineEdit;
+class QPushButton;
+class QSpinBox;
+
+namespace segue::app {
+
+class RecordDialog final : public QDialog {
+ public:
+  explicit RecordDialog(QWidget* parent = nullptr);
+
+  QString source() const;
+  std::int64_t frames() const;
+  std::filesystem::path folder() const;
+  std::filesystem::path oniFile() const;  // empty unless asked for: <folder>.oni
+
+  // The sources offered: each importer's connected devices ("<uri>  (<vendor> <name>)"), then
+  // OpenNI2's Dummy test device when the OpenNI2 plugin is loaded.
+  static QStringList offeredSources();
+
+ private:
+  void updateOk();
+
+  QComboBox* sourceBox_ = nullptr;
+  QSpinBox* framesBox_ = nullptr;
+  QLineEdit* folderEdit_ = nullptr;
+  QCheckBox* oniBox_ = nullptr;
+  QPushButton* okButton_ = nullptr;
+};
+
+}  // namespace segue::app

@@ -14,6 +14,7 @@
 
 #include "AppTestSupport.h"
 #include "CaptureView.h"
+#include "FlatDepthCapture.h"
 #include "MainWindow.h"
 #include "RecordDialog.h"
 #include "TestPaths.h"
@@ -29,16 +30,8 @@ class RecordFromDevice : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch_ = new test::ScratchDir("record-device");
-    const Intrinsics intrinsics{
-        .width = 80, .height = 60, .fx = 70.0, .fy = 70.0, .cx = 40.0, .cy = 30.0};
-    std::vector<DepthFrame> frames;
-    for (int f = 0; f < 6; ++f) {
-      frames.emplace_back(intrinsics, std::vector<std::uint16_t>(80 * 60, 1500 + 10 * f));
-    }
-    Capture played("played", 30.0);
-    played.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(frames)));
     played_ = *scratch_ / "played";
-    ASSERT_TRUE(writeNativeCapture(played, played_).isOk());
+    ASSERT_TRUE(test::writeFlatDepthCapture(played_, 6, 1500, 10).isOk());
     // Announced as a device when OpenNI2 starts (the first device list of this process).
     ::setenv("SEGUE_VIRTUAL_CAMERA", played_.c_str(), 1);
   }

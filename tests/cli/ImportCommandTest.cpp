@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "CliRun.h"
+#include "FlatDepthCapture.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
 
@@ -56,15 +57,7 @@ TEST(ImportCommand, BadOptionsAndSourcesAreRefusedWithAMessage) {
 // played capture's.
 TEST(ImportCommand, RecordsALiveDeviceThroughOpenNi2) {
   test::ScratchDir scratch("cli-import-live");
-  const Intrinsics intrinsics{
-      .width = 80, .height = 60, .fx = 70.0, .fy = 70.0, .cx = 40.0, .cy = 30.0};
-  std::vector<DepthFrame> frames;
-  for (int f = 0; f < 5; ++f) {
-    frames.emplace_back(intrinsics, std::vector<std::uint16_t>(80 * 60, 1000 + 100 * f));
-  }
-  Capture played("played", 30.0);
-  played.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, frames));
-  ASSERT_TRUE(writeNativeCapture(played, scratch / "played").isOk());
+  ASSERT_TRUE(test::writeFlatDepthCapture(scratch / "played", 5, 1000, 100).isOk());
 
   const auto out = scratch / "recorded";
   const auto result = test::runSegue(

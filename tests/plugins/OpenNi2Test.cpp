@@ -1,13 +1,10 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
 #include <fstream>
-#include <thread>
 
 #include "OniRecording.h"
 #include "OpenNi2Device.h"
+#include "OpenNi2TestMain.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
 
@@ -142,19 +139,6 @@ TEST(OpenNi2, IntrinsicsFromFieldOfView) {
 }  // namespace
 }  // namespace segue::plugins
 
-// OpenNI::shutdown() can hang with the Dummy driver: never reach it (no static destructor
-// calls it either), and fail rather than hang if a driver stops answering.
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  std::thread watchdog([] {
-    std::this_thread::sleep_for(std::chrono::seconds(90));
-    std::fputs("openni2_test: watchdog: OpenNI2 did not answer within 90 s\n", stderr);
-    std::fflush(stderr);
-    _exit(3);
-  });
-  watchdog.detach();
-  const int result = RUN_ALL_TESTS();
-  std::fflush(stdout);
-  std::fflush(stderr);
-  _exit(result);
+  return segue::test::runOpenNi2Tests(argc, argv, "openni2_test");
 }

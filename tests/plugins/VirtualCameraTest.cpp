@@ -5,15 +5,12 @@
 // tree's OpenNI2 folder (openni2/), where OpenNI2 finds the driver.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
 #include <cstdlib>
-#include <thread>
 
 #include "OniRecording.h"
 #include "OpenNi2Device.h"
+#include "OpenNi2TestMain.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
 
@@ -168,18 +165,6 @@ TEST_F(VirtualCamera, AMissingCaptureIsAnErrorNotACrash) {
 }  // namespace
 }  // namespace segue::plugins
 
-// As in openni2_test: never reach OpenNI::shutdown(), and fail rather than hang.
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  std::thread watchdog([] {
-    std::this_thread::sleep_for(std::chrono::seconds(90));
-    std::fputs("virtual_camera_test: watchdog: OpenNI2 did not answer within 90 s\n", stderr);
-    std::fflush(stderr);
-    _exit(3);
-  });
-  watchdog.detach();
-  const int result = RUN_ALL_TESTS();
-  std::fflush(stdout);
-  std::fflush(stderr);
-  _exit(result);
+  return segue::test::runOpenNi2Tests(argc, argv, "virtual_camera_test");
 }

@@ -51,16 +51,22 @@ struct PlayedCapture {
   std::shared_ptr<segue::Capture> capture;
   segue::Intrinsics intrinsics;
   int fps = 30;
+
+  // The one video mode the device has: the capture's own, 1 mm depth.
+  OniVideoMode videoMode() const {
+    OniVideoMode mode{};
+    mode.pixelFormat = ONI_PIXEL_FORMAT_DEPTH_1_MM;
+    mode.resolutionX = intrinsics.width;
+    mode.resolutionY = intrinsics.height;
+    mode.fps = fps;
+    return mode;
+  }
 };
 
 class DepthStream final : public oni::driver::StreamBase {
  public:
-  explicit DepthStream(std::shared_ptr<const PlayedCapture> played) : played_(std::move(played)) {
-    mode_.pixelFormat = ONI_PIXEL_FORMAT_DEPTH_1_MM;
-    mode_.resolutionX = played_->intrinsics.width;
-    mode_.resolutionY = played_->intrinsics.height;
-    mode_.fps = played_->fps;
-  }
+  explicit DepthStream(std::shared_ptr<const PlayedCapture> played)
+      : played_(std::move(played)), mode_(played_->videoMode()) {}
   ~DepthStream() override { stop(); }
 
   OniStatus start() override {
@@ -188,11 +194,8 @@ class DepthStream final : public oni::driver::StreamBase {
 
 class VirtualDevice final : public oni::driver::DeviceBase {
  public:
-  explicit VirtualDevice(std::shared_ptr<const PlayedCapture> played) : played_(std::move(played)) {
-    mode_.pixelFormat = ONI_PIXEL_FORMAT_DEPTH_1_MM;
-    mode_.resolutionX = played_->intrinsics.width;
-    mode_.resolutionY = played_->intrinsics.height;
-    mode_.fps = played_->fps;
+  explicit VirtualDevice(std::shared_ptr<const PlayedCapture> played)
+      : played_(std::move(played)), mode_(played_->videoMode()) {
     sensor_.sensorType = ONI_SENSOR_DEPTH;
     sensor_.numSupportedVideoModes = 1;
     sensor_.pSupportedVideoModes = &mode_;

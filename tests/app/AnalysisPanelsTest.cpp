@@ -3,6 +3,7 @@
 // moves, and exported like any figure.
 #include <gtest/gtest.h>
 
+#include <QImage>
 #include <QSlider>
 
 #include <cmath>
@@ -140,6 +141,46 @@ TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {
   for (const char* text : {"Kinect (sensor)", "Holt filter", "ground truth", "stretching_arms"}) {
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   }
+}
+
+TEST_F(AnalysisPanelsTest, EveryPlotExportsAsPngSvgAndPdf) {
+  PlotsPanel& plots = window_->plots();
+  test::ScratchDir dir("plots-every-export");
+  const struct {
+    PlotsPanel::Plot plot;
+    const char* name;
+    const char* text;  // a string the figure holds
+  } cases[] = {{PlotsPanel::Plot::FitAccuracy, "fit", "threshold"},
+               {PlotsPanel::Plot::Validity, "validity", "after re-estimation"},
+               {PlotsPanel::Plot::Smoothness, "smoothness", "ground truth"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    plots.setPlot(c.plot);
+    ASSERT_TRUE(waitUntil([&] { return plots.settled(); }));
+    QString error;
+    for (const char* extension : {".png", ".svg", ".pdf"}) {
+      const auto file = dir / (std::string(c.name) + extension);
+      ASSERT_TRUE(plots.exportTo(QString::fromStdString(file.string()), &error))
+          << extension << ": " << error.toStdString();
+    }
+    const QImage png(QString::fromStdString((dir / (std::string(c.name) + ".png")).string()));
+    EXPECT_EQ(png.size(), QSize(800, 500));  // PlotStyle's default figure size
+    // Not blank: a figure has both its light background and dark ink.
+    int dark = 0;
+    for (int y = 0; y < png.height(); y += 4) {
+      for (int x = 0; x < png.width(); x += 4)
+        dark += qGray(png.pixel(x, y)) < 96 ? 1 : 0;
+    }
+    EXPECT_GT(dark, 50);
+    const std::string svg = test::readText(dir / (std::string(c.name) + ".svg"));
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0U);
+    EXPECT_NE(svg.find(c.text), std::string::npos) << c.text;
+    EXPECT_EQ(test::readText(dir / (std::string(c.name) + ".pdf")).rfind("%PDF-", 0), 0U);
+  }
+  // An unknown extension is refused with a message.
+  QString error;
+  EXPECT_FALSE(plots.exportTo(QString::fromStdString((dir / "plot.txt").string()), &error));
+  EXPECT_FALSE(error.isEmpty());
 }
 
 }  // namespace

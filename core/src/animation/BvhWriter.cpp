@@ -5,10 +5,10 @@
 #include <string>
 #include <utility>
 
-#include "segue/util/NumberText.h"
 #include "segue/animation/Bvh.h"
 #include "segue/animation/Clip.h"
 #include "segue/util/AtomicFile.h"
+#include "segue/util/NumberText.h"
 
 namespace segue {
 namespace {

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "segue/util/NumberText.h"
 #include "segue/animation/TransitionScript.h"
+#include "segue/util/NumberText.h"
 
 namespace segue {
 namespace {

@@ -4,6 +4,7 @@
 // exports write what they say (PNG frames of the stated size, a video, a BVH that reads back).
 #include <gtest/gtest.h>
 
+#include <QDoubleSpinBox>
 #include <QTest>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 #include "AppTestSupport.h"
 #include "MainWindow.h"
+#include "ParametersPanel.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "TimelinePanel.h"
@@ -204,6 +206,32 @@ TEST_F(TransitionPreviewPanelTest, TriggerAndMethodChangeTheMetricsToTheEngines)
   ASSERT_TRUE(swept.isOk());
   for (std::size_t k = 0; k < swept->size(); ++k)
     EXPECT_EQ(panel().sweep()[k].bounce, (*swept)[k].bounce) << k;
+}
+
+TEST_F(TransitionPreviewPanelTest, TheParametersPanelsTIsThePreviewsAndUndoable) {
+  panel().setClips(0, 1);
+  waitForPreview();
+  const QString key = QStringLiteral("policy.threshold");
+  ASSERT_DOUBLE_EQ(window_->parameters().value(key), 0.6);  // the paper's T
+  // From the parameters panel to the preview.
+  QDoubleSpinBox* spin = window_->parametersPanel().spinBox(key);
+  ASSERT_NE(spin, nullptr);
+  spin->setValue(0.25);
+  EXPECT_DOUBLE_EQ(panel().threshold(), 0.25);
+  waitForPreview();
+  EXPECT_DOUBLE_EQ(panel().preview()->request.transition.threshold, 0.25);
+  // From the preview's own box to the parameters.
+  auto* box = panel().findChild<QDoubleSpinBox*>(QStringLiteral("policyThreshold"));
+  ASSERT_NE(box, nullptr);
+  box->setValue(0.8);
+  EXPECT_DOUBLE_EQ(window_->parameters().value(key), 0.8);
+  EXPECT_DOUBLE_EQ(spin->value(), 0.8);
+  // Consecutive edits of one parameter are one undo step (as a slider drag is).
+  window_->undoStack().undo();
+  EXPECT_DOUBLE_EQ(window_->parameters().value(key), 0.6);
+  EXPECT_DOUBLE_EQ(panel().threshold(), 0.6);
+  waitForPreview();
+  EXPECT_DOUBLE_EQ(panel().preview()->request.transition.threshold, 0.6);
 }
 
 TEST_F(TransitionPreviewPanelTest, KeyTwoDuringPlaybackTransitionsToClipTwoThen) {

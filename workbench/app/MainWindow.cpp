@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -35,6 +36,7 @@
 #include "TimelinePanel.h"
 #include "TransitionPreviewPanel.h"
 #include "segue/plugin/PluginRegistry.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::app {
 
@@ -126,10 +128,23 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     const QSignalBlocker block(&parameters_);  // the panels recompute on the new session anyway
     parameters_.load(session_.parameters());
     parametersPanel_->refresh();
+    transition_->setThreshold(
+        parameters_.value(QString::fromLatin1(parameter_keys::kPolicyThreshold)));
     undo_.clear();
     if (!parameters_.problems().isEmpty()) statusText_->setText(parameters_.problems());
   });
   connect(&parameters_, &PipelineParameters::changed, this, [this] { session_.markModified(); });
+  // T lives in the parameters (undoable, saved) and in the transition preview, kept in step.
+  const QString policyKey = QString::fromLatin1(parameter_keys::kPolicyThreshold);
+  connect(&parameters_, &PipelineParameters::changed, this,
+          [this, policyKey](const QString& key, double value) {
+            if (key == policyKey) transition_->setThreshold(value);
+          });
+  connect(transition_, &TransitionPreviewPanel::thresholdEdited, this,
+          [this, policyKey](double threshold) {
+            if (QDoubleSpinBox* box = parametersPanel_->spinBox(policyKey))
+              box->setValue(threshold);
+          });
 
   connect(&session_, &SessionController::primaryChanged, this,
           [this](FrameRef ref) { showInView(*mainView_, ref); });

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "segue/analysis/ConnectionSmoothing.h"
+#include "segue/animation/TransitionPolicy.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 
@@ -61,6 +62,17 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .step = 0.1,
        .defaultValue = 0.5,
        .decimals = 1},
+      {.key = QString::fromLatin1(parameter_keys::kPolicyThreshold),
+       .label = tr("Transition policy T"),
+       .unit = tr("of clip"),
+       .tooltip = tr("Paper 000's policy: a transition triggered when the source has played "
+                     "more than this fraction s of its clip cross-fades, earlier ones blend. "
+                     "Also set in the transition preview."),
+       .minimum = 0.0,
+       .maximum = 1.0,
+       .step = 0.05,
+       .defaultValue = TransitionParameters{}.threshold,
+       .decimals = 2},
       {.key = QString::fromLatin1(parameter_keys::kSmoothFrames),
        .label = tr("Smoothing frames"),
        .unit = tr("frames"),

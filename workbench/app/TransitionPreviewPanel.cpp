@@ -99,6 +99,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   methodBox_->setToolTip(
       tr("policy: the paper's (cross-fade when s > T, else blend); or one method always"));
   thresholdBox_ = new QDoubleSpinBox(this);
+  thresholdBox_->setObjectName(QStringLiteral("policyThreshold"));
   thresholdBox_->setRange(0.0, 1.0);
   thresholdBox_->setSingleStep(0.05);
   thresholdBox_->setDecimals(2);
@@ -201,7 +202,10 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   connect(methodBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this] { rebuildFromControls(); });
   connect(thresholdBox_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
-          [this] { rebuildFromControls(); });
+          [this](double threshold) {
+            rebuildFromControls();
+            emit thresholdEdited(threshold);
+          });
   connect(triggerSlider_, &QSlider::valueChanged, this, [this] { rebuildFromControls(); });
   connect(framesBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this] { scheduleLibrary(); });
@@ -330,7 +334,12 @@ void TransitionPreviewPanel::setTriggerFraction(double s) {
 }
 
 void TransitionPreviewPanel::setThreshold(double threshold) {
-  thresholdBox_->setValue(threshold);
+  if (thresholdBox_->value() == threshold) return;
+  {
+    const QSignalBlocker block(thresholdBox_);
+    thresholdBox_->setValue(threshold);
+  }
+  rebuildFromControls();
 }
 
 void TransitionPreviewPanel::setMethod(TransitionMethod method) {

@@ -112,6 +112,8 @@ class TransitionPreviewPanel : public QWidget {
 
  signals:
   void previewChanged();
+  // The user changed T in this panel (not setThreshold).
+  void thresholdEdited(double threshold);
   void exportFinished(bool ok, const QString& message);
 
  protected:

@@ -14,6 +14,8 @@ inline constexpr const char* kTransitionThreshold = "transition.threshold";  // 
 inline constexpr const char* kSelfLoopThreshold = "selfloop.threshold";      // metres
 inline constexpr const char* kSelfLoopMinSeconds = "selfloop.minLoopSeconds";
 inline constexpr const char* kSelfLoopRule = "selfloop.rule";  // "repetition" or "paper"
+// Paper 000's policy threshold T: cross-fade when the source's normalised time s > T.
+inline constexpr const char* kPolicyThreshold = "policy.threshold";
 // Connection smoothing: frames replaced on each side of a transition (paper 001 §3.3).
 inline constexpr const char* kSmoothFrames = "graph.smooth_frames";
 

@@ -6,7 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-xvfb-run -a -s "-screen 0 1280x1024x24" \
+# -noreset: by default the server resets whenever its last client leaves, and a test that
+# connects during that reset fails with "bad X server connection" (tests run two at a time).
+xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
   ctest --preset ci --output-on-failure --timeout 900 -j2 "$@"
 if [ $# -eq 0 ]; then
   cmake --preset fuzz >/dev/null

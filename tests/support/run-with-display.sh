@@ -1,14 +1,15 @@
 #!/bin/bash
 # Runs a command with an X display for OpenGL rendering (VTK and Qt widgets): the caller's
 # display when DISPLAY is set, otherwise a private Xvfb server. The server picks its own
-# display number (-displayfd), so tests running in parallel never race for one.
+# display number (-displayfd), so tests running in parallel never race for one; -noreset keeps
+# it from resetting (and refusing connections) each time its last client disconnects.
 if [ -n "$DISPLAY" ]; then exec "$@"; fi
 if ! command -v Xvfb > /dev/null; then
   echo "run-with-display: no DISPLAY and no Xvfb (install xvfb)" >&2
   exit 1
 fi
 number_file=$(mktemp)
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3> "$number_file" 2> /dev/null &
+Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset 3> "$number_file" 2> /dev/null &
 server=$!
 for _ in $(seq 200); do
   [ -s "$number_file" ] && break

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "CaptureInputs.h"
+#include "TrackSelection.h"
 #include "segue/animation/Clip.h"
 #include "segue/animation/TransitionPolicy.h"
 
@@ -41,24 +42,11 @@ inline void addClipInputOptions(CLI::App& app, ClipInputOptions& options) {
       ->check(CLI::IsMember({"once", "loop", "clamp"}));
 }
 
+// Animations prefer the re-estimated track, then the ground truth, then the sensor's.
 inline Result<const SkeletonTrack*> animationTrack(const Capture& capture,
                                                    const std::string& selector) {
-  if (capture.tracks().empty()) {
-    return Status(StatusCode::InvalidArgument,
-                  "capture '" + capture.name() + "' has no skeleton track");
-  }
-  if (selector.empty()) {
-    for (TrackRole role : {TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Sensor}) {
-      if (const SkeletonTrack* t = capture.track(role)) return t;
-    }
-    return &capture.tracks().front();
-  }
-  if (const auto role = trackRoleFromString(selector)) {
-    if (const SkeletonTrack* t = capture.track(*role)) return t;
-  }
-  if (const SkeletonTrack* t = capture.track(selector)) return t;
-  return Status(StatusCode::InvalidArgument, "capture '" + capture.name() + "' has no track '" +
-                                                 selector + "' (by role or name)");
+  return chooseTrack(capture, selector,
+                     {TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Sensor});
 }
 
 // Builds the library; `notes` receives what the user should know (a capture without markers

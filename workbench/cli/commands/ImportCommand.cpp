@@ -52,10 +52,11 @@ int runImport(const ImportOptions& options) {
         kCommand, Status(StatusCode::InvalidArgument, "the output folder exists and is not empty",
                          Location{.file = options.out.string()}));
   }
+  // openCapture reads every format, the plugins' included; options or a named importer go to
+  // the plugin registry directly.
   const std::filesystem::path source(options.source);
-  const bool plugin = !options.importer.empty() || !options.options.empty() ||
-                      !(isNativeCapture(source) || isNativeCapture(source.parent_path()));
-  auto capture = plugin ? processPluginRegistry().open(source, *pluginOptions, options.importer)
+  const bool direct = !options.importer.empty() || !options.options.empty();
+  auto capture = direct ? processPluginRegistry().open(source, *pluginOptions, options.importer)
                         : openCapture(source);
   if (!capture) return reportFailure(kCommand, capture.status());
 

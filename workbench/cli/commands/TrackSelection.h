@@ -2,6 +2,7 @@
 // What the similarity and graph commands share: picking a capture's skeleton track from a
 // --track selector, and DistPose's feature points from landmark names and a frame.
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -12,17 +13,20 @@
 
 namespace segue::cli {
 
-// `selector` empty: the re-estimated track, else the sensor's, else the first. Otherwise a
-// role (sensor, reestimated, truth) or a track name.
-inline Result<const SkeletonTrack*> chooseTrack(const Capture& capture,
-                                                const std::string& selector) {
+// `selector` empty: the first track whose role is in `preferred` (by default the re-estimated,
+// else the sensor's), else the first track. Otherwise a role (sensor, reestimated, truth) or a
+// track name.
+inline Result<const SkeletonTrack*> chooseTrack(const Capture& capture, const std::string& selector,
+                                                std::initializer_list<TrackRole> preferred = {
+                                                    TrackRole::Reestimated, TrackRole::Sensor}) {
   if (capture.tracks().empty()) {
     return Status(StatusCode::InvalidArgument,
                   "capture '" + capture.name() + "' has no skeleton track");
   }
   if (selector.empty()) {
-    if (const SkeletonTrack* t = capture.track(TrackRole::Reestimated)) return t;
-    if (const SkeletonTrack* t = capture.track(TrackRole::Sensor)) return t;
+    for (const TrackRole role : preferred) {
+      if (const SkeletonTrack* t = capture.track(role)) return t;
+    }
     return &capture.tracks().front();
   }
   if (const auto role = trackRoleFromString(selector)) {

@@ -67,8 +67,8 @@ struct SearchScratch {
   CellSummary coarse, fine;
   std::vector<float> blockBound;
   std::vector<std::pair<float, std::int32_t>> blockOrder;
-  std::vector<float> nearest;     // per cell (or block): nearest squared distance
-  std::vector<float> second;      // second-nearest squared distance
+  std::vector<float> nearest;     // per block of exemplars: nearest squared box distance
+  std::vector<float> second;      // second-nearest squared box distance
   std::vector<float> nearestFar;  // blocks: far distance of the nearest box
 };
 

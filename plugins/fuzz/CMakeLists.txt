@@ -44,7 +44,10 @@ segue_add_fuzzer(NtuSkeleton CORPUS ntu_skeleton
                  SOURCES ${plugins}/kinect_skeletons/NtuSkeletonReader.cpp)
 segue_add_fuzzer(ColumnCsv CORPUS kinect_csv
                  SOURCES ${plugins}/kinect_skeletons/ColumnCsvReader.cpp)
-segue_add_fuzzer(Oni CORPUS oni SOURCES ${plugins}/openni2/OniRecording.cpp)
+find_package(JPEG REQUIRED)
+segue_add_fuzzer(Oni CORPUS oni
+                 SOURCES ${plugins}/openni2/OniRecording.cpp ${plugins}/openni2/OniColourFrames.cpp
+                 LIBS JPEG::JPEG)
 segue_add_fuzzer(DepthFolder CORPUS raw_depth SOURCES ${plugins}/depth_images/DepthImageFolder.cpp)
 find_package(PCL 1.10 QUIET COMPONENTS common io)
 if(PCL_FOUND)

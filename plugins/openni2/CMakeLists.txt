@@ -5,8 +5,10 @@ if(NOT OPENNI2_INCLUDE_DIR OR NOT OPENNI2_LIBRARY)
   message(STATUS "openni2 plugin skipped: OpenNI2 not found (libopenni2-dev)")
   return()
 endif()
-segue_add_plugin(openni2 SOURCES OniRecording.cpp OpenNi2Device.cpp ENTRY OpenNi2Plugin.cpp
-  LIBS ${OPENNI2_LIBRARY})
+# libjpeg (libjpeg-dev) decodes the colour frames of recordings made with lossy compression.
+find_package(JPEG REQUIRED)
+segue_add_plugin(openni2 SOURCES OniRecording.cpp OniColourFrames.cpp OpenNi2Device.cpp
+  ENTRY OpenNi2Plugin.cpp LIBS ${OPENNI2_LIBRARY} JPEG::JPEG)
 target_include_directories(segue_openni2_formats SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR})
 
 # Segue's virtual camera: an OpenNI2 driver that plays a capture as a live device. OpenNI2

@@ -85,6 +85,19 @@ void applyProperty(OniStream& stream, std::uint32_t type, FieldReader& fields) {
 
 }  // namespace
 
+Result<std::vector<std::uint8_t>> readOniPayload(const OniRecording& recording,
+                                                 const OniFrameRecord& record,
+                                                 const Location& where) {
+  std::ifstream in(recording.file, std::ios::binary);
+  std::vector<std::uint8_t> payload(record.payloadSize);
+  in.seekg(static_cast<std::streamoff>(record.payloadOffset));
+  if (!in.read(reinterpret_cast<char*>(payload.data()),
+               static_cast<std::streamsize>(payload.size()))) {
+    return Status(StatusCode::Truncated, "file ends inside the frame", where);
+  }
+  return payload;
+}
+
 const OniStream* OniRecording::depth() const {
   for (const OniStream& stream : streams) {
     if (stream.kind == OniStreamKind::Depth) return &stream;
@@ -92,11 +105,11 @@ const OniStream* OniRecording::depth() const {
   return nullptr;
 }
 
-bool OniRecording::hasColour() const {
+const OniStream* OniRecording::colour() const {
   for (const OniStream& stream : streams) {
-    if (stream.kind == OniStreamKind::Colour && !stream.frames.empty()) return true;
+    if (stream.kind == OniStreamKind::Colour && !stream.frames.empty()) return &stream;
   }
-  return false;
+  return nullptr;
 }
 
 Result<OniRecording> scanOniFile(const std::filesystem::path& file) {
@@ -280,14 +293,9 @@ Result<DepthFrame> readOniDepthFrame(const OniRecording& recording, const OniStr
   if (index < 0 || index >= static_cast<std::int64_t>(stream.frames.size())) {
     return Status(StatusCode::InvalidArgument, "frame out of range", where);
   }
-  const OniFrameRecord& record = stream.frames[static_cast<std::size_t>(index)];
-  std::ifstream in(recording.file, std::ios::binary);
-  std::vector<std::uint8_t> payload(record.payloadSize);
-  in.seekg(static_cast<std::streamoff>(record.payloadOffset));
-  if (!in.read(reinterpret_cast<char*>(payload.data()),
-               static_cast<std::streamsize>(payload.size()))) {
-    return Status(StatusCode::Truncated, "file ends inside the frame", where);
-  }
+  auto read = readOniPayload(recording, stream.frames[static_cast<std::size_t>(index)], where);
+  if (!read) return read.status();
+  const std::vector<std::uint8_t>& payload = *read;
   const std::size_t pixels =
       static_cast<std::size_t>(stream.width) * static_cast<std::size_t>(stream.height);
   std::vector<std::uint16_t> values;

@@ -10,9 +10,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "segue/capture/ColourFrame.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/util/Status.h"
 
@@ -31,11 +33,13 @@ struct OniStream {
   std::uint32_t nodeId = 0;
   std::string name;
   OniStreamKind kind = OniStreamKind::Other;
-  std::string codec;  // "16zT" (depth, lossless), "NONE", "JPEG"
+  std::string codec;  // "16zT" (depth, lossless), "NONE" (raw), "JPEG" (lossy colour)
   int width = 0;
   int height = 0;
   int fps = 0;
-  int pixelFormat = 0;         // OpenNI2 PixelFormat: 100 depth 1 mm, 101 depth 100 um
+  // OpenNI2 PixelFormat: 100 depth 1 mm, 101 depth 100 um; 200 RGB888, 201 YUV422 (UYVY),
+  // 202 GRAY8, 203 GRAY16, 204 JPEG, 205 YUYV.
+  int pixelFormat = 0;
   double horizontalFov = 0.0;  // radians; 0 when the device did not say
   double verticalFov = 0.0;
   std::vector<OniFrameRecord> frames;
@@ -44,8 +48,8 @@ struct OniStream {
 struct OniRecording {
   std::filesystem::path file;
   std::vector<OniStream> streams;
-  const OniStream* depth() const;  // the first depth stream, or null
-  bool hasColour() const;
+  const OniStream* depth() const;   // the first depth stream, or null
+  const OniStream* colour() const;  // the first colour stream with frames, or null
 };
 
 // Reads the headers of every record (not the frame payloads). Sizes are checked against the
@@ -55,6 +59,27 @@ Result<OniRecording> scanOniFile(const std::filesystem::path& file);
 // Frame `index` (0-based, in recorded order) of a depth stream, in millimetres.
 Result<DepthFrame> readOniDepthFrame(const OniRecording& recording, const OniStream& stream,
                                      std::int64_t index, const Intrinsics& intrinsics);
+
+// The compressed bytes of one frame record, read with one seek.
+Result<std::vector<std::uint8_t>> readOniPayload(const OniRecording& recording,
+                                                 const OniFrameRecord& record,
+                                                 const Location& where);
+
+// Frame `index` (0-based, in recorded order) of a colour stream, as 8-bit RGB: raw RGB888,
+// YUV422 (UYVY or YUYV) and 8-bit grey frames, and JPEG-compressed ones (a recorder that was
+// allowed lossy compression).
+Result<ColourFrame> readOniColourFrame(const OniRecording& recording, const OniStream& stream,
+                                       std::int64_t index);
+
+// One colour frame as a device or a recording delivers it: JPEG, or raw in an OpenNI2 pixel
+// format (RGB888, YUV422, YUYV, GRAY8), converted to RGB.
+Result<ColourFrame> decodeColourFrame(std::span<const std::uint8_t> data, bool jpeg,
+                                      int pixelFormat, int width, int height);
+
+// For each frame of the depth stream, the colour frame recorded nearest to it in time (the
+// two streams of a device are not locked to each other and either may drop frames).
+std::vector<std::int64_t> colourFrameForEachDepthFrame(const OniStream& depth,
+                                                       const OniStream& colour);
 
 // The depth codec "16zT": a table of the distinct values, then table indices coded as
 // differences (nibbles), escapes and zero runs. `pixels` values are expected exactly.

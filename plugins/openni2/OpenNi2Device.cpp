@@ -27,7 +27,171 @@ std::string lastError() {
   return openni::OpenNI::getExtendedError();
 }
 
+// Asks a colour stream for RGB888 in its current resolution, which every OpenNI2 colour
+// driver offers; a stream that refuses keeps its own format (YUV422 and grey are converted).
+void preferRgb(openni::VideoStream& colour) {
+  openni::VideoMode mode = colour.getVideoMode();
+  if (mode.getPixelFormat() == openni::PIXEL_FORMAT_RGB888) return;
+  const openni::Array<openni::VideoMode>& modes = colour.getSensorInfo().getSupportedVideoModes();
+  for (int i = 0; i < modes.getSize(); ++i) {
+    if (modes[i].getPixelFormat() == openni::PIXEL_FORMAT_RGB888 &&
+        modes[i].getResolutionX() == mode.getResolutionX() &&
+        modes[i].getResolutionY() == mode.getResolutionY()) {
+      colour.setVideoMode(modes[i]);
+      return;
+    }
+  }
+}
+
 }  // namespace
+
+struct OpenNi2Stream::Handles {
+  std::string uri;
+  // On the heap, so that the Dummy device's can be left alive (see the destructor).
+  std::unique_ptr<openni::Device> device = std::make_unique<openni::Device>();
+  std::unique_ptr<openni::VideoStream> depth = std::make_unique<openni::VideoStream>();
+  std::unique_ptr<openni::VideoStream> colour = std::make_unique<openni::VideoStream>();
+  openni::Recorder recorder;
+  bool millimetres = true;
+  bool dummy = false;  // OpenNI2's test device
+
+  ~Handles() {
+    if (recorder.isValid()) {
+      recorder.stop();
+      recorder.destroy();
+    }
+    // The Dummy driver's colour thread outlives its stream (it is not joined on stop) and
+    // crashes once the stream or the device is gone: with a colour stream, the Dummy's
+    // objects are left to the end of the process.
+    const bool leave = dummy && colour->isValid();
+    if (colour->isValid() && !leave) {
+      colour->stop();
+      colour->destroy();
+    }
+    if (depth->isValid() && !leave) {
+      depth->stop();
+      depth->destroy();
+    }
+    if (leave) {
+      (void)colour.release();
+      (void)depth.release();
+      (void)device.release();
+    } else if (device->isValid()) {
+      device->close();
+    }
+  }
+};
+
+OpenNi2Stream::OpenNi2Stream(std::unique_ptr<Handles> handles) : handles_(std::move(handles)) {}
+OpenNi2Stream::~OpenNi2Stream() = default;
+
+bool OpenNi2Stream::hasColour() const {
+  return handles_->colour->isValid();
+}
+
+Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& uri, bool colour) {
+  const Location where{.file = uri.empty() ? std::string("any OpenNI2 device") : uri};
+  SEGUE_RETURN_IF_ERROR(initialiseOnce());
+  auto handles = std::make_unique<Handles>();
+  handles->uri = where.file;
+  handles->dummy = uri == "Dummy";
+  if (handles->device->open(uri.empty() ? openni::ANY_DEVICE : uri.c_str()) != openni::STATUS_OK) {
+    return Status(StatusCode::NotFound, "cannot open the device: " + lastError(), where);
+  }
+  if (handles->depth->create(*handles->device, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
+    return Status(StatusCode::Unsupported, "device has no depth stream: " + lastError(), where);
+  }
+  const openni::VideoMode mode = handles->depth->getVideoMode();
+  const openni::PixelFormat format = mode.getPixelFormat();
+  handles->millimetres = format == openni::PIXEL_FORMAT_DEPTH_1_MM;
+  if (!handles->millimetres && format != openni::PIXEL_FORMAT_DEPTH_100_UM) {
+    return Status(StatusCode::Unsupported, "depth pixel format is not 1 mm or 100 um", where);
+  }
+  if (colour && handles->device->hasSensor(openni::SENSOR_COLOR)) {
+    if (handles->colour->create(*handles->device, openni::SENSOR_COLOR) != openni::STATUS_OK) {
+      return Status(StatusCode::IoError, "cannot open the colour stream: " + lastError(), where);
+    }
+    preferRgb(*handles->colour);
+  }
+  if (handles->depth->start() != openni::STATUS_OK) {
+    return Status(StatusCode::IoError, "depth stream did not start: " + lastError(), where);
+  }
+  if (handles->colour->isValid() && handles->colour->start() != openni::STATUS_OK) {
+    return Status(StatusCode::IoError, "colour stream did not start: " + lastError(), where);
+  }
+  std::unique_ptr<OpenNi2Stream> stream(new OpenNi2Stream(std::move(handles)));
+  stream->intrinsics_ =
+      intrinsicsFromFieldOfView(mode.getResolutionX(), mode.getResolutionY(),
+                                stream->handles_->depth->getHorizontalFieldOfView(),
+                                stream->handles_->depth->getVerticalFieldOfView());
+  stream->fps_ = mode.getFps() > 0 ? mode.getFps() : 30.0;
+  return stream;
+}
+
+Status OpenNi2Stream::recordTo(const std::filesystem::path& oniFile) {
+  Handles& h = *handles_;
+  if (h.recorder.isValid()) {
+    return Status(StatusCode::InvalidArgument, "the device is already being recorded",
+                  Location{.file = h.uri});
+  }
+  const bool created = h.recorder.create(oniFile.c_str()) == openni::STATUS_OK;
+  if (!created || h.recorder.attach(*h.depth, false) != openni::STATUS_OK ||
+      (h.colour->isValid() && h.recorder.attach(*h.colour, false) != openni::STATUS_OK) ||
+      h.recorder.start() != openni::STATUS_OK) {
+    const std::string error = lastError();
+    if (h.recorder.isValid()) h.recorder.destroy();
+    return Status(StatusCode::IoError, "cannot record to " + oniFile.string() + ": " + error,
+                  Location{.file = h.uri});
+  }
+  return Status::ok();
+}
+
+Result<LiveFrame> OpenNi2Stream::next(int timeoutMilliseconds) {
+  Handles& h = *handles_;
+  const int width = intrinsics_.width, height = intrinsics_.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  // Colour frames are kept as they come; the call returns at the next depth frame.
+  for (;;) {
+    openni::VideoStream* streams[] = {h.depth.get(), h.colour.get()};
+    const int count = h.colour->isValid() ? 2 : 1;
+    int ready = -1;
+    if (openni::OpenNI::waitForAnyStream(streams, count, &ready, timeoutMilliseconds) !=
+        openni::STATUS_OK) {
+      return Status(StatusCode::IoError,
+                    "no frame within " + std::to_string(timeoutMilliseconds) + " ms",
+                    Location{.file = h.uri});
+    }
+    openni::VideoFrameRef frame;
+    if (ready == 1) {
+      if (h.colour->readFrame(&frame) != openni::STATUS_OK) {
+        return Status(StatusCode::IoError, "cannot read a colour frame: " + lastError(),
+                      Location{.file = h.uri});
+      }
+      auto decoded =
+          decodeColourFrame(std::span(static_cast<const std::uint8_t*>(frame.getData()),
+                                      static_cast<std::size_t>(frame.getDataSize())),
+                            frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_JPEG,
+                            static_cast<int>(frame.getVideoMode().getPixelFormat()),
+                            frame.getWidth(), frame.getHeight());
+      if (!decoded) return Status(decoded.status()).within(Location{.file = h.uri});
+      latestColour_ = std::move(decoded).value();
+      continue;
+    }
+    if (h.depth->readFrame(&frame) != openni::STATUS_OK || frame.getWidth() != width ||
+        frame.getHeight() != height ||
+        static_cast<std::size_t>(frame.getDataSize()) < pixels * 2U) {
+      return Status(StatusCode::Malformed, "depth frame has an unexpected size",
+                    Location{.file = h.uri});
+    }
+    const auto* data = static_cast<const std::uint16_t*>(frame.getData());
+    std::vector<std::uint16_t> values(data, data + pixels);
+    if (!h.millimetres) {
+      for (std::uint16_t& value : values)
+        value = static_cast<std::uint16_t>(value / 10U);
+    }
+    return LiveFrame{DepthFrame(intrinsics_, std::move(values)), latestColour_};
+  }
+}
 
 Result<std::vector<OpenNi2DeviceInfo>> listOpenNi2Devices() {
   SEGUE_RETURN_IF_ERROR(initialiseOnce());
@@ -45,84 +209,37 @@ Result<Capture> recordOpenNi2Device(const std::string& uri, const LiveRecordingO
   if (options.frames < 1 || options.frames > 1000000) {
     return Status(StatusCode::InvalidArgument, "frames must be 1..1000000", where);
   }
-  SEGUE_RETURN_IF_ERROR(initialiseOnce());
-  openni::Device device;
-  if (device.open(uri.empty() ? openni::ANY_DEVICE : uri.c_str()) != openni::STATUS_OK) {
-    return Status(StatusCode::NotFound, "cannot open the device: " + lastError(), where);
-  }
-  openni::VideoStream depth;
-  if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
-    device.close();
-    return Status(StatusCode::Unsupported, "device has no depth stream: " + lastError(), where);
-  }
-  const openni::VideoMode mode = depth.getVideoMode();
-  const int width = mode.getResolutionX(), height = mode.getResolutionY();
-  const openni::PixelFormat format = mode.getPixelFormat();
-  const bool millimetres = format == openni::PIXEL_FORMAT_DEPTH_1_MM;
-  if (!millimetres && format != openni::PIXEL_FORMAT_DEPTH_100_UM) {
-    depth.destroy();
-    device.close();
-    return Status(StatusCode::Unsupported, "depth pixel format is not 1 mm or 100 um", where);
-  }
-  const Intrinsics intrinsics = intrinsicsFromFieldOfView(
-      width, height, depth.getHorizontalFieldOfView(), depth.getVerticalFieldOfView());
-  const auto cleanUp = [&](openni::Recorder* recorder) {
-    if (recorder != nullptr && recorder->isValid()) {
-      recorder->stop();
-      recorder->destroy();
-    }
-    depth.stop();
-    depth.destroy();
-    device.close();
-  };
-  if (depth.start() != openni::STATUS_OK) {
-    cleanUp(nullptr);
-    return Status(StatusCode::IoError, "depth stream did not start: " + lastError(), where);
-  }
-  openni::Recorder recorder;
-  if (options.oniFile) {
-    if (recorder.create(options.oniFile->c_str()) != openni::STATUS_OK ||
-        recorder.attach(depth, false) != openni::STATUS_OK ||
-        recorder.start() != openni::STATUS_OK) {
-      cleanUp(&recorder);
-      return Status(StatusCode::IoError,
-                    "cannot record to " + options.oniFile->string() + ": " + lastError(), where);
-    }
-  }
+  auto opened = OpenNi2Stream::open(uri, options.colour);
+  if (!opened) return opened.status();
+  OpenNi2Stream& stream = **opened;
+  if (options.oniFile) SEGUE_RETURN_IF_ERROR(stream.recordTo(*options.oniFile));
 
-  std::vector<DepthFrame> frames;
-  frames.reserve(static_cast<std::size_t>(options.frames));
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  for (std::int64_t f = 0; f < options.frames; ++f) {
-    openni::VideoStream* streams[] = {&depth};
-    int ready = -1;
-    if (openni::OpenNI::waitForAnyStream(streams, 1, &ready, options.frameTimeoutMilliseconds) !=
-        openni::STATUS_OK) {
-      cleanUp(&recorder);
-      return Status(StatusCode::IoError, "no depth frame within the timeout",
-                    Location{.file = where.file, .frame = f});
+  std::vector<DepthFrame> depthFrames;
+  std::vector<ColourFrame> colourFrames;
+  depthFrames.reserve(static_cast<std::size_t>(options.frames));
+  while (static_cast<std::int64_t>(depthFrames.size()) < options.frames) {
+    const auto f = static_cast<std::int64_t>(depthFrames.size());
+    auto frame = stream.next(options.frameTimeoutMilliseconds);
+    if (!frame) return Status(frame.status()).within(Location{.file = where.file, .frame = f});
+    // Recording starts with the first depth frame that has a colour frame before it, so every
+    // recorded frame has both; the colour size is the first one's throughout.
+    if (stream.hasColour()) {
+      if (frame->colour.empty()) continue;
+      if (!colourFrames.empty() && (frame->colour.width() != colourFrames.front().width() ||
+                                    frame->colour.height() != colourFrames.front().height())) {
+        return Status(StatusCode::Malformed, "the colour stream changed its resolution",
+                      Location{.file = where.file, .frame = f});
+      }
+      colourFrames.push_back(std::move(frame->colour));
     }
-    openni::VideoFrameRef frame;
-    if (depth.readFrame(&frame) != openni::STATUS_OK || frame.getWidth() != width ||
-        frame.getHeight() != height ||
-        static_cast<std::size_t>(frame.getDataSize()) < pixels * 2U) {
-      cleanUp(&recorder);
-      return Status(StatusCode::Malformed, "depth frame has an unexpected size",
-                    Location{.file = where.file, .frame = f});
-    }
-    const auto* data = static_cast<const std::uint16_t*>(frame.getData());
-    std::vector<std::uint16_t> values(data, data + pixels);
-    if (!millimetres) {
-      for (std::uint16_t& value : values)
-        value = static_cast<std::uint16_t>(value / 10U);
-    }
-    frames.emplace_back(intrinsics, std::move(values));
+    depthFrames.push_back(std::move(frame->depth));
   }
-  cleanUp(&recorder);
-
-  const double fps = mode.getFps() > 0 ? mode.getFps() : 30.0;
-  Capture capture(uri.empty() ? "openni2" : uri, fps);
-  capture.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(frames)));
+  const Intrinsics intrinsics = stream.intrinsics();
+  Capture capture(uri.empty() ? "openni2" : uri, stream.fps());
+  capture.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(depthFrames)));
+  if (!colourFrames.empty()) {
+    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colourFrames)));
+  }
   return capture;
 }
 

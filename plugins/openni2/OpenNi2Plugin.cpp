@@ -34,12 +34,37 @@ class OniDepthSource final : public DepthSource {
   Intrinsics intrinsics_;
 };
 
+// The colour stream, one frame per depth frame: the colour frame recorded nearest in time.
+class OniColourSource final : public ColourSource {
+ public:
+  OniColourSource(std::shared_ptr<const OniRecording> recording)
+      : recording_(std::move(recording)),
+        colour_(recording_->colour()),
+        nearest_(colourFrameForEachDepthFrame(*recording_->depth(), *colour_)) {}
+  std::int64_t frameCount() const override { return static_cast<std::int64_t>(nearest_.size()); }
+  int width() const override { return colour_->width; }
+  int height() const override { return colour_->height; }
+  std::string describe() const override { return "colour of " + recording_->file.string(); }
+  Result<ColourFrame> read(std::int64_t frame) const override {
+    if (frame < 0 || frame >= frameCount()) {
+      return Status(StatusCode::InvalidArgument, "frame out of range",
+                    Location{.file = recording_->file.string(), .frame = frame});
+    }
+    return readOniColourFrame(*recording_, *colour_, nearest_[static_cast<std::size_t>(frame)]);
+  }
+
+ private:
+  std::shared_ptr<const OniRecording> recording_;
+  const OniStream* colour_;
+  std::vector<std::int64_t> nearest_;
+};
+
 class OniImporter final : public CaptureImporter {
  public:
   std::string name() const override { return "oni"; }
   std::string description() const override {
     return "OpenNI2 .oni recordings: depth frames with the recorded frame rate and field of "
-           "view (colour streams are noted, not imported)";
+           "view, and the colour stream when there is one (raw, YUV422 or JPEG)";
   }
   std::vector<std::string> extensions() const override { return {".oni"}; }
   bool canOpen(const std::filesystem::path& path) const override {
@@ -71,8 +96,31 @@ class OniImporter final : public CaptureImporter {
     capture.setSourcePath(path);
     capture.setDepthSource(std::make_shared<OniDepthSource>(recording, intrinsics),
                            options.cacheBytes);
+    if (const OniStream* colour = recording->colour()) {
+      if (colour->width < 1 || colour->height < 1 || colour->width > 16384 ||
+          colour->height > 16384) {
+        return Status(StatusCode::Malformed,
+                      "colour stream '" + colour->name + "' has no usable resolution",
+                      Location{.file = path.string()});
+      }
+      capture.setColourSource(std::make_shared<OniColourSource>(recording));
+    }
     return capture;
   }
+};
+
+class OpenNi2Preview final : public LivePreview {
+ public:
+  explicit OpenNi2Preview(std::unique_ptr<OpenNi2Stream> stream) : stream_(std::move(stream)) {}
+  Intrinsics intrinsics() const override { return stream_->intrinsics(); }
+  Result<DepthFrame> nextFrame(int timeoutMilliseconds) override {
+    auto frame = stream_->next(timeoutMilliseconds);
+    if (!frame) return frame.status();
+    return std::move(frame->depth);
+  }
+
+ private:
+  std::unique_ptr<OpenNi2Stream> stream_;
 };
 
 class LiveImporter final : public CaptureImporter {
@@ -80,12 +128,15 @@ class LiveImporter final : public CaptureImporter {
   std::string name() const override { return "openni2_live"; }
   std::string description() const override {
     return "live OpenNI2 devices: openni2://<URI> (openni2://Dummy for OpenNI2's test device) "
-           "records depth frames";
+           "records depth frames, and colour frames when the device has a colour stream";
   }
   std::vector<std::string> extensions() const override { return {std::string(kLivePrefix)}; }
   std::vector<PluginOptionInfo> options() const override {
     return {{"frames", "depth frames to record (default 30)"},
-            {"record_oni", "also write the frames to this .oni file through openni::Recorder"}};
+            {"record_oni", "also write the frames to this .oni file through openni::Recorder"},
+            {"colour",
+             "1 records the colour stream when the device has one, 0 leaves it out "
+             "(default 1)"}};
   }
   std::vector<std::string> liveSources() const override {
     std::vector<std::string> sources;
@@ -100,6 +151,17 @@ class LiveImporter final : public CaptureImporter {
   bool canOpen(const std::filesystem::path& path) const override {
     return path.string().rfind(kLivePrefix, 0) == 0;
   }
+  Result<std::unique_ptr<LivePreview>> openPreview(
+      const std::string& source, const PluginOptions& /*options*/) const override {
+    if (!canOpen(source)) {
+      return Status(StatusCode::InvalidArgument, "not an openni2:// source: " + source);
+    }
+    // Depth only: the preview shows the cloud, and a colour stream would only cost time.
+    auto stream = OpenNi2Stream::open(source.substr(kLivePrefix.size()), false);
+    if (!stream) return stream.status();
+    return std::unique_ptr<LivePreview>(
+        std::make_unique<OpenNi2Preview>(std::move(stream).value()));
+  }
   Result<Capture> open(const std::filesystem::path& path,
                        const PluginOptions& options) const override {
     LiveRecordingOptions recording;
@@ -110,6 +172,12 @@ class LiveImporter final : public CaptureImporter {
     }
     recording.frames = static_cast<std::int64_t>(*frames);
     if (auto oni = options.text("record_oni")) recording.oniFile = *oni;
+    auto colour = options.number("colour", 1.0);
+    if (!colour) return colour.status();
+    if (*colour != 0.0 && *colour != 1.0) {
+      return Status(StatusCode::InvalidArgument, "option colour must be 0 or 1");
+    }
+    recording.colour = *colour == 1.0;
     return recordOpenNi2Device(path.string().substr(kLivePrefix.size()), recording);
   }
 };

@@ -1,19 +1,24 @@
 // File > Record from device, through the real OpenNI2 library and Segue's virtual camera
 // (LD_LIBRARY_PATH points at the build tree's openni2/ folder): the device is offered, the
-// recording becomes a capture of the session shown in the capture view, the .oni file is
-// written beside it, and a second recording into the same folder is refused.
+// recording becomes a capture of the session shown in the capture view (its colour stream as
+// an inset), the .oni file is written beside it, a second recording into the same folder is
+// refused, and the dialog's preview streams the device as a cloud until recording starts.
 
 #include <gtest/gtest.h>
 
 #include <QComboBox>
+#include <QLabel>
 #include <QLineEdit>
+#include <QPixmap>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QToolButton>
 
 #include <cstdlib>
 
 #include "AppTestSupport.h"
 #include "CaptureView.h"
+#include "DevicePreview.h"
 #include "FlatDepthCapture.h"
 #include "MainWindow.h"
 #include "RecordDialog.h"
@@ -31,7 +36,7 @@ class RecordFromDevice : public ::testing::Test {
   static void SetUpTestSuite() {
     scratch_ = new test::ScratchDir("record-device");
     played_ = *scratch_ / "played";
-    ASSERT_TRUE(test::writeFlatDepthCapture(played_, 6, 1500, 10).isOk());
+    ASSERT_TRUE(test::writeFlatDepthCapture(played_, 6, 1500, 10, true).isOk());
     // Announced as a device when OpenNI2 starts (the first device list of this process).
     ::setenv("SEGUE_VIRTUAL_CAMERA", played_.c_str(), 1);
   }
@@ -82,6 +87,31 @@ TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
   EXPECT_EQ(window->mainView().shownFrame(), 0);
   EXPECT_GT(window->mainView().scene().cloudPointCount(), 0);
 
+  // The device's colour stream came along: the capture's own size, each frame one of the
+  // played capture's, and the view shows it as an inset in the 3D view's corner.
+  ASSERT_TRUE(capture->hasColour());
+  EXPECT_EQ(capture->colourSource()->width(), 40);
+  EXPECT_EQ(capture->colourSource()->height(), 30);
+  auto colour = capture->colourFrame(0);
+  ASSERT_TRUE(colour) << colour.status().describe();
+  const std::uint8_t* pixel = colour->pixel(20, 15);
+  EXPECT_EQ(pixel[0] % 40, 0);
+  EXPECT_EQ(pixel[1], 100);
+  EXPECT_EQ(pixel[2], 200);
+  const QLabel* inset = window->mainView().colourInset();
+  ASSERT_TRUE(inset->isVisible());
+  const QImage shown = inset->pixmap(Qt::ReturnByValue).toImage();
+  ASSERT_FALSE(shown.isNull());
+  EXPECT_NEAR(static_cast<double>(shown.width()) / shown.height(), 40.0 / 30.0, 0.05);
+  const QColor centre = shown.pixelColor(shown.width() / 2, shown.height() / 2);
+  EXPECT_EQ(centre.red(), pixel[0]);
+  EXPECT_EQ(centre.green(), 100);
+  EXPECT_EQ(centre.blue(), 200);
+  window->mainView().setColourVisible(false);
+  EXPECT_FALSE(inset->isVisible());
+  window->mainView().setColourVisible(true);
+  ASSERT_TRUE(waitUntil([&] { return inset->isVisible() && window->settled(); }, 30000));
+
   // The same folder again: refused with a message, the session unchanged.
   QSignalSpy failed(&window->session(), &SessionController::failed);
   window->session().recordCapture(QString::fromStdString(uri()), 5, folder);
@@ -89,6 +119,50 @@ TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
   EXPECT_TRUE(failed.front()[1].toString().contains(QStringLiteral("exists already")))
       << failed.front()[1].toString().toStdString();
   EXPECT_EQ(window->session().captureCount(), 1);
+}
+
+TEST_F(RecordFromDevice, ThePreviewStreamsTheDeviceAsACloudUntilRecording) {
+  RecordDialog dialog;
+  auto* source = dialog.findChild<QComboBox*>(QStringLiteral("recordSource"));
+  ASSERT_NE(source, nullptr);
+  source->setCurrentText(QString::fromStdString(uri()));
+  dialog.findChild<QLineEdit*>(QStringLiteral("recordFolder"))
+      ->setText(QString::fromStdString((*scratch_ / "previewed").string()));
+  dialog.resize(520, 560);
+  dialog.show();
+  DevicePreview* preview = dialog.preview();
+  EXPECT_FALSE(preview->running());
+  dialog.setPreviewOn(true);
+  ASSERT_TRUE(waitUntil([&] { return preview->framesShown() >= 5; }, 30000))
+      << preview->statusText().toStdString();
+  // 80 x 60 depth at every second pixel in u and v, all readings valid.
+  EXPECT_EQ(preview->pointCount(), 40 * 30);
+  EXPECT_TRUE(preview->statusText().contains(QStringLiteral("80 x 60 depth")))
+      << preview->statusText().toStdString();
+  auto* button = dialog.findChild<QToolButton*>(QStringLiteral("recordPreview"));
+  ASSERT_NE(button, nullptr);
+  EXPECT_TRUE(button->isChecked());
+  if (const char* shots = std::getenv("SEGUE_PREVIEW_SCREENSHOT")) {
+    dialog.grab().save(QString::fromUtf8(shots));
+  }
+  // Off releases the device; recording (accept) stops a running preview first.
+  button->click();
+  EXPECT_FALSE(preview->running());
+  dialog.setPreviewOn(true);
+  ASSERT_TRUE(waitUntil([&] { return preview->running() && preview->framesShown() >= 1; }, 30000));
+  dialog.accept();
+  EXPECT_FALSE(preview->running());
+
+  // A device that cannot be opened: the reason in the preview's status, the button released.
+  RecordDialog broken;
+  broken.findChild<QComboBox*>(QStringLiteral("recordSource"))
+      ->setCurrentText(QStringLiteral("openni2://segue-virtual:///no/such/capture"));
+  broken.show();
+  broken.setPreviewOn(true);
+  ASSERT_TRUE(waitUntil([&] { return !broken.preview()->running(); }, 30000));
+  EXPECT_TRUE(broken.preview()->statusText().startsWith(QStringLiteral("Preview stopped")))
+      << broken.preview()->statusText().toStdString();
+  EXPECT_FALSE(broken.findChild<QToolButton*>(QStringLiteral("recordPreview"))->isChecked());
 }
 
 }  // namespace

@@ -1,6 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+
+// After <cstdio>: jpeglib.h uses FILE without including it.
+#include <jpeglib.h>
 
 #include "OniRecording.h"
 #include "OpenNi2Device.h"
@@ -31,6 +37,73 @@ TEST(Oni16z, DecodesTableDifferencesEscapesAndRuns) {
   std::vector<std::uint8_t> outside = bytes;
   outside[10] = 9;
   EXPECT_FALSE(decodeDepth16zWithTable(outside.data(), outside.size(), out, 7).isOk());
+}
+
+// A JPEG of a width x height image of one colour, through libjpeg.
+std::vector<std::uint8_t> solidJpeg(int width, int height, const std::uint8_t rgb[3]) {
+  jpeg_compress_struct info;
+  jpeg_error_mgr errors;
+  info.err = jpeg_std_error(&errors);
+  jpeg_create_compress(&info);
+  unsigned char* buffer = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&info, &buffer, &size);
+  info.image_width = static_cast<JDIMENSION>(width);
+  info.image_height = static_cast<JDIMENSION>(height);
+  info.input_components = 3;
+  info.in_color_space = JCS_RGB;
+  jpeg_set_defaults(&info);
+  jpeg_set_quality(&info, 95, TRUE);
+  jpeg_start_compress(&info, TRUE);
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(width) * 3);
+  for (int u = 0; u < width; ++u)
+    std::copy(rgb, rgb + 3, row.begin() + u * 3);
+  while (info.next_scanline < info.image_height) {
+    JSAMPROW rows[] = {row.data()};
+    jpeg_write_scanlines(&info, rows, 1);
+  }
+  jpeg_finish_compress(&info);
+  jpeg_destroy_compress(&info);
+  std::vector<std::uint8_t> bytes(buffer, buffer + size);
+  std::free(buffer);
+  return bytes;
+}
+
+TEST(OniColour, DecodesRawYuvGreyAndJpegFramesToRgb) {
+  const std::vector<std::uint8_t> rgb = {10, 20, 30, 40, 50, 60};
+  auto raw = decodeColourFrame(rgb, false, 200, 2, 1);
+  ASSERT_TRUE(raw) << raw.status().describe();
+  EXPECT_EQ(std::vector<std::uint8_t>(raw->rgb().begin(), raw->rgb().end()), rgb);
+  // BT.601 video range: Y 16 is black, 235 white; U = V = 128 carries no colour.
+  const std::vector<std::uint8_t> uyvy = {128, 16, 128, 235};
+  auto yuv = decodeColourFrame(uyvy, false, 201, 2, 1);
+  ASSERT_TRUE(yuv) << yuv.status().describe();
+  EXPECT_EQ(std::vector<std::uint8_t>(yuv->rgb().begin(), yuv->rgb().end()),
+            (std::vector<std::uint8_t>{0, 0, 0, 255, 255, 255}));
+  const std::vector<std::uint8_t> yuyv = {16, 128, 235, 128};
+  auto swapped = decodeColourFrame(yuyv, false, 205, 2, 1);
+  ASSERT_TRUE(swapped);
+  EXPECT_EQ(*swapped, *yuv);
+  auto grey = decodeColourFrame(std::vector<std::uint8_t>{7, 200}, false, 202, 2, 1);
+  ASSERT_TRUE(grey);
+  EXPECT_EQ(std::vector<std::uint8_t>(grey->rgb().begin(), grey->rgb().end()),
+            (std::vector<std::uint8_t>{7, 7, 7, 200, 200, 200}));
+
+  const std::uint8_t orange[3] = {200, 100, 50};
+  const auto jpeg = solidJpeg(16, 8, orange);
+  auto decoded = decodeColourFrame(jpeg, true, 200, 16, 8);
+  ASSERT_TRUE(decoded) << decoded.status().describe();
+  for (std::size_t i = 0; i < decoded->byteSize(); ++i) {
+    EXPECT_NEAR(decoded->rgb()[i], orange[i % 3], 3) << "byte " << i;
+  }
+
+  // Wrong sizes, unknown formats and broken JPEGs are errors, not crashes.
+  EXPECT_EQ(decodeColourFrame(rgb, false, 200, 3, 1).status().code(), StatusCode::Malformed);
+  EXPECT_EQ(decodeColourFrame(rgb, false, 203, 2, 1).status().code(), StatusCode::Unsupported);
+  EXPECT_EQ(decodeColourFrame(jpeg, true, 200, 8, 8).status().code(), StatusCode::Malformed);
+  std::vector<std::uint8_t> cut(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() / 3));
+  EXPECT_FALSE(decodeColourFrame(cut, true, 200, 16, 8)) << "a JPEG cut short decoded";
+  EXPECT_FALSE(decodeColourFrame(rgb, true, 200, 2, 1));
 }
 
 TEST(OpenNi2, DummyRecordToOniThenPlaybackAndSeekFrameAccurately) {
@@ -106,6 +179,26 @@ TEST(OpenNi2, DummyRecordToOniThenPlaybackAndSeekFrameAccurately) {
   }
   EXPECT_FALSE(readOniDepthFrame(*recording, *depth, recorded, k));
 
+  // The Dummy device's colour stream is recorded beside the depth, and stored losslessly in
+  // the .oni: every live colour frame is one of the recorded ones.
+  ASSERT_TRUE(live->hasColour());
+  const OniStream* colour = recording->colour();
+  ASSERT_NE(colour, nullptr);
+  EXPECT_EQ(colour->width, live->colourSource()->width());
+  EXPECT_EQ(colour->height, live->colourSource()->height());
+  std::vector<ColourFrame> recordedColour;
+  for (std::size_t f = 0; f < colour->frames.size(); ++f) {
+    auto frame = readOniColourFrame(*recording, *colour, static_cast<std::int64_t>(f));
+    ASSERT_TRUE(frame) << frame.status().describe();
+    recordedColour.push_back(std::move(frame).value());
+  }
+  for (std::int64_t f = 2; f < 18; ++f) {
+    auto frame = live->colourFrame(f);
+    ASSERT_TRUE(frame);
+    EXPECT_NE(std::find(recordedColour.begin(), recordedColour.end(), *frame), recordedColour.end())
+        << "live colour frame " << f << " is not in the recording";
+  }
+
   // Live -> native format -> read back: the same frames.
   const auto native = scratch / "dummy_native";
   ASSERT_TRUE(writeNativeCapture(*live, native).isOk());
@@ -113,6 +206,8 @@ TEST(OpenNi2, DummyRecordToOniThenPlaybackAndSeekFrameAccurately) {
   ASSERT_TRUE(reread) << reread.status().describe();
   ASSERT_EQ(reread->frameCount(), 20);
   EXPECT_EQ(pixelsOf(**reread->depthFrame(13)), pixelsOf(**live->depthFrame(13)));
+  ASSERT_TRUE(reread->hasColour());
+  EXPECT_EQ(*reread->colourFrame(13), *live->colourFrame(13));
 }
 
 TEST(OpenNi2, BadOniFilesAreDiagnosed) {

@@ -1,7 +1,8 @@
 // Segue's virtual camera driver through the real OpenNI2 library: a capture written in the
 // native format is announced as a live device, streamed frame by frame, recorded by Segue into
 // a capture and by openni::Recorder into an .oni file, and every recorded frame is exactly one
-// of the capture's frames, in order. The program runs with LD_LIBRARY_PATH set to the build
+// of the capture's frames, in order; so is every colour frame. The program runs with
+// LD_LIBRARY_PATH set to the build
 // tree's OpenNI2 folder (openni2/), where OpenNI2 finds the driver.
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include "OpenNi2TestMain.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
+#include "segue/plugin/PluginRegistry.h"
 
 namespace segue::plugins {
 namespace {
@@ -20,6 +22,9 @@ namespace {
 constexpr int kWidth = 160;
 constexpr int kHeight = 120;
 constexpr int kSourceFrames = 12;
+// The colour camera has its own size, as a Kinect's does.
+constexpr int kColourWidth = 96;
+constexpr int kColourHeight = 72;
 
 // Frame f: a slanted plane 1.2 m + 1 cm per frame away, so every frame differs from the others.
 DepthFrame sourceFrame(const Intrinsics& intrinsics, int f) {
@@ -31,6 +36,20 @@ DepthFrame sourceFrame(const Intrinsics& intrinsics, int f) {
     }
   }
   return DepthFrame(intrinsics, std::move(depth));
+}
+
+// Colour frame f: a gradient whose blue channel is 20 f, so every frame differs.
+ColourFrame sourceColour(int f) {
+  ColourFrame frame(kColourWidth, kColourHeight);
+  for (int v = 0; v < kColourHeight; ++v) {
+    for (int u = 0; u < kColourWidth; ++u) {
+      auto* pixel = frame.rgb().data() + (static_cast<std::size_t>(v) * kColourWidth + u) * 3;
+      pixel[0] = static_cast<std::uint8_t>(u * 2);
+      pixel[1] = static_cast<std::uint8_t>(v * 3);
+      pixel[2] = static_cast<std::uint8_t>(20 * f);
+    }
+  }
+  return frame;
 }
 
 std::vector<std::uint16_t> pixelsOf(const DepthFrame& frame) {
@@ -48,8 +67,12 @@ class VirtualCamera : public ::testing::Test {
       frames.push_back(sourceFrame(intrinsics, f));
       expected_.push_back(pixelsOf(frames.back()));
     }
+    std::vector<ColourFrame> colour;
+    for (int f = 0; f < kSourceFrames; ++f)
+      colour.push_back(sourceColour(f));
     Capture capture("played", 30.0);
     capture.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(frames)));
+    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colour)));
     folder_ = *source_ / "played";
     ASSERT_TRUE(writeNativeCapture(capture, folder_).isOk());
     // Read by the driver when OpenNI2 starts (the first OpenNI2 call of this process).
@@ -64,20 +87,39 @@ class VirtualCamera : public ::testing::Test {
     return -1;
   }
 
+  // Index of the source colour frame equal to `frame`, or -1.
+  static int sourceColourIndexOf(const ColourFrame& frame) {
+    for (int f = 0; f < kSourceFrames; ++f) {
+      if (sourceColour(f) == frame) return f;
+    }
+    return -1;
+  }
+
   // Every frame is a source frame and the sequence moves forward through the capture
   // (wrapping after the last frame); a loaded machine may drop a frame now and then.
   static void expectSourceFramesInOrder(const std::vector<std::vector<std::uint16_t>>& frames) {
+    std::vector<int> indices;
+    for (const auto& frame : frames)
+      indices.push_back(sourceIndexOf(frame));
+    expectIndicesInOrder(indices);
+  }
+
+  static void expectIndicesInOrder(const std::vector<int>& indices, bool repeatsAllowed = false) {
     int previous = -1;
     int steps = 0;
     int consecutive = 0;
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      const int index = sourceIndexOf(frames[i]);
+    for (std::size_t i = 0; i < indices.size(); ++i) {
+      const int index = indices[i];
       ASSERT_GE(index, 0) << "frame " << i << " is none of the capture's frames";
       if (previous >= 0) {
         const int step = (index - previous + kSourceFrames) % kSourceFrames;
-        EXPECT_GT(step, 0) << "frame " << i << " repeats or goes back";
+        if (repeatsAllowed) {
+          EXPECT_LE(step, kSourceFrames / 2) << "frame " << i << " goes back";
+        } else {
+          EXPECT_GT(step, 0) << "frame " << i << " repeats or goes back";
+        }
         ++steps;
-        if (step == 1) ++consecutive;
+        if (step == 1 || (repeatsAllowed && step == 0)) ++consecutive;
       }
       previous = index;
     }
@@ -151,6 +193,75 @@ TEST_F(VirtualCamera, StreamsTheCaptureAndSegueRecordsItToNativeAndOni) {
     fromOni.push_back(pixelsOf(*frame));
   }
   expectSourceFramesInOrder(fromOni);
+
+  // The colour stream: the capture's own size, every frame one of the capture's colour frames,
+  // moving forward with the depth (each depth frame takes the newest colour frame before it,
+  // so a colour frame may serve two depth frames when the streams' ticks drift apart).
+  ASSERT_TRUE(live->hasColour());
+  EXPECT_EQ(live->colourSource()->width(), kColourWidth);
+  EXPECT_EQ(live->colourSource()->height(), kColourHeight);
+  std::vector<int> colourIndices;
+  int alongside = 0;
+  for (std::int64_t f = 0; f < live->frameCount(); ++f) {
+    auto colour = live->colourFrame(f);
+    ASSERT_TRUE(colour) << colour.status().describe();
+    colourIndices.push_back(sourceColourIndexOf(*colour));
+    const int depthIndex = sourceIndexOf(recorded[static_cast<std::size_t>(f)]);
+    const int lag = (depthIndex - colourIndices.back() + kSourceFrames) % kSourceFrames;
+    if (lag <= 1) ++alongside;
+  }
+  expectIndicesInOrder(colourIndices, true);
+  EXPECT_GE(alongside * 10, 30 * 8) << "colour frames lag behind the depth frames";
+  EXPECT_EQ(*reread->colourFrame(29), *live->colourFrame(29));
+
+  // openni::Recorder stores the colour stream uncompressed; it decodes to the same frames.
+  const OniStream* colour = oni->colour();
+  ASSERT_NE(colour, nullptr);
+  EXPECT_EQ(colour->codec, "NONE");
+  EXPECT_EQ(colour->pixelFormat, 200);
+  ASSERT_GE(colour->frames.size(), 25U);
+  std::vector<int> oniColourIndices;
+  for (std::size_t f = 0; f < colour->frames.size(); ++f) {
+    auto frame = readOniColourFrame(*oni, *colour, static_cast<std::int64_t>(f));
+    ASSERT_TRUE(frame) << frame.status().describe();
+    oniColourIndices.push_back(sourceColourIndexOf(*frame));
+  }
+  expectIndicesInOrder(oniColourIndices);
+
+  // The oni importer pairs each depth frame with the colour frame recorded nearest to it.
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  auto imported = registry.open(*options.oniFile);
+  ASSERT_TRUE(imported) << imported.status().describe();
+  ASSERT_TRUE(imported->hasColour());
+  EXPECT_TRUE(imported->validate().isOk());
+  EXPECT_EQ(imported->colourSource()->frameCount(), imported->depthSource()->frameCount());
+  for (std::int64_t f = 0; f < imported->frameCount(); ++f) {
+    auto frame = imported->colourFrame(f);
+    ASSERT_TRUE(frame) << frame.status().describe();
+    EXPECT_GE(sourceColourIndexOf(*frame), 0) << "frame " << f;
+  }
+}
+
+TEST_F(VirtualCamera, PreviewStreamsFramesWithoutRecording) {
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  const CaptureImporter* live = registry.importer("openni2_live");
+  ASSERT_NE(live, nullptr);
+  auto preview = live->openPreview("openni2://segue-virtual://" + folder_.string(), {});
+  ASSERT_TRUE(preview) << preview.status().describe();
+  EXPECT_EQ((*preview)->intrinsics().width, kWidth);
+  std::vector<std::vector<std::uint16_t>> frames;
+  for (int i = 0; i < 8; ++i) {
+    auto frame = (*preview)->nextFrame(2000);
+    ASSERT_TRUE(frame) << frame.status().describe();
+    frames.push_back(pixelsOf(*frame));
+  }
+  expectSourceFramesInOrder(frames);
+  // A file importer has no preview: a clear refusal.
+  auto none = registry.importer("oni")->openPreview("take.oni", {});
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.status().code(), StatusCode::Unsupported);
 }
 
 TEST_F(VirtualCamera, AMissingCaptureIsAnErrorNotACrash) {

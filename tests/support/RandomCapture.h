@@ -148,6 +148,17 @@ inline void expectSameCapture(const Capture& a, const Capture& b) {
     expectSameTrack(a.tracks()[i], b.tracks()[i]);
   EXPECT_EQ(a.markers(), b.markers());
   EXPECT_EQ(a.segments(), b.segments());
+  ASSERT_EQ(a.hasColour(), b.hasColour());
+  if (a.hasColour()) {
+    ASSERT_EQ(a.colourSource()->frameCount(), b.colourSource()->frameCount());
+    for (std::int64_t f = 0; f < a.colourSource()->frameCount(); ++f) {
+      auto left = a.colourFrame(f);
+      auto right = b.colourFrame(f);
+      ASSERT_TRUE(left.isOk()) << left.status().describe();
+      ASSERT_TRUE(right.isOk()) << right.status().describe();
+      EXPECT_TRUE(*left == *right) << "colour frame " << f;
+    }
+  }
   ASSERT_EQ(a.hasDepth(), b.hasDepth());
   if (!a.hasDepth()) return;
   EXPECT_EQ(*a.intrinsics(), *b.intrinsics());

@@ -10,6 +10,7 @@ set(CMAKE_AUTOMOC ON)
 add_library(segue_workbench_app STATIC
   CaptureFileFilters.cpp
   CaptureView.cpp
+  DevicePreview.cpp
   GraphPlayer.cpp
   GraphPlayerView.cpp
   HeatmapWidget.cpp

@@ -12,6 +12,7 @@
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <cstring>
 #include <utility>
 
 #include "GuiTaskQueue.h"
@@ -40,7 +41,28 @@ struct CloudContent {
   std::vector<render::Rgb> colours;
   render::ValueRange range;
   Status status;
+  QImage colourImage;  // null when the capture has none or it could not be read
+  Status colourStatus;
 };
+
+// The frame's colour image as a QImage (null with the reason when it cannot be read).
+QImage readColourImage(const Capture& capture, std::int64_t frame, Status& status) {
+  if (!capture.hasColour() || frame >= capture.colourSource()->frameCount()) return {};
+  auto colour = capture.colourFrame(frame);
+  if (!colour) {
+    status = colour.status();
+    return {};
+  }
+  QImage image(colour->width(), colour->height(), QImage::Format_RGB888);
+  const std::size_t rowBytes = static_cast<std::size_t>(colour->width()) * 3U;
+  for (int v = 0; v < colour->height(); ++v) {
+    std::memcpy(image.scanLine(v), colour->pixel(0, v), rowBytes);
+  }
+  return image;
+}
+
+// The inset takes at most this share of the 3D view's width and half its height.
+constexpr double kColourInsetShare = 0.32;
 
 constexpr std::array<TrackRole, 3> kToggledRoles = {TrackRole::Sensor, TrackRole::Reestimated,
                                                     TrackRole::GroundTruth};
@@ -76,6 +98,16 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   cloudButton_->setToolTip(tr("Show the depth frame's point cloud"));
   header->addWidget(cloudButton_);
   connect(cloudButton_, &QToolButton::toggled, this, &CaptureView::setCloudVisible);
+  colourButton_ = new QToolButton(this);
+  colourButton_->setText(tr("Colour"));
+  colourButton_->setCheckable(true);
+  colourButton_->setChecked(true);
+  colourButton_->setEnabled(false);
+  colourButton_->setToolTip(
+      tr("Show the colour camera's image of this frame (captures with a "
+         "colour stream)"));
+  header->addWidget(colourButton_);
+  connect(colourButton_, &QToolButton::toggled, this, &CaptureView::setColourVisible);
   const std::array<QString, 3> names = {tr("Sensor"), tr("Re-est."), tr("Truth")};
   const std::array<QString, 3> tips = {tr("The sensor's skeleton"),
                                        tr("The re-estimated skeleton (exemplar re-estimation)"),
@@ -118,6 +150,10 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
   layout->addWidget(vtkWidget_, 1);
+  colourInset_ = new QLabel(this);
+  colourInset_->setObjectName(QStringLiteral("colourInset"));
+  colourInset_->setStyleSheet(QStringLiteral("border: 1px solid #888; background: black;"));
+  colourInset_->hide();
 
   connect(&cloudJob_, &JobSlot::finished, this, [this] {
     if (pending_) requestCloud();
@@ -137,6 +173,8 @@ void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t
     depthRange_.reset();
     cameraPlaced_ = false;
     shownFrame_ = -1;
+    colourButton_->setEnabled(capture_ && capture_->hasColour());
+    if (!capture_ || !capture_->hasColour()) showColour({});
   } else if (frame == requestedFrame_) {
     return;
   }
@@ -173,6 +211,47 @@ void CaptureView::setCloudVisible(bool visible) {
   render();
 }
 
+void CaptureView::setColourVisible(bool visible) {
+  if (colourButton_->isChecked() != visible) colourButton_->setChecked(visible);
+  if (visible == colourVisible_) return;
+  colourVisible_ = visible;
+  if (!visible) {
+    showColour({});
+    return;
+  }
+  shownFrame_ = -1;  // read the frame's colour image
+  requestCloud();
+}
+
+void CaptureView::showColour(const QImage& image) {
+  colourImage_ = image;
+  if (image.isNull()) {
+    colourInset_->hide();
+    colourInset_->clear();
+    return;
+  }
+  placeColourInset();
+  colourInset_->show();
+  colourInset_->raise();
+}
+
+void CaptureView::placeColourInset() {
+  if (colourImage_.isNull()) return;
+  const QRect view = vtkWidget_->geometry();
+  const QSize bound(std::max(16, static_cast<int>(view.width() * kColourInsetShare)),
+                    std::max(12, view.height() / 2));
+  const QPixmap scaled =
+      QPixmap::fromImage(colourImage_.scaled(bound, Qt::KeepAspectRatio, Qt::SmoothTransformation));
+  colourInset_->setPixmap(scaled);
+  colourInset_->setFixedSize(scaled.size() + QSize(2, 2));
+  colourInset_->move(view.right() - colourInset_->width() - 4, view.top() + 4);
+}
+
+void CaptureView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  placeColourInset();
+}
+
 void CaptureView::setTrackVisible(TrackRole role, bool visible) {
   QToolButton* button = trackButtons_[static_cast<std::size_t>(role)];
   if (button != nullptr && button->isChecked() != visible) button->setChecked(visible);
@@ -205,6 +284,13 @@ void CaptureView::requestCloud() {
   if (!capture_->hasDepth()) {
     pending_ = false;
     scene_->clearCloud();
+    if (colourVisible_) {  // a capture of colour alone: one small image, read here
+      Status colourStatus;
+      showColour(readColourImage(*capture_, requestedFrame_, colourStatus));
+      if (!colourStatus) {
+        note_->setText(tr("colour: %1").arg(QString::fromStdString(colourStatus.describe())));
+      }
+    }
     shownFrame_ = requestedFrame_;
     updateSkeletons();
     announcedFrame_ = shownFrame_;
@@ -224,9 +310,11 @@ void CaptureView::requestCloud() {
   const render::CloudColouring colouring = colouring_;
   const int stride = stride_;
   const std::optional<render::ValueRange> fixedRange = depthRange_;
-  cloudJob_.start([this, frame, capture, reestimated, colouring, stride,
-                   fixedRange](const ProgressReporter&) -> std::function<void()> {
+  const bool withColour = colourVisible_ && capture->hasColour();
+  cloudJob_.start([this, frame, capture, reestimated, colouring, stride, fixedRange,
+                   withColour](const ProgressReporter&) -> std::function<void()> {
     auto content = std::make_shared<CloudContent>();
+    if (withColour) content->colourImage = readColourImage(*capture, frame, content->colourStatus);
     auto depth = capture->depthFrame(frame);
     if (!depth) {
       content->status = depth.status();
@@ -256,8 +344,13 @@ void CaptureView::requestCloud() {
           break;
       }
     }
-    return [this, content, frame, capture] {
+    return [this, content, frame, capture, withColour] {
       if (capture != capture_) return;
+      if (withColour && colourVisible_) showColour(content->colourImage);
+      if (!content->colourStatus) {
+        note_->setText(
+            tr("colour: %1").arg(QString::fromStdString(content->colourStatus.describe())));
+      }
       if (!content->status) {
         scene_->clearCloud();
         note_->setText(tr("depth: %1").arg(QString::fromStdString(content->status.describe())));

@@ -1,9 +1,11 @@
 #pragma once
 // A 3D view of one capture frame: the point cloud (coloured by depth or by distance to the
 // skeleton) and each skeleton track (sensor, re-estimated, ground truth), toggled and coloured
-// distinctly. Depth frames are read and turned into points on a worker; the view keeps showing
-// the last frame until the new one arrives, and while scrubbing only the newest request runs.
+// distinctly; a capture with a colour stream shows the frame's colour image as an inset. Depth
+// frames are read and turned into points on a worker; the view keeps showing the last frame until
+// the new one arrives, and while scrubbing only the newest request runs.
 
+#include <QImage>
 #include <QWidget>
 
 #include <array>
@@ -44,6 +46,11 @@ class CaptureView : public QWidget {
   void setColouring(render::CloudColouring colouring);
   render::CloudColouring colouring() const { return colouring_; }
   void setCloudVisible(bool visible);
+  // The colour image inset (only for captures with a colour stream).
+  void setColourVisible(bool visible);
+  bool colourVisible() const { return colourVisible_; }
+  // The inset as shown now: hidden, or the frame's colour image scaled to fit.
+  const QLabel* colourInset() const { return colourInset_; }
   void setTrackVisible(TrackRole role, bool visible);
   bool trackVisible(TrackRole role) const;
   // Every stride-th depth pixel becomes a point (1 = all).
@@ -62,7 +69,13 @@ class CaptureView : public QWidget {
   // The cloud and skeletons of `frame` are on screen.
   void frameShown(std::int64_t frame);
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
+  // Shows the colour image (null hides the inset) in the view's top-right corner.
+  void showColour(const QImage& image);
+  void placeColourInset();
   void requestCloud();
   void updateSkeletons();
   void updateCaption();
@@ -77,6 +90,9 @@ class CaptureView : public QWidget {
   QLabel* note_ = nullptr;
   QComboBox* colouringBox_ = nullptr;
   QToolButton* cloudButton_ = nullptr;
+  QToolButton* colourButton_ = nullptr;
+  QLabel* colourInset_ = nullptr;
+  QImage colourImage_;  // the last colour frame, unscaled, so a resize rescales it
   std::array<QToolButton*, 4> trackButtons_{};
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
@@ -90,6 +106,7 @@ class CaptureView : public QWidget {
   std::int64_t shownFrame_ = -1;
   bool pending_ = false;  // a newer frame waits for the running cloud job
   bool cameraPlaced_ = false;
+  bool colourVisible_ = true;
   bool renderQueued_ = false;
   std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered
   render::CloudColouring colouring_ = render::CloudColouring::Depth;

@@ -6,12 +6,14 @@
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QKeySequence>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "DevicePreview.h"
 #include "segue/plugin/PluginRegistry.h"
 
 namespace segue::app {
@@ -41,7 +43,18 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
   sourceBox_->setEditable(true);  // a URI the list does not show can be typed in
   sourceBox_->addItems(offeredSources());
   sourceBox_->setToolTip(tr("A live source: openni2://<URI> (segue plugins --devices lists them)"));
-  form->addRow(tr("Device"), sourceBox_);
+  auto* sourceRow = new QHBoxLayout;
+  sourceRow->addWidget(sourceBox_, 1);
+  previewButton_ = new QToolButton(this);
+  previewButton_->setObjectName(QStringLiteral("recordPreview"));
+  previewButton_->setText(tr("Preview"));
+  previewButton_->setCheckable(true);
+  previewButton_->setShortcut(QKeySequence(tr("Ctrl+P")));
+  previewButton_->setToolTip(
+      tr("Stream the device's depth as a point cloud before recording "
+         "(Ctrl+P)"));
+  sourceRow->addWidget(previewButton_);
+  form->addRow(tr("Device"), sourceRow);
   framesBox_ = new QSpinBox(this);
   framesBox_->setObjectName(QStringLiteral("recordFrames"));
   framesBox_->setRange(1, 108000);
@@ -63,8 +76,10 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
   okButton_ = buttons->button(QDialogButtonBox::Ok);
   okButton_->setText(tr("Record"));
+  preview_ = new DevicePreview(this);
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(form);
+  layout->addWidget(preview_, 1);
   layout->addWidget(buttons);
 
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
@@ -76,7 +91,28 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
   });
   connect(folderEdit_, &QLineEdit::textChanged, this, &RecordDialog::updateOk);
   connect(sourceBox_, &QComboBox::currentTextChanged, this, &RecordDialog::updateOk);
+  connect(previewButton_, &QToolButton::toggled, this, &RecordDialog::setPreviewOn);
+  connect(sourceBox_, &QComboBox::currentTextChanged, this, [this] {
+    if (preview_->running()) preview_->start(source());  // follow the chosen device
+  });
+  connect(preview_, &DevicePreview::failed, this, [this] { previewButton_->setChecked(false); });
   updateOk();
+}
+
+RecordDialog::~RecordDialog() = default;
+
+void RecordDialog::setPreviewOn(bool on) {
+  if (previewButton_->isChecked() != on) previewButton_->setChecked(on);
+  if (on && !source().isEmpty()) {
+    if (!preview_->running()) preview_->start(source());
+  } else {
+    preview_->stop();
+  }
+}
+
+void RecordDialog::done(int result) {
+  preview_->stop();
+  QDialog::done(result);
 }
 
 void RecordDialog::updateOk() {

@@ -1,7 +1,7 @@
 #pragma once
 // File > Record from device: which live source (every importer's connected devices, or a URI
-// typed in), how many frames, and where the new native capture goes (optionally also an .oni
-// file through OpenNI2's recorder).
+// typed in), a live preview of it as a point cloud, how many frames, and where the new native
+// capture goes (optionally also an .oni file through OpenNI2's recorder).
 
 #include <QDialog>
 #include <QStringList>
@@ -14,12 +14,22 @@ class QComboBox;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
+class QToolButton;
 
 namespace segue::app {
+
+class DevicePreview;
 
 class RecordDialog final : public QDialog {
  public:
   explicit RecordDialog(QWidget* parent = nullptr);
+  ~RecordDialog() override;
+
+  // The preview streams the chosen source until the dialog closes or records (the device is
+  // released first, so the recording can open it).
+  void setPreviewOn(bool on);
+  DevicePreview* preview() const { return preview_; }
+  void done(int result) override;
 
   QString source() const;
   std::int64_t frames() const;
@@ -37,6 +47,8 @@ class RecordDialog final : public QDialog {
   QSpinBox* framesBox_ = nullptr;
   QLineEdit* folderEdit_ = nullptr;
   QCheckBox* oniBox_ = nullptr;
+  QToolButton* previewButton_ = nullptr;
+  DevicePreview* preview_ = nullptr;
   QPushButton* okButton_ = nullptr;
 };
 

@@ -1,5 +1,6 @@
 #include "segue/capture/Capture.h"
 
+#include <cassert>
 #include <cmath>
 #include <list>
 #include <mutex>
@@ -67,7 +68,9 @@ Capture::~Capture() = default;
 
 std::int64_t Capture::frameCount() const {
   std::int64_t frames = depth_ ? depth_->frameCount() : 0;
-  for (const auto& t : tracks_) frames = std::max(frames, t.frameCount());
+  if (colour_) frames = std::max(frames, colour_->frameCount());
+  for (const auto& t : tracks_)
+    frames = std::max(frames, t.frameCount());
   return frames;
 }
 
@@ -119,6 +122,18 @@ Result<std::shared_ptr<const DepthFrame>> Capture::depthFrame(std::int64_t frame
   return shared;
 }
 
+Result<ColourFrame> Capture::colourFrame(std::int64_t frame) const {
+  if (!colour_) {
+    return Status(StatusCode::NotFound, "capture '" + name_ + "' has no colour stream");
+  }
+  if (frame < 0 || frame >= colour_->frameCount()) {
+    return Status(StatusCode::InvalidArgument,
+                  "frame " + std::to_string(frame) + " is outside 0.." +
+                      std::to_string(colour_->frameCount() - 1) + " of capture '" + name_ + "'");
+  }
+  return colour_->read(frame);
+}
+
 Status Capture::validate() const {
   if (!(std::isfinite(fps_) && fps_ > 0.0)) {
     return Status(StatusCode::Malformed, "fps must be positive, found " + std::to_string(fps_));
@@ -133,9 +148,19 @@ Status Capture::validate() const {
     SEGUE_RETURN_IF_ERROR(t.validate());
   }
   if (depth_ && depth_->frameCount() != frames) {
-    return Status(StatusCode::Malformed, "depth stream has " +
-                                             std::to_string(depth_->frameCount()) +
-                                             " frames but the capture has " + std::to_string(frames));
+    return Status(StatusCode::Malformed,
+                  "depth stream has " + std::to_string(depth_->frameCount()) +
+                      " frames but the capture has " + std::to_string(frames));
+  }
+  if (colour_) {
+    if (colour_->frameCount() != frames) {
+      return Status(StatusCode::Malformed,
+                    "colour stream has " + std::to_string(colour_->frameCount()) +
+                        " frames but the capture has " + std::to_string(frames));
+    }
+    if (colour_->width() <= 0 || colour_->height() <= 0) {
+      return Status(StatusCode::Malformed, "colour stream has no image size");
+    }
   }
   return Status::ok();
 }
@@ -144,6 +169,31 @@ InMemoryDepthSource::InMemoryDepthSource(Intrinsics intrinsics, std::vector<Dept
     : intrinsics_(intrinsics), frames_(std::move(frames)) {}
 
 Result<DepthFrame> InMemoryDepthSource::read(std::int64_t frame) const {
+  if (frame < 0 || frame >= frameCount()) {
+    return Status(StatusCode::InvalidArgument, "frame " + std::to_string(frame) + " out of range");
+  }
+  return frames_[static_cast<std::size_t>(frame)];
+}
+
+ColourFrame::ColourFrame(int width, int height, std::vector<std::uint8_t> rgb)
+    : width_(width), height_(height), rgb_(std::move(rgb)) {
+  assert(width >= 0 && height >= 0 &&
+         rgb_.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3U);
+}
+
+ColourFrame::ColourFrame(int width, int height)
+    : ColourFrame(width, height,
+                  std::vector<std::uint8_t>(static_cast<std::size_t>(std::max(width, 0)) *
+                                            static_cast<std::size_t>(std::max(height, 0)) * 3U)) {}
+
+InMemoryColourSource::InMemoryColourSource(std::vector<ColourFrame> frames)
+    : frames_(std::move(frames)) {
+  for ([[maybe_unused]] const ColourFrame& frame : frames_) {
+    assert(frame.width() == width() && frame.height() == height());
+  }
+}
+
+Result<ColourFrame> InMemoryColourSource::read(std::int64_t frame) const {
   if (frame < 0 || frame >= frameCount()) {
     return Status(StatusCode::InvalidArgument, "frame " + std::to_string(frame) + " out of range");
   }

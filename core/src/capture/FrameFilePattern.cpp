@@ -1,6 +1,7 @@
 #include "FrameFilePattern.h"
 
 #include <charconv>
+#include <system_error>
 
 namespace segue {
 
@@ -57,6 +58,59 @@ std::optional<std::int64_t> FrameFilePattern::frameOf(std::string_view name) con
   // Only the canonical spelling counts, so two files can never claim the same frame.
   if (fileName(frame) != name) return std::nullopt;
   return frame;
+}
+
+Status checkFrameFiles(const std::filesystem::path& folder, const FrameFilePattern& pattern,
+                       std::int64_t frameCount, std::string_view streamName) {
+  const Location here{.file = folder.string()};
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) {
+    return Status(StatusCode::NotFound, std::string(streamName) + " folder does not exist", here);
+  }
+  // One pass over the folder counts the frame files without an allocation per frame, so a
+  // huge declared frame count costs nothing before it is found to disagree with the disk.
+  std::int64_t present = 0;
+  std::int64_t beyond = 0;
+  std::int64_t firstBeyond = -1;
+  std::filesystem::directory_iterator it(folder, error);
+  for (; !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
+    const auto frame = pattern.frameOf(it->path().filename().string());
+    if (!frame) continue;
+    if (*frame < frameCount) {
+      ++present;
+    } else {
+      ++beyond;
+      if (firstBeyond < 0 || *frame < firstBeyond) firstBeyond = *frame;
+    }
+  }
+  if (error) {
+    return Status(StatusCode::IoError,
+                  "cannot list the " + std::string(streamName) + " folder: " + error.message(),
+                  here);
+  }
+  if (present < frameCount) {
+    // The first gap: at most present + 1 probes, each a file that the listing showed.
+    std::int64_t missing = 0;
+    while (missing < frameCount &&
+           std::filesystem::exists(folder / pattern.fileName(missing), error)) {
+      ++missing;
+    }
+    return Status(
+        StatusCode::NotFound,
+        std::string(streamName) + " frame file " + pattern.fileName(missing) +
+            " is missing; capture.json declares " + std::to_string(frameCount) +
+            " frames, the folder holds " + std::to_string(present) + " of them",
+        Location{.file = (folder / pattern.fileName(missing)).string(), .frame = missing});
+  }
+  if (beyond > 0) {
+    return Status(StatusCode::Malformed,
+                  "the folder holds " + std::to_string(beyond) + " " + std::string(streamName) +
+                      " frame file(s) beyond " + "the " + std::to_string(frameCount) +
+                      " frames capture.json declares (first: " + pattern.fileName(firstBeyond) +
+                      ")",
+                  here);
+  }
+  return Status::ok();
 }
 
 }  // namespace segue

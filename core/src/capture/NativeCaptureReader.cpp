@@ -6,6 +6,7 @@
 
 #include "JointSetJson.h"
 #include "JsonFields.h"
+#include "PngColourSource.h"
 #include "PngDepthSource.h"
 #include "TrackCsv.h"
 #include "segue/capture/NativeFormat.h"
@@ -31,6 +32,13 @@ struct CaptureDescription {
   std::optional<Intrinsics> intrinsics;
   std::optional<std::filesystem::path> depthFolder;
   std::optional<FrameFilePattern> depthPattern;
+  struct ColourStream {
+    std::filesystem::path folder;
+    FrameFilePattern pattern;
+    int width = 0;
+    int height = 0;
+  };
+  std::optional<ColourStream> colour;
   std::vector<TrackEntry> tracks;
   std::vector<FrameMarker> markers;
   std::vector<FrameSegment> segments;
@@ -57,6 +65,9 @@ class DescriptionParser {
     if (const Json* depth = JsonFields::find(**streams, "depth")) {
       SEGUE_RETURN_IF_ERROR(parseDepth(*depth));
     }
+    if (const Json* colour = JsonFields::find(**streams, "colour")) {
+      SEGUE_RETURN_IF_ERROR(parseColour(*colour));
+    }
     if (const Json* tracks = JsonFields::find(**streams, "tracks")) {
       SEGUE_RETURN_IF_ERROR(parseTracks(*tracks));
     }
@@ -66,7 +77,8 @@ class DescriptionParser {
     if (const Json* segments = JsonFields::find(document, "segments")) {
       SEGUE_RETURN_IF_ERROR(parseSegments(*segments));
     }
-    if (!description_.depthFolder && description_.tracks.empty() && description_.frameCount != 0) {
+    if (!description_.depthFolder && !description_.colour && description_.tracks.empty() &&
+        description_.frameCount != 0) {
       return fields_.fail("frame_count", "capture has no streams but declares " +
                                              std::to_string(description_.frameCount) + " frames");
     }
@@ -176,6 +188,35 @@ class DescriptionParser {
     }
     description_.depthFolder = *folder;
     description_.depthPattern = std::move(pattern).value();
+    return Status::ok();
+  }
+
+  Status parseColour(const Json& value) {
+    const std::string at = "streams.colour";
+    SEGUE_RETURN_IF_ERROR(fields_.expectObject(value, at));
+    auto folder = insidePath(value, "folder", at);
+    if (!folder) return folder.status();
+    auto patternText = stringMember(value, "pattern", at);
+    if (!patternText) return patternText.status();
+    auto pattern = FrameFilePattern::parse(*patternText);
+    if (!pattern) {
+      return fields_.fail(JsonFields::join(at, "pattern"), pattern.status().message(),
+                          StatusCode::Unsupported);
+    }
+    int size[2] = {0, 0};
+    for (int i = 0; i < 2; ++i) {
+      const char* key = i == 0 ? "width" : "height";
+      auto member = fields_.require(value, key, at);
+      if (!member) return member.status();
+      auto number = fields_.integer(**member, JsonFields::join(at, key));
+      if (!number) return number.status();
+      if (*number < 1 || *number > 16384) {
+        return fields_.fail(JsonFields::join(at, key), std::string(key) + " must lie in 1..16384");
+      }
+      size[i] = static_cast<int>(*number);
+    }
+    description_.colour =
+        CaptureDescription::ColourStream{*folder, std::move(pattern).value(), size[0], size[1]};
     return Status::ok();
   }
 
@@ -306,6 +347,14 @@ Result<Capture> readNativeCapture(const std::filesystem::path& folder, std::size
     if (!opened) return opened.status();
     depth = std::move(opened).value();
   }
+  std::shared_ptr<const PngColourSource> colour;
+  if (description.colour) {
+    auto opened = PngColourSource::open(folder / description.colour->folder,
+                                        description.colour->pattern, description.colour->width,
+                                        description.colour->height, description.frameCount);
+    if (!opened) return opened.status();
+    colour = std::move(opened).value();
+  }
   std::vector<SkeletonTrack> tracks;
   tracks.reserve(description.tracks.size());
   for (TrackEntry& entry : description.tracks) {
@@ -320,6 +369,7 @@ Result<Capture> readNativeCapture(const std::filesystem::path& folder, std::size
   for (SkeletonTrack& track : tracks)
     capture.addTrack(std::move(track));
   if (depth) capture.setDepthSource(std::move(depth), cacheBytes);
+  if (colour) capture.setColourSource(std::move(colour));
   capture.markers() = std::move(description.markers);
   capture.segments() = std::move(description.segments);
   if (Status valid = capture.validate(); !valid) {

@@ -22,7 +22,8 @@ namespace segue {
 namespace {
 
 constexpr const char* kDepthFolder = "depth";
-constexpr const char* kDepthPattern = "%06d.png";
+constexpr const char* kColourFolder = "colour";
+constexpr const char* kFramePattern = "%06d.png";
 
 // Flushes a file's or folder's contents to the disk (rename is only durable after this).
 Status syncToDisk(const std::filesystem::path& path, bool directory) {
@@ -120,33 +121,77 @@ Status checkWritable(const Capture& capture) {
   return Status::ok();
 }
 
-Status writeDepthFrames(const DepthSource& source, const std::filesystem::path& folder,
-                        int compressionLevel, std::int64_t totalUnits,
-                        const ProgressReporter& progress) {
-  const FrameFilePattern pattern = FrameFilePattern::parse(kDepthPattern).value();
-  const Intrinsics intrinsics = source.intrinsics();
-  const std::int64_t frames = source.frameCount();
+// Writes frames 0..frames-1 of one stream ("depth", "colour") into its own folder inside
+// `captureFolder`, one file each through writeFrame(frame, file); progress counts the frames
+// after `unitsBefore` of `totalUnits`.
+template <typename WriteFrame>
+Status writeStreamFolder(const char* streamName, std::int64_t frames,
+                         const std::filesystem::path& captureFolder, std::int64_t unitsBefore,
+                         std::int64_t totalUnits, const ProgressReporter& progress,
+                         WriteFrame writeFrame) {
+  const std::filesystem::path folder = captureFolder / streamName;
+  std::error_code error;
+  std::filesystem::create_directory(folder, error);
+  if (error) {
+    return Status(StatusCode::IoError,
+                  std::string("cannot create the ") + streamName + " folder: " + error.message(),
+                  Location{.file = folder.string()});
+  }
+  const FrameFilePattern pattern = FrameFilePattern::parse(kFramePattern).value();
   for (std::int64_t f = 0; f < frames; ++f) {
     if (progress.cancelled()) return Status(StatusCode::Cancelled, "capture write cancelled");
-    progress.report(
-        static_cast<double>(f) / static_cast<double>(totalUnits),
-        "writing depth frame " + std::to_string(f + 1) + " of " + std::to_string(frames));
-    auto depth = source.read(f);
-    if (!depth) {
-      Status status = depth.status();
-      return status.within(Location{.file = source.describe(), .frame = f});
-    }
-    if (depth->intrinsics() != intrinsics) {
-      return Status(StatusCode::InvalidArgument,
-                    "frame's intrinsics differ from the depth stream's; the format stores one "
-                    "set of intrinsics per capture",
-                    Location{.file = source.describe(), .frame = f});
-    }
+    progress.report(static_cast<double>(unitsBefore + f) / static_cast<double>(totalUnits),
+                    std::string("writing ") + streamName + " frame " + std::to_string(f + 1) +
+                        " of " + std::to_string(frames));
     const std::filesystem::path file = folder / pattern.fileName(f);
-    SEGUE_RETURN_IF_ERROR(writeDepthPng(*depth, file, compressionLevel));
+    SEGUE_RETURN_IF_ERROR(writeFrame(f, file));
     SEGUE_RETURN_IF_ERROR(syncToDisk(file, false));
   }
-  return Status::ok();
+  return syncToDisk(folder, true);
+}
+
+Status writeDepthFrames(const DepthSource& source, const std::filesystem::path& captureFolder,
+                        int compressionLevel, std::int64_t totalUnits,
+                        const ProgressReporter& progress) {
+  const Intrinsics intrinsics = source.intrinsics();
+  return writeStreamFolder(
+      kDepthFolder, source.frameCount(), captureFolder, 0, totalUnits, progress,
+      [&](std::int64_t f, const std::filesystem::path& file) -> Status {
+        auto depth = source.read(f);
+        if (!depth) {
+          Status status = depth.status();
+          return status.within(Location{.file = source.describe(), .frame = f});
+        }
+        if (depth->intrinsics() != intrinsics) {
+          return Status(StatusCode::InvalidArgument,
+                        "frame's intrinsics differ from the depth stream's; the format stores one "
+                        "set of intrinsics per capture",
+                        Location{.file = source.describe(), .frame = f});
+        }
+        return writeDepthPng(*depth, file, compressionLevel);
+      });
+}
+
+Status writeColourFrames(const ColourSource& source, const std::filesystem::path& captureFolder,
+                         int compressionLevel, std::int64_t unitsBefore, std::int64_t totalUnits,
+                         const ProgressReporter& progress) {
+  return writeStreamFolder(
+      kColourFolder, source.frameCount(), captureFolder, unitsBefore, totalUnits, progress,
+      [&](std::int64_t f, const std::filesystem::path& file) -> Status {
+        auto colour = source.read(f);
+        if (!colour) {
+          Status status = colour.status();
+          return status.within(Location{.file = source.describe(), .frame = f});
+        }
+        if (colour->width() != source.width() || colour->height() != source.height()) {
+          return Status(StatusCode::InvalidArgument,
+                        "colour frame is " + std::to_string(colour->width()) + "x" +
+                            std::to_string(colour->height()) + " pixels; the stream's are " +
+                            std::to_string(source.width()) + "x" + std::to_string(source.height()),
+                        Location{.file = source.describe(), .frame = f});
+        }
+        return writeColourPng(*colour, file, compressionLevel);
+      });
 }
 
 nlohmann::ordered_json describeCapture(const Capture& capture,
@@ -165,7 +210,13 @@ nlohmann::ordered_json describeCapture(const Capture& capture,
                           {"fy", k->fy},       {"cx", k->cx},         {"cy", k->cy}};
   }
   nlohmann::ordered_json streams = nlohmann::ordered_json::object();
-  if (capture.hasDepth()) streams["depth"] = {{"folder", kDepthFolder}, {"pattern", kDepthPattern}};
+  if (capture.hasDepth()) streams["depth"] = {{"folder", kDepthFolder}, {"pattern", kFramePattern}};
+  if (capture.hasColour()) {
+    streams["colour"] = {{"folder", kColourFolder},
+                         {"pattern", kFramePattern},
+                         {"width", capture.colourSource()->width()},
+                         {"height", capture.colourSource()->height()}};
+  }
   nlohmann::ordered_json tracks = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < capture.tracks().size(); ++i) {
     const SkeletonTrack& track = capture.tracks()[i];
@@ -270,23 +321,23 @@ Status writeNativeCapture(const Capture& capture, const std::filesystem::path& f
   TemporaryFolder temporary(*temporaryPath);
 
   const std::int64_t depthFrames = capture.hasDepth() ? capture.depthSource()->frameCount() : 0;
+  const std::int64_t colourFrames = capture.hasColour() ? capture.colourSource()->frameCount() : 0;
+  const std::int64_t frameUnits = depthFrames + colourFrames;
   const std::int64_t totalUnits =
-      std::max<std::int64_t>(1, depthFrames + static_cast<std::int64_t>(capture.tracks().size()));
+      std::max<std::int64_t>(1, frameUnits + static_cast<std::int64_t>(capture.tracks().size()));
   if (capture.hasDepth()) {
-    const std::filesystem::path depthFolder = temporary.path() / kDepthFolder;
-    std::filesystem::create_directory(depthFolder, error);
-    if (error) {
-      return Status(StatusCode::IoError, "cannot create the depth folder: " + error.message(),
-                    Location{.file = depthFolder.string()});
-    }
-    SEGUE_RETURN_IF_ERROR(writeDepthFrames(*capture.depthSource(), depthFolder,
+    SEGUE_RETURN_IF_ERROR(writeDepthFrames(*capture.depthSource(), temporary.path(),
                                            options.pngCompressionLevel, totalUnits, progress));
-    SEGUE_RETURN_IF_ERROR(syncToDisk(depthFolder, true));
+  }
+  if (capture.hasColour()) {
+    SEGUE_RETURN_IF_ERROR(writeColourFrames(*capture.colourSource(), temporary.path(),
+                                            options.pngCompressionLevel, depthFrames, totalUnits,
+                                            progress));
   }
   const std::vector<std::string> trackFiles = trackFileNames(capture);
   for (std::size_t i = 0; i < capture.tracks().size(); ++i) {
     if (progress.cancelled()) return Status(StatusCode::Cancelled, "capture write cancelled");
-    progress.report(static_cast<double>(depthFrames + static_cast<std::int64_t>(i)) /
+    progress.report(static_cast<double>(frameUnits + static_cast<std::int64_t>(i)) /
                         static_cast<double>(totalUnits),
                     "writing track " + capture.tracks()[i].name());
     const std::filesystem::path file = temporary.path() / trackFiles[i];

@@ -6,7 +6,8 @@
 // The capture to play: SEGUE_VIRTUAL_CAMERA=<capture folder> announces it as a device at
 // start-up, with the URI "segue-virtual://<capture folder>"; any such URI can also be opened
 // directly. Frames come at the capture's rate and start again after the last one, as a live
-// camera never ends. Depth is 1 mm per unit; the field of view comes from the intrinsics.
+// camera never ends. Depth is 1 mm per unit; the field of view comes from the intrinsics. A
+// capture with a colour stream also has a colour sensor (RGB888, the colour frames' size).
 
 #include <Driver/OniDriverAPI.h>
 
@@ -52,22 +53,24 @@ struct PlayedCapture {
   segue::Intrinsics intrinsics;
   int fps = 30;
 
-  // The one video mode the device has: the capture's own, 1 mm depth.
-  OniVideoMode videoMode() const {
+  // The one video mode each sensor has: the capture's own, 1 mm depth and RGB888 colour.
+  OniVideoMode videoMode(OniSensorType sensor) const {
     OniVideoMode mode{};
-    mode.pixelFormat = ONI_PIXEL_FORMAT_DEPTH_1_MM;
-    mode.resolutionX = intrinsics.width;
-    mode.resolutionY = intrinsics.height;
+    const bool colour = sensor == ONI_SENSOR_COLOR;
+    mode.pixelFormat = colour ? ONI_PIXEL_FORMAT_RGB888 : ONI_PIXEL_FORMAT_DEPTH_1_MM;
+    mode.resolutionX = colour ? capture->colourSource()->width() : intrinsics.width;
+    mode.resolutionY = colour ? capture->colourSource()->height() : intrinsics.height;
     mode.fps = fps;
     return mode;
   }
 };
 
-class DepthStream final : public oni::driver::StreamBase {
+// One sensor's stream: depth or colour frames of the capture, in a loop at its rate.
+class PlayedStream final : public oni::driver::StreamBase {
  public:
-  explicit DepthStream(std::shared_ptr<const PlayedCapture> played)
-      : played_(std::move(played)), mode_(played_->videoMode()) {}
-  ~DepthStream() override { stop(); }
+  PlayedStream(std::shared_ptr<const PlayedCapture> played, OniSensorType sensor)
+      : played_(std::move(played)), sensor_(sensor), mode_(played_->videoMode(sensor)) {}
+  ~PlayedStream() override { stop(); }
 
   OniStatus start() override {
     if (running_.exchange(true)) return ONI_STATUS_OK;
@@ -81,11 +84,12 @@ class DepthStream final : public oni::driver::StreamBase {
 
   OniBool isPropertySupported(int id) override {
     switch (id) {
+      case ONI_STREAM_PROPERTY_MAX_VALUE:
+      case ONI_STREAM_PROPERTY_MIN_VALUE:
+        return sensor_ == ONI_SENSOR_DEPTH ? TRUE : FALSE;
       case ONI_STREAM_PROPERTY_VIDEO_MODE:
       case ONI_STREAM_PROPERTY_HORIZONTAL_FOV:
       case ONI_STREAM_PROPERTY_VERTICAL_FOV:
-      case ONI_STREAM_PROPERTY_MAX_VALUE:
-      case ONI_STREAM_PROPERTY_MIN_VALUE:
       case ONI_STREAM_PROPERTY_STRIDE:
       case ONI_STREAM_PROPERTY_MIRRORING:
       case ONI_STREAM_PROPERTY_CROPPING:
@@ -99,16 +103,20 @@ class DepthStream final : public oni::driver::StreamBase {
     switch (id) {
       case ONI_STREAM_PROPERTY_VIDEO_MODE:
         return copyOut(mode_, data, size);
+      // The colour camera is taken to see what the depth camera sees: the format keeps no
+      // colour intrinsics.
       case ONI_STREAM_PROPERTY_HORIZONTAL_FOV:
         return copyOut(fieldOfView(played_->intrinsics.width, played_->intrinsics.fx), data, size);
       case ONI_STREAM_PROPERTY_VERTICAL_FOV:
         return copyOut(fieldOfView(played_->intrinsics.height, played_->intrinsics.fy), data, size);
       case ONI_STREAM_PROPERTY_MAX_VALUE:
+        if (sensor_ != ONI_SENSOR_DEPTH) return ONI_STATUS_NOT_SUPPORTED;
         return copyOut(int{10000}, data, size);
       case ONI_STREAM_PROPERTY_MIN_VALUE:
+        if (sensor_ != ONI_SENSOR_DEPTH) return ONI_STATUS_NOT_SUPPORTED;
         return copyOut(int{0}, data, size);
       case ONI_STREAM_PROPERTY_STRIDE:
-        return copyOut(int{mode_.resolutionX * 2}, data, size);
+        return copyOut(int{mode_.resolutionX * bytesPerPixel()}, data, size);
       case ONI_STREAM_PROPERTY_MIRRORING:
         return copyOut(OniBool{FALSE}, data, size);
       case ONI_STREAM_PROPERTY_CROPPING: {
@@ -147,6 +155,22 @@ class DepthStream final : public oni::driver::StreamBase {
   static float fieldOfView(int pixels, double focal) {
     return static_cast<float>(2.0 * std::atan(0.5 * pixels / focal));
   }
+  int bytesPerPixel() const { return sensor_ == ONI_SENSOR_COLOR ? 3 : 2; }
+
+  // The bytes of frame f, or false when it cannot be read.
+  bool copyFrame(std::int64_t f, void* out, std::size_t bytes) const {
+    const segue::Capture& capture = *played_->capture;
+    if (sensor_ == ONI_SENSOR_COLOR) {
+      auto colour = capture.colourFrame(f);
+      if (!colour || colour->byteSize() != bytes) return false;
+      std::memcpy(out, colour->rgb().data(), bytes);
+      return true;
+    }
+    auto depth = capture.depthFrame(f);
+    if (!depth || (*depth)->byteSize() != bytes) return false;
+    std::memcpy(out, (*depth)->millimetres().data(), bytes);
+    return true;
+  }
 
   void run() {
     const segue::Capture& capture = *played_->capture;
@@ -154,21 +178,22 @@ class DepthStream final : public oni::driver::StreamBase {
     const auto period = std::chrono::microseconds(1000000 / std::max(1, mode_.fps));
     auto due = std::chrono::steady_clock::now();
     int index = 0;
+    const std::size_t bytes = static_cast<std::size_t>(mode_.resolutionX) *
+                              static_cast<std::size_t>(mode_.resolutionY) *
+                              static_cast<std::size_t>(bytesPerPixel());
+    std::vector<std::uint8_t> next(bytes);
     for (std::int64_t f = 0; running_; f = (f + 1) % frames) {
-      auto depth = capture.depthFrame(f);
+      // Read before the frame is due, so the frame goes out on time.
+      if (!copyFrame(f, next.data(), bytes)) {
+        std::fill(next.begin(), next.end(), 0);  // an unreadable frame arrives empty, as a drop
+      }
       std::this_thread::sleep_until(due);
       due += period;
       if (!running_) break;
       OniFrame* frame = getServices().acquireFrame();
       if (frame == nullptr) continue;
       ++index;
-      const std::size_t bytes = static_cast<std::size_t>(mode_.resolutionX) *
-                                static_cast<std::size_t>(mode_.resolutionY) * 2;
-      if (depth && (*depth)->millimetres().size() * 2 == bytes) {
-        std::memcpy(frame->data, (*depth)->millimetres().data(), bytes);
-      } else {
-        std::memset(frame->data, 0, bytes);  // an unreadable frame arrives empty, as a drop
-      }
+      std::memcpy(frame->data, next.data(), bytes);
       frame->dataSize = static_cast<int>(bytes);
       frame->frameIndex = index;
       frame->timestamp =
@@ -179,14 +204,15 @@ class DepthStream final : public oni::driver::StreamBase {
       frame->croppingEnabled = FALSE;
       frame->cropOriginX = 0;
       frame->cropOriginY = 0;
-      frame->stride = mode_.resolutionX * 2;
-      frame->sensorType = ONI_SENSOR_DEPTH;
+      frame->stride = mode_.resolutionX * bytesPerPixel();
+      frame->sensorType = sensor_;
       raiseNewFrame(frame);
       getServices().releaseFrame(frame);
     }
   }
 
   std::shared_ptr<const PlayedCapture> played_;
+  OniSensorType sensor_;
   OniVideoMode mode_{};
   std::atomic<bool> running_{false};
   std::thread worker_;
@@ -194,28 +220,35 @@ class DepthStream final : public oni::driver::StreamBase {
 
 class VirtualDevice final : public oni::driver::DeviceBase {
  public:
-  explicit VirtualDevice(std::shared_ptr<const PlayedCapture> played)
-      : played_(std::move(played)), mode_(played_->videoMode()) {
-    sensor_.sensorType = ONI_SENSOR_DEPTH;
-    sensor_.numSupportedVideoModes = 1;
-    sensor_.pSupportedVideoModes = &mode_;
+  explicit VirtualDevice(std::shared_ptr<const PlayedCapture> played) : played_(std::move(played)) {
+    sensorCount_ = played_->capture->hasColour() ? 2 : 1;
+    const OniSensorType types[2] = {ONI_SENSOR_DEPTH, ONI_SENSOR_COLOR};
+    for (int i = 0; i < sensorCount_; ++i) {
+      modes_[i] = played_->videoMode(types[i]);
+      sensors_[i].sensorType = types[i];
+      sensors_[i].numSupportedVideoModes = 1;
+      sensors_[i].pSupportedVideoModes = &modes_[i];
+    }
   }
 
   OniStatus getSensorInfoList(OniSensorInfo** sensors, int* count) override {
-    *sensors = &sensor_;
-    *count = 1;
+    *sensors = sensors_;
+    *count = sensorCount_;
     return ONI_STATUS_OK;
   }
   oni::driver::StreamBase* createStream(OniSensorType type) override {
-    if (type != ONI_SENSOR_DEPTH) return nullptr;
-    return new DepthStream(played_);
+    for (int i = 0; i < sensorCount_; ++i) {
+      if (sensors_[i].sensorType == type) return new PlayedStream(played_, type);
+    }
+    return nullptr;
   }
   void destroyStream(oni::driver::StreamBase* stream) override { delete stream; }
 
  private:
   std::shared_ptr<const PlayedCapture> played_;
-  OniVideoMode mode_{};
-  OniSensorInfo sensor_{};
+  int sensorCount_ = 1;
+  OniVideoMode modes_[2]{};
+  OniSensorInfo sensors_[2]{};
 };
 
 class VirtualCameraDriver final : public oni::driver::DriverBase {

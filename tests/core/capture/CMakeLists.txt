@@ -2,5 +2,5 @@ segue_add_test(test_capture_model SOURCES SkeletonTrackTest.cpp DepthFrameTest.c
                LIBS segue_capture)
 segue_add_test(test_native_format
                SOURCES DepthPngTest.cpp NativeFormatRoundTripTest.cpp NativeCaptureWriterTest.cpp
-                       NativeFormatBadInputTest.cpp
+                       NativeFormatBadInputTest.cpp ColourStreamTest.cpp
                LIBS segue_capture nlohmann_json::nlohmann_json LABELS io)

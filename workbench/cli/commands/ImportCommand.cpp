@@ -70,6 +70,9 @@ int runImport(const ImportOptions& options) {
   if (auto intrinsics = capture->intrinsics()) {
     std::printf(", depth %dx%d", intrinsics->width, intrinsics->height);
   }
+  if (const ColourSource* colour = capture->colourSource()) {
+    std::printf(", colour %dx%d", colour->width(), colour->height());
+  }
   std::printf(", %zu skeleton track(s)\n", capture->tracks().size());
   return kExitOk;
 }

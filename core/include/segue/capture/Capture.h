@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "segue/capture/ColourFrame.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/capture/SkeletonTrack.h"
 #include "segue/util/Status.h"
@@ -101,6 +102,13 @@ class Capture {
   Result<std::shared_ptr<const DepthFrame>> depthFrame(std::int64_t frame) const;
   const DepthFrameCache* cache() const { return cache_.get(); }
 
+  // --- colour stream (optional; one image per frame, its own size)
+  bool hasColour() const { return colour_ != nullptr; }
+  const ColourSource* colourSource() const { return colour_.get(); }
+  void setColourSource(std::shared_ptr<const ColourSource> source) { colour_ = std::move(source); }
+  // Read from the source each time: colour is looked at, not computed on, so it is not cached.
+  Result<ColourFrame> colourFrame(std::int64_t frame) const;
+
   // --- annotations
   std::vector<FrameMarker>& markers() { return markers_; }
   const std::vector<FrameMarker>& markers() const { return markers_; }
@@ -117,6 +125,7 @@ class Capture {
   std::vector<SkeletonTrack> tracks_;
   std::shared_ptr<const DepthSource> depth_;
   std::unique_ptr<DepthFrameCache> cache_;
+  std::shared_ptr<const ColourSource> colour_;
   std::vector<FrameMarker> markers_;
   std::vector<FrameSegment> segments_;
 };

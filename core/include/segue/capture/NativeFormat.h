@@ -1,6 +1,7 @@
 #pragma once
 // Segue's native capture format, version 1 (docs/native-format.md): a folder holding
-// capture.json, depth/000000.png ... (16-bit PNG, millimetres) and one CSV per skeleton track.
+// capture.json, depth/000000.png ... (16-bit PNG, millimetres), optionally colour/000000.png ...
+// (8-bit RGB PNG) and one CSV per skeleton track.
 
 #include <filesystem>
 
@@ -41,5 +42,10 @@ bool isNativeCapture(const std::filesystem::path& folder);
 Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrinsics& intrinsics);
 Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
                      int compressionLevel = 3);
+
+// One 8-bit RGB PNG. A width and height of 0 accept any size; otherwise the image must have it.
+Result<ColourFrame> readColourPng(const std::filesystem::path& file, int width = 0, int height = 0);
+Status writeColourPng(const ColourFrame& frame, const std::filesystem::path& file,
+                      int compressionLevel = 3);
 
 }  // namespace segue

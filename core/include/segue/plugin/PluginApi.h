@@ -21,7 +21,7 @@
 namespace segue {
 
 // Raised whenever an interface below changes shape; the loader refuses other versions.
-inline constexpr int kPluginApiVersion = 1;
+inline constexpr int kPluginApiVersion = 2;
 
 // Named options a user passes to an importer or exporter ("scale=0.01", "width=640").
 // Values stay text so each plugin parses (and validates) what it understands.
@@ -65,6 +65,16 @@ struct PluginOptionInfo {
   std::string description;  // includes the default
 };
 
+// A live source streaming for a preview: a device opened, nothing recorded. Used from one
+// thread at a time; destroying it closes the device.
+class LivePreview {
+ public:
+  virtual ~LivePreview() = default;
+  virtual Intrinsics intrinsics() const = 0;
+  // The next depth frame; an error when none comes within the timeout.
+  virtual Result<DepthFrame> nextFrame(int timeoutMilliseconds) = 0;
+};
+
 // Opens captures of one format. canOpen() must be cheap (extension plus a look at the first
 // bytes); open() reads everything it needs and fails with a Status, never half a capture.
 class CaptureImporter {
@@ -81,6 +91,12 @@ class CaptureImporter {
   // Sources that are not files (live devices: "openni2://<uri>"), for listing; may take a
   // moment, so it is called only when a user asks.
   virtual std::vector<std::string> liveSources() const { return {}; }
+  // Streams a live source (one canOpen() accepts) without recording it, for a preview.
+  virtual Result<std::unique_ptr<LivePreview>> openPreview(const std::string& source,
+                                                           const PluginOptions& options) const {
+    (void)options;
+    return Status(StatusCode::Unsupported, name() + " offers no live preview of " + source);
+  }
 };
 
 // Writes a capture, or one of its skeleton tracks, to a file of another format.

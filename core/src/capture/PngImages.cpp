@@ -1,8 +1,8 @@
-// 16-bit greyscale PNG depth images through libpng.
+// PNG images through libpng: 16-bit greyscale depth and 8-bit RGB colour.
 //
 // libpng reports errors by longjmp. Jumping over a C++ object with a destructor is undefined,
-// so every libpng call sits in a small C-style function (decodeGrey16, encodeGrey16) whose
-// frame holds only plain pointers and integers; C++ objects live in the callers.
+// so every libpng call sits in a small C-style function (decodePng, encodePng) whose frame
+// holds only plain pointers and integers; C++ objects live in the callers.
 
 #include <png.h>
 
@@ -13,6 +13,7 @@
 #include <cstring>
 #include <memory>
 #include <system_error>
+#include <vector>
 
 #include "segue/capture/NativeFormat.h"
 
@@ -42,11 +43,22 @@ enum class DecodeOutcome { Ok, HeaderOk, NotPng, ShortSignature, WrongKind, Wron
 
 constexpr bool kLittleEndianHost = std::endian::native == std::endian::little;
 
-// Reads a greyscale 16-bit PNG of exactly expectedWidth x expectedHeight into `pixels`
-// (caller-allocated, width * height values, host byte order). With `pixels` null it checks
-// the header only (HeaderOk), so the caller allocates only for an image it will accept.
-DecodeOutcome decodeGrey16(std::FILE* file, std::uint16_t* pixels, png_uint_32 expectedWidth,
-                           png_uint_32 expectedHeight, PngDiagnostics* diagnostics) {
+// The one PNG layout each kind of image is stored as.
+struct PngLayout {
+  int bitDepth;
+  int colourType;
+  std::size_t bytesPerPixel;
+};
+constexpr PngLayout kDepthLayout{16, PNG_COLOR_TYPE_GRAY, 2};
+constexpr PngLayout kColourLayout{8, PNG_COLOR_TYPE_RGB, 3};
+
+// Reads a PNG of exactly that layout into `pixels` (caller-allocated, width * height pixels,
+// 16-bit samples in host byte order). A zero expected size accepts any size (the header says).
+// With `pixels` null it checks the header only (HeaderOk), so the caller allocates only for
+// an image it will accept.
+DecodeOutcome decodePng(std::FILE* file, std::uint8_t* pixels, PngLayout layout,
+                        png_uint_32 expectedWidth, png_uint_32 expectedHeight,
+                        PngDiagnostics* diagnostics) {
   unsigned char signature[8];
   const std::size_t signatureBytes = std::fread(signature, 1, sizeof(signature), file);
   if (signatureBytes < sizeof(signature)) {
@@ -75,11 +87,12 @@ DecodeOutcome decodeGrey16(std::FILE* file, std::uint16_t* pixels, png_uint_32 e
   int interlace = 0;
   png_get_IHDR(png, info, &diagnostics->width, &diagnostics->height, &diagnostics->bitDepth,
                &diagnostics->colourType, &interlace, nullptr, nullptr);
-  if (diagnostics->bitDepth != 16 || diagnostics->colourType != PNG_COLOR_TYPE_GRAY) {
+  if (diagnostics->bitDepth != layout.bitDepth || diagnostics->colourType != layout.colourType) {
     png_destroy_read_struct(&png, &info, nullptr);
     return DecodeOutcome::WrongKind;
   }
-  if (diagnostics->width != expectedWidth || diagnostics->height != expectedHeight) {
+  if ((expectedWidth != 0 && diagnostics->width != expectedWidth) ||
+      (expectedHeight != 0 && diagnostics->height != expectedHeight)) {
     png_destroy_read_struct(&png, &info, nullptr);
     return DecodeOutcome::WrongSize;
   }
@@ -87,13 +100,14 @@ DecodeOutcome decodeGrey16(std::FILE* file, std::uint16_t* pixels, png_uint_32 e
     png_destroy_read_struct(&png, &info, nullptr);
     return DecodeOutcome::HeaderOk;
   }
-  if (kLittleEndianHost) png_set_swap(png);  // PNG stores 16-bit samples big-endian
+  // PNG stores 16-bit samples big-endian.
+  if (layout.bitDepth == 16 && kLittleEndianHost) png_set_swap(png);
   const int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
+  const std::size_t rowBytes = std::size_t{diagnostics->width} * layout.bytesPerPixel;
   for (int pass = 0; pass < passes; ++pass) {
-    for (png_uint_32 row = 0; row < expectedHeight; ++row) {
-      png_read_row(png, reinterpret_cast<png_bytep>(pixels + std::size_t{row} * expectedWidth),
-                   nullptr);
+    for (png_uint_32 row = 0; row < diagnostics->height; ++row) {
+      png_read_row(png, pixels + std::size_t{row} * rowBytes, nullptr);
     }
   }
   // Reading to IEND checks the remaining chunks, so a file cut after its pixels is reported.
@@ -102,8 +116,8 @@ DecodeOutcome decodeGrey16(std::FILE* file, std::uint16_t* pixels, png_uint_32 e
   return DecodeOutcome::Ok;
 }
 
-bool encodeGrey16(std::FILE* file, const std::uint16_t* pixels, png_uint_32 width,
-                  png_uint_32 height, int compressionLevel, PngDiagnostics* diagnostics) {
+bool encodePng(std::FILE* file, const std::uint8_t* pixels, PngLayout layout, png_uint_32 width,
+               png_uint_32 height, int compressionLevel, PngDiagnostics* diagnostics) {
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, diagnostics, onPngError, onPngWarning);
   if (png == nullptr) return false;
@@ -118,12 +132,13 @@ bool encodeGrey16(std::FILE* file, const std::uint16_t* pixels, png_uint_32 widt
   }
   png_init_io(png, file);
   png_set_compression_level(png, compressionLevel);
-  png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, width, height, layout.bitDepth, layout.colourType, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  if (kLittleEndianHost) png_set_swap(png);
+  if (layout.bitDepth == 16 && kLittleEndianHost) png_set_swap(png);
+  const std::size_t rowBytes = std::size_t{width} * layout.bytesPerPixel;
   for (png_uint_32 row = 0; row < height; ++row) {
-    png_write_row(png, reinterpret_cast<png_const_bytep>(pixels + std::size_t{row} * width));
+    png_write_row(png, pixels + std::size_t{row} * rowBytes);
   }
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
@@ -156,34 +171,47 @@ const char* colourTypeName(int colourType) {
   }
 }
 
-}  // namespace
+// What a caller of readPixels expects: the layout, the size (0 for any) and, for messages,
+// what the image is ("depth image"), the rule its layout breaks and where its size came from.
+struct PngExpectation {
+  PngLayout layout;
+  png_uint_32 width;
+  png_uint_32 height;
+  const char* imageName;
+  const char* layoutRule;
+  const char* sizeSource;
+};
 
-Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrinsics& intrinsics) {
+// Decodes `file` into `pixels` (resized to the image; Sample is the type of one sample).
+template <typename Sample>
+Status readPixels(const std::filesystem::path& file, const PngExpectation& expected,
+                  std::vector<Sample>& pixels, png_uint_32& width, png_uint_32& height) {
   const Location here{.file = file.string()};
-  if (Status valid = intrinsics.validate(); !valid) return valid.within(here);
   FilePtr handle(std::fopen(file.c_str(), "rb"));
   if (!handle) {
     const int error = errno;
     if (error == ENOENT) {
-      return Status(StatusCode::NotFound, "depth image does not exist", here);
+      return Status(StatusCode::NotFound, std::string(expected.imageName) + " does not exist",
+                    here);
     }
     return Status(StatusCode::IoError, std::string("cannot open: ") + std::strerror(error), here);
   }
-  const auto width = static_cast<png_uint_32>(intrinsics.width);
-  const auto height = static_cast<png_uint_32>(intrinsics.height);
   PngDiagnostics diagnostics{};
-  DecodeOutcome outcome = decodeGrey16(handle.get(), nullptr, width, height, &diagnostics);
-  std::vector<std::uint16_t> pixels;
+  DecodeOutcome outcome = decodePng(handle.get(), nullptr, expected.layout, expected.width,
+                                    expected.height, &diagnostics);
   if (outcome == DecodeOutcome::HeaderOk) {
-    // The header matched the intrinsics: only now is the image's memory taken.
-    pixels.resize(std::size_t{width} * height);
+    // The header is acceptable: only now is the image's memory taken.
+    width = diagnostics.width;
+    height = diagnostics.height;
+    pixels.resize(std::size_t{width} * height * expected.layout.bytesPerPixel / sizeof(Sample));
     std::rewind(handle.get());
     diagnostics = PngDiagnostics{};
-    outcome = decodeGrey16(handle.get(), pixels.data(), width, height, &diagnostics);
+    outcome = decodePng(handle.get(), reinterpret_cast<std::uint8_t*>(pixels.data()),
+                        expected.layout, width, height, &diagnostics);
   }
   switch (outcome) {
     case DecodeOutcome::Ok:
-      return DepthFrame(intrinsics, std::move(pixels));
+      return Status::ok();
     case DecodeOutcome::NotPng:
       return Status(StatusCode::Malformed, "not a PNG file (bad signature)", here);
     case DecodeOutcome::ShortSignature:
@@ -191,13 +219,12 @@ Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrins
     case DecodeOutcome::WrongKind:
       return Status(StatusCode::Unsupported,
                     "PNG is " + std::to_string(diagnostics.bitDepth) + "-bit " +
-                        colourTypeName(diagnostics.colourType) +
-                        "; depth images must be 16-bit greyscale (millimetres)",
+                        colourTypeName(diagnostics.colourType) + "; " + expected.layoutRule,
                     here);
     case DecodeOutcome::WrongSize:
       return Status(StatusCode::Malformed,
-                    "PNG is " + sizeText(diagnostics.width, diagnostics.height) +
-                        " pixels; the capture's intrinsics expect " + sizeText(width, height),
+                    "PNG is " + sizeText(diagnostics.width, diagnostics.height) + " pixels; " +
+                        expected.sizeSource + " " + sizeText(expected.width, expected.height),
                     here);
     case DecodeOutcome::HeaderOk:  // only returned when no pixels are given
     case DecodeOutcome::Failed:
@@ -213,10 +240,9 @@ Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrins
   return Status(StatusCode::Malformed, std::string("bad PNG data: ") + diagnostics.message, here);
 }
 
-Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
-                     int compressionLevel) {
+Status writePixels(const std::filesystem::path& file, const std::uint8_t* pixels, PngLayout layout,
+                   int width, int height, int compressionLevel) {
   const Location here{.file = file.string()};
-  if (frame.empty()) return Status(StatusCode::InvalidArgument, "depth frame is empty", here);
   if (compressionLevel < 0 || compressionLevel > 9) {
     return Status(StatusCode::InvalidArgument,
                   "PNG compression level " + std::to_string(compressionLevel) + " is outside 0..9",
@@ -227,9 +253,8 @@ Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
     return Status(StatusCode::IoError, std::string("cannot create: ") + std::strerror(errno), here);
   }
   PngDiagnostics diagnostics{};
-  const bool encoded = encodeGrey16(
-      handle.get(), frame.millimetres().data(), static_cast<png_uint_32>(frame.width()),
-      static_cast<png_uint_32>(frame.height()), compressionLevel, &diagnostics);
+  const bool encoded = encodePng(handle.get(), pixels, layout, static_cast<png_uint_32>(width),
+                                 static_cast<png_uint_32>(height), compressionLevel, &diagnostics);
   const bool flushed = std::fflush(handle.get()) == 0 && std::ferror(handle.get()) == 0;
   const int flushError = errno;
   const bool closed = std::fclose(handle.release()) == 0;
@@ -242,6 +267,60 @@ Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
   }
   return Status(StatusCode::IoError, std::string("cannot write PNG: ") + std::strerror(flushError),
                 here);
+}
+
+}  // namespace
+
+Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrinsics& intrinsics) {
+  if (Status valid = intrinsics.validate(); !valid) {
+    return valid.within(Location{.file = file.string()});
+  }
+  const PngExpectation expected{kDepthLayout,
+                                static_cast<png_uint_32>(intrinsics.width),
+                                static_cast<png_uint_32>(intrinsics.height),
+                                "depth image",
+                                "depth images must be 16-bit greyscale (millimetres)",
+                                "the capture's intrinsics expect"};
+  std::vector<std::uint16_t> pixels;
+  png_uint_32 width = 0, height = 0;
+  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels, width, height));
+  return DepthFrame(intrinsics, std::move(pixels));
+}
+
+Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
+                     int compressionLevel) {
+  if (frame.empty()) {
+    return Status(StatusCode::InvalidArgument, "depth frame is empty",
+                  Location{.file = file.string()});
+  }
+  return writePixels(file, reinterpret_cast<const std::uint8_t*>(frame.millimetres().data()),
+                     kDepthLayout, frame.width(), frame.height(), compressionLevel);
+}
+
+Result<ColourFrame> readColourPng(const std::filesystem::path& file, int width, int height) {
+  if (width < 0 || height < 0 || width > 16384 || height > 16384) {
+    return Status(StatusCode::InvalidArgument,
+                  "colour image size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is outside 0..16384",
+                  Location{.file = file.string()});
+  }
+  const PngExpectation expected{
+      kColourLayout,  static_cast<png_uint_32>(width),   static_cast<png_uint_32>(height),
+      "colour image", "colour images must be 8-bit RGB", "the colour stream's frames are"};
+  std::vector<std::uint8_t> pixels;
+  png_uint_32 readWidth = 0, readHeight = 0;
+  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels, readWidth, readHeight));
+  return ColourFrame(static_cast<int>(readWidth), static_cast<int>(readHeight), std::move(pixels));
+}
+
+Status writeColourPng(const ColourFrame& frame, const std::filesystem::path& file,
+                      int compressionLevel) {
+  if (frame.empty()) {
+    return Status(StatusCode::InvalidArgument, "colour frame is empty",
+                  Location{.file = file.string()});
+  }
+  return writePixels(file, frame.rgb().data(), kColourLayout, frame.width(), frame.height(),
+                     compressionLevel);
 }
 
 }  // namespace segue

@@ -2,12 +2,71 @@
 
 #include <OpenNI.h>
 
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
 #include <mutex>
+#include <thread>
 
 #include "OniRecording.h"
 
 namespace segue::plugins {
 namespace {
+
+// Every OpenNI2 call of the process runs on this one thread, which lives until the process
+// ends. OpenNI2 keeps the threads that waited for frames and later probes them with
+// pthread_kill(thread, 0), which crashes once such a thread has ended (a thread pool's worker,
+// a preview's reader); a thread that never ends is never probed dead.
+class OpenNi2Thread {
+ public:
+  static OpenNi2Thread& instance() {
+    static OpenNi2Thread* thread = new OpenNi2Thread;  // never destroyed: see above
+    return *thread;
+  }
+
+  template <typename Task>
+  auto run(Task&& task) -> decltype(task()) {
+    if (std::this_thread::get_id() == id_) return task();
+    std::packaged_task<decltype(task())()> packaged(std::forward<Task>(task));
+    auto result = packaged.get_future();
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back([&packaged] { packaged(); });
+    }
+    wake_.notify_one();
+    return result.get();
+  }
+
+ private:
+  OpenNi2Thread() {
+    std::thread thread([this] { serve(); });
+    id_ = thread.get_id();
+    thread.detach();
+  }
+  void serve() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [this] { return !queue_.empty(); });
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> queue_;
+  std::thread::id id_;
+};
+
+template <typename Task>
+auto onOpenNi2Thread(Task&& task) -> decltype(task()) {
+  return OpenNi2Thread::instance().run(std::forward<Task>(task));
+}
 
 Status initialiseOnce() {
   static std::once_flag once;
@@ -56,6 +115,10 @@ struct OpenNi2Stream::Handles {
   bool dummy = false;  // OpenNI2's test device
 
   ~Handles() {
+    // Streams stop first: a recorder destroyed while a stream still delivers frames can
+    // deadlock with that stream's thread inside OpenNI2.
+    if (colour->isValid()) colour->stop();
+    if (depth->isValid()) depth->stop();
     if (recorder.isValid()) {
       recorder.stop();
       recorder.destroy();
@@ -63,145 +126,149 @@ struct OpenNi2Stream::Handles {
     // The Dummy driver's colour thread outlives its stream (it is not joined on stop) and
     // crashes once the stream or the device is gone: with a colour stream, the Dummy's
     // objects are left to the end of the process.
-    const bool leave = dummy && colour->isValid();
-    if (colour->isValid() && !leave) {
-      colour->stop();
-      colour->destroy();
-    }
-    if (depth->isValid() && !leave) {
-      depth->stop();
-      depth->destroy();
-    }
-    if (leave) {
+    if (dummy && colour->isValid()) {
       (void)colour.release();
       (void)depth.release();
       (void)device.release();
-    } else if (device->isValid()) {
-      device->close();
+      return;
     }
+    if (colour->isValid()) colour->destroy();
+    if (depth->isValid()) depth->destroy();
+    if (device->isValid()) device->close();
   }
 };
 
 OpenNi2Stream::OpenNi2Stream(std::unique_ptr<Handles> handles) : handles_(std::move(handles)) {}
-OpenNi2Stream::~OpenNi2Stream() = default;
+OpenNi2Stream::~OpenNi2Stream() {
+  onOpenNi2Thread([this] { handles_.reset(); });
+}
 
 bool OpenNi2Stream::hasColour() const {
   return handles_->colour->isValid();
 }
 
 Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& uri, bool colour) {
-  const Location where{.file = uri.empty() ? std::string("any OpenNI2 device") : uri};
-  SEGUE_RETURN_IF_ERROR(initialiseOnce());
-  auto handles = std::make_unique<Handles>();
-  handles->uri = where.file;
-  handles->dummy = uri == "Dummy";
-  if (handles->device->open(uri.empty() ? openni::ANY_DEVICE : uri.c_str()) != openni::STATUS_OK) {
-    return Status(StatusCode::NotFound, "cannot open the device: " + lastError(), where);
-  }
-  if (handles->depth->create(*handles->device, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
-    return Status(StatusCode::Unsupported, "device has no depth stream: " + lastError(), where);
-  }
-  const openni::VideoMode mode = handles->depth->getVideoMode();
-  const openni::PixelFormat format = mode.getPixelFormat();
-  handles->millimetres = format == openni::PIXEL_FORMAT_DEPTH_1_MM;
-  if (!handles->millimetres && format != openni::PIXEL_FORMAT_DEPTH_100_UM) {
-    return Status(StatusCode::Unsupported, "depth pixel format is not 1 mm or 100 um", where);
-  }
-  if (colour && handles->device->hasSensor(openni::SENSOR_COLOR)) {
-    if (handles->colour->create(*handles->device, openni::SENSOR_COLOR) != openni::STATUS_OK) {
-      return Status(StatusCode::IoError, "cannot open the colour stream: " + lastError(), where);
+  return onOpenNi2Thread([&]() -> Result<std::unique_ptr<OpenNi2Stream>> {
+    const Location where{.file = uri.empty() ? std::string("any OpenNI2 device") : uri};
+    SEGUE_RETURN_IF_ERROR(initialiseOnce());
+    auto handles = std::make_unique<Handles>();
+    handles->uri = where.file;
+    handles->dummy = uri == "Dummy";
+    if (handles->device->open(uri.empty() ? openni::ANY_DEVICE : uri.c_str()) !=
+        openni::STATUS_OK) {
+      return Status(StatusCode::NotFound, "cannot open the device: " + lastError(), where);
     }
-    preferRgb(*handles->colour);
-  }
-  if (handles->depth->start() != openni::STATUS_OK) {
-    return Status(StatusCode::IoError, "depth stream did not start: " + lastError(), where);
-  }
-  if (handles->colour->isValid() && handles->colour->start() != openni::STATUS_OK) {
-    return Status(StatusCode::IoError, "colour stream did not start: " + lastError(), where);
-  }
-  std::unique_ptr<OpenNi2Stream> stream(new OpenNi2Stream(std::move(handles)));
-  stream->intrinsics_ =
-      intrinsicsFromFieldOfView(mode.getResolutionX(), mode.getResolutionY(),
-                                stream->handles_->depth->getHorizontalFieldOfView(),
-                                stream->handles_->depth->getVerticalFieldOfView());
-  stream->fps_ = mode.getFps() > 0 ? mode.getFps() : 30.0;
-  return stream;
+    if (handles->depth->create(*handles->device, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
+      return Status(StatusCode::Unsupported, "device has no depth stream: " + lastError(), where);
+    }
+    const openni::VideoMode mode = handles->depth->getVideoMode();
+    const openni::PixelFormat format = mode.getPixelFormat();
+    handles->millimetres = format == openni::PIXEL_FORMAT_DEPTH_1_MM;
+    if (!handles->millimetres && format != openni::PIXEL_FORMAT_DEPTH_100_UM) {
+      return Status(StatusCode::Unsupported, "depth pixel format is not 1 mm or 100 um", where);
+    }
+    if (colour && handles->device->hasSensor(openni::SENSOR_COLOR)) {
+      if (handles->colour->create(*handles->device, openni::SENSOR_COLOR) != openni::STATUS_OK) {
+        return Status(StatusCode::IoError, "cannot open the colour stream: " + lastError(), where);
+      }
+      preferRgb(*handles->colour);
+    }
+    if (handles->depth->start() != openni::STATUS_OK) {
+      return Status(StatusCode::IoError, "depth stream did not start: " + lastError(), where);
+    }
+    if (handles->colour->isValid() && handles->colour->start() != openni::STATUS_OK) {
+      return Status(StatusCode::IoError, "colour stream did not start: " + lastError(), where);
+    }
+    std::unique_ptr<OpenNi2Stream> stream(new OpenNi2Stream(std::move(handles)));
+    stream->intrinsics_ =
+        intrinsicsFromFieldOfView(mode.getResolutionX(), mode.getResolutionY(),
+                                  stream->handles_->depth->getHorizontalFieldOfView(),
+                                  stream->handles_->depth->getVerticalFieldOfView());
+    stream->fps_ = mode.getFps() > 0 ? mode.getFps() : 30.0;
+    return stream;
+  });
 }
 
 Status OpenNi2Stream::recordTo(const std::filesystem::path& oniFile) {
-  Handles& h = *handles_;
-  if (h.recorder.isValid()) {
-    return Status(StatusCode::InvalidArgument, "the device is already being recorded",
-                  Location{.file = h.uri});
-  }
-  const bool created = h.recorder.create(oniFile.c_str()) == openni::STATUS_OK;
-  if (!created || h.recorder.attach(*h.depth, false) != openni::STATUS_OK ||
-      (h.colour->isValid() && h.recorder.attach(*h.colour, false) != openni::STATUS_OK) ||
-      h.recorder.start() != openni::STATUS_OK) {
-    const std::string error = lastError();
-    if (h.recorder.isValid()) h.recorder.destroy();
-    return Status(StatusCode::IoError, "cannot record to " + oniFile.string() + ": " + error,
-                  Location{.file = h.uri});
-  }
-  return Status::ok();
+  return onOpenNi2Thread([&]() -> Status {
+    Handles& h = *handles_;
+    if (h.recorder.isValid()) {
+      return Status(StatusCode::InvalidArgument, "the device is already being recorded",
+                    Location{.file = h.uri});
+    }
+    const bool created = h.recorder.create(oniFile.c_str()) == openni::STATUS_OK;
+    if (!created || h.recorder.attach(*h.depth, false) != openni::STATUS_OK ||
+        (h.colour->isValid() && h.recorder.attach(*h.colour, false) != openni::STATUS_OK) ||
+        h.recorder.start() != openni::STATUS_OK) {
+      const std::string error = lastError();
+      if (h.recorder.isValid()) h.recorder.destroy();
+      return Status(StatusCode::IoError, "cannot record to " + oniFile.string() + ": " + error,
+                    Location{.file = h.uri});
+    }
+    return Status::ok();
+  });
 }
 
 Result<LiveFrame> OpenNi2Stream::next(int timeoutMilliseconds) {
-  Handles& h = *handles_;
-  const int width = intrinsics_.width, height = intrinsics_.height;
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  // Colour frames are kept as they come; the call returns at the next depth frame.
-  for (;;) {
-    openni::VideoStream* streams[] = {h.depth.get(), h.colour.get()};
-    const int count = h.colour->isValid() ? 2 : 1;
-    int ready = -1;
-    if (openni::OpenNI::waitForAnyStream(streams, count, &ready, timeoutMilliseconds) !=
-        openni::STATUS_OK) {
-      return Status(StatusCode::IoError,
-                    "no frame within " + std::to_string(timeoutMilliseconds) + " ms",
-                    Location{.file = h.uri});
-    }
-    openni::VideoFrameRef frame;
-    if (ready == 1) {
-      if (h.colour->readFrame(&frame) != openni::STATUS_OK) {
-        return Status(StatusCode::IoError, "cannot read a colour frame: " + lastError(),
+  return onOpenNi2Thread([&]() -> Result<LiveFrame> {
+    Handles& h = *handles_;
+    const int width = intrinsics_.width, height = intrinsics_.height;
+    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    // Colour frames are kept as they come; the call returns at the next depth frame.
+    for (;;) {
+      openni::VideoStream* streams[] = {h.depth.get(), h.colour.get()};
+      const int count = h.colour->isValid() ? 2 : 1;
+      int ready = -1;
+      if (openni::OpenNI::waitForAnyStream(streams, count, &ready, timeoutMilliseconds) !=
+          openni::STATUS_OK) {
+        return Status(StatusCode::IoError,
+                      "no frame within " + std::to_string(timeoutMilliseconds) + " ms",
                       Location{.file = h.uri});
       }
-      auto decoded =
-          decodeColourFrame(std::span(static_cast<const std::uint8_t*>(frame.getData()),
-                                      static_cast<std::size_t>(frame.getDataSize())),
-                            frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_JPEG,
-                            static_cast<int>(frame.getVideoMode().getPixelFormat()),
-                            frame.getWidth(), frame.getHeight());
-      if (!decoded) return Status(decoded.status()).within(Location{.file = h.uri});
-      latestColour_ = std::move(decoded).value();
-      continue;
+      openni::VideoFrameRef frame;
+      if (ready == 1) {
+        if (h.colour->readFrame(&frame) != openni::STATUS_OK) {
+          return Status(StatusCode::IoError, "cannot read a colour frame: " + lastError(),
+                        Location{.file = h.uri});
+        }
+        auto decoded =
+            decodeColourFrame(std::span(static_cast<const std::uint8_t*>(frame.getData()),
+                                        static_cast<std::size_t>(frame.getDataSize())),
+                              frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_JPEG,
+                              static_cast<int>(frame.getVideoMode().getPixelFormat()),
+                              frame.getWidth(), frame.getHeight());
+        if (!decoded) return Status(decoded.status()).within(Location{.file = h.uri});
+        latestColour_ = std::move(decoded).value();
+        continue;
+      }
+      if (h.depth->readFrame(&frame) != openni::STATUS_OK || frame.getWidth() != width ||
+          frame.getHeight() != height ||
+          static_cast<std::size_t>(frame.getDataSize()) < pixels * 2U) {
+        return Status(StatusCode::Malformed, "depth frame has an unexpected size",
+                      Location{.file = h.uri});
+      }
+      const auto* data = static_cast<const std::uint16_t*>(frame.getData());
+      std::vector<std::uint16_t> values(data, data + pixels);
+      if (!h.millimetres) {
+        for (std::uint16_t& value : values)
+          value = static_cast<std::uint16_t>(value / 10U);
+      }
+      return LiveFrame{DepthFrame(intrinsics_, std::move(values)), latestColour_};
     }
-    if (h.depth->readFrame(&frame) != openni::STATUS_OK || frame.getWidth() != width ||
-        frame.getHeight() != height ||
-        static_cast<std::size_t>(frame.getDataSize()) < pixels * 2U) {
-      return Status(StatusCode::Malformed, "depth frame has an unexpected size",
-                    Location{.file = h.uri});
-    }
-    const auto* data = static_cast<const std::uint16_t*>(frame.getData());
-    std::vector<std::uint16_t> values(data, data + pixels);
-    if (!h.millimetres) {
-      for (std::uint16_t& value : values)
-        value = static_cast<std::uint16_t>(value / 10U);
-    }
-    return LiveFrame{DepthFrame(intrinsics_, std::move(values)), latestColour_};
-  }
+  });
 }
 
 Result<std::vector<OpenNi2DeviceInfo>> listOpenNi2Devices() {
-  SEGUE_RETURN_IF_ERROR(initialiseOnce());
-  openni::Array<openni::DeviceInfo> devices;
-  openni::OpenNI::enumerateDevices(&devices);
-  std::vector<OpenNi2DeviceInfo> result;
-  for (int i = 0; i < devices.getSize(); ++i) {
-    result.push_back({devices[i].getUri(), devices[i].getName(), devices[i].getVendor()});
-  }
-  return result;
+  return onOpenNi2Thread([&]() -> Result<std::vector<OpenNi2DeviceInfo>> {
+    SEGUE_RETURN_IF_ERROR(initialiseOnce());
+    openni::Array<openni::DeviceInfo> devices;
+    openni::OpenNI::enumerateDevices(&devices);
+    std::vector<OpenNi2DeviceInfo> result;
+    for (int i = 0; i < devices.getSize(); ++i) {
+      result.push_back({devices[i].getUri(), devices[i].getName(), devices[i].getVendor()});
+    }
+    return result;
+  });
 }
 
 Result<Capture> recordOpenNi2Device(const std::string& uri, const LiveRecordingOptions& options) {

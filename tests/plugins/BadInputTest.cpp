@@ -40,6 +40,7 @@ TEST(BadInput, EveryMalformedFileIsDiagnosedByItsImporter) {
         failure = opened->validate();
         for (std::int64_t f = 0; failure.isOk() && f < opened->frameCount(); ++f) {
           if (opened->hasDepth()) failure = opened->depthFrame(f).status();
+          if (failure.isOk() && opened->hasColour()) failure = opened->colourFrame(f).status();
         }
       }
       ASSERT_FALSE(failure.isOk()) << "accepted a malformed file";
@@ -55,7 +56,7 @@ TEST(BadInput, EveryMalformedFileIsDiagnosedByItsImporter) {
   EXPECT_EQ(covered,
             (std::vector<std::string>{"bvh", "column_csv", "kinect_csv", "msrc12", "ntu_skeleton",
                                       "oni", "point_cloud", "raw_depth", "utkinect"}));
-  EXPECT_GE(checked, 55U);
+  EXPECT_GE(checked, 59U);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "GuiTaskQueue.h"
 #include "OpenGlProbe.h"
+#include "ScreenshotRunner.h"
 #include "segue/capture/DepthFrame.h"
 
 namespace segue::app {
@@ -102,7 +103,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   colourButton_->setText(tr("Colour"));
   colourButton_->setCheckable(true);
   colourButton_->setChecked(true);
-  colourButton_->setEnabled(false);
+  colourButton_->setVisible(false);  // shown for captures with a colour stream
   colourButton_->setToolTip(
       tr("Show the colour camera's image of this frame (captures with a "
          "colour stream)"));
@@ -152,6 +153,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   layout->addWidget(vtkWidget_, 1);
   colourInset_ = new QLabel(this);
   colourInset_->setObjectName(QStringLiteral("colourInset"));
+  colourInset_->setProperty(kOverOpenGlProperty, true);
   colourInset_->setStyleSheet(QStringLiteral("border: 1px solid #888; background: black;"));
   colourInset_->hide();
 
@@ -173,7 +175,7 @@ void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t
     depthRange_.reset();
     cameraPlaced_ = false;
     shownFrame_ = -1;
-    colourButton_->setEnabled(capture_ && capture_->hasColour());
+    colourButton_->setVisible(capture_ && capture_->hasColour());
     if (!capture_ || !capture_->hasColour()) showColour({});
   } else if (frame == requestedFrame_) {
     return;

@@ -23,6 +23,14 @@ QImage grabPanel(QWidget& widget) {
     painter.drawImage(
         QRectF(at.x() * scale, at.y() * scale, gl->width() * scale, gl->height() * scale), frame);
   }
+  // Widgets drawn over a 3D view (the colour inset) go back on top of its frame.
+  for (QWidget* overlay : widget.findChildren<QWidget*>()) {
+    if (!overlay->isVisible() || !overlay->property(kOverOpenGlProperty).toBool()) continue;
+    const QPoint at = overlay->mapTo(&widget, QPoint(0, 0));
+    painter.drawImage(
+        QRectF(at.x() * scale, at.y() * scale, overlay->width() * scale, overlay->height() * scale),
+        overlay->grab().toImage());
+  }
   return image;
 }
 

@@ -15,7 +15,9 @@ namespace segue::app {
 class MainWindow;
 
 // The widget as shown on screen, OpenGL views included (QWidget::grab() alone leaves GL
-// children blank on some platforms, so their framebuffers are painted over it).
+// children blank on some platforms, so their framebuffers are painted over it, and then the
+// widgets that float over them, marked with this property set to true).
+inline constexpr const char* kOverOpenGlProperty = "segueOverOpenGl";
 QImage grabPanel(QWidget& widget);
 
 class ScreenshotRunner : public QObject {

@@ -42,7 +42,10 @@ TEST(PluginRegistry, LoadsTheGoodPluginAndReportsEveryBadOne) {
   EXPECT_NE(noEntry->reason.find("no segue_plugin_descriptor entry point"), std::string::npos);
   const auto* future = failureFor(registry, "wrong_version_plugin.so");
   ASSERT_NE(future, nullptr);
-  EXPECT_NE(future->reason.find("plugin API version 99"), std::string::npos) << future->reason;
+  // The fixture claims a version 98 past this build's.
+  const std::string claimed = "plugin API version " + std::to_string(kPluginApiVersion + 98) +
+                              ", this program has " + std::to_string(kPluginApiVersion);
+  EXPECT_NE(future->reason.find(claimed), std::string::npos) << future->reason;
   const auto* throwing = failureFor(registry, "throwing_plugin.so");
   ASSERT_NE(throwing, nullptr);
   EXPECT_NE(throwing->reason.find("sensor SDK not found"), std::string::npos);

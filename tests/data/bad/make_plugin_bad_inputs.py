@@ -110,6 +110,17 @@ write("oni/no_resolution.oni", oni_header + node + frame(b"\1\0\0\0\1\0"))
 write("oni/index_outside_table.oni", oni_header + node + mode + frame(b"\1\0\xe8\3\5\0"))
 write("oni/too_few_pixels.oni", oni_header + node + mode + frame(b"\1\0\xe8\3\0\0"))
 write("oni/truncated_table.oni", oni_header + node + mode + frame(b"\x40\0\xe8\3"))
+# A good 4 x 2 depth stream (table {1000}, index 0, a run of 6, one more) beside a bad colour
+# stream (node 2): the colour frames fail when read.
+depth_ok = oni_header + node + mode + frame(b"\1\0\xe8\3\0\0\xe3\x6d")
+colour_node = lambda codec: record(0x0D, 2, oni_string("Image") + struct.pack("<I", 3) + codec + struct.pack("<IQQQ", 1, 0, 0, 0))
+colour_mode = record(0x06, 2, oni_string("xnMapOutputMode") + struct.pack("<IIII", 12, 4, 2, 30))
+colour_format = lambda value: record(0x03, 2, oni_string("oniPixelFormat") + struct.pack("<IQ", 8, value))
+colour_frame = lambda payload: record(0x0A, 2, struct.pack("<QI", 0, 1), payload)
+write("oni/colour_garbage_jpeg.oni", depth_ok + colour_node(b"JPEG") + colour_mode + colour_format(200) + colour_frame(b"\xff\xd8 not a JPEG"))
+write("oni/colour_short_frame.oni", depth_ok + colour_node(b"NONE") + colour_mode + colour_format(200) + colour_frame(bytes(10)))
+write("oni/colour_unknown_pixel_format.oni", depth_ok + colour_node(b"NONE") + colour_mode + colour_format(203) + colour_frame(bytes(16)))
+write("oni/colour_no_resolution.oni", depth_ok + colour_node(b"NONE") + colour_format(200) + colour_frame(bytes(24)))
 
 msrc = lambda n, value="0.5": " ".join(["1000"] + [value] * n)
 write("msrc12/truncated_row.csv", msrc(80) + "\r\n" + msrc(40) + "\r\n")

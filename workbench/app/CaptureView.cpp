@@ -142,12 +142,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   layout->addLayout(captionRow);
   layout->addLayout(header);
 
-  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
-  vtkWidget_->setMinimumSize(160, 120);
-  vtkWidget_->setRenderWindow(window_);
-  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
-  window_->AddRenderer(renderer_);
-  render::applySceneBackground(*renderer_);
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(160, 120));
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
   layout->addWidget(vtkWidget_, 1);

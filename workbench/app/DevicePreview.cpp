@@ -50,12 +50,7 @@ DevicePreview::DevicePreview(QWidget* parent) : QWidget(parent) {
   status_ = new QLabel(tr("Preview off"), this);
   status_->setObjectName(QStringLiteral("previewStatus"));
   layout->addWidget(status_);
-  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
-  vtkWidget_->setMinimumSize(320, 240);
-  vtkWidget_->setRenderWindow(window_);
-  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
-  window_->AddRenderer(renderer_);
-  render::applySceneBackground(*renderer_);
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(320, 240));
   scene_ = std::make_unique<render::CaptureScene>(renderer_);
   layout->addWidget(vtkWidget_, 1);
 }

@@ -50,13 +50,8 @@ bool validFrame(const std::shared_ptr<const SkeletonTrack>& track, std::int64_t 
 GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
-  vtkWidget_->setMinimumSize(100, 70);
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 70));
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
-  vtkWidget_->setRenderWindow(window_);
-  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
-  window_->AddRenderer(renderer_);
-  render::applySceneBackground(*renderer_);
   pose_ = makeSkeletonActor(10.0, 4.0);
   renderer_->AddActor(pose_);
   for (std::size_t k = 0; k < kMaxGhosts; ++k) {

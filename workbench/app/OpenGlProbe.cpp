@@ -1,9 +1,14 @@
 #include "OpenGlProbe.h"
 
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QString>
+
+#include "segue/render/CaptureScene.h"
 
 namespace segue::app {
 
@@ -21,6 +26,17 @@ bool isSoftwareOpenGl() {
            name.contains(QStringLiteral("swrast")) || name.contains(QStringLiteral("software"));
   }();
   return software;
+}
+
+QVTKOpenGLNativeWidget* makeLiveSceneWidget(QWidget* parent, vtkGenericOpenGLRenderWindow& window,
+                                            vtkRenderer& renderer, QSize minimumSize) {
+  auto* widget = new QVTKOpenGLNativeWidget(parent);
+  widget->setMinimumSize(minimumSize);
+  widget->setRenderWindow(&window);
+  if (isSoftwareOpenGl()) window.SetMultiSamples(0);
+  window.AddRenderer(&renderer);
+  render::applySceneBackground(renderer);
+  return widget;
 }
 
 }  // namespace segue::app

@@ -165,12 +165,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
          "planted; natural = distance to the nearest captured pose (docs/transition-lab.md)"));
   layout->addWidget(readout_);
 
-  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
-  vtkWidget_->setMinimumSize(130, 120);
-  vtkWidget_->setRenderWindow(window_);
-  if (isSoftwareOpenGl()) window_->SetMultiSamples(0);  // see OpenGlProbe.h
-  window_->AddRenderer(renderer_);
-  render::applySceneBackground(*renderer_);
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(130, 120));
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
   scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));

@@ -68,6 +68,11 @@ Status applyKey(SynthSpec& spec, const std::string& key, const Json& value, cons
     spec.depthNoise.enabled = value.get<bool>();
     return Status::ok();
   }
+  if (key == "colour") {
+    if (!value.is_boolean()) return malformed(file, field, "expected true or false");
+    spec.colour = value.get<bool>();
+    return Status::ok();
+  }
   if (key == "width" || key == "height") {
     if (!value.is_number_integer()) return malformed(file, field, "expected an integer");
     const auto pixels = value.get<std::int64_t>();

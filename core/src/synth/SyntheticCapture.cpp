@@ -90,9 +90,85 @@ Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame, RenderWorkspace& 
   return depth;
 }
 
+namespace {
+
+// Skin, shirt, trousers and shoes, by body part.
+std::array<float, 3> clothingColour(BodyPart part) {
+  switch (part) {
+    case BodyPart::Head:
+    case BodyPart::Neck:
+    case BodyPart::HandLeft:
+    case BodyPart::HandRight:
+      return {224.0F, 172.0F, 138.0F};
+    case BodyPart::Chest:
+    case BodyPart::Abdomen:
+    case BodyPart::Shoulders:
+    case BodyPart::UpperArmLeft:
+    case BodyPart::ForearmLeft:
+    case BodyPart::UpperArmRight:
+    case BodyPart::ForearmRight:
+      return {58.0F, 112.0F, 176.0F};
+    case BodyPart::FootLeft:
+    case BodyPart::FootRight:
+      return {35.0F, 32.0F, 30.0F};
+    default:  // pelvis, thighs, shanks
+      return {62.0F, 60.0F, 72.0F};
+  }
+}
+
+}  // namespace
+
+Result<ColourFrame> SynthScene::renderColour(std::int64_t frame, RenderWorkspace& workspace) const {
+  auto depth = renderFrame(frame, workspace);  // fills the workspace with the exact hits
+  if (!depth) return depth.status();
+  std::vector<BodyPrimitive> primitives;
+  bodyPrimitivesAt(frame, primitives);
+  const int bodyLabels = static_cast<int>(primitives.size());
+  const Intrinsics& k = spec_.camera.intrinsics;
+  ColourFrame colour(k.width, k.height);
+  const auto surfaces = workspace.surfaces();
+  const auto incidence = workspace.incidenceCosine();
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const int label = surfaces[i];
+    if (label == RenderWorkspace::kNoSurface) continue;  // nothing in range: black
+    std::array<float, 3> base;
+    if (label < bodyLabels) {
+      base = clothingColour(primitives[static_cast<std::size_t>(label)].part);
+    } else if (label == bodyLabels) {
+      base = {150.0F, 138.0F, 118.0F};  // floor
+    } else {
+      base = {206.0F, 204.0F, 196.0F};  // wall
+    }
+    // Lit from the camera: a surface facing it is brightest.
+    const float shade = 0.3F + 0.7F * std::abs(incidence[i]);
+    for (int c = 0; c < 3; ++c) {
+      colour.rgb()[i * 3 + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(
+          std::lround(std::min(255.0F, base[static_cast<std::size_t>(c)] * shade)));
+    }
+  }
+  return colour;
+}
+
 Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame) const {
   RenderWorkspace workspace;
   return renderFrame(frame, workspace);
+}
+
+std::unique_ptr<RenderWorkspace> RenderWorkspacePool::borrow() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_.empty()) {
+      std::unique_ptr<RenderWorkspace> workspace = std::move(spare_.back());
+      spare_.pop_back();
+      return workspace;
+    }
+  }
+  return std::make_unique<RenderWorkspace>();
+}
+
+void RenderWorkspacePool::giveBack(std::unique_ptr<RenderWorkspace> workspace) {
+  std::lock_guard lock(mutex_);
+  if (spare_.size() < 4) spare_.push_back(std::move(workspace));
 }
 
 SyntheticDepthSource::SyntheticDepthSource(std::shared_ptr<const SynthScene> scene)
@@ -100,21 +176,9 @@ SyntheticDepthSource::SyntheticDepthSource(std::shared_ptr<const SynthScene> sce
 SyntheticDepthSource::~SyntheticDepthSource() = default;
 
 Result<DepthFrame> SyntheticDepthSource::read(std::int64_t frame) const {
-  // Borrow a workspace (or make one) so concurrent reads never share buffers.
-  std::unique_ptr<RenderWorkspace> workspace;
-  {
-    std::lock_guard lock(mutex_);
-    if (!spare_.empty()) {
-      workspace = std::move(spare_.back());
-      spare_.pop_back();
-    }
-  }
-  if (!workspace) workspace = std::make_unique<RenderWorkspace>();
+  std::unique_ptr<RenderWorkspace> workspace = workspaces_.borrow();
   auto depth = scene_->renderFrame(frame, *workspace);
-  {
-    std::lock_guard lock(mutex_);
-    if (spare_.size() < 4) spare_.push_back(std::move(workspace));
-  }
+  workspaces_.giveBack(std::move(workspace));
   if (!depth) {
     Status status = depth.status();
     status.within(Location{.file = describe()});
@@ -125,6 +189,26 @@ Result<DepthFrame> SyntheticDepthSource::read(std::int64_t frame) const {
 
 std::string SyntheticDepthSource::describe() const {
   return "synthetic depth of '" + scene_->spec().captureName() + "' (seed " +
+         std::to_string(scene_->spec().seed) + ")";
+}
+
+SyntheticColourSource::SyntheticColourSource(std::shared_ptr<const SynthScene> scene)
+    : scene_(std::move(scene)) {}
+
+Result<ColourFrame> SyntheticColourSource::read(std::int64_t frame) const {
+  std::unique_ptr<RenderWorkspace> workspace = workspaces_.borrow();
+  auto colour = scene_->renderColour(frame, *workspace);
+  workspaces_.giveBack(std::move(workspace));
+  if (!colour) {
+    Status status = colour.status();
+    status.within(Location{.file = describe()});
+    return status;
+  }
+  return colour;
+}
+
+std::string SyntheticColourSource::describe() const {
+  return "synthetic colour of '" + scene_->spec().captureName() + "' (seed " +
          std::to_string(scene_->spec().seed) + ")";
 }
 
@@ -170,6 +254,7 @@ Result<SyntheticCapture> makeSyntheticCapture(const SynthSpec& spec,
     if (frame < scene->frameCount()) result.capture.markers().push_back({frame, "repetition"});
   }
   result.capture.setDepthSource(std::make_shared<SyntheticDepthSource>(scene));
+  if (spec.colour) result.capture.setColourSource(std::make_shared<SyntheticColourSource>(scene));
   progress.report(1.0, "built " + spec.captureName());
   return result;
 }

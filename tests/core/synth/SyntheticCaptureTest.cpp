@@ -69,6 +69,41 @@ TEST(SyntheticCapture, HoldsTruthSensorMarkersAndDepth) {
   }
 }
 
+TEST(SyntheticCapture, ColourIsRegisteredToTheDepthPixels) {
+  SynthSpec spec = small(specFor("hurray", 1.0, 3));
+  spec.colour = true;
+  const SyntheticCapture c = make(spec);
+  ASSERT_TRUE(c.capture.hasColour());
+  EXPECT_TRUE(c.capture.validate().isOk()) << c.capture.validate().describe();
+  EXPECT_EQ(c.capture.colourSource()->width(), 160);
+  const std::int64_t frame = 10;
+  auto colour = c.capture.colourFrame(frame);
+  ASSERT_TRUE(colour) << colour.status().describe();
+  RenderWorkspace workspace;
+  ASSERT_TRUE(c.scene->renderFrame(frame, workspace));
+  // Black exactly where the camera sees nothing, never black where it sees a surface.
+  for (std::size_t i = 0; i < workspace.surfaces().size(); ++i) {
+    const std::uint8_t* rgb = colour->rgb().data() + i * 3;
+    const bool black = rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 0;
+    ASSERT_EQ(black, workspace.surfaces()[i] == RenderWorkspace::kNoSurface) << "pixel " << i;
+  }
+  // The head (skin: red over blue) and the chest (shirt: blue over red) where the truth is.
+  std::array<Eigen::Vector3d, J::Count> joints;
+  c.scene->truthJoints(frame, joints);
+  const Intrinsics k = *c.capture.intrinsics();
+  const auto pixelAt = [&](const Eigen::Vector3d& joint) {
+    const Eigen::Vector2d uv = k.project(joint.cast<float>());
+    return colour->pixel(static_cast<int>(std::lround(uv.x())),
+                         static_cast<int>(std::lround(uv.y())));
+  };
+  const std::uint8_t* head = pixelAt(joints[J::Head]);
+  EXPECT_GT(head[0], head[2] + 40) << "head pixel " << int(head[0]) << " " << int(head[2]);
+  const std::uint8_t* chest = pixelAt(joints[J::ShoulderCenter] * 0.6 + joints[J::Spine] * 0.4);
+  EXPECT_GT(chest[2], chest[0] + 40) << "chest pixel " << int(chest[0]) << " " << int(chest[2]);
+  // Rendering the same frame again gives the same bits.
+  EXPECT_EQ(*c.capture.colourFrame(frame), *colour);
+}
+
 TEST(SyntheticCapture, SameSeedSameBitsOtherSeedOtherCapture) {
   const SyntheticCapture a = make(small(specFor("greeting", 4.0, 5)));
   const SyntheticCapture b = make(small(specFor("greeting", 4.0, 5)));

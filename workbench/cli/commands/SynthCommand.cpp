@@ -25,6 +25,7 @@ struct SynthOptions {
   int width = 640;
   int height = 480;
   bool noNoise = false;
+  bool colour = false;
   double bodyHeight = BodyParameters{}.heightMetres;
   double girth = BodyParameters{}.girth;
   double personDistance = StageLayout{}.personDistanceMetres;
@@ -73,6 +74,7 @@ int runSingle(const SynthOptions& options) {
   spec.camera.heightMetres = options.cameraHeight;
   spec.camera.pitchDegrees = options.cameraPitch;
   spec.depthNoise.enabled = !options.noNoise;
+  spec.colour = options.colour;
   spec.body.heightMetres = options.bodyHeight;
   spec.body.girth = options.girth;
   spec.stage.personDistanceMetres = options.personDistance;
@@ -137,6 +139,8 @@ Command makeSynthCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--height", o->height, "Depth image height")->capture_default_str();
   app->add_flag("--no-noise", o->noNoise, "Exact depth: no sensor noise or missing readings");
+  app->add_flag("--colour", o->colour,
+                "Also a colour stream, registered to the depth (skin and clothes by body part)");
   app->add_option("--body-height", o->bodyHeight, "Person's height in metres")
       ->capture_default_str();
   app->add_option("--girth", o->girth, "Person's build (1 = average)")->capture_default_str();

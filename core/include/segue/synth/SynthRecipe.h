@@ -11,9 +11,9 @@
 //   }
 //
 // Keys of "defaults" and of each capture: name, motion, duration (s), seed, severity, noise
-// (bool), width, height (pixels; the Kinect v1 field of view is kept), body_height (m), girth,
-// camera_height (m), camera_pitch_deg, person_distance (m), person_lateral (m),
-// person_yaw_deg, wall_distance (m).
+// (bool), colour (bool), width, height (pixels; the Kinect v1 field of view is kept),
+// body_height (m), girth, camera_height (m), camera_pitch_deg, person_distance (m),
+// person_lateral (m), person_yaw_deg, wall_distance (m).
 
 #include <cstdint>
 #include <filesystem>

@@ -39,6 +39,9 @@ struct SynthSpec {
   StageLayout stage;
   DepthNoiseParameters depthNoise;
   SensorErrorParameters sensorErrors;
+  // Also a colour image per frame from the depth camera's viewpoint (a Kinect recording with
+  // registration on): clothes and skin by body part, floor and wall, shaded by incidence.
+  bool colour = false;
 
   Status validate() const;
   std::int64_t frameCount() const;  // duration x fps, rounded
@@ -69,6 +72,8 @@ class SynthScene {
   // Renders one depth frame; the workspace keeps what was hit (see RenderWorkspace).
   Result<DepthFrame> renderFrame(std::int64_t frame, RenderWorkspace& workspace) const;
   Result<DepthFrame> renderFrame(std::int64_t frame) const;
+  // The colour image of `frame`, registered to its depth pixels (same camera, exact scene).
+  Result<ColourFrame> renderColour(std::int64_t frame, RenderWorkspace& workspace) const;
 
  private:
   SynthScene(SynthSpec spec, BodyModel body, MotionTimeline timeline, std::int64_t frames);
@@ -78,6 +83,17 @@ class SynthScene {
   MotionTimeline timeline_;
   StageGeometry stage_;
   std::int64_t frameCount_ = 0;
+};
+
+// A few render workspaces reused between reads, so concurrent reads never share buffers.
+class RenderWorkspacePool {
+ public:
+  std::unique_ptr<RenderWorkspace> borrow();
+  void giveBack(std::unique_ptr<RenderWorkspace> workspace);
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<RenderWorkspace>> spare_;
 };
 
 // Depth frames of a SynthScene, rendered when read; nothing is held but a few workspaces.
@@ -92,8 +108,22 @@ class SyntheticDepthSource final : public DepthSource {
 
  private:
   std::shared_ptr<const SynthScene> scene_;
-  mutable std::mutex mutex_;
-  mutable std::vector<std::unique_ptr<RenderWorkspace>> spare_;  // reused between reads
+  mutable RenderWorkspacePool workspaces_;
+};
+
+// Colour frames of a SynthScene (SynthSpec::colour), rendered when read.
+class SyntheticColourSource final : public ColourSource {
+ public:
+  explicit SyntheticColourSource(std::shared_ptr<const SynthScene> scene);
+  std::int64_t frameCount() const override { return scene_->frameCount(); }
+  int width() const override { return scene_->spec().camera.intrinsics.width; }
+  int height() const override { return scene_->spec().camera.intrinsics.height; }
+  Result<ColourFrame> read(std::int64_t frame) const override;
+  std::string describe() const override;
+
+ private:
+  std::shared_ptr<const SynthScene> scene_;
+  mutable RenderWorkspacePool workspaces_;
 };
 
 struct SyntheticCapture {

@@ -37,7 +37,7 @@ class OniDepthSource final : public DepthSource {
 // The colour stream, one frame per depth frame: the colour frame recorded nearest in time.
 class OniColourSource final : public ColourSource {
  public:
-  OniColourSource(std::shared_ptr<const OniRecording> recording)
+  explicit OniColourSource(std::shared_ptr<const OniRecording> recording)
       : recording_(std::move(recording)),
         colour_(recording_->colour()),
         nearest_(colourFrameForEachDepthFrame(*recording_->depth(), *colour_)) {}

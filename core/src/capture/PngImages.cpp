@@ -52,10 +52,9 @@ struct PngLayout {
 constexpr PngLayout kDepthLayout{16, PNG_COLOR_TYPE_GRAY, 2};
 constexpr PngLayout kColourLayout{8, PNG_COLOR_TYPE_RGB, 3};
 
-// Reads a PNG of exactly that layout into `pixels` (caller-allocated, width * height pixels,
-// 16-bit samples in host byte order). A zero expected size accepts any size (the header says).
-// With `pixels` null it checks the header only (HeaderOk), so the caller allocates only for
-// an image it will accept.
+// Reads a PNG of exactly that layout and size into `pixels` (caller-allocated, width * height
+// pixels, 16-bit samples in host byte order). With `pixels` null it checks the header only
+// (HeaderOk), so the caller allocates only for an image it will accept.
 DecodeOutcome decodePng(std::FILE* file, std::uint8_t* pixels, PngLayout layout,
                         png_uint_32 expectedWidth, png_uint_32 expectedHeight,
                         PngDiagnostics* diagnostics) {
@@ -91,8 +90,7 @@ DecodeOutcome decodePng(std::FILE* file, std::uint8_t* pixels, PngLayout layout,
     png_destroy_read_struct(&png, &info, nullptr);
     return DecodeOutcome::WrongKind;
   }
-  if ((expectedWidth != 0 && diagnostics->width != expectedWidth) ||
-      (expectedHeight != 0 && diagnostics->height != expectedHeight)) {
+  if (diagnostics->width != expectedWidth || diagnostics->height != expectedHeight) {
     png_destroy_read_struct(&png, &info, nullptr);
     return DecodeOutcome::WrongSize;
   }
@@ -104,9 +102,9 @@ DecodeOutcome decodePng(std::FILE* file, std::uint8_t* pixels, PngLayout layout,
   if (layout.bitDepth == 16 && kLittleEndianHost) png_set_swap(png);
   const int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  const std::size_t rowBytes = std::size_t{diagnostics->width} * layout.bytesPerPixel;
+  const std::size_t rowBytes = std::size_t{expectedWidth} * layout.bytesPerPixel;
   for (int pass = 0; pass < passes; ++pass) {
-    for (png_uint_32 row = 0; row < diagnostics->height; ++row) {
+    for (png_uint_32 row = 0; row < expectedHeight; ++row) {
       png_read_row(png, pixels + std::size_t{row} * rowBytes, nullptr);
     }
   }
@@ -185,7 +183,7 @@ struct PngExpectation {
 // Decodes `file` into `pixels` (resized to the image; Sample is the type of one sample).
 template <typename Sample>
 Status readPixels(const std::filesystem::path& file, const PngExpectation& expected,
-                  std::vector<Sample>& pixels, png_uint_32& width, png_uint_32& height) {
+                  std::vector<Sample>& pixels) {
   const Location here{.file = file.string()};
   FilePtr handle(std::fopen(file.c_str(), "rb"));
   if (!handle) {
@@ -200,14 +198,13 @@ Status readPixels(const std::filesystem::path& file, const PngExpectation& expec
   DecodeOutcome outcome = decodePng(handle.get(), nullptr, expected.layout, expected.width,
                                     expected.height, &diagnostics);
   if (outcome == DecodeOutcome::HeaderOk) {
-    // The header is acceptable: only now is the image's memory taken.
-    width = diagnostics.width;
-    height = diagnostics.height;
-    pixels.resize(std::size_t{width} * height * expected.layout.bytesPerPixel / sizeof(Sample));
+    // The header matched: only now is the image's memory taken.
+    pixels.resize(std::size_t{expected.width} * expected.height * expected.layout.bytesPerPixel /
+                  sizeof(Sample));
     std::rewind(handle.get());
     diagnostics = PngDiagnostics{};
     outcome = decodePng(handle.get(), reinterpret_cast<std::uint8_t*>(pixels.data()),
-                        expected.layout, width, height, &diagnostics);
+                        expected.layout, expected.width, expected.height, &diagnostics);
   }
   switch (outcome) {
     case DecodeOutcome::Ok:
@@ -282,8 +279,7 @@ Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrins
                                 "depth images must be 16-bit greyscale (millimetres)",
                                 "the capture's intrinsics expect"};
   std::vector<std::uint16_t> pixels;
-  png_uint_32 width = 0, height = 0;
-  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels, width, height));
+  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels));
   return DepthFrame(intrinsics, std::move(pixels));
 }
 
@@ -298,19 +294,18 @@ Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
 }
 
 Result<ColourFrame> readColourPng(const std::filesystem::path& file, int width, int height) {
-  if (width < 0 || height < 0 || width > 16384 || height > 16384) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
     return Status(StatusCode::InvalidArgument,
                   "colour image size " + std::to_string(width) + "x" + std::to_string(height) +
-                      " is outside 0..16384",
+                      " is outside 1..16384",
                   Location{.file = file.string()});
   }
   const PngExpectation expected{
       kColourLayout,  static_cast<png_uint_32>(width),   static_cast<png_uint_32>(height),
       "colour image", "colour images must be 8-bit RGB", "the colour stream's frames are"};
   std::vector<std::uint8_t> pixels;
-  png_uint_32 readWidth = 0, readHeight = 0;
-  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels, readWidth, readHeight));
-  return ColourFrame(static_cast<int>(readWidth), static_cast<int>(readHeight), std::move(pixels));
+  SEGUE_RETURN_IF_ERROR(readPixels(file, expected, pixels));
+  return ColourFrame(width, height, std::move(pixels));
 }
 
 Status writeColourPng(const ColourFrame& frame, const std::filesystem::path& file,

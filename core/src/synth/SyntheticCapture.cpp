@@ -73,20 +73,26 @@ void SynthScene::bodyPrimitivesAt(std::int64_t frame, std::vector<BodyPrimitive>
   bodyPrimitives(body_, std::span<const Eigen::Vector3d>(joints), out);
 }
 
-Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame, RenderWorkspace& workspace) const {
+Status SynthScene::render(std::int64_t frame, const DepthNoiseParameters& noise,
+                          std::vector<BodyPrimitive>& primitives, RenderWorkspace& workspace,
+                          DepthFrame& depth) const {
   if (frame < 0 || frame >= frameCount_) {
     return Status(
         StatusCode::InvalidArgument,
         "frame " + std::to_string(frame) + " is outside 0.." + std::to_string(frameCount_ - 1),
         Location{.frame = frame});
   }
-  std::vector<BodyPrimitive> primitives;
   bodyPrimitivesAt(frame, primitives);
   const auto planeList = planes();
   const RenderScene scene{primitives, planeList};
+  renderDepth(spec_.camera.intrinsics, scene, noise, spec_.seed, frame, workspace, depth);
+  return Status::ok();
+}
+
+Result<DepthFrame> SynthScene::renderFrame(std::int64_t frame, RenderWorkspace& workspace) const {
+  std::vector<BodyPrimitive> primitives;
   DepthFrame depth(spec_.camera.intrinsics);
-  renderDepth(spec_.camera.intrinsics, scene, spec_.depthNoise, spec_.seed, frame, workspace,
-              depth);
+  SEGUE_RETURN_IF_ERROR(render(frame, spec_.depthNoise, primitives, workspace, depth));
   return depth;
 }
 
@@ -119,10 +125,13 @@ std::array<float, 3> clothingColour(BodyPart part) {
 }  // namespace
 
 Result<ColourFrame> SynthScene::renderColour(std::int64_t frame, RenderWorkspace& workspace) const {
-  auto depth = renderFrame(frame, workspace);  // fills the workspace with the exact hits
-  if (!depth) return depth.status();
+  // Only the exact hits matter here: the sensor's noise is not simulated (it leaves the hits
+  // as they are).
+  DepthNoiseParameters exact = spec_.depthNoise;
+  exact.enabled = false;
   std::vector<BodyPrimitive> primitives;
-  bodyPrimitivesAt(frame, primitives);
+  DepthFrame depth(spec_.camera.intrinsics);
+  SEGUE_RETURN_IF_ERROR(render(frame, exact, primitives, workspace, depth));
   const int bodyLabels = static_cast<int>(primitives.size());
   const Intrinsics& k = spec_.camera.intrinsics;
   ColourFrame colour(k.width, k.height);
@@ -176,14 +185,9 @@ SyntheticDepthSource::SyntheticDepthSource(std::shared_ptr<const SynthScene> sce
 SyntheticDepthSource::~SyntheticDepthSource() = default;
 
 Result<DepthFrame> SyntheticDepthSource::read(std::int64_t frame) const {
-  std::unique_ptr<RenderWorkspace> workspace = workspaces_.borrow();
-  auto depth = scene_->renderFrame(frame, *workspace);
-  workspaces_.giveBack(std::move(workspace));
-  if (!depth) {
-    Status status = depth.status();
-    status.within(Location{.file = describe()});
-    return status;
-  }
+  auto depth = workspaces_.withWorkspace(
+      [&](RenderWorkspace& workspace) { return scene_->renderFrame(frame, workspace); });
+  if (!depth) return Status(depth.status()).within(Location{.file = describe()});
   return depth;
 }
 
@@ -196,14 +200,9 @@ SyntheticColourSource::SyntheticColourSource(std::shared_ptr<const SynthScene> s
     : scene_(std::move(scene)) {}
 
 Result<ColourFrame> SyntheticColourSource::read(std::int64_t frame) const {
-  std::unique_ptr<RenderWorkspace> workspace = workspaces_.borrow();
-  auto colour = scene_->renderColour(frame, *workspace);
-  workspaces_.giveBack(std::move(workspace));
-  if (!colour) {
-    Status status = colour.status();
-    status.within(Location{.file = describe()});
-    return status;
-  }
+  auto colour = workspaces_.withWorkspace(
+      [&](RenderWorkspace& workspace) { return scene_->renderColour(frame, workspace); });
+  if (!colour) return Status(colour.status()).within(Location{.file = describe()});
   return colour;
 }
 

@@ -43,8 +43,8 @@ Result<DepthFrame> readDepthPng(const std::filesystem::path& file, const Intrins
 Status writeDepthPng(const DepthFrame& frame, const std::filesystem::path& file,
                      int compressionLevel = 3);
 
-// One 8-bit RGB PNG. A width and height of 0 accept any size; otherwise the image must have it.
-Result<ColourFrame> readColourPng(const std::filesystem::path& file, int width = 0, int height = 0);
+// One 8-bit RGB PNG of exactly width x height pixels.
+Result<ColourFrame> readColourPng(const std::filesystem::path& file, int width, int height);
 Status writeColourPng(const ColourFrame& frame, const std::filesystem::path& file,
                       int compressionLevel = 3);
 

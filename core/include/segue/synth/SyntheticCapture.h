@@ -10,6 +10,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "segue/capture/Capture.h"
@@ -77,6 +78,11 @@ class SynthScene {
 
  private:
   SynthScene(SynthSpec spec, BodyModel body, MotionTimeline timeline, std::int64_t frames);
+  // Poses the body at `frame` (into `primitives`), casts every ray into `workspace` and makes
+  // `depth` with `noise`.
+  Status render(std::int64_t frame, const DepthNoiseParameters& noise,
+                std::vector<BodyPrimitive>& primitives, RenderWorkspace& workspace,
+                DepthFrame& depth) const;
 
   SynthSpec spec_;
   BodyModel body_;
@@ -88,10 +94,19 @@ class SynthScene {
 // A few render workspaces reused between reads, so concurrent reads never share buffers.
 class RenderWorkspacePool {
  public:
+  // render(workspace) with a workspace no other call uses meanwhile.
+  template <typename Render>
+  auto withWorkspace(Render&& render) -> decltype(render(std::declval<RenderWorkspace&>())) {
+    std::unique_ptr<RenderWorkspace> workspace = borrow();
+    auto result = render(*workspace);
+    giveBack(std::move(workspace));
+    return result;
+  }
+
+ private:
   std::unique_ptr<RenderWorkspace> borrow();
   void giveBack(std::unique_ptr<RenderWorkspace> workspace);
 
- private:
   std::mutex mutex_;
   std::vector<std::unique_ptr<RenderWorkspace>> spare_;
 };

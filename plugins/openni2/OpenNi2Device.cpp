@@ -147,7 +147,8 @@ bool OpenNi2Stream::hasColour() const {
   return handles_->colour->isValid();
 }
 
-Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& uri, bool colour) {
+Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& uri, bool colour,
+                                                           bool registration) {
   return onOpenNi2Thread([&]() -> Result<std::unique_ptr<OpenNi2Stream>> {
     const Location where{.file = uri.empty() ? std::string("any OpenNI2 device") : uri};
     SEGUE_RETURN_IF_ERROR(initialiseOnce());
@@ -173,6 +174,21 @@ Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& ur
       }
       preferRgb(*handles->colour);
     }
+    if (registration) {
+      if (!handles->colour->isValid()) {
+        return Status(StatusCode::InvalidArgument,
+                      "registration needs the colour stream, and none is recorded", where);
+      }
+      const auto depthToColour = openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
+      if (!handles->device->isImageRegistrationModeSupported(depthToColour) ||
+          handles->device->setImageRegistrationMode(depthToColour) != openni::STATUS_OK) {
+        return Status(StatusCode::Unsupported,
+                      "the device cannot register its depth to its colour camera", where);
+      }
+    }
+    const bool registered =
+        handles->colour->isValid() &&
+        handles->device->getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
     if (handles->depth->start() != openni::STATUS_OK) {
       return Status(StatusCode::IoError, "depth stream did not start: " + lastError(), where);
     }
@@ -185,6 +201,7 @@ Result<std::unique_ptr<OpenNi2Stream>> OpenNi2Stream::open(const std::string& ur
                                   stream->handles_->depth->getHorizontalFieldOfView(),
                                   stream->handles_->depth->getVerticalFieldOfView());
     stream->fps_ = mode.getFps() > 0 ? mode.getFps() : 30.0;
+    stream->registered_ = registered;
     return stream;
   });
 }
@@ -276,7 +293,7 @@ Result<Capture> recordOpenNi2Device(const std::string& uri, const LiveRecordingO
   if (options.frames < 1 || options.frames > 1000000) {
     return Status(StatusCode::InvalidArgument, "frames must be 1..1000000", where);
   }
-  auto opened = OpenNi2Stream::open(uri, options.colour);
+  auto opened = OpenNi2Stream::open(uri, options.colour, options.registration);
   if (!opened) return opened.status();
   OpenNi2Stream& stream = **opened;
   if (options.oniFile) SEGUE_RETURN_IF_ERROR(stream.recordTo(*options.oniFile));
@@ -305,7 +322,8 @@ Result<Capture> recordOpenNi2Device(const std::string& uri, const LiveRecordingO
   Capture capture(uri.empty() ? "openni2" : uri, stream.fps());
   capture.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(depthFrames)));
   if (!colourFrames.empty()) {
-    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colourFrames)));
+    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colourFrames)),
+                            stream.colourRegistered());
   }
   return capture;
 }

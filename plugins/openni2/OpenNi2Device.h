@@ -35,7 +35,10 @@ struct LiveFrame {
 class OpenNi2Stream {
  public:
   // `uri`: one of listOpenNi2Devices, "Dummy", or empty for any device.
-  static Result<std::unique_ptr<OpenNi2Stream>> open(const std::string& uri, bool colour);
+  // `registration`: ask the device to register its depth to its colour camera (an error when
+  // it cannot); otherwise its setting is left as it is.
+  static Result<std::unique_ptr<OpenNi2Stream>> open(const std::string& uri, bool colour,
+                                                     bool registration = false);
   ~OpenNi2Stream();
   OpenNi2Stream(const OpenNi2Stream&) = delete;
   OpenNi2Stream& operator=(const OpenNi2Stream&) = delete;
@@ -43,6 +46,8 @@ class OpenNi2Stream {
   const Intrinsics& intrinsics() const { return intrinsics_; }
   double fps() const { return fps_; }
   bool hasColour() const;
+  // The device registers its depth to its colour camera (see Capture::setColourSource).
+  bool colourRegistered() const { return registered_; }
   // Also write every frame from now on to an .oni file through openni::Recorder.
   Status recordTo(const std::filesystem::path& oniFile);
   // The next depth frame; an error when none comes within the timeout.
@@ -54,6 +59,7 @@ class OpenNi2Stream {
   std::unique_ptr<Handles> handles_;
   Intrinsics intrinsics_;
   double fps_ = 30.0;
+  bool registered_ = false;
   ColourFrame latestColour_;
 };
 
@@ -61,7 +67,8 @@ struct LiveRecordingOptions {
   std::int64_t frames = 30;
   std::optional<std::filesystem::path> oniFile;  // also record through openni::Recorder
   int frameTimeoutMilliseconds = 2000;           // a device that stops sending is an error
-  bool colour = true;  // also record the colour stream when the device has one
+  bool colour = true;         // also record the colour stream when the device has one
+  bool registration = false;  // ask the device to register depth to colour (OpenNi2Stream)
 };
 
 // Opens the device, records `frames` depth frames (each with the newest colour frame before

@@ -59,6 +59,16 @@ class OniColourSource final : public ColourSource {
   std::vector<std::int64_t> nearest_;
 };
 
+// A 0/1 option as a flag; anything else is an error naming the option.
+Result<bool> zeroOrOne(const PluginOptions& options, const std::string& key, double fallback) {
+  auto value = options.number(key, fallback);
+  if (!value) return value.status();
+  if (*value != 0.0 && *value != 1.0) {
+    return Status(StatusCode::InvalidArgument, "option " + key + " must be 0 or 1");
+  }
+  return *value == 1.0;
+}
+
 class OniImporter final : public CaptureImporter {
  public:
   std::string name() const override { return "oni"; }
@@ -67,6 +77,12 @@ class OniImporter final : public CaptureImporter {
            "view, and the colour stream when there is one (raw, YUV422 or JPEG)";
   }
   std::vector<std::string> extensions() const override { return {".oni"}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return {{"registered",
+             "1 when the device registered the depth to the colour camera while recording "
+             "(its image registration was on): the cloud can then take the camera's colours "
+             "(default 0; a recording does not say)"}};
+  }
   bool canOpen(const std::filesystem::path& path) const override {
     std::string extension = path.extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -78,6 +94,8 @@ class OniImporter final : public CaptureImporter {
   }
   Result<Capture> open(const std::filesystem::path& path,
                        const PluginOptions& options) const override {
+    auto registered = zeroOrOne(options, "registered", 0.0);
+    if (!registered) return registered.status();
     auto scanned = scanOniFile(path);
     if (!scanned) return scanned.status();
     auto recording = std::make_shared<const OniRecording>(std::move(scanned).value());
@@ -103,7 +121,7 @@ class OniImporter final : public CaptureImporter {
                       "colour stream '" + colour->name + "' has no usable resolution",
                       Location{.file = path.string()});
       }
-      capture.setColourSource(std::make_shared<OniColourSource>(recording));
+      capture.setColourSource(std::make_shared<OniColourSource>(recording), *registered);
     }
     return capture;
   }
@@ -136,7 +154,11 @@ class LiveImporter final : public CaptureImporter {
             {"record_oni", "also write the frames to this .oni file through openni::Recorder"},
             {"colour",
              "1 records the colour stream when the device has one, 0 leaves it out "
-             "(default 1)"}};
+             "(default 1)"},
+            {"registration",
+             "1 asks the device to register its depth to its colour camera, so the cloud can "
+             "take the camera's colours; an error when it cannot (default 0: as the device "
+             "is set)"}};
   }
   std::vector<std::string> liveSources() const override {
     std::vector<std::string> sources;
@@ -172,12 +194,12 @@ class LiveImporter final : public CaptureImporter {
     }
     recording.frames = static_cast<std::int64_t>(*frames);
     if (auto oni = options.text("record_oni")) recording.oniFile = *oni;
-    auto colour = options.number("colour", 1.0);
+    auto colour = zeroOrOne(options, "colour", 1.0);
     if (!colour) return colour.status();
-    if (*colour != 0.0 && *colour != 1.0) {
-      return Status(StatusCode::InvalidArgument, "option colour must be 0 or 1");
-    }
-    recording.colour = *colour == 1.0;
+    recording.colour = *colour;
+    auto registration = zeroOrOne(options, "registration", 0.0);
+    if (!registration) return registration.status();
+    recording.registration = *registration;
     return recordOpenNi2Device(path.string().substr(kLivePrefix.size()), recording);
   }
 };

@@ -1,10 +1,14 @@
 // File > Record from device, through the real OpenNI2 library and Segue's virtual camera
 // (LD_LIBRARY_PATH points at the build tree's openni2/ folder): the device is offered, the
 // recording becomes a capture of the session shown in the capture view (its colour stream as
-// an inset), the .oni file is written beside it, a second recording into the same folder is
-// refused, and the dialog's preview streams the device as a cloud until recording starts.
+// an inset, and the cloud in the registered camera's colours), the .oni file is written beside it,
+// a second recording into the same folder is refused, and the dialog's preview streams the device
+// as a cloud until recording starts.
 
 #include <gtest/gtest.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
 
 #include <QComboBox>
 #include <QLabel>
@@ -12,6 +16,7 @@
 #include <QPixmap>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QStandardItemModel>
 #include <QToolButton>
 
 #include <cstdlib>
@@ -36,7 +41,8 @@ class RecordFromDevice : public ::testing::Test {
   static void SetUpTestSuite() {
     scratch_ = new test::ScratchDir("record-device");
     played_ = *scratch_ / "played";
-    ASSERT_TRUE(test::writeFlatDepthCapture(played_, 6, 1500, 10, true).isOk());
+    // Colour registered to the depth: the camera plays with image registration on.
+    ASSERT_TRUE(test::writeFlatDepthCapture(played_, 6, 1500, 10, true, true).isOk());
     // Announced as a device when OpenNI2 starts (the first device list of this process).
     ::setenv("SEGUE_VIRTUAL_CAMERA", played_.c_str(), 1);
   }
@@ -111,6 +117,28 @@ TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
   EXPECT_FALSE(inset->isVisible());
   window->mainView().setColourVisible(true);
   ASSERT_TRUE(waitUntil([&] { return inset->isVisible() && window->settled(); }, 30000));
+
+  // The camera registered its depth to its colour, so the cloud can take the camera's
+  // colours: every point of a flat frame is that frame's one colour.
+  ASSERT_TRUE(capture->colourRegisteredToDepth());
+  const auto* colouring =
+      window->mainView().findChild<QComboBox*>(QStringLiteral("cloudColouring"));
+  ASSERT_NE(colouring, nullptr);
+  const int cameraItem = colouring->findData(static_cast<int>(render::CloudColouring::CameraImage));
+  ASSERT_GE(cameraItem, 0);
+  EXPECT_TRUE(qobject_cast<QStandardItemModel*>(colouring->model())->item(cameraItem)->isEnabled());
+  window->mainView().setColouring(render::CloudColouring::CameraImage);
+  ASSERT_TRUE(waitUntil([&] { return window->settled(); }, 30000));
+  vtkDataArray* shownColours =
+      window->mainView().scene().cloudData()->GetPointData()->GetArray("Colors");
+  ASSERT_NE(shownColours, nullptr);
+  ASSERT_EQ(shownColours->GetNumberOfTuples(), window->mainView().scene().cloudPointCount());
+  for (vtkIdType i = 0; i < shownColours->GetNumberOfTuples(); ++i) {
+    const double* rgb = shownColours->GetTuple3(i);
+    ASSERT_EQ(rgb[0], pixel[0]) << "point " << i;
+    ASSERT_EQ(rgb[1], 100.0) << "point " << i;
+    ASSERT_EQ(rgb[2], 200.0) << "point " << i;
+  }
 
   // The same folder again: refused with a message, the session unchanged.
   QSignalSpy failed(&window->session(), &SessionController::failed);

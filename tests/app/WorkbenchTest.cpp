@@ -2,10 +2,14 @@
 // open a bad file, save. Each check looks at what the views actually hold.
 #include <gtest/gtest.h>
 
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <QComboBox>
 #include <QKeyEvent>
 #include <QMenu>
 #include <QSlider>
+#include <QStandardItemModel>
 #include <QTest>
 
 #include <fstream>
@@ -77,6 +81,36 @@ TEST_F(WorkbenchTest, OpensASessionAndShowsItsFirstFrame) {
   EXPECT_GT(view.scene().skeletonJointCount(TrackRole::Sensor), 0);
   EXPECT_EQ(window_->secondView().scene().cloudPointCount(),
             expectedCloudPoints(*session.capture(1), 0));
+}
+
+TEST_F(WorkbenchTest, CameraColouringIsOfferedOnlyForARegisteredColourStream) {
+  openSession();
+  const auto* colouring =
+      window_->mainView().findChild<QComboBox*>(QStringLiteral("cloudColouring"));
+  ASSERT_NE(colouring, nullptr);
+  const int cameraItem = colouring->findData(static_cast<int>(render::CloudColouring::CameraImage));
+  ASSERT_GE(cameraItem, 0);
+  const QStandardItem* item =
+      qobject_cast<QStandardItemModel*>(colouring->model())->item(cameraItem);
+  EXPECT_FALSE(item->isEnabled());
+  EXPECT_TRUE(item->toolTip().contains(QStringLiteral("no colour stream")))
+      << item->toolTip().toStdString();
+  // Asked for anyway (a script, a saved choice): the cloud keeps depth colours.
+  CaptureView& view = window_->mainView();
+  view.setColouring(render::CloudColouring::CameraImage);
+  ASSERT_TRUE(waitUntil([&] { return window_->settled(); }, 30000));
+  const auto capture = primaryCapture();
+  const std::vector<Eigen::Vector3f> points =
+      depthToCloud(**capture->depthFrame(0), CloudOptions{.stride = 2});
+  vtkDataArray* shown = view.scene().cloudData()->GetPointData()->GetArray("Colors");
+  ASSERT_NE(shown, nullptr);
+  ASSERT_EQ(shown->GetNumberOfTuples(), static_cast<vtkIdType>(points.size()));
+  const std::vector<render::Rgb> byDepth =
+      render::colourByDepth(points, render::depthRange(points));
+  const double* first = shown->GetTuple3(0);
+  EXPECT_EQ(first[0], byDepth[0].r);
+  EXPECT_EQ(first[1], byDepth[0].g);
+  EXPECT_EQ(first[2], byDepth[0].b);
 }
 
 TEST_F(WorkbenchTest, ScrubbingTheSliderShowsThatFrame) {

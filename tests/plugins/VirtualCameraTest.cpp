@@ -73,9 +73,18 @@ class VirtualCamera : public ::testing::Test {
     // 15 frames/s leaves a reader on a loaded machine 66 ms for each frame.
     Capture capture("played", 15.0);
     capture.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(frames)));
-    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colour)));
+    // Registered, so the virtual camera plays it with image registration on.
+    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colour)), true);
     folder_ = *source_ / "played";
     ASSERT_TRUE(writeNativeCapture(capture, folder_).isOk());
+    // The same frames with colour not registered: a camera whose registration is off.
+    std::vector<ColourFrame> unregistered{sourceColour(0), sourceColour(1)};
+    std::vector<DepthFrame> twoFrames{sourceFrame(intrinsics, 0), sourceFrame(intrinsics, 1)};
+    Capture plain("plain", 15.0);
+    plain.setDepthSource(std::make_shared<InMemoryDepthSource>(intrinsics, std::move(twoFrames)));
+    plain.setColourSource(std::make_shared<InMemoryColourSource>(std::move(unregistered)));
+    unregisteredFolder_ = *source_ / "plain";
+    ASSERT_TRUE(writeNativeCapture(plain, unregisteredFolder_).isOk());
     // Read by the driver when OpenNI2 starts (the first OpenNI2 call of this process).
     ::setenv("SEGUE_VIRTUAL_CAMERA", folder_.c_str(), 1);
   }
@@ -130,6 +139,7 @@ class VirtualCamera : public ::testing::Test {
 
   static inline test::ScratchDir* source_ = nullptr;
   static inline std::filesystem::path folder_;
+  static inline std::filesystem::path unregisteredFolder_;
   static inline std::vector<std::vector<std::uint16_t>> expected_;
 };
 
@@ -200,6 +210,8 @@ TEST_F(VirtualCamera, StreamsTheCaptureAndSegueRecordsItToNativeAndOni) {
   // moving forward with the depth (each depth frame takes the newest colour frame before it,
   // so a colour frame may serve two depth frames when the streams' ticks drift apart).
   ASSERT_TRUE(live->hasColour());
+  EXPECT_TRUE(live->colourRegisteredToDepth()) << "the device's registration is on";
+  EXPECT_TRUE(reread->colourRegisteredToDepth());
   EXPECT_EQ(live->colourSource()->width(), kColourWidth);
   EXPECT_EQ(live->colourSource()->height(), kColourHeight);
   std::vector<int> colourIndices;
@@ -236,6 +248,13 @@ TEST_F(VirtualCamera, StreamsTheCaptureAndSegueRecordsItToNativeAndOni) {
   auto imported = registry.open(*options.oniFile);
   ASSERT_TRUE(imported) << imported.status().describe();
   ASSERT_TRUE(imported->hasColour());
+  // A recording does not say whether registration was on; the researcher does.
+  EXPECT_FALSE(imported->colourRegisteredToDepth());
+  PluginOptions declaredOptions;
+  declaredOptions.set("registered", "1");
+  auto declared = registry.open(*options.oniFile, declaredOptions);
+  ASSERT_TRUE(declared) << declared.status().describe();
+  EXPECT_TRUE(declared->colourRegisteredToDepth());
   EXPECT_TRUE(imported->validate().isOk());
   EXPECT_EQ(imported->colourSource()->frameCount(), imported->depthSource()->frameCount());
   for (std::int64_t f = 0; f < imported->frameCount(); ++f) {
@@ -243,6 +262,53 @@ TEST_F(VirtualCamera, StreamsTheCaptureAndSegueRecordsItToNativeAndOni) {
     ASSERT_TRUE(frame) << frame.status().describe();
     EXPECT_GE(sourceColourIndexOf(*frame), 0) << "frame " << f;
   }
+}
+
+TEST_F(VirtualCamera, RegistrationIsAskedForAndARefusalIsAnError) {
+  LiveRecordingOptions options;
+  options.frames = 2;
+  options.registration = true;
+  auto registered = recordOpenNi2Device("segue-virtual://" + folder_.string(), options);
+  ASSERT_TRUE(registered) << registered.status().describe();
+  EXPECT_TRUE(registered->colourRegisteredToDepth());
+
+  // A device with registration off that cannot turn it on says so, naming the device.
+  const std::string plain = "segue-virtual://" + unregisteredFolder_.string();
+  auto refused = recordOpenNi2Device(plain, options);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().code(), StatusCode::Unsupported);
+  EXPECT_NE(refused.status().describe().find("cannot register its depth to its colour camera"),
+            std::string::npos)
+      << refused.status().describe();
+  EXPECT_NE(refused.status().describe().find(plain), std::string::npos);
+  // Not asked for: recorded as it comes, not registered.
+  options.registration = false;
+  auto asItComes = recordOpenNi2Device(plain, options);
+  ASSERT_TRUE(asItComes) << asItComes.status().describe();
+  ASSERT_TRUE(asItComes->hasColour());
+  EXPECT_FALSE(asItComes->colourRegisteredToDepth());
+  // Registration without colour has nothing to register to.
+  options.registration = true;
+  options.colour = false;
+  auto noColour = recordOpenNi2Device("segue-virtual://" + folder_.string(), options);
+  ASSERT_FALSE(noColour);
+  EXPECT_EQ(noColour.status().code(), StatusCode::InvalidArgument);
+
+  // Through the plugin: the option, and a value that is not 0 or 1.
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  PluginOptions pluginOptions;
+  pluginOptions.set("frames", "2");
+  pluginOptions.set("registration", "1");
+  auto viaPlugin = registry.open("openni2://" + plain, pluginOptions);
+  ASSERT_FALSE(viaPlugin);
+  EXPECT_EQ(viaPlugin.status().code(), StatusCode::Unsupported);
+  pluginOptions.set("registration", "2");
+  auto badValue = registry.open("openni2://" + plain, pluginOptions);
+  ASSERT_FALSE(badValue);
+  EXPECT_NE(badValue.status().describe().find("option registration must be 0 or 1"),
+            std::string::npos)
+      << badValue.status().describe();
 }
 
 TEST_F(VirtualCamera, PreviewStreamsFramesWithoutRecording) {

@@ -91,6 +91,43 @@ TEST(ScenePolyData, CloudHasOnePointPerInputWithItsColour) {
   EXPECT_EQ(poly->GetNumberOfPoints(), 3);
 }
 
+// A colour frame whose pixel (u, v) holds (u, v, 99), so a colour names its pixel.
+ColourFrame pixelCodedImage(int width, int height) {
+  ColourFrame image(width, height);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      std::uint8_t* rgb = image.rgb().data() + (static_cast<std::size_t>(v) * width + u) * 3;
+      rgb[0] = static_cast<std::uint8_t>(u);
+      rgb[1] = static_cast<std::uint8_t>(v);
+      rgb[2] = 99;
+    }
+  }
+  return image;
+}
+
+TEST(ScenePolyData, CameraColoursComeFromEachPointsPixelScaledToTheImage) {
+  const Capture capture = wallCapture(1);
+  const DepthFrame& depth = **capture.depthFrame(0);
+  const std::vector<Eigen::Vector3f> points = depthToCloud(depth);
+  ASSERT_EQ(points.size(), 140U * 120U);  // columns 20..159 of every row
+  for (const int divisor : {1, 2}) {
+    const ColourFrame image = pixelCodedImage(160 / divisor, 120 / divisor);
+    const std::vector<Rgb> colours = colourByImage(points, depth.intrinsics(), image);
+    ASSERT_EQ(colours.size(), points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const int u = 20 + static_cast<int>(k % 140);
+      const int v = static_cast<int>(k / 140);
+      ASSERT_EQ(colours[k], (Rgb{static_cast<std::uint8_t>(u / divisor),
+                                 static_cast<std::uint8_t>(v / divisor), 99}))
+          << "point " << k << " at 1/" << divisor;
+    }
+  }
+  // A point behind the camera or outside the image has no pixel: black.
+  const std::vector<Eigen::Vector3f> outside = {{0.0F, 0.0F, -1.0F}, {5.0F, 0.0F, 1.0F}};
+  for (const Rgb& colour : colourByImage(outside, depth.intrinsics(), pixelCodedImage(160, 120)))
+    EXPECT_EQ(colour, (Rgb{0, 0, 0}));
+}
+
 TEST(ScenePolyData, DistanceToBonesIsTheNearestSegment) {
   const Result<JointSet> set = JointSet::create(
       "chain",
@@ -196,6 +233,36 @@ TEST(CaptureFrameRender, DepthColouringSpansTheMap) {
   EXPECT_GT(image.count(ColorMap::of(ColorMapKind::Viridis).at(0.5), 12), 140 * 120);
 }
 
+TEST(CaptureFrameRender, CameraColouringPaintsTheRegisteredImageOnTheCloud) {
+  test::ScratchDir dir("frame-camera");
+  Capture capture = wallCapture(1);
+  // Left half red, right half green, in an image a quarter of the depth's size.
+  ColourFrame image(80, 60);
+  for (int v = 0; v < 60; ++v) {
+    for (int u = 0; u < 80; ++u) {
+      std::uint8_t* rgb = image.rgb().data() + (static_cast<std::size_t>(v) * 80 + u) * 3;
+      rgb[u < 40 ? 0 : 1] = 230;
+    }
+  }
+  std::vector<ColourFrame> frames{image};
+  capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(frames)), true);
+  FrameRenderOptions options;
+  options.width = 400;
+  options.height = 300;
+  options.colouring = CloudColouring::CameraImage;
+  ASSERT_TRUE(writeCaptureFramePng(capture, 0, options, dir / "f.png").isOk());
+  const test::RgbImage shown = readPng(dir / "f.png");
+  int red = 0;
+  const double redColumn = meanColumnOf(shown, Rgb{230, 0, 0}, &red);
+  int green = 0;
+  const double greenColumn = meanColumnOf(shown, Rgb{0, 230, 0}, &green);
+  // The wall's points left of the middle are red, right of it green (+x is to the right).
+  EXPECT_GT(red, 2000);
+  EXPECT_GT(green, 2000);
+  EXPECT_GT(greenColumn - redColumn, 60.0);
+  EXPECT_EQ(shown.count({200, 200, 200}, 10), 0);
+}
+
 TEST(CaptureFrameRender, BadRequestsAreStatuses) {
   test::ScratchDir dir("frame-bad");
   Capture capture = wallCapture(1);
@@ -206,6 +273,14 @@ TEST(CaptureFrameRender, BadRequestsAreStatuses) {
   FrameRenderOptions byDistance;
   byDistance.colouring = CloudColouring::DistanceToSkeleton;  // no skeleton track
   EXPECT_EQ(writeCaptureFramePng(capture, 0, byDistance, dir / "f.png").code(),
+            StatusCode::InvalidArgument);
+  FrameRenderOptions byCamera;
+  byCamera.colouring = CloudColouring::CameraImage;  // no colour stream registered to the depth
+  EXPECT_EQ(writeCaptureFramePng(capture, 0, byCamera, dir / "f.png").code(),
+            StatusCode::InvalidArgument);
+  std::vector<ColourFrame> unregistered{ColourFrame(160, 120)};
+  capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(unregistered)));
+  EXPECT_EQ(writeCaptureFramePng(capture, 0, byCamera, dir / "f.png").code(),
             StatusCode::InvalidArgument);
   FrameRenderOptions zeroStride;
   zeroStride.stride = 0;

@@ -2,7 +2,7 @@
 // A tiny native capture of flat depth frames (80 x 60, frame f all at firstMillimetres +
 // f * stepMillimetres): what the live-device tests play through the virtual camera, small
 // enough to record in a second and distinct frame by frame. With colour, frame f also has a
-// 40 x 30 colour image of one colour, flatColour(f).
+// 40 x 30 colour image of one colour, flatColour(f), registered to the depth when asked.
 
 #include <array>
 #include <cstdint>
@@ -21,7 +21,7 @@ inline std::array<std::uint8_t, 3> flatColour(int frame) {
 
 inline Status writeFlatDepthCapture(const std::filesystem::path& folder, int frames,
                                     std::uint16_t firstMillimetres, std::uint16_t stepMillimetres,
-                                    bool withColour = false) {
+                                    bool withColour = false, bool registered = false) {
   const Intrinsics intrinsics{
       .width = 80, .height = 60, .fx = 70.0, .fy = 70.0, .cx = 40.0, .cy = 30.0};
   std::vector<DepthFrame> depth;
@@ -41,7 +41,7 @@ inline Status writeFlatDepthCapture(const std::filesystem::path& folder, int fra
         image.rgb()[i] = rgb[i % 3];
       colour.push_back(std::move(image));
     }
-    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colour)));
+    capture.setColourSource(std::make_shared<InMemoryColourSource>(std::move(colour)), registered);
   }
   return writeNativeCapture(capture, folder);
 }

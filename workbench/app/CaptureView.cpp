@@ -9,6 +9,7 @@
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>
+#include <QStandardItemModel>
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -46,18 +47,23 @@ struct CloudContent {
   Status colourStatus;
 };
 
-// The frame's colour image as a QImage (null with the reason when it cannot be read).
-QImage readColourImage(const Capture& capture, std::int64_t frame, Status& status) {
+// The frame's colour image (empty with the reason when it cannot be read).
+ColourFrame readColourFrame(const Capture& capture, std::int64_t frame, Status& status) {
   if (!capture.hasColour() || frame >= capture.colourSource()->frameCount()) return {};
   auto colour = capture.colourFrame(frame);
   if (!colour) {
     status = colour.status();
     return {};
   }
-  QImage image(colour->width(), colour->height(), QImage::Format_RGB888);
-  const std::size_t rowBytes = static_cast<std::size_t>(colour->width()) * 3U;
-  for (int v = 0; v < colour->height(); ++v) {
-    std::memcpy(image.scanLine(v), colour->pixel(0, v), rowBytes);
+  return std::move(colour).value();
+}
+
+QImage toImage(const ColourFrame& colour) {
+  if (colour.empty()) return {};
+  QImage image(colour.width(), colour.height(), QImage::Format_RGB888);
+  const std::size_t rowBytes = static_cast<std::size_t>(colour.width()) * 3U;
+  for (int v = 0; v < colour.height(); ++v) {
+    std::memcpy(image.scanLine(v), colour.pixel(0, v), rowBytes);
   }
   return image;
 }
@@ -128,13 +134,15 @@ CaptureView::CaptureView(QString title, QWidget* parent)
             [this, role](bool visible) { setTrackVisible(role, visible); });
   }
   colouringBox_ = new QComboBox(this);
+  colouringBox_->setObjectName(QStringLiteral("cloudColouring"));
   colouringBox_->addItem(tr("Depth"), static_cast<int>(render::CloudColouring::Depth));
   colouringBox_->addItem(tr("Distance"),
                          static_cast<int>(render::CloudColouring::DistanceToSkeleton));
   colouringBox_->addItem(tr("Uniform"), static_cast<int>(render::CloudColouring::Uniform));
+  colouringBox_->addItem(tr("Camera"), static_cast<int>(render::CloudColouring::CameraImage));
   colouringBox_->setToolTip(
       tr("Colour of the cloud's points: by depth, by distance to the skeleton (0 to 0.2 m), "
-         "or uniform"));
+         "uniform, or the colour camera's (captures whose colour is registered to the depth)"));
   header->addWidget(colouringBox_);
   connect(colouringBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
     setColouring(static_cast<render::CloudColouring>(colouringBox_->currentData().toInt()));
@@ -158,6 +166,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   connect(&cloudJob_, &JobSlot::cancelled, this, [this] {
     if (pending_) requestCloud();
   });
+  updateCameraColouringItem();
   updateCaption();
 }
 
@@ -172,6 +181,7 @@ void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t
     shownFrame_ = -1;
     colourButton_->setVisible(capture_ && capture_->hasColour());
     if (!capture_ || !capture_->hasColour()) showColour({});
+    updateCameraColouringItem();
   } else if (frame == requestedFrame_) {
     return;
   }
@@ -200,6 +210,22 @@ void CaptureView::setColouring(render::CloudColouring colouring) {
   if (index >= 0 && colouringBox_->currentIndex() != index) colouringBox_->setCurrentIndex(index);
   shownFrame_ = -1;  // same frame, new colours
   requestCloud();
+}
+
+void CaptureView::updateCameraColouringItem() {
+  // A cloud takes the camera's colours only where the two cameras were registered; elsewhere
+  // the item stays in the list, disabled, and says why (a chosen one falls back to depth).
+  auto* model = qobject_cast<QStandardItemModel*>(colouringBox_->model());
+  const int index = colouringBox_->findData(static_cast<int>(render::CloudColouring::CameraImage));
+  if (model == nullptr || index < 0) return;
+  QStandardItem* item = model->item(index);
+  const bool registered = capture_ && capture_->colourRegisteredToDepth();
+  item->setEnabled(registered);
+  item->setToolTip(registered ? tr("Each point takes its pixel's colour in the camera image")
+                   : capture_ && capture_->hasColour()
+                       ? tr("This capture's colour stream is not registered to its depth, so "
+                            "its pixels do not line up with the cloud's")
+                       : tr("This capture has no colour stream"));
 }
 
 void CaptureView::setCloudVisible(bool visible) {
@@ -283,7 +309,7 @@ void CaptureView::requestCloud() {
     scene_->clearCloud();
     if (colourVisible_) {  // a capture of colour alone: one small image, read here
       Status colourStatus;
-      showColour(readColourImage(*capture_, requestedFrame_, colourStatus));
+      showColour(toImage(readColourFrame(*capture_, requestedFrame_, colourStatus)));
       if (!colourStatus) {
         note_->setText(tr("colour: %1").arg(QString::fromStdString(colourStatus.describe())));
       }
@@ -308,10 +334,14 @@ void CaptureView::requestCloud() {
   const int stride = stride_;
   const std::optional<render::ValueRange> fixedRange = depthRange_;
   const bool withColour = colourVisible_ && capture->hasColour();
-  cloudJob_.start([this, frame, capture, reestimated, colouring, stride, fixedRange,
-                   withColour](const ProgressReporter&) -> std::function<void()> {
+  const bool fromCamera =
+      colouring == render::CloudColouring::CameraImage && capture->colourRegisteredToDepth();
+  cloudJob_.start([this, frame, capture, reestimated, colouring, stride, fixedRange, withColour,
+                   fromCamera](const ProgressReporter&) -> std::function<void()> {
     auto content = std::make_shared<CloudContent>();
-    if (withColour) content->colourImage = readColourImage(*capture, frame, content->colourStatus);
+    ColourFrame colour;
+    if (withColour || fromCamera) colour = readColourFrame(*capture, frame, content->colourStatus);
+    if (withColour) content->colourImage = toImage(colour);
     auto depth = capture->depthFrame(frame);
     if (!depth) {
       content->status = depth.status();
@@ -332,6 +362,13 @@ void CaptureView::requestCloud() {
           }
           [[fallthrough]];  // no skeleton at this frame: depth colours say at least where
         }
+        case render::CloudColouring::CameraImage:
+          if (fromCamera && !colour.empty()) {
+            content->colours =
+                render::colourByImage(content->points, (*depth)->intrinsics(), colour);
+            break;
+          }
+          [[fallthrough]];  // no registered colour image: depth colours
         case render::CloudColouring::Depth:
         case render::CloudColouring::SegmentLabel:
           content->colours = render::colourByDepth(content->points, content->range);

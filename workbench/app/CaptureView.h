@@ -76,6 +76,7 @@ class CaptureView : public QWidget {
   // Shows the colour image (null hides the inset) in the view's top-right corner.
   void showColour(const QImage& image);
   void placeColourInset();
+  void updateCameraColouringItem();
   void requestCloud();
   void updateSkeletons();
   void updateCaption();

@@ -1,6 +1,6 @@
 // segue-workbench: the Segue GUI.
 //   segue-workbench [session or capture ...]
-//   segue-workbench --session <file> --screenshot <dir> [--panel <name>]...
+//   segue-workbench --session <file> --screenshot <dir> [--panel <name>]... [--colouring <name>]
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
@@ -11,10 +11,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
+#include "CaptureView.h"
 #include "MainWindow.h"
 #include "ScreenshotRunner.h"
 #include "segue/plugin/PluginRegistry.h"
+#include "segue/render/ScenePolyData.h"
 
 int main(int argc, char** argv) {
   // VTK needs its OpenGL context format before any widget exists.
@@ -49,7 +52,13 @@ int main(int argc, char** argv) {
       QStringLiteral("timeout"),
       QStringLiteral("With --screenshot: give up after this many seconds (default 600)."),
       QStringLiteral("seconds"), QStringLiteral("600"));
+  const QCommandLineOption colouringOption(
+      QStringLiteral("colouring"),
+      QStringLiteral("Colour the capture views' clouds by depth (the default), distance, "
+                     "uniform or camera (the registered colour image)."),
+      QStringLiteral("name"));
   parser.addOption(sessionOption);
+  parser.addOption(colouringOption);
   parser.addOption(timeoutOption);
   parser.addOption(screenshotOption);
   parser.addOption(panelOption);
@@ -59,8 +68,25 @@ int main(int argc, char** argv) {
 
   segue::installPluginCaptureOpener();  // open every format the plugins read
 
+  std::optional<segue::render::CloudColouring> colouring;
+  if (parser.isSet(colouringOption)) {
+    colouring =
+        segue::render::cloudColouringFromString(parser.value(colouringOption).toStdString());
+    if (!colouring || *colouring == segue::render::CloudColouring::SegmentLabel) {
+      std::fprintf(stderr,
+                   "segue-workbench: --colouring expects depth, distance, uniform or camera, "
+                   "got '%s'\n",
+                   qPrintable(parser.value(colouringOption)));
+      return 2;
+    }
+  }
+
   const bool screenshot = parser.isSet(screenshotOption);
   segue::app::MainWindow window({.interactive = !screenshot, .restoreLayout = !screenshot});
+  if (colouring) {
+    window.mainView().setColouring(*colouring);
+    window.secondView().setColouring(*colouring);
+  }
   QStringList paths = parser.positionalArguments();
   if (parser.isSet(sessionOption)) paths.prepend(parser.value(sessionOption));
   for (const QString& path : paths)

@@ -113,6 +113,11 @@ Result<std::int64_t> JsonFields::integer(const Json& value, const std::string& f
                          (value.is_number() ? value.dump() : std::string(value.type_name())));
 }
 
+Result<bool> JsonFields::boolean(const Json& value, const std::string& field) const {
+  if (value.is_boolean()) return value.get<bool>();
+  return fail(field, "expected true or false, found " + std::string(value.type_name()));
+}
+
 std::string JsonFields::join(const std::string& parent, std::string_view key) {
   return parent.empty() ? std::string(key) : parent + "." + std::string(key);
 }

@@ -35,6 +35,7 @@ class JsonFields {
   Result<std::string> string(const Json& value, const std::string& field) const;
   Result<double> number(const Json& value, const std::string& field) const;  // finite
   Result<std::int64_t> integer(const Json& value, const std::string& field) const;
+  Result<bool> boolean(const Json& value, const std::string& field) const;
 
   // A member path below `parent`: join("streams", "depth") == "streams.depth".
   static std::string join(const std::string& parent, std::string_view key);

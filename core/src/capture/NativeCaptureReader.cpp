@@ -37,6 +37,7 @@ struct CaptureDescription {
     FrameFilePattern pattern;
     int width = 0;
     int height = 0;
+    bool registered = false;  // to the depth pixels (see Capture::setColourSource)
   };
   std::optional<ColourStream> colour;
   std::vector<TrackEntry> tracks;
@@ -215,8 +216,14 @@ class DescriptionParser {
       }
       size[i] = static_cast<int>(*number);
     }
-    description_.colour =
-        CaptureDescription::ColourStream{*folder, std::move(pattern).value(), size[0], size[1]};
+    bool registered = false;
+    if (const Json* member = JsonFields::find(value, "registered")) {
+      auto flag = fields_.boolean(*member, JsonFields::join(at, "registered"));
+      if (!flag) return flag.status();
+      registered = *flag;
+    }
+    description_.colour = CaptureDescription::ColourStream{*folder, std::move(pattern).value(),
+                                                           size[0], size[1], registered};
     return Status::ok();
   }
 
@@ -369,7 +376,7 @@ Result<Capture> readNativeCapture(const std::filesystem::path& folder, std::size
   for (SkeletonTrack& track : tracks)
     capture.addTrack(std::move(track));
   if (depth) capture.setDepthSource(std::move(depth), cacheBytes);
-  if (colour) capture.setColourSource(std::move(colour));
+  if (colour) capture.setColourSource(std::move(colour), description.colour->registered);
   capture.markers() = std::move(description.markers);
   capture.segments() = std::move(description.segments);
   if (Status valid = capture.validate(); !valid) {

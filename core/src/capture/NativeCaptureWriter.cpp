@@ -215,7 +215,8 @@ nlohmann::ordered_json describeCapture(const Capture& capture,
     streams["colour"] = {{"folder", kColourFolder},
                          {"pattern", kFramePattern},
                          {"width", capture.colourSource()->width()},
-                         {"height", capture.colourSource()->height()}};
+                         {"height", capture.colourSource()->height()},
+                         {"registered", capture.colourRegisteredToDepth()}};
   }
   nlohmann::ordered_json tracks = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < capture.tracks().size(); ++i) {

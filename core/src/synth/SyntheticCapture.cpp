@@ -253,7 +253,10 @@ Result<SyntheticCapture> makeSyntheticCapture(const SynthSpec& spec,
     if (frame < scene->frameCount()) result.capture.markers().push_back({frame, "repetition"});
   }
   result.capture.setDepthSource(std::make_shared<SyntheticDepthSource>(scene));
-  if (spec.colour) result.capture.setColourSource(std::make_shared<SyntheticColourSource>(scene));
+  if (spec.colour) {
+    // Rendered through the depth camera itself: registered pixel for pixel.
+    result.capture.setColourSource(std::make_shared<SyntheticColourSource>(scene), true);
+  }
   progress.report(1.0, "built " + spec.captureName());
   return result;
 }

@@ -244,7 +244,37 @@ class VirtualDevice final : public oni::driver::DeviceBase {
   }
   void destroyStream(oni::driver::StreamBase* stream) override { delete stream; }
 
+  // A capture whose colour is registered to its depth plays as a device with registration on,
+  // the only mode it has; any other capture has it off.
+  OniBool isImageRegistrationModeSupported(OniImageRegistrationMode mode) override {
+    return mode == registrationMode() ? TRUE : FALSE;
+  }
+  OniBool isPropertySupported(int id) override {
+    return id == ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION ? TRUE : FALSE;
+  }
+  OniStatus getProperty(int id, void* data, int* size) override {
+    if (id != ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION) return ONI_STATUS_NOT_SUPPORTED;
+    if (*size < static_cast<int>(sizeof(OniImageRegistrationMode))) return ONI_STATUS_BAD_PARAMETER;
+    const OniImageRegistrationMode mode = registrationMode();
+    std::memcpy(data, &mode, sizeof(mode));
+    *size = sizeof(mode);
+    return ONI_STATUS_OK;
+  }
+  OniStatus setProperty(int id, const void* data, int size) override {
+    if (id != ONI_DEVICE_PROPERTY_IMAGE_REGISTRATION || size != sizeof(OniImageRegistrationMode)) {
+      return ONI_STATUS_NOT_SUPPORTED;
+    }
+    OniImageRegistrationMode asked{};
+    std::memcpy(&asked, data, sizeof(asked));
+    return asked == registrationMode() ? ONI_STATUS_OK : ONI_STATUS_NOT_SUPPORTED;
+  }
+
  private:
+  OniImageRegistrationMode registrationMode() const {
+    return played_->capture->colourRegisteredToDepth() ? ONI_IMAGE_REGISTRATION_DEPTH_TO_COLOR
+                                                       : ONI_IMAGE_REGISTRATION_OFF;
+  }
+
   std::shared_ptr<const PlayedCapture> played_;
   int sensorCount_ = 1;
   OniVideoMode modes_[2]{};

@@ -188,6 +188,43 @@ TEST_F(ColourStreamBadInput, BadStreamDescriptionsAreNamed) {
   EXPECT_NE(describe(status).find("must be a relative path inside the capture folder"),
             std::string::npos)
       << describe(status);
+  editJson([](nlohmann::json& j) {
+    j["streams"]["colour"]["folder"] = "colour";
+    j["streams"]["colour"]["registered"] = "yes";
+  });
+  status = readNativeCapture(folder_).status();
+  EXPECT_NE(describe(status).find("streams.colour.registered: malformed: expected true or false"),
+            std::string::npos)
+      << describe(status);
+}
+
+TEST(ColourStream, RegistrationToTheDepthRoundTripsAndIsOffUnlessSaid) {
+  test::ScratchDir scratch("colour-registered");
+  Capture unregistered = captureWithColour(2, true);
+  EXPECT_FALSE(unregistered.colourRegisteredToDepth());
+  ASSERT_TRUE(writeNativeCapture(unregistered, scratch / "off").isOk());
+  EXPECT_FALSE(readNativeCapture(scratch / "off")->colourRegisteredToDepth());
+
+  Capture registered = captureWithColour(2, true);
+  registered.setColourSource(std::make_shared<InMemoryColourSource>(
+                                 std::vector<ColourFrame>{colourFrame(0), colourFrame(1)}),
+                             true);
+  ASSERT_TRUE(registered.colourRegisteredToDepth());
+  ASSERT_TRUE(writeNativeCapture(registered, scratch / "on").isOk());
+  nlohmann::json document;
+  std::ifstream(scratch / "on" / "capture.json") >> document;
+  EXPECT_EQ(document["streams"]["colour"]["registered"], true);
+  EXPECT_TRUE(readNativeCapture(scratch / "on")->colourRegisteredToDepth());
+
+  // Files written before the key existed say nothing: not registered.
+  document["streams"]["colour"].erase("registered");
+  std::ofstream(scratch / "on" / "capture.json", std::ios::trunc) << document.dump(2);
+  auto older = readNativeCapture(scratch / "on");
+  ASSERT_TRUE(older) << older.status().describe();
+  EXPECT_FALSE(older->colourRegisteredToDepth());
+  // Without a colour stream there is nothing registered.
+  registered.setColourSource(nullptr, true);
+  EXPECT_FALSE(registered.colourRegisteredToDepth());
 }
 
 }  // namespace

@@ -74,6 +74,7 @@ TEST(SyntheticCapture, ColourIsRegisteredToTheDepthPixels) {
   spec.colour = true;
   const SyntheticCapture c = make(spec);
   ASSERT_TRUE(c.capture.hasColour());
+  EXPECT_TRUE(c.capture.colourRegisteredToDepth());
   EXPECT_TRUE(c.capture.validate().isOk()) << c.capture.validate().describe();
   EXPECT_EQ(c.capture.colourSource()->width(), 160);
   const std::int64_t frame = 10;

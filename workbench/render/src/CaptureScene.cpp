@@ -233,6 +233,18 @@ Status writeCaptureFramePng(const Capture& capture, std::int64_t frame,
       case CloudColouring::Uniform:
         colours.assign(points.size(), Rgb{200, 200, 200});
         break;
+      case CloudColouring::CameraImage: {
+        if (!capture.colourRegisteredToDepth()) {
+          return Status(StatusCode::InvalidArgument,
+                        "colouring by the camera image needs a colour stream registered to the "
+                        "depth",
+                        {.file = capture.name(), .frame = frame});
+        }
+        auto image = capture.colourFrame(frame);
+        if (!image) return image.status();
+        colours = colourByImage(points, (*depth)->intrinsics(), *image);
+        break;
+      }
     }
     scene.setCloud(points, colours);
   }

@@ -23,8 +23,19 @@ const char* toString(CloudColouring colouring) {
       return "distance";
     case CloudColouring::Uniform:
       return "uniform";
+    case CloudColouring::CameraImage:
+      return "camera";
   }
   return "?";
+}
+
+std::optional<CloudColouring> cloudColouringFromString(std::string_view name) {
+  for (const CloudColouring colouring :
+       {CloudColouring::Depth, CloudColouring::SegmentLabel, CloudColouring::DistanceToSkeleton,
+        CloudColouring::Uniform, CloudColouring::CameraImage}) {
+    if (name == toString(colouring)) return colouring;
+  }
+  return std::nullopt;
 }
 
 ValueRange depthRange(std::span<const Eigen::Vector3f> points) {
@@ -66,6 +77,25 @@ std::vector<Rgb> colourByDistance(std::span<const float> distances, float maxDis
   const float scale = maxDistance > 0.0F ? 1.0F / maxDistance : 0.0F;
   for (std::size_t k = 0; k < distances.size(); ++k) {
     out[k] = colours.at(static_cast<double>(distances[k] * scale));  // inf clamps to high
+  }
+  return out;
+}
+
+std::vector<Rgb> colourByImage(std::span<const Eigen::Vector3f> points, const Intrinsics& depth,
+                               const ColourFrame& image) {
+  std::vector<Rgb> out(points.size());
+  if (image.empty() || depth.width < 1 || depth.height < 1) return out;
+  const double scaleU = static_cast<double>(image.width()) / depth.width;
+  const double scaleV = static_cast<double>(image.height()) / depth.height;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!(points[k].z() > 0.0F)) continue;
+    const Eigen::Vector2d pixel = depth.project(points[k]);
+    // The depth pixel's centre, in the image's pixels (equal sizes: the same pixel).
+    const double u = std::floor((std::round(pixel.x()) + 0.5) * scaleU);
+    const double v = std::floor((std::round(pixel.y()) + 0.5) * scaleV);
+    if (!(u >= 0.0 && v >= 0.0 && u < image.width() && v < image.height())) continue;
+    const std::uint8_t* rgb = image.pixel(static_cast<int>(u), static_cast<int>(v));
+    out[k] = Rgb{rgb[0], rgb[1], rgb[2]};
   }
   return out;
 }

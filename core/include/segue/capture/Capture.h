@@ -105,7 +105,15 @@ class Capture {
   // --- colour stream (optional; one image per frame, its own size)
   bool hasColour() const { return colour_ != nullptr; }
   const ColourSource* colourSource() const { return colour_.get(); }
-  void setColourSource(std::shared_ptr<const ColourSource> source) { colour_ = std::move(source); }
+  // `registeredToDepth`: colour pixel (u * colour width / depth width, v * colour height / depth
+  // height) sees what depth pixel (u, v) sees, because the device registered the streams while
+  // recording or the capture was rendered so. Only then can a cloud take its colours from the
+  // image; a Kinect's two cameras otherwise sit 2.5 cm apart.
+  void setColourSource(std::shared_ptr<const ColourSource> source, bool registeredToDepth = false) {
+    colour_ = std::move(source);
+    colourRegistered_ = colour_ != nullptr && registeredToDepth;
+  }
+  bool colourRegisteredToDepth() const { return colourRegistered_; }
   // Read from the source each time: colour is looked at, not computed on, so it is not cached.
   Result<ColourFrame> colourFrame(std::int64_t frame) const;
 
@@ -126,6 +134,7 @@ class Capture {
   std::shared_ptr<const DepthSource> depth_;
   std::unique_ptr<DepthFrameCache> cache_;
   std::shared_ptr<const ColourSource> colour_;
+  bool colourRegistered_ = false;
   std::vector<FrameMarker> markers_;
   std::vector<FrameSegment> segments_;
 };

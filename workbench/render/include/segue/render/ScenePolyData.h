@@ -1,15 +1,20 @@
 #pragma once
-// VTK polydata for one capture frame: the point cloud (coloured by depth, by segment label or
-// by distance to the skeleton) and skeletons (joints as points drawn as spheres, bones as lines
-// drawn as tubes). The colouring functions are plain data so workers can run them; building
-// polydata happens where the VTK objects live (the GUI thread or an offscreen renderer).
+// VTK polydata for one capture frame: the point cloud (coloured by depth, by segment label, by
+// distance to the skeleton or by the registered colour camera) and skeletons (joints as points
+// drawn as spheres, bones as lines drawn as tubes). The colouring functions are plain data so
+// workers can run them; building polydata happens where the VTK objects live (the GUI thread or an
+// offscreen renderer).
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <vtkSmartPointer.h>
 
+#include "segue/capture/ColourFrame.h"
+#include "segue/capture/DepthFrame.h"
 #include "segue/capture/SkeletonTrack.h"
 #include "segue/render/ColorMap.h"
 #include "segue/skeleton/JointSet.h"
@@ -23,8 +28,11 @@ enum class CloudColouring : std::uint8_t {
   SegmentLabel,        // one categorical colour per label (label < 0: background grey)
   DistanceToSkeleton,  // 0 m (low colour) to maxDistance (high colour)
   Uniform,
+  CameraImage,  // the colour camera's pixel (captures whose colour is registered to the depth)
 };
 const char* toString(CloudColouring colouring);
+// The colouring named as toString() names it; nullopt for any other name.
+std::optional<CloudColouring> cloudColouringFromString(std::string_view name);
 
 // z range of the points, for colouring by depth consistently over a capture.
 ValueRange depthRange(std::span<const Eigen::Vector3f> points);
@@ -34,6 +42,12 @@ std::vector<Rgb> colourByDepth(std::span<const Eigen::Vector3f> points, const Va
 std::vector<Rgb> colourByLabel(std::span<const int> labels);
 std::vector<Rgb> colourByDistance(std::span<const float> distances, float maxDistance,
                                   ColorMapKind map = ColorMapKind::Viridis);
+
+// Each point's colour in `image`, a colour frame registered to the depth camera `depth`: the
+// point is projected to its depth pixel, whose centre is scaled to the image's size. Points
+// behind the camera or outside the image are black.
+std::vector<Rgb> colourByImage(std::span<const Eigen::Vector3f> points, const Intrinsics& depth,
+                               const ColourFrame& image);
 
 // Distance of each point to the nearest bone segment of the skeleton (joints that are not
 // tracked are left out, and bones touching them). Display only: the fit-accuracy measure of

@@ -10,6 +10,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -69,6 +70,16 @@ TEST_F(RecordFromDevice, TheDialogOffersTheVirtualCameraAndTheDummyDevice) {
   EXPECT_EQ(dialog.frames(), 90);
   EXPECT_EQ(dialog.folder(), std::filesystem::path("/tmp/take"));
   EXPECT_TRUE(dialog.oniFile().empty());
+  // Image registration is offered for OpenNI2 devices, off unless asked for.
+  auto* registration = dialog.findChild<QCheckBox*>(QStringLiteral("recordRegistration"));
+  ASSERT_NE(registration, nullptr);
+  EXPECT_TRUE(registration->isEnabled());
+  EXPECT_FALSE(dialog.registration());
+  registration->setChecked(true);
+  EXPECT_TRUE(dialog.registration());
+  source->setCurrentText(QStringLiteral("other://camera"));
+  EXPECT_FALSE(registration->isEnabled());
+  EXPECT_FALSE(dialog.registration());
 }
 
 TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
@@ -146,6 +157,16 @@ TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
   ASSERT_TRUE(waitUntil([&] { return failed.count() == 1 && window->settled(); }, 30000));
   EXPECT_TRUE(failed.front()[1].toString().contains(QStringLiteral("exists already")))
       << failed.front()[1].toString().toStdString();
+  EXPECT_EQ(window->session().captureCount(), 1);
+
+  // Registration asked of a device that cannot do it (OpenNI2's Dummy): refused with the
+  // reason, nothing written.
+  window->session().recordCapture(QStringLiteral("openni2://Dummy"), 5, *scratch_ / "dummy", {},
+                                  true);
+  ASSERT_TRUE(waitUntil([&] { return failed.count() == 2 && window->settled(); }, 30000));
+  EXPECT_TRUE(failed.back()[1].toString().contains(QStringLiteral("cannot register")))
+      << failed.back()[1].toString().toStdString();
+  EXPECT_FALSE(std::filesystem::exists(*scratch_ / "dummy"));
   EXPECT_EQ(window->session().captureCount(), 1);
 }
 

@@ -426,7 +426,8 @@ void MainWindow::importCaptureDialog() {
 void MainWindow::recordDialog() {
   RecordDialog dialog(this);
   if (dialog.exec() != QDialog::Accepted) return;
-  session_.recordCapture(dialog.source(), dialog.frames(), dialog.folder(), dialog.oniFile());
+  session_.recordCapture(dialog.source(), dialog.frames(), dialog.folder(), dialog.oniFile(),
+                         dialog.registration());
 }
 
 void MainWindow::openCaptureDialog() {

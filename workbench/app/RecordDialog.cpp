@@ -72,6 +72,13 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
   form->addRow(tr("Save as"), folderRow);
   oniBox_ = new QCheckBox(tr("Also write an .oni recording beside it"), this);
   form->addRow(QString(), oniBox_);
+  registrationBox_ = new QCheckBox(tr("Register depth to colour"), this);
+  registrationBox_->setObjectName(QStringLiteral("recordRegistration"));
+  registrationBox_->setToolTip(
+      tr("Ask the device to register its depth to its colour camera (OpenNI2 image "
+         "registration), so the cloud can take the camera's colours; recording fails with the "
+         "reason when the device cannot"));
+  form->addRow(QString(), registrationBox_);
 
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
   okButton_ = buttons->button(QDialogButtonBox::Ok);
@@ -117,6 +124,12 @@ void RecordDialog::done(int result) {
 
 void RecordDialog::updateOk() {
   okButton_->setEnabled(!source().isEmpty() && !folderEdit_->text().trimmed().isEmpty());
+  // Image registration is OpenNI2's; other sources have no such setting.
+  registrationBox_->setEnabled(source().startsWith(QStringLiteral("openni2://")));
+}
+
+bool RecordDialog::registration() const {
+  return registrationBox_->isEnabled() && registrationBox_->isChecked();
 }
 
 QString RecordDialog::source() const {

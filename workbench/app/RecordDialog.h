@@ -35,6 +35,8 @@ class RecordDialog final : public QDialog {
   std::int64_t frames() const;
   std::filesystem::path folder() const;
   std::filesystem::path oniFile() const;  // empty unless asked for: <folder>.oni
+  // Ask an OpenNI2 device to register its depth to its colour camera.
+  bool registration() const;
 
   // The sources offered: each importer's connected devices ("<uri>  (<vendor> <name>)"), then
   // OpenNI2's Dummy test device when the OpenNI2 plugin is loaded.
@@ -47,6 +49,7 @@ class RecordDialog final : public QDialog {
   QSpinBox* framesBox_ = nullptr;
   QLineEdit* folderEdit_ = nullptr;
   QCheckBox* oniBox_ = nullptr;
+  QCheckBox* registrationBox_ = nullptr;
   QToolButton* previewButton_ = nullptr;
   DevicePreview* preview_ = nullptr;
   QPushButton* okButton_ = nullptr;

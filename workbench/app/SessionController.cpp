@@ -112,18 +112,19 @@ void SessionController::readCaptureNow(const std::filesystem::path& path) {
 
 void SessionController::recordCapture(const QString& source, std::int64_t frames,
                                       const std::filesystem::path& folder,
-                                      const std::filesystem::path& oniFile) {
-  openQueue_.push_back({.start = [this, uri = source.toStdString(), frames, folder, oniFile] {
-    recordCaptureNow(uri, frames, folder, oniFile);
-  }});
+                                      const std::filesystem::path& oniFile, bool registration) {
+  openQueue_.push_back(
+      {.start = [this, uri = source.toStdString(), frames, folder, oniFile, registration] {
+        recordCaptureNow(uri, frames, folder, oniFile, registration);
+      }});
   startNextOpen();
 }
 
 void SessionController::recordCaptureNow(const std::string& uri, std::int64_t frames,
                                          const std::filesystem::path& folder,
-                                         const std::filesystem::path& oniFile) {
-  loader_.start([this, uri, frames, folder,
-                 oniFile](const ProgressReporter& progress) -> std::function<void()> {
+                                         const std::filesystem::path& oniFile, bool registration) {
+  loader_.start([this, uri, frames, folder, oniFile,
+                 registration](const ProgressReporter& progress) -> std::function<void()> {
     auto outcome = std::make_shared<Status>();
     std::error_code error;
     if (std::filesystem::exists(folder, error)) {
@@ -135,6 +136,7 @@ void SessionController::recordCaptureNow(const std::string& uri, std::int64_t fr
       PluginOptions options;
       options.set("frames", std::to_string(frames));
       if (!oniFile.empty()) options.set("record_oni", oniFile.string());
+      if (registration) options.set("registration", "1");
       auto recorded = processPluginRegistry().open(uri, options);
       if (!recorded) {
         *outcome = recorded.status();

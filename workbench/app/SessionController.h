@@ -49,11 +49,12 @@ class SessionController : public QObject {
   void openCapture(const std::filesystem::path& path);
   // Records `frames` depth frames from a live source (an importer's, e.g.
   // "openni2://<URI>"), writes them as a native capture `folder` (which must not exist yet),
-  // and adds it to the session; with `oniFile`, OpenNI2's recorder writes that too. In the
+  // and adds it to the session; with `oniFile`, OpenNI2's recorder writes that too, and with
+  // `registration` the device is asked to register its depth to its colour camera. In the
   // background, like opening; failed() says why nothing was added.
   void recordCapture(const QString& source, std::int64_t frames,
-                     const std::filesystem::path& folder,
-                     const std::filesystem::path& oniFile = {});
+                     const std::filesystem::path& folder, const std::filesystem::path& oniFile = {},
+                     bool registration = false);
   // Opens a session file, or adds a capture, depending on what `path` is.
   void open(const std::filesystem::path& path);
   // Atomic (Session.h). Returns false and emits failed() when the write fails.
@@ -95,7 +96,8 @@ class SessionController : public QObject {
   void startNextOpen();
   void readSessionNow(const std::filesystem::path& file);
   void recordCaptureNow(const std::string& uri, std::int64_t frames,
-                        const std::filesystem::path& folder, const std::filesystem::path& oniFile);
+                        const std::filesystem::path& folder, const std::filesystem::path& oniFile,
+                        bool registration);
   void readCaptureNow(const std::filesystem::path& path);
   void adoptSession(std::shared_ptr<Session> session);
   FrameRef clamped(FrameRef ref) const;

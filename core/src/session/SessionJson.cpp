@@ -121,7 +121,7 @@ Result<OrderedJson> parametersToJson(const ParameterSet& parameters, const std::
                     Location{.field = join(at, key)});
     }
     // nlohmann writes a double with a fraction or exponent ("1.0"), so it reads back a double.
-    std::visit([&object, &key](const auto& v) { object[key] = v; }, value);
+    std::visit([&slot = object[key]](const auto& v) { slot = v; }, value);
   }
   return object;
 }

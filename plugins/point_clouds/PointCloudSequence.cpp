@@ -2,6 +2,7 @@
 
 #include "CloudHeaderCheck.h"
 
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace segue::plugins {
@@ -25,6 +27,64 @@ bool usable(const Eigen::Vector3f& p) {
   return p.allFinite() && p.z() > 0.0F;
 }
 
+// A sequence's frame `frame` read again, with its size checked against the sequence's first.
+Result<PointCloudFrame> readSequenceFrame(const std::vector<std::filesystem::path>& files,
+                                          std::int64_t frame, const Intrinsics& intrinsics) {
+  if (frame < 0 || frame >= static_cast<std::int64_t>(files.size())) {
+    return Status(StatusCode::InvalidArgument, "frame out of range", Location{.frame = frame});
+  }
+  const std::filesystem::path& file = files[static_cast<std::size_t>(frame)];
+  auto cloud = readPointCloudFile(file);
+  if (!cloud) return Status(cloud.status()).within(Location{.frame = frame});
+  if (cloud->organised() &&
+      (cloud->width != intrinsics.width || cloud->height != intrinsics.height)) {
+    return Status(StatusCode::Malformed,
+                  "organised cloud is " + std::to_string(cloud->width) + " x " +
+                      std::to_string(cloud->height) + ", the sequence's first is " +
+                      std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height),
+                  Location{.file = file.string(), .frame = frame});
+  }
+  return cloud;
+}
+
+// Depth of a point in whole millimetres; 0 (no reading) outside 1..65535 mm.
+std::uint16_t toMillimetres(float z) {
+  const double mm = std::round(static_cast<double>(z) * 1000.0);
+  return mm >= 1.0 && mm <= 65535.0 ? static_cast<std::uint16_t>(mm) : 0;
+}
+
+// For each pixel of `intrinsics`, the point of `cloud` that gives its depth, or -1: an
+// organised cloud of the same size pixel for pixel, any other projected (nearest wins).
+std::vector<std::int64_t> pointOfEachPixel(const PointCloudFrame& cloud,
+                                           const Intrinsics& intrinsics) {
+  const std::size_t pixels =
+      static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
+  std::vector<std::int64_t> owner(pixels, -1);
+  if (cloud.organised() && cloud.width == intrinsics.width && cloud.height == intrinsics.height) {
+    for (std::size_t i = 0; i < pixels; ++i)
+      owner[i] = static_cast<std::int64_t>(i);
+    return owner;
+  }
+  std::vector<std::uint16_t> nearest(pixels, 0);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!usable(p)) continue;
+    const std::uint16_t mm = toMillimetres(p.z());
+    if (mm == 0) continue;
+    const Eigen::Vector2d pixel = intrinsics.project(p);
+    const long u = std::lround(pixel.x()), v = std::lround(pixel.y());
+    if (u < 0 || v < 0 || u >= intrinsics.width || v >= intrinsics.height) continue;
+    const std::size_t at =
+        static_cast<std::size_t>(v) * static_cast<std::size_t>(intrinsics.width) +
+        static_cast<std::size_t>(u);
+    if (nearest[at] == 0 || mm < nearest[at]) {
+      nearest[at] = mm;
+      owner[at] = static_cast<std::int64_t>(i);
+    }
+  }
+  return owner;
+}
+
 class PointCloudDepthSource final : public DepthSource {
  public:
   PointCloudDepthSource(std::vector<std::filesystem::path> files, Intrinsics intrinsics)
@@ -36,20 +96,8 @@ class PointCloudDepthSource final : public DepthSource {
            files_.front().parent_path().string();
   }
   Result<DepthFrame> read(std::int64_t frame) const override {
-    if (frame < 0 || frame >= frameCount()) {
-      return Status(StatusCode::InvalidArgument, "frame out of range", Location{.frame = frame});
-    }
-    auto cloud = readPointCloudFile(files_[static_cast<std::size_t>(frame)]);
-    if (!cloud) return Status(cloud.status()).within(Location{.frame = frame});
-    if (cloud->organised() &&
-        (cloud->width != intrinsics_.width || cloud->height != intrinsics_.height)) {
-      return Status(
-          StatusCode::Malformed,
-          "organised cloud is " + std::to_string(cloud->width) + " x " +
-              std::to_string(cloud->height) + ", the sequence's first is " +
-              std::to_string(intrinsics_.width) + " x " + std::to_string(intrinsics_.height),
-          Location{.file = files_[static_cast<std::size_t>(frame)].string(), .frame = frame});
-    }
+    auto cloud = readSequenceFrame(files_, frame, intrinsics_);
+    if (!cloud) return cloud.status();
     return cloudToDepth(*cloud, intrinsics_);
   }
 
@@ -57,6 +105,65 @@ class PointCloudDepthSource final : public DepthSource {
   std::vector<std::filesystem::path> files_;
   Intrinsics intrinsics_;
 };
+
+// The clouds' colours as images of the depth's size (each file is read again: colour is
+// looked at, not computed on, and PCL reads one frame in milliseconds).
+class PointCloudColourSource final : public ColourSource {
+ public:
+  PointCloudColourSource(std::vector<std::filesystem::path> files, Intrinsics intrinsics)
+      : files_(std::move(files)), intrinsics_(intrinsics) {}
+  std::int64_t frameCount() const override { return static_cast<std::int64_t>(files_.size()); }
+  int width() const override { return intrinsics_.width; }
+  int height() const override { return intrinsics_.height; }
+  std::string describe() const override {
+    return "colours of " + std::to_string(files_.size()) + " point clouds in " +
+           files_.front().parent_path().string();
+  }
+  Result<ColourFrame> read(std::int64_t frame) const override {
+    auto cloud = readSequenceFrame(files_, frame, intrinsics_);
+    if (!cloud) return cloud.status();
+    if (!cloud->hasColour()) {
+      return Status(
+          StatusCode::Malformed,
+          "cloud has no colour (rgb or rgba field), the sequence's first has",
+          Location{.file = files_[static_cast<std::size_t>(frame)].string(), .frame = frame});
+    }
+    return cloudToColour(*cloud, intrinsics_);
+  }
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  Intrinsics intrinsics_;
+};
+
+// The packed colour field (PCL's "rgb" or "rgba": 4 bytes, blue in the lowest) as 3 bytes per
+// point; nothing when the cloud has neither field.
+Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
+                   std::vector<std::uint8_t>& rgb) {
+  const pcl::PCLPointField* field = nullptr;
+  for (const pcl::PCLPointField& candidate : blob.fields) {
+    if (candidate.name == "rgb" || candidate.name == "rgba") field = &candidate;
+  }
+  if (field == nullptr) return Status::ok();
+  const bool fourBytes = field->datatype == pcl::PCLPointField::FLOAT32 ||
+                         field->datatype == pcl::PCLPointField::UINT32 ||
+                         field->datatype == pcl::PCLPointField::INT32;
+  if (!fourBytes || field->count > 1 ||
+      static_cast<std::size_t>(field->offset) + 4U > blob.point_step ||
+      blob.data.size() < count * static_cast<std::size_t>(blob.point_step)) {
+    return Status(StatusCode::Malformed,
+                  "colour field '" + field->name + "' is not one packed 4-byte value per point");
+  }
+  rgb.resize(count * 3U);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t packed = 0;
+    std::memcpy(&packed, blob.data.data() + i * blob.point_step + field->offset, 4);
+    rgb[i * 3U] = static_cast<std::uint8_t>(packed >> 16U);
+    rgb[i * 3U + 1U] = static_cast<std::uint8_t>(packed >> 8U);
+    rgb[i * 3U + 2U] = static_cast<std::uint8_t>(packed);
+  }
+  return Status::ok();
+}
 
 }  // namespace
 
@@ -72,7 +179,7 @@ Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
     return Status(StatusCode::NotFound, "no such point cloud file", where);
   }
   const std::string extension = lowerExtension(file);
-  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::PCLPointCloud2 blob;
   int result = -1;
   // PCL trusts headers; refuse inconsistent ones before it reads anything.
   if (extension == ".pcd") SEGUE_RETURN_IF_ERROR(checkPcdHeader(file));
@@ -80,10 +187,10 @@ Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
   try {
     if (extension == ".pcd") {
       pcl::PCDReader reader;
-      result = reader.read(file.string(), cloud);
+      result = reader.read(file.string(), blob);
     } else if (extension == ".ply") {
       pcl::PLYReader reader;
-      result = reader.read(file.string(), cloud);
+      result = reader.read(file.string(), blob);
     } else {
       return Status(StatusCode::Unsupported, "point clouds must be .pcd or .ply", where);
     }
@@ -97,9 +204,17 @@ Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
                       " format)",
                   where);
   }
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  try {
+    pcl::fromPCLPointCloud2(blob, cloud);
+  } catch (const std::exception& thrown) {
+    return Status(StatusCode::Malformed, std::string("PCL could not read it: ") + thrown.what(),
+                  where);
+  }
   const std::size_t count = cloud.points.size();
   if (count == 0) return Status(StatusCode::Malformed, "cloud has no points", where);
   PointCloudFrame frame;
+  SEGUE_RETURN_IF_ERROR(readColours(blob, count, frame.rgb).within(where));
   const bool organised = cloud.height > 1 &&
                          static_cast<std::size_t>(cloud.width) * cloud.height == count &&
                          cloud.width <= 65536U && cloud.height <= 65536U;
@@ -154,27 +269,27 @@ Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud) {
 
 DepthFrame cloudToDepth(const PointCloudFrame& cloud, const Intrinsics& intrinsics) {
   DepthFrame depth(intrinsics);
-  const auto toMillimetres = [](float z) -> std::uint16_t {
-    const double mm = std::round(static_cast<double>(z) * 1000.0);
-    return mm >= 1.0 && mm <= 65535.0 ? static_cast<std::uint16_t>(mm) : 0;
-  };
-  if (cloud.organised() && cloud.width == intrinsics.width && cloud.height == intrinsics.height) {
-    auto pixels = depth.millimetres();
-    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-      pixels[i] = usable(cloud.points[i]) ? toMillimetres(cloud.points[i].z()) : 0;
-    }
-    return depth;
-  }
-  for (const Eigen::Vector3f& p : cloud.points) {
-    if (!usable(p)) continue;
-    const Eigen::Vector2d pixel = intrinsics.project(p);
-    const long u = std::lround(pixel.x()), v = std::lround(pixel.y());
-    if (u < 0 || v < 0 || u >= intrinsics.width || v >= intrinsics.height) continue;
-    const std::uint16_t mm = toMillimetres(p.z());
-    std::uint16_t& target = depth.at(static_cast<int>(u), static_cast<int>(v));
-    if (mm != 0 && (target == 0 || mm < target)) target = mm;
+  const std::vector<std::int64_t> owner = pointOfEachPixel(cloud, intrinsics);
+  auto pixels = depth.millimetres();
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    if (owner[i] < 0) continue;
+    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(owner[i])];
+    pixels[i] = usable(p) ? toMillimetres(p.z()) : 0;
   }
   return depth;
+}
+
+ColourFrame cloudToColour(const PointCloudFrame& cloud, const Intrinsics& intrinsics) {
+  ColourFrame colour(intrinsics.width, intrinsics.height);
+  if (!cloud.hasColour()) return colour;
+  const std::vector<std::int64_t> owner = pointOfEachPixel(cloud, intrinsics);
+  auto bytes = colour.rgb();
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    if (owner[i] < 0) continue;
+    std::memcpy(bytes.data() + i * 3U, cloud.rgb.data() + static_cast<std::size_t>(owner[i]) * 3U,
+                3);
+  }
+  return colour;
 }
 
 Result<Capture> openPointCloudSequence(std::vector<std::filesystem::path> files,
@@ -197,6 +312,9 @@ Result<Capture> openPointCloudSequence(std::vector<std::filesystem::path> files,
   SEGUE_RETURN_IF_ERROR(intrinsics.validate());
   Capture capture(std::move(name), options.fps);
   capture.setSourcePath(files.front().parent_path());
+  if (first->hasColour()) {
+    capture.setColourSource(std::make_shared<PointCloudColourSource>(files, intrinsics), true);
+  }
   capture.setDepthSource(std::make_shared<PointCloudDepthSource>(std::move(files), intrinsics),
                          cacheBytes);
   return capture;

@@ -2,7 +2,9 @@
 // Point cloud sequences (one PCD or PLY file per frame, organised or not) read through PCL io
 // and presented as depth frames, core's depth stream: an organised cloud keeps its pixel grid
 // (intrinsics fitted to its points); an unorganised one is projected through a pinhole camera
-// keeping the nearest point per pixel.
+// keeping the nearest point per pixel. Clouds with colour (an rgb or rgba field) also give a
+// colour stream, registered to the depth by construction: each pixel takes the colour of the
+// point that gave its depth (every grid cell's own colour for an organised cloud).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -15,9 +17,11 @@ namespace segue::plugins {
 
 struct PointCloudFrame {
   std::vector<Eigen::Vector3f> points;  // metres, optical frame; NaN where a pixel has none
+  std::vector<std::uint8_t> rgb;        // 3 bytes per point, or empty: the cloud has no colour
   int width = 0;                        // organised: grid width; unorganised: point count
   int height = 0;                       // organised: grid height; unorganised: 1
   bool organised() const { return height > 1; }
+  bool hasColour() const { return !rgb.empty(); }
   std::int64_t finiteCount() const;
 };
 
@@ -31,6 +35,11 @@ Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud);
 // The depth image of a cloud seen through `intrinsics`: organised clouds pixel for pixel,
 // unorganised ones projected (nearest point wins). Depths beyond 65.535 m are no reading.
 DepthFrame cloudToDepth(const PointCloudFrame& cloud, const Intrinsics& intrinsics);
+
+// The colour image that goes with cloudToDepth's depth: each pixel the colour of the point that
+// gave its depth (organised clouds: of every cell, with or without depth), black elsewhere.
+// The cloud must have colour.
+ColourFrame cloudToColour(const PointCloudFrame& cloud, const Intrinsics& intrinsics);
 
 struct PointCloudSequenceOptions {
   std::optional<Intrinsics> intrinsics;  // default: fitted (organised) or Kinect v1

@@ -58,7 +58,7 @@ class PointCloudImporter final : public CaptureImporter {
   std::string name() const override { return "point_cloud"; }
   std::string description() const override {
     return "PCD/PLY point clouds (a file, or a folder with one file per frame), organised or "
-           "not, as depth frames";
+           "not, as depth frames, and their colours as a registered colour stream";
   }
   std::vector<std::string> extensions() const override { return {".pcd", ".ply", "/"}; }
   std::vector<PluginOptionInfo> options() const override {

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <fstream>
+#include <set>
 
 #include "PointCloudSequence.h"
 #include "TestPaths.h"
@@ -37,6 +40,72 @@ TEST(PointCloud, FivePeopleLoadsWithEveryFinitePoint) {
     }
   }
   EXPECT_LT(worst, 1.0);
+
+  // Its rgba field is the camera's image, registered pixel for pixel: a colour stream.
+  ASSERT_TRUE(cloud->hasColour());
+  auto capture = openPointCloudSequence({file}, {}, "five_people", 1U << 24U);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  ASSERT_TRUE(capture->hasColour());
+  EXPECT_TRUE(capture->colourRegisteredToDepth());
+  EXPECT_TRUE(capture->validate().isOk());
+  auto colour = capture->colourFrame(0);
+  ASSERT_TRUE(colour) << colour.status().describe();
+  ASSERT_EQ(colour->width(), 640);
+  ASSERT_EQ(colour->height(), 480);
+  EXPECT_TRUE(std::equal(colour->rgb().begin(), colour->rgb().end(), cloud->rgb.begin()));
+  // A photograph, not a blank: nearly every pixel has some colour, and many distinct ones.
+  std::int64_t black = 0;
+  std::set<std::uint32_t> distinct;
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const std::uint8_t* rgb = colour->pixel(u, v);
+      if (rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 0) ++black;
+      distinct.insert((std::uint32_t{rgb[0]} << 16U) | (std::uint32_t{rgb[1]} << 8U) | rgb[2]);
+    }
+  }
+  EXPECT_LT(black, 640 * 480 / 100);
+  EXPECT_GT(distinct.size(), 10000U);
+}
+
+TEST(PointCloud, AColouredPlyGivesEachPixelItsNearestPointsColour) {
+  test::ScratchDir scratch("ply-colour");
+  const auto writePly = [&](const std::filesystem::path& file, bool colour) {
+    std::ofstream out(file);
+    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+           "property float z\n";
+    if (colour) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    out << "end_header\n";
+    const char* points[3] = {"0 0 2", "0 0 1.5", "0.5 0 1"};
+    const char* colours[3] = {" 255 0 0", " 0 255 0", " 10 20 30"};
+    for (int i = 0; i < 3; ++i)
+      out << points[i] << (colour ? colours[i] : "") << "\n";
+  };
+  writePly(scratch / "frame1.ply", true);
+  writePly(scratch / "frame2.ply", false);
+  PointCloudSequenceOptions options;
+  options.intrinsics = Intrinsics{4, 3, 2.0, 2.0, 1.0, 1.0};
+  auto capture = openPointCloudSequence({scratch / "frame1.ply", scratch / "frame2.ply"}, options,
+                                        "ply", 1U << 20U);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  ASSERT_TRUE(capture->hasColour());
+  EXPECT_TRUE(capture->colourRegisteredToDepth());
+  auto colour = capture->colourFrame(0);
+  ASSERT_TRUE(colour) << colour.status().describe();
+  EXPECT_EQ(colour->width(), 4);
+  const auto rgbAt = [&](int u, int v) {
+    const std::uint8_t* p = colour->pixel(u, v);
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  EXPECT_EQ(rgbAt(1, 1), (std::array<int, 3>{0, 255, 0}));  // the nearer point on the axis
+  EXPECT_EQ(rgbAt(2, 1), (std::array<int, 3>{10, 20, 30}));
+  EXPECT_EQ(rgbAt(0, 0), (std::array<int, 3>{0, 0, 0}));  // no point: black
+  // A later frame without colour: its colour is an error naming the file, its depth still reads.
+  auto missing = capture->colourFrame(1);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.status().describe().find("frame2.ply"), std::string::npos)
+      << missing.status().describe();
+  EXPECT_NE(missing.status().describe().find("has no colour"), std::string::npos);
+  EXPECT_TRUE(capture->depthFrame(1));
 }
 
 TEST(PointCloud, UnorganisedPlyIsProjectedNearestFirst) {

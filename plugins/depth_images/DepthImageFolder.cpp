@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "NearestInTime.h"
 #include "TextScanner.h"
 #include "segue/capture/NativeFormat.h"
 
@@ -52,6 +53,32 @@ class DepthFileSource final : public DepthSource {
   FrameKind kind_;
   std::vector<std::filesystem::path> files_;
   DepthFolderSettings settings_;
+};
+
+// Colour images, one file per frame (a file may serve several frames), read on demand.
+class ColourFileSource final : public ColourSource {
+ public:
+  ColourFileSource(std::vector<std::filesystem::path> files, int width, int height)
+      : files_(std::move(files)), width_(width), height_(height) {}
+  std::int64_t frameCount() const override { return static_cast<std::int64_t>(files_.size()); }
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  std::string describe() const override {
+    return "colour images in " + files_.front().parent_path().string();
+  }
+  Result<ColourFrame> read(std::int64_t frame) const override {
+    if (frame < 0 || frame >= frameCount()) {
+      return Status(StatusCode::InvalidArgument, "frame out of range", Location{.frame = frame});
+    }
+    auto read = readColourPng(files_[static_cast<std::size_t>(frame)], width_, height_);
+    if (!read) return Status(read.status()).within(Location{.frame = frame});
+    return read;
+  }
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  int width_;
+  int height_;
 };
 
 Status validateSettings(const DepthFolderSettings& settings) {
@@ -232,6 +259,59 @@ Result<Capture> openPngDepthFrames(std::vector<std::filesystem::path> files,
                                    const DepthFolderSettings& settings, std::string name,
                                    std::size_t cacheBytes) {
   return makeCapture(FrameKind::Png, std::move(files), settings, std::move(name), cacheBytes);
+}
+
+double TimedFrames::fps() const {
+  if (seconds.size() < 2 || !(seconds.back() > seconds.front())) return 0.0;
+  return static_cast<double>(seconds.size() - 1) / (seconds.back() - seconds.front());
+}
+
+Result<TimedFrames> readTumFrameList(const std::filesystem::path& list) {
+  auto text = readTextFile(list, std::uint64_t{64} << 20U);
+  if (!text) return text.status();
+  TextScanner lines(*text, list.string());
+  TimedFrames frames;
+  while (!lines.atEnd()) {
+    const std::int64_t line = lines.line();
+    std::string_view content = lines.restOfLine();
+    if (content.empty() || content.front() == '#') continue;
+    TextScanner words(content, list.string());
+    double time = 0.0;
+    if (!parseDouble(words.token(), time) || !std::isfinite(time)) {
+      return Status(StatusCode::Malformed, "expected '<timestamp> <file>'",
+                    Location{.file = list.string(), .line = line});
+    }
+    const std::string_view file = words.token();
+    if (file.empty() || !words.atEnd() ||
+        (!frames.seconds.empty() && !(time > frames.seconds.back()))) {
+      return Status(StatusCode::Malformed,
+                    "expected '<timestamp> <file>' with increasing timestamps",
+                    Location{.file = list.string(), .line = line});
+    }
+    frames.seconds.push_back(time);
+    frames.files.push_back(list.parent_path() / std::string(file));
+  }
+  if (frames.files.empty()) {
+    return Status(StatusCode::Malformed, "lists no frames", Location{.file = list.string()});
+  }
+  return frames;
+}
+
+Status attachTumColour(Capture& capture, const TimedFrames& depth, const TimedFrames& colour) {
+  const auto intrinsics = capture.intrinsics();
+  if (!intrinsics) return Status(StatusCode::InvalidArgument, "the capture has no depth stream");
+  if (colour.files.empty()) return Status(StatusCode::NotFound, "no colour images");
+  const std::vector<std::int64_t> nearest = nearestInTime<double>(depth.seconds, colour.seconds);
+  std::vector<std::filesystem::path> files;
+  files.reserve(nearest.size());
+  for (const std::int64_t index : nearest)
+    files.push_back(colour.files[static_cast<std::size_t>(index)]);
+  auto source =
+      std::make_shared<ColourFileSource>(std::move(files), intrinsics->width, intrinsics->height);
+  auto first = source->read(0);
+  if (!first) return first.status();
+  capture.setColourSource(std::move(source), true);
+  return Status::ok();
 }
 
 }  // namespace segue::plugins

@@ -3,7 +3,7 @@
 //  - raw: headerless uint16 little-endian frames of a given width and height, millimetres
 //    (the Skeltrack test frames);
 //  - PNG: 16-bit greyscale PNGs with an intrinsics file and a depth scale (TUM RGB-D stores
-//    5000 units per metre).
+//    5000 units per metre), with a TUM sequence's colour images when it has them.
 // Frames are read lazily; every file's presence (and, for raw, size) is checked at open.
 
 #include <filesystem>
@@ -37,6 +37,21 @@ Result<Capture> openRawDepthFrames(std::vector<std::filesystem::path> files,
 Result<Capture> openPngDepthFrames(std::vector<std::filesystem::path> files,
                                    const DepthFolderSettings& settings, std::string name,
                                    std::size_t cacheBytes);
+
+// A TUM RGB-D frame list (depth.txt, rgb.txt): "<timestamp> <file>" lines, '#' comments,
+// timestamps in seconds and increasing, files relative to the list's folder.
+struct TimedFrames {
+  std::vector<std::filesystem::path> files;
+  std::vector<double> seconds;
+  double fps() const;  // the list's mean rate; 0 with fewer than two frames
+};
+Result<TimedFrames> readTumFrameList(const std::filesystem::path& list);
+
+// A TUM sequence's colour images (rgb.txt) as the capture's colour stream: each depth frame
+// gets the image nearest in time (the two streams run on their own clocks). TUM's images are
+// registered to the depth by the driver that recorded them and have the depth's size; the
+// first is read now, so an image of another size or kind is an error naming its file.
+Status attachTumColour(Capture& capture, const TimedFrames& depth, const TimedFrames& colour);
 
 // One raw frame (also used by the fuzz target).
 Result<DepthFrame> readRawDepth(const std::filesystem::path& file, const Intrinsics& intrinsics);

@@ -1,10 +1,10 @@
 // The depth_images plugin: folders of raw uint16 frames and of 16-bit PNGs (TUM RGB-D style).
 
 #include <cmath>
+#include <optional>
 
 #include "DepthImageFolder.h"
 #include "IntrinsicsOptions.h"
-#include "TextScanner.h"
 #include "segue/plugin/PluginApi.h"
 
 namespace segue::plugins {
@@ -79,46 +79,12 @@ class RawDepthImporter final : public CaptureImporter {
   }
 };
 
-// TUM RGB-D: <sequence>/depth.txt lists "timestamp depth/<file>.png" lines.
-Result<std::vector<std::filesystem::path>> tumFrames(const std::filesystem::path& sequence,
-                                                     double& fps) {
-  const auto list = sequence / "depth.txt";
-  auto text = readTextFile(list, std::uint64_t{64} << 20U);
-  if (!text) return text.status();
-  TextScanner lines(*text, list.string());
-  std::vector<std::filesystem::path> files;
-  std::vector<double> times;
-  while (!lines.atEnd()) {
-    const std::int64_t line = lines.line();
-    std::string_view content = lines.restOfLine();
-    if (content.empty() || content.front() == '#') continue;
-    TextScanner words(content, list.string());
-    double time = 0.0;
-    if (!parseDouble(words.token(), time)) {
-      return Status(StatusCode::Malformed, "expected '<timestamp> <file>'",
-                    Location{.file = list.string(), .line = line});
-    }
-    const std::string_view file = words.token();
-    if (file.empty() || !words.atEnd() || (!times.empty() && !(time > times.back()))) {
-      return Status(StatusCode::Malformed,
-                    "expected '<timestamp> <file>' with increasing timestamps",
-                    Location{.file = list.string(), .line = line});
-    }
-    times.push_back(time);
-    files.push_back(sequence / std::string(file));
-  }
-  if (times.size() > 1) {
-    fps = static_cast<double>(times.size() - 1) / (times.back() - times.front());
-  }
-  return files;
-}
-
 class PngDepthImporter final : public CaptureImporter {
  public:
   std::string name() const override { return "png_depth"; }
   std::string description() const override {
-    return "16-bit PNG depth folders: a TUM RGB-D sequence (depth.txt, scale 5000) or a folder "
-           "of PNGs with intrinsics.txt";
+    return "16-bit PNG depth folders: a TUM RGB-D sequence (depth.txt, scale 5000, and its "
+           "colour images when it has rgb.txt) or a folder of PNGs with intrinsics.txt";
   }
   std::vector<std::string> extensions() const override { return {"/"}; }
   std::vector<PluginOptionInfo> options() const override {
@@ -134,11 +100,14 @@ class PngDepthImporter final : public CaptureImporter {
     const Location where{.file = path.string()};
     DepthFolderSettings defaults;
     std::vector<std::filesystem::path> files;
+    std::optional<TimedFrames> tumDepth;
     if (isFile(path / "depth.txt")) {
-      defaults.unitsPerMetre = 5000.0;
-      auto listed = tumFrames(path, defaults.fps);
+      auto listed = readTumFrameList(path / "depth.txt");
       if (!listed) return listed.status();
-      files = std::move(*listed);
+      defaults.unitsPerMetre = 5000.0;
+      if (listed->fps() > 0.0) defaults.fps = listed->fps();
+      files = listed->files;
+      tumDepth = std::move(listed).value();
     } else {
       files = frameFiles(path, ".png");
     }
@@ -151,6 +120,11 @@ class PngDepthImporter final : public CaptureImporter {
     // A PNG that does not decode is found now rather than in the middle of the work.
     auto first = capture->depthFrame(0);
     if (!first) return first.status();
+    if (tumDepth && isFile(path / "rgb.txt")) {
+      auto colour = readTumFrameList(path / "rgb.txt");
+      if (!colour) return colour.status();
+      SEGUE_RETURN_IF_ERROR(attachTumColour(*capture, *tumDepth, *colour).within(where));
+    }
     return capture;
   }
 };

@@ -15,6 +15,7 @@
 // After <cstdio>: jpeglib.h uses FILE without including it.
 #include <jpeglib.h>
 
+#include "NearestInTime.h"
 #include "OniRecording.h"
 
 namespace segue::plugins {
@@ -183,22 +184,15 @@ Result<ColourFrame> readOniColourFrame(const OniRecording& recording, const OniS
 
 std::vector<std::int64_t> colourFrameForEachDepthFrame(const OniStream& depth,
                                                        const OniStream& colour) {
-  std::vector<std::int64_t> nearest(depth.frames.size(), 0);
-  if (colour.frames.empty()) return nearest;
-  // Both streams are in recorded order, so one pass of a moving pointer finds every match.
-  std::size_t c = 0;
-  const auto time = [](const OniFrameRecord& frame) {
-    return static_cast<std::int64_t>(frame.timestampMicroseconds);
+  const auto times = [](const OniStream& stream) {
+    std::vector<std::uint64_t> microseconds;
+    microseconds.reserve(stream.frames.size());
+    for (const OniFrameRecord& frame : stream.frames)
+      microseconds.push_back(frame.timestampMicroseconds);
+    return microseconds;
   };
-  for (std::size_t d = 0; d < depth.frames.size(); ++d) {
-    const std::int64_t target = time(depth.frames[d]);
-    while (c + 1 < colour.frames.size() && std::abs(time(colour.frames[c + 1]) - target) <=
-                                               std::abs(time(colour.frames[c]) - target)) {
-      ++c;
-    }
-    nearest[d] = static_cast<std::int64_t>(c);
-  }
-  return nearest;
+  const std::vector<std::uint64_t> depthTimes = times(depth), colourTimes = times(colour);
+  return nearestInTime<std::uint64_t>(depthTimes, colourTimes);
 }
 
 }  // namespace segue::plugins

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 
 #include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
 
 namespace segue {
@@ -69,6 +71,72 @@ TEST(InstalledPlugins, EachRealCaptureIsClaimedByItsImporter) {
   auto frame = cloud->depthFrame(0);
   ASSERT_TRUE(frame);
   EXPECT_EQ((*frame)->validPixelCount(), 239075);
+  // Its colours come along as a colour stream registered to the depth.
+  ASSERT_TRUE(cloud->hasColour());
+  EXPECT_TRUE(cloud->colourRegisteredToDepth());
+}
+
+// A TUM RGB-D sequence: depth.txt and rgb.txt list frames on two clocks; each depth frame gets
+// the colour image nearest in time, registered (TUM's are) and of the depth's size.
+TEST(InstalledPlugins, TumSequenceTakesTheColourImageNearestEachDepthFrame) {
+  test::ScratchDir scratch("tum");
+  const auto sequence = scratch / "rgbd_dataset_test";
+  std::filesystem::create_directories(sequence / "depth");
+  std::filesystem::create_directories(sequence / "rgb");
+  const Intrinsics k{.width = 8, .height = 6, .fx = 7.0, .fy = 7.0, .cx = 4.0, .cy = 3.0};
+  std::ofstream depthList(sequence / "depth.txt");
+  depthList << "# depth maps\n# timestamp filename\n";
+  const double depthTimes[3] = {100.000, 100.033, 100.066};
+  for (int f = 0; f < 3; ++f) {
+    DepthFrame depth(k, std::vector<std::uint16_t>(48, static_cast<std::uint16_t>(5000 + f)));
+    const std::string name = "depth/" + std::to_string(f) + ".png";
+    ASSERT_TRUE(writeDepthPng(depth, sequence / name).isOk());
+    depthList << std::fixed << depthTimes[f] << " " << name << "\n";
+  }
+  depthList.close();
+  std::ofstream colourList(sequence / "rgb.txt");
+  const double colourTimes[4] = {99.990, 100.020, 100.050, 100.070};
+  for (int c = 0; c < 4; ++c) {
+    ColourFrame image(8, 6);
+    for (std::size_t i = 0; i < image.byteSize(); ++i)
+      image.rgb()[i] = static_cast<std::uint8_t>(10 * (c + 1));
+    const std::string name = "rgb/" + std::to_string(c) + ".png";
+    ASSERT_TRUE(writeColourPng(image, sequence / name).isOk());
+    colourList << std::fixed << colourTimes[c] << " " << name << "\n";
+  }
+  colourList.close();
+  std::ofstream(sequence / "intrinsics.txt") << "width 8\nheight 6\nfx 7\nfy 7\ncx 4\ncy 3\n";
+
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  auto capture = registry.open(sequence);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_EQ(capture->frameCount(), 3);
+  EXPECT_NEAR(capture->fps(), 2.0 / 0.066, 1e-6);                // the depth list's rate
+  EXPECT_EQ((*capture->depthFrame(2))->millimetres()[0], 1000);  // 5002 / 5 units per mm
+  ASSERT_TRUE(capture->hasColour());
+  EXPECT_TRUE(capture->colourRegisteredToDepth());
+  EXPECT_TRUE(capture->validate().isOk());
+  // 100.000 -> 99.990, 100.033 -> 100.020, 100.066 -> 100.070: images 0, 1 and 3.
+  const int expected[3] = {10, 20, 40};
+  for (int f = 0; f < 3; ++f) {
+    auto colour = capture->colourFrame(f);
+    ASSERT_TRUE(colour) << colour.status().describe();
+    EXPECT_EQ(colour->rgb()[0], expected[f]) << "frame " << f;
+  }
+
+  // A colour image of another size is refused at open, naming it.
+  ASSERT_TRUE(writeColourPng(ColourFrame(4, 3), sequence / "rgb" / "0.png").isOk());
+  auto refused = registry.open(sequence);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.status().describe().find("0.png"), std::string::npos)
+      << refused.status().describe();
+  // A colour list that goes back in time names its line.
+  std::ofstream(sequence / "rgb.txt") << "100.0 rgb/1.png\n99.0 rgb/2.png\n";
+  auto backwards = registry.open(sequence);
+  ASSERT_FALSE(backwards);
+  EXPECT_EQ(backwards.status().where().line, 2);
+  EXPECT_NE(backwards.status().where().file.find("rgb.txt"), std::string::npos);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "CloudHeaderCheck.h"
 
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -136,6 +137,8 @@ class PointCloudColourSource final : public ColourSource {
   Intrinsics intrinsics_;
 };
 
+constexpr std::uint32_t kQuietNanBits = 0x7FC00000U;
+
 // The packed colour field (PCL's "rgb" or "rgba": 4 bytes, blue in the lowest) as 3 bytes per
 // point; nothing when the cloud has neither field.
 Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
@@ -158,6 +161,8 @@ Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
   for (std::size_t i = 0; i < count; ++i) {
     std::uint32_t packed = 0;
     std::memcpy(&packed, blob.data.data() + i * blob.point_step + field->offset, 4);
+    // PCL fills the empty cells of a PLY range grid with a float NaN, colour field included.
+    if (packed == kQuietNanBits) packed = 0;
     rgb[i * 3U] = static_cast<std::uint8_t>(packed >> 16U);
     rgb[i * 3U + 1U] = static_cast<std::uint8_t>(packed >> 8U);
     rgb[i * 3U + 2U] = static_cast<std::uint8_t>(packed);
@@ -318,6 +323,115 @@ Result<Capture> openPointCloudSequence(std::vector<std::filesystem::path> files,
   capture.setDepthSource(std::make_shared<PointCloudDepthSource>(std::move(files), intrinsics),
                          cacheBytes);
   return capture;
+}
+
+namespace {
+
+// PCL's writers put whatever cloud type they are given; one function for both point types.
+template <typename Cloud>
+int writeCloudFile(const std::filesystem::path& file, bool ply, const Cloud& cloud, bool binary) {
+  if (ply) {
+    pcl::PLYWriter writer;
+    return writer.write(file.string(), cloud, binary, false);
+  }
+  pcl::PCDWriter writer;
+  return binary ? writer.writeBinaryCompressed(file.string(), cloud)
+                : writer.writeASCII(file.string(), cloud);
+}
+
+}  // namespace
+
+Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file,
+                       const CloudWriteOptions& options) {
+  const Location where{.file = file.string(), .frame = options.frame};
+  const std::string extension = lowerExtension(file);
+  if (extension != ".pcd" && extension != ".ply") {
+    return Status(StatusCode::InvalidArgument, "a point cloud file ends in .pcd or .ply", where);
+  }
+  if (!capture.hasDepth()) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no depth frames to write as a cloud",
+                  where);
+  }
+  auto depth = capture.depthFrame(options.frame);
+  if (!depth) return Status(depth.status()).within(where);
+  ColourFrame colour;
+  if (capture.colourRegisteredToDepth()) {
+    auto read = capture.colourFrame(options.frame);
+    if (!read) return Status(read.status()).within(where);
+    colour = std::move(read).value();
+  }
+  const Intrinsics& k = (*depth)->intrinsics();
+  const auto millimetres = (*depth)->millimetres();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  pcl::PointCloud<pcl::PointXYZRGB> cloud;
+  cloud.reserve(millimetres.size());
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const std::uint16_t mm =
+          millimetres[static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) +
+                      static_cast<std::size_t>(u)];
+      if (mm == 0 && !options.organised) continue;
+      pcl::PointXYZRGB point;
+      if (mm == 0) {
+        point.x = point.y = point.z = nan;
+      } else {
+        const Eigen::Vector3f p = k.unproject(u, v, mm * 0.001);
+        point.x = p.x();
+        point.y = p.y();
+        point.z = p.z();
+      }
+      if (!colour.empty()) {
+        // The pixel's centre in the colour image (the same pixel when the sizes agree).
+        const int cu = std::min(colour.width() - 1, (2 * u + 1) * colour.width() / (2 * k.width));
+        const int cv =
+            std::min(colour.height() - 1, (2 * v + 1) * colour.height() / (2 * k.height));
+        const std::uint8_t* rgb = colour.pixel(cu, cv);
+        point.r = rgb[0];
+        point.g = rgb[1];
+        point.b = rgb[2];
+      }
+      cloud.push_back(point);
+    }
+  }
+  if (options.organised) {
+    cloud.width = static_cast<std::uint32_t>(k.width);
+    cloud.height = static_cast<std::uint32_t>(k.height);
+    cloud.is_dense = false;
+  } else {
+    cloud.width = static_cast<std::uint32_t>(cloud.size());
+    cloud.height = 1;
+    cloud.is_dense = true;
+  }
+  if (cloud.empty()) return Status(StatusCode::InvalidArgument, "the frame has no readings", where);
+
+  // Beside the target, renamed over it once whole.
+  std::filesystem::path partial = file;
+  partial += ".partial" + extension;
+  const bool ply = extension == ".ply";
+  int result = -1;
+  try {
+    if (colour.empty()) {
+      pcl::PointCloud<pcl::PointXYZ> plain;
+      pcl::copyPointCloud(cloud, plain);
+      result = writeCloudFile(partial, ply, plain, options.binary);
+    } else {
+      result = writeCloudFile(partial, ply, cloud, options.binary);
+    }
+  } catch (const std::exception&) {
+    result = -1;  // PCL throws on some I/O failures, returns -1 on others
+  }
+  std::error_code error;
+  if (result < 0) {
+    std::filesystem::remove(partial, error);
+    return Status(StatusCode::IoError, "PCL could not write the cloud", where);
+  }
+  std::filesystem::rename(partial, file, error);
+  if (error) {
+    std::filesystem::remove(partial, error);
+    return Status(StatusCode::IoError, "cannot replace the file: " + error.message(), where);
+  }
+  return Status::ok();
 }
 
 }  // namespace segue::plugins

@@ -41,6 +41,19 @@ DepthFrame cloudToDepth(const PointCloudFrame& cloud, const Intrinsics& intrinsi
 // The cloud must have colour.
 ColourFrame cloudToColour(const PointCloudFrame& cloud, const Intrinsics& intrinsics);
 
+struct CloudWriteOptions {
+  std::int64_t frame = 0;
+  bool organised = true;  // the depth grid, NaN where a pixel has no reading; else valid points
+  bool binary = true;     // PCD binary_compressed / PLY binary; else ASCII
+};
+
+// Frame `options.frame` of a capture's depth as a .pcd or .ply cloud (metres, the optical
+// frame, as they are read), with each point's colour when the capture's colour stream is
+// registered to its depth. Written to a temporary file and renamed, so a failure leaves what
+// was there. Reading the file back gives the same depth frame (and colour image) again.
+Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file,
+                       const CloudWriteOptions& options);
+
 struct PointCloudSequenceOptions {
   std::optional<Intrinsics> intrinsics;  // default: fitted (organised) or Kinect v1
   double fps = 30.0;

@@ -98,12 +98,61 @@ class PointCloudImporter final : public CaptureImporter {
   }
 };
 
+// A 0/1 option as a flag; anything else is an error naming the option.
+Result<bool> flagOption(const PluginOptions& options, const std::string& key, bool fallback) {
+  auto value = options.number(key, fallback ? 1.0 : 0.0);
+  if (!value) return value.status();
+  if (*value != 0.0 && *value != 1.0) {
+    return Status(StatusCode::InvalidArgument, "option " + key + " must be 0 or 1");
+  }
+  return *value == 1.0;
+}
+
+class PointCloudExporter final : public CaptureExporter {
+ public:
+  std::string name() const override { return "point_cloud_writer"; }
+  std::string description() const override {
+    return "one depth frame as a PCD or PLY cloud (metres, optical frame), coloured by the "
+           "camera image when the capture's colour is registered to its depth";
+  }
+  std::vector<std::string> extensions() const override { return {".pcd", ".ply"}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return {{"frame", "the frame to write (default 0)"},
+            {"organised",
+             "1 keeps the depth grid with NaN where there is no reading, 0 writes "
+             "only the points (default 1)"},
+            {"binary", "1 binary (PCD compressed), 0 ASCII (default 1)"}};
+  }
+  Status write(const Capture& capture, const SkeletonTrack* /*track*/,
+               const std::filesystem::path& path, const PluginOptions& options) const override {
+    CloudWriteOptions settings;
+    auto frame = options.number("frame", 0.0);
+    if (!frame) return frame.status();
+    if (*frame < 0.0 || *frame != std::floor(*frame) ||
+        *frame >= static_cast<double>(capture.frameCount())) {
+      return Status(StatusCode::InvalidArgument,
+                    "option frame must be a frame of the capture, 0.." +
+                        std::to_string(capture.frameCount() - 1),
+                    Location{.file = path.string()});
+    }
+    settings.frame = static_cast<std::int64_t>(*frame);
+    auto organised = flagOption(options, "organised", true);
+    if (!organised) return organised.status();
+    settings.organised = *organised;
+    auto binary = flagOption(options, "binary", true);
+    if (!binary) return binary.status();
+    settings.binary = *binary;
+    return writeFrameCloud(capture, path, settings);
+  }
+};
+
 void registerPointClouds(PluginRegistrar* registrar) {
   registrar->addImporter(std::make_shared<PointCloudImporter>());
+  registrar->addExporter(std::make_shared<PointCloudExporter>());
 }
 
 }  // namespace
 }  // namespace segue::plugins
 
-SEGUE_PLUGIN("point_clouds", "1.0", "PCD and PLY point cloud sequences (PCL io)",
+SEGUE_PLUGIN("point_clouds", "1.0", "PCD and PLY point cloud sequences and frame clouds (PCL io)",
              &segue::plugins::registerPointClouds)

@@ -35,3 +35,8 @@ if(SEGUE_OPENNI2_ROOT)
   add_dependencies(test_cli_import segue_virtual_camera)
 endif()
 add_dependencies(test_cli_import segue segue_all_plugins)
+segue_add_test(test_cli_export SOURCES ExportCommandTest.cpp LIBS segue_capture segue_plugin
+               LABELS io)
+target_compile_definitions(test_cli_export PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>"
+                           SEGUE_BUILD_PLUGIN_FOLDER="${PROJECT_BINARY_DIR}/plugins")
+add_dependencies(test_cli_export segue segue_all_plugins)

@@ -4,12 +4,12 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "CliSupport.h"
+#include "PluginOptionFlags.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/Session.h"
@@ -27,21 +27,8 @@ struct ImportOptions {
   bool quiet = false;
 };
 
-Result<PluginOptions> parseOptions(const std::vector<std::string>& pairs) {
-  std::map<std::string, std::string> values;
-  for (const std::string& pair : pairs) {
-    const auto equals = pair.find('=');
-    if (equals == std::string::npos || equals == 0) {
-      return Status(StatusCode::InvalidArgument,
-                    "--option takes key=value (see segue plugins --options), got '" + pair + "'");
-    }
-    values[pair.substr(0, equals)] = pair.substr(equals + 1);
-  }
-  return PluginOptions(std::move(values));
-}
-
 int runImport(const ImportOptions& options) {
-  auto pluginOptions = parseOptions(options.options);
+  auto pluginOptions = parsePluginOptions(options.options);
   if (!pluginOptions) return reportFailure(kCommand, pluginOptions.status());
   std::error_code error;
   // Never write into (and so never lose) an existing folder's contents.

@@ -64,6 +64,14 @@ Json describeCapture(const Capture& capture, const std::filesystem::path& path) 
   } else {
     json["depth"] = nullptr;
   }
+  if (const ColourSource* colour = capture.colourSource()) {
+    json["colour"] = {{"frames", colour->frameCount()},
+                      {"width", colour->width()},
+                      {"height", colour->height()},
+                      {"registered", capture.colourRegisteredToDepth()}};
+  } else {
+    json["colour"] = nullptr;
+  }
   Json tracks = Json::array();
   for (const SkeletonTrack& track : capture.tracks())
     tracks.push_back(describeTrack(track));
@@ -138,6 +146,14 @@ void printCapture(std::ostream& out, const Json& capture) {
                                  number(depth["fy"].get<double>()) + " cx " +
                                  number(depth["cx"].get<double>()) + " cy " +
                                  number(depth["cy"].get<double>()));
+  const Json& colour = capture["colour"];
+  printRow(out, "colour",
+           colour.is_null()
+               ? "none"
+               : std::to_string(colour["width"].get<int>()) + "x" +
+                     std::to_string(colour["height"].get<int>()) +
+                     (colour["registered"].get<bool>() ? ", registered to the depth"
+                                                       : ", not registered to the depth"));
   printRow(out, "tracks", std::to_string(capture["tracks"].size()));
   for (const Json& track : capture["tracks"]) {
     out << "    " << track["name"].get<std::string>() << " (" << track["role"].get<std::string>()

@@ -1,0 +1,84 @@
+// segue export <capture> --out <file>: writes a capture through an exporter plugin chosen by
+// the file's extension (or --exporter): a skeleton track as BVH, a depth frame as a PCD or PLY
+// cloud, ... Exporter options (segue plugins --options) are given as --option key=value.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "CliSupport.h"
+#include "PluginOptionFlags.h"
+#include "TrackSelection.h"
+#include "segue/plugin/PluginRegistry.h"
+#include "segue/session/Session.h"
+
+namespace segue::cli {
+namespace {
+
+constexpr const char* kCommand = "export";
+
+struct ExportOptions {
+  std::string source;
+  std::filesystem::path out;
+  std::string exporter;
+  std::string track;
+  std::vector<std::string> options;
+};
+
+int runExport(const ExportOptions& options) {
+  auto pluginOptions = parsePluginOptions(options.options);
+  if (!pluginOptions) return reportFailure(kCommand, pluginOptions.status());
+  auto capture = openCapture(options.source);
+  if (!capture) return reportFailure(kCommand, capture.status());
+  // A named track is looked up; otherwise the exporter picks (BVH: the sensor's).
+  const SkeletonTrack* track = nullptr;
+  if (!options.track.empty()) {
+    auto chosen = chooseTrack(*capture, options.track);
+    if (!chosen) return reportFailure(kCommand, chosen.status());
+    track = *chosen;
+  }
+  const PluginRegistry& registry = processPluginRegistry();
+  const CaptureExporter* exporter = options.exporter.empty() ? registry.exporterFor(options.out)
+                                                             : registry.exporter(options.exporter);
+  if (Status written =
+          registry.write(*capture, track, options.out, *pluginOptions, options.exporter);
+      !written.isOk()) {
+    return reportFailure(kCommand, written);
+  }
+  std::printf("exported %s -> %s (%s)\n", options.source.c_str(), options.out.string().c_str(),
+              exporter != nullptr ? exporter->name().c_str() : "?");
+  return kExitOk;
+}
+
+Command makeExportCommand(CLI::App& parent) {
+  Command command;
+  auto options = std::make_shared<ExportOptions>();
+  command.app = parent.add_subcommand(
+      kCommand,
+      "Write a capture through an exporter plugin: a skeleton track as BVH, a depth frame as a "
+      "PCD or PLY cloud (segue plugins lists the exporters)");
+  command.app->add_option("capture", options->source, "Capture file or folder in any plugin format")
+      ->required();
+  command.app
+      ->add_option("--out", options->out,
+                   "File to write; its extension chooses the exporter (.bvh, .pcd, .ply)")
+      ->required();
+  command.app->add_option("--exporter", options->exporter,
+                          "Use this exporter instead of the one the extension chooses");
+  command.app->add_option("--track", options->track,
+                          "Skeleton track for exporters that write one: a role (sensor, "
+                          "reestimated, truth) or a track name");
+  command.app->add_option("--option", options->options,
+                          "Exporter option key=value, repeatable (segue plugins --options), "
+                          "e.g. --option frame=120 --option organised=0");
+  command.run = [options] { return runExport(*options); };
+  return command;
+}
+
+}  // namespace
+
+SEGUE_REGISTER_COMMAND(makeExportCommand);
+
+}  // namespace segue::cli

@@ -22,6 +22,7 @@
 #include "TimelinePanel.h"
 #include "WorkbenchWindow.h"
 #include "segue/capture/DepthFrame.h"
+#include "segue/plugin/PluginRegistry.h"
 
 namespace segue::app {
 namespace {
@@ -265,7 +266,7 @@ TEST_F(WorkbenchTest, ExportMenuOffersEveryPanelAndScreenshotsArePanelSized) {
   for (const char* entry :
        {"Similarity heatmap or matrix...", "Plot...", "Motion graph...",
         "Transition preview as PNG sequence...", "Transition preview as video...",
-        "Transition preview as BVH...", "Screenshot of"}) {
+        "Transition preview as BVH...", "Main view's frame as a point cloud...", "Screenshot of"}) {
     EXPECT_TRUE(entries.contains(QString::fromLatin1(entry))) << entry;
   }
   const test::ScratchDir scratch("app-screenshot");
@@ -286,6 +287,19 @@ TEST_F(WorkbenchTest, ExportMenuOffersEveryPanelAndScreenshotsArePanelSized) {
     EXPECT_TRUE(varied) << name.toStdString();
   }
   EXPECT_FALSE(window_->saveScreenshot(QStringLiteral("no-such-panel"), QStringLiteral("x.png")));
+
+  // The main view's frame as a cloud: it reads back as that depth frame.
+  const auto cloud = scratch / "frame.pcd";
+  ASSERT_TRUE(window_->exportFrameCloud(QString::fromStdString(cloud.string())))
+      << window_->lastError().toStdString();
+  auto back = processPluginRegistry().open(cloud);
+  ASSERT_TRUE(back) << back.status().describe();
+  const auto expected = (*primaryCapture()->depthFrame(0))->millimetres();
+  const auto read = (*back->depthFrame(0))->millimetres();
+  EXPECT_TRUE(std::equal(read.begin(), read.end(), expected.begin(), expected.end()));
+  EXPECT_FALSE(window_->exportFrameCloud(QString::fromStdString((scratch / "frame.txt").string())));
+  EXPECT_TRUE(window_->lastError().contains(QStringLiteral(".pcd or .ply")))
+      << window_->lastError().toStdString();
 }
 
 }  // namespace

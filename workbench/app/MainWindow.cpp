@@ -305,6 +305,8 @@ void MainWindow::buildMenus() {
                         [this] { transition_->chooseExport(Kind::Video); });
   exportMenu->addAction(tr("Transition preview as BVH..."), transition_,
                         [this] { transition_->chooseExport(Kind::Bvh); });
+  exportMenu->addAction(tr("Main view's frame as a point cloud..."), this,
+                        [this] { exportFrameCloud(); });
   QMenu* screenshotMenu = exportMenu->addMenu(tr("Screenshot of"));
   for (const auto& [name, widget] : panels_) {
     screenshotMenu->addAction(name, this, [this, panelName = name] { saveScreenshot(panelName); });
@@ -413,6 +415,34 @@ bool MainWindow::saveScreenshot(const QString& name, const QString& givenFile) {
   }
   showFailure(tr("Screenshot"), tr("Cannot write %1").arg(file));
   return false;
+}
+
+bool MainWindow::exportFrameCloud(const QString& givenFile) {
+  const FrameRef shown = session_.primary();
+  const std::shared_ptr<const Capture> capture = session_.capture(shown.capture);
+  if (!capture || !capture->hasDepth()) {
+    showFailure(tr("Export point cloud"), tr("The main view shows no capture with depth frames."));
+    return false;
+  }
+  QString file = givenFile;
+  if (file.isEmpty()) {
+    const QString suggested =
+        QString::fromStdString(capture->name()) + QStringLiteral("_%1.ply").arg(shown.frame);
+    file = QFileDialog::getSaveFileName(this, tr("Export point cloud"), suggested,
+                                        tr("PLY clouds (*.ply);;PCD clouds (*.pcd)"));
+    if (file.isEmpty()) return false;
+  }
+  PluginOptions options;
+  options.set("frame", std::to_string(shown.frame));
+  // One frame: written here, in well under a second.
+  const Status written = processPluginRegistry().write(*capture, nullptr, file.toStdString(),
+                                                       options, "point_cloud_writer");
+  if (!written.isOk()) {
+    showFailure(tr("Export point cloud"), QString::fromStdString(written.describe()));
+    return false;
+  }
+  statusText_->setText(tr("Saved %1").arg(file));
+  return true;
 }
 
 void MainWindow::importCaptureDialog() {

@@ -65,6 +65,11 @@ class MainWindow : public QMainWindow {
   // Saves a picture of a panel ("window": the whole window) as PNG; asks for the file when
   // `file` is empty. False when nothing was written (cancelled, or the write failed).
   bool saveScreenshot(const QString& name, const QString& file = {});
+  // Writes the main view's frame as a .pcd or .ply cloud (the point_cloud_writer exporter), in
+  // the camera's colours when the capture's colour is registered; asks for the file when
+  // `file` is empty. False when nothing was written (no capture, cancelled, or the write
+  // failed: the message is shown).
+  bool exportFrameCloud(const QString& file = {});
   // True when nothing is loading or computing and every view shows what was asked for.
   bool settled() const;
 

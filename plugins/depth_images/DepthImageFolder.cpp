@@ -302,6 +302,14 @@ Status attachTumColour(Capture& capture, const TimedFrames& depth, const TimedFr
   if (!intrinsics) return Status(StatusCode::InvalidArgument, "the capture has no depth stream");
   if (colour.files.empty()) return Status(StatusCode::NotFound, "no colour images");
   const std::vector<std::int64_t> nearest = nearestInTime<double>(depth.seconds, colour.seconds);
+  // Every listed image is there (a missing one is found now, not halfway through the work).
+  for (std::size_t i = 0; i < colour.files.size(); ++i) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(colour.files[i], error)) {
+      return Status(StatusCode::NotFound, "colour image listed in rgb.txt is missing",
+                    Location{.file = colour.files[i].string()});
+    }
+  }
   std::vector<std::filesystem::path> files;
   files.reserve(nearest.size());
   for (const std::int64_t index : nearest)

@@ -49,8 +49,9 @@ Result<TimedFrames> readTumFrameList(const std::filesystem::path& list);
 
 // A TUM sequence's colour images (rgb.txt) as the capture's colour stream: each depth frame
 // gets the image nearest in time (the two streams run on their own clocks). TUM's images are
-// registered to the depth by the driver that recorded them and have the depth's size; the
-// first is read now, so an image of another size or kind is an error naming its file.
+// registered to the depth by the driver that recorded them and have the depth's size. Every
+// listed image must exist and the first is read now, so a missing one, or one of another size
+// or kind, is an error naming its file.
 Status attachTumColour(Capture& capture, const TimedFrames& depth, const TimedFrames& colour);
 
 // One raw frame (also used by the fuzz target).

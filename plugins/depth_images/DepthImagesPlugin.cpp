@@ -88,7 +88,11 @@ class PngDepthImporter final : public CaptureImporter {
   }
   std::vector<std::string> extensions() const override { return {"/"}; }
   std::vector<PluginOptionInfo> options() const override {
-    return settingOptions("5000 for TUM sequences, else 1000");
+    std::vector<PluginOptionInfo> options = settingOptions("5000 for TUM sequences, else 1000");
+    options.push_back({"colour",
+                       "TUM sequences: 1 also reads the colour images of rgb.txt, 0 "
+                       "opens the depth alone (default 1)"});
+    return options;
   }
   bool canOpen(const std::filesystem::path& path) const override {
     if (!isDirectory(path) || isFile(path / "capture.json")) return false;  // native captures
@@ -120,7 +124,12 @@ class PngDepthImporter final : public CaptureImporter {
     // A PNG that does not decode is found now rather than in the middle of the work.
     auto first = capture->depthFrame(0);
     if (!first) return first.status();
-    if (tumDepth && isFile(path / "rgb.txt")) {
+    auto withColour = options.number("colour", 1.0);
+    if (!withColour) return withColour.status();
+    if (*withColour != 0.0 && *withColour != 1.0) {
+      return Status(StatusCode::InvalidArgument, "option colour must be 0 or 1", where);
+    }
+    if (tumDepth && *withColour == 1.0 && isFile(path / "rgb.txt")) {
       auto colour = readTumFrameList(path / "rgb.txt");
       if (!colour) return colour.status();
       SEGUE_RETURN_IF_ERROR(attachTumColour(*capture, *tumDepth, *colour).within(where));

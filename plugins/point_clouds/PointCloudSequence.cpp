@@ -141,8 +141,9 @@ constexpr std::uint32_t kQuietNanBits = 0x7FC00000U;
 
 // The packed colour field (PCL's "rgb" or "rgba": 4 bytes, blue in the lowest) as 3 bytes per
 // point; nothing when the cloud has neither field.
-Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
+Status readColours(const pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& cloud,
                    std::vector<std::uint8_t>& rgb) {
+  const std::size_t count = cloud.points.size();
   const pcl::PCLPointField* field = nullptr;
   for (const pcl::PCLPointField& candidate : blob.fields) {
     if (candidate.name == "rgb" || candidate.name == "rgba") field = &candidate;
@@ -151,7 +152,7 @@ Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
   const bool fourBytes = field->datatype == pcl::PCLPointField::FLOAT32 ||
                          field->datatype == pcl::PCLPointField::UINT32 ||
                          field->datatype == pcl::PCLPointField::INT32;
-  if (!fourBytes || field->count > 1 ||
+  if (!fourBytes || field->count != 1 ||
       static_cast<std::size_t>(field->offset) + 4U > blob.point_step ||
       blob.data.size() < count * static_cast<std::size_t>(blob.point_step)) {
     return Status(StatusCode::Malformed,
@@ -162,7 +163,7 @@ Status readColours(const pcl::PCLPointCloud2& blob, std::size_t count,
     std::uint32_t packed = 0;
     std::memcpy(&packed, blob.data.data() + i * blob.point_step + field->offset, 4);
     // PCL fills the empty cells of a PLY range grid with a float NaN, colour field included.
-    if (packed == kQuietNanBits) packed = 0;
+    if (packed == kQuietNanBits && !std::isfinite(cloud.points[i].z)) packed = 0;
     rgb[i * 3U] = static_cast<std::uint8_t>(packed >> 16U);
     rgb[i * 3U + 1U] = static_cast<std::uint8_t>(packed >> 8U);
     rgb[i * 3U + 2U] = static_cast<std::uint8_t>(packed);
@@ -219,7 +220,7 @@ Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
   const std::size_t count = cloud.points.size();
   if (count == 0) return Status(StatusCode::Malformed, "cloud has no points", where);
   PointCloudFrame frame;
-  SEGUE_RETURN_IF_ERROR(readColours(blob, count, frame.rgb).within(where));
+  SEGUE_RETURN_IF_ERROR(readColours(blob, cloud, frame.rgb).within(where));
   const bool organised = cloud.height > 1 &&
                          static_cast<std::size_t>(cloud.width) * cloud.height == count &&
                          cloud.width <= 65536U && cloud.height <= 65536U;
@@ -405,11 +406,17 @@ Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file
   }
   if (cloud.empty()) return Status(StatusCode::InvalidArgument, "the frame has no readings", where);
 
+  std::error_code error;
+  const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
+  if (!std::filesystem::is_directory(folder, error)) {
+    return Status(StatusCode::NotFound, "no such folder: " + folder.string(), where);
+  }
   // Beside the target, renamed over it once whole.
   std::filesystem::path partial = file;
   partial += ".partial" + extension;
   const bool ply = extension == ".ply";
   int result = -1;
+  std::string reason = "PCL could not write the cloud";
   try {
     if (colour.empty()) {
       pcl::PointCloud<pcl::PointXYZ> plain;
@@ -418,13 +425,13 @@ Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file
     } else {
       result = writeCloudFile(partial, ply, cloud, options.binary);
     }
-  } catch (const std::exception&) {
+  } catch (const std::exception& thrown) {
     result = -1;  // PCL throws on some I/O failures, returns -1 on others
+    reason += std::string(": ") + thrown.what();
   }
-  std::error_code error;
   if (result < 0) {
     std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, "PCL could not write the cloud", where);
+    return Status(StatusCode::IoError, reason + " (writing " + partial.string() + ")", where);
   }
   std::filesystem::rename(partial, file, error);
   if (error) {

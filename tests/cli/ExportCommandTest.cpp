@@ -19,22 +19,29 @@ using test::shellQuoted;
 constexpr int kWidth = 16;
 constexpr int kHeight = 12;
 
-// Two frames of a sloped surface with a hole, and a colour image registered to each.
-std::filesystem::path writeColouredCapture(const std::filesystem::path& folder) {
+// Two frames of a sloped surface with a hole, and a colour image registered to each,
+// `colourScale` times the depth's size, whose colours name their pixel.
+std::filesystem::path writeColouredCapture(const std::filesystem::path& folder,
+                                           int colourScale = 1) {
   const Intrinsics k{
       .width = kWidth, .height = kHeight, .fx = 14.0, .fy = 14.0, .cx = 7.5, .cy = 5.5};
   std::vector<DepthFrame> depth;
   std::vector<ColourFrame> colour;
   for (int f = 0; f < 2; ++f) {
     DepthFrame frame(k);
-    ColourFrame image(kWidth, kHeight);
     for (int v = 0; v < kHeight; ++v) {
       for (int u = 0; u < kWidth; ++u) {
         const bool hole = u >= 5 && u < 8 && v >= 4 && v < 6;
         frame.at(u, v) = hole ? 0 : static_cast<std::uint16_t>(1500 + 20 * u + 7 * v + 100 * f);
-        std::uint8_t* rgb = image.rgb().data() + (static_cast<std::size_t>(v) * kWidth + u) * 3;
-        rgb[0] = static_cast<std::uint8_t>(15 * u);
-        rgb[1] = static_cast<std::uint8_t>(20 * v);
+      }
+    }
+    const int width = kWidth * colourScale, height = kHeight * colourScale;
+    ColourFrame image(width, height);
+    for (int v = 0; v < height; ++v) {
+      for (int u = 0; u < width; ++u) {
+        std::uint8_t* rgb = image.rgb().data() + (static_cast<std::size_t>(v) * width + u) * 3;
+        rgb[0] = static_cast<std::uint8_t>(7 * u);
+        rgb[1] = static_cast<std::uint8_t>(10 * v);
         rgb[2] = static_cast<std::uint8_t>(90 + 60 * f);
       }
     }
@@ -112,6 +119,31 @@ TEST(ExportCommand, AFrameCloudReadsBackAsTheSameDepthAndColour) {
   EXPECT_EQ((*projected->depthFrame(0))->validPixelCount(), kWidth * kHeight - 6);
 }
 
+TEST(ExportCommand, ALargerColourImageColoursEachPointByItsPixelsCentre) {
+  test::ScratchDir scratch("cli-export-scaled");
+  const auto source = writeColouredCapture(scratch / "coloured", 2);
+  const auto out = scratch / "frame0.pcd";
+  ASSERT_EQ(
+      test::runSegue("export " + shellQuoted(source) + " --out " + shellQuoted(out), scratch.path())
+          .exitCode,
+      0);
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  auto back = registry.open(out);
+  ASSERT_TRUE(back) << back.status().describe();
+  const ColourFrame colour = *back->colourFrame(0);
+  ASSERT_EQ(colour.width(), kWidth);  // the cloud's own grid
+  // Depth pixel (u, v)'s centre lies in colour pixel (2u + 1, 2v + 1) of the double-size image.
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      const std::uint8_t* rgb = colour.pixel(u, v);
+      ASSERT_EQ(rgb[0], 7 * (2 * u + 1)) << u << ", " << v;
+      ASSERT_EQ(rgb[1], 10 * (2 * v + 1)) << u << ", " << v;
+      ASSERT_EQ(rgb[2], 90) << u << ", " << v;
+    }
+  }
+}
+
 TEST(ExportCommand, ASkeletonTrackBecomesBvh) {
   test::ScratchDir scratch("cli-export-bvh");
   const auto source = test::testDataDir() / "ntu" / "two_bodies.skeleton";
@@ -145,6 +177,8 @@ TEST(ExportCommand, MistakesAreRefusedAndTheExistingFileIsKept) {
   expectRefused(shellQuoted(source) + to + " --option organised=yes", "organised");
   expectRefused(shellQuoted(source) + to + " --option frame", "key=value");
   expectRefused(shellQuoted(source) + to + " --track truth", "has no skeleton track");
+  expectRefused(shellQuoted(source) + " --out " + shellQuoted(scratch / "no" / "such.pcd"),
+                "no such folder");
   expectRefused(shellQuoted(scratch / "missing") + to, "missing");
   expectRefused(shellQuoted(source) + " --out " + shellQuoted(scratch / "figure.txt"),
                 "no exporter writes .txt");

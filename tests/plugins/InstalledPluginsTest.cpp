@@ -125,6 +125,19 @@ TEST(InstalledPlugins, TumSequenceTakesTheColourImageNearestEachDepthFrame) {
     EXPECT_EQ(colour->rgb()[0], expected[f]) << "frame " << f;
   }
 
+  // A missing colour image is found at open, naming it; colour=0 opens the depth alone.
+  std::filesystem::rename(sequence / "rgb" / "3.png", sequence / "rgb" / "3.moved");
+  auto missing = registry.open(sequence);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.status().describe().find("3.png"), std::string::npos)
+      << missing.status().describe();
+  PluginOptions depthAlone;
+  depthAlone.set("colour", "0");
+  auto alone = registry.open(sequence, depthAlone);
+  ASSERT_TRUE(alone) << alone.status().describe();
+  EXPECT_FALSE(alone->hasColour());
+  std::filesystem::rename(sequence / "rgb" / "3.moved", sequence / "rgb" / "3.png");
+
   // A colour image of another size is refused at open, naming it.
   ASSERT_TRUE(writeColourPng(ColourFrame(4, 3), sequence / "rgb" / "0.png").isOk());
   auto refused = registry.open(sequence);

@@ -14,6 +14,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QShowEvent>
 #include <QSignalBlocker>
@@ -426,8 +427,10 @@ bool MainWindow::exportFrameCloud(const QString& givenFile) {
   }
   QString file = givenFile;
   if (file.isEmpty()) {
-    const QString suggested =
-        QString::fromStdString(capture->name()) + QStringLiteral("_%1.ply").arg(shown.frame);
+    // Recorded captures are named after their device URI: no folders in the suggestion.
+    QString name = QString::fromStdString(capture->name());
+    name.replace(QRegularExpression(QStringLiteral("[/\\\\:]+")), QStringLiteral("_"));
+    const QString suggested = name + QStringLiteral("_%1.ply").arg(shown.frame);
     file = QFileDialog::getSaveFileName(this, tr("Export point cloud"), suggested,
                                         tr("PLY clouds (*.ply);;PCD clouds (*.pcd)"));
     if (file.isEmpty()) return false;

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "DepthImageFolder.h"
+#include "FlagOption.h"
 #include "IntrinsicsOptions.h"
 #include "segue/plugin/PluginApi.h"
 
@@ -124,12 +125,9 @@ class PngDepthImporter final : public CaptureImporter {
     // A PNG that does not decode is found now rather than in the middle of the work.
     auto first = capture->depthFrame(0);
     if (!first) return first.status();
-    auto withColour = options.number("colour", 1.0);
-    if (!withColour) return withColour.status();
-    if (*withColour != 0.0 && *withColour != 1.0) {
-      return Status(StatusCode::InvalidArgument, "option colour must be 0 or 1", where);
-    }
-    if (tumDepth && *withColour == 1.0 && isFile(path / "rgb.txt")) {
+    auto withColour = flagOption(options, "colour", true);
+    if (!withColour) return Status(withColour.status()).within(where);
+    if (tumDepth && *withColour && isFile(path / "rgb.txt")) {
       auto colour = readTumFrameList(path / "rgb.txt");
       if (!colour) return colour.status();
       SEGUE_RETURN_IF_ERROR(attachTumColour(*capture, *tumDepth, *colour).within(where));

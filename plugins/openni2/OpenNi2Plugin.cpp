@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "FlagOption.h"
 #include "OniRecording.h"
 #include "OpenNi2Device.h"
 #include "segue/plugin/PluginApi.h"
@@ -59,16 +60,6 @@ class OniColourSource final : public ColourSource {
   std::vector<std::int64_t> nearest_;
 };
 
-// A 0/1 option as a flag; anything else is an error naming the option.
-Result<bool> zeroOrOne(const PluginOptions& options, const std::string& key, double fallback) {
-  auto value = options.number(key, fallback);
-  if (!value) return value.status();
-  if (*value != 0.0 && *value != 1.0) {
-    return Status(StatusCode::InvalidArgument, "option " + key + " must be 0 or 1");
-  }
-  return *value == 1.0;
-}
-
 class OniImporter final : public CaptureImporter {
  public:
   std::string name() const override { return "oni"; }
@@ -94,7 +85,7 @@ class OniImporter final : public CaptureImporter {
   }
   Result<Capture> open(const std::filesystem::path& path,
                        const PluginOptions& options) const override {
-    auto registered = zeroOrOne(options, "registered", 0.0);
+    auto registered = flagOption(options, "registered", false);
     if (!registered) return registered.status();
     auto scanned = scanOniFile(path);
     if (!scanned) return scanned.status();
@@ -194,10 +185,10 @@ class LiveImporter final : public CaptureImporter {
     }
     recording.frames = static_cast<std::int64_t>(*frames);
     if (auto oni = options.text("record_oni")) recording.oniFile = *oni;
-    auto colour = zeroOrOne(options, "colour", 1.0);
+    auto colour = flagOption(options, "colour", true);
     if (!colour) return colour.status();
     recording.colour = *colour;
-    auto registration = zeroOrOne(options, "registration", 0.0);
+    auto registration = flagOption(options, "registration", false);
     if (!registration) return registration.status();
     recording.registration = *registration;
     return recordOpenNi2Device(path.string().substr(kLivePrefix.size()), recording);

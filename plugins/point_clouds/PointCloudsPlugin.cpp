@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "FlagOption.h"
 #include "IntrinsicsOptions.h"
 #include "PointCloudSequence.h"
 #include "segue/plugin/PluginApi.h"
@@ -97,16 +98,6 @@ class PointCloudImporter final : public CaptureImporter {
     return capture;
   }
 };
-
-// A 0/1 option as a flag; anything else is an error naming the option.
-Result<bool> flagOption(const PluginOptions& options, const std::string& key, bool fallback) {
-  auto value = options.number(key, fallback ? 1.0 : 0.0);
-  if (!value) return value.status();
-  if (*value != 0.0 && *value != 1.0) {
-    return Status(StatusCode::InvalidArgument, "option " + key + " must be 0 or 1");
-  }
-  return *value == 1.0;
-}
 
 class PointCloudExporter final : public CaptureExporter {
  public:

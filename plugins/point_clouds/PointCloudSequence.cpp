@@ -383,11 +383,7 @@ Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file
         point.z = p.z();
       }
       if (!colour.empty()) {
-        // The pixel's centre in the colour image (the same pixel when the sizes agree).
-        const int cu = std::min(colour.width() - 1, (2 * u + 1) * colour.width() / (2 * k.width));
-        const int cv =
-            std::min(colour.height() - 1, (2 * v + 1) * colour.height() / (2 * k.height));
-        const std::uint8_t* rgb = colour.pixel(cu, cv);
+        const std::uint8_t* rgb = colour.pixelRegisteredTo(u, v, k.width, k.height);
         point.r = rgb[0];
         point.g = rgb[1];
         point.b = rgb[2];

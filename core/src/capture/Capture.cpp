@@ -186,6 +186,15 @@ ColourFrame::ColourFrame(int width, int height)
                   std::vector<std::uint8_t>(static_cast<std::size_t>(std::max(width, 0)) *
                                             static_cast<std::size_t>(std::max(height, 0)) * 3U)) {}
 
+const std::uint8_t* ColourFrame::pixelRegisteredTo(int u, int v, int depthWidth,
+                                                   int depthHeight) const {
+  // Whole numbers: floor((u + 0.5) * w / dw) == (2u + 1) * w / (2 dw).
+  const auto scaled = [](int index, int size, int depthSize) {
+    return static_cast<int>((2 * std::int64_t{index} + 1) * size / (2 * std::int64_t{depthSize}));
+  };
+  return pixel(scaled(u, width_, depthWidth), scaled(v, height_, depthHeight));
+}
+
 InMemoryColourSource::InMemoryColourSource(std::vector<ColourFrame> frames)
     : frames_(std::move(frames)) {
   for ([[maybe_unused]] const ColourFrame& frame : frames_) {

@@ -85,16 +85,13 @@ std::vector<Rgb> colourByImage(std::span<const Eigen::Vector3f> points, const In
                                const ColourFrame& image) {
   std::vector<Rgb> out(points.size());
   if (image.empty() || depth.width < 1 || depth.height < 1) return out;
-  const double scaleU = static_cast<double>(image.width()) / depth.width;
-  const double scaleV = static_cast<double>(image.height()) / depth.height;
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (!(points[k].z() > 0.0F)) continue;
     const Eigen::Vector2d pixel = depth.project(points[k]);
-    // The depth pixel's centre, in the image's pixels (equal sizes: the same pixel).
-    const double u = std::floor((std::round(pixel.x()) + 0.5) * scaleU);
-    const double v = std::floor((std::round(pixel.y()) + 0.5) * scaleV);
-    if (!(u >= 0.0 && v >= 0.0 && u < image.width() && v < image.height())) continue;
-    const std::uint8_t* rgb = image.pixel(static_cast<int>(u), static_cast<int>(v));
+    const double u = std::round(pixel.x()), v = std::round(pixel.y());
+    if (!(u >= 0.0 && v >= 0.0 && u < depth.width && v < depth.height)) continue;
+    const std::uint8_t* rgb = image.pixelRegisteredTo(static_cast<int>(u), static_cast<int>(v),
+                                                      depth.width, depth.height);
     out[k] = Rgb{rgb[0], rgb[1], rgb[2]};
   }
   return out;

@@ -105,9 +105,9 @@ class Capture {
   // --- colour stream (optional; one image per frame, its own size)
   bool hasColour() const { return colour_ != nullptr; }
   const ColourSource* colourSource() const { return colour_.get(); }
-  // `registeredToDepth`: colour pixel (floor((u + 0.5) * colour width / depth width),
-  // floor((v + 0.5) * colour height / depth height)) sees what depth pixel (u, v) sees, because
-  // the device registered the streams while recording or the capture was rendered so. Only then can
+  // `registeredToDepth`: colour pixel ColourFrame::pixelRegisteredTo(u, v, ...) sees what depth
+  // pixel (u, v) sees, because the device registered the streams while recording or the
+  // capture was rendered so. Only then can
   // a cloud take its colours from the image; a Kinect's two cameras otherwise sit 2.5 cm apart.
   void setColourSource(std::shared_ptr<const ColourSource> source, bool registeredToDepth = false) {
     colour_ = std::move(source);

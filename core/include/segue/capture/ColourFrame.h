@@ -32,6 +32,10 @@ class ColourFrame {
                              3U;
   }
   std::size_t byteSize() const { return rgb_.size(); }
+  // The three bytes of the pixel registered to depth pixel (u, v) of a depth image of
+  // `depthWidth` x `depthHeight` (Capture::setColourSource): the one holding the depth pixel's
+  // centre, floor((u + 0.5) * width / depthWidth) and likewise for v. (u, v) inside the depth.
+  const std::uint8_t* pixelRegisteredTo(int u, int v, int depthWidth, int depthHeight) const;
 
   bool operator==(const ColourFrame&) const = default;
 

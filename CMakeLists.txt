@@ -22,6 +22,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SegueWarnings)
+include(SegueOptimisation)
 
 set(SEGUE_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     CACHE PATH "Folder with the public real captures used by tests (optional)")

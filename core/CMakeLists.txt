@@ -13,6 +13,7 @@ function(segue_add_module area)
     target_link_libraries(${target} PUBLIC segue_${dependency})
   endforeach()
   segue_target_warnings(${target})
+  segue_target_optimised(${target})
   set_property(GLOBAL APPEND PROPERTY SEGUE_CORE_MODULES ${target})
 endfunction()
 

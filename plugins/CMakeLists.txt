@@ -17,6 +17,7 @@ function(segue_add_plugin name)
   set_target_properties(${formats} PROPERTIES CXX_VISIBILITY_PRESET hidden
                                               VISIBILITY_INLINES_HIDDEN ON)
   segue_target_warnings(${formats})
+  segue_target_optimised(${formats})
 
   set(module segue_plugin_${name})
   add_library(${module} MODULE ${ARG_ENTRY})
@@ -27,6 +28,7 @@ function(segue_add_plugin name)
                         CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_link_options(${module} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
   segue_target_warnings(${module})
+  segue_target_optimised(${module})
   install(TARGETS ${module} LIBRARY DESTINATION lib/segue/plugins)
   add_dependencies(segue_all_plugins ${module})
 endfunction()
@@ -37,6 +39,7 @@ target_link_libraries(segue_plugin_common PUBLIC segue_capture)
 set_target_properties(segue_plugin_common PROPERTIES CXX_VISIBILITY_PRESET hidden
                                                      VISIBILITY_INLINES_HIDDEN ON)
 segue_target_warnings(segue_plugin_common)
+segue_target_optimised(segue_plugin_common)
 
 foreach(plugin kinect_skeletons depth_images point_clouds bvh openni2)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)

@@ -38,4 +38,5 @@ set_target_properties(segue_virtual_camera PROPERTIES OUTPUT_NAME SegueVirtualCa
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_options(segue_virtual_camera PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 segue_target_warnings(segue_virtual_camera)
+segue_target_optimised(segue_virtual_camera)
 add_dependencies(segue_all_plugins segue_virtual_camera)

@@ -33,5 +33,6 @@ target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(segue_render PUBLIC segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
                       PRIVATE ${VTK_LIBRARIES} OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
+segue_target_optimised(segue_render)
 # Registers the OpenGL and font back ends (VTK's object factories) in whatever links this.
 vtk_module_autoinit(TARGETS segue_render MODULES ${VTK_LIBRARIES})

@@ -30,6 +30,27 @@ TEST(InstalledPlugins, EveryPluginLoads) {
   }
 }
 
+// Opening a skeleton CSV loads the plugins up to the one that reads it, never the point-cloud
+// and OpenNI2 plugins with their PCL, VTK and OpenNI2 libraries (most of a command's start-up).
+TEST(InstalledPlugins, ASkeletonFileLoadsOnlyThePluginsBeforeItsImporter) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_10_p06.csv", msrc12);
+  test::ScratchDir scratch("lazy_plugins");
+  const std::filesystem::path csv = scratch / "take.csv";
+  std::ofstream(csv) << "time,Head_X,Head_Y,Head_Z\n0,0,0,2\n";
+  PluginRegistry registry;
+  registry.discoverFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  const std::size_t found = registry.pendingLibraries();
+  ASSERT_GE(found, 5U);
+  const CaptureImporter* importer = registry.importerFor(csv);
+  ASSERT_NE(importer, nullptr);
+  EXPECT_EQ(importer->name(), "kinect_csv");
+  // segue_openni2.so and segue_point_clouds.so sort after segue_kinect_skeletons.so.
+  EXPECT_EQ(registry.pendingLibraries(), 2U);
+  ASSERT_NE(registry.importerFor(msrc12), nullptr);
+  EXPECT_EQ(registry.pendingLibraries(), 2U);
+  EXPECT_EQ(registry.plugins().size(), found);  // listing loads the rest
+}
+
 TEST(InstalledPlugins, EachRealCaptureIsClaimedByItsImporter) {
   SEGUE_REQUIRE_SHARED_DATA("utkinect/joints_s01_e01.txt", utkinect);
   PluginRegistry registry;

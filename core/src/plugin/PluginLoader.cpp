@@ -15,6 +15,11 @@
 namespace segue {
 
 Status PluginRegistry::loadLibrary(const std::filesystem::path& library) {
+  const std::lock_guard lock(loading_);
+  return loadLibraryLocked(library);
+}
+
+Status PluginRegistry::loadLibraryLocked(const std::filesystem::path& library) const {
   const Location where{library.string()};
   // RTLD_LOCAL: two plugins may carry their own copies of the same helper code.
   void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -51,7 +56,8 @@ Status PluginRegistry::loadLibrary(const std::filesystem::path& library) {
   return registerDescriptor(descriptor, library);
 }
 
-void PluginRegistry::loadFrom(const std::vector<std::filesystem::path>& folders) {
+void PluginRegistry::discoverFrom(const std::vector<std::filesystem::path>& folders) {
+  const std::lock_guard lock(loading_);
   for (const std::filesystem::path& folder : folders) {
     std::error_code error;
     if (!std::filesystem::is_directory(folder, error)) continue;
@@ -61,10 +67,31 @@ void PluginRegistry::loadFrom(const std::vector<std::filesystem::path>& folders)
       if (entry.path().extension() == ".so") libraries.push_back(entry.path());
     }
     std::sort(libraries.begin(), libraries.end());  // a stable, predictable load order
-    for (const auto& library : libraries) {
-      // Failures are kept in failures(); one bad library never stops the others.
-      (void)loadLibrary(library);
-    }
+    pending_.insert(pending_.end(), libraries.begin(), libraries.end());
+  }
+}
+
+void PluginRegistry::loadFrom(const std::vector<std::filesystem::path>& folders) {
+  discoverFrom(folders);
+  loadAllPending();
+}
+
+std::size_t PluginRegistry::pendingLibraries() const {
+  const std::lock_guard lock(loading_);
+  return pending_.size() - nextPending_;
+}
+
+bool PluginRegistry::loadNextPending() const {
+  if (nextPending_ == pending_.size()) return false;
+  const std::filesystem::path library = pending_[nextPending_++];
+  // Failures are kept in failures(); one bad library never stops the others.
+  (void)loadLibraryLocked(library);
+  return true;
+}
+
+void PluginRegistry::loadAllPending() const {
+  const std::lock_guard lock(loading_);
+  while (loadNextPending()) {
   }
 }
 
@@ -98,8 +125,8 @@ std::vector<std::filesystem::path> defaultPluginSearchPath() {
 
 PluginRegistry& processPluginRegistry() {
   static PluginRegistry registry;
-  static std::once_flag loaded;
-  std::call_once(loaded, [] { registry.loadFrom(defaultPluginSearchPath()); });
+  static std::once_flag found;
+  std::call_once(found, [] { registry.discoverFrom(defaultPluginSearchPath()); });
   return registry;
 }
 

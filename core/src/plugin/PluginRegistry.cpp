@@ -55,17 +55,48 @@ bool anyNameTaken(const std::vector<std::shared_ptr<const Item>>& existing,
 
 }  // namespace
 
-Status PluginRegistry::fail(const std::filesystem::path& library, Status status) {
+Status PluginRegistry::fail(const std::filesystem::path& library, Status status) const {
   failures_.push_back({library, status.message()});
   return status;
 }
 
 Status PluginRegistry::addBuiltIn(const SeguePluginDescriptor& descriptor) {
+  const std::lock_guard lock(loading_);
   return registerDescriptor(&descriptor, {});
 }
 
+template <typename Find>
+auto PluginRegistry::findLoading(Find find) const -> decltype(find()) {
+  const std::lock_guard lock(loading_);
+  do {
+    if (auto found = find()) return found;
+  } while (loadNextPending());
+  return nullptr;
+}
+
+const std::vector<LoadedPlugin>& PluginRegistry::plugins() const {
+  loadAllPending();
+  return plugins_;
+}
+const std::vector<PluginFailure>& PluginRegistry::failures() const {
+  loadAllPending();
+  return failures_;
+}
+const std::vector<std::shared_ptr<const CaptureImporter>>& PluginRegistry::importers() const {
+  loadAllPending();
+  return importers_;
+}
+const std::vector<std::shared_ptr<const CaptureExporter>>& PluginRegistry::exporters() const {
+  loadAllPending();
+  return exporters_;
+}
+const std::vector<std::shared_ptr<const PoseMetric>>& PluginRegistry::metrics() const {
+  loadAllPending();
+  return metrics_;
+}
+
 Status PluginRegistry::registerDescriptor(const SeguePluginDescriptor* descriptor,
-                                          const std::filesystem::path& library) {
+                                          const std::filesystem::path& library) const {
   const Location where{library.string()};
   if (descriptor == nullptr) {
     return fail(library,
@@ -149,33 +180,40 @@ Status PluginRegistry::registerDescriptor(const SeguePluginDescriptor* descripto
 }
 
 const CaptureImporter* PluginRegistry::importer(std::string_view name) const {
-  return findByName(importers_, name);
+  return findLoading([&] { return findByName(importers_, name); });
 }
 const CaptureExporter* PluginRegistry::exporter(std::string_view name) const {
-  return findByName(exporters_, name);
+  return findLoading([&] { return findByName(exporters_, name); });
 }
 const PoseMetric* PluginRegistry::metric(std::string_view name) const {
-  return findByName(metrics_, name);
+  return findLoading([&] { return findByName(metrics_, name); });
 }
 
 const CaptureImporter* PluginRegistry::importerFor(const std::filesystem::path& path) const {
-  for (const auto& candidate : importers_) {
-    try {
-      if (candidate->canOpen(path)) return candidate.get();
-    } catch (...) {
-      // A sniffing importer that throws simply does not claim the path.
+  // Importers already asked are not asked again after each further library.
+  std::size_t asked = 0;
+  return findLoading([&]() -> const CaptureImporter* {
+    for (; asked < importers_.size(); ++asked) {
+      try {
+        if (importers_[asked]->canOpen(path)) return importers_[asked].get();
+      } catch (...) {
+        // A sniffing importer that throws simply does not claim the path.
+      }
     }
-  }
-  return nullptr;
+    return nullptr;
+  });
 }
 
 const CaptureExporter* PluginRegistry::exporterFor(const std::filesystem::path& path) const {
   const std::string extension = lowerExtension(path);
-  for (const auto& candidate : exporters_) {
-    const auto listed = candidate->extensions();
-    if (std::find(listed.begin(), listed.end(), extension) != listed.end()) return candidate.get();
-  }
-  return nullptr;
+  return findLoading([&]() -> const CaptureExporter* {
+    for (const auto& candidate : exporters_) {
+      const auto listed = candidate->extensions();
+      if (std::find(listed.begin(), listed.end(), extension) != listed.end())
+        return candidate.get();
+    }
+    return nullptr;
+  });
 }
 
 Result<Capture> PluginRegistry::open(const std::filesystem::path& path,

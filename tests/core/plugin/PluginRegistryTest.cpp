@@ -19,6 +19,42 @@ const PluginFailure* failureFor(const PluginRegistry& registry, const std::strin
   return nullptr;
 }
 
+// Found libraries load only when a lookup needs them, and the answers are those of loading
+// everything first: the good plugin (first in order) claims .lines files with the other three
+// still unloaded; a file nobody claims loads the rest and records their failures.
+TEST(PluginRegistry, LoadsLibrariesOnlyWhenALookupNeedsThem) {
+  PluginRegistry registry;
+  registry.discoverFrom({kFixtures});
+  EXPECT_EQ(registry.pendingLibraries(), 4U);
+  EXPECT_EQ(registry.searchedFolders().size(), 1U);
+
+  const CaptureImporter* lines = registry.importerFor("take.lines");
+  ASSERT_NE(lines, nullptr);
+  EXPECT_EQ(lines->name(), "test_lines");
+  EXPECT_EQ(registry.pendingLibraries(), 3U);
+  EXPECT_NE(registry.exporterFor("out.lines"), nullptr);
+  EXPECT_NE(registry.metric("test_max_joint_distance"), nullptr);
+  EXPECT_EQ(registry.pendingLibraries(), 3U);
+
+  EXPECT_EQ(registry.importerFor("take.unknown"), nullptr);
+  EXPECT_EQ(registry.pendingLibraries(), 0U);
+  EXPECT_EQ(registry.plugins().size(), 1U);
+  EXPECT_EQ(registry.failures().size(), 3U);
+  EXPECT_EQ(registry.importerFor("again.lines"), lines);
+}
+
+// Listing what is there loads everything, as loadFrom() does.
+TEST(PluginRegistry, ListingLoadsEveryFoundLibrary) {
+  PluginRegistry discovered;
+  discovered.discoverFrom({kFixtures});
+  PluginRegistry loaded;
+  loaded.loadFrom({kFixtures});
+  EXPECT_EQ(loaded.pendingLibraries(), 0U);
+  ASSERT_EQ(discovered.importers().size(), loaded.importers().size());
+  EXPECT_EQ(discovered.pendingLibraries(), 0U);
+  EXPECT_EQ(discovered.failures().size(), loaded.failures().size());
+}
+
 TEST(PluginRegistry, LoadsTheGoodPluginAndReportsEveryBadOne) {
   test::ScratchDir scratch("plugins");
   // A file that only looks like a library: dlopen must fail and be reported.

@@ -5,14 +5,18 @@
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <QAction>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QKeyEvent>
 #include <QMenu>
 #include <QSlider>
 #include <QStandardItemModel>
 #include <QTest>
 
+#include <cmath>
 #include <fstream>
+#include <map>
 
 #include "AppTestSupport.h"
 #include "MainWindow.h"
@@ -23,6 +27,10 @@
 #include "capture/TimelinePanel.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/plugin/PluginRegistry.h"
+#include "segue/session/ParameterKeys.h"
+#include "segue/session/Session.h"
+#include "session/ParametersPanel.h"
+#include "session/PipelineParameters.h"
 
 namespace segue::app {
 namespace {
@@ -243,6 +251,63 @@ TEST_F(WorkbenchTest, SaveAsWritesASessionThatReopens) {
   // A folder that does not exist: a message, and the session keeps its file.
   EXPECT_FALSE(window_->session().saveAs(dir / "missing" / "x.segue.json"));
   EXPECT_EQ(window_->session().session().filePath(), copy);
+}
+
+// File > Save (Ctrl+S) writes the live parameter set, every key, every time, including a
+// number typed into a box and not yet confirmed with Enter; the file reopens with them.
+TEST_F(WorkbenchTest, SaveWritesEveryParameterAndTheyReopen) {
+  openSession();
+  test::ScratchDir dir("save");
+  const auto file = dir / "saved.segue.json";
+  ASSERT_TRUE(window_->session().saveAs(file));
+  QAction* saveAction = nullptr;
+  for (QAction* action : window_->findChildren<QAction*>()) {
+    if (action->shortcut() == QKeySequence(QKeySequence::Save)) saveAction = action;
+  }
+  ASSERT_NE(saveAction, nullptr);
+
+  PipelineParameters& parameters = window_->parameters();
+  for (int round = 1; round <= 3; ++round) {
+    std::map<std::string, double> expected;
+    for (const ParameterSpec& spec : parameters.specs()) {
+      // A value away from the default, on the spec's step, different every round.
+      const double steps = std::floor((spec.maximum - spec.minimum) / spec.step * 0.1 * round);
+      parameters.setValue(spec.key, spec.minimum + (steps + 1.0) * spec.step);
+      expected[spec.key.toStdString()] = parameters.value(spec.key);
+    }
+    FeatureSpec features;
+    features.joints = {Anatomy::Head, Anatomy::HandLeft};
+    if (round == 2) features.joints.push_back(Anatomy::FootRight);
+    parameters.setFeatures(features);
+    // Typed, not confirmed: the box has keyboard tracking off, so only a save takes it.
+    QDoubleSpinBox* typed = window_->parametersPanel().spinBox(QStringLiteral("fit.threshold"));
+    ASSERT_NE(typed, nullptr);
+    const double typedValue = 0.12 + 0.01 * round;
+    typed->selectAll();
+    QTest::keyClicks(typed, QString::number(typedValue, 'f', 3));
+    expected["fit.threshold"] = typedValue;
+
+    saveAction->trigger();
+    EXPECT_FALSE(window_->session().modified()) << "round " << round;
+    const Result<Session> reread = readSession(file);
+    ASSERT_TRUE(reread.isOk()) << reread.status().describe();
+    for (const auto& [key, value] : expected) {
+      ASSERT_TRUE(reread->parameters().contains(key)) << key << ", round " << round;
+      EXPECT_NEAR(reread->parameters().getDouble(key, -1.0), value, 1e-9)
+          << key << ", round " << round;
+    }
+    EXPECT_EQ(reread->parameters().getStrings(parameter_keys::kSimilarityFeatures, {}),
+              features.landmarkNames())
+        << "round " << round;
+  }
+
+  // Reopened, the panel shows what was saved.
+  const double saved = parameters.value(QStringLiteral("selfloop.threshold"));
+  window_->session().openSession(file);
+  ASSERT_TRUE(waitUntil([this] { return !window_->session().busy(); }));
+  EXPECT_NEAR(window_->parameters().value(QStringLiteral("selfloop.threshold")), saved, 1e-9);
+  EXPECT_NEAR(window_->parametersPanel().spinBox(QStringLiteral("selfloop.threshold"))->value(),
+              saved, 1e-9);
 }
 
 }  // namespace

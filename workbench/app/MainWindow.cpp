@@ -124,7 +124,8 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   watchJobs(similarity_->job());
   watchJobs(reestimation_->job());
 
-  // Parameters live in the session: loaded with it, stored when it is saved.
+  // Parameters live in the session: loaded with it, written back on every change, so that every
+  // way of saving (Save, Save as, the prompt on closing) writes the live set.
   connect(&session_, &SessionController::sessionChanged, this, [this] {
     const QSignalBlocker block(&parameters_);  // the panels recompute on the new session anyway
     parameters_.load(session_.parameters());
@@ -134,7 +135,10 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     undo_.clear();
     if (!parameters_.problems().isEmpty()) statusText_->setText(parameters_.problems());
   });
-  connect(&parameters_, &PipelineParameters::changed, this, [this] { session_.markModified(); });
+  connect(&parameters_, &PipelineParameters::changed, this, [this] {
+    parameters_.store(session_.parameters());
+    session_.markModified();
+  });
   // T lives in the parameters (undoable, saved) and in the transition preview, kept in step.
   const QString policyKey = QString::fromLatin1(parameter_keys::kPolicyThreshold);
   connect(&parameters_, &PipelineParameters::changed, this,
@@ -285,12 +289,7 @@ void MainWindow::buildMenus() {
   file->addAction(tr("Record from &device..."), this, &MainWindow::recordDialog);
   recentMenu_ = file->addMenu(tr("Open &recent"));
   file->addSeparator();
-  file->addAction(
-      tr("&Save"), this,
-      [this] {
-        if (!session_.save()) saveAsDialog();
-      },
-      QKeySequence::Save);
+  file->addAction(tr("&Save"), this, &MainWindow::save, QKeySequence::Save);
   file->addAction(tr("Save &as..."), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
   file->addSeparator();
   // The panels' own Export buttons, gathered: the same code as the command line's writers.
@@ -388,9 +387,17 @@ void MainWindow::showFailure(const QString& title, const QString& message) {
 bool MainWindow::confirmDiscard() {
   if (!session_.modified() || !options_.interactive) return true;
   const auto answer = QMessageBox::question(
-      this, tr("Unsaved changes"), tr("The session has unsaved changes. Discard them?"),
-      QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+      this, tr("Unsaved changes"), tr("The session has unsaved changes. Save them first?"),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Save) return save();
   return answer == QMessageBox::Discard;
+}
+
+bool MainWindow::save() {
+  // A number typed into a parameter box counts even before Enter or a change of focus.
+  parametersPanel_->commitTypedValues();
+  if (!session_.hasFile()) return saveAsDialog();
+  return session_.save();
 }
 
 void MainWindow::openSessionDialog() {
@@ -473,12 +480,7 @@ bool MainWindow::saveAsDialog() {
   const QString file = QFileDialog::getSaveFileName(this, tr("Save session as"), QString(),
                                                     tr("Segue sessions (*.segue.json *.json)"));
   if (file.isEmpty()) return false;
-  return saveTo(file.toStdString());
-}
-
-bool MainWindow::saveTo(const std::filesystem::path& file) {
-  parameters_.store(session_.parameters());
-  return session_.saveAs(file);
+  return session_.saveAs(file.toStdString());
 }
 
 void MainWindow::saveLayout() {

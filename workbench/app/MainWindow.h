@@ -45,6 +45,9 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   SessionController& session() { return session_; }
+  // File > Save (Ctrl+S): the session with its live parameters, to its file, or asks for one.
+  // False when nothing was written.
+  bool save();
   CaptureView& mainView() { return *mainView_; }
   CaptureView& secondView() { return *secondView_; }
   TimelinePanel& timeline() { return *timeline_; }
@@ -98,7 +101,6 @@ class MainWindow : public QMainWindow {
   void importCaptureDialog();
   void recordDialog();
   bool saveAsDialog();
-  bool saveTo(const std::filesystem::path& file);
   void saveLayout();
   void applyDefaultLayout();
 

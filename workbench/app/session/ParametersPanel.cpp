@@ -266,6 +266,11 @@ void ParametersPanel::showValue(const QString& key, double value) {
   it->second.spin->setValue(value);
 }
 
+void ParametersPanel::commitTypedValues() {
+  for (const auto& [key, row] : rows_)
+    row.spin->interpretText();
+}
+
 void ParametersPanel::refresh() {
   for (const ParameterSpec& spec : parameters_.specs())
     showValue(spec.key, parameters_.value(spec.key));

@@ -31,6 +31,8 @@ class ParametersPanel : public QWidget {
 
   // Shows every parameter's current value (after a session was loaded).
   void refresh();
+  // Takes what is typed into any box and not yet confirmed with Enter (before a save).
+  void commitTypedValues();
   // Shows the progress of `job` and lets the user cancel it.
   void watch(JobSlot& job);
 

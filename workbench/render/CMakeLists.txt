@@ -17,21 +17,30 @@ find_package(VTK REQUIRED COMPONENTS
   RenderingGL2PSOpenGL2
   RenderingOpenGL2
   ViewsContext2D)
+# Figures drawn without OpenGL: PNG through an image surface, PDF with text kept as text.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 
 add_library(segue_render STATIC
   src/AnimationExport.cpp
+  src/AtomicFile.cpp
+  src/CairoCanvas.cpp
   src/CaptureScene.cpp
   src/CharacterScene.cpp
   src/ColorMap.cpp
   src/ContextExport.cpp
   src/Figure.cpp
+  src/FigureAxes.cpp
+  src/FigureFile.cpp
   src/Heatmap.cpp
   src/HeatmapSvg.cpp
   src/Plot.cpp
-  src/ScenePolyData.cpp)
+  src/ScenePolyData.cpp
+  src/SvgCanvas.cpp
+  src/WindowPng.cpp)
 target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(segue_render PUBLIC segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
-                      PRIVATE ${VTK_LIBRARIES} OpenMP::OpenMP_CXX)
+                      PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
 # Registers the OpenGL and font back ends (VTK's object factories) in whatever links this.
 vtk_module_autoinit(TARGETS segue_render MODULES ${VTK_LIBRARIES})

@@ -10,7 +10,8 @@
 #include <cstdio>
 #include <system_error>
 
-#include "ContextExport.h"
+#include "AtomicFile.h"
+#include "WindowPng.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/CharacterScene.h"
 #include "segue/render/Figure.h"

@@ -11,7 +11,7 @@
 
 #include <algorithm>
 
-#include "ContextExport.h"
+#include "WindowPng.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/render/Figure.h"
 

@@ -4,56 +4,14 @@
 #include <vtkGL2PSExporter.h>
 #include <vtkNew.h>
 #include <vtkPDFExporter.h>
-#include <vtkPNGWriter.h>
 #include <vtkRenderWindow.h>
-#include <vtkWindowToImageFilter.h>
 
-#include <unistd.h>
 #include <system_error>
 
+#include "AtomicFile.h"
+#include "WindowPng.h"
+
 namespace segue::render::detail {
-
-std::filesystem::path partialPathFor(const std::filesystem::path& path) {
-  std::filesystem::path partial = path;
-  partial.replace_filename(path.stem().string() + ".partial-" + std::to_string(::getpid()) +
-                           path.extension().string());
-  return partial;
-}
-
-Status commitPartial(const std::filesystem::path& partial, const std::filesystem::path& path) {
-  std::error_code error;
-  const auto size = std::filesystem::file_size(partial, error);
-  if (error || size == 0) {
-    std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, "the exporter wrote nothing", {.file = path.string()});
-  }
-  std::filesystem::rename(partial, path, error);
-  if (error) {
-    std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, "cannot replace the file: " + error.message(),
-                  {.file = path.string()});
-  }
-  return Status::ok();
-}
-
-Status writeWindowPng(vtkRenderWindow& window, const std::filesystem::path& path) {
-  const std::filesystem::path partial = partialPathFor(path);
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(&window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(partial.c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  if (writer->GetErrorCode() != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    return Status(StatusCode::IoError, "cannot write the PNG file", {.file = path.string()});
-  }
-  return commitPartial(partial, path);
-}
 
 Status exportContextView(vtkContextView& view, FigureFormat format,
                          const std::filesystem::path& path) {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "ContextExport.h"
+#include "AtomicFile.h"
 #include "segue/util/XmlText.h"
 
 namespace segue::render {

@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-scipy
   libexpat1-dev
   graphviz  # checks that exported DOT files parse
+  poppler-utils  # pdftoppm, pdftotext: the figure tests read written PDFs back
   clang libclang-rt-14-dev libomp-dev  # libFuzzer targets of the plugin parsers (preset fuzz)
 )
 

@@ -3,7 +3,7 @@
 find_package(VTK REQUIRED COMPONENTS IOImage IOXMLParser)
 set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/run-with-display.sh)
 segue_add_test(test_render_colormap SOURCES ColorMapTest.cpp LIBS segue_render LABELS render)
-segue_add_test(test_render_figures SOURCES HeatmapTest.cpp PlotTest.cpp
+segue_add_test(test_render_figures SOURCES FigureFormatsTest.cpp HeatmapTest.cpp PlotTest.cpp
                LIBS segue_render VTK::IOImage VTK::IOXMLParser LABELS render)
 segue_add_test(test_render_scene SOURCES SceneTest.cpp
                LIBS segue_render VTK::IOImage VTK::FiltersCore LABELS render)

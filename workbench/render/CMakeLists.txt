@@ -35,6 +35,7 @@ add_library(segue_render STATIC
   src/Heatmap.cpp
   src/HeatmapSvg.cpp
   src/Plot.cpp
+  src/PlotFigure.cpp
   src/ScenePolyData.cpp
   src/SvgCanvas.cpp
   src/WindowPng.cpp)

@@ -1,17 +1,15 @@
+// The VTK charts of the GUI's live plots (PlotChart.h) and the checks shared with the figure
+// writers (PlotFigure.cpp).
 #include "segue/render/Plot.h"
 
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
-#include <vtkContextScene.h>
-#include <vtkContextView.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotBar.h>
-#include <vtkRenderWindow.h>
-#include <vtkRenderer.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
@@ -20,7 +18,6 @@
 #include <cmath>
 #include <limits>
 
-#include "ContextExport.h"
 #include "segue/render/PlotChart.h"
 
 namespace segue::render {
@@ -105,12 +102,6 @@ PlotRange yExtent(std::span<const PlotSeries> series, const PlotStyle& style) {
   }
   if (!(high >= low)) return {};
   return {.low = low, .high = high};
-}
-
-Status renderChart(vtkContextView& view, const std::filesystem::path& path) {
-  const Result<FigureFormat> format = figureFormatFor(path);
-  if (!format) return format.status();
-  return detail::exportContextView(view, *format, path);
 }
 
 }  // namespace
@@ -209,39 +200,6 @@ void populateBarChart(vtkChartXY& chart, const BarChartData& data, const PlotSty
     y->SetBehavior(vtkAxis::FIXED);
     y->SetRange(0.0, high > 0.0 ? high * 1.25 : 1.0);
   }
-}
-
-namespace {
-
-// Checks the style and the path, then draws `populate`'s chart offscreen into `path`.
-template <typename Populate>
-Status writeChart(const PlotStyle& style, const std::filesystem::path& path, Populate populate) {
-  if (Status valid = style.validate(); !valid) return valid.within({.file = path.string()});
-  if (const auto format = figureFormatFor(path); !format) return format.status();
-  SEGUE_RETURN_IF_ERROR(checkDisplayAvailable());
-  vtkNew<vtkContextView> view;
-  view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(style.width, style.height);
-  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-  vtkNew<vtkChartXY> chart;
-  view->GetScene()->AddItem(chart);
-  populate(*chart);
-  return renderChart(*view, path);
-}
-
-}  // namespace
-
-Status writeLinePlot(std::span<const PlotSeries> series, const PlotStyle& style,
-                     const std::filesystem::path& path) {
-  SEGUE_RETURN_IF_ERROR(validateSeries(series));
-  return writeChart(style, path,
-                    [&](vtkChartXY& chart) { populateLineChart(chart, series, style); });
-}
-
-Status writeBarChart(const BarChartData& data, const PlotStyle& style,
-                     const std::filesystem::path& path) {
-  SEGUE_RETURN_IF_ERROR(data.validate());
-  return writeChart(style, path, [&](vtkChartXY& chart) { populateBarChart(chart, data, style); });
 }
 
 }  // namespace segue::render

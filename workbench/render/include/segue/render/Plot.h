@@ -1,5 +1,6 @@
 #pragma once
-// Line plots and grouped bar charts written as figures (PNG, SVG with text kept as text, PDF).
+// Line plots and grouped bar charts written as figures (PNG, SVG with text kept as text, PDF
+// with text kept as text). Drawn without OpenGL: they need no display.
 //
 //   std::vector<render::PlotSeries> curves = {{.name = "sensor", .x = t, .y = accuracy}};
 //   render::PlotStyle style{.title = "Fit accuracy", .xAxisTitle = "time (s)",
@@ -61,10 +62,25 @@ struct BarChartData {
   Status validate() const;
 };
 
+// Where the plot area landed in the written figure, for tests and for tools that annotate it.
+struct PlotLayout {
+  // Rectangle of the plot area in figure units (pixels or points), origin at the top-left.
+  double left = 0.0;
+  double top = 0.0;
+  double right = 0.0;
+  double bottom = 0.0;
+  PlotRange xRange;  // the axis ranges drawn; a bar chart's categories sit at x = 0, 1, ...
+  PlotRange yRange;
+  double pixelX(double x) const;
+  double pixelY(double y) const;
+};
+
+// The format follows the extension of `path` (.png, .svg, .pdf); line widths are in pixels or
+// points alike. The file appears complete or not at all.
 Status writeLinePlot(std::span<const PlotSeries> series, const PlotStyle& style,
-                     const std::filesystem::path& path);
+                     const std::filesystem::path& path, PlotLayout* layout = nullptr);
 Status writeBarChart(const BarChartData& data, const PlotStyle& style,
-                     const std::filesystem::path& path);
+                     const std::filesystem::path& path, PlotLayout* layout = nullptr);
 
 // Series must be non-empty, each with x.size() == y.size() and finite x.
 Status validateSeries(std::span<const PlotSeries> series);

@@ -1,7 +1,7 @@
-// Line plots and bar charts in each of PNG, SVG and PDF: the data lands where the returned
-// layout says, lines are as thick as asked in every format, and text stays text (SVG <text>,
-// PDF text that pdftotext reads). PDFs are read back through poppler-utils (pdftoppm at 72 dpi,
-// so one point is one pixel; pdftotext).
+// Line plots, bar charts and heatmaps written with no X display, in each of PNG, SVG and PDF:
+// the data lands where the returned layout says, lines are as thick as asked in every format,
+// and text stays text (SVG <text>, PDF text that pdftotext reads). PDFs are read back through
+// poppler-utils (pdftoppm at 72 dpi, so one point is one pixel; pdftotext).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "RenderTestImage.h"
 #include "TestPaths.h"
+#include "segue/render/Heatmap.h"
 #include "segue/render/Plot.h"
 
 namespace segue::render {
@@ -72,6 +73,10 @@ Crossing crossing(const test::RgbImage& image, int x, int from, int to, Rgb colo
 
 int inkPixels(const test::RgbImage& image) {
   return image.width * image.height - image.count({255, 255, 255}, 8);
+}
+
+TEST(FigureFormats, RunWithoutADisplay) {
+  EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
 }
 
 // A horizontal line at y = 0.5 on fixed 0..1 axes, 3 wide: the same row and thickness in PNG
@@ -175,6 +180,62 @@ TEST(FigureFormats, BarsRiseToTheirValues) {
        {">fractions</text>", ">fraction of frames</text>", ">walk</text>", ">run</text>"}) {
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   }
+}
+
+// Cells take the colour map's colours where the layout puts them, in PNG and in PDF.
+TEST(FigureFormats, HeatmapCellsLandWhereTheLayoutSays) {
+  SEGUE_REQUIRE_POPPLER();
+  test::ScratchDir dir("figure-heatmap");
+  const std::int64_t rows = 10;
+  const std::int64_t cols = 12;
+  std::vector<float> values(static_cast<std::size_t>(rows * cols));
+  for (std::int64_t i = 0; i < rows; ++i) {
+    for (std::int64_t j = 0; j < cols; ++j)
+      values[static_cast<std::size_t>(i * cols + j)] = static_cast<float>(i * cols + j);
+  }
+  HeatmapStyle style;
+  style.width = 600;
+  style.height = 500;
+  style.title = "cells";
+  style.legendTitle = "value (m)";
+  style.marks = {{.row = 2, .col = 9, .kind = HeatmapMarkKind::Transition}};
+  HeatmapLayout layout;
+  for (const char* name : {"h.png", "h.svg", "h.pdf"}) {
+    const Status written = writeHeatmap(values, rows, cols, style, dir / name, &layout);
+    ASSERT_TRUE(written.isOk()) << name << ": " << written.describe();
+  }
+  EXPECT_GT(layout.left, 20.0);
+  EXPECT_LT(layout.right, 560.0);
+  EXPECT_GT(layout.top, 20.0);
+  EXPECT_LT(layout.bottom, 470.0);
+  const ColorMap map = ColorMap::of(ColorMapKind::Viridis);
+  for (const char* name : {"h.png", "h.pdf"}) {
+    SCOPED_TRACE(name);
+    const test::RgbImage image =
+        std::string(name) == "h.png" ? readPng(dir / name) : rasterised(dir / name);
+    ASSERT_EQ(image.width, 600);
+    ASSERT_EQ(image.height, 500);
+    for (const auto& [i, j] :
+         {std::pair{0, 0}, std::pair{9, 11}, std::pair{4, 6}, std::pair{7, 1}}) {
+      const Rgb expected = map.at((i * cols + j) / static_cast<double>(rows * cols - 1));
+      const Rgb seen = image.at(static_cast<int>(std::lround(layout.pixelX(j))),
+                                static_cast<int>(std::lround(layout.pixelY(i))));
+      EXPECT_TRUE(near(seen, expected, 8)) << "cell (" << i << ", " << j << ")";
+    }
+    const Rgb red = heatmapMarkStyle(HeatmapMarkKind::Transition).colour;
+    EXPECT_TRUE(near(image.at(static_cast<int>(std::lround(layout.pixelX(9))),
+                              static_cast<int>(std::lround(layout.pixelY(2)))),
+                     red, 40));
+  }
+  const std::string text = pdfText(dir / "h.pdf");
+  for (const char* expected : {"cells", "value (m)", "frame i", "frame j"}) {
+    EXPECT_NE(text.find(expected), std::string::npos) << expected;
+  }
+  const std::string svg = readText(dir / "h.svg");
+  for (const char* expected : {">cells</text>", ">value (m)</text>", ">frame i</text>"}) {
+    EXPECT_NE(svg.find(expected), std::string::npos) << expected;
+  }
+  EXPECT_NE(svg.find("class=\"transition\""), std::string::npos);
 }
 
 TEST(FigureFormats, AnUnwritableFolderIsAnIoErrorAndLeavesNothing) {

@@ -1,23 +1,21 @@
-# segue_render: VTK only, no Qt. Figures (heatmaps, plots) and capture scenes, offscreen
-# PNG/SVG/PDF export; used by the CLI and the GUI alike.
+# segue_render: VTK and cairo, no Qt. Figures (heatmaps, plots) drawn with cairo and written
+# as PNG/SVG/PDF without OpenGL; capture scenes and animations rendered offscreen by VTK; the
+# VTK charts of the GUI's live plots. Used by the CLI and the GUI alike.
 find_package(VTK REQUIRED COMPONENTS
-  ChartsCore            # line, bar and 2D-histogram charts
+  ChartsCore            # the GUI's live line and bar charts (PlotChart.h)
   CommonColor
   CommonCore
   CommonDataModel
-  IOExportGL2PS         # SVG with text kept as text
-  IOExportPDF           # PDF with embedded images (heatmap cells)
-  IOImage               # PNG writer
+  IOImage               # PNG frames of 3-D scenes
   IOOggTheora           # animation videos (.ogv; Debian's VTK has no FFMPEG writer)
   InteractionStyle      # the default interactor style a context view asks for
   RenderingContext2D
   RenderingContextOpenGL2
   RenderingCore
   RenderingFreeType
-  RenderingGL2PSOpenGL2
   RenderingOpenGL2
   ViewsContext2D)
-# Figures drawn without OpenGL: PNG through an image surface, PDF with text kept as text.
+# Figures: PNG through an image surface, PDF with text kept as text; neither needs a display.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 
@@ -28,12 +26,11 @@ add_library(segue_render STATIC
   src/CaptureScene.cpp
   src/CharacterScene.cpp
   src/ColorMap.cpp
-  src/ContextExport.cpp
   src/Figure.cpp
   src/FigureAxes.cpp
   src/FigureFile.cpp
   src/Heatmap.cpp
-  src/HeatmapSvg.cpp
+  src/HeatmapFigure.cpp
   src/Plot.cpp
   src/PlotFigure.cpp
   src/ScenePolyData.cpp

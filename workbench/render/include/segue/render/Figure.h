@@ -1,6 +1,7 @@
 #pragma once
-// What every exported figure shares: the file format chosen by extension, and the check that
-// an OpenGL display is there (VTK renders through X: under CI, run inside xvfb-run).
+// What every exported figure shares: the file format chosen by extension. Plots, bar charts and
+// heatmaps are drawn without OpenGL; 3-D renders (scene frames, animation videos) go through
+// VTK's OpenGL on X and check for a display first (under CI, run them inside xvfb-run).
 
 #include <cstdint>
 #include <filesystem>
@@ -16,7 +17,7 @@ const char* toString(FigureFormat format);
 Result<FigureFormat> figureFormatFor(const std::filesystem::path& path);
 
 // Ok when an X display is available for offscreen OpenGL; otherwise a Status saying how to get
-// one. Every writer checks this first, so a missing display is a message, never an abort.
+// one. The 3-D writers check this first, so a missing display is a message, never an abort.
 Status checkDisplayAvailable();
 
 }  // namespace segue::render

@@ -1,6 +1,7 @@
 #pragma once
 // A colour-mapped matrix (similarity, distance) written as a figure: cells, colour bar with its
-// title, axis titles, and optional marks (self-loops, transition edges) on chosen cells.
+// title, axis titles, and optional marks (self-loops, transition edges) on chosen cells. Drawn
+// without OpenGL: it needs no display.
 //
 //   render::HeatmapStyle style;
 //   style.title = "DistMotion, walk x walk";
@@ -62,7 +63,8 @@ struct HeatmapStyle {
 
 // Where the cells landed in the written figure, for tests and for tools that annotate it.
 struct HeatmapLayout {
-  // Pixel rectangle of the cell area, origin at the image's top-left corner.
+  // Rectangle of the cell area in figure units (pixels in PNG, points in SVG and PDF), origin
+  // at the figure's top-left corner.
   double left = 0.0;
   double top = 0.0;
   double right = 0.0;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "CliRun.h"
@@ -36,9 +37,12 @@ class AnalyzeCommand : public ::testing::Test {
 
 TEST_F(AnalyzeCommand, ReportHoldsThePipelineAndItsFigures) {
   const auto out = scratch_ / "report";
+  // The figures need no X display (a server, a cluster node, CI without Xvfb).
+  ::unsetenv("DISPLAY");
   // The paper's threshold (0.1 m): on the synthetic body few sensor skeletons pass it.
   const auto result = run(shellQuoted(sessionFile_) + " --out " + shellQuoted(out) + " -q");
   ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_EQ(result.err.find("display"), std::string::npos) << result.err;
   EXPECT_NE(result.out.find("motion graph:"), std::string::npos) << result.out;
 
   const auto report = nlohmann::json::parse(readText(out / "report.json"));

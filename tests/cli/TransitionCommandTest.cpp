@@ -158,5 +158,25 @@ TEST_F(TransitionCommand, LabWritesItsTables) {
   EXPECT_NE(unknown.err.find("unknown method 'warp'"), std::string::npos);
 }
 
+// The plots need no display: with DISPLAY unset, every metric's figure is written in the asked
+// format and nothing mentions X.
+TEST_F(TransitionCommand, LabDrawsItsPlotsWithoutADisplay) {
+  ::unsetenv("DISPLAY");
+  for (const char* format : {"png", "pdf"}) {
+    SCOPED_TRACE(format);
+    const auto out = scratch_ / (std::string("lab-") + format);
+    const test::CliRunResult result =
+        run("transition-lab" + captures_ + " --out " + shellQuoted(out.string()) +
+            " --fractions 0.3,0.9 --methods crossfade,blend --plot-format " + format + " -q");
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    EXPECT_EQ(result.err.find("display"), std::string::npos) << result.err;
+    for (const char* metric : {"bounce", "jerkEnergy", "footSliding", "naturalnessMax"}) {
+      const std::string figure = readText(out / "plots" / (std::string(metric) + "." + format));
+      ASSERT_GT(figure.size(), 100U) << metric;
+      EXPECT_EQ(figure.substr(1, 3), std::string(format) == "png" ? "PNG" : "PDF") << metric;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace segue

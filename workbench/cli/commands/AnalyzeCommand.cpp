@@ -22,7 +22,6 @@
 #include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/Smoothness.h"
-#include "segue/render/Figure.h"
 #include "segue/render/Plot.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/util/AtomicFile.h"
@@ -115,7 +114,6 @@ struct CaptureAnalysis {
 Status writePlots(const std::vector<CaptureAnalysis>& analyses,
                   const std::vector<LoadedCapture>& loaded, double threshold,
                   const fs::path& folder, Json& figures) {
-  SEGUE_RETURN_IF_ERROR(render::checkDisplayAvailable());
   std::error_code error;
   fs::create_directories(folder, error);
   if (error) {
@@ -423,7 +421,7 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
         writePlots(analyses, *loaded, options.reestimation.thresholdMetres, out / "plots", files);
   }
   report["files"] = files;
-  // The tables first: a missing display costs the plots only.
+  // The tables first: a plot that cannot be written costs the plots only.
   if (Status s = writeFileAtomically(out / "smoothness.csv", smoothnessCsv(analyses, *loaded));
       !s) {
     return reportFailure(kCommand, s);
@@ -494,7 +492,7 @@ Command makeAnalyzeCommand(CLI::App& parent) {
       ->capture_default_str();
   addSegmentationFlags(app, options->segmentation);
   app->add_flag("--no-cache", options->noCache, "Segment again and do not write the cache");
-  app->add_flag("--no-plots", options->noPlots, "Write the tables only (no display needed)");
+  app->add_flag("--no-plots", options->noPlots, "Write the tables only");
   app->add_flag("--force", options->force, "Write into an existing --out folder");
   app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
   return {app, [options, app] { return runAnalyze(*options, *app); }};

@@ -3,8 +3,8 @@
 find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
 set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/run-with-display.sh)
 segue_add_test(test_app_workbench
-  SOURCES main.cpp WorkbenchTest.cpp JobSlotTest.cpp SimilarityPanelTest.cpp
-          ScreenshotTest.cpp AnalysisPanelsTest.cpp
+  SOURCES main.cpp WorkbenchTest.cpp runtime/JobSlotTest.cpp similarity/SimilarityPanelTest.cpp
+          ScreenshotTest.cpp capture/AnalysisPanelsTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)
 target_compile_definitions(test_app_workbench PRIVATE
@@ -12,17 +12,17 @@ target_compile_definitions(test_app_workbench PRIVATE
 
 # The motion-graph panel and its graph player, in their own program (a session of its own).
 segue_add_test(test_app_motion_graph
-  SOURCES main.cpp MotionGraphPanelTest.cpp
+  SOURCES main.cpp graph/MotionGraphPanelTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)
 segue_add_test(test_app_transition_preview
-  SOURCES main.cpp TransitionPreviewPanelTest.cpp
+  SOURCES main.cpp transition/TransitionPreviewPanelTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)
 
 # What the File menu offers: every importer plugin of the build tree.
 segue_add_test(test_app_import_filters
-  SOURCES main.cpp CaptureFileFiltersTest.cpp
+  SOURCES main.cpp session/CaptureFileFiltersTest.cpp
   LIBS segue_workbench_app Qt5::Test
   LABELS gui)
 target_compile_definitions(test_app_import_filters PRIVATE
@@ -32,7 +32,7 @@ add_dependencies(test_app_import_filters segue_all_plugins)
 # File > Record from device against Segue's virtual camera, found by OpenNI2 in openni2/.
 if(SEGUE_OPENNI2_ROOT)
   segue_add_test(test_app_record
-    SOURCES main.cpp RecordFromDeviceTest.cpp
+    SOURCES main.cpp session/RecordFromDeviceTest.cpp
     LIBS segue_workbench_app Qt5::Test
     LABELS gui ENVIRONMENT "LD_LIBRARY_PATH=${SEGUE_OPENNI2_ROOT}")
   add_dependencies(test_app_record segue_all_plugins segue_virtual_camera)

@@ -15,12 +15,12 @@
 #include <fstream>
 
 #include "AppTestSupport.h"
-#include "CaptureView.h"
 #include "MainWindow.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
-#include "TimelinePanel.h"
 #include "WorkbenchWindow.h"
+#include "capture/CaptureView.h"
+#include "capture/TimelinePanel.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/plugin/PluginRegistry.h"
 

@@ -8,36 +8,44 @@ set(CMAKE_AUTOMOC ON)
 
 # Everything but main(): the GUI tests drive these classes directly.
 add_library(segue_workbench_app STATIC
-  CaptureFileFilters.cpp
-  CaptureView.cpp
-  DevicePreview.cpp
-  GraphPlayer.cpp
-  GraphPlayerView.cpp
-  HeatmapWidget.cpp
-  JobSlot.cpp
+  # The window and its screenshot runner.
   MainWindow.cpp
-  MotionGraphJob.cpp
-  MotionGraphPanel.cpp
-  MotionGraphView.cpp
-  OpenGlProbe.cpp
-  ParametersPanel.cpp
-  PipelineParameters.cpp
-  PlotsPanel.cpp
-  ProgressIndicator.cpp
-  ReestimationController.cpp
-  RecordDialog.cpp
-  ReestimationJob.cpp
-  GuiTaskQueue.cpp
   ScreenshotRunner.cpp
-  SessionController.cpp
-  SessionPanel.cpp
-  SimilarityJob.cpp
-  SimilarityPanel.cpp
-  TimelinePanel.cpp
-  TimelineStrips.cpp
-  TransitionCurves.cpp
-  TransitionPreview.cpp
-  TransitionPreviewPanel.cpp)
+  # The GUI runtime: job slots on workers, the task queue back to the GUI thread, progress.
+  runtime/GuiTaskQueue.cpp
+  runtime/JobSlot.cpp
+  runtime/OpenGlProbe.cpp
+  runtime/ProgressIndicator.cpp
+  # The session: its controller, parameters, capture files and recording.
+  session/CaptureFileFilters.cpp
+  session/DevicePreview.cpp
+  session/ParametersPanel.cpp
+  session/PipelineParameters.cpp
+  session/RecordDialog.cpp
+  session/SessionController.cpp
+  session/SessionPanel.cpp
+  # One capture: its 3D views, timeline and re-estimation.
+  capture/CaptureView.cpp
+  capture/ReestimationController.cpp
+  capture/ReestimationJob.cpp
+  capture/TimelinePanel.cpp
+  capture/TimelineStrips.cpp
+  # DistMotion heatmaps.
+  similarity/HeatmapWidget.cpp
+  similarity/SimilarityJob.cpp
+  similarity/SimilarityPanel.cpp
+  # The motion graph, its view and its player.
+  graph/GraphPlayer.cpp
+  graph/GraphPlayerView.cpp
+  graph/MotionGraphJob.cpp
+  graph/MotionGraphPanel.cpp
+  graph/MotionGraphView.cpp
+  # The transition preview.
+  transition/TransitionCurves.cpp
+  transition/TransitionPreview.cpp
+  transition/TransitionPreviewPanel.cpp
+  # The Plots panel.
+  plots/PlotsPanel.cpp)
 target_include_directories(segue_workbench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue_workbench_app PUBLIC
   segue_render segue_session segue_plugin segue_analysis segue_cloud segue_animation

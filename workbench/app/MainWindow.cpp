@@ -23,21 +23,21 @@
 
 #include <cstdio>
 
-#include "CaptureFileFilters.h"
-#include "CaptureView.h"
-#include "MotionGraphPanel.h"
-#include "ParametersPanel.h"
-#include "PlotsPanel.h"
-#include "ProgressIndicator.h"
-#include "RecordDialog.h"
-#include "ReestimationController.h"
 #include "ScreenshotRunner.h"
-#include "SessionPanel.h"
-#include "SimilarityPanel.h"
-#include "TimelinePanel.h"
-#include "TransitionPreviewPanel.h"
+#include "capture/CaptureView.h"
+#include "capture/ReestimationController.h"
+#include "capture/TimelinePanel.h"
+#include "graph/MotionGraphPanel.h"
+#include "plots/PlotsPanel.h"
+#include "runtime/ProgressIndicator.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
+#include "session/CaptureFileFilters.h"
+#include "session/ParametersPanel.h"
+#include "session/RecordDialog.h"
+#include "session/SessionPanel.h"
+#include "similarity/SimilarityPanel.h"
+#include "transition/TransitionPreviewPanel.h"
 
 namespace segue::app {
 

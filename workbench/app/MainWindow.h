@@ -12,8 +12,8 @@
 
 #include <QUndoStack>
 
-#include "PipelineParameters.h"
-#include "SessionController.h"
+#include "session/PipelineParameters.h"
+#include "session/SessionController.h"
 
 class QDockWidget;
 class QLabel;

@@ -13,9 +13,9 @@
 #include <cstdio>
 #include <optional>
 
-#include "CaptureView.h"
 #include "MainWindow.h"
 #include "ScreenshotRunner.h"
+#include "capture/CaptureView.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/render/ScenePolyData.h"
 

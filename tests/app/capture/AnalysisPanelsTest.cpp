@@ -1,0 +1,187 @@
+// Re-estimation and the plots in the workbench: run on opening, shown in the timeline strips,
+// the capture views and the plots, rerun (without segmenting again) when the fit threshold
+// moves, and exported like any figure.
+#include <gtest/gtest.h>
+
+#include <QImage>
+#include <QSlider>
+
+#include <cmath>
+
+#include "AppTestSupport.h"
+#include "MainWindow.h"
+#include "SyntheticSession.h"
+#include "TestPaths.h"
+#include "WorkbenchWindow.h"
+#include "capture/CaptureView.h"
+#include "capture/ReestimationController.h"
+#include "capture/TimelinePanel.h"
+#include "plots/PlotsPanel.h"
+#include "segue/analysis/Smoothness.h"
+#include "session/ParametersPanel.h"
+
+namespace segue::app {
+namespace {
+
+using test::waitUntil;
+
+class AnalysisPanelsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto written = test::workbenchSession();
+    ASSERT_TRUE(written.isOk()) << written.status().describe();
+    sessionFile_ = *written;
+  }
+
+  void SetUp() override {
+    window_ = test::makeTestWindow();
+    ASSERT_TRUE(test::openAndSettle(
+        *window_, sessionFile_, 2, [this] { return window_->reestimation().outcome() != nullptr; },
+        180000));
+    const auto& outcome = window_->reestimation().outcome();
+    ASSERT_TRUE(outcome->status.isOk()) << outcome->status.describe();
+  }
+
+  static std::filesystem::path sessionFile_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+std::filesystem::path AnalysisPanelsTest::sessionFile_;
+
+TEST_F(AnalysisPanelsTest, ReestimationReachesTheTimelineAndTheViews) {
+  ReestimationController& reestimation = window_->reestimation();
+  for (int k = 0; k < 2; ++k) {
+    const auto result = reestimation.capture(k);
+    ASSERT_NE(result, nullptr);
+    const auto capture = window_->session().capture(k);
+    EXPECT_EQ(static_cast<std::int64_t>(result->frames.size()), capture->frameCount());
+    EXPECT_EQ(result->track.frameCount(), capture->frameCount());
+    EXPECT_GE(result->summary.fractionValidAfter(), result->summary.fractionValidBefore());
+    // The strip shows one status per frame, in FrameStatus order.
+    const StripData& strip = window_->timeline().strips().strip(k);
+    ASSERT_EQ(static_cast<std::int64_t>(strip.statuses.size()), capture->frameCount());
+    for (std::size_t f = 0; f < strip.statuses.size(); ++f) {
+      EXPECT_EQ(strip.statuses[f], static_cast<std::uint8_t>(result->frames[f].status));
+    }
+    EXPECT_DOUBLE_EQ(strip.fitThreshold, 0.1);
+  }
+  // The main view draws the re-estimated skeleton of its frame, and names the frame's status.
+  window_->session().setPrimaryFrame(20);
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+  const auto result = reestimation.capture(0);
+  const FrameReestimation& frame = result->frames[20];
+  int present = 0;
+  for (const TrackingState state : result->track.states(20)) {
+    present += state != TrackingState::NotTracked ? 1 : 0;
+  }
+  EXPECT_EQ(window_->mainView().scene().skeletonJointCount(TrackRole::Reestimated), present);
+  const QString note = reestimation.frameNote({.capture = 0, .frame = 20});
+  EXPECT_TRUE(note.contains(QString::fromUtf8(toString(frame.status)))) << note.toStdString();
+}
+
+TEST_F(AnalysisPanelsTest, AThresholdChangeRerunsReestimationOnTheSameClouds) {
+  ReestimationController& reestimation = window_->reestimation();
+  const auto before = reestimation.outcome();
+  const double validBefore = before->captures[0]->summary.fractionValidBefore();
+  QSlider* slider = window_->parametersPanel().slider(QStringLiteral("fit.threshold"));
+  ASSERT_NE(slider, nullptr);
+  slider->setValue(slider->maximum());  // 0.5 m: almost every sensor skeleton passes
+  EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("fit.threshold")), 0.5);
+  ASSERT_TRUE(
+      waitUntil([&] { return window_->settled() && reestimation.outcome() != before; }, 180000));
+  const auto after = reestimation.outcome();
+  ASSERT_TRUE(after->status.isOk()) << after->status.describe();
+  EXPECT_EQ(after->clouds, before->clouds);  // not segmented again
+  EXPECT_DOUBLE_EQ(after->options.thresholdMetres, 0.5);
+  EXPECT_GE(after->captures[0]->summary.fractionValidBefore(), validBefore);
+  EXPECT_DOUBLE_EQ(window_->timeline().strips().strip(0).fitThreshold, 0.5);
+}
+
+TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {
+  PlotsPanel& plots = window_->plots();
+  const auto result = window_->reestimation().capture(0);
+  plots.setPlot(PlotsPanel::Plot::FitAccuracy);
+  ASSERT_EQ(plots.lineSeries().size(), 3U);
+  const render::PlotSeries& sensor = plots.lineSeries()[0];
+  ASSERT_EQ(sensor.y.size(), result->frames.size());
+  for (std::size_t f = 0; f < sensor.y.size(); ++f) {
+    const double expected = result->frames[f].fitBefore;
+    if (std::isnan(expected)) {
+      EXPECT_TRUE(std::isnan(sensor.y[f]));
+    } else {
+      EXPECT_DOUBLE_EQ(sensor.y[f], expected);
+    }
+  }
+  EXPECT_DOUBLE_EQ(plots.lineSeries()[2].y[0], 0.1);  // the threshold line
+
+  plots.setPlot(PlotsPanel::Plot::Validity);
+  ASSERT_TRUE(plots.isBarChart());
+  ASSERT_EQ(plots.barData().categories.size(), 2U);
+  EXPECT_DOUBLE_EQ(plots.barData().series[0].values[0], result->summary.fractionValidBefore());
+  EXPECT_DOUBLE_EQ(plots.barData().series[1].values[0], result->summary.fractionValidAfter());
+
+  plots.setPlot(PlotsPanel::Plot::Smoothness);
+  ASSERT_TRUE(waitUntil([&] { return plots.settled() && !plots.barData().series.empty(); }));
+  const render::BarChartData& bars = plots.barData();
+  ASSERT_EQ(bars.series.size(), 4U);
+  EXPECT_EQ(bars.series[0].name, "Kinect (sensor)");
+  EXPECT_EQ(bars.series[3].name, "ground truth");
+  const auto truth = smoothness(*window_->session().capture(0)->track(TrackRole::GroundTruth),
+                                SmoothnessOptions{});
+  ASSERT_TRUE(truth.isOk());
+  EXPECT_DOUBLE_EQ(bars.series[3].values[0], truth->meanDistMotion);
+  // The simulated sensor jitters: its skeleton moves less smoothly than the truth.
+  EXPECT_GT(bars.series[0].values[0], bars.series[3].values[0]);
+
+  test::ScratchDir dir("plots-export");
+  QString error;
+  ASSERT_TRUE(plots.exportTo(QString::fromStdString((dir / "s.svg").string()), &error))
+      << error.toStdString();
+  const std::string svg = test::readText(dir / "s.svg");
+  for (const char* text : {"Kinect (sensor)", "Holt filter", "ground truth", "stretching_arms"}) {
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  }
+}
+
+TEST_F(AnalysisPanelsTest, EveryPlotExportsAsPngSvgAndPdf) {
+  PlotsPanel& plots = window_->plots();
+  test::ScratchDir dir("plots-every-export");
+  const struct {
+    PlotsPanel::Plot plot;
+    const char* name;
+    const char* text;  // a string the figure holds
+  } cases[] = {{PlotsPanel::Plot::FitAccuracy, "fit", "threshold"},
+               {PlotsPanel::Plot::Validity, "validity", "after re-estimation"},
+               {PlotsPanel::Plot::Smoothness, "smoothness", "ground truth"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    plots.setPlot(c.plot);
+    ASSERT_TRUE(waitUntil([&] { return plots.settled(); }));
+    QString error;
+    for (const char* extension : {".png", ".svg", ".pdf"}) {
+      const auto file = dir / (std::string(c.name) + extension);
+      ASSERT_TRUE(plots.exportTo(QString::fromStdString(file.string()), &error))
+          << extension << ": " << error.toStdString();
+    }
+    const QImage png(QString::fromStdString((dir / (std::string(c.name) + ".png")).string()));
+    EXPECT_EQ(png.size(), QSize(800, 500));  // PlotStyle's default figure size
+    // Not blank: a figure has both its light background and dark ink.
+    int dark = 0;
+    for (int y = 0; y < png.height(); y += 4) {
+      for (int x = 0; x < png.width(); x += 4)
+        dark += qGray(png.pixel(x, y)) < 96 ? 1 : 0;
+    }
+    EXPECT_GT(dark, 50);
+    const std::string svg = test::readText(dir / (std::string(c.name) + ".svg"));
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0U);
+    EXPECT_NE(svg.find(c.text), std::string::npos) << c.text;
+    EXPECT_EQ(test::readText(dir / (std::string(c.name) + ".pdf")).rfind("%PDF-", 0), 0U);
+  }
+  // An unknown extension is refused with a message.
+  QString error;
+  EXPECT_FALSE(plots.exportTo(QString::fromStdString((dir / "plot.txt").string()), &error));
+  EXPECT_FALSE(error.isEmpty());
+}
+
+}  // namespace
+}  // namespace segue::app

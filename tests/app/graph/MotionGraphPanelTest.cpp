@@ -1,0 +1,403 @@
+// The motion-graph view and the graph player: the graph on screen is the one core builds for the
+// same parameters, a threshold change rebuilds it, hovering and clicking an edge read it out,
+// select it, mark its frame pair in the similarity heatmap and announce it, and the player
+// takes a picked edge at its branch point (and the default one without a pick).
+#include <gtest/gtest.h>
+
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QTest>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "AppTestSupport.h"
+#include "MainWindow.h"
+#include "SyntheticSession.h"
+#include "TestPaths.h"
+#include "WorkbenchWindow.h"
+#include "capture/TimelinePanel.h"
+#include "graph/GraphPlayerView.h"
+#include "graph/MotionGraphPanel.h"
+#include "graph/MotionGraphView.h"
+#include "segue/analysis/MotionGraphExport.h"
+#include "segue/analysis/PoseFeatures.h"
+#include "session/ParametersPanel.h"
+#include "similarity/HeatmapWidget.h"
+#include "similarity/SimilarityPanel.h"
+
+namespace segue::app {
+namespace {
+
+using test::waitUntil;
+
+class MotionGraphPanelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // Several repetitions of each motion, so that each clip has a self-loop.
+    auto written = test::cachedSyntheticSession(
+        "motion-graph", {{.motion = "swinging_arms", .seconds = 5.0, .seed = 11},
+                         {.motion = "spreading_arms_knees_bent", .seconds = 7.0, .seed = 12}});
+    ASSERT_TRUE(written.isOk()) << written.status().describe();
+    sessionFile_ = *written;
+  }
+
+  void SetUp() override {
+    window_ = test::makeTestWindow();
+    ASSERT_TRUE(test::openAndSettle(*window_, sessionFile_, 2,
+                                    [this] { return panel().result() != nullptr; }));
+    ASSERT_TRUE(panel().result()->status.isOk()) << panel().result()->status.describe();
+  }
+
+  MotionGraphPanel& panel() { return window_->motionGraph(); }
+  const MotionGraph& shownGraph() { return panel().result()->graph; }
+
+  // The graph straight from the analysis library: a self-loop per clip (where one exists) and
+  // the paper's best transition per ordered clip pair, at the parameters given.
+  MotionGraph coreGraph(double transitionThreshold) {
+    const PipelineParameters& p = window_->parameters();
+    std::vector<PoseFeatures> features;
+    std::vector<MotionGraphClip> clips;
+    for (int c = 0; c < 2; ++c) {
+      const auto capture = window_->session().capture(c);
+      const SkeletonTrack* track = capture->track(TrackRole::Sensor);
+      Result<PoseFeatures> extracted = PoseFeatures::extract(*track, FeatureSpec{});
+      EXPECT_TRUE(extracted.isOk()) << extracted.status().describe();
+      features.push_back(std::move(extracted).value());
+      clips.push_back({capture->name(), track->frameCount(), capture->fps()});
+    }
+    std::vector<GraphConnection> connections;
+    SelfLoopOptions loops;
+    loops.window = p.intValue(QStringLiteral("similarity.window"));
+    loops.threshold = p.value(QStringLiteral("selfloop.threshold"));
+    loops.minLoopSeconds = p.value(QStringLiteral("selfloop.minLoopSeconds"));
+    for (int c = 0; c < 2; ++c) {
+      const Result<SelfLoop> loop = detectSelfLoop(features[static_cast<std::size_t>(c)],
+                                                   clips[static_cast<std::size_t>(c)].fps, loops);
+      if (loop) connections.push_back(selfLoopConnection(c, loop->to, loop->from, loop->cost));
+    }
+    TransitionOptions transitions;
+    transitions.window = loops.window;
+    transitions.threshold = transitionThreshold;
+    const Result<std::vector<TransitionEdge>> edges = findTransitionEdges(features, transitions);
+    EXPECT_TRUE(edges.isOk()) << edges.status().describe();
+    if (edges) {
+      for (const TransitionEdge& edge : *edges)
+        connections.push_back(transitionConnection(edge));
+    }
+    Result<MotionGraph> built = MotionGraph::build(clips, connections);
+    EXPECT_TRUE(built.isOk()) << built.status().describe();
+    return built.isOk() ? std::move(built).value() : MotionGraph();
+  }
+
+  void waitForRecompute() {
+    ASSERT_TRUE(waitUntil([this] { return window_->settled(); }, 120000));
+  }
+
+  // The first edge of a kind in the graph shown (-1 when there is none).
+  int firstEdge(EdgeKind kind) {
+    const auto& edges = shownGraph().edges();
+    const auto found = std::find_if(edges.begin(), edges.end(),
+                                    [kind](const GraphEdge& edge) { return edge.kind == kind; });
+    return found == edges.end() ? -1 : static_cast<int>(found - edges.begin());
+  }
+
+  void focusPanel() {
+    window_->activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(window_.get()));
+    panel().setFocus();
+    QApplication::processEvents();
+  }
+
+  // Plays (with the Right key) from a few frames before `edge` leaves its node, picking it
+  // with its number key when `pick`, until the jump; returns the position after it.
+  PlayerPosition playThrough(int e, bool pick) {
+    GraphPlayer& player = panel().player();
+    const GraphEdge& edge = shownGraph().edges()[static_cast<std::size_t>(e)];
+    const GraphNode& node = shownGraph().nodes()[static_cast<std::size_t>(edge.source)];
+    EXPECT_TRUE(player.seek(edge.sourceClip, std::max(node.firstFrame, edge.sourceFrame - 10)));
+    const std::optional<UpcomingBranch> branch = player.upcomingBranch(player.lookAheadFrames());
+    EXPECT_TRUE(branch.has_value());
+    if (!branch) return {};
+    EXPECT_EQ(branch->node, edge.source);
+    const auto at = std::find(branch->candidates.begin(), branch->candidates.end(), e);
+    EXPECT_NE(at, branch->candidates.end());
+    // Each candidate is shown as a ghost of the pose it leads to.
+    EXPECT_EQ(panel().playerView().ghostCount(), static_cast<int>(branch->candidates.size()));
+    if (pick) {
+      const int key = static_cast<int>(at - branch->candidates.begin()) + 1;
+      QTest::keyClick(&panel(), static_cast<Qt::Key>(Qt::Key_0 + key));
+      EXPECT_EQ(player.pickedEdge(), std::optional<int>(e));
+      const GhostPose& ghost = panel().playerView().ghosts()[static_cast<std::size_t>(key - 1)];
+      EXPECT_TRUE(ghost.picked);
+      EXPECT_EQ(ghost.clip, edge.targetClip);
+      EXPECT_EQ(ghost.frame, edge.targetFrame + 1);
+    }
+    for (std::int64_t k = 0; k <= branch->framesAway; ++k)
+      QTest::keyClick(&panel(), Qt::Key_Right);
+    return player.position();
+  }
+
+  static std::filesystem::path sessionFile_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+std::filesystem::path MotionGraphPanelTest::sessionFile_;
+
+TEST_F(MotionGraphPanelTest, ShowsTheGraphTheCoreBuildsForTheSameParameters) {
+  const MotionGraph expected =
+      coreGraph(window_->parameters().value(QStringLiteral("transition.threshold")));
+  const MotionGraph& shown = shownGraph();
+  EXPECT_EQ(shown.nodes(), expected.nodes());
+  EXPECT_EQ(shown.edges(), expected.edges());
+  // Both clips repeat their motion: each has its self-loop, and the clips reach each other.
+  EXPECT_EQ(shown.edgeCount(EdgeKind::SelfLoop), 2);
+  EXPECT_GE(shown.edgeCount(EdgeKind::Transition), 1);
+  EXPECT_GT(shown.nodeCount(), 2);
+  MotionGraphView& view = panel().view();
+  EXPECT_EQ(view.drawnNodeCount(), expected.nodeCount());
+  EXPECT_EQ(view.drawnEdgeCount(), expected.edgeCount());
+  const QString summary = panel().findChild<QLabel*>(QStringLiteral("summary"))->text();
+  EXPECT_TRUE(summary.startsWith(QStringLiteral("%1 nodes, %2 edges (2 self-loops, %3 transitions")
+                                     .arg(expected.nodeCount())
+                                     .arg(expected.edgeCount())
+                                     .arg(expected.edgeCount(EdgeKind::Transition))))
+      << summary.toStdString();
+}
+
+TEST_F(MotionGraphPanelTest, LoweringTheTransitionThresholdRebuildsTheGraphWithFewerEdges) {
+  const MotionGraph& before = shownGraph();
+  float cheapest = std::numeric_limits<float>::infinity();
+  for (const GraphEdge& edge : before.edges()) {
+    if (edge.kind == EdgeKind::Transition) cheapest = std::min(cheapest, edge.cost);
+  }
+  ASSERT_TRUE(std::isfinite(cheapest));
+  const int transitionsBefore = before.edgeCount(EdgeKind::Transition);
+  // Just under the cheapest transition: that one (at least) no longer qualifies.
+  const double threshold = std::floor(cheapest * 100.0) / 100.0 - 0.01;
+  ASSERT_GE(threshold, 0.01);
+  const std::uint64_t runs = panel().job().generation();
+  window_->parametersPanel().spinBox(QStringLiteral("transition.threshold"))->setValue(threshold);
+  waitForRecompute();
+  EXPECT_EQ(panel().job().generation(), runs + 1);
+  const MotionGraph expected = coreGraph(threshold);
+  const MotionGraph& after = shownGraph();
+  EXPECT_LT(after.edgeCount(EdgeKind::Transition), transitionsBefore);
+  EXPECT_EQ(after.edgeCount(EdgeKind::Transition), expected.edgeCount(EdgeKind::Transition));
+  EXPECT_EQ(after.edges(), expected.edges());
+  EXPECT_EQ(panel().view().drawnEdgeCount(), expected.edgeCount());
+  EXPECT_EQ(after.parameters().at("threshold"), GraphParameter(threshold));
+}
+
+TEST_F(MotionGraphPanelTest, ClickingAnEdgeSelectsItAnnouncesItAndMarksItInTheHeatmap) {
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  const GraphEdge edge = shownGraph().edges()[static_cast<std::size_t>(e)];
+  MotionGraphView& view = panel().view();
+  const QPoint at = view.edgeAnchor(e).toPoint();
+  ASSERT_EQ(view.edgeAt(at), std::optional<int>(e));
+
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(&view, &move);
+  EXPECT_EQ(view.hoveredEdge(), e);
+  const QString readout = panel().findChild<QLabel*>(QStringLiteral("readout"))->text();
+  const QString expected = QStringLiteral("transition: %1 frame %2 to %3 frame %4, DistMotion %5")
+                               .arg(window_->session().captureName(edge.sourceClip))
+                               .arg(edge.sourceFrame)
+                               .arg(window_->session().captureName(edge.targetClip))
+                               .arg(edge.targetFrame)
+                               .arg(edge.cost, 0, 'f', 3);
+  EXPECT_EQ(readout, expected);
+
+  QSignalSpy announced(&panel(), &MotionGraphPanel::connectionSelected);
+  QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, at);
+  EXPECT_EQ(panel().selectedEdge(), e);
+  ASSERT_EQ(announced.count(), 1);
+  const QList<QVariant> args = announced.front();
+  EXPECT_EQ(args[0].toInt(), edge.sourceClip);
+  EXPECT_EQ(args[1].toLongLong(), edge.sourceFrame);
+  EXPECT_EQ(args[2].toInt(), edge.targetClip);
+  EXPECT_EQ(args[3].toLongLong(), edge.targetFrame);
+  // The heatmap switches to the edge's clip pair and marks its frame pair.
+  waitForRecompute();
+  SimilarityPanel& similarity = window_->similarity();
+  EXPECT_EQ(similarity.clipA(), edge.sourceClip);
+  EXPECT_EQ(similarity.clipB(), edge.targetClip);
+  const auto cell = similarity.heatmap().selection();
+  ASSERT_TRUE(cell.has_value());
+  EXPECT_EQ(*cell, (std::pair<std::int64_t, std::int64_t>{edge.sourceFrame, edge.targetFrame}));
+  EXPECT_NEAR(similarity.heatmap().valueAt(edge.sourceFrame, edge.targetFrame), edge.cost, 1e-4);
+  // And the two matched frames are in the capture views.
+  EXPECT_EQ(window_->session().primary(),
+            (FrameRef{.capture = edge.sourceClip, .frame = edge.sourceFrame}));
+  EXPECT_EQ(window_->session().secondary(),
+            (FrameRef{.capture = edge.targetClip, .frame = edge.targetFrame}));
+}
+
+TEST_F(MotionGraphPanelTest, PlayerTakesThePickedTransitionAtItsBranchPoint) {
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  const GraphEdge edge = shownGraph().edges()[static_cast<std::size_t>(e)];
+  ASSERT_NE(panel().player().defaultEdge(edge.source), e) << "a pick must change the walk";
+  focusPanel();
+  QSignalSpy jumped(&panel().player(), &GraphPlayer::jumped);
+  const PlayerPosition after = playThrough(e, true);
+  // After source frame s the walk plays on from target frame t + 1 (s and t match).
+  EXPECT_EQ(after,
+            (PlayerPosition{
+                .node = edge.target, .clip = edge.targetClip, .frame = edge.targetFrame + 1}));
+  ASSERT_EQ(jumped.count(), 1);
+  EXPECT_EQ(jumped.front()[0].toInt(), e);
+  EXPECT_FALSE(panel().player().pickedEdge().has_value());
+  // The main capture view followed the player.
+  EXPECT_EQ(window_->session().primary(),
+            (FrameRef{.capture = edge.targetClip, .frame = edge.targetFrame + 1}));
+  const GraphWalk& walk = panel().player().walk();
+  ASSERT_EQ(walk.segments.size(), 2U);
+  EXPECT_EQ(walk.segments[0].lastFrame, edge.sourceFrame);
+  EXPECT_EQ(walk.connections[0].kind, EdgeKind::Transition);
+}
+
+TEST_F(MotionGraphPanelTest, WithoutAPickThePlayerKeepsToTheSelfLoop) {
+  const int e = firstEdge(EdgeKind::SelfLoop);
+  ASSERT_GE(e, 0);
+  const GraphEdge edge = shownGraph().edges()[static_cast<std::size_t>(e)];
+  ASSERT_EQ(panel().player().defaultEdge(edge.source), e);
+  focusPanel();
+  const PlayerPosition after = playThrough(e, false);
+  EXPECT_EQ(after,
+            (PlayerPosition{
+                .node = edge.target, .clip = edge.sourceClip, .frame = edge.targetFrame + 1}));
+}
+
+TEST_F(MotionGraphPanelTest, SpaceAndTheNumberKeysBelongToThePlayerWhileThePanelHasFocus) {
+  focusPanel();
+  QTest::keyClick(&panel(), Qt::Key_Space);
+  EXPECT_TRUE(panel().player().playing());
+  EXPECT_FALSE(window_->timeline().playing());
+  const PlayerPosition start = panel().player().position();
+  ASSERT_TRUE(waitUntil([&] { return panel().player().position() != start; }, 5000));
+  QTest::keyClick(&panel(), Qt::Key_Space);
+  EXPECT_FALSE(panel().player().playing());
+  // A number beyond the candidates picks nothing.
+  QTest::keyClick(&panel(), Qt::Key_9);
+  EXPECT_FALSE(panel().player().pickedEdge().has_value());
+}
+
+TEST_F(MotionGraphPanelTest, ClickingANodeBarPlaysFromThatFrame) {
+  const GraphNode& node = shownGraph().nodes().back();
+  const std::int64_t frame = (node.firstFrame + node.lastFrame) / 2;
+  MotionGraphView& view = panel().view();
+  const QPoint at = view.framePosition(node.clip, frame).toPoint();
+  ASSERT_EQ(view.nodeAt(at), std::optional<int>(shownGraph().nodeCount() - 1));
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(&view, &move);
+  const QString readout = panel().findChild<QLabel*>(QStringLiteral("readout"))->text();
+  EXPECT_TRUE(readout.startsWith(QStringLiteral("node %1: %2 frames %3-%4")
+                                     .arg(shownGraph().nodeCount() - 1)
+                                     .arg(window_->session().captureName(node.clip))
+                                     .arg(node.firstFrame)
+                                     .arg(node.lastFrame)))
+      << readout.toStdString();
+  QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, at);
+  const PlayerPosition& position = panel().player().position();
+  EXPECT_EQ(position.node, shownGraph().nodeCount() - 1);
+  EXPECT_EQ(position.clip, node.clip);
+  // Within a frame of the one aimed at (pixels are coarser than frames on a wide clip).
+  EXPECT_LE(std::abs(position.frame - frame), 1);
+  // The player's view shows that frame's skeleton: every joint the sensor reported.
+  const auto states =
+      window_->session().capture(node.clip)->track(TrackRole::Sensor)->states(position.frame);
+  EXPECT_EQ(panel().playerView().poseJointCount(),
+            std::count_if(states.begin(), states.end(),
+                          [](TrackingState s) { return s != TrackingState::NotTracked; }));
+}
+
+TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {
+  test::ScratchDir dir("walk-export");
+  QString error;
+  // Nothing played yet: a clear refusal, no file.
+  EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "none.csv").string()), &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("no walk played"))) << error.toStdString();
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.csv"));
+
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  focusPanel();
+  playThrough(e, true);
+  for (int k = 0; k < 6; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);  // a few frames past the seam
+  const GraphWalk& walk = panel().player().walk();
+  ASSERT_EQ(walk.segments.size(), 2U);
+  PipelineParameters& parameters = window_->parameters();
+  const QString smoothKey = QStringLiteral("graph.smooth_frames");
+  ASSERT_EQ(parameters.intValue(smoothKey), 3);  // the default
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "smooth.csv").string()), &error))
+      << error.toStdString();
+  parameters.setValue(smoothKey, 0);
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "raw.csv").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "walk.bvh").string()), &error))
+      << error.toStdString();
+  // One CSV row per walk frame; with smoothing the rows next to the seam change, the others
+  // stay the clips' own frames.
+  auto rows = [](const std::filesystem::path& file) {
+    std::vector<std::string> lines;
+    std::istringstream text(test::readText(file));
+    for (std::string line; std::getline(text, line);)
+      lines.push_back(line);
+    return lines;
+  };
+  const auto smooth = rows(dir / "smooth.csv");
+  const auto raw = rows(dir / "raw.csv");
+  ASSERT_EQ(static_cast<std::int64_t>(raw.size()), walk.frameCount() + 1);  // + header
+  ASSERT_EQ(smooth.size(), raw.size());
+  const auto seam = static_cast<std::size_t>(walk.segments[0].frameCount());  // first row after
+  int changedNearSeam = 0;
+  for (std::size_t row = 1; row < raw.size(); ++row) {
+    const bool near = row + 3 >= seam && row <= seam + 3;
+    if (!near) {
+      EXPECT_EQ(smooth[row], raw[row]) << "row " << row;
+    } else if (smooth[row] != raw[row]) {
+      ++changedNearSeam;
+    }
+  }
+  EXPECT_GE(changedNearSeam, 2);
+  const std::string bvh = test::readText(dir / "walk.bvh");
+  EXPECT_EQ(bvh.rfind("HIERARCHY", 0), 0U);
+  EXPECT_NE(bvh.find("Frames: " + std::to_string(walk.frameCount())), std::string::npos);
+}
+
+TEST_F(MotionGraphPanelTest, ExportsJsonGraphMLAndDot) {
+  test::ScratchDir dir("motion-graph-export");
+  QString error;
+  for (const char* name : {"g.json", "g.graphml", "g.dot"}) {
+    ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / name).string()), &error))
+        << name << ": " << error.toStdString();
+  }
+  const Result<MotionGraph> reread = readMotionGraphJson(dir / "g.json");
+  ASSERT_TRUE(reread.isOk()) << reread.status().describe();
+  EXPECT_EQ(reread->nodes(), shownGraph().nodes());
+  EXPECT_EQ(reread->edges(), shownGraph().edges());
+  auto occurrences = [](const std::string& text, const std::string& word) {
+    std::int64_t count = 0;
+    for (auto at = text.find(word); at != std::string::npos; at = text.find(word, at + 1))
+      ++count;
+    return count;
+  };
+  const std::string graphml = test::readText(dir / "g.graphml");
+  EXPECT_EQ(occurrences(graphml, "<node id="), shownGraph().nodeCount());
+  EXPECT_EQ(occurrences(graphml, "<edge id="), shownGraph().edgeCount());
+  const std::string dot = test::readText(dir / "g.dot");
+  EXPECT_EQ(dot.rfind("// Segue motion graph", 0), 0U);
+  EXPECT_EQ(occurrences(dot, " -> n"), shownGraph().edgeCount());
+  EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "g.txt").string()), &error));
+  EXPECT_FALSE(error.isEmpty());
+}
+
+}  // namespace
+}  // namespace segue::app

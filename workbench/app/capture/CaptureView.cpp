@@ -1,0 +1,459 @@
+#include "capture/CaptureView.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QPixmap>
+#include <QStandardItemModel>
+#include <QTimer>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <cstring>
+#include <utility>
+
+#include "ScreenshotRunner.h"
+#include "runtime/GuiTaskQueue.h"
+#include "runtime/OpenGlProbe.h"
+#include "segue/capture/DepthFrame.h"
+
+namespace segue::app {
+
+namespace {
+
+QIcon swatch(render::Rgb colour) {
+  QPixmap pixmap(12, 12);
+  pixmap.fill(QColor(colour.r, colour.g, colour.b));
+  return QIcon(pixmap);
+}
+
+const SkeletonTrack* trackFor(const Capture& capture, TrackRole role,
+                              const std::shared_ptr<const SkeletonTrack>& reestimated) {
+  if (role == TrackRole::Reestimated && reestimated) return reestimated.get();
+  return capture.track(role);
+}
+
+// What a worker hands back for one frame: plain data, no VTK.
+struct CloudContent {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<render::Rgb> colours;
+  render::ValueRange range;
+  Status status;
+  QImage colourImage;  // null when the capture has none or it could not be read
+  Status colourStatus;
+};
+
+// The frame's colour image (empty with the reason when it cannot be read).
+ColourFrame readColourFrame(const Capture& capture, std::int64_t frame, Status& status) {
+  if (!capture.hasColour() || frame >= capture.colourSource()->frameCount()) return {};
+  auto colour = capture.colourFrame(frame);
+  if (!colour) {
+    status = colour.status();
+    return {};
+  }
+  return std::move(colour).value();
+}
+
+QImage toImage(const ColourFrame& colour) {
+  if (colour.empty()) return {};
+  QImage image(colour.width(), colour.height(), QImage::Format_RGB888);
+  const std::size_t rowBytes = static_cast<std::size_t>(colour.width()) * 3U;
+  for (int v = 0; v < colour.height(); ++v) {
+    std::memcpy(image.scanLine(v), colour.pixel(0, v), rowBytes);
+  }
+  return image;
+}
+
+// The inset takes at most this share of the 3D view's width and half its height.
+constexpr double kColourInsetShare = 0.32;
+
+constexpr std::array<TrackRole, 3> kToggledRoles = {TrackRole::Sensor, TrackRole::Reestimated,
+                                                    TrackRole::GroundTruth};
+
+}  // namespace
+
+CaptureView::CaptureView(QString title, QWidget* parent)
+    : QWidget(parent), title_(std::move(title)) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+  auto* captionRow = new QHBoxLayout;
+  auto* header = new QHBoxLayout;
+  caption_ = new QLabel(this);
+  caption_->setObjectName(QStringLiteral("caption"));
+  // Long capture names must not widen the window: the caption gives way first.
+  caption_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  caption_->setMinimumWidth(60);
+  note_ = new QLabel(this);
+  note_->setObjectName(QStringLiteral("frameNote"));
+  // The frame's status follows the caption; both give way when space is short.
+  note_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  note_->setMinimumWidth(20);
+  note_->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  captionRow->addWidget(caption_, 3);
+  captionRow->addWidget(note_, 2);
+  header->addStretch(1);
+
+  cloudButton_ = new QToolButton(this);
+  cloudButton_->setText(tr("Cloud"));
+  cloudButton_->setCheckable(true);
+  cloudButton_->setChecked(true);
+  cloudButton_->setToolTip(tr("Show the depth frame's point cloud"));
+  header->addWidget(cloudButton_);
+  connect(cloudButton_, &QToolButton::toggled, this, &CaptureView::setCloudVisible);
+  colourButton_ = new QToolButton(this);
+  colourButton_->setText(tr("Colour"));
+  colourButton_->setCheckable(true);
+  colourButton_->setChecked(true);
+  colourButton_->setVisible(false);  // shown for captures with a colour stream
+  colourButton_->setToolTip(
+      tr("Show the colour camera's image of this frame (captures with a "
+         "colour stream)"));
+  header->addWidget(colourButton_);
+  connect(colourButton_, &QToolButton::toggled, this, &CaptureView::setColourVisible);
+  const std::array<QString, 3> names = {tr("Sensor"), tr("Re-est."), tr("Truth")};
+  const std::array<QString, 3> tips = {tr("The sensor's skeleton"),
+                                       tr("The re-estimated skeleton (exemplar re-estimation)"),
+                                       tr("The ground-truth skeleton (synthetic captures)")};
+  for (std::size_t k = 0; k < kToggledRoles.size(); ++k) {
+    const TrackRole role = kToggledRoles[k];
+    auto* button = new QToolButton(this);
+    button->setText(names[k]);
+    button->setIcon(swatch(render::trackColour(role)));
+    button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    button->setCheckable(true);
+    button->setChecked(true);
+    button->setToolTip(tips[k]);
+    header->addWidget(button);
+    trackButtons_[static_cast<std::size_t>(role)] = button;
+    connect(button, &QToolButton::toggled, this,
+            [this, role](bool visible) { setTrackVisible(role, visible); });
+  }
+  colouringBox_ = new QComboBox(this);
+  colouringBox_->setObjectName(QStringLiteral("cloudColouring"));
+  colouringBox_->addItem(tr("Depth"), static_cast<int>(render::CloudColouring::Depth));
+  colouringBox_->addItem(tr("Distance"),
+                         static_cast<int>(render::CloudColouring::DistanceToSkeleton));
+  colouringBox_->addItem(tr("Uniform"), static_cast<int>(render::CloudColouring::Uniform));
+  colouringBox_->addItem(tr("Camera"), static_cast<int>(render::CloudColouring::CameraImage));
+  colouringBox_->setToolTip(
+      tr("Colour of the cloud's points: by depth, by distance to the skeleton (0 to 0.2 m), "
+         "uniform, or the colour camera's (captures whose colour is registered to the depth)"));
+  header->addWidget(colouringBox_);
+  connect(colouringBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
+    setColouring(static_cast<render::CloudColouring>(colouringBox_->currentData().toInt()));
+  });
+  layout->addLayout(captionRow);
+  layout->addLayout(header);
+
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(160, 120));
+  render::attachOverlay(*renderer_, *overlay_);
+  scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
+  layout->addWidget(vtkWidget_, 1);
+  colourInset_ = new QLabel(this);
+  colourInset_->setObjectName(QStringLiteral("colourInset"));
+  colourInset_->setProperty(kOverOpenGlProperty, true);
+  colourInset_->setStyleSheet(QStringLiteral("border: 1px solid #888; background: black;"));
+  colourInset_->hide();
+
+  connect(&cloudJob_, &JobSlot::finished, this, [this] {
+    if (pending_) requestCloud();
+  });
+  connect(&cloudJob_, &JobSlot::cancelled, this, [this] {
+    if (pending_) requestCloud();
+  });
+  updateCameraColouringItem();
+  updateCaption();
+}
+
+CaptureView::~CaptureView() = default;
+
+void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t frame) {
+  if (capture != capture_) {
+    capture_ = std::move(capture);
+    reestimated_.reset();
+    depthRange_.reset();
+    cameraPlaced_ = false;
+    shownFrame_ = -1;
+    colourButton_->setVisible(capture_ && capture_->hasColour());
+    if (!capture_ || !capture_->hasColour()) showColour({});
+    updateCameraColouringItem();
+  } else if (frame == requestedFrame_) {
+    return;
+  }
+  requestedFrame_ = capture_ ? frame : -1;
+  updateCaption();
+  requestCloud();
+}
+
+void CaptureView::setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track) {
+  reestimated_ = std::move(track);
+  if (shownFrame_ >= 0) {
+    updateSkeletons();
+    render();
+  }
+}
+
+void CaptureView::setFrameNote(const QString& note, const QString& detail) {
+  note_->setText(note);
+  note_->setToolTip(detail);
+}
+
+void CaptureView::setColouring(render::CloudColouring colouring) {
+  if (colouring == colouring_) return;
+  colouring_ = colouring;
+  const int index = colouringBox_->findData(static_cast<int>(colouring));
+  if (index >= 0 && colouringBox_->currentIndex() != index) colouringBox_->setCurrentIndex(index);
+  shownFrame_ = -1;  // same frame, new colours
+  requestCloud();
+}
+
+void CaptureView::updateCameraColouringItem() {
+  // A cloud takes the camera's colours only where the two cameras were registered; elsewhere
+  // the item stays in the list, disabled, and says why (a chosen one falls back to depth).
+  auto* model = qobject_cast<QStandardItemModel*>(colouringBox_->model());
+  const int index = colouringBox_->findData(static_cast<int>(render::CloudColouring::CameraImage));
+  if (model == nullptr || index < 0) return;
+  QStandardItem* item = model->item(index);
+  const bool registered = capture_ && capture_->colourRegisteredToDepth();
+  item->setEnabled(registered);
+  item->setToolTip(registered ? tr("Each point takes its pixel's colour in the camera image")
+                   : capture_ && capture_->hasColour()
+                       ? tr("This capture's colour stream is not registered to its depth, so "
+                            "its pixels do not line up with the cloud's")
+                       : tr("This capture has no colour stream"));
+}
+
+void CaptureView::setCloudVisible(bool visible) {
+  if (cloudButton_->isChecked() != visible) cloudButton_->setChecked(visible);
+  scene_->setCloudVisible(visible);
+  render();
+}
+
+void CaptureView::setColourVisible(bool visible) {
+  if (colourButton_->isChecked() != visible) colourButton_->setChecked(visible);
+  if (visible == colourVisible_) return;
+  colourVisible_ = visible;
+  if (!visible) {
+    showColour({});
+    return;
+  }
+  shownFrame_ = -1;  // read the frame's colour image
+  requestCloud();
+}
+
+void CaptureView::showColour(const QImage& image) {
+  colourImage_ = image;
+  if (image.isNull()) {
+    colourInset_->hide();
+    colourInset_->clear();
+    return;
+  }
+  placeColourInset();
+  colourInset_->show();
+  colourInset_->raise();
+}
+
+void CaptureView::placeColourInset() {
+  if (colourImage_.isNull()) return;
+  const QRect view = vtkWidget_->geometry();
+  const QSize bound(std::max(16, static_cast<int>(view.width() * kColourInsetShare)),
+                    std::max(12, view.height() / 2));
+  const QPixmap scaled =
+      QPixmap::fromImage(colourImage_.scaled(bound, Qt::KeepAspectRatio, Qt::SmoothTransformation));
+  colourInset_->setPixmap(scaled);
+  colourInset_->setFixedSize(scaled.size() + QSize(2, 2));
+  colourInset_->move(view.right() - colourInset_->width() - 4, view.top() + 4);
+}
+
+void CaptureView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  placeColourInset();
+}
+
+void CaptureView::setTrackVisible(TrackRole role, bool visible) {
+  QToolButton* button = trackButtons_[static_cast<std::size_t>(role)];
+  if (button != nullptr && button->isChecked() != visible) button->setChecked(visible);
+  scene_->setSkeletonVisible(role, visible);
+  render();
+}
+
+bool CaptureView::trackVisible(TrackRole role) const {
+  return scene_->skeletonVisible(role);
+}
+
+void CaptureView::setStride(int stride) {
+  stride_ = std::max(1, stride);
+  shownFrame_ = -1;
+  requestCloud();
+}
+
+void CaptureView::requestCloud() {
+  if (!capture_ || requestedFrame_ < 0) {
+    pending_ = false;
+    scene_->clearCloud();
+    for (const TrackRole role :
+         {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+      scene_->clearSkeleton(role);
+    }
+    shownFrame_ = -1;
+    render();
+    return;
+  }
+  if (!capture_->hasDepth()) {
+    pending_ = false;
+    scene_->clearCloud();
+    if (colourVisible_) {  // a capture of colour alone: one small image, read here
+      Status colourStatus;
+      showColour(toImage(readColourFrame(*capture_, requestedFrame_, colourStatus)));
+      if (!colourStatus) {
+        note_->setText(tr("colour: %1").arg(QString::fromStdString(colourStatus.describe())));
+      }
+    }
+    shownFrame_ = requestedFrame_;
+    updateSkeletons();
+    announcedFrame_ = shownFrame_;
+    render();
+    return;
+  }
+  // While a frame is being read, remember only that a newer one is wanted: scrubbing then
+  // costs one read at a time and always ends on the last frame asked for.
+  if (cloudJob_.running()) {
+    pending_ = true;
+    return;
+  }
+  pending_ = false;
+  const std::int64_t frame = requestedFrame_;
+  std::shared_ptr<const Capture> capture = capture_;
+  std::shared_ptr<const SkeletonTrack> reestimated = reestimated_;
+  const render::CloudColouring colouring = colouring_;
+  const int stride = stride_;
+  const std::optional<render::ValueRange> fixedRange = depthRange_;
+  const bool withColour = colourVisible_ && capture->hasColour();
+  const bool fromCamera =
+      colouring == render::CloudColouring::CameraImage && capture->colourRegisteredToDepth();
+  cloudJob_.start([this, frame, capture, reestimated, colouring, stride, fixedRange, withColour,
+                   fromCamera](const ProgressReporter&) -> std::function<void()> {
+    auto content = std::make_shared<CloudContent>();
+    ColourFrame colour;
+    if (withColour || fromCamera) colour = readColourFrame(*capture, frame, content->colourStatus);
+    if (withColour) content->colourImage = toImage(colour);
+    auto depth = capture->depthFrame(frame);
+    if (!depth) {
+      content->status = depth.status();
+    } else {
+      depthToCloud(**depth, content->points, CloudOptions{.stride = stride});
+      content->range = fixedRange.value_or(render::depthRange(content->points));
+      switch (colouring) {
+        case render::CloudColouring::DistanceToSkeleton: {
+          const SkeletonTrack* skeleton = trackFor(*capture, TrackRole::Reestimated, reestimated);
+          if (skeleton == nullptr) skeleton = capture->track(TrackRole::Sensor);
+          if (skeleton == nullptr) skeleton = capture->track(TrackRole::GroundTruth);
+          if (skeleton != nullptr && frame < skeleton->frameCount()) {
+            content->colours = render::colourByDistance(
+                render::distanceToBones(content->points, skeleton->positions(frame),
+                                        skeleton->states(frame), skeleton->jointSet()),
+                0.2F);
+            break;
+          }
+          [[fallthrough]];  // no skeleton at this frame: depth colours say at least where
+        }
+        case render::CloudColouring::CameraImage:
+          if (fromCamera && !colour.empty()) {
+            content->colours =
+                render::colourByImage(content->points, (*depth)->intrinsics(), colour);
+            break;
+          }
+          [[fallthrough]];  // no registered colour image: depth colours
+        case render::CloudColouring::Depth:
+        case render::CloudColouring::SegmentLabel:
+          content->colours = render::colourByDepth(content->points, content->range);
+          break;
+        case render::CloudColouring::Uniform:
+          content->colours.assign(content->points.size(), render::Rgb{205, 205, 205});
+          break;
+      }
+    }
+    return [this, content, frame, capture, withColour] {
+      if (capture != capture_) return;
+      if (withColour && colourVisible_) showColour(content->colourImage);
+      if (!content->colourStatus) {
+        note_->setText(
+            tr("colour: %1").arg(QString::fromStdString(content->colourStatus.describe())));
+      }
+      if (!content->status) {
+        scene_->clearCloud();
+        note_->setText(tr("depth: %1").arg(QString::fromStdString(content->status.describe())));
+      } else {
+        scene_->setCloud(content->points, content->colours);
+        if (!depthRange_ && content->range.valid()) depthRange_ = content->range;
+      }
+      shownFrame_ = frame;
+      updateSkeletons();
+      announcedFrame_ = frame;
+      render();
+    };
+  });
+}
+
+void CaptureView::updateSkeletons() {
+  for (const TrackRole role :
+       {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+    const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
+    if (track == nullptr || shownFrame_ < 0 || shownFrame_ >= track->frameCount()) {
+      scene_->clearSkeleton(role);
+      continue;
+    }
+    scene_->setSkeleton(role, track->positions(shownFrame_), track->states(shownFrame_),
+                        track->jointSet());
+  }
+  for (const TrackRole role : kToggledRoles) {
+    const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
+    trackButtons_[static_cast<std::size_t>(role)]->setEnabled(track != nullptr);
+  }
+}
+
+void CaptureView::updateCaption() {
+  if (!capture_) {
+    caption_->setText(QStringLiteral("<b>%1</b>: %2").arg(title_, tr("no capture")));
+    return;
+  }
+  const double seconds = static_cast<double>(requestedFrame_) / capture_->fps();
+  caption_->setText(QStringLiteral("<b>%1</b>: %2 · frame %3 / %4 · %5 s")
+                        .arg(title_, QString::fromStdString(capture_->name()))
+                        .arg(requestedFrame_)
+                        .arg(capture_->frameCount() - 1)
+                        .arg(seconds, 0, 'f', 2));
+}
+
+void CaptureView::render() {
+  if (renderQueued_) return;
+  renderQueued_ = true;
+  GuiTaskQueue::instance().enqueue(this, [this] {
+    renderQueued_ = false;
+    renderNow();
+    if (announcedFrame_ >= 0) emit frameShown(std::exchange(announcedFrame_, -1));
+  });
+}
+
+void CaptureView::renderNow() {
+  if (!cameraPlaced_ &&
+      (scene_->cloudPointCount() > 0 || scene_->skeletonJointCount(TrackRole::Sensor) > 0 ||
+       scene_->skeletonJointCount(TrackRole::GroundTruth) > 0)) {
+    scene_->resetCamera();
+    // From the sensor, a little to the side and above: the cloud reads as 3D at once.
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    camera->Azimuth(-20.0);
+    camera->Elevation(-12.0);  // the optical frame's y points down
+    camera->OrthogonalizeViewUp();
+    renderer_->ResetCameraClippingRange();
+    cameraPlaced_ = true;
+  }
+  window_->Render();
+}
+
+}  // namespace segue::app

@@ -1,0 +1,119 @@
+#pragma once
+// A 3D view of one capture frame: the point cloud (coloured by depth or by distance to the
+// skeleton) and each skeleton track (sensor, re-estimated, ground truth), toggled and coloured
+// distinctly; a capture with a colour stream shows the frame's colour image as an inset. Depth
+// frames are read and turned into points on a worker; the view keeps showing the last frame until
+// the new one arrives, and while scrubbing only the newest request runs.
+
+#include <QImage>
+#include <QWidget>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include <vtkNew.h>
+
+#include "runtime/JobSlot.h"
+#include "segue/capture/Capture.h"
+#include "segue/render/CaptureScene.h"
+#include "segue/render/ColorMap.h"
+
+class QComboBox;
+class QLabel;
+class QToolButton;
+class QVTKOpenGLNativeWidget;
+class vtkGenericOpenGLRenderWindow;
+class vtkRenderer;
+
+namespace segue::app {
+
+class CaptureView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit CaptureView(QString title, QWidget* parent = nullptr);
+  ~CaptureView() override;
+
+  // Shows `frame` of `capture` (null clears the view).
+  void showFrame(std::shared_ptr<const Capture> capture, std::int64_t frame);
+  // A re-estimated track computed for this capture (not stored in it); null removes it.
+  void setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track);
+  // Short text under the title: the frame's status ("valid", "rejected"...), empty for none.
+  void setFrameNote(const QString& note, const QString& detail = {});
+
+  void setColouring(render::CloudColouring colouring);
+  render::CloudColouring colouring() const { return colouring_; }
+  void setCloudVisible(bool visible);
+  // The colour image inset (only for captures with a colour stream).
+  void setColourVisible(bool visible);
+  bool colourVisible() const { return colourVisible_; }
+  // The inset as shown now: hidden, or the frame's colour image scaled to fit.
+  const QLabel* colourInset() const { return colourInset_; }
+  void setTrackVisible(TrackRole role, bool visible);
+  bool trackVisible(TrackRole role) const;
+  // Every stride-th depth pixel becomes a point (1 = all).
+  void setStride(int stride);
+
+  // What the view shows now (for tests and the screenshot mode).
+  std::int64_t requestedFrame() const { return requestedFrame_; }
+  std::int64_t shownFrame() const { return shownFrame_; }
+  bool settled() const {
+    return !cloudJob_.running() && !pending_ && shownFrame_ == requestedFrame_ && !renderQueued_;
+  }
+  const render::CaptureScene& scene() const { return *scene_; }
+  QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
+
+ signals:
+  // The cloud and skeletons of `frame` are on screen.
+  void frameShown(std::int64_t frame);
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
+ private:
+  // Shows the colour image (null hides the inset) in the view's top-right corner.
+  void showColour(const QImage& image);
+  void placeColourInset();
+  void updateCameraColouringItem();
+  void requestCloud();
+  void updateSkeletons();
+  void updateCaption();
+  // Renders once on the next turn of the event loop, however often it is asked for in this
+  // one: a software-GL render of a full cloud takes tens of milliseconds, so two views
+  // updated together render in two turns and input is handled in between.
+  void render();
+  void renderNow();
+
+  QString title_;
+  QLabel* caption_ = nullptr;
+  QLabel* note_ = nullptr;
+  QComboBox* colouringBox_ = nullptr;
+  QToolButton* cloudButton_ = nullptr;
+  QToolButton* colourButton_ = nullptr;
+  QLabel* colourInset_ = nullptr;
+  QImage colourImage_;  // the last colour frame, unscaled, so a resize rescales it
+  std::array<QToolButton*, 4> trackButtons_{};
+  QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window_;
+  vtkNew<vtkRenderer> renderer_;
+  vtkNew<vtkRenderer> overlay_;  // skeletons, drawn over the cloud
+  std::unique_ptr<render::CaptureScene> scene_;
+
+  std::shared_ptr<const Capture> capture_;
+  std::shared_ptr<const SkeletonTrack> reestimated_;
+  std::int64_t requestedFrame_ = -1;
+  std::int64_t shownFrame_ = -1;
+  bool pending_ = false;  // a newer frame waits for the running cloud job
+  bool cameraPlaced_ = false;
+  bool colourVisible_ = true;
+  bool renderQueued_ = false;
+  std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered
+  render::CloudColouring colouring_ = render::CloudColouring::Depth;
+  int stride_ = 2;
+  std::optional<render::ValueRange> depthRange_;  // fixed per capture so colours do not flicker
+  JobSlot cloudJob_{QStringLiteral("cloud")};
+};
+
+}  // namespace segue::app

@@ -1,0 +1,196 @@
+#include "capture/TimelinePanel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QSpinBox>
+#include <QStyle>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace segue::app {
+
+TimelinePanel::TimelinePanel(SessionController& session, QWidget* parent)
+    : QWidget(parent), session_(session) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* controls = new QHBoxLayout;
+  auto button = [this, controls](QStyle::StandardPixmap icon, const QString& tip) {
+    auto* b = new QToolButton(this);
+    b->setIcon(style()->standardIcon(icon));
+    b->setToolTip(tip);
+    controls->addWidget(b);
+    return b;
+  };
+  connect(button(QStyle::SP_MediaSkipBackward, tr("First frame (Home)")), &QToolButton::clicked,
+          this, &TimelinePanel::goToStart);
+  connect(button(QStyle::SP_MediaSeekBackward, tr("Previous frame (Left)")), &QToolButton::clicked,
+          this, &TimelinePanel::stepBack);
+  playButton_ = button(QStyle::SP_MediaPlay, tr("Play / pause (Space)"));
+  playButton_->setObjectName(QStringLiteral("playButton"));
+  connect(playButton_, &QToolButton::clicked, this, &TimelinePanel::togglePlay);
+  connect(button(QStyle::SP_MediaSeekForward, tr("Next frame (Right)")), &QToolButton::clicked,
+          this, &TimelinePanel::stepForward);
+  connect(button(QStyle::SP_MediaSkipForward, tr("Last frame (End)")), &QToolButton::clicked, this,
+          &TimelinePanel::goToEnd);
+  loopBox_ = new QCheckBox(tr("Loop"), this);
+  loopBox_->setChecked(true);
+  controls->addWidget(loopBox_);
+  speedBox_ = new QComboBox(this);
+  for (const double factor : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+    speedBox_->addItem(QStringLiteral("%1x").arg(factor), factor);
+  }
+  speedBox_->setCurrentIndex(2);
+  speedBox_->setToolTip(tr("Playback speed"));
+  controls->addWidget(speedBox_);
+  connect(speedBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+    if (playing()) play();  // restart the clock at the new speed
+  });
+  slider_ = new QSlider(Qt::Horizontal, this);
+  slider_->setObjectName(QStringLiteral("frameSlider"));
+  slider_->setFocusPolicy(Qt::NoFocus);  // arrows belong to the window's shortcuts
+  controls->addWidget(slider_, 1);
+  frameBox_ = new QSpinBox(this);
+  frameBox_->setKeyboardTracking(false);
+  controls->addWidget(frameBox_);
+  timeLabel_ = new QLabel(this);
+  timeLabel_->setMinimumWidth(70);
+  controls->addWidget(timeLabel_);
+  layout->addLayout(controls);
+  strips_ = new TimelineStrips(this);
+  layout->addWidget(strips_, 1);
+
+  connect(slider_, &QSlider::valueChanged, this,
+          [this](int value) { session_.setPrimaryFrame(value); });
+  connect(frameBox_, qOverload<int>(&QSpinBox::valueChanged), this,
+          [this](int value) { session_.setPrimaryFrame(value); });
+  connect(strips_, &TimelineStrips::frameClicked, this, [this](int strip, std::int64_t frame) {
+    session_.setPrimary({.capture = strip, .frame = frame});
+  });
+  connect(&session_, &SessionController::sessionChanged, this, &TimelinePanel::rebuildStrips);
+  connect(&session_, &SessionController::primaryChanged, this, &TimelinePanel::showPrimary);
+  timer_.setTimerType(Qt::PreciseTimer);
+  connect(&timer_, &QTimer::timeout, this, &TimelinePanel::advance);
+  rebuildStrips();
+  showPrimary(session_.primary());
+}
+
+bool TimelinePanel::looping() const {
+  return loopBox_->isChecked();
+}
+double TimelinePanel::speed() const {
+  return speedBox_->currentData().toDouble();
+}
+void TimelinePanel::setLooping(bool loop) {
+  loopBox_->setChecked(loop);
+}
+
+void TimelinePanel::setSpeed(double factor) {
+  int best = 0;
+  for (int k = 0; k < speedBox_->count(); ++k) {
+    if (std::abs(speedBox_->itemData(k).toDouble() - factor) <
+        std::abs(speedBox_->itemData(best).toDouble() - factor)) {
+      best = k;
+    }
+  }
+  speedBox_->setCurrentIndex(best);
+}
+
+void TimelinePanel::goToEnd() {
+  const auto capture = session_.capture(session_.primary().capture);
+  if (capture) session_.setPrimaryFrame(capture->frameCount() - 1);
+}
+
+void TimelinePanel::play() {
+  const auto capture = session_.capture(session_.primary().capture);
+  if (!capture || capture->frameCount() < 2) return;
+  if (session_.primary().frame >= capture->frameCount() - 1) session_.setPrimaryFrame(0);
+  playStartFrame_ = session_.primary().frame;
+  clock_.start();
+  const bool wasPlaying = playing();
+  timer_.start(static_cast<int>(std::max(5.0, 1000.0 / (capture->fps() * speed()))));
+  playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPause));
+  if (!wasPlaying) emit playingChanged(true);
+}
+
+void TimelinePanel::pause() {
+  if (!playing()) return;
+  timer_.stop();
+  playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+  emit playingChanged(false);
+}
+
+void TimelinePanel::togglePlay() {
+  if (playing())
+    pause();
+  else
+    play();
+}
+
+void TimelinePanel::advance() {
+  const auto capture = session_.capture(session_.primary().capture);
+  if (!capture) {
+    pause();
+    return;
+  }
+  const std::int64_t frames = capture->frameCount();
+  const double elapsed = static_cast<double>(clock_.elapsed()) / 1000.0;
+  std::int64_t frame =
+      playStartFrame_ + static_cast<std::int64_t>(std::floor(elapsed * capture->fps() * speed()));
+  if (frame >= frames) {
+    if (!looping()) {
+      session_.setPrimaryFrame(frames - 1);
+      pause();
+      return;
+    }
+    frame %= frames;
+  }
+  session_.setPrimaryFrame(frame);
+}
+
+void TimelinePanel::rebuildStrips() {
+  std::vector<StripData> strips;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    const auto capture = session_.capture(k);
+    StripData strip;
+    strip.name = session_.captureName(k);
+    if (capture) {
+      strip.frames = capture->frameCount();
+      for (const FrameSegment& segment : capture->segments()) {
+        strip.segments.push_back({.first = segment.first,
+                                  .last = segment.last,
+                                  .label = QString::fromStdString(segment.label)});
+      }
+      for (const FrameMarker& marker : capture->markers())
+        strip.markers.push_back(marker.frame);
+    }
+    strips.push_back(std::move(strip));
+  }
+  strips_->setStrips(std::move(strips));
+  showPrimary(session_.primary());
+}
+
+void TimelinePanel::showPrimary(FrameRef ref) {
+  const auto capture = session_.capture(ref.capture);
+  const int last =
+      capture ? static_cast<int>(std::max<std::int64_t>(0, capture->frameCount() - 1)) : 0;
+  {
+    const QSignalBlocker blockSlider(slider_);
+    const QSignalBlocker blockBox(frameBox_);
+    slider_->setRange(0, last);
+    frameBox_->setRange(0, last);
+    slider_->setValue(static_cast<int>(ref.frame));
+    frameBox_->setValue(static_cast<int>(ref.frame));
+  }
+  setEnabled(capture != nullptr);
+  timeLabel_->setText(capture ? QStringLiteral("%1 s").arg(ref.frame / capture->fps(), 0, 'f', 2)
+                              : QString());
+  strips_->setPlayhead(ref.capture, ref.frame);
+}
+
+}  // namespace segue::app

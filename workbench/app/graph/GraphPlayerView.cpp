@@ -1,0 +1,150 @@
+#include "graph/GraphPlayerView.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <QVBoxLayout>
+
+#include "graph/MotionGraphColours.h"
+#include "runtime/OpenGlProbe.h"
+#include "segue/render/CaptureScene.h"
+#include "segue/render/ScenePolyData.h"
+
+namespace segue::app {
+
+namespace {
+
+constexpr std::size_t kMaxGhosts = 9;  // number keys 1-9
+
+vtkSmartPointer<vtkActor> makeSkeletonActor(double pointSize, double lineWidth) {
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOn();
+  mapper->SetInputData(vtkNew<vtkPolyData>());
+  actor->SetMapper(mapper);
+  vtkProperty* property = actor->GetProperty();
+  property->SetRenderPointsAsSpheres(true);
+  property->SetPointSize(static_cast<float>(pointSize));
+  property->SetRenderLinesAsTubes(true);
+  property->SetLineWidth(static_cast<float>(lineWidth));
+  return actor;
+}
+
+render::Rgb rgbOf(const QColor& colour) {
+  return {static_cast<std::uint8_t>(colour.red()), static_cast<std::uint8_t>(colour.green()),
+          static_cast<std::uint8_t>(colour.blue())};
+}
+
+bool validFrame(const std::shared_ptr<const SkeletonTrack>& track, std::int64_t frame) {
+  return track && frame >= 0 && frame < track->frameCount();
+}
+
+}  // namespace
+
+GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 70));
+  vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
+  pose_ = makeSkeletonActor(10.0, 4.0);
+  renderer_->AddActor(pose_);
+  for (std::size_t k = 0; k < kMaxGhosts; ++k) {
+    auto ghost = makeSkeletonActor(8.0, 3.0);
+    ghost->VisibilityOff();
+    renderer_->AddActor(ghost);
+    ghostActors_.push_back(ghost);
+  }
+  layout->addWidget(vtkWidget_);
+}
+
+GraphPlayerView::~GraphPlayerView() = default;
+
+void GraphPlayerView::setTracks(std::vector<std::shared_ptr<const SkeletonTrack>> tracks) {
+  tracks_ = std::move(tracks);
+  ghosts_.clear();
+  cameraPlaced_ = false;
+  updateActors();
+}
+
+void GraphPlayerView::showPose(int clip, std::int64_t frame) {
+  clip_ = clip;
+  frame_ = frame;
+  updateActors();
+}
+
+void GraphPlayerView::setGhosts(std::vector<GhostPose> ghosts) {
+  if (ghosts.size() > kMaxGhosts) ghosts.resize(kMaxGhosts);
+  ghosts_ = std::move(ghosts);
+  updateActors();
+}
+
+std::int64_t GraphPlayerView::poseJointCount() const {
+  vtkPolyData* polyData = vtkPolyData::SafeDownCast(pose_->GetMapper()->GetInputDataObject(0, 0));
+  return polyData != nullptr ? polyData->GetNumberOfPoints() : 0;
+}
+
+void GraphPlayerView::updateActors() {
+  auto input = [](vtkActor* actor, vtkSmartPointer<vtkPolyData> polyData) {
+    vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(polyData);
+  };
+  const std::shared_ptr<const SkeletonTrack> track =
+      clip_ >= 0 && clip_ < static_cast<int>(tracks_.size())
+          ? tracks_[static_cast<std::size_t>(clip_)]
+          : nullptr;
+  const bool hasPose = validFrame(track, frame_);
+  if (hasPose) {
+    input(pose_, render::makeSkeletonPolyData(track->positions(frame_), track->states(frame_),
+                                              track->jointSet(), rgbOf(graphColours::current())));
+  } else {
+    input(pose_, vtkNew<vtkPolyData>());
+  }
+  for (std::size_t k = 0; k < ghostActors_.size(); ++k) {
+    vtkActor* actor = ghostActors_[k];
+    const GhostPose* ghost = k < ghosts_.size() ? &ghosts_[k] : nullptr;
+    const std::shared_ptr<const SkeletonTrack> ghostTrack =
+        ghost != nullptr && ghost->clip >= 0 && ghost->clip < static_cast<int>(tracks_.size())
+            ? tracks_[static_cast<std::size_t>(ghost->clip)]
+            : nullptr;
+    if (!hasPose || !validFrame(ghostTrack, ghost != nullptr ? ghost->frame : -1)) {
+      actor->VisibilityOff();
+      continue;
+    }
+    // Root to root: the ghost shows the pose the jump leads to, where the figure stands now.
+    const auto joints = ghostTrack->positions(ghost->frame);
+    const Eigen::Vector3f offset = track->positions(frame_)[0] - joints[0];
+    shifted_.assign(joints.begin(), joints.end());
+    if (offset.allFinite()) {
+      for (Eigen::Vector3f& joint : shifted_)
+        joint += offset;
+    }
+    input(actor, render::makeSkeletonPolyData(shifted_, ghostTrack->states(ghost->frame),
+                                              ghostTrack->jointSet(), rgbOf(ghost->colour)));
+    actor->GetProperty()->SetOpacity(ghost->picked ? 0.8 : 0.5);
+    actor->VisibilityOn();
+  }
+  if (hasPose && !cameraPlaced_) placeCamera();
+  window_->Render();
+}
+
+void GraphPlayerView::placeCamera() {
+  // From the sensor (optical frame: +z forward, +y down), a little to the side and above.
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  camera->SetPosition(0.0, 0.0, 0.0);
+  camera->SetFocalPoint(0.0, 0.0, 1.0);
+  camera->SetViewUp(0.0, -1.0, 0.0);
+  renderer_->ResetCamera();
+  camera->Azimuth(-20.0);
+  camera->Elevation(-12.0);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(0.8);  // room for ghosts that reach further than the current pose
+  renderer_->ResetCameraClippingRange();
+  cameraPlaced_ = true;
+}
+
+}  // namespace segue::app

@@ -1,0 +1,585 @@
+#include "graph/MotionGraphPanel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPixmap>
+#include <QSplitter>
+#include <QStyle>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "graph/GraphPlayerView.h"
+#include "graph/MotionGraphColours.h"
+#include "graph/MotionGraphView.h"
+#include "segue/analysis/GraphWalk.h"
+#include "segue/analysis/MotionGraphExport.h"
+#include "segue/animation/Bvh.h"
+#include "segue/capture/NativeFormat.h"
+#include "segue/session/ParameterKeys.h"
+
+namespace segue::app {
+
+namespace {
+
+constexpr int kMaxCandidates = 9;  // number keys 1-9
+
+QIcon swatch(const QColor& colour) {
+  QPixmap pixmap(12, 12);
+  pixmap.fill(colour);
+  return QIcon(pixmap);
+}
+
+// Keys the panel takes for itself while it has focus (before the window's shortcuts).
+bool isPanelKey(const QKeyEvent& key) {
+  const Qt::KeyboardModifiers modifiers = key.modifiers() & ~Qt::KeypadModifier;
+  if (modifiers != Qt::NoModifier) return false;
+  switch (key.key()) {
+    case Qt::Key_Space:
+    case Qt::Key_Escape:
+    case Qt::Key_Right:
+      return true;
+    default:
+      return key.key() >= Qt::Key_1 && key.key() <= Qt::Key_9;
+  }
+}
+
+}  // namespace
+
+MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameters& parameters,
+                                   QWidget* parent)
+    : QWidget(parent), session_(session), parameters_(parameters) {
+  setFocusPolicy(Qt::StrongFocus);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(3);
+  auto* controls = new QHBoxLayout;
+  roleBox_ = new QComboBox(this);
+  roleBox_->addItem(tr("Sensor"), static_cast<int>(TrackRole::Sensor));
+  roleBox_->addItem(tr("Re-estimated"), static_cast<int>(TrackRole::Reestimated));
+  roleBox_->addItem(tr("Truth"), static_cast<int>(TrackRole::GroundTruth));
+  roleBox_->setToolTip(tr("The skeleton track the graph is built from"));
+  controls->addWidget(roleBox_);
+  modeBox_ = new QComboBox(this);
+  modeBox_->addItem(tr("Best pair (paper)"), static_cast<int>(TransitionMode::BestPair));
+  modeBox_->addItem(tr("Local minima (Kovar)"), static_cast<int>(TransitionMode::AllLocalMinima));
+  modeBox_->setToolTip(
+      tr("Transition edges: the one best frame pair of each ordered clip pair "
+         "(paper 001), or every local minimum of DistMotion below the "
+         "threshold (at most 8 per clip pair)"));
+  controls->addWidget(modeBox_);
+  for (QComboBox* box : {roleBox_, modeBox_}) {
+    // Narrow docks: the boxes give way before the window grows.
+    box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    box->setMinimumContentsLength(4);
+  }
+  exportButton_ = new QToolButton(this);
+  exportButton_->setText(tr("Export..."));
+  exportButton_->setToolTip(tr("Write the graph as JSON, GraphML or Graphviz DOT"));
+  layout->addLayout(controls);
+
+  auto* splitter = new QSplitter(Qt::Horizontal, this);
+  view_ = new MotionGraphView(splitter);
+  view_->setObjectName(QStringLiteral("motionGraphView"));
+  splitter->addWidget(view_);
+  splitter->addWidget(buildPlayerColumn());
+  splitter->setStretchFactor(0, 3);
+  splitter->setStretchFactor(1, 2);
+  splitter->setSizes({600, 400});  // as proportions: the player needs room for its list
+  splitter->setChildrenCollapsible(false);
+  layout->addWidget(splitter, 1);
+  controls->addSpacing(6);
+  controls->addWidget(playButton_);
+  controls->addWidget(stepButton_);
+  controls->addWidget(followBox_);
+  controls->addStretch(1);
+  controls->addWidget(exportButton_);
+
+  readout_ = new QLabel(this);
+  readout_->setObjectName(QStringLiteral("readout"));
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  summary_ = new QLabel(this);
+  summary_->setObjectName(QStringLiteral("summary"));
+  summary_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  layout->addWidget(readout_);
+  layout->addWidget(summary_);
+
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(250);
+  connect(&debounce_, &QTimer::timeout, this, &MotionGraphPanel::recompute);
+  for (QComboBox* box : {roleBox_, modeBox_}) {
+    connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            &MotionGraphPanel::scheduleRecompute);
+  }
+  connect(&parameters_, &PipelineParameters::changed, this, [this](const QString& key) {
+    if (key.startsWith(QStringLiteral("similarity.")) ||
+        key.startsWith(QStringLiteral("transition.")) ||
+        key.startsWith(QStringLiteral("selfloop."))) {
+      scheduleRecompute();
+    }
+  });
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    job_.cancel();  // a graph of the previous captures must not arrive after the new session
+    result_.reset();
+    view_->clear();
+    player_.setGraph(nullptr);
+    playerView_->setTracks({});
+    summary_->clear();
+    scheduleRecompute();
+  });
+  connect(view_, &MotionGraphView::edgeHovered, this, &MotionGraphPanel::showHover);
+  connect(view_, &MotionGraphView::edgeClicked, this, &MotionGraphPanel::selectEdge);
+  connect(view_, &MotionGraphView::nodeHovered, this, [this](int node) {
+    const MotionGraph* graph = view_->graph();
+    if (graph == nullptr || node < 0) {
+      readout_->setText(readoutText_);
+      return;
+    }
+    const GraphNode& n = graph->nodes()[static_cast<std::size_t>(node)];
+    const bool kept = static_cast<std::size_t>(node) < result_->inLargestComponent.size() &&
+                      result_->inLargestComponent[static_cast<std::size_t>(node)];
+    readout_->setText(
+        tr("node %1: %2 frames %3-%4 (%5 frames)%6; click to play from here")
+            .arg(node)
+            .arg(QString::fromStdString(graph->clips()[static_cast<std::size_t>(n.clip)].name))
+            .arg(n.firstFrame)
+            .arg(n.lastFrame)
+            .arg(n.frameCount())
+            .arg(kept ? QString() : tr(", pruned")));
+  });
+  connect(view_, &MotionGraphView::nodeClicked, this, [this](int node, std::int64_t frame) {
+    player_.seek(view_->graph()->nodes()[static_cast<std::size_t>(node)].clip, frame);
+  });
+  connect(&player_, &GraphPlayer::positionChanged, this, &MotionGraphPanel::playerMoved);
+  connect(&player_, &GraphPlayer::pickChanged, this, &MotionGraphPanel::updateCandidates);
+  connect(&player_, &GraphPlayer::playingChanged, this, [this](bool playing) {
+    playButton_->setIcon(
+        style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+    playButton_->setText(playing ? tr("Pause") : tr("Play"));
+  });
+  connect(&player_, &GraphPlayer::deadEnd, this, [this](int node) {
+    playerStatus_->setText(tr("node %1 has no way on: the walk ends here").arg(node));
+  });
+  connect(exportButton_, &QToolButton::clicked, this, &MotionGraphPanel::chooseExport);
+  readoutText_ = tr("hover an edge for its frames and cost; click to select it");
+  readout_->setText(readoutText_);
+  if (session_.captureCount() > 0) scheduleRecompute();
+}
+
+QWidget* MotionGraphPanel::buildPlayerColumn() {
+  auto* column = new QWidget(this);
+  auto* layout = new QVBoxLayout(column);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(2);
+  playerView_ = new GraphPlayerView(column);
+  playerView_->setObjectName(QStringLiteral("graphPlayerView"));
+  layout->addWidget(playerView_, 1);
+  playButton_ = new QToolButton(column);
+  playButton_->setObjectName(QStringLiteral("graphPlayButton"));
+  playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+  playButton_->setText(tr("Play"));
+  playButton_->setToolTip(tr("Play / pause the walk through the graph (Space)"));
+  stepButton_ = new QToolButton(column);
+  stepButton_->setIcon(style()->standardIcon(QStyle::SP_MediaSeekForward));
+  stepButton_->setToolTip(tr("One frame on (Right)"));
+  followBox_ = new QCheckBox(tr("Follow"), column);
+  followBox_->setChecked(true);
+  followBox_->setToolTip(tr("The main capture view follows the player"));
+  playerStatus_ = new QLabel(column);
+  playerStatus_->setObjectName(QStringLiteral("playerStatus"));
+  playerStatus_->setWordWrap(true);
+  playerStatus_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  layout->addWidget(playerStatus_);
+  candidateLayout_ = new QVBoxLayout;
+  candidateLayout_->setSpacing(1);
+  for (int k = 0; k < kMaxCandidates; ++k) {
+    auto* button = new QToolButton(column);
+    button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    button->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    button->setCheckable(true);
+    button->setFocusPolicy(Qt::NoFocus);
+    button->hide();
+    connect(button, &QToolButton::clicked, this, [this, k] {
+      if (k < static_cast<int>(shownCandidates_.size())) {
+        player_.pick(shownCandidates_[static_cast<std::size_t>(k)]);
+      }
+      updateCandidates();  // a click must not leave the button's own check state behind
+    });
+    candidateLayout_->addWidget(button);
+    candidateButtons_.push_back(button);
+  }
+  layout->addLayout(candidateLayout_);
+  connect(playButton_, &QToolButton::clicked, &player_, &GraphPlayer::togglePlay);
+  connect(stepButton_, &QToolButton::clicked, this, [this] {
+    QKeyEvent right(QEvent::KeyPress, Qt::Key_Right, Qt::NoModifier);
+    keyPressEvent(&right);
+  });
+  return column;
+}
+
+void MotionGraphPanel::setRole(TrackRole role) {
+  roleBox_->setCurrentIndex(roleBox_->findData(static_cast<int>(role)));
+}
+
+void MotionGraphPanel::setMode(TransitionMode mode) {
+  modeBox_->setCurrentIndex(modeBox_->findData(static_cast<int>(mode)));
+}
+
+void MotionGraphPanel::setFollowMainView(bool follow) {
+  followBox_->setChecked(follow);
+}
+
+void MotionGraphPanel::setTrackSource(
+    std::function<std::shared_ptr<const SkeletonTrack>(int capture)> source) {
+  trackSource_ = std::move(source);
+}
+
+void MotionGraphPanel::tracksChanged() {
+  if (static_cast<TrackRole>(roleBox_->currentData().toInt()) == TrackRole::Reestimated) {
+    scheduleRecompute();
+  }
+}
+
+void MotionGraphPanel::scheduleRecompute() {
+  if (session_.captureCount() == 0) return;
+  debounce_.start();
+}
+
+void MotionGraphPanel::recompute() {
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    auto capture = session_.capture(k);
+    if (!capture) return;
+    captures.push_back(std::move(capture));
+  }
+  if (captures.empty()) return;
+  MotionGraphRequest request;
+  request.role = static_cast<TrackRole>(roleBox_->currentData().toInt());
+  request.mode = static_cast<TransitionMode>(modeBox_->currentData().toInt());
+  request.window = parameters_.intValue(QStringLiteral("similarity.window"));
+  request.features = parameters_.features();
+  request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
+  request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
+  request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
+  if (request.role == TrackRole::Reestimated && trackSource_) {
+    for (int k = 0; k < static_cast<int>(captures.size()); ++k)
+      request.tracks.push_back(trackSource_(k));
+  }
+  summary_->setText(
+      tr("building the motion graph of %n capture(s)...", "", static_cast<int>(captures.size())));
+  job_.start([this, captures = std::move(captures),
+              request](const ProgressReporter& progress) -> std::function<void()> {
+    auto result =
+        std::make_shared<const MotionGraphResult>(computeMotionGraph(captures, request, progress));
+    return [this, result] { showResult(result); };
+  });
+}
+
+void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> result) {
+  // What the user was looking at, found again in the new graph where it still exists.
+  std::optional<GraphEdge> selected;
+  if (const MotionGraph* old = view_->graph(); old != nullptr && view_->selectedEdge() >= 0) {
+    selected = old->edges()[static_cast<std::size_t>(view_->selectedEdge())];
+  }
+  const PlayerPosition position = player_.position();
+  const bool wasPlaying = player_.playing();
+
+  result_ = std::move(result);
+  view_->setResult(result_);
+  if (!result_->status) {
+    player_.setGraph(nullptr);
+    playerView_->setTracks({});
+    summary_->setText(QString::fromStdString(result_->status.describe()));
+    emit computed();
+    return;
+  }
+  const MotionGraph& graph = result_->graph;
+  playerView_->setTracks(result_->tracks);
+  player_.setGraph(std::shared_ptr<const MotionGraph>(result_, &result_->graph));
+  if (position.node >= 0) player_.seek(position.clip, position.frame);
+  if (wasPlaying) player_.play();
+  if (selected) {
+    const std::optional<int> again = graph.findEdge(selected->sourceClip, selected->sourceFrame,
+                                                    selected->targetClip, selected->targetFrame);
+    if (again) view_->setSelectedEdge(*again);
+  }
+
+  QStringList lines;
+  const QString cycle = result_->pruning.keptNodes > 0
+                            ? tr("pruning keeps %1").arg(result_->pruning.keptNodes)
+                            : tr("no cycle: pruning keeps none");
+  lines << tr("%1 nodes, %2 edges (%3 self-loops, %4 transitions, %5 continuations); %6")
+               .arg(graph.nodeCount())
+               .arg(graph.edgeCount())
+               .arg(graph.edgeCount(EdgeKind::SelfLoop))
+               .arg(graph.edgeCount(EdgeKind::Transition))
+               .arg(graph.edgeCount(EdgeKind::Continuation))
+               .arg(cycle);
+  QStringList noLoop;
+  for (std::size_t c = 0; c < result_->selfLoopStatus.size(); ++c) {
+    if (!result_->selfLoopStatus[c]) noLoop << QString::fromStdString(graph.clips()[c].name);
+  }
+  QString settings =
+      tr("%1 track, N = %2, transition < %3 m, self-loop < %4 m, loops >= %5 s")
+          .arg(QString::fromUtf8(toString(result_->roleUsed)))
+          .arg(parameters_.intValue(QStringLiteral("similarity.window")))
+          .arg(parameters_.value(QStringLiteral("transition.threshold")), 0, 'f', 2)
+          .arg(parameters_.value(QStringLiteral("selfloop.threshold")), 0, 'f', 2)
+          .arg(parameters_.value(QStringLiteral("selfloop.minLoopSeconds")), 0, 'f', 1);
+  if (!noLoop.isEmpty())
+    settings += tr("; no self-loop: %1").arg(noLoop.join(QStringLiteral(", ")));
+  lines << settings;
+  summary_->setText(lines.front());
+  summary_->setToolTip(lines.join(QStringLiteral("\n")));
+  emit computed();
+}
+
+QString MotionGraphPanel::describeEdge(int e) const {
+  const MotionGraph* graph = view_->graph();
+  if (graph == nullptr || e < 0 || e >= graph->edgeCount()) return {};
+  const GraphEdge& edge = graph->edges()[static_cast<std::size_t>(e)];
+  const auto name = [graph](int clip) {
+    return QString::fromStdString(graph->clips()[static_cast<std::size_t>(clip)].name);
+  };
+  switch (edge.kind) {
+    case EdgeKind::Continuation:
+      return tr("continuation: %1 frame %2 to %3 (node %4 to %5)")
+          .arg(name(edge.sourceClip))
+          .arg(edge.sourceFrame)
+          .arg(edge.sourceFrame + 1)
+          .arg(edge.source)
+          .arg(edge.target);
+    case EdgeKind::SelfLoop: {
+      const double fps = graph->clips()[static_cast<std::size_t>(edge.sourceClip)].fps;
+      const std::int64_t length = edge.sourceFrame - edge.targetFrame;
+      return tr("self-loop of %1: frame %2 back to %3 (%4 frames, %5 s), DistMotion %6")
+          .arg(name(edge.sourceClip))
+          .arg(edge.sourceFrame)
+          .arg(edge.targetFrame)
+          .arg(length)
+          .arg(static_cast<double>(length) / fps, 0, 'f', 2)
+          .arg(edge.cost, 0, 'f', 3);
+    }
+    case EdgeKind::Transition:
+      return tr("transition: %1 frame %2 to %3 frame %4, DistMotion %5")
+          .arg(name(edge.sourceClip))
+          .arg(edge.sourceFrame)
+          .arg(name(edge.targetClip))
+          .arg(edge.targetFrame)
+          .arg(edge.cost, 0, 'f', 3);
+  }
+  return {};
+}
+
+void MotionGraphPanel::showHover(int edge) {
+  readout_->setText(edge >= 0 ? describeEdge(edge) : readoutText_);
+}
+
+int MotionGraphPanel::selectedEdge() const {
+  return view_->selectedEdge();
+}
+
+void MotionGraphPanel::selectEdge(int e) {
+  const MotionGraph* graph = view_->graph();
+  if (graph == nullptr || e < 0 || e >= graph->edgeCount()) {
+    view_->setSelectedEdge(-1);
+    readoutText_ = tr("hover an edge for its frames and cost; click to select it");
+    readout_->setText(readoutText_);
+    return;
+  }
+  view_->setSelectedEdge(e);
+  readoutText_ = tr("selected %1").arg(describeEdge(e));
+  readout_->setText(readoutText_);
+  // At a branch point ahead, selecting one of its edges is a pick.
+  if (std::find(shownCandidates_.begin(), shownCandidates_.end(), e) != shownCandidates_.end()) {
+    player_.pick(e);
+  }
+  const GraphEdge& edge = graph->edges()[static_cast<std::size_t>(e)];
+  if (edge.kind == EdgeKind::Continuation) return;
+  if (!player_.playing()) {
+    // The two matched frames side by side, as a heatmap click shows them.
+    session_.setPrimary({.capture = edge.sourceClip, .frame = edge.sourceFrame});
+    session_.setSecondary({.capture = edge.targetClip, .frame = edge.targetFrame});
+  }
+  emit connectionSelected(edge.sourceClip, edge.sourceFrame, edge.targetClip, edge.targetFrame);
+}
+
+void MotionGraphPanel::playerMoved() {
+  const PlayerPosition& at = player_.position();
+  view_->setPlayhead(at.clip, at.frame);
+  playerView_->showPose(at.clip, at.frame);
+  updateCandidates();
+  if (at.node >= 0 && player_.playing() && followBox_->isChecked()) {
+    session_.setPrimary({.capture = at.clip, .frame = at.frame});
+  }
+}
+
+void MotionGraphPanel::updateCandidates() {
+  const MotionGraph* graph = player_.graph().get();
+  const PlayerPosition& at = player_.position();
+  std::optional<UpcomingBranch> branch;
+  if (graph != nullptr && at.node >= 0) branch = player_.upcomingBranch(player_.lookAheadFrames());
+  shownCandidates_ = branch ? branch->candidates : std::vector<int>{};
+  if (shownCandidates_.size() > static_cast<std::size_t>(kMaxCandidates)) {
+    shownCandidates_.resize(kMaxCandidates);
+  }
+  const int taken = player_.pickedEdge().value_or(branch ? branch->defaultEdge : -1);
+  view_->setCandidates(shownCandidates_, taken);
+  std::vector<GhostPose> ghosts;
+  for (std::size_t k = 0; k < candidateButtons_.size(); ++k) {
+    QToolButton* button = candidateButtons_[k];
+    if (k >= shownCandidates_.size()) {
+      button->hide();
+      continue;
+    }
+    const int e = shownCandidates_[k];
+    const GraphEdge& edge = graph->edges()[static_cast<std::size_t>(e)];
+    const QColor colour = graphColours::candidate(static_cast<int>(k));
+    const QString target =
+        QString::fromStdString(graph->clips()[static_cast<std::size_t>(edge.targetClip)].name);
+    QString text;
+    switch (edge.kind) {
+      case EdgeKind::SelfLoop:
+        text = tr("%1  loop back to %2").arg(k + 1).arg(edge.targetFrame + 1);
+        break;
+      case EdgeKind::Continuation:
+        text = tr("%1  go on to %2").arg(k + 1).arg(edge.targetFrame + 1);
+        break;
+      case EdgeKind::Transition:
+        text = tr("%1  %2 @ %3").arg(k + 1).arg(target).arg(edge.targetFrame + 1);
+        break;
+    }
+    if (edge.kind != EdgeKind::Continuation) text += tr("  (%1)").arg(edge.cost, 0, 'f', 2);
+    if (e == branch->defaultEdge && !player_.pickedEdge()) text += tr(", default");
+    button->setText(text);
+    button->setToolTip(describeEdge(e));
+    button->setIcon(swatch(colour));
+    button->setChecked(e == taken);
+    button->show();
+    ghosts.push_back({.clip = edge.targetClip,
+                      .frame = edge.targetFrame + 1,
+                      .colour = colour,
+                      .picked = e == taken});
+  }
+  playerView_->setGhosts(std::move(ghosts));
+
+  if (graph == nullptr || at.node < 0) {
+    playerStatus_->setText(tr("no graph to play"));
+    return;
+  }
+  const MotionGraphClip& clip = graph->clips()[static_cast<std::size_t>(at.clip)];
+  QString status = tr("<b>%1</b> frame %2 (node %3)")
+                       .arg(QString::fromStdString(clip.name).toHtmlEscaped())
+                       .arg(at.frame)
+                       .arg(at.node);
+  if (branch) {
+    status += tr("<br>branch in %1 s: pick 1-%2")
+                  .arg(static_cast<double>(branch->framesAway) / clip.fps, 0, 'f', 1)
+                  .arg(shownCandidates_.size());
+  }
+  playerStatus_->setText(status);
+}
+
+bool MotionGraphPanel::event(QEvent* event) {
+  // Space and the number keys are window shortcuts elsewhere (the timeline, the transition
+  // preview); while this panel has focus they drive the graph player instead.
+  if (event->type() == QEvent::ShortcutOverride && isPanelKey(*static_cast<QKeyEvent*>(event))) {
+    event->accept();
+    return true;
+  }
+  return QWidget::event(event);
+}
+
+void MotionGraphPanel::keyPressEvent(QKeyEvent* event) {
+  if (!isPanelKey(*event)) {
+    QWidget::keyPressEvent(event);
+    return;
+  }
+  switch (event->key()) {
+    case Qt::Key_Space:
+      player_.togglePlay();
+      break;
+    case Qt::Key_Escape:
+      player_.clearPick();
+      break;
+    case Qt::Key_Right:
+      if (player_.playing()) break;
+      if (player_.step() && followBox_->isChecked()) {
+        session_.setPrimary(
+            {.capture = player_.position().clip, .frame = player_.position().frame});
+      }
+      break;
+    default:
+      player_.pickCandidate(event->key() - Qt::Key_0);
+      break;
+  }
+  event->accept();
+}
+
+bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
+  const MotionGraph* graph = view_->graph();
+  if (graph == nullptr) {
+    if (error != nullptr) *error = tr("no motion graph to export");
+    return false;
+  }
+  const std::filesystem::path path = file.toStdString();
+  Status written;
+  if (file.endsWith(QStringLiteral(".bvh"), Qt::CaseInsensitive) ||
+      file.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) {
+    written = exportWalk(path);
+  } else if (file.endsWith(QStringLiteral(".graphml"), Qt::CaseInsensitive)) {
+    written = writeMotionGraphGraphML(*graph, path);
+  } else if (file.endsWith(QStringLiteral(".dot"), Qt::CaseInsensitive) ||
+             file.endsWith(QStringLiteral(".gv"), Qt::CaseInsensitive)) {
+    written = writeMotionGraphDot(*graph, path);
+  } else if (file.endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
+    written = writeMotionGraphJson(*graph, path);
+  } else {
+    written =
+        Status(StatusCode::Unsupported,
+               "motion graphs are written as .json, .graphml or .dot, the played walk as .bvh "
+               "or .csv",
+               {.file = path.string()});
+  }
+  if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
+  return written.isOk();
+}
+
+Status MotionGraphPanel::exportWalk(const std::filesystem::path& path) const {
+  const Location here{.file = path.string()};
+  const GraphWalk& walk = player_.walk();
+  if (!result_ || walk.segments.empty() || walk.frameCount() < 2) {
+    return Status(StatusCode::InvalidArgument,
+                  "no walk played yet: play through the graph (Space) before exporting it", here);
+  }
+  std::vector<const SkeletonTrack*> tracks;
+  for (const auto& track : result_->tracks)
+    tracks.push_back(track.get());
+  const int smoothFrames = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+  auto stitched = stitchGraphWalk(walk, result_->graph, tracks,
+                                  StitchOptions{.smoothing = {.replacedFrames = smoothFrames}});
+  if (!stitched) {
+    Status failed = stitched.status();
+    return failed.within(here);
+  }
+  if (path.extension() == ".csv") return exportTrackCsv(stitched->smoothed, path);
+  const auto capture = session_.capture(walk.segments.front().clip);
+  const double fps = capture ? capture->fps() : 30.0;
+  return writeTrackBvh(path, stitched->smoothed, fps);
+}
+
+void MotionGraphPanel::chooseExport() {
+  const QString file = QFileDialog::getSaveFileName(
+      this, tr("Export motion graph or the played walk"), QStringLiteral("motion-graph.json"),
+      tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot);;"
+         "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv)"));
+  if (file.isEmpty()) return;
+  QString error;
+  if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);
+}
+
+}  // namespace segue::app

@@ -1,0 +1,118 @@
+#pragma once
+// The motion-graph view and the graph player. The graph of the open session's captures is
+// built in the background from the pipeline's parameters (DistMotion window, transition and
+// self-loop thresholds, minimum loop length) and rebuilt when one of them changes; a newer
+// change cancels the running build. Hovering an edge reads out its clips, frames and cost;
+// clicking one selects it and says so through connectionSelected(). The player plays a walk
+// through the graph (paper 001's viewing system): as a branch point comes within a second,
+// the candidate next motions appear as ghosted poses, and a click or a number key picks one.
+// Keys while the panel has focus: Space play / pause, 1-9 pick a candidate, Esc drop the
+// pick, Right one frame on.
+
+#include <QString>
+#include <QTimer>
+#include <QWidget>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "graph/GraphPlayer.h"
+#include "graph/MotionGraphJob.h"
+#include "runtime/JobSlot.h"
+#include "session/PipelineParameters.h"
+#include "session/SessionController.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QToolButton;
+class QVBoxLayout;
+
+namespace segue::app {
+
+class GraphPlayerView;
+class MotionGraphView;
+
+class MotionGraphPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  MotionGraphPanel(SessionController& session, PipelineParameters& parameters,
+                   QWidget* parent = nullptr);
+
+  // Asks for a file and exports the graph (.json/.graphml/.dot).
+  void chooseExport();
+
+  MotionGraphView& view() { return *view_; }
+  GraphPlayer& player() { return player_; }
+  GraphPlayerView& playerView() { return *playerView_; }
+  JobSlot& job() { return job_; }
+  bool settled() const { return !job_.running() && !debounce_.isActive(); }
+  // The graph on display (null before the first one).
+  const std::shared_ptr<const MotionGraphResult>& result() const { return result_; }
+  void setRole(TrackRole role);
+  void setMode(TransitionMode mode);
+  // Selects an edge as a click does (-1: none).
+  void selectEdge(int edge);
+  int selectedEdge() const;
+  const QString& readout() const { return readoutText_; }
+  // While playing, the main capture view follows the player (on by default).
+  void setFollowMainView(bool follow);
+
+  // .json (docs/motion-graph.md), .graphml or .dot; .bvh or .csv: the walk the player has
+  // played, stitched and smoothed with the "Smoothing frames" parameter. False with a message.
+  bool exportTo(const QString& file, QString* error);
+  Status exportWalk(const std::filesystem::path& path) const;
+
+  void scheduleRecompute();
+  // Where the re-estimated tracks come from (see SimilarityPanel::setTrackSource).
+  void setTrackSource(std::function<std::shared_ptr<const SkeletonTrack>(int capture)> source);
+  void tracksChanged();
+
+ signals:
+  void computed();
+  // A self-loop or transition was selected: after sourceFrame of sourceCapture, playback goes
+  // on as if at targetFrame of targetCapture (the next frame shown is targetFrame + 1).
+  void connectionSelected(int sourceCapture, qint64 sourceFrame, int targetCapture,
+                          qint64 targetFrame);
+
+ protected:
+  bool event(QEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  QWidget* buildPlayerColumn();
+  void recompute();
+  void showResult(std::shared_ptr<const MotionGraphResult> result);
+  void showHover(int edge);
+  QString describeEdge(int edge) const;
+  void playerMoved();
+  void updateCandidates();
+
+  SessionController& session_;
+  PipelineParameters& parameters_;
+  QComboBox* roleBox_ = nullptr;
+  QComboBox* modeBox_ = nullptr;
+  QToolButton* exportButton_ = nullptr;
+  MotionGraphView* view_ = nullptr;
+  GraphPlayerView* playerView_ = nullptr;
+  QToolButton* playButton_ = nullptr;
+  QToolButton* stepButton_ = nullptr;
+  QCheckBox* followBox_ = nullptr;
+  QLabel* playerStatus_ = nullptr;
+  QVBoxLayout* candidateLayout_ = nullptr;
+  std::vector<QToolButton*> candidateButtons_;
+  QLabel* readout_ = nullptr;
+  QLabel* summary_ = nullptr;
+  QString readoutText_;
+  std::shared_ptr<const MotionGraphResult> result_;
+  std::vector<int> shownCandidates_;
+  std::function<std::shared_ptr<const SkeletonTrack>(int capture)> trackSource_;
+  GraphPlayer player_;
+  QTimer debounce_;
+  JobSlot job_{QStringLiteral("motion graph")};
+};
+
+}  // namespace segue::app

@@ -1,0 +1,250 @@
+#include "plots/PlotsPanel.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMessageBox>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+#include <limits>
+
+#include "capture/ReestimationController.h"
+#include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/Smoothness.h"
+#include "segue/render/PlotChart.h"
+
+namespace segue::app {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reestimation,
+                       QWidget* parent)
+    : QWidget(parent), session_(session), reestimation_(reestimation) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* controls = new QHBoxLayout;
+  plotBox_ = new QComboBox(this);
+  plotBox_->setObjectName(QStringLiteral("plotChoice"));
+  plotBox_->addItem(tr("Fit accuracy over time"));
+  plotBox_->addItem(tr("Valid frames per capture"));
+  plotBox_->addItem(tr("Smoothness (paper 001 Fig. 4)"));
+  controls->addWidget(plotBox_, 1);
+  exportButton_ = new QToolButton(this);
+  exportButton_->setText(tr("Export..."));
+  controls->addWidget(exportButton_);
+  layout->addLayout(controls);
+  note_ = new QLabel(this);
+  note_->setWordWrap(true);
+  layout->addWidget(note_);
+  vtkWidget_ = new QVTKOpenGLNativeWidget(this);
+  vtkWidget_->setRenderWindow(window_);
+  view_->SetRenderWindow(window_);
+  view_->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
+  view_->GetScene()->AddItem(chart_);
+  layout->addWidget(vtkWidget_, 1);
+
+  connect(plotBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PlotsPanel::redraw);
+  connect(exportButton_, &QToolButton::clicked, this, &PlotsPanel::chooseExport);
+  connect(&reestimation_, &ReestimationController::updated, this, [this] {
+    smoothness_.reset();
+    computeSmoothness();
+    redraw();
+  });
+  connect(&session_, &SessionController::primaryChanged, this, [this] {
+    if (plot() == Plot::FitAccuracy) redraw();
+  });
+  redraw();
+}
+
+PlotsPanel::~PlotsPanel() = default;
+
+void PlotsPanel::setPlot(Plot plot) {
+  plotBox_->setCurrentIndex(static_cast<int>(plot));
+}
+PlotsPanel::Plot PlotsPanel::plot() const {
+  return static_cast<Plot>(plotBox_->currentIndex());
+}
+
+void PlotsPanel::redraw() {
+  series_.clear();
+  barData_ = {};
+  style_ = {};
+  note_->clear();
+  switch (plot()) {
+    case Plot::FitAccuracy:
+      buildFitAccuracy();
+      break;
+    case Plot::Validity:
+      buildValidity();
+      break;
+    case Plot::Smoothness:
+      buildSmoothness();
+      break;
+  }
+  chart_->ClearPlots();
+  if (bars_ && barData_.validate().isOk()) {
+    render::populateBarChart(*chart_, barData_, style_);
+  } else if (!bars_ && render::validateSeries(series_).isOk()) {
+    render::populateLineChart(*chart_, series_, style_);
+  } else {
+    chart_->SetTitle(style_.title);
+  }
+  exportButton_->setEnabled(bars_ ? barData_.validate().isOk()
+                                  : render::validateSeries(series_).isOk());
+  window_->Render();
+}
+
+void PlotsPanel::buildFitAccuracy() {
+  bars_ = false;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  const auto result = reestimation_.capture(ref.capture);
+  style_.title = tr("Fit accuracy, %1").arg(session_.captureName(ref.capture)).toStdString();
+  style_.xAxisTitle = tr("time (s)").toStdString();
+  style_.yAxisTitle = tr("mean distance to nearest joint (m)").toStdString();
+  if (!capture || !result) {
+    note_->setText(tr("Fit accuracy appears once re-estimation has run on this capture."));
+    return;
+  }
+  render::PlotSeries before{.name = tr("sensor skeleton").toStdString(),
+                            .colour = render::Rgb{242, 142, 43}};
+  render::PlotSeries after{.name = tr("after re-estimation").toStdString(),
+                           .colour = render::Rgb{89, 161, 79}};
+  render::PlotSeries threshold{
+      .name = tr("threshold").toStdString(), .colour = render::Rgb{200, 60, 60}, .lineWidth = 1.0F};
+  const double fps = capture->fps();
+  for (std::size_t f = 0; f < result->frames.size(); ++f) {
+    const double t = static_cast<double>(f) / fps;
+    before.x.push_back(t);
+    before.y.push_back(result->frames[f].fitBefore);
+    // Rejected frames keep no skeleton: a gap.
+    after.x.push_back(t);
+    after.y.push_back(
+        result->frames[f].status == FrameStatus::Rejected ? kNaN : result->frames[f].fitAfter);
+  }
+  threshold.x = {0.0, static_cast<double>(result->frames.size() - 1) / fps};
+  threshold.y = {reestimation_.threshold(), reestimation_.threshold()};
+  series_ = {before, after, threshold};
+  style_.markersX = {static_cast<double>(ref.frame) / fps};
+  const CaptureReestimationSummary& s = result->summary;
+  note_->setText(tr("valid before %1 %, after %2 %, rejected %3 %")
+                     .arg(100.0 * s.fractionValidBefore(), 0, 'f', 1)
+                     .arg(100.0 * s.fractionValidAfter(), 0, 'f', 1)
+                     .arg(100.0 * s.fractionRejected(), 0, 'f', 1));
+}
+
+void PlotsPanel::buildValidity() {
+  bars_ = true;
+  style_.title = tr("Frames passing the fit threshold").toStdString();
+  style_.yAxisTitle = tr("fraction of frames").toStdString();
+  render::BarSeries before{.name = tr("valid before").toStdString()};
+  render::BarSeries after{.name = tr("valid after re-estimation").toStdString()};
+  render::BarSeries rejected{.name = tr("rejected").toStdString()};
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    const auto result = reestimation_.capture(k);
+    if (!result) continue;
+    barData_.categories.push_back(session_.captureName(k).toStdString());
+    before.values.push_back(result->summary.fractionValidBefore());
+    after.values.push_back(result->summary.fractionValidAfter());
+    rejected.values.push_back(result->summary.fractionRejected());
+  }
+  barData_.series = {before, after, rejected};
+  if (barData_.categories.empty()) {
+    note_->setText(tr("The fractions appear once re-estimation has run."));
+  } else {
+    note_->setText(tr("Paper 001 reports 10 % valid before and 50 % after on its captures."));
+  }
+}
+
+void PlotsPanel::buildSmoothness() {
+  bars_ = true;
+  style_.title = tr("Temporal smoothness (lower is smoother)").toStdString();
+  style_.yAxisTitle = tr("mean DistMotion(t, t+1) (m)").toStdString();
+  if (!smoothness_) {
+    note_->setText(smoothnessJob_.running() ? tr("computing smoothness...")
+                                            : tr("Smoothness appears once re-estimation has run."));
+    return;
+  }
+  barData_ = *smoothness_;
+  note_->setText(
+      tr("Mean of DistMotion between consecutive frames over each capture "
+         "(paper 001 section 4.1)."));
+}
+
+void PlotsPanel::computeSmoothness() {
+  std::vector<std::shared_ptr<const Capture>> captures;
+  std::vector<std::shared_ptr<const SkeletonTrack>> reestimated;
+  std::vector<std::string> names;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    captures.push_back(session_.capture(k));
+    reestimated.push_back(reestimation_.track(k));
+    names.push_back(session_.captureName(k).toStdString());
+  }
+  if (captures.empty()) return;
+  smoothnessJob_.start([this, captures, reestimated,
+                        names](const ProgressReporter& progress) -> std::function<void()> {
+    auto chart = std::make_shared<render::BarChartData>();
+    render::BarSeries sensor{.name = "Kinect (sensor)"};
+    render::BarSeries holt{.name = "Holt filter"};
+    render::BarSeries proposed{.name = "re-estimated"};
+    render::BarSeries truth{.name = "ground truth"};
+    auto measure = [](const SkeletonTrack* track) {
+      if (track == nullptr) return kNaN;
+      const Result<SmoothnessResult> result = smoothness(*track, SmoothnessOptions{});
+      return result ? result->meanDistMotion : kNaN;
+    };
+    for (std::size_t k = 0; k < captures.size() && !progress.cancelled(); ++k) {
+      progress.report(static_cast<double>(k) / static_cast<double>(captures.size()),
+                      "smoothness of " + names[k]);
+      const SkeletonTrack* raw = captures[k]->track(TrackRole::Sensor);
+      chart->categories.push_back(names[k]);
+      sensor.values.push_back(measure(raw));
+      double filtered = kNaN;
+      if (raw != nullptr) {
+        const Result<SkeletonTrack> track = HoltJointFilter{}.run(*raw);
+        if (track) filtered = measure(&*track);
+      }
+      holt.values.push_back(filtered);
+      proposed.values.push_back(measure(reestimated[k].get()));
+      truth.values.push_back(measure(captures[k]->track(TrackRole::GroundTruth)));
+    }
+    chart->series = {sensor, holt, proposed, truth};
+    // A method no capture has (no truth on real captures) is left out of the chart.
+    std::erase_if(chart->series, [](const render::BarSeries& s) {
+      return std::none_of(s.values.begin(), s.values.end(),
+                          [](double v) { return std::isfinite(v); });
+    });
+    return [this, chart] {
+      smoothness_ = chart;
+      if (plot() == Plot::Smoothness) redraw();
+    };
+  });
+}
+
+bool PlotsPanel::exportTo(const QString& file, QString* error) const {
+  const Status written = bars_ ? render::writeBarChart(barData_, style_, file.toStdString())
+                               : render::writeLinePlot(series_, style_, file.toStdString());
+  if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
+  return written.isOk();
+}
+
+void PlotsPanel::chooseExport() {
+  const QString file = QFileDialog::getSaveFileName(
+      this, tr("Export plot"), QStringLiteral("plot.svg"), tr("Figures (*.png *.svg *.pdf)"));
+  if (file.isEmpty()) return;
+  QString error;
+  if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);
+}
+
+}  // namespace segue::app

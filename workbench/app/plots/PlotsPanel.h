@@ -1,0 +1,84 @@
+#pragma once
+// Plots of the analysis, drawn with the same chart code as exported figures: the per-frame fit
+// accuracy of the main view's capture (sensor against re-estimated, with the threshold and the
+// current frame), the valid / re-estimated / rejected fractions per capture, and the smoothness
+// comparison of paper 001 Fig. 4 (sensor, Holt filter, re-estimated, ground truth). Each can be
+// exported as PNG, SVG or PDF.
+
+#include <QWidget>
+
+#include <memory>
+#include <vector>
+
+#include <vtkNew.h>
+
+#include "runtime/JobSlot.h"
+#include "segue/render/Plot.h"
+#include "session/SessionController.h"
+
+class QComboBox;
+class QLabel;
+class QToolButton;
+class QVTKOpenGLNativeWidget;
+class vtkChartXY;
+class vtkContextView;
+class vtkGenericOpenGLRenderWindow;
+
+namespace segue::app {
+
+class ReestimationController;
+
+class PlotsPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  enum class Plot { FitAccuracy = 0, Validity = 1, Smoothness = 2 };
+
+  PlotsPanel(SessionController& session, ReestimationController& reestimation,
+             QWidget* parent = nullptr);
+
+  ~PlotsPanel() override;
+
+  // Asks for a file and exports the plot shown (.png/.svg/.pdf).
+  void chooseExport();
+
+  void setPlot(Plot plot);
+  Plot plot() const;
+  JobSlot& job() { return smoothnessJob_; }
+  bool settled() const { return !smoothnessJob_.running(); }
+
+  // What is drawn now (also what export writes).
+  bool isBarChart() const { return bars_; }
+  const std::vector<render::PlotSeries>& lineSeries() const { return series_; }
+  const render::BarChartData& barData() const { return barData_; }
+  const render::PlotStyle& style() const { return style_; }
+  bool exportTo(const QString& file, QString* error) const;
+
+ private:
+  void redraw();
+  void buildFitAccuracy();
+  void buildValidity();
+  void buildSmoothness();
+  void computeSmoothness();
+
+  SessionController& session_;
+  ReestimationController& reestimation_;
+  QComboBox* plotBox_ = nullptr;
+  QToolButton* exportButton_ = nullptr;
+  QLabel* note_ = nullptr;
+  QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window_;
+  vtkNew<vtkContextView> view_;
+  vtkNew<vtkChartXY> chart_;
+
+  bool bars_ = false;
+  std::vector<render::PlotSeries> series_;
+  render::BarChartData barData_;
+  render::PlotStyle style_;
+  // Smoothness per capture and method (NaN where a method's track is missing), computed on a
+  // worker once re-estimation has run.
+  std::shared_ptr<const render::BarChartData> smoothness_;
+  JobSlot smoothnessJob_{QStringLiteral("smoothness")};
+};
+
+}  // namespace segue::app

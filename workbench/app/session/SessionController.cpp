@@ -1,0 +1,244 @@
+#include "session/SessionController.h"
+
+#include <QSettings>
+
+#include <algorithm>
+#include <string>
+
+#include "segue/capture/NativeFormat.h"
+#include "segue/plugin/PluginRegistry.h"
+
+namespace segue::app {
+
+namespace {
+constexpr int kMaxRecentFiles = 8;
+
+QString qs(const std::string& text) {
+  return QString::fromStdString(text);
+}
+QString qs(const std::filesystem::path& path) {
+  return QString::fromStdString(path.string());
+}
+}  // namespace
+
+SessionController::SessionController(QObject* parent)
+    : QObject(parent), session_(std::make_shared<Session>("untitled")) {
+  qRegisterMetaType<segue::app::FrameRef>();
+  connect(&loader_, &JobSlot::finished, this, &SessionController::startNextOpen);
+  connect(&loader_, &JobSlot::cancelled, this, &SessionController::startNextOpen);
+}
+
+void SessionController::openSession(const std::filesystem::path& file) {
+  openQueue_.push_back({.session = true, .path = file});
+  startNextOpen();
+}
+
+void SessionController::openCapture(const std::filesystem::path& path) {
+  openQueue_.push_back({.session = false, .path = path});
+  startNextOpen();
+}
+
+void SessionController::startNextOpen() {
+  if (loader_.running() || openQueue_.empty()) return;
+  const OpenRequest request = openQueue_.front();
+  openQueue_.pop_front();
+  if (request.start) {
+    request.start();
+  } else if (request.session) {
+    readSessionNow(request.path);
+  } else {
+    readCaptureNow(request.path);
+  }
+}
+
+std::shared_ptr<const Capture> SessionController::capture(int index) const {
+  if (index < 0 || index >= captureCount()) return nullptr;
+  return session_->captures()[static_cast<std::size_t>(index)].capture;
+}
+
+QString SessionController::captureName(int index) const {
+  if (index < 0 || index >= captureCount()) return {};
+  return qs(session_->captures()[static_cast<std::size_t>(index)].name);
+}
+
+void SessionController::newSession() {
+  openQueue_.clear();
+  loader_.cancel();
+  adoptSession(std::make_shared<Session>("untitled"));
+}
+
+void SessionController::readSessionNow(const std::filesystem::path& file) {
+  loader_.start([this, file](const ProgressReporter& progress) -> std::function<void()> {
+    auto read = std::make_shared<Result<Session>>(readSession(file, progress));
+    return [this, read, file] {
+      if (!read->isOk()) {
+        emit failed(tr("Cannot open session"), qs(read->status().describe()));
+        return;
+      }
+      adoptSession(std::make_shared<Session>(std::move(*read).value()));
+      rememberRecentFile(qs(file));
+    };
+  });
+}
+
+void SessionController::readCaptureNow(const std::filesystem::path& path) {
+  loader_.start([this, path](const ProgressReporter& progress) -> std::function<void()> {
+    progress.report(0.0, "reading " + path.filename().string());
+    auto read = std::make_shared<Result<Capture>>(segue::openCapture(path));
+    return [this, read, path] {
+      if (!read->isOk()) {
+        emit failed(tr("Cannot open capture"), qs(read->status().describe()));
+        return;
+      }
+      auto capture = std::make_shared<Capture>(std::move(*read).value());
+      // The session keeps capture names unique: number a second capture of the same name.
+      const std::string base = capture->name();
+      for (int k = 2; session_->findCapture(capture->name()) != nullptr; ++k) {
+        capture->setName(base + " " + std::to_string(k));
+      }
+      const Status added = session_->addCapture(capture, std::filesystem::absolute(path));
+      if (!added) {
+        emit failed(tr("Cannot add capture"), qs(added.describe()));
+        return;
+      }
+      rememberRecentFile(qs(path));
+      setModified(true);
+      emit sessionChanged();
+      if (primary_.capture < 0) setPrimary({.capture = captureCount() - 1, .frame = 0});
+      if (secondary_.capture < 0) setSecondary({.capture = captureCount() - 1, .frame = 0});
+    };
+  });
+}
+
+void SessionController::recordCapture(const QString& source, std::int64_t frames,
+                                      const std::filesystem::path& folder,
+                                      const std::filesystem::path& oniFile, bool registration) {
+  openQueue_.push_back(
+      {.start = [this, uri = source.toStdString(), frames, folder, oniFile, registration] {
+        recordCaptureNow(uri, frames, folder, oniFile, registration);
+      }});
+  startNextOpen();
+}
+
+void SessionController::recordCaptureNow(const std::string& uri, std::int64_t frames,
+                                         const std::filesystem::path& folder,
+                                         const std::filesystem::path& oniFile, bool registration) {
+  loader_.start([this, uri, frames, folder, oniFile,
+                 registration](const ProgressReporter& progress) -> std::function<void()> {
+    auto outcome = std::make_shared<Status>();
+    std::error_code error;
+    if (std::filesystem::exists(folder, error)) {
+      *outcome =
+          Status(StatusCode::InvalidArgument, "the capture folder exists already; choose a new one",
+                 Location{.file = folder.string()});
+    } else {
+      progress.report(0.0, "recording " + std::to_string(frames) + " frames from " + uri);
+      PluginOptions options;
+      options.set("frames", std::to_string(frames));
+      if (!oniFile.empty()) options.set("record_oni", oniFile.string());
+      if (registration) options.set("registration", "1");
+      auto recorded = processPluginRegistry().open(uri, options);
+      if (!recorded) {
+        *outcome = recorded.status();
+      } else {
+        progress.report(0.5, "writing " + folder.filename().string());
+        *outcome = writeNativeCapture(*recorded, folder, {}, progress.stage(0.5, 1.0));
+      }
+    }
+    return [this, outcome, folder] {
+      if (!outcome->isOk()) {
+        emit failed(tr("Cannot record"), qs(outcome->describe()));
+        return;
+      }
+      openCapture(folder);  // added like any capture folder, after this job
+    };
+  });
+}
+
+void SessionController::open(const std::filesystem::path& path) {
+  if (const auto sessionFile = findSessionFile(path)) {
+    openSession(*sessionFile);
+  } else {
+    openCapture(path);
+  }
+}
+
+bool SessionController::saveAs(const std::filesystem::path& file) {
+  const Status written = writeSession(*session_, file);
+  if (!written) {
+    emit failed(tr("Cannot save session"), qs(written.describe()));
+    return false;
+  }
+  rememberRecentFile(qs(file));
+  setModified(false);
+  emit saved(qs(file));
+  return true;
+}
+
+bool SessionController::save() {
+  if (!hasFile()) return false;
+  return saveAs(session_->filePath());
+}
+
+void SessionController::adoptSession(std::shared_ptr<Session> session) {
+  session_ = std::move(session);
+  primary_ = clamped({.capture = captureCount() > 0 ? 0 : -1, .frame = 0});
+  // The second view starts on the second capture when there is one: side-by-side comparison.
+  secondary_ = clamped({.capture = captureCount() > 1 ? 1 : primary_.capture, .frame = 0});
+  setModified(false);
+  emit sessionChanged();
+  emit primaryChanged(primary_);
+  emit secondaryChanged(secondary_);
+}
+
+FrameRef SessionController::clamped(FrameRef ref) const {
+  const auto selected = capture(ref.capture);
+  if (!selected) return {};
+  const std::int64_t last = std::max<std::int64_t>(0, selected->frameCount() - 1);
+  ref.frame = std::clamp<std::int64_t>(ref.frame, 0, last);
+  return ref;
+}
+
+void SessionController::setPrimary(FrameRef ref) {
+  ref = clamped(ref);
+  if (ref == primary_) return;
+  primary_ = ref;
+  emit primaryChanged(primary_);
+}
+
+void SessionController::setPrimaryFrame(std::int64_t frame) {
+  setPrimary({.capture = primary_.capture, .frame = frame});
+}
+
+void SessionController::stepPrimary(std::int64_t delta) {
+  setPrimaryFrame(primary_.frame + delta);
+}
+
+void SessionController::setSecondary(FrameRef ref) {
+  ref = clamped(ref);
+  if (ref == secondary_) return;
+  secondary_ = ref;
+  emit secondaryChanged(secondary_);
+}
+
+void SessionController::setModified(bool modified) {
+  if (modified == modified_) return;
+  modified_ = modified;
+  emit modifiedChanged(modified_);
+}
+
+QStringList SessionController::recentFiles() {
+  return QSettings().value(QStringLiteral("recentFiles")).toStringList();
+}
+
+void SessionController::rememberRecentFile(const QString& path) {
+  QStringList files = recentFiles();
+  files.removeAll(path);
+  files.prepend(path);
+  while (files.size() > kMaxRecentFiles)
+    files.removeLast();
+  QSettings().setValue(QStringLiteral("recentFiles"), files);
+  emit recentFilesChanged();
+}
+
+}  // namespace segue::app

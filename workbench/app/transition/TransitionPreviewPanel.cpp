@@ -1,0 +1,758 @@
+#include "transition/TransitionPreviewPanel.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMenu>
+#include <QMessageBox>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QSplitter>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "capture/ReestimationController.h"
+#include "runtime/OpenGlProbe.h"
+#include "segue/animation/Bvh.h"
+#include "segue/render/AnimationExport.h"
+#include "segue/render/CaptureScene.h"
+#include "transition/TransitionCurves.h"
+
+namespace segue::app {
+namespace {
+
+constexpr int kSliderSteps = 1000;
+constexpr int kSweepSteps = 21;  // s = 0, 0.05, ..., 1, as the transition lab samples it
+
+constexpr std::array<TransitionMethod, 6> kMethods = {
+    TransitionMethod::Policy, TransitionMethod::CrossFade,       TransitionMethod::Blend,
+    TransitionMethod::Spline, TransitionMethod::Inertialization, TransitionMethod::Immediate};
+
+// Keys 1-9 (top row or keypad) as a 0-based clip index, or -1.
+int clipKey(const QKeyEvent& event) {
+  if (event.modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return -1;
+  if (event.key() >= Qt::Key_1 && event.key() <= Qt::Key_9) return event.key() - Qt::Key_1;
+  return -1;
+}
+
+bool isPanelKey(const QKeyEvent& event) {
+  return clipKey(event) >= 0 ||
+         (event.key() == Qt::Key_Space && (event.modifiers() & ~Qt::KeypadModifier) == 0);
+}
+
+QString describeDecision(const TransitionDecision& d, const ClipLibrary& clips,
+                         const TransitionParameters& p) {
+  const QString source =
+      d.sourceClip >= 0 ? QString::fromStdString(clips.clip(d.sourceClip).name()) : QString();
+  const QString target = QString::fromStdString(clips.clip(d.targetClip).name());
+  QString text = QStringLiteral("%1 → %2 at %3 s (s = %4): <b>%5</b>")
+                     .arg(source, target, QString::number(d.time, 'f', 2),
+                          QString::number(d.normalizedTime, 'f', 2), toString(d.applied));
+  if (d.method == TransitionMethod::Policy && d.applied != AppliedTransition::Start) {
+    text += d.applied == AppliedTransition::CrossFade
+                ? QStringLiteral(" (s > T = %1)").arg(p.threshold, 0, 'f', 2)
+                : QStringLiteral(" (s ≤ T = %1)").arg(p.threshold, 0, 'f', 2);
+  }
+  text += QStringLiteral("<br>");  // two short lines rather than one cut off
+  if (d.applied == AppliedTransition::CrossFade || d.applied == AppliedTransition::Blend)
+    text += QStringLiteral("fade %1 s").arg(d.fadeLength, 0, 'f', 2);
+  if (d.applied == AppliedTransition::Blend) {
+    text += QStringLiteral(", weight %1 (cos %2)")
+                .arg(d.targetWeight, 0, 'f', 2)
+                .arg(d.similarity, 0, 'f', 2);
+  }
+  if (d.targetClipTime > 0.0)
+    text += QStringLiteral("; target entered at %1 s").arg(d.targetClipTime, 0, 'f', 2);
+  return text;
+}
+
+}  // namespace
+
+TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
+                                               ReestimationController& reestimation,
+                                               QWidget* parent)
+    : QWidget(parent), session_(session), reestimation_(reestimation) {
+  setFocusPolicy(Qt::StrongFocus);
+  // Below this the curves and the character stop being readable.
+  setMinimumWidth(460);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+
+  auto* choices = new QHBoxLayout;
+  sourceBox_ = new QComboBox(this);
+  sourceBox_->setToolTip(tr("Source clip: plays from its start"));
+  targetBox_ = new QComboBox(this);
+  targetBox_->setToolTip(tr("Target clip: triggered at s (keys 1-9 trigger clip k)"));
+  methodBox_ = new QComboBox(this);
+  for (TransitionMethod method : kMethods)
+    methodBox_->addItem(QString::fromLatin1(toString(method)), static_cast<int>(method));
+  methodBox_->setToolTip(
+      tr("policy: the paper's (cross-fade when s > T, else blend); or one method always"));
+  thresholdBox_ = new QDoubleSpinBox(this);
+  thresholdBox_->setObjectName(QStringLiteral("policyThreshold"));
+  thresholdBox_->setRange(0.0, 1.0);
+  thresholdBox_->setSingleStep(0.05);
+  thresholdBox_->setDecimals(2);
+  thresholdBox_->setValue(TransitionParameters{}.threshold);
+  thresholdBox_->setPrefix(QStringLiteral("T "));
+  thresholdBox_->setToolTip(tr("Threshold T of the policy: cross-fade when s > T"));
+  framesBox_ = new QComboBox(this);
+  framesBox_->addItem(tr("one rep."), static_cast<int>(ClipFrames::Repetition));
+  framesBox_->addItem(tr("whole"), static_cast<int>(ClipFrames::Whole));
+  framesBox_->setToolTip(
+      tr("A clip is one repetition of its capture (paper 000's gestures) or all of it"));
+  // Long clip names must not widen the window: the boxes give way first.
+  for (QComboBox* box : {sourceBox_, targetBox_, methodBox_, framesBox_}) {
+    box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    box->setMinimumContentsLength(3);
+  }
+  choices->addWidget(sourceBox_, 2);
+  choices->addWidget(new QLabel(QStringLiteral("→"), this));
+  choices->addWidget(targetBox_, 2);
+  choices->addWidget(methodBox_, 2);
+  choices->addWidget(framesBox_, 1);
+  layout->addLayout(choices);
+
+  auto* transport = new QHBoxLayout;
+  playButton_ = new QToolButton(this);
+  playButton_->setText(tr("Play"));
+  playButton_->setToolTip(tr("Play / pause (space)"));
+  triggerSlider_ = new QSlider(Qt::Horizontal, this);
+  triggerSlider_->setRange(0, kSliderSteps);
+  triggerSlider_->setValue(kSliderSteps * 2 / 5);
+  triggerSlider_->setPageStep(kSliderSteps / 20);
+  triggerSlider_->setToolTip(tr("Trigger time: the source's normalised play time s"));
+  triggerLabel_ = new QLabel(this);
+  triggerLabel_->setMinimumWidth(60);
+  exportButton_ = new QToolButton(this);
+  exportButton_->setText(tr("Export"));
+  exportButton_->setPopupMode(QToolButton::InstantPopup);
+  auto* exportMenu = new QMenu(exportButton_);
+  exportMenu->addAction(tr("PNG sequence..."), this,
+                        [this] { chooseExport(ExportKind::PngSequence); });
+  exportMenu->addAction(tr("Video (.ogv)..."), this, [this] { chooseExport(ExportKind::Video); });
+  exportMenu->addAction(tr("BVH animation..."), this, [this] { chooseExport(ExportKind::Bvh); });
+  exportButton_->setMenu(exportMenu);
+  transport->addWidget(playButton_);
+  transport->addWidget(triggerSlider_, 1);
+  transport->addWidget(triggerLabel_);
+  transport->addWidget(thresholdBox_);
+  transport->addWidget(exportButton_);
+  layout->addLayout(transport);
+
+  caption_ = new QLabel(this);
+  caption_->setObjectName(QStringLiteral("transitionCaption"));
+  caption_->setTextFormat(Qt::RichText);
+  caption_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  layout->addWidget(caption_);
+  readout_ = new QLabel(this);
+  readout_->setObjectName(QStringLiteral("transitionMetrics"));
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  readout_->setToolTip(
+      tr("The engine's artifact metrics of the transition shown, over its window (shaded): "
+         "bounce = largest change of a joint's velocity between frames; jerk = jerk energy; "
+         "bone error = largest bone-length deviation; foot sliding while a foot should stay "
+         "planted; natural = distance to the nearest captured pose (docs/transition-lab.md)"));
+  layout->addWidget(readout_);
+
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(130, 120));
+  render::attachOverlay(*renderer_, *overlay_);
+  scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
+  scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
+  // View and curves side by side: the panel usually lives in a wide, low dock.
+  auto* splitter = new QSplitter(Qt::Horizontal, this);
+  splitter->setChildrenCollapsible(false);
+  splitter->addWidget(vtkWidget_);
+  auto* metrics = new QWidget(splitter);
+  auto* metricsLayout = new QVBoxLayout(metrics);
+  metricsLayout->setContentsMargins(0, 0, 0, 0);
+  metricsLayout->setSpacing(2);
+  curves_ = new TransitionCurves(metrics);
+  metricsLayout->addWidget(curves_, 1);
+  splitter->addWidget(metrics);
+  splitter->setStretchFactor(0, 2);
+  splitter->setStretchFactor(1, 3);
+  layout->addWidget(splitter, 1);
+
+  // Keys 1-9 and space belong to the panel wherever its focus is, except while typing T.
+  for (QWidget* child :
+       std::initializer_list<QWidget*>{sourceBox_, targetBox_, methodBox_, framesBox_,
+                                       triggerSlider_, playButton_, exportButton_, vtkWidget_})
+    child->installEventFilter(this);
+
+  connect(sourceBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { rebuildFromControls(); });
+  connect(targetBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { rebuildFromControls(); });
+  connect(methodBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { rebuildFromControls(); });
+  connect(thresholdBox_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this](double threshold) {
+            rebuildFromControls();
+            emit thresholdEdited(threshold);
+          });
+  connect(triggerSlider_, &QSlider::valueChanged, this, [this] { rebuildFromControls(); });
+  connect(framesBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { scheduleLibrary(); });
+  connect(playButton_, &QToolButton::clicked, this, [this] { togglePlay(); });
+  connect(curves_, &TransitionCurves::seekRequested, this, [this](double t) { seek(t); });
+  connect(this, &TransitionPreviewPanel::exportFinished, this,
+          [this](bool, const QString& message) { caption_->setText(message.toHtmlEscaped()); });
+
+  timer_.setInterval(16);
+  connect(&timer_, &QTimer::timeout, this, &TransitionPreviewPanel::tick);
+  exportTimer_.setInterval(0);
+  connect(&exportTimer_, &QTimer::timeout, this, &TransitionPreviewPanel::stepExport);
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(150);
+  connect(&debounce_, &QTimer::timeout, this, [this] {
+    std::vector<PreviewCaptureInput> inputs;
+    for (int k = 0; k < session_.captureCount(); ++k)
+      inputs.push_back({session_.capture(k), reestimation_.track(k)});
+    const auto frames = static_cast<ClipFrames>(framesBox_->currentData().toInt());
+    libraryJob_.start([this, inputs = std::move(inputs),
+                       frames](const ProgressReporter& progress) -> std::function<void()> {
+      auto built =
+          std::make_shared<const PreviewLibrary>(buildPreviewLibrary(inputs, frames, progress));
+      if (built->status.code() == StatusCode::Cancelled) return {};
+      return [this, built] { adoptLibrary(built); };
+    });
+  });
+  connect(&session_, &SessionController::sessionChanged, this,
+          &TransitionPreviewPanel::scheduleLibrary);
+  connect(&reestimation_, &ReestimationController::updated, this,
+          &TransitionPreviewPanel::scheduleLibrary);
+  updateReadout();
+}
+
+TransitionPreviewPanel::~TransitionPreviewPanel() = default;
+
+// --- the clips
+
+void TransitionPreviewPanel::scheduleLibrary() {
+  debounce_.start();
+}
+
+void TransitionPreviewPanel::adoptLibrary(std::shared_ptr<const PreviewLibrary> library) {
+  library_ = std::move(library);
+  // The old preview played the old clips: nothing may index the new ones with it.
+  preview_.reset();
+  requestedTriggers_.clear();
+  shownTransition_ = -1;
+  const int source = sourceClip();
+  const int target = targetClip();
+  fillClipBoxes();
+  const int count = library_->library ? library_->library->size() : 0;
+  {
+    const QSignalBlocker blockSource(sourceBox_);
+    const QSignalBlocker blockTarget(targetBox_);
+    sourceBox_->setCurrentIndex(source >= 0 && source < count ? source : 0);
+    targetBox_->setCurrentIndex(target >= 0 && target < count ? target : std::min(1, count - 1));
+  }
+  framedPair_ = {-1, -1};
+  sweepKey_.reset();
+  entryPair_ = {-1, -1};
+  if (pendingConnection_) {
+    applyPendingConnection();
+    return;
+  }
+  rebuildFromControls();
+}
+
+void TransitionPreviewPanel::fillClipBoxes() {
+  const QSignalBlocker blockSource(sourceBox_);
+  const QSignalBlocker blockTarget(targetBox_);
+  sourceBox_->clear();
+  targetBox_->clear();
+  if (!library_ || !library_->library) return;
+  const ClipLibrary& clips = *library_->library;
+  for (int c = 0; c < clips.size(); ++c) {
+    const Clip& clip = clips.clip(c);
+    // The number is the key that triggers the clip.
+    const QString label =
+        QStringLiteral("%1 · %2 (%3 s, %4)")
+            .arg(c + 1)
+            .arg(QString::fromStdString(clip.name()))
+            .arg(clip.length(), 0, 'f', 1)
+            .arg(QString::fromStdString(library_->trackOfClip[static_cast<std::size_t>(c)]));
+    sourceBox_->addItem(label);
+    targetBox_->addItem(label);
+  }
+}
+
+void TransitionPreviewPanel::setClipFrames(ClipFrames frames) {
+  const int index = framesBox_->findData(static_cast<int>(frames));
+  if (index == framesBox_->currentIndex()) return;
+  framesBox_->setCurrentIndex(index);  // schedules the new clips
+}
+
+// --- choices
+
+int TransitionPreviewPanel::sourceClip() const {
+  return sourceBox_->currentIndex();
+}
+int TransitionPreviewPanel::targetClip() const {
+  return targetBox_->currentIndex();
+}
+double TransitionPreviewPanel::triggerFraction() const {
+  return static_cast<double>(triggerSlider_->value()) / kSliderSteps;
+}
+double TransitionPreviewPanel::threshold() const {
+  return thresholdBox_->value();
+}
+TransitionMethod TransitionPreviewPanel::method() const {
+  return static_cast<TransitionMethod>(methodBox_->currentData().toInt());
+}
+
+void TransitionPreviewPanel::setClips(int sourceClip, int targetClip) {
+  {
+    const QSignalBlocker blockSource(sourceBox_);
+    const QSignalBlocker blockTarget(targetBox_);
+    sourceBox_->setCurrentIndex(sourceClip);
+    targetBox_->setCurrentIndex(targetClip);
+  }
+  rebuildFromControls();
+}
+
+void TransitionPreviewPanel::setTriggerFraction(double s) {
+  triggerSlider_->setValue(static_cast<int>(std::lround(std::clamp(s, 0.0, 1.0) * kSliderSteps)));
+}
+
+void TransitionPreviewPanel::setThreshold(double threshold) {
+  if (thresholdBox_->value() == threshold) return;
+  {
+    const QSignalBlocker block(thresholdBox_);
+    thresholdBox_->setValue(threshold);
+  }
+  rebuildFromControls();
+}
+
+void TransitionPreviewPanel::setMethod(TransitionMethod method) {
+  methodBox_->setCurrentIndex(methodBox_->findData(static_cast<int>(method)));
+}
+
+void TransitionPreviewPanel::rebuildFromControls() {
+  triggerLabel_->setText(QStringLiteral("s %1").arg(triggerFraction(), 0, 'f', 2));
+  if (!library_ || !library_->library || sourceClip() < 0 || targetClip() < 0) {
+    updateReadout();
+    return;
+  }
+  const ClipLibrary& clips = *library_->library;
+  const double triggerTime = triggerFraction() * clips.clip(sourceClip()).length();
+  triggerLabel_->setText(
+      QStringLiteral("s %1 · %2 s").arg(triggerFraction(), 0, 'f', 2).arg(triggerTime, 0, 'f', 2));
+  // A motion-graph edge's entry frame holds while only the method, T or s change.
+  if (entryPair_ != std::pair<int, int>{sourceClip(), targetClip()}) entryClipTime_ = 0.0;
+  rebuild({{triggerTime, clips.clip(targetClip()).name(), entryClipTime_}});
+  scheduleSweep();
+}
+
+void TransitionPreviewPanel::rebuild(std::vector<TriggerEvent> triggers) {
+  if (!library_ || !library_->library) return;
+  PreviewRequest request;
+  request.sourceClip = sourceClip();
+  request.triggers = std::move(triggers);
+  request.method = method();
+  request.transition.threshold = threshold();
+  requestedTriggers_ = request.triggers;
+  const int target = targetClip();
+  // A few hundred poses and their metrics: tens of milliseconds optimised, more in a debug
+  // build, so on a worker; a newer request cancels this one, playback goes on meanwhile.
+  previewJob_.start([this, library = library_, request,
+                     target](const ProgressReporter& progress) -> std::function<void()> {
+    auto played = playPreview(*library, request);
+    if (progress.cancelled()) return {};
+    auto shared = std::make_shared<Result<PlayedPreview>>(std::move(played));
+    return [this, library, shared, target] {
+      if (library != library_) return;  // the clips changed meanwhile
+      adoptPreview(std::move(*shared), target);
+    };
+  });
+}
+
+void TransitionPreviewPanel::adoptPreview(Result<PlayedPreview> played, int targetClip) {
+  if (!played) {
+    preview_.reset();
+    caption_->setText(QString::fromStdString(played.status().describe()).toHtmlEscaped());
+    scene_->clear();
+    curves_->setAnimation({}, {}, {}, {});
+    window_->Render();
+    return;
+  }
+  preview_ = std::move(played).value();
+  scratch_ = preview_->animator->makeScratch();
+  shownPose_.assign(static_cast<std::size_t>(preview_->animator->rig().jointCount()),
+                    Eigen::Vector3f::Zero());
+  const std::pair<int, int> pair{preview_->request.sourceClip, targetClip};
+  if (pair != framedPair_) {
+    // The camera frames the whole animation once per pair, so it stays put while playing.
+    framedPair_ = pair;
+    Eigen::Vector3f low;
+    Eigen::Vector3f high;
+    render::animationBounds(preview_->result.positions, 0.15F, low, high);
+    scene_->frame(low, high);
+    // Start just before the first trigger, to see the transition.
+    if (!preview_->request.triggers.empty())
+      time_ = std::max(0.0, preview_->request.triggers.front().time - 0.2);
+  }
+  updateCurves();
+  showAt(std::clamp(time_, 0.0, preview_->duration()));
+  emit previewChanged();
+}
+
+void TransitionPreviewPanel::triggerNow(int clip) {
+  if (!preview_ || !library_ || !library_->library || clip < 0 || clip >= library_->library->size())
+    return;
+  // Triggers from before now are kept; a later one is overtaken by this one.
+  std::vector<TriggerEvent> triggers;
+  for (const TriggerEvent& event : requestedTriggers_) {
+    if (event.time < time_) triggers.push_back(event);
+  }
+  triggers.push_back({time_, library_->library->clip(clip).name()});
+  {
+    const QSignalBlocker block(targetBox_);
+    targetBox_->setCurrentIndex(clip);
+  }
+  framedPair_.second = clip;  // keep the camera where it is
+  rebuild(std::move(triggers));
+  scheduleSweep();
+}
+
+void TransitionPreviewPanel::previewConnection(int sourceCapture, qint64 sourceFrame,
+                                               int targetCapture, qint64 targetFrame) {
+  pendingConnection_ = Connection{sourceCapture, sourceFrame, targetCapture, targetFrame};
+  if (library_ && library_->frames == ClipFrames::Whole && !libraryJob_.running() &&
+      !debounce_.isActive()) {
+    applyPendingConnection();
+    return;
+  }
+  if (framesBox_->currentData().toInt() != static_cast<int>(ClipFrames::Whole)) {
+    setClipFrames(ClipFrames::Whole);
+  } else if (!libraryJob_.running() && !debounce_.isActive()) {
+    scheduleLibrary();
+  }
+}
+
+void TransitionPreviewPanel::applyPendingConnection() {
+  const Connection connection = *pendingConnection_;
+  pendingConnection_.reset();
+  const auto source = library_->clipOfCapture(connection.sourceCapture);
+  const auto target = library_->clipOfCapture(connection.targetCapture);
+  if (!source || !target) {
+    caption_->setText(tr("The edge's captures %1 and %2 have no clips")
+                          .arg(connection.sourceCapture)
+                          .arg(connection.targetCapture));
+    return;
+  }
+  const ClipLibrary& clips = *library_->library;
+  auto clipTime = [&](int clip, qint64 frame) {
+    const Clip& c = clips.clip(clip);
+    const auto first = library_->firstFrame[static_cast<std::size_t>(clip)];
+    return std::clamp(static_cast<double>(frame - first) / c.fps(), 0.0, c.length());
+  };
+  const double triggerTime = clipTime(*source, connection.sourceFrame);
+  const double entry = clipTime(*target, connection.targetFrame);
+  {
+    const QSignalBlocker blockSource(sourceBox_);
+    const QSignalBlocker blockTarget(targetBox_);
+    const QSignalBlocker blockSlider(triggerSlider_);
+    sourceBox_->setCurrentIndex(*source);
+    targetBox_->setCurrentIndex(*target);
+    triggerSlider_->setValue(
+        static_cast<int>(std::lround(triggerTime / clips.clip(*source).length() * kSliderSteps)));
+  }
+  triggerLabel_->setText(
+      QStringLiteral("s %1 · %2 s").arg(triggerFraction(), 0, 'f', 2).arg(triggerTime, 0, 'f', 2));
+  framedPair_ = {-1, -1};
+  entryPair_ = {*source, *target};
+  entryClipTime_ = entry;
+  rebuild({{triggerTime, clips.clip(*target).name(), entry}});
+  scheduleSweep();
+}
+
+// --- playback
+
+void TransitionPreviewPanel::setPlaying(bool playing) {
+  if (playing == this->playing()) return;
+  if (playing) {
+    if (preview_ && time_ >= preview_->duration()) time_ = 0.0;
+    clockStart_ = time_;
+    clock_.start();
+    timer_.start();
+  } else {
+    timer_.stop();
+  }
+  playButton_->setText(playing ? tr("Pause") : tr("Play"));
+}
+
+void TransitionPreviewPanel::seek(double time) {
+  if (!preview_) return;
+  showAt(std::clamp(time, 0.0, preview_->duration()));
+  clockStart_ = time_;
+  clock_.restart();
+}
+
+void TransitionPreviewPanel::tick() {
+  if (!preview_) return;
+  double t = clockStart_ + static_cast<double>(clock_.elapsed()) / 1000.0;
+  if (t > preview_->duration()) {
+    // Loop: the preview starts again with the same triggers.
+    t = 0.0;
+    clockStart_ = 0.0;
+    clock_.restart();
+  }
+  showAt(t);
+}
+
+void TransitionPreviewPanel::showAt(double time) {
+  time_ = time;
+  if (!preview_) return;
+  preview_->animator->samplePositions(time, shownPose_, scratch_);
+  scene_->setPose(shownPose_, preview_->animator->rig().jointSet());
+  window_->Render();
+  vtkWidget_->update();
+  curves_->setPlayhead(time);
+  int shown = preview_->result.transitions.empty() ? -1 : 0;
+  for (std::size_t k = 0; k < preview_->result.transitions.size(); ++k) {
+    if (preview_->result.transitions[k].decision.time <= time) shown = static_cast<int>(k);
+  }
+  if (shown != shownTransition_) {
+    shownTransition_ = shown;
+    updateReadout();
+  }
+}
+
+void TransitionPreviewPanel::updateCurves() {
+  const PreviewCurves& c = preview_->curves;
+  std::vector<TransitionCurves::Lane> lanes{
+      {tr("speed jump"), QStringLiteral("m/s"), QColor(255, 170, 80), c.speedJump},
+      {tr("jerk²"), QStringLiteral("m²/s⁶"), QColor(120, 200, 255), c.squaredJerk},
+      {tr("bone error"), QStringLiteral("m"), QColor(140, 220, 120), c.boneError}};
+  std::vector<TransitionCurves::Window> windows;
+  std::vector<double> triggers;
+  for (const ScriptTransition& t : preview_->result.transitions) {
+    windows.push_back({t.metrics.windowStart, t.metrics.windowEnd});
+    triggers.push_back(t.decision.time);
+  }
+  curves_->setAnimation(preview_->result.times, std::move(lanes), std::move(windows),
+                        std::move(triggers));
+  shownTransition_ = -2;  // the readout is refreshed by showAt
+}
+
+QString TransitionPreviewPanel::metricsText() const {
+  if (!preview_ || shownTransition_ < 0) return {};
+  const ArtifactMetrics& m =
+      preview_->result.transitions[static_cast<std::size_t>(shownTransition_)].metrics;
+  return tr("bounce %1 m/s · jerk %2 m²/s⁵ · bone error %3 m\n"
+            "foot sliding %4 m · natural %5 m (max %6)")
+      .arg(shortNumber(m.bounce), shortNumber(m.jerkEnergy), shortNumber(m.boneLengthError),
+           shortNumber(m.footSliding), shortNumber(m.naturalnessMean),
+           shortNumber(m.naturalnessMax));
+}
+
+void TransitionPreviewPanel::updateReadout() {
+  if (!library_) {
+    caption_->setText(tr("Waiting for the session's clips..."));
+    readout_->clear();
+    return;
+  }
+  if (!library_->library) {
+    caption_->setText(QString::fromStdString(library_->status.describe()).toHtmlEscaped());
+    readout_->clear();
+    return;
+  }
+  if (!preview_ || shownTransition_ < 0) {
+    readout_->clear();
+    return;
+  }
+  const ScriptTransition& t =
+      preview_->result.transitions[static_cast<std::size_t>(shownTransition_)];
+  caption_->setText(describeDecision(t.decision, *library_->library, preview_->request.transition));
+  readout_->setText(metricsText());
+}
+
+// --- the sweep of the metric over trigger times
+
+void TransitionPreviewPanel::scheduleSweep() {
+  if (!library_ || !library_->library || sourceClip() < 0 || targetClip() < 0) return;
+  const SweepKey key{sourceClip(), targetClip(), method(), threshold()};
+  if (sweepKey_ && *sweepKey_ == key) {
+    curves_->setSweep(sweepTitle(), sweepFractions_, sweepValues(), triggerFraction(), threshold(),
+                      sweepJob_.running());
+    return;
+  }
+  sweepKey_ = key;
+  sweep_.clear();
+  sweepFractions_ = sweepFractions(kSweepSteps);
+  curves_->setSweep(sweepTitle(), {}, {}, triggerFraction(), threshold(), true);
+  TransitionParameters transition;
+  transition.threshold = key.threshold;
+  sweepJob_.start([this, library = library_, key, transition, fractions = sweepFractions_](
+                      const ProgressReporter& progress) -> std::function<void()> {
+    auto swept =
+        sweepTrigger(*library, key.source, key.target, key.method, transition, fractions, progress);
+    if (!swept) return {};
+    return [this, metrics = std::move(swept).value()] {
+      sweep_ = metrics;
+      curves_->setSweep(sweepTitle(), sweepFractions_, sweepValues(), triggerFraction(),
+                        threshold(), false);
+    };
+  });
+}
+
+QString TransitionPreviewPanel::sweepTitle() const {
+  return tr("bounce vs s");
+}
+
+std::vector<double> TransitionPreviewPanel::sweepValues() const {
+  std::vector<double> values;
+  for (const ArtifactMetrics& m : sweep_)
+    values.push_back(m.bounce);
+  return values;
+}
+
+bool TransitionPreviewPanel::settled() const {
+  return !debounce_.isActive() && !libraryJob_.running() && !previewJob_.running() &&
+         !sweepJob_.running() && !exporting();
+}
+
+// --- keyboard
+
+bool TransitionPreviewPanel::handleKey(QEvent* event) {
+  if (event->type() != QEvent::ShortcutOverride && event->type() != QEvent::KeyPress) return false;
+  auto* key = static_cast<QKeyEvent*>(event);
+  if (!isPanelKey(*key)) return false;
+  // Taken before the window's shortcuts (space also plays the timeline) see it.
+  event->accept();
+  if (event->type() == QEvent::KeyPress) {
+    if (key->key() == Qt::Key_Space) {
+      togglePlay();
+    } else {
+      triggerNow(clipKey(*key));
+    }
+  }
+  return true;
+}
+
+bool TransitionPreviewPanel::event(QEvent* event) {
+  if (handleKey(event)) return true;
+  return QWidget::event(event);
+}
+
+bool TransitionPreviewPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (handleKey(event)) return true;
+  return QWidget::eventFilter(watched, event);
+}
+
+// --- export
+
+bool TransitionPreviewPanel::exportPngSequence(const QString& folder, int width, int height,
+                                               QString* error) {
+  return startExport(folder, QString(), width, height, error);
+}
+
+bool TransitionPreviewPanel::exportVideo(const QString& file, int width, int height,
+                                         QString* error) {
+  return startExport(QString(), file, width, height, error);
+}
+
+bool TransitionPreviewPanel::startExport(const QString& folder, const QString& videoFile, int width,
+                                         int height, QString* error) {
+  auto fail = [error](const QString& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (!preview_) return fail(tr("nothing to export: no preview"));
+  if (exporting()) return fail(tr("an export is running"));
+  const render::AnimationRenderOptions options{.width = width, .height = height};
+  auto renderer = render::AnimationRenderer::create(preview_->animator->rig().jointSet(),
+                                                    preview_->result.positions, options);
+  if (!renderer) return fail(QString::fromStdString(renderer.status().describe()));
+  if (!videoFile.isEmpty()) {
+    auto video = render::AnimationVideoWriter::open(**renderer, videoFile.toStdString(),
+                                                    preview_->result.sampleRate);
+    if (!video) return fail(QString::fromStdString(video.status().describe()));
+    video_ = std::move(video).value();
+  } else {
+    std::error_code ignored;
+    std::filesystem::create_directories(folder.toStdString(), ignored);
+  }
+  exporter_ = std::move(renderer).value();
+  exportFolder_ = folder;
+  exportTarget_ = videoFile.isEmpty() ? folder : videoFile;
+  exportFrame_ = 0;
+  exportTimer_.start();  // one frame per event-loop turn: the GUI stays responsive
+  return true;
+}
+
+void TransitionPreviewPanel::stepExport() {
+  Status status;
+  if (video_) {
+    status = video_->writeFrame(exportFrame_);
+  } else {
+    status = exporter_->writeFramePng(
+        exportFrame_,
+        render::sequenceFramePath(exportFolder_.toStdString(), "frame", exportFrame_));
+  }
+  ++exportFrame_;
+  const bool done = exportFrame_ >= exporter_->frameCount();
+  if (status.isOk() && done && video_) status = video_->finish();
+  if (!status.isOk() || done) {
+    exportTimer_.stop();
+    const std::int64_t frames = exporter_->frameCount();
+    video_.reset();
+    exporter_.reset();
+    emit exportFinished(status.isOk(),
+                        status.isOk() ? tr("%1 frames written to %2").arg(frames).arg(exportTarget_)
+                                      : QString::fromStdString(status.describe()));
+  }
+}
+
+bool TransitionPreviewPanel::exportBvh(const QString& file, QString* error) const {
+  if (!preview_) {
+    if (error != nullptr) *error = tr("nothing to export: no preview");
+    return false;
+  }
+  const Status written = writeBvh(file.toStdString(), preview_->animator->rig(),
+                                  preview_->result.poses, preview_->result.sampleRate);
+  if (!written.isOk() && error != nullptr) *error = QString::fromStdString(written.describe());
+  return written.isOk();
+}
+
+void TransitionPreviewPanel::chooseExport(ExportKind kind) {
+  QString error;
+  bool started = false;
+  const QSize size = vtkWidget_->size() / 2 * 2;  // even sizes, as video codecs need
+  if (kind == ExportKind::PngSequence) {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Export PNG sequence into"));
+    if (folder.isEmpty()) return;
+    started =
+        exportPngSequence(folder, std::max(16, size.width()), std::max(16, size.height()), &error);
+  } else if (kind == ExportKind::Video) {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Export video"), QString(),
+                                                      tr("Ogg Theora video (*.ogv)"));
+    if (file.isEmpty()) return;
+    started = exportVideo(file, std::max(16, size.width()), std::max(16, size.height()), &error);
+  } else {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Export BVH"), QString(),
+                                                      tr("BVH animation (*.bvh)"));
+    if (file.isEmpty()) return;
+    if (exportBvh(file, &error)) {
+      caption_->setText(tr("BVH written to %1").arg(file.toHtmlEscaped()));
+      return;
+    }
+  }
+  if (!started && !error.isEmpty()) QMessageBox::warning(this, tr("Export failed"), error);
+}
+
+}  // namespace segue::app

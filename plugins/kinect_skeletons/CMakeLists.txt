@@ -1,3 +1,3 @@
 segue_add_plugin(kinect_skeletons
-  SOURCES UtKinectReader.cpp NtuSkeletonReader.cpp ColumnCsvReader.cpp
+  SOURCES UtKinectReader.cpp MsrAction3dReader.cpp NtuSkeletonReader.cpp ColumnCsvReader.cpp
   ENTRY KinectSkeletonsPlugin.cpp)

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "ColumnCsvReader.h"
+#include "MsrAction3dReader.h"
 #include "NtuSkeletonReader.h"
 #include "TextScanner.h"
 #include "UtKinectReader.h"
@@ -69,6 +70,29 @@ class UtKinectImporter final : public CaptureImporter {
     UtKinectOptions read;
     if (auto labels = options.text("labels")) read.labels = *labels;
     return readUtKinect(path, read);
+  }
+};
+
+// Claims only files named *_skeleton3D.txt whose first line is "x y z c": the data set's
+// other files (_skeleton.txt, screen coordinates) and UTKinect's 61-number rows are not its.
+class MsrAction3dImporter final : public CaptureImporter {
+ public:
+  std::string name() const override { return "msr_action3d"; }
+  std::string description() const override {
+    return "MSR Action3D aAA_sSS_eEE_skeleton3D.txt (Kinect v1, 20 lines of x y z c a frame)";
+  }
+  std::vector<std::string> extensions() const override { return {".txt"}; }
+  std::vector<PluginOptionInfo> options() const override {
+    return {{"fps", "frame rate (default 15, the recording's)"}};
+  }
+  bool canOpen(const std::filesystem::path& path) const override {
+    return hasMsrAction3dName(path) && isRegularFile(path) && numberCount(firstLine(path)) == 4;
+  }
+  Result<Capture> open(const std::filesystem::path& path,
+                       const PluginOptions& options) const override {
+    auto fps = options.number("fps", kMsrAction3dFps);
+    if (!fps) return Status(fps.status()).within(Location{.file = path.string()});
+    return readMsrAction3d(path, MsrAction3dOptions{.fps = *fps});
   }
 };
 
@@ -164,6 +188,7 @@ void registerKinectSkeletons(PluginRegistrar* registrar) {
   registrar->addImporter(std::make_shared<Msrc12Importer>());
 #endif
   registrar->addImporter(std::make_shared<UtKinectImporter>());
+  registrar->addImporter(std::make_shared<MsrAction3dImporter>());
   registrar->addImporter(std::make_shared<NtuImporter>());
   registrar->addImporter(std::make_shared<KinectCsvImporter>());
   registrar->addImporter(std::make_shared<ColumnCsvImporter>());
@@ -173,5 +198,6 @@ void registerKinectSkeletons(PluginRegistrar* registrar) {
 }  // namespace segue::plugins
 
 SEGUE_PLUGIN("kinect_skeletons", "1.0",
-             "Kinect skeleton datasets and tables: MSRC-12, UTKinect, NTU RGB+D, CSV/TSV",
+             "Kinect skeleton datasets and tables: MSRC-12, UTKinect, MSR Action3D, NTU RGB+D, "
+             "CSV/TSV",
              &segue::plugins::registerKinectSkeletons)

@@ -1,7 +1,7 @@
 # Tests of the plugins under plugins/: readers called directly (real captures from
 # ../shared/data, skipping when absent; small fixtures from tests/data), and the plugin set as
 # the program loads it.
-segue_add_test(kinect_skeletons_test SOURCES KinectSkeletonsTest.cpp
+segue_add_test(kinect_skeletons_test SOURCES KinectSkeletonsTest.cpp MsrAction3dTest.cpp
   LIBS segue_kinect_skeletons_formats LABELS io)
 
 foreach(plugin depth_images point_clouds bvh openni2)

@@ -24,8 +24,9 @@ TEST(InstalledPlugins, EveryPluginLoads) {
        {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "openni2"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
-  for (const char* importer : {"utkinect", "ntu_skeleton", "kinect_csv", "column_csv", "raw_depth",
-                               "png_depth", "point_cloud", "bvh", "oni", "openni2_live"}) {
+  for (const char* importer :
+       {"utkinect", "msr_action3d", "ntu_skeleton", "kinect_csv", "column_csv", "raw_depth",
+        "png_depth", "point_cloud", "bvh", "oni", "openni2_live"}) {
     EXPECT_NE(registry.importer(importer), nullptr) << importer;
   }
 }
@@ -74,6 +75,66 @@ TEST(InstalledPlugins, EachRealCaptureIsClaimedByItsImporter) {
   // Its colours come along as a colour stream registered to the depth.
   ASSERT_TRUE(cloud->hasColour());
   EXPECT_TRUE(cloud->colourRegisteredToDepth());
+}
+
+// MSR Action3D and UTKinect both read .txt files: each claims only its own, by name and by the
+// numbers on the first line.
+TEST(InstalledPlugins, MsrAction3dAndUtKinectEachClaimOnlyTheirOwnTextFiles) {
+  SEGUE_REQUIRE_SHARED_DATA("msraction3d/a01_s01_e01_skeleton3D.txt", msr);
+  SEGUE_REQUIRE_SHARED_DATA("utkinect/joints_s01_e01.txt", utkinect);
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  const CaptureImporter* msrImporter = registry.importer("msr_action3d");
+  const CaptureImporter* utImporter = registry.importer("utkinect");
+  ASSERT_NE(msrImporter, nullptr);
+  ASSERT_NE(utImporter, nullptr);
+  ASSERT_NE(registry.importerFor(msr), nullptr);
+  EXPECT_EQ(registry.importerFor(msr)->name(), "msr_action3d");
+  EXPECT_EQ(registry.importerFor(utkinect)->name(), "utkinect");
+  EXPECT_FALSE(utImporter->canOpen(msr));
+  EXPECT_FALSE(msrImporter->canOpen(utkinect));
+
+  auto capture = registry.open(msr);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_EQ(capture->name(), "a01_s01_e01");
+  EXPECT_EQ(capture->frameCount(), 54);
+  EXPECT_DOUBLE_EQ(capture->fps(), 15.0);
+  PluginOptions faster;
+  faster.set("fps", "30");
+  auto at30 = registry.open(msr, faster);
+  ASSERT_TRUE(at30) << at30.status().describe();
+  EXPECT_DOUBLE_EQ(at30->fps(), 30.0);
+  EXPECT_DOUBLE_EQ(at30->tracks()[0].timestamp(1), 1.0 / 30.0);
+  PluginOptions wrong;
+  wrong.set("fps", "fast");
+  auto refused = registry.open(msr, wrong);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().message(), "option fps must be a number, got 'fast'");
+  EXPECT_EQ(refused.status().where().file, msr.string());
+
+  // Each format under the other's name: neither claims it by mistake.
+  test::ScratchDir scratch("txt-claims");
+  std::string utkinectRow = "190";
+  for (int i = 0; i < 60; ++i)
+    utkinectRow += " 0.5";
+  std::ofstream(scratch / "a01_s01_e01_skeleton3D.txt") << utkinectRow << "\n";
+  EXPECT_FALSE(msrImporter->canOpen(scratch / "a01_s01_e01_skeleton3D.txt"));
+  EXPECT_EQ(registry.importerFor(scratch / "a01_s01_e01_skeleton3D.txt")->name(), "utkinect");
+  {
+    std::ofstream lines(scratch / "joints_s01_e01.txt");
+    for (int i = 0; i < 20; ++i)
+      lines << "-0.19 0.41 2.58 1\n";
+  }
+  EXPECT_FALSE(utImporter->canOpen(scratch / "joints_s01_e01.txt"));
+  EXPECT_FALSE(msrImporter->canOpen(scratch / "joints_s01_e01.txt"));
+  EXPECT_EQ(registry.importerFor(scratch / "joints_s01_e01.txt"), nullptr);
+  // Named explicitly, the importer reads it whatever its name.
+  auto named = registry.open(scratch / "joints_s01_e01.txt", {}, "msr_action3d");
+  ASSERT_TRUE(named) << named.status().describe();
+  EXPECT_EQ(named->frameCount(), 1);
+  // The data set's screen-coordinate files (_skeleton.txt) are not these.
+  std::filesystem::copy_file(scratch / "joints_s01_e01.txt", scratch / "a01_s01_e01_skeleton.txt");
+  EXPECT_EQ(registry.importerFor(scratch / "a01_s01_e01_skeleton.txt"), nullptr);
 }
 
 // A TUM RGB-D sequence: depth.txt and rgb.txt list frames on two clocks; each depth frame gets

@@ -22,6 +22,19 @@ write("utkinect/backwards.txt", row(10) + "\n" + row(6) + "\n")
 write("utkinect/garbage.txt", bytes(range(256)) * 4)
 write("utkinect/empty.txt", "")
 
+# msr_action3d: one "x y z c" line per joint, 20 lines a frame
+msr = lambda lines, bad_line=None, text="": "".join(
+    (text if i == bad_line else "-0.19 0.41 2.58 1.000000") + "\n" for i in range(1, lines + 1))
+write("msr_action3d/truncated_skeleton3D.txt", msr(25))
+write("msr_action3d/word_skeleton3D.txt", msr(20, 7, "-0.19 abc 2.58 1"))
+write("msr_action3d/nan_skeleton3D.txt", msr(40, 23, "nan 0.41 2.58 1"))
+write("msr_action3d/infinite_skeleton3D.txt", msr(20, 3, "-0.19 0.41 1e999 1"))
+write("msr_action3d/three_values_skeleton3D.txt", msr(20, 3, "-0.19 0.41 2.58"))
+write("msr_action3d/five_values_skeleton3D.txt", msr(20, 20, "-0.19 0.41 2.58 1 0"))
+write("msr_action3d/bad_confidence_skeleton3D.txt", msr(20, 5, "-0.19 0.41 2.58 2"))
+write("msr_action3d/garbage_skeleton3D.txt", bytes(range(256)) * 4)
+write("msr_action3d/empty_skeleton3D.txt", "")
+
 joint = "0.1 0.2 2.0 250 200 900 500 1 0 0 0 2"
 body = lambda joints=25, state="2": "\n".join(
     ["72057594037931101 0 1 1 1 1 0", "0.01 -0.02 2", str(joints)] + [joint[:-1] + state] * joints)

@@ -40,6 +40,8 @@ segue_add_fuzzer(Bvh CORPUS bvh
                          ${PROJECT_SOURCE_DIR}/core/src/animation/BvhReader.cpp
                  LIBS segue_animation)
 segue_add_fuzzer(UtKinect CORPUS utkinect SOURCES ${plugins}/kinect_skeletons/UtKinectReader.cpp)
+segue_add_fuzzer(MsrAction3d CORPUS msr_action3d
+                 SOURCES ${plugins}/kinect_skeletons/MsrAction3dReader.cpp)
 segue_add_fuzzer(NtuSkeleton CORPUS ntu_skeleton
                  SOURCES ${plugins}/kinect_skeletons/NtuSkeletonReader.cpp)
 segue_add_fuzzer(ColumnCsv CORPUS kinect_csv
@@ -60,6 +62,7 @@ if(PCL_FOUND)
 endif()
 target_include_directories(fuzz_Bvh PRIVATE ${plugins}/bvh)
 target_include_directories(fuzz_UtKinect PRIVATE ${plugins}/kinect_skeletons)
+target_include_directories(fuzz_MsrAction3d PRIVATE ${plugins}/kinect_skeletons)
 target_include_directories(fuzz_NtuSkeleton PRIVATE ${plugins}/kinect_skeletons)
 target_include_directories(fuzz_ColumnCsv PRIVATE ${plugins}/kinect_skeletons)
 target_include_directories(fuzz_Oni PRIVATE ${plugins}/openni2)

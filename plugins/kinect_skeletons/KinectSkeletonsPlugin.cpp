@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "ColumnCsvReader.h"
+#include "FlagOption.h"
 #include "MsrAction3dReader.h"
 #include "NtuSkeletonReader.h"
 #include "TextScanner.h"
@@ -83,16 +84,23 @@ class MsrAction3dImporter final : public CaptureImporter {
   }
   std::vector<std::string> extensions() const override { return {".txt"}; }
   std::vector<PluginOptionInfo> options() const override {
-    return {{"fps", "frame rate (default 15, the recording's)"}};
+    return {{"fps", "frame rate (default 15, the recording's)"},
+            {"inferred",
+             "1 (default): joints of confidence 0 are Inferred; 0: every joint with "
+             "a position is Tracked (for a BVH export's rig)"}};
   }
   bool canOpen(const std::filesystem::path& path) const override {
     return hasMsrAction3dName(path) && isRegularFile(path) && numberCount(firstLine(path)) == 4;
   }
   Result<Capture> open(const std::filesystem::path& path,
                        const PluginOptions& options) const override {
+    const Location where{.file = path.string()};
     auto fps = options.number("fps", kMsrAction3dFps);
-    if (!fps) return Status(fps.status()).within(Location{.file = path.string()});
-    return readMsrAction3d(path, MsrAction3dOptions{.fps = *fps});
+    if (!fps) return Status(fps.status()).within(where);
+    auto inferred = flagOption(options, "inferred", true);
+    if (!inferred) return Status(inferred.status()).within(where);
+    return readMsrAction3d(path,
+                           MsrAction3dOptions{.fps = *fps, .zeroConfidenceInferred = *inferred});
   }
 };
 

@@ -124,9 +124,10 @@ Result<Capture> readMsrAction3d(const std::filesystem::path& path,
     positions[sample] = kinectToOptical(values[0], values[1], values[2]);
     // c = 0 marks joints the tracker placed from the others (the torso's centre line and the
     // feet nearly always): a position, but not an observation.
-    states[sample] = absent    ? TrackingState::NotTracked
-                     : c > 0.0 ? TrackingState::Tracked
-                               : TrackingState::Inferred;
+    const bool inferred = c == 0.0 && options.zeroConfidenceInferred;
+    states[sample] = absent     ? TrackingState::NotTracked
+                     : inferred ? TrackingState::Inferred
+                                : TrackingState::Tracked;
     confidences[sample] = absent ? 0.0F : static_cast<float>(c);
     ++jointLines;
     lastLine = line;

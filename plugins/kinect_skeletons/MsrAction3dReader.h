@@ -19,13 +19,17 @@ inline constexpr double kMsrAction3dFps = 15.0;  // the recording's rate; the fi
 
 struct MsrAction3dOptions {
   double fps = kMsrAction3dFps;
+  // false: every joint with a position is Tracked (c still its confidence), for tools that
+  // take tracked joints only, such as a rig's rest lengths: the files' centre line is c = 0 in
+  // nearly every frame.
+  bool zeroConfidenceInferred = true;
 };
 
 // One Kinect v1 sensor track ("sensor"), frames 1 / fps apart from 0 s, joints reordered to
 // JointSet::kinectV1() by name and converted to the optical frame. Confidence c is kept; a
-// joint is Tracked where c > 0 and Inferred where c = 0 (the tracker still placed it), and
-// NotTracked only at (0, 0, 0), which no body joint can be. Every problem is a Status naming
-// the file and line; nothing is returned half-read.
+// joint is Tracked where c > 0 and Inferred where c = 0 (the tracker still placed it; see
+// zeroConfidenceInferred), and NotTracked only at (0, 0, 0), which no body joint can be. Every
+// problem is a Status naming the file and line; nothing is returned half-read.
 Result<Capture> readMsrAction3d(const std::filesystem::path& file,
                                 const MsrAction3dOptions& options = {});
 

@@ -111,6 +111,23 @@ TEST(InstalledPlugins, MsrAction3dAndUtKinectEachClaimOnlyTheirOwnTextFiles) {
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.status().message(), "option fps must be a number, got 'fast'");
   EXPECT_EQ(refused.status().where().file, msr.string());
+  PluginOptions notAFlag;
+  notAFlag.set("inferred", "2");
+  auto notOpened = registry.open(msr, notAFlag);
+  ASSERT_FALSE(notOpened);
+  EXPECT_EQ(notOpened.status().message(), "option inferred must be 0 or 1");
+
+  // The centre line has confidence 0 in nearly every frame, so a rig built from tracked joints
+  // only (the BVH export's) needs inferred=0.
+  PluginOptions allTracked;
+  allTracked.set("inferred", "0");
+  auto tracked = registry.open(msr, allTracked);
+  ASSERT_TRUE(tracked) << tracked.status().describe();
+  EXPECT_EQ(tracked->tracks()[0].statistics().inferred, 0);
+  EXPECT_GT(capture->tracks()[0].statistics().inferred, 0);
+  test::ScratchDir exported("msr-bvh");
+  const Status written = registry.write(*tracked, nullptr, exported / "a01.bvh");
+  EXPECT_TRUE(written.isOk()) << written.describe();
 
   // Each format under the other's name: neither claims it by mistake.
   test::ScratchDir scratch("txt-claims");

@@ -244,6 +244,15 @@ TEST(MsrAction3d, SyntheticTakeRoundTripsThroughTheAxisConversion) {
   EXPECT_FLOAT_EQ(track.confidences(0)[static_cast<std::size_t>(head)], 0.25F);
   EXPECT_EQ(track.states(0)[static_cast<std::size_t>(head)], TrackingState::Tracked);
 
+  // Without Inferred, c = 0 joints are Tracked and keep their confidence; absent ones stay out.
+  auto allTracked = readMsrAction3d(file, MsrAction3dOptions{.zeroConfidenceInferred = false});
+  ASSERT_TRUE(allTracked) << allTracked.status().describe();
+  const int spine = *track.jointSet().indexOf("Spine");
+  const SkeletonTrack& tracked = allTracked->tracks()[0];
+  EXPECT_EQ(tracked.states(0)[static_cast<std::size_t>(spine)], TrackingState::Tracked);
+  EXPECT_FLOAT_EQ(tracked.confidences(0)[static_cast<std::size_t>(spine)], 0.0F);
+  EXPECT_EQ(tracked.states(1)[static_cast<std::size_t>(spine)], TrackingState::NotTracked);
+
   auto faster = readMsrAction3d(file, MsrAction3dOptions{.fps = 30.0});
   ASSERT_TRUE(faster);
   EXPECT_DOUBLE_EQ(faster->fps(), 30.0);

@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <fstream>
 #include <system_error>
 
 namespace segue::render::detail {
@@ -28,21 +27,6 @@ Status commitPartial(const std::filesystem::path& partial, const std::filesystem
                   {.file = path.string()});
   }
   return Status::ok();
-}
-
-Status writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path partial = partialPathFor(path);
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(partial, ignored);
-      return Status(StatusCode::IoError, "cannot write the file", {.file = path.string()});
-    }
-  }
-  return commitPartial(partial, path);
 }
 
 }  // namespace segue::render::detail

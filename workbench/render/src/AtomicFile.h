@@ -1,9 +1,10 @@
 #pragma once
-// Files written atomically: a temporary file beside the target is renamed over it once
-// complete, so a reader never sees half a figure and a failure leaves no file behind.
+// Files that writers outside Segue fill (VTK's PNG writer, the video writer) made atomic: they
+// write a partial file beside the target, renamed over it once complete, so a reader never sees
+// half a file and a failure leaves none. Bytes held in memory go through core's
+// writeFileAtomically (segue/util/AtomicFile.h).
 
 #include <filesystem>
-#include <string_view>
 
 #include "segue/util/Status.h"
 
@@ -13,8 +14,5 @@ namespace segue::render::detail {
 std::filesystem::path partialPathFor(const std::filesystem::path& path);
 // Renames a complete partial file over `path`; an empty or missing one is an error.
 Status commitPartial(const std::filesystem::path& partial, const std::filesystem::path& path);
-
-// Writes `bytes` to `path` through a partial file.
-Status writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace segue::render::detail

@@ -1,9 +1,9 @@
 #include "FigureFile.h"
 
-#include "AtomicFile.h"
 #include "CairoCanvas.h"
 #include "SvgCanvas.h"
 #include "segue/render/Figure.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue::render::detail {
 
@@ -25,7 +25,7 @@ Status writeFigureFile(const std::filesystem::path& path, int width, int height,
     Status failed = bytes.status();
     return failed.within({.file = path.string()});
   }
-  return writeFileAtomically(path, *bytes);
+  return segue::writeFileAtomically(path, *bytes);
 }
 
 }  // namespace segue::render::detail

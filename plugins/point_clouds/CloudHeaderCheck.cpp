@@ -130,7 +130,16 @@ Status checkPcdHeader(const std::filesystem::path& file) {
     y = y || fields[i] == "y";
     z = z || fields[i] == "z";
   }
-  if (!x || !y || !z) return Status(StatusCode::Unsupported, "cloud has no x y z fields", where);
+  if (!x || !y || !z) {
+    std::string listed;
+    for (const std::string& field : fields)
+      listed += (listed.empty() ? "" : " ") + field;
+    return Status(StatusCode::Unsupported,
+                  "cloud has no x y z fields (its fields: " + listed +
+                      "): a feature or image cloud, not points in space; Segue opens clouds of "
+                      "3-D points a depth camera made",
+                  where);
+  }
   if (!haveWidth || !havePoints) {
     return Status(StatusCode::Malformed, "header lacks WIDTH or POINTS", where);
   }

@@ -221,7 +221,8 @@ Result<PointCloudFrame> readPointCloudFile(const std::filesystem::path& file) {
   if (count == 0) return Status(StatusCode::Malformed, "cloud has no points", where);
   PointCloudFrame frame;
   SEGUE_RETURN_IF_ERROR(readColours(blob, cloud, frame.rgb).within(where));
-  const bool organised = cloud.height > 1 &&
+  // A single row or column is a list of points stored with a shape, not a pixel grid.
+  const bool organised = cloud.height > 1 && cloud.width > 1 &&
                          static_cast<std::size_t>(cloud.width) * cloud.height == count &&
                          cloud.width <= 65536U && cloud.height <= 65536U;
   frame.width = organised ? static_cast<int>(cloud.width) : static_cast<int>(count);
@@ -259,8 +260,18 @@ Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud) {
   }
   const double count = static_cast<double>(n);
   const double denomA = count * saa - sa * sa, denomB = count * sbb - sb * sb;
+  const std::string grid = std::to_string(cloud.width) + " x " + std::to_string(cloud.height);
+  // Image-like and descriptor clouds (PCL stores many as organised) fail here: say what Segue
+  // needs instead of which least-squares term vanished.
+  const auto notFromACamera = [&](const std::string& why) {
+    return Status(StatusCode::Unsupported,
+                  "not a depth camera's cloud: its points do not lie on its " + grid +
+                      " pixel grid as a pinhole camera sees them (" + why +
+                      "). Segue opens clouds a depth camera made; for points without such a "
+                      "camera, give one with --option fx=..,fy=..,cx=..,cy=..,width=..,height=..");
+  };
   if (n < 3 || !(denomA > 1e-12) || !(denomB > 1e-12)) {
-    return Status(StatusCode::Malformed, "too few distinct points to fit the camera");
+    return notFromACamera("too few distinct points in front of the camera");
   }
   Intrinsics k;
   k.width = cloud.width;
@@ -269,7 +280,9 @@ Result<Intrinsics> fitIntrinsics(const PointCloudFrame& cloud) {
   k.cx = (su - k.fx * sa) / count;
   k.fy = (count * sbv - sb * sv) / denomB;
   k.cy = (sv - k.fy * sb) / count;
-  SEGUE_RETURN_IF_ERROR(k.validate());
+  if (!(k.fx > 0.0) || !(k.fy > 0.0) || !k.validate()) {
+    return notFromACamera("the fitted focal lengths are not positive");
+  }
   return k;
 }
 

@@ -129,6 +129,61 @@ TEST(PointCloud, UnorganisedPlyIsProjectedNearestFirst) {
   EXPECT_EQ((*depth)->validPixelCount(), 2);
 }
 
+// A cloud stored as one column (WIDTH 1, HEIGHT n: PCL's colored_cloud.pcd) is a list of points,
+// projected like any unorganised cloud, not a one-pixel-wide camera.
+TEST(PointCloud, ASingleColumnIsAListOfPoints) {
+  test::ScratchDir scratch("column");
+  const auto file = scratch / "column.pcd";
+  std::ofstream(file) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                         "WIDTH 1\nHEIGHT 3\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                         "0 0 2\n0.1 0 2\n0 0.1 2\n";
+  auto cloud = readPointCloudFile(file);
+  ASSERT_TRUE(cloud) << cloud.status().describe();
+  EXPECT_FALSE(cloud->organised());
+  auto capture = openPointCloudSequence({file}, {}, "column", 1U << 20U);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  auto depth = capture->depthFrame(0);
+  ASSERT_TRUE(depth) << depth.status().describe();
+  EXPECT_EQ((*depth)->validPixelCount(), 3);
+}
+
+// Clouds no depth camera made are refused with what is wrong and what Segue opens instead.
+TEST(PointCloud, CloudsNoCameraMadeAreRefusedSayingWhy) {
+  test::ScratchDir scratch("not-camera");
+  // An organised grid whose points all lie on one ray: no pinhole camera spreads them over pixels.
+  const auto ray = scratch / "ray.pcd";
+  {
+    std::ofstream out(ray);
+    out << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+           "HEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA ascii\n";
+    for (int k = 1; k <= 6; ++k)
+      out << 0.1 * k << " " << 0.1 * k << " " << k << "\n";
+  }
+  auto refused = openPointCloudSequence({ray}, {}, "ray", 1U << 20U);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().code(), StatusCode::Unsupported);
+  EXPECT_NE(refused.status().message().find(
+                "not a depth camera's cloud: its points do not lie on its 3 x 2 pixel grid as a "
+                "pinhole camera sees them (too few distinct points in front of the camera). Segue "
+                "opens clouds a depth camera made"),
+            std::string::npos)
+      << refused.status().describe();
+  EXPECT_NE(refused.status().describe().find("ray.pcd"), std::string::npos);
+
+  // A descriptor cloud: no coordinates at all.
+  const auto normals = scratch / "normals.pcd";
+  std::ofstream(normals) << "VERSION 0.7\nFIELDS normal_x normal_y normal_z\nSIZE 4 4 4\n"
+                            "TYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1\n";
+  auto noPoints = readPointCloudFile(normals);
+  ASSERT_FALSE(noPoints);
+  EXPECT_NE(noPoints.status().message().find(
+                "cloud has no x y z fields (its fields: normal_x normal_y normal_z): a feature or "
+                "image cloud, not points in space"),
+            std::string::npos)
+      << noPoints.status().describe();
+}
+
 TEST(PointCloud, GarbageIsADiagnosticNotACrash) {
   test::ScratchDir scratch("bad-pcd");
   std::ofstream(scratch / "bad.pcd") << "VERSION 0.7\nFIELDS x y z\nWIDTH 99999999\nDATA ascii\n";

@@ -138,8 +138,11 @@ TEST(InstalledPlugins, MsrAction3dAndUtKinectEachClaimOnlyTheirOwnTextFiles) {
   ASSERT_FALSE(notOpened);
   EXPECT_EQ(notOpened.status().message(), "option inferred must be 0 or 1");
 
-  // The centre line has confidence 0 in nearly every frame, so a rig built from tracked joints
-  // only (the BVH export's) needs inferred=0.
+  // The centre line has confidence 0 (inferred) in nearly every frame: the BVH export's rig
+  // takes those bones from the inferred samples, as it is or with inferred=0.
+  test::ScratchDir exportedAsIs("msr-bvh-inferred");
+  const Status writtenAsIs = registry.write(*capture, nullptr, exportedAsIs / "a01.bvh");
+  EXPECT_TRUE(writtenAsIs.isOk()) << writtenAsIs.describe();
   PluginOptions allTracked;
   allTracked.set("inferred", "0");
   auto tracked = registry.open(msr, allTracked);

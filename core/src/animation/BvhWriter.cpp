@@ -263,7 +263,16 @@ Status writeTrackBvh(const std::filesystem::path& file, const SkeletonTrack& tra
       tracked[i] = states[i] == static_cast<std::uint8_t>(TrackingState::Tracked) ? 1 : 0;
     }
     auto result = Rig::estimate(track.jointSetPtr(), positions, tracked);
-    if (!result.isOk()) return result.status();
+    if (!result.isOk()) {
+      // Some data sets mark the joints their tracker places from the others (MSR Action3D's
+      // spine and hips) as inferred in nearly every frame: their bones come from those.
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        tracked[i] = states[i] != static_cast<std::uint8_t>(TrackingState::NotTracked) ? 1 : 0;
+      }
+      auto withInferred = Rig::estimate(track.jointSetPtr(), positions, tracked);
+      if (!withInferred.isOk()) return result.status();
+      result = std::move(withInferred);
+    }
     estimated.emplace(std::move(result).value());
     rig = &*estimated;
   }

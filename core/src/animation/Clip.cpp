@@ -330,7 +330,19 @@ Result<ClipLibrary> ClipLibrary::build(std::span<const ClipSource> sources,
       }
     }
     auto estimated = Rig::estimate(set, all, mask);
-    if (!estimated.isOk()) return estimated.status();
+    if (!estimated.isOk()) {
+      // Bones whose joints are inferred in nearly every frame (MSR Action3D's spine and hips)
+      // take their lengths from the inferred samples.
+      mask.clear();
+      for (std::size_t i = 0; i < sources.size(); ++i) {
+        for (std::uint8_t state : states[i]) {
+          mask.push_back(state != stateValue(TrackingState::NotTracked) ? 1 : 0);
+        }
+      }
+      auto withInferred = Rig::estimate(set, all, mask);
+      if (!withInferred.isOk()) return estimated.status();
+      estimated = std::move(withInferred);
+    }
     rig = std::make_shared<const Rig>(std::move(estimated).value());
   }
 

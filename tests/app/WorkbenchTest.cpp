@@ -2,13 +2,21 @@
 // open a bad file, save. Each check looks at what the views actually hold.
 #include <gtest/gtest.h>
 
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 #include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMenu>
 #include <QSlider>
 #include <QStandardItemModel>
@@ -253,6 +261,31 @@ TEST_F(WorkbenchTest, SaveAsWritesASessionThatReopens) {
   EXPECT_EQ(window_->session().session().filePath(), copy);
 }
 
+// VTK's own keys are off in the 3D views: "3" (red/blue stereo) and "w" (wireframe) typed over
+// the main view change nothing in it.
+TEST_F(WorkbenchTest, VtkKeysDoNotReachTheViews) {
+  openSession();
+  QVTKOpenGLNativeWidget* widget = window_->mainView().vtkWidget();
+  ASSERT_NE(widget, nullptr);
+  vtkRenderWindow* renderWindow = widget->renderWindow();
+  QTest::keyClick(widget, Qt::Key_3);
+  QTest::keyClick(widget, Qt::Key_W);
+  QTest::keyClick(widget, Qt::Key_S);
+  EXPECT_FALSE(renderWindow->GetStereoRender());
+  vtkRendererCollection* renderers = renderWindow->GetRenderers();
+  renderers->InitTraversal();
+  int actorsSeen = 0;
+  while (vtkRenderer* renderer = renderers->GetNextItem()) {
+    vtkActorCollection* actors = renderer->GetActors();
+    actors->InitTraversal();
+    while (vtkActor* actor = actors->GetNextActor()) {
+      ++actorsSeen;
+      EXPECT_NE(actor->GetProperty()->GetRepresentation(), VTK_WIREFRAME);
+    }
+  }
+  EXPECT_GT(actorsSeen, 0);
+}
+
 // File > Save (Ctrl+S) writes the live parameter set, every key, every time, including a
 // number typed into a box and not yet confirmed with Enter; the file reopens with them.
 TEST_F(WorkbenchTest, SaveWritesEveryParameterAndTheyReopen) {
@@ -308,6 +341,34 @@ TEST_F(WorkbenchTest, SaveWritesEveryParameterAndTheyReopen) {
   EXPECT_NEAR(window_->parameters().value(QStringLiteral("selfloop.threshold")), saved, 1e-9);
   EXPECT_NEAR(window_->parametersPanel().spinBox(QStringLiteral("selfloop.threshold"))->value(),
               saved, 1e-9);
+}
+
+// A skeleton-only capture whose first frames carry no skeleton (MSRC-12: about 20) opens on its
+// first skeleton; an empty frame says so over the view and offers the jump.
+TEST(WorkbenchOnOwnFiles, AnEmptyFrameSaysWhyAndOffersTheFirstSkeleton) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_10_p06.csv", msrc12);
+  auto window = test::makeTestWindow();
+  window->session().openCapture(msrc12);
+  ASSERT_TRUE(
+      waitUntil([&] { return window->session().captureCount() == 1 && window->settled(); }));
+  const SkeletonTrack& track = window->session().capture(0)->tracks().front();
+  ASSERT_FALSE(track.hasSkeleton(0));
+  const std::int64_t first = track.nextFrameWithSkeleton(0);
+  ASSERT_GT(first, 0);
+  EXPECT_EQ(window->session().primary().frame, first);
+  auto* note = window->mainView().findChild<QLabel*>(QStringLiteral("emptyNote"));
+  ASSERT_NE(note, nullptr);
+  EXPECT_FALSE(note->isVisible());
+
+  window->session().setPrimary({.capture = 0, .frame = 0});
+  ASSERT_TRUE(waitUntil([&] { return window->settled() && note->isVisible(); }));
+  EXPECT_TRUE(note->text().contains(QStringLiteral("No skeleton in this frame")))
+      << note->text().toStdString();
+  EXPECT_TRUE(note->text().contains(QStringLiteral("go to frame %1").arg(first)))
+      << note->text().toStdString();
+  emit note->linkActivated(QString::number(first));
+  EXPECT_EQ(window->session().primary().frame, first);
+  ASSERT_TRUE(waitUntil([&] { return window->settled() && !note->isVisible(); }));
 }
 
 }  // namespace

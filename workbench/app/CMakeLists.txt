@@ -45,7 +45,8 @@ add_library(segue_workbench_app STATIC
   transition/TransitionPreview.cpp
   transition/TransitionPreviewPanel.cpp
   # The Plots panel.
-  plots/PlotsPanel.cpp)
+  plots/PlotsPanel.cpp
+  plots/SkeletonPlots.cpp)
 target_include_directories(segue_workbench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue_workbench_app PUBLIC
   segue_render segue_session segue_plugin segue_analysis segue_cloud segue_animation

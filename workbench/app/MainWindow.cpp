@@ -54,6 +54,12 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
 
   secondView_ = new CaptureView(tr("Second view"), this);
   secondView_->setObjectName(QStringLiteral("secondCaptureView"));
+  connect(mainView_, &CaptureView::frameRequested, this, [this](std::int64_t frame) {
+    session_.setPrimary({.capture = session_.primary().capture, .frame = frame});
+  });
+  connect(secondView_, &CaptureView::frameRequested, this, [this](std::int64_t frame) {
+    session_.setSecondary({.capture = session_.secondary().capture, .frame = frame});
+  });
   addPanel(QStringLiteral("capture2"), tr("Second capture view"), secondView_,
            Qt::RightDockWidgetArea);
   similarity_ = new SimilarityPanel(session_, parameters_, this);
@@ -66,7 +72,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   timeline_ = new TimelinePanel(session_, this);
   addPanel(QStringLiteral("timeline"), tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
   reestimation_ = new ReestimationController(session_, parameters_, this);
-  plots_ = new PlotsPanel(session_, *reestimation_, this);
+  plots_ = new PlotsPanel(session_, *reestimation_, parameters_, this);
   QDockWidget* plotsDock =
       addPanel(QStringLiteral("plots"), tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   splitDockWidget(findChild<QDockWidget*>(QStringLiteral("timelineDock")), plotsDock,

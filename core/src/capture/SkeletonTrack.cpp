@@ -1,5 +1,6 @@
 #include "segue/capture/SkeletonTrack.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -7,26 +8,33 @@ namespace segue {
 
 const char* toString(TrackingState state) {
   switch (state) {
-    case TrackingState::NotTracked: return "not tracked";
-    case TrackingState::Inferred: return "inferred";
-    case TrackingState::Tracked: return "tracked";
+    case TrackingState::NotTracked:
+      return "not tracked";
+    case TrackingState::Inferred:
+      return "inferred";
+    case TrackingState::Tracked:
+      return "tracked";
   }
   return "unknown";
 }
 
 const char* toString(TrackRole role) {
   switch (role) {
-    case TrackRole::Sensor: return "sensor";
-    case TrackRole::Reestimated: return "reestimated";
-    case TrackRole::GroundTruth: return "truth";
-    case TrackRole::Derived: return "derived";
+    case TrackRole::Sensor:
+      return "sensor";
+    case TrackRole::Reestimated:
+      return "reestimated";
+    case TrackRole::GroundTruth:
+      return "truth";
+    case TrackRole::Derived:
+      return "derived";
   }
   return "derived";
 }
 
 std::optional<TrackRole> trackRoleFromString(std::string_view text) {
-  for (TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
-                         TrackRole::Derived}) {
+  for (TrackRole role :
+       {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
     if (text == toString(role)) return role;
   }
   return std::nullopt;
@@ -48,11 +56,11 @@ SkeletonTrack::SkeletonTrack(std::string name, TrackRole role,
 }
 
 SkeletonTrack SkeletonTrack::zeros(std::string name, TrackRole role,
-                                   std::shared_ptr<const JointSet> joints,
-                                   std::int64_t frameCount, double fps) {
+                                   std::shared_ptr<const JointSet> joints, std::int64_t frameCount,
+                                   double fps) {
   SkeletonTrack track(std::move(name), role, std::move(joints));
-  const auto samples = static_cast<std::size_t>(frameCount) *
-                       static_cast<std::size_t>(track.jointCount());
+  const auto samples =
+      static_cast<std::size_t>(frameCount) * static_cast<std::size_t>(track.jointCount());
   track.positions_.assign(samples, Eigen::Vector3f::Zero());
   track.states_.assign(samples, TrackingState::NotTracked);
   track.confidences_.assign(samples, 0.0F);
@@ -146,6 +154,21 @@ Status SkeletonTrack::validate() const {
   return Status::ok();
 }
 
+bool SkeletonTrack::hasSkeleton(std::int64_t frame) const {
+  const auto frameStates = states(frame);
+  return std::any_of(frameStates.begin(), frameStates.end(),
+                     [](TrackingState state) { return state != TrackingState::NotTracked; });
+}
+
+std::int64_t SkeletonTrack::nextFrameWithSkeleton(std::int64_t from) const {
+  const std::int64_t count = frameCount();
+  for (std::int64_t step = 0; step < count; ++step) {
+    const std::int64_t frame = (std::clamp<std::int64_t>(from, 0, count - 1) + step) % count;
+    if (hasSkeleton(frame)) return frame;
+  }
+  return -1;
+}
+
 TrackingStatistics SkeletonTrack::statistics() const {
   TrackingStatistics stats;
   stats.frames = frameCount();
@@ -153,9 +176,17 @@ TrackingStatistics SkeletonTrack::statistics() const {
     bool allTracked = true;
     for (TrackingState state : states(f)) {
       switch (state) {
-        case TrackingState::Tracked: ++stats.tracked; break;
-        case TrackingState::Inferred: ++stats.inferred; allTracked = false; break;
-        case TrackingState::NotTracked: ++stats.notTracked; allTracked = false; break;
+        case TrackingState::Tracked:
+          ++stats.tracked;
+          break;
+        case TrackingState::Inferred:
+          ++stats.inferred;
+          allTracked = false;
+          break;
+        case TrackingState::NotTracked:
+          ++stats.notTracked;
+          allTracked = false;
+          break;
       }
     }
     if (allTracked) ++stats.framesFullyTracked;

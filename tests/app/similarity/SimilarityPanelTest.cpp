@@ -60,6 +60,38 @@ class SimilarityPanelTest : public ::testing::Test {
 
 std::filesystem::path SimilarityPanelTest::sessionFile_;
 
+// A capture opened on its own (an untitled session, as `segue-workbench take.csv` does) shows
+// its self-similarity at once; a second capture keeps the pair the user was looking at.
+TEST(SimilarityPanelOnOwnFiles, AnOpenedCaptureIsComparedWithItselfAtOnce) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_10_p06.csv", first);
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_11_p06.csv", second);
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_12_p06.csv", third);
+  auto window = test::makeTestWindow();
+  window->session().openCapture(first);
+  SimilarityPanel& panel = window->similarity();
+  ASSERT_TRUE(waitUntil([&] {
+    return window->session().captureCount() == 1 && window->settled() && panel.result() != nullptr;
+  }));
+  EXPECT_EQ(panel.clipA(), 0);
+  EXPECT_EQ(panel.clipB(), 0);
+  ASSERT_TRUE(panel.result()->status.isOk()) << panel.result()->status.describe();
+  EXPECT_EQ(panel.result()->frameRows, window->session().capture(0)->frameCount());
+
+  window->session().openCapture(second);
+  ASSERT_TRUE(waitUntil([&] {
+    return window->session().captureCount() == 2 && window->settled() && panel.result() != nullptr;
+  }));
+  EXPECT_EQ(panel.clipA(), 0);
+  EXPECT_EQ(panel.clipB(), 0);
+  panel.setClips(0, 1);
+  window->session().openCapture(third);
+  ASSERT_TRUE(waitUntil([&] {
+    return window->session().captureCount() == 3 && window->settled() && panel.result() != nullptr;
+  }));
+  EXPECT_EQ(panel.clipA(), 0);
+  EXPECT_EQ(panel.clipB(), 1);
+}
+
 TEST_F(SimilarityPanelTest, HeatmapHoldsDistMotionOfTheTwoClips) {
   SimilarityPanel& panel = window_->similarity();
   panel.setClips(0, 1);

@@ -15,7 +15,8 @@ SkeletonTrack makeTrack(int frames) {
   std::vector<TrackingState> states(20, TrackingState::Tracked);
   std::vector<float> confidences(20, 1.0F);
   for (int f = 0; f < frames; ++f) {
-    for (int j = 0; j < 20; ++j) positions[j] = Eigen::Vector3f(0.01F * j, -0.1F * f, 2.0F);
+    for (int j = 0; j < 20; ++j)
+      positions[j] = Eigen::Vector3f(0.01F * j, -0.1F * f, 2.0F);
     track.appendFrame(f / 30.0, positions, states, confidences);
   }
   return track;
@@ -72,6 +73,26 @@ TEST(SkeletonTrack, ZerosHasRegularTimestamps) {
   EXPECT_EQ(track.frameCount(), 10);
   EXPECT_DOUBLE_EQ(track.timestamp(5), 0.2);
   EXPECT_EQ(trackRoleFromString("truth"), TrackRole::GroundTruth);
+}
+
+// MSRC-12 sequences start with frames of no skeleton at all: views open on the first that has one.
+TEST(SkeletonTrack, FindsTheNextFrameWithASkeleton) {
+  SkeletonTrack track = makeTrack(6);
+  for (int f : {0, 1, 2, 5}) {
+    for (TrackingState& state : track.states(f))
+      state = TrackingState::NotTracked;
+  }
+  track.states(4)[3] = TrackingState::NotTracked;  // one joint missing still shows a skeleton
+  EXPECT_FALSE(track.hasSkeleton(0));
+  EXPECT_TRUE(track.hasSkeleton(4));
+  EXPECT_EQ(track.nextFrameWithSkeleton(), 3);
+  EXPECT_EQ(track.nextFrameWithSkeleton(4), 4);
+  EXPECT_EQ(track.nextFrameWithSkeleton(5), 3);  // wraps round to the start
+  for (TrackingState& state : track.states(3))
+    state = TrackingState::NotTracked;
+  for (TrackingState& state : track.states(4))
+    state = TrackingState::NotTracked;
+  EXPECT_EQ(track.nextFrameWithSkeleton(), -1);
 }
 
 }  // namespace

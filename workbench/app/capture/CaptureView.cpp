@@ -159,6 +159,16 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   colourInset_->setProperty(kOverOpenGlProperty, true);
   colourInset_->setStyleSheet(QStringLiteral("border: 1px solid #888; background: black;"));
   colourInset_->hide();
+  emptyNote_ = new QLabel(this);
+  emptyNote_->setObjectName(QStringLiteral("emptyNote"));
+  emptyNote_->setProperty(kOverOpenGlProperty, true);
+  emptyNote_->setAlignment(Qt::AlignCenter);
+  emptyNote_->setStyleSheet(
+      QStringLiteral("background: rgba(255, 255, 255, 220); color: black; padding: 6px;"));
+  emptyNote_->setTextInteractionFlags(Qt::LinksAccessibleByMouse | Qt::LinksAccessibleByKeyboard);
+  emptyNote_->hide();
+  connect(emptyNote_, &QLabel::linkActivated, this,
+          [this](const QString& link) { emit frameRequested(link.toLongLong()); });
 
   connect(&cloudJob_, &JobSlot::finished, this, [this] {
     if (pending_) requestCloud();
@@ -273,6 +283,39 @@ void CaptureView::placeColourInset() {
 void CaptureView::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
   placeColourInset();
+  placeEmptyNote();
+}
+
+void CaptureView::updateEmptyNote() {
+  const SkeletonTrack* track = nullptr;
+  bool skeletonShown = false;
+  for (const TrackRole role :
+       {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+    const SkeletonTrack* candidate = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
+    if (candidate == nullptr || shownFrame_ < 0 || shownFrame_ >= candidate->frameCount()) continue;
+    if (track == nullptr) track = candidate;
+    skeletonShown = skeletonShown || candidate->hasSkeleton(shownFrame_);
+  }
+  // A depth frame shows its cloud; only a frame with neither cloud nor skeleton is empty.
+  if (!capture_ || capture_->hasDepth() || track == nullptr || skeletonShown) {
+    emptyNote_->hide();
+    return;
+  }
+  const std::int64_t next = track->nextFrameWithSkeleton(shownFrame_);
+  emptyNote_->setText(
+      next < 0 ? tr("No skeleton in any frame of this capture")
+               : tr("No skeleton in this frame; %1: <a href=\"%2\">go to frame %2</a>")
+                     .arg(next > shownFrame_ ? tr("next tracked frame") : tr("first tracked frame"))
+                     .arg(next));
+  emptyNote_->adjustSize();
+  placeEmptyNote();
+  emptyNote_->show();
+  emptyNote_->raise();
+}
+
+void CaptureView::placeEmptyNote() {
+  const QRect view = vtkWidget_->geometry();
+  emptyNote_->move(view.center() - QPoint(emptyNote_->width() / 2, emptyNote_->height() / 2));
 }
 
 void CaptureView::setTrackVisible(TrackRole role, bool visible) {
@@ -411,6 +454,7 @@ void CaptureView::updateSkeletons() {
     scene_->setSkeleton(role, track->positions(shownFrame_), track->states(shownFrame_),
                         track->jointSet());
   }
+  updateEmptyNote();
   for (const TrackRole role : kToggledRoles) {
     const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
     trackButtons_[static_cast<std::size_t>(role)]->setEnabled(track != nullptr);

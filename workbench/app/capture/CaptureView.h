@@ -68,6 +68,8 @@ class CaptureView : public QWidget {
  signals:
   // The cloud and skeletons of `frame` are on screen.
   void frameShown(std::int64_t frame);
+  // The user asked to see another frame (the jump offered where a frame has nothing to show).
+  void frameRequested(std::int64_t frame);
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
@@ -76,6 +78,10 @@ class CaptureView : public QWidget {
   // Shows the colour image (null hides the inset) in the view's top-right corner.
   void showColour(const QImage& image);
   void placeColourInset();
+  // Says, over the view, why a frame shows nothing (no depth and no skeleton in it), with a link
+  // to the nearest frame that has a skeleton.
+  void updateEmptyNote();
+  void placeEmptyNote();
   void updateCameraColouringItem();
   void requestCloud();
   void updateSkeletons();
@@ -93,6 +99,7 @@ class CaptureView : public QWidget {
   QToolButton* cloudButton_ = nullptr;
   QToolButton* colourButton_ = nullptr;
   QLabel* colourInset_ = nullptr;
+  QLabel* emptyNote_ = nullptr;
   QImage colourImage_;  // the last colour frame, unscaled, so a resize rescales it
   std::array<QToolButton*, 4> trackButtons_{};
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;

@@ -14,13 +14,16 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "capture/ReestimationController.h"
+#include "plots/SkeletonPlots.h"
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/Smoothness.h"
 #include "segue/render/PlotChart.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::app {
 
@@ -29,8 +32,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reestimation,
-                       QWidget* parent)
-    : QWidget(parent), session_(session), reestimation_(reestimation) {
+                       const PipelineParameters& parameters, QWidget* parent)
+    : QWidget(parent), session_(session), reestimation_(reestimation), parameters_(parameters) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* controls = new QHBoxLayout;
@@ -39,6 +42,9 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   plotBox_->addItem(tr("Fit accuracy over time"));
   plotBox_->addItem(tr("Valid frames per capture"));
   plotBox_->addItem(tr("Smoothness (paper 001 Fig. 4)"));
+  plotBox_->addItem(tr("Tracking state over time"));
+  plotBox_->addItem(tr("Repetition profile (self-loop period)"));
+  plotBox_->addItem(tr("DistMotion to the current frame"));
   controls->addWidget(plotBox_, 1);
   exportButton_ = new QToolButton(this);
   exportButton_->setText(tr("Export..."));
@@ -61,8 +67,22 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
     computeSmoothness();
     redraw();
   });
-  connect(&session_, &SessionController::primaryChanged, this, [this] {
-    if (plot() == Plot::FitAccuracy) redraw();
+  connect(&session_, &SessionController::primaryChanged, this, [this](FrameRef ref) {
+    // A capture without depth has no fit to plot: show what applies to its skeleton instead.
+    const auto capture = session_.capture(ref.capture);
+    const bool depthPlot =
+        plot() == Plot::FitAccuracy || plot() == Plot::Validity || plot() == Plot::Smoothness;
+    if (capture && !capture->hasDepth() && depthPlot) {
+      setPlot(Plot::TrackingState);
+      return;
+    }
+    if (plot() != Plot::Validity && plot() != Plot::Smoothness) redraw();
+  });
+  connect(&parameters, &PipelineParameters::changed, this, [this](const QString& key) {
+    if (key.startsWith(QStringLiteral("similarity.")) ||
+        key.startsWith(QStringLiteral("selfloop."))) {
+      if (plot() == Plot::Repetition || plot() == Plot::DistMotionToFrame) redraw();
+    }
   });
   redraw();
 }
@@ -91,6 +111,22 @@ void PlotsPanel::redraw() {
     case Plot::Smoothness:
       buildSmoothness();
       break;
+    case Plot::TrackingState:
+      buildTrackingState();
+      break;
+    case Plot::Repetition:
+      buildRepetition();
+      break;
+    case Plot::DistMotionToFrame:
+      buildDistMotionToFrame();
+      break;
+  }
+  // The capture's markers stand on every time axis (the repetition profile's is lag).
+  if (!bars_ && plot() != Plot::Repetition) {
+    if (const auto capture = session_.capture(session_.primary().capture)) {
+      const std::vector<double> markers = markerTimes(*capture);
+      style_.markersX.insert(style_.markersX.end(), markers.begin(), markers.end());
+    }
   }
   chart_->ClearPlots();
   if (bars_ && barData_.validate().isOk()) {
@@ -228,6 +264,155 @@ void PlotsPanel::computeSmoothness() {
     return [this, chart] {
       smoothness_ = chart;
       if (plot() == Plot::Smoothness) redraw();
+    };
+  });
+}
+
+const SkeletonTrack* PlotsPanel::primaryTrack() const {
+  const auto capture = session_.capture(session_.primary().capture);
+  if (!capture || capture->tracks().empty()) return nullptr;
+  const SkeletonTrack* sensor = capture->track(TrackRole::Sensor);
+  return sensor != nullptr ? sensor : &capture->tracks().front();
+}
+
+const PoseFeatures* PlotsPanel::primaryFeatures() {
+  const auto capture = session_.capture(session_.primary().capture);
+  const FeatureSpec& spec = parameters_.features();
+  if (features_.capture != capture || !(features_.spec == spec)) {
+    features_ = {.capture = capture, .spec = spec};
+    if (const SkeletonTrack* track = primaryTrack()) {
+      Result<PoseFeatures> extracted = PoseFeatures::extract(*track, spec);
+      if (extracted) {
+        features_.features = std::move(extracted).value();
+      } else {
+        features_.problem = QString::fromStdString(extracted.status().describe());
+      }
+    }
+  }
+  return features_.features ? &*features_.features : nullptr;
+}
+
+void PlotsPanel::buildTrackingState() {
+  bars_ = false;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  style_.title = tr("Tracking state, %1").arg(session_.captureName(ref.capture)).toStdString();
+  style_.xAxisTitle = tr("time (s)").toStdString();
+  style_.yAxisTitle = tr("share of joints").toStdString();
+  style_.yRange = render::PlotRange{0.0, 1.0};
+  const SkeletonTrack* track = primaryTrack();
+  if (!capture || track == nullptr) {
+    note_->setText(tr("The tracking state appears for a capture with a skeleton track."));
+    return;
+  }
+  series_ = trackingStateSeries(*track, capture->fps());
+  style_.markersX = {static_cast<double>(ref.frame) / capture->fps()};
+  const TrackingStatistics stats = track->statistics();
+  const double samples = static_cast<double>(
+      std::max<std::int64_t>(1, stats.tracked + stats.inferred + stats.notTracked));
+  note_->setText(tr("%1: %2 % of joint samples tracked, %3 % inferred; %4 of %5 frames fully "
+                    "tracked")
+                     .arg(QString::fromStdString(track->name()))
+                     .arg(100.0 * stats.trackedFraction(), 0, 'f', 1)
+                     .arg(100.0 * static_cast<double>(stats.inferred) / samples, 0, 'f', 1)
+                     .arg(stats.framesFullyTracked)
+                     .arg(stats.frames));
+}
+
+void PlotsPanel::buildDistMotionToFrame() {
+  bars_ = false;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  const int window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
+  style_.title = tr("DistMotion to frame %1, %2")
+                     .arg(ref.frame)
+                     .arg(session_.captureName(ref.capture))
+                     .toStdString();
+  style_.xAxisTitle = tr("time (s)").toStdString();
+  style_.yAxisTitle = tr("DistMotion (m)").toStdString();
+  const PoseFeatures* features = primaryFeatures();
+  if (!capture || features == nullptr) {
+    note_->setText(features_.problem.isEmpty()
+                       ? tr("DistMotion appears for a capture with a skeleton track.")
+                       : features_.problem);
+    return;
+  }
+  series_ = {distMotionToFrameSeries(*features, ref.frame, window, capture->fps())};
+  style_.markersX = {static_cast<double>(ref.frame) / capture->fps()};
+  note_->setText(tr("Low values are frames that move like the current one (window N = %1); "
+                    "the valleys are where a loop or a transition could join.")
+                     .arg(window));
+}
+
+void PlotsPanel::buildRepetition() {
+  bars_ = false;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  style_.title = tr("Repetition profile, %1").arg(session_.captureName(ref.capture)).toStdString();
+  style_.xAxisTitle = tr("lag (s)").toStdString();
+  style_.yAxisTitle = tr("mean DistMotion(p, p + lag) (m)").toStdString();
+  const PoseFeatures* features = primaryFeatures();
+  if (!capture || features == nullptr) {
+    note_->setText(features_.problem.isEmpty()
+                       ? tr("The repetition profile appears for a capture with a skeleton track.")
+                       : features_.problem);
+    return;
+  }
+  const int window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
+  const double minLoop =
+      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds));
+  if (profile_.capture != capture || !(profile_.spec == parameters_.features()) ||
+      profile_.window != window || profile_.minLoopSeconds != minLoop) {
+    computeLagProfile();
+    note_->setText(tr("computing the repetition profile..."));
+    return;
+  }
+  if (!profile_.profile) {
+    note_->setText(profile_.problem);
+    return;
+  }
+  series_ = {lagProfileSeries(*profile_.profile, capture->fps())};
+  if (profile_.profile->periodFrames > 0) {
+    const double period = static_cast<double>(profile_.profile->periodFrames) / capture->fps();
+    style_.markersX = {period};
+    note_->setText(tr("Period %1 frames (%2 s): the first strong minimum at or beyond the "
+                      "minimum loop of %3 s, marked; the repetition rule takes its loop there.")
+                       .arg(profile_.profile->periodFrames)
+                       .arg(period, 0, 'f', 2)
+                       .arg(minLoop, 0, 'f', 2));
+  } else {
+    note_->setText(tr("No repetition between %1 s and %2 s: the profile has no strong minimum.")
+                       .arg(minLoop, 0, 'f', 2)
+                       .arg(SelfLoopOptions{}.maxPeriodSeconds, 0, 'f', 0));
+  }
+}
+
+void PlotsPanel::computeLagProfile() {
+  const auto capture = session_.capture(session_.primary().capture);
+  const PoseFeatures* features = primaryFeatures();
+  if (!capture || features == nullptr) return;
+  SelfLoopOptions options;
+  options.window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
+  options.minLoopSeconds =
+      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds));
+  options.threshold = parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopThreshold));
+  ProfileCache wanted{.capture = capture,
+                      .spec = parameters_.features(),
+                      .window = options.window,
+                      .minLoopSeconds = options.minLoopSeconds};
+  auto clip = std::make_shared<const PoseFeatures>(*features);
+  const double fps = capture->fps();
+  profileJob_.start([this, clip, fps, options,
+                     wanted](const ProgressReporter& progress) -> std::function<void()> {
+    Result<LagProfile> computed = segue::computeLagProfile(*clip, fps, options, progress);
+    return [this, computed = std::move(computed), wanted]() mutable {
+      profile_ = wanted;
+      if (computed) {
+        profile_.profile = std::move(computed).value();
+      } else {
+        profile_.problem = QString::fromStdString(computed.status().describe());
+      }
+      if (plot() == Plot::Repetition) redraw();
     };
   });
 }

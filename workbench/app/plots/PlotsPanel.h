@@ -2,18 +2,25 @@
 // Plots of the analysis, drawn with the same chart code as exported figures: the per-frame fit
 // accuracy of the main view's capture (sensor against re-estimated, with the threshold and the
 // current frame), the valid / re-estimated / rejected fractions per capture, and the smoothness
-// comparison of paper 001 Fig. 4 (sensor, Holt filter, re-estimated, ground truth). Each can be
-// exported as PNG, SVG or PDF.
+// comparison of paper 001 Fig. 4 (sensor, Holt filter, re-estimated, ground truth); and, for any
+// skeleton track with or without depth, its tracking state over time, its repetition profile
+// (the lag profile the self-loop rule reads, the period marked) and the DistMotion of every frame
+// to the current one. The capture's markers (MSRC-12 action points) stand on every time axis.
+// Each can be exported as PNG, SVG or PDF.
 
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <vtkNew.h>
 
 #include "runtime/JobSlot.h"
+#include "segue/analysis/PoseFeatures.h"
+#include "segue/analysis/SelfLoop.h"
 #include "segue/render/Plot.h"
+#include "session/PipelineParameters.h"
 #include "session/SessionController.h"
 
 class QComboBox;
@@ -32,10 +39,18 @@ class PlotsPanel : public QWidget {
   Q_OBJECT
 
  public:
-  enum class Plot { FitAccuracy = 0, Validity = 1, Smoothness = 2 };
+  // The first three need depth frames (re-estimation); the rest apply to any skeleton track.
+  enum class Plot {
+    FitAccuracy = 0,
+    Validity = 1,
+    Smoothness = 2,
+    TrackingState = 3,
+    Repetition = 4,
+    DistMotionToFrame = 5
+  };
 
   PlotsPanel(SessionController& session, ReestimationController& reestimation,
-             QWidget* parent = nullptr);
+             const PipelineParameters& parameters, QWidget* parent = nullptr);
 
   ~PlotsPanel() override;
 
@@ -45,7 +60,7 @@ class PlotsPanel : public QWidget {
   void setPlot(Plot plot);
   Plot plot() const;
   JobSlot& job() { return smoothnessJob_; }
-  bool settled() const { return !smoothnessJob_.running(); }
+  bool settled() const { return !smoothnessJob_.running() && !profileJob_.running(); }
 
   // What is drawn now (also what export writes).
   bool isBarChart() const { return bars_; }
@@ -60,9 +75,19 @@ class PlotsPanel : public QWidget {
   void buildValidity();
   void buildSmoothness();
   void computeSmoothness();
+  void buildTrackingState();
+  void buildRepetition();
+  void buildDistMotionToFrame();
+  // The primary capture's skeleton track for the skeleton plots (the sensor's, else the first).
+  const SkeletonTrack* primaryTrack() const;
+  // Its DistPose features with the session's feature points, kept until capture or features
+  // change.
+  const PoseFeatures* primaryFeatures();
+  void computeLagProfile();
 
   SessionController& session_;
   ReestimationController& reestimation_;
+  const PipelineParameters& parameters_;
   QComboBox* plotBox_ = nullptr;
   QToolButton* exportButton_ = nullptr;
   QLabel* note_ = nullptr;
@@ -79,6 +104,24 @@ class PlotsPanel : public QWidget {
   // worker once re-estimation has run.
   std::shared_ptr<const render::BarChartData> smoothness_;
   JobSlot smoothnessJob_{QStringLiteral("smoothness")};
+  // The primary capture's features and repetition profile, and what they were made from.
+  struct FeatureCache {
+    std::shared_ptr<const Capture> capture;
+    FeatureSpec spec;
+    std::optional<PoseFeatures> features;
+    QString problem;
+  };
+  FeatureCache features_;
+  struct ProfileCache {
+    std::shared_ptr<const Capture> capture;
+    FeatureSpec spec;
+    int window = 0;
+    double minLoopSeconds = 0.0;
+    std::optional<LagProfile> profile;
+    QString problem;
+  };
+  ProfileCache profile_;
+  JobSlot profileJob_{QStringLiteral("repetition profile")};
 };
 
 }  // namespace segue::app

@@ -2,6 +2,10 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
@@ -11,6 +15,23 @@
 #include "segue/render/CaptureScene.h"
 
 namespace segue::app {
+
+namespace {
+
+// Mouse rotation, pan and zoom as VTK's trackball camera, without VTK's own keys: they turned on
+// red/blue stereo ("3"), wireframe ("w"), picking ("p") and even quit the program ("e", "q")
+// while the workbench's keys (frames, playback) were meant.
+class SceneInteractorStyle : public vtkInteractorStyleTrackballCamera {
+ public:
+  static SceneInteractorStyle* New();
+  vtkTypeMacro(SceneInteractorStyle, vtkInteractorStyleTrackballCamera)
+  void OnChar() override {}
+  void OnKeyPress() override {}
+  void OnKeyRelease() override {}
+};
+vtkStandardNewMacro(SceneInteractorStyle)
+
+}  // namespace
 
 bool isSoftwareOpenGl() {
   static const bool software = [] {
@@ -36,6 +57,10 @@ QVTKOpenGLNativeWidget* makeLiveSceneWidget(QWidget* parent, vtkGenericOpenGLRen
   if (isSoftwareOpenGl()) window.SetMultiSamples(0);
   window.AddRenderer(&renderer);
   render::applySceneBackground(renderer);
+  if (vtkRenderWindowInteractor* interactor = widget->interactor()) {
+    vtkNew<SceneInteractorStyle> style;
+    interactor->SetInteractorStyle(style);
+  }
   return widget;
 }
 

@@ -18,7 +18,8 @@ namespace segue::app {
 bool isSoftwareOpenGl();
 
 // A live 3D view of a scene: the widget (child of `parent`) shows `window`, which renders
-// `renderer` on the scene background, without multisampling under software OpenGL.
+// `renderer` on the scene background, without multisampling under software OpenGL. The mouse
+// turns, pans and zooms the camera; VTK's own keys (stereo, wireframe, quit) are off.
 QVTKOpenGLNativeWidget* makeLiveSceneWidget(QWidget* parent, vtkGenericOpenGLRenderWindow& window,
                                             vtkRenderer& renderer, QSize minimumSize);
 

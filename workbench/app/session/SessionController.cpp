@@ -104,8 +104,8 @@ void SessionController::readCaptureNow(const std::filesystem::path& path) {
       rememberRecentFile(qs(path));
       setModified(true);
       emit sessionChanged();
-      if (primary_.capture < 0) setPrimary({.capture = captureCount() - 1, .frame = 0});
-      if (secondary_.capture < 0) setSecondary({.capture = captureCount() - 1, .frame = 0});
+      if (primary_.capture < 0) setPrimary(openingFrame(captureCount() - 1));
+      if (secondary_.capture < 0) setSecondary(openingFrame(captureCount() - 1));
     };
   });
 }
@@ -182,13 +182,25 @@ bool SessionController::save() {
 
 void SessionController::adoptSession(std::shared_ptr<Session> session) {
   session_ = std::move(session);
-  primary_ = clamped({.capture = captureCount() > 0 ? 0 : -1, .frame = 0});
+  primary_ = openingFrame(captureCount() > 0 ? 0 : -1);
   // The second view starts on the second capture when there is one: side-by-side comparison.
-  secondary_ = clamped({.capture = captureCount() > 1 ? 1 : primary_.capture, .frame = 0});
+  secondary_ = openingFrame(captureCount() > 1 ? 1 : primary_.capture);
   setModified(false);
   emit sessionChanged();
   emit primaryChanged(primary_);
   emit secondaryChanged(secondary_);
+}
+
+FrameRef SessionController::openingFrame(int index) const {
+  const auto opened = capture(index);
+  if (!opened) return clamped({.capture = index, .frame = 0});
+  // A capture opens on a frame with something to show: frame 0 has its depth cloud, but a
+  // skeleton-only capture (MSRC-12 starts with ~20 empty frames) opens on its first skeleton.
+  std::int64_t frame = 0;
+  if (!opened->hasDepth() && !opened->tracks().empty()) {
+    frame = std::max<std::int64_t>(0, opened->tracks().front().nextFrameWithSkeleton(0));
+  }
+  return clamped({.capture = index, .frame = frame});
 }
 
 FrameRef SessionController::clamped(FrameRef ref) const {

@@ -101,6 +101,8 @@ class SessionController : public QObject {
   void readCaptureNow(const std::filesystem::path& path);
   void adoptSession(std::shared_ptr<Session> session);
   FrameRef clamped(FrameRef ref) const;
+  // Where a view starts on capture `index`: its first frame with something to show.
+  FrameRef openingFrame(int index) const;
   void setModified(bool modified);
 
   std::shared_ptr<Session> session_;

@@ -170,6 +170,8 @@ void SimilarityPanel::highlightCell(int a, std::int64_t row, int b, std::int64_t
 
 void SimilarityPanel::rebuildClipLists() {
   {
+    const QString previousA = clipABox_->currentText();
+    const QString previousB = clipBBox_->currentText();
     const QSignalBlocker blockA(clipABox_);
     const QSignalBlocker blockB(clipBBox_);
     clipABox_->clear();
@@ -178,9 +180,18 @@ void SimilarityPanel::rebuildClipLists() {
       clipABox_->addItem(session_.captureName(k));
       clipBBox_->addItem(session_.captureName(k));
     }
-    // A clip with itself first: its self-loop is what a capture is opened to find.
-    clipABox_->setCurrentIndex(session_.primary().capture);
-    clipBBox_->setCurrentIndex(session_.primary().capture);
+    // The pair shown before, when both clips are still there (a capture was added); else a clip
+    // with itself, its self-loop being what a capture is opened to find: the primary view's
+    // capture, or the first one (a capture can arrive before the primary view points at it).
+    const int keptA = clipABox_->findText(previousA);
+    const int keptB = clipBBox_->findText(previousB);
+    const int primary = session_.primary().capture;
+    const int fallback = primary >= 0 && primary < session_.captureCount()
+                             ? primary
+                             : (session_.captureCount() > 0 ? 0 : -1);
+    const bool keep = !previousA.isEmpty() && keptA >= 0 && keptB >= 0;
+    clipABox_->setCurrentIndex(keep ? keptA : fallback);
+    clipBBox_->setCurrentIndex(keep ? keptB : fallback);
   }
   result_.reset();
   heatmap_->clear();

@@ -68,8 +68,14 @@ class SkeletonTrack {
   std::span<const TrackingState> states(std::int64_t frame) const;
   std::span<TrackingState> states(std::int64_t frame);
   std::span<const float> confidences(std::int64_t frame) const;
+  // Whether any joint of the frame has a position (tracked or inferred).
+  bool hasSkeleton(std::int64_t frame) const;
+  // The first frame at or after `from` (then, wrapping, before it) with a skeleton; -1 if none.
+  std::int64_t nextFrameWithSkeleton(std::int64_t from = 0) const;
   std::span<float> confidences(std::int64_t frame);
-  double timestamp(std::int64_t frame) const { return timestamps_[static_cast<std::size_t>(frame)]; }
+  double timestamp(std::int64_t frame) const {
+    return timestamps_[static_cast<std::size_t>(frame)];
+  }
   const std::vector<double>& timestamps() const { return timestamps_; }
   std::vector<double>& timestamps() { return timestamps_; }
 

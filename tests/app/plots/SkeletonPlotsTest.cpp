@@ -62,6 +62,9 @@ TEST(SkeletonPlots, ASkeletonOnlyCaptureGetsThePlotsThatApplyToIt) {
   // DistMotion of every frame to the current one: zero at the current frame itself.
   plots.setPlot(PlotsPanel::Plot::DistMotionToFrame);
   ASSERT_EQ(plots.lineSeries().size(), 1U);
+  // On the first skeleton the window reaches the empty frames before it: the panel says so.
+  EXPECT_TRUE(plots.note().contains(QStringLiteral("not defined at frame %1").arg(first)))
+      << plots.note().toStdString();
   const std::int64_t current = window->session().primary().frame + 40;
   window->session().setPrimary({.capture = 0, .frame = current});
   ASSERT_TRUE(waitUntil([&] { return window->settled(); }));

@@ -268,6 +268,10 @@ void PlotsPanel::computeSmoothness() {
   });
 }
 
+QString PlotsPanel::note() const {
+  return note_->text();
+}
+
 const SkeletonTrack* PlotsPanel::primaryTrack() const {
   const auto capture = session_.capture(session_.primary().capture);
   if (!capture || capture->tracks().empty()) return nullptr;
@@ -299,7 +303,8 @@ void PlotsPanel::buildTrackingState() {
   style_.title = tr("Tracking state, %1").arg(session_.captureName(ref.capture)).toStdString();
   style_.xAxisTitle = tr("time (s)").toStdString();
   style_.yAxisTitle = tr("share of joints").toStdString();
-  style_.yRange = render::PlotRange{0.0, 1.0};
+  // A little room above 1 and below 0: an all-tracked stretch must not hide in the frame.
+  style_.yRange = render::PlotRange{-0.04, 1.04};
   const SkeletonTrack* track = primaryTrack();
   if (!capture || track == nullptr) {
     note_->setText(tr("The tracking state appears for a capture with a skeleton track."));
@@ -339,6 +344,14 @@ void PlotsPanel::buildDistMotionToFrame() {
   }
   series_ = {distMotionToFrameSeries(*features, ref.frame, window, capture->fps())};
   style_.markersX = {static_cast<double>(ref.frame) / capture->fps()};
+  if (!distMotionDefined(*features, ref.frame, *features, ref.frame, window)) {
+    note_->setText(tr("DistMotion is not defined at frame %1: its window (frames %2 to %3) leaves "
+                      "the clip or holds frames without a skeleton. Step a few frames on.")
+                       .arg(ref.frame)
+                       .arg(ref.frame + 1 - window)
+                       .arg(ref.frame + window));
+    return;
+  }
   note_->setText(tr("Low values are frames that move like the current one (window N = %1); "
                     "the valleys are where a loop or a transition could join.")
                      .arg(window));

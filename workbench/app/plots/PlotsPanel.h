@@ -67,6 +67,8 @@ class PlotsPanel : public QWidget {
   const std::vector<render::PlotSeries>& lineSeries() const { return series_; }
   const render::BarChartData& barData() const { return barData_; }
   const render::PlotStyle& style() const { return style_; }
+  // The line under the plot choice: what the plot shows, or why it shows nothing.
+  QString note() const;
   bool exportTo(const QString& file, QString* error) const;
 
  private:

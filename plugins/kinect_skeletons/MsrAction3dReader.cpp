@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "JointOrder.h"
 #include "TextScanner.h"
 
 namespace segue::plugins {
@@ -26,17 +27,6 @@ constexpr std::array<const char*, kJoints> kFileJointNames = {
     "HipRight",     "HipCenter",     "ElbowLeft",      "ElbowRight", "WristLeft",
     "WristRight",   "HandLeft",      "HandRight",      "KneeLeft",   "KneeRight",
     "AnkleLeft",    "AnkleRight",    "FootLeft",       "FootRight",  "Head"};
-
-std::array<int, kJoints> fileToJointSet() {
-  std::array<int, kJoints> map{};
-  const JointSet& set = JointSet::kinectV1();
-  for (int i = 0; i < kJoints; ++i) {
-    const auto index = set.indexOf(kFileJointNames[static_cast<std::size_t>(i)]);
-    assert(index && "kinectV1() names every joint of the files");
-    map[static_cast<std::size_t>(i)] = *index;
-  }
-  return map;
-}
 
 std::string lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -71,7 +61,7 @@ Result<Capture> readMsrAction3d(const std::filesystem::path& path,
   TextScanner scanner(*text, file);
 
   // Frame-major in kinectV1() order; they grow with the lines read, so with the file's size.
-  const auto jointOrder = fileToJointSet();
+  const auto jointOrder = jointIndicesByName(JointSet::kinectV1(), kFileJointNames);
   std::vector<Eigen::Vector3f> positions;
   std::vector<TrackingState> states;
   std::vector<float> confidences;

@@ -4,6 +4,7 @@
 #include <map>
 #include <vector>
 
+#include "JointOrder.h"
 #include "TextScanner.h"
 
 namespace segue::plugins {
@@ -18,17 +19,6 @@ constexpr std::array<const char*, kJoints> kSdkJointNames = {
     "WristRight",    "HandRight",   "HipLeft",   "KneeLeft",      "AnkleLeft",
     "FootLeft",      "HipRight",    "KneeRight", "AnkleRight",    "FootRight",
     "SpineShoulder", "HandTipLeft", "ThumbLeft", "HandTipRight",  "ThumbRight"};
-
-std::array<int, kJoints> sdkToJointSet() {
-  std::array<int, kJoints> map{};
-  const JointSet& set = JointSet::kinectV2();
-  for (int i = 0; i < kJoints; ++i) {
-    const auto index = set.indexOf(kSdkJointNames[static_cast<std::size_t>(i)]);
-    assert(index && "kinectV2() names every SDK joint");
-    map[static_cast<std::size_t>(i)] = *index;
-  }
-  return map;
-}
 
 // Only the frames a body appears in, so that a file declaring many frames and many bodies
 // cannot make the reader allocate more than the file holds.
@@ -73,7 +63,7 @@ Result<Capture> readNtuSkeleton(const std::filesystem::path& file) {
                   scanner.here());
   }
   const std::int64_t frames = *declaredFrames;
-  const auto jointOrder = sdkToJointSet();
+  const auto jointOrder = jointIndicesByName(JointSet::kinectV2(), kSdkJointNames);
   std::vector<BodyTrack> bodies;
   std::map<std::string, std::size_t, std::less<>> bodyById;
   const std::size_t frameSamples = kJoints;

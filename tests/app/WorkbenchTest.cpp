@@ -5,6 +5,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCamera.h>
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -284,6 +285,35 @@ TEST_F(WorkbenchTest, VtkKeysDoNotReachTheViews) {
     }
   }
   EXPECT_GT(actorsSeen, 0);
+}
+
+// View > Camera from the front / side / top and Reset camera turn both capture views (VTK's own
+// "r" reset the zoom and kept the rotation).
+TEST_F(WorkbenchTest, CameraViewsLookFromTheFrontSideAndTop) {
+  openSession();
+  vtkCamera* camera = window_->mainView()
+                          .vtkWidget()
+                          ->renderWindow()
+                          ->GetRenderers()
+                          ->GetFirstRenderer()
+                          ->GetActiveCamera();
+  const auto look = [&](int view) {
+    auto* action = window_->findChild<QAction*>(QStringLiteral("camera%1").arg(view));
+    EXPECT_NE(action, nullptr) << view;
+    if (action != nullptr) action->trigger();
+    EXPECT_TRUE(waitUntil([this] { return window_->settled(); }));
+    QTest::qWait(300);  // the camera is placed on the render that follows
+    double direction[3];
+    camera->GetDirectionOfProjection(direction);
+    return Eigen::Vector3d(direction[0], direction[1], direction[2]);
+  };
+  camera->Azimuth(70.0);                    // a user turned the view
+  EXPECT_GT(look(1).z(), 0.999);            // front: along the sensor's +z
+  EXPECT_GT(std::abs(look(2).x()), 0.999);  // side: across
+  EXPECT_GT(look(3).y(), 0.999);            // top: down onto the floor (+y is down)
+  const Eigen::Vector3d reset = look(0);
+  EXPECT_GT(reset.z(), 0.9);  // the default: from the sensor, a little to the side and below
+  EXPECT_LT(reset.z(), 0.999);
 }
 
 // File > Save (Ctrl+S) writes the live parameter set, every key, every time, including a

@@ -349,6 +349,22 @@ void MainWindow::buildMenus() {
   for (QDockWidget* dock : findChildren<QDockWidget*>())
     viewMenu_->addAction(dock->toggleViewAction());
   viewMenu_->addSeparator();
+  // VTK's own "r" reset the zoom but not the rotation; these reset both, in both capture views.
+  const std::pair<QString, CaptureView::CameraView> cameras[] = {
+      {tr("Reset camera"), CaptureView::CameraView::Default},
+      {tr("Camera from the front"), CaptureView::CameraView::Front},
+      {tr("Camera from the side"), CaptureView::CameraView::Side},
+      {tr("Camera from the top"), CaptureView::CameraView::Top}};
+  int cameraKey = 0;
+  for (const auto& [name, camera] : cameras) {
+    QAction* action = viewMenu_->addAction(name, this, [this, cameraView = camera] {
+      mainView_->setCameraView(cameraView);
+      secondView_->setCameraView(cameraView);
+    });
+    action->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(cameraKey++)));
+    action->setObjectName(QStringLiteral("camera%1").arg(static_cast<int>(camera)));
+  }
+  viewMenu_->addSeparator();
   viewMenu_->addAction(tr("Reset layout"), this, [this] {
     QSettings().remove(QStringLiteral("window/state"));
     for (QDockWidget* dock : findChildren<QDockWidget*>()) {

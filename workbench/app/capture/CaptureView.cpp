@@ -484,15 +484,34 @@ void CaptureView::render() {
   });
 }
 
+void CaptureView::setCameraView(CameraView view) {
+  cameraView_ = view;
+  cameraPlaced_ = false;  // placed again on the next render, around what is shown
+  render();
+}
+
 void CaptureView::renderNow() {
   if (!cameraPlaced_ &&
       (scene_->cloudPointCount() > 0 || scene_->skeletonJointCount(TrackRole::Sensor) > 0 ||
        scene_->skeletonJointCount(TrackRole::GroundTruth) > 0)) {
-    scene_->resetCamera();
-    // From the sensor, a little to the side and above: the cloud reads as 3D at once.
+    scene_->resetCamera();  // at the sensor, looking down +z, +y down
     vtkCamera* camera = renderer_->GetActiveCamera();
-    camera->Azimuth(-20.0);
-    camera->Elevation(-12.0);  // the optical frame's y points down
+    switch (cameraView_) {
+      case CameraView::Default:
+        // A little to the side and below the sensor, looking slightly up: the cloud reads as
+        // 3D at once. (The view-up is the optical frame's -y, so a positive elevation rises.)
+        camera->Azimuth(-20.0);
+        camera->Elevation(-12.0);
+        break;
+      case CameraView::Front:
+        break;
+      case CameraView::Side:
+        camera->Azimuth(-90.0);
+        break;
+      case CameraView::Top:
+        camera->Elevation(89.0);  // not 90: the view-up would lie along the view direction
+        break;
+    }
     camera->OrthogonalizeViewUp();
     renderer_->ResetCameraClippingRange();
     cameraPlaced_ = true;

@@ -56,6 +56,12 @@ class CaptureView : public QWidget {
   // Every stride-th depth pixel becomes a point (1 = all).
   void setStride(int stride);
 
+  // Where the camera looks from, framing the whole cloud and skeletons: the workbench's own
+  // view (from the sensor, a little to the side and below), or straight from the front (the
+  // sensor's view), the side or the top.
+  enum class CameraView { Default, Front, Side, Top };
+  void setCameraView(CameraView view);
+
   // What the view shows now (for tests and the screenshot mode).
   std::int64_t requestedFrame() const { return requestedFrame_; }
   std::int64_t shownFrame() const { return shownFrame_; }
@@ -114,6 +120,7 @@ class CaptureView : public QWidget {
   std::int64_t shownFrame_ = -1;
   bool pending_ = false;  // a newer frame waits for the running cloud job
   bool cameraPlaced_ = false;
+  CameraView cameraView_ = CameraView::Default;  // applied when the camera is next placed
   bool colourVisible_ = true;
   bool renderQueued_ = false;
   std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered

@@ -26,16 +26,42 @@ std::string_view trim(std::string_view text) {
   return text;
 }
 
-std::vector<std::string_view> splitCells(std::string_view line, char delimiter) {
+// Cells split at the delimiter, except inside double quotes (RFC 4180: "a, b" is one cell). A
+// quote inside a quoted cell ("") or a quote left open is refused: no number or column name
+// Segue reads has one, so it means the row is not what it seems.
+Result<std::vector<std::string_view>> splitCells(std::string_view line, char delimiter) {
   std::vector<std::string_view> cells;
   std::size_t start = 0;
   while (true) {
-    const std::size_t end = line.find(delimiter, start);
+    std::size_t end = start;
+    while (end < line.size() && line[end] == ' ')
+      ++end;
+    if (end < line.size() && line[end] == '"') {
+      const std::size_t close = line.find('"', end + 1);
+      if (close == std::string_view::npos) {
+        return Status(StatusCode::Malformed, "cell " + std::to_string(cells.size() + 1) +
+                                                 " opens a quote it never closes");
+      }
+      if (close + 1 < line.size() && line[close + 1] == '"') {
+        return Status(StatusCode::Unsupported,
+                      "cell " + std::to_string(cells.size() + 1) +
+                          " holds a quote (\"\"): not a number or a column name");
+      }
+      end = close + 1;
+    }
+    end = line.find(delimiter, end);
     cells.push_back(trim(line.substr(start, end == std::string_view::npos ? end : end - start)));
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
   return cells;
+}
+
+// A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+std::string_view withoutByteOrderMark(std::string_view header) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (header.substr(0, kBom.size()) == kBom) header.remove_prefix(kBom.size());
+  return header;
 }
 
 char delimiterOf(std::string_view header) {
@@ -60,8 +86,11 @@ Result<std::vector<std::string>> readCsvHeader(const std::filesystem::path& file
   if (!in || !std::getline(in, line) || line.size() > (1U << 20U)) {
     return Status(StatusCode::Malformed, "no header row", Location{.file = file.string()});
   }
+  const std::string_view header = withoutByteOrderMark(line);
+  auto cells = splitCells(header, delimiterOf(header));
+  if (!cells) return Status(cells.status()).within(Location{.file = file.string(), .line = 1});
   std::vector<std::string> names;
-  for (std::string_view cell : splitCells(line, delimiterOf(line)))
+  for (std::string_view cell : *cells)
     names.emplace_back(cell);
   return names;
 }
@@ -181,9 +210,13 @@ Result<Capture> readColumnCsv(const std::filesystem::path& file, const ColumnMap
   auto text = readTextFile(file);
   if (!text) return text.status();
   TextScanner lines(*text, name);
-  const std::string_view headerLine = lines.restOfLine();
+  const std::string_view headerLine = withoutByteOrderMark(lines.restOfLine());
   const char delimiter = delimiterOf(headerLine);
-  const auto header = splitCells(headerLine, delimiter);
+  const auto headerCells = splitCells(headerLine, delimiter);
+  if (!headerCells) {
+    return Status(headerCells.status()).within(Location{.file = name, .line = 1});
+  }
+  const std::vector<std::string_view>& header = *headerCells;
   const auto columnOf = [&](const std::string& column) -> Result<int> {
     if (column.empty()) return -1;
     const auto it = std::find(header.begin(), header.end(), column);
@@ -220,8 +253,10 @@ Result<Capture> readColumnCsv(const std::filesystem::path& file, const ColumnMap
   std::int64_t frame = 0;
   while (!lines.atEnd()) {
     const std::int64_t lineNumber = lines.line();
-    const auto cells = splitCells(lines.restOfLine(), delimiter);
     const Location where{.file = name, .line = lineNumber, .frame = frame};
+    const auto split = splitCells(lines.restOfLine(), delimiter);
+    if (!split) return Status(split.status()).within(where);
+    const std::vector<std::string_view>& cells = *split;
     if (cells.size() != header.size()) {
       return Status(StatusCode::Malformed,
                     "expected " + std::to_string(header.size()) +

@@ -138,6 +138,60 @@ TEST(ColumnCsv, KinectStyleHeaderWithStatesAndMilliseconds) {
             TrackingState::NotTracked);  // not in the table
 }
 
+// Spreadsheets start a CSV with a UTF-8 byte order mark: the time column is still the time column
+// (it used to be read as "\xEF\xBB\xBFtime", and the take silently got 1/fps timing).
+TEST(ColumnCsv, AByteOrderMarkDoesNotHideTheTimeColumn) {
+  test::ScratchDir scratch("bom-csv");
+  const auto file = scratch / "take.csv";
+  std::ofstream(file)
+      << "\xEF\xBB\xBFtime,Head_X,Head_Y,Head_Z,SpineBase_X,SpineBase_Y,SpineBase_Z\n"
+      << "0,0.1,0.7,2,0.1,0,2\n"
+      << "0.05,0.1,0.7,2,0.1,0,2\n";
+  auto header = readCsvHeader(file);
+  ASSERT_TRUE(header) << header.status().describe();
+  EXPECT_EQ(header->front(), "time");
+  auto mapping = kinectHeaderMapping(*header);
+  ASSERT_TRUE(mapping) << mapping.status().describe();
+  auto capture = readColumnCsv(file, *mapping);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_DOUBLE_EQ(capture->tracks()[0].timestamp(1), 0.05);
+  EXPECT_NEAR(capture->fps(), 20.0, 1e-9);
+}
+
+// A quoted cell may hold the delimiter; a quote left open or a quote inside a quoted cell is
+// refused naming the line and the cell.
+TEST(ColumnCsv, QuotedCellsKeepTheirDelimitersAndBadQuotesAreNamed) {
+  test::ScratchDir scratch("quoted-csv");
+  const auto file = scratch / "take.csv";
+  std::ofstream(file) << "\"time\",\"Head_X\",\"Head_Y\",\"Head_Z\",note\n"
+                      << "0,0.1,0.7,2,\"arms up, then down\"\n"
+                      << "0.04,0.1,0.7,2,plain\n";
+  auto header = readCsvHeader(file);
+  ASSERT_TRUE(header) << header.status().describe();
+  ASSERT_EQ(header->size(), 5U);
+  EXPECT_EQ((*header)[1], "Head_X");
+  auto mapping = kinectHeaderMapping(*header);
+  ASSERT_TRUE(mapping) << mapping.status().describe();
+  auto capture = readColumnCsv(file, *mapping);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_EQ(capture->tracks()[0].frameCount(), 2);
+  EXPECT_DOUBLE_EQ(capture->tracks()[0].timestamp(1), 0.04);
+
+  std::ofstream(file, std::ios::app) << "0.08,0.1,0.7,2,\"never closed\n";
+  auto open = readColumnCsv(file, *mapping);
+  ASSERT_FALSE(open);
+  EXPECT_EQ(open.status().message(), "cell 5 opens a quote it never closes");
+  EXPECT_EQ(open.status().where().line, 4);
+
+  std::ofstream(file) << "time,Head_X,Head_Y,Head_Z,note\n"
+                      << "0,0.1,0.7,2,\"say \"\"hi\"\"\"\n";
+  auto escaped = readColumnCsv(file, *mapping);
+  ASSERT_FALSE(escaped);
+  EXPECT_EQ(escaped.status().message(),
+            "cell 5 holds a quote (\"\"): not a number or a column name");
+  EXPECT_EQ(escaped.status().where().line, 2);
+}
+
 TEST(ColumnCsv, MappingFileNamesArbitraryColumns) {
   test::ScratchDir scratch("column-csv");
   const auto table = scratch / "mocap.csv";

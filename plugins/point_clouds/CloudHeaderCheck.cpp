@@ -1,6 +1,7 @@
 #include "CloudHeaderCheck.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,38 @@ bool parseCount(const std::string& text, std::uint64_t& value) {
   }
   value = std::stoull(text);
   return true;
+}
+
+// Every word of an ASCII body is a number (nan and inf included). PCL's reader crashes on some
+// bodies that are not (a header keyword such as COLUMNS among the rows), so they are refused
+// here, naming the line.
+Status checkAsciiBody(const std::filesystem::path& file, std::uint64_t dataOffset,
+                      std::int64_t firstLine) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(dataOffset));
+  std::string line;
+  for (std::int64_t lineNumber = firstLine; std::getline(in, line); ++lineNumber) {
+    std::string_view rest(line);
+    while (true) {
+      const std::size_t begin = rest.find_first_not_of(" \t\r");
+      if (begin == std::string_view::npos) break;
+      rest.remove_prefix(begin);
+      const std::string_view word = rest.substr(0, rest.find_first_of(" \t\r"));
+      rest.remove_prefix(word.size());
+      double value = 0.0;
+      const auto parsed = std::from_chars(word.data(), word.data() + word.size(), value);
+      // from_chars reads nan and inf too; out of range is PCL's to judge.
+      const bool number =
+          (parsed.ec == std::errc() || parsed.ec == std::errc::result_out_of_range) &&
+          parsed.ptr == word.data() + word.size();
+      if (!number) {
+        return Status(StatusCode::Malformed,
+                      "'" + std::string(word.substr(0, 40)) + "' in the data is not a number",
+                      Location{.file = file.string(), .line = lineNumber});
+      }
+    }
+  }
+  return Status::ok();
 }
 
 }  // namespace
@@ -155,6 +188,8 @@ Status checkPcdHeader(const std::filesystem::path& file) {
     if (remaining < points) {  // at least one character per point
       return Status(StatusCode::Truncated, "fewer bytes than declared points", where);
     }
+    SEGUE_RETURN_IF_ERROR(checkAsciiBody(file, header->dataOffset,
+                                         static_cast<std::int64_t>(header->lines.size()) + 1));
   } else if (data == "binary") {
     if (remaining < points * pointBytes) {
       return Status(StatusCode::Truncated,

@@ -83,6 +83,10 @@ write("point_cloud/no_points.pcd",
 write("point_cloud/rgb_one_byte.pcd",
       "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
       "HEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 1 7\n0 0 2 9\n")
+# PCL's reader crashes on this body (found by the point-cloud fuzzer): a header word among rows.
+write("point_cloud/word_in_ascii_data.pcd",
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
+      "HEIGHT 1\nPOINTS 2\nDATA ascii\nCOLUMNS\n0$ 0: 2 9\n")
 write("point_cloud/truncated.ply",
       "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\n"
       "property float y\nproperty float z\nend_header\n" + "\0" * 20)

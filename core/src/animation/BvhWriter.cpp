@@ -258,21 +258,8 @@ Status writeTrackBvh(const std::filesystem::path& file, const SkeletonTrack& tra
   SEGUE_RETURN_IF_ERROR(resampleTrack(track, set, fps, 0, -1, positions, states));
   std::optional<Rig> estimated;
   if (rig == nullptr) {
-    std::vector<std::uint8_t> tracked(states.size());
-    for (std::size_t i = 0; i < states.size(); ++i) {
-      tracked[i] = states[i] == static_cast<std::uint8_t>(TrackingState::Tracked) ? 1 : 0;
-    }
-    auto result = Rig::estimate(track.jointSetPtr(), positions, tracked);
-    if (!result.isOk()) {
-      // Some data sets mark the joints their tracker places from the others (MSR Action3D's
-      // spine and hips) as inferred in nearly every frame: their bones come from those.
-      for (std::size_t i = 0; i < states.size(); ++i) {
-        tracked[i] = states[i] != static_cast<std::uint8_t>(TrackingState::NotTracked) ? 1 : 0;
-      }
-      auto withInferred = Rig::estimate(track.jointSetPtr(), positions, tracked);
-      if (!withInferred.isOk()) return result.status();
-      result = std::move(withInferred);
-    }
+    // Tracked samples set the bone lengths; inferred ones only where a bone has too few.
+    auto result = Rig::estimate(track.jointSetPtr(), positions, states);
     estimated.emplace(std::move(result).value());
     rig = &*estimated;
   }

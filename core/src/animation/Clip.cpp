@@ -7,9 +7,13 @@
 namespace segue {
 namespace {
 
+// Per-sample states travel as numbers that Rig::estimate reads as its usable mask directly.
 std::uint8_t stateValue(TrackingState state) {
   return static_cast<std::uint8_t>(state);
 }
+static_assert(static_cast<std::uint8_t>(TrackingState::Tracked) == Rig::kPreferredSample &&
+              static_cast<std::uint8_t>(TrackingState::Inferred) == Rig::kFallbackSample &&
+              static_cast<std::uint8_t>(TrackingState::NotTracked) == 0);
 
 }  // namespace
 
@@ -320,29 +324,15 @@ Result<ClipLibrary> ClipLibrary::build(std::span<const ClipSource> sources,
 
   std::shared_ptr<const Rig> rig = options.rig;
   if (!rig) {
-    // Rest lengths from tracked samples only; inferred ones are the sensor's guesses.
+    // Rest lengths from tracked samples; inferred ones (the sensor's guesses) only for a bone
+    // with too few tracked ones.
     std::vector<Eigen::Vector3f> all;
-    std::vector<std::uint8_t> mask;
+    std::vector<std::uint8_t> allStates;
     for (std::size_t i = 0; i < sources.size(); ++i) {
       all.insert(all.end(), positions[i].begin(), positions[i].end());
-      for (std::uint8_t state : states[i]) {
-        mask.push_back(state == stateValue(TrackingState::Tracked) ? 1 : 0);
-      }
+      allStates.insert(allStates.end(), states[i].begin(), states[i].end());
     }
-    auto estimated = Rig::estimate(set, all, mask);
-    if (!estimated.isOk()) {
-      // Bones whose joints are inferred in nearly every frame (MSR Action3D's spine and hips)
-      // take their lengths from the inferred samples.
-      mask.clear();
-      for (std::size_t i = 0; i < sources.size(); ++i) {
-        for (std::uint8_t state : states[i]) {
-          mask.push_back(state != stateValue(TrackingState::NotTracked) ? 1 : 0);
-        }
-      }
-      auto withInferred = Rig::estimate(set, all, mask);
-      if (!withInferred.isOk()) return estimated.status();
-      estimated = std::move(withInferred);
-    }
+    auto estimated = Rig::estimate(set, all, allStates);
     rig = std::make_shared<const Rig>(std::move(estimated).value());
   }
 

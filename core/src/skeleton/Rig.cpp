@@ -329,23 +329,34 @@ Result<Rig> Rig::estimate(std::shared_ptr<const JointSet> joints,
   auto sample = [&](std::int64_t f, int j) -> const Eigen::Vector3f& {
     return positions[static_cast<std::size_t>(f) * nu + static_cast<std::size_t>(j)];
   };
-  auto ok = [&](std::int64_t f, int j) {
+  // The samples to use are those of the mask's highest value; lower non-zero ones are a
+  // fallback for rest lengths only.
+  const std::uint8_t preferred =
+      usable.empty() ? std::uint8_t{1} : *std::max_element(usable.begin(), usable.end());
+  auto usableAt = [&](std::int64_t f, int j, std::uint8_t level) {
     const std::size_t index = static_cast<std::size_t>(f) * nu + static_cast<std::size_t>(j);
-    return (usable.empty() || usable[index] != 0) && isFinite(positions[index]);
+    return (usable.empty() || (usable[index] != 0 && usable[index] >= level)) &&
+           isFinite(positions[index]);
   };
+  auto ok = [&](std::int64_t f, int j) { return usableAt(f, j, preferred); };
 
   // Rest lengths: the median over usable frames resists the sensor's occasional wild joint.
   std::vector<float> lengths(nu, 0.0F);
   std::vector<float> samples;
   samples.reserve(static_cast<std::size_t>(frames));
   for (int j = 1; j < n; ++j) {
-    samples.clear();
     const int parent = joints->parent(j);
-    for (std::int64_t f = 0; f < frames; ++f) {
-      if (ok(f, j) && ok(f, parent)) samples.push_back((sample(f, j) - sample(f, parent)).norm());
-    }
-    if (static_cast<std::int64_t>(samples.size()) <
-        std::max<std::int64_t>(1, options.minimumFrames)) {
+    const auto collect = [&](std::uint8_t level) {
+      samples.clear();
+      for (std::int64_t f = 0; f < frames; ++f) {
+        if (usableAt(f, j, level) && usableAt(f, parent, level))
+          samples.push_back((sample(f, j) - sample(f, parent)).norm());
+      }
+    };
+    const auto needed = std::max<std::int64_t>(1, options.minimumFrames);
+    collect(preferred);
+    if (static_cast<std::int64_t>(samples.size()) < needed && preferred > 1) collect(1);
+    if (static_cast<std::int64_t>(samples.size()) < needed) {
       return Status(StatusCode::InvalidArgument,
                     "bone " + joints->joint(parent).name + " -> " + joints->joint(j).name +
                         " has " + std::to_string(samples.size()) + " usable frames, needs " +

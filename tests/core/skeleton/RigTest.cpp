@@ -139,6 +139,29 @@ TEST(Rig, MaskedSamplesDoNotCount) {
   EXPECT_NEAR(rig->boneLength(head), truth.boneLength(head), 1e-5);
 }
 
+// Tracked samples (2) set the lengths; inferred ones (1) count only for a bone with too few
+// tracked ones, as MSR Action3D's spine, inferred in nearly every frame.
+TEST(Rig, InferredSamplesServeOnlyBonesWithoutTrackedOnes) {
+  const Rig truth = kinectLikeRig(JointSet::kinectV1());
+  auto track = randomTrack(truth, 30, 17);
+  const int n = truth.jointCount();
+  const int spine = *JointSet::kinectV1().indexOf("Spine");
+  const int hand = *JointSet::kinectV1().indexOf("HandRight");
+  std::vector<std::uint8_t> usable(track.size(), Rig::kPreferredSample);
+  for (int f = 0; f < 30; ++f) {
+    usable[static_cast<std::size_t>(f * n + spine)] = Rig::kFallbackSample;
+    // Inferred hands, two thirds of the frames and 30 cm off: tracked ones decide this bone.
+    if (f % 3 != 0) {
+      usable[static_cast<std::size_t>(f * n + hand)] = Rig::kFallbackSample;
+      track[static_cast<std::size_t>(f * n + hand)] += Eigen::Vector3f(0.3F, 0, 0);
+    }
+  }
+  auto rig = Rig::estimate(shared(JointSet::kinectV1()), track, usable);
+  ASSERT_TRUE(rig.isOk()) << rig.status().describe();
+  EXPECT_NEAR(rig->boneLength(spine), truth.boneLength(spine), 1e-5);
+  EXPECT_NEAR(rig->boneLength(hand), truth.boneLength(hand), 1e-5);
+}
+
 TEST(Rig, SwingJointsAddNoTwistToTheirParent) {
   // The twist cue of a single-child joint is its parent's frame: a pose in which only the elbow
   // bone turns gives the shoulder a pure swing (its rotation axis is perpendicular to the bone).

@@ -125,7 +125,8 @@ class ClipLibrary {
 
 // The positions of `track` frames [first, last] resampled to `fps` from its timestamps, mapped
 // onto `target` joint order, with untracked samples filled by linear interpolation in time
-// (held at the ends). `usable` receives 1 where the sample was tracked. Fails when a joint of
+// (held at the ends). `usable` receives each sample's TrackingState as a number (0 where it
+// was filled in, 1 inferred, 2 tracked: Rig::estimate's usable mask). Fails when a joint of
 // `target` has no counterpart in the track or the range is empty.
 Status resampleTrack(const SkeletonTrack& track, const JointSet& target, double fps,
                      std::int64_t first, std::int64_t last, std::vector<Eigen::Vector3f>& positions,

@@ -72,7 +72,12 @@ class Rig {
 
   // Estimates rest lengths (median over usable frames) and rest directions from a positional
   // track: `positions` is frame-major (frame f, joint j at f * jointCount + j), `usable` is
-  // empty (every sample usable) or holds one value per sample.
+  // empty (every sample usable) or holds one value per sample: 0 unusable, and the highest
+  // value in the mask the samples to use. Lower non-zero values are a fallback for a bone with
+  // too few of those (a track's tracked joints as 2, inferred as 1: some data sets mark whole
+  // bones inferred in nearly every frame).
+  static constexpr std::uint8_t kPreferredSample = 2;
+  static constexpr std::uint8_t kFallbackSample = 1;
   static Result<Rig> estimate(std::shared_ptr<const JointSet> joints,
                               std::span<const Eigen::Vector3f> positions,
                               std::span<const std::uint8_t> usable,

@@ -78,6 +78,10 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
     }
     if (plot() != Plot::Validity && plot() != Plot::Smoothness) redraw();
   });
+  // A profile job cancelled by the user (not one superseded by a newer) may be asked for again.
+  connect(&profileJob_, &JobSlot::cancelled, this, [this] {
+    if (!profileJob_.running()) profileRunning_.reset();
+  });
   connect(&parameters, &PipelineParameters::changed, this, [this](const QString& key) {
     if (key.startsWith(QStringLiteral("similarity.")) ||
         key.startsWith(QStringLiteral("selfloop."))) {
@@ -371,12 +375,10 @@ void PlotsPanel::buildRepetition() {
                        : features_.problem);
     return;
   }
-  const int window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
-  const double minLoop =
-      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds));
-  if (profile_.capture != capture || !(profile_.spec == parameters_.features()) ||
-      profile_.window != window || profile_.minLoopSeconds != minLoop) {
-    computeLagProfile();
+  const ProfileKey wanted = wantedProfile();
+  const double minLoop = wanted.minLoopSeconds;
+  if (!(profile_.key == wanted)) {
+    if (!(profileRunning_ && *profileRunning_ == wanted)) computeLagProfile(wanted);
     note_->setText(tr("computing the repetition profile..."));
     return;
   }
@@ -400,34 +402,37 @@ void PlotsPanel::buildRepetition() {
   }
 }
 
-void PlotsPanel::computeLagProfile() {
-  const auto capture = session_.capture(session_.primary().capture);
+PlotsPanel::ProfileKey PlotsPanel::wantedProfile() const {
+  return {.capture = session_.capture(session_.primary().capture),
+          .spec = parameters_.features(),
+          .window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow)),
+          .minLoopSeconds =
+              parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds))};
+}
+
+void PlotsPanel::computeLagProfile(const ProfileKey& key) {
   const PoseFeatures* features = primaryFeatures();
-  if (!capture || features == nullptr) return;
+  if (!key.capture || features == nullptr) return;
   SelfLoopOptions options;
-  options.window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
-  options.minLoopSeconds =
-      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds));
-  options.threshold = parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopThreshold));
-  ProfileCache wanted{.capture = capture,
-                      .spec = parameters_.features(),
-                      .window = options.window,
-                      .minLoopSeconds = options.minLoopSeconds};
+  options.window = key.window;
+  options.minLoopSeconds = key.minLoopSeconds;
   auto clip = std::make_shared<const PoseFeatures>(*features);
-  const double fps = capture->fps();
-  profileJob_.start([this, clip, fps, options,
-                     wanted](const ProgressReporter& progress) -> std::function<void()> {
-    Result<LagProfile> computed = segue::computeLagProfile(*clip, fps, options, progress);
-    return [this, computed = std::move(computed), wanted]() mutable {
-      profile_ = wanted;
-      if (computed) {
-        profile_.profile = std::move(computed).value();
-      } else {
-        profile_.problem = QString::fromStdString(computed.status().describe());
-      }
-      if (plot() == Plot::Repetition) redraw();
-    };
-  });
+  const double fps = key.capture->fps();
+  profileRunning_ = key;
+  profileJob_.start(
+      [this, clip, fps, options, key](const ProgressReporter& progress) -> std::function<void()> {
+        Result<LagProfile> computed = segue::computeLagProfile(*clip, fps, options, progress);
+        return [this, computed = std::move(computed), key]() mutable {
+          profileRunning_.reset();
+          profile_ = {.key = key};
+          if (computed) {
+            profile_.profile = std::move(computed).value();
+          } else {
+            profile_.problem = QString::fromStdString(computed.status().describe());
+          }
+          if (plot() == Plot::Repetition) redraw();
+        };
+      });
 }
 
 bool PlotsPanel::exportTo(const QString& file, QString* error) const {

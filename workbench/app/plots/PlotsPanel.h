@@ -85,7 +85,6 @@ class PlotsPanel : public QWidget {
   // Its DistPose features with the session's feature points, kept until capture or features
   // change.
   const PoseFeatures* primaryFeatures();
-  void computeLagProfile();
 
   SessionController& session_;
   ReestimationController& reestimation_;
@@ -114,15 +113,24 @@ class PlotsPanel : public QWidget {
     QString problem;
   };
   FeatureCache features_;
-  struct ProfileCache {
+  struct ProfileKey {
     std::shared_ptr<const Capture> capture;
     FeatureSpec spec;
     int window = 0;
     double minLoopSeconds = 0.0;
+    bool operator==(const ProfileKey&) const = default;
+  };
+  struct ProfileCache {
+    ProfileKey key;
     std::optional<LagProfile> profile;
     QString problem;
   };
+  ProfileKey wantedProfile() const;
+  void computeLagProfile(const ProfileKey& key);
   ProfileCache profile_;
+  // What the running profile job computes: a redraw while it runs (the frame moved) must not
+  // restart it.
+  std::optional<ProfileKey> profileRunning_;
   JobSlot profileJob_{QStringLiteral("repetition profile")};
 };
 

@@ -3,6 +3,8 @@
 
 #include "segue/analysis/MotionGraph.h"
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -445,6 +447,46 @@ MotionGraph MotionGraph::largestStronglyConnectedComponent(PruneReport* report) 
   summary.keptEdges = kept.edgeCount();
   if (report != nullptr) *report = std::move(summary);
   return kept;
+}
+
+GraphConnectivity connectivityOf(const MotionGraph& graph) {
+  GraphConnectivity summary;
+  summary.frames = graph.totalFrames();
+  summary.clips = static_cast<int>(graph.clips().size());
+  summary.nodes = graph.nodeCount();
+  const MotionGraph largest = graph.largestStronglyConnectedComponent();
+  summary.sccFrames = largest.totalFrames();
+  summary.sccNodes = largest.nodeCount();
+  std::vector<char> clipSeen(graph.clips().size(), 0);
+  for (const GraphNode& node : largest.nodes())
+    clipSeen[static_cast<std::size_t>(node.clip)] = 1;
+  summary.sccClips = static_cast<int>(std::count(clipSeen.begin(), clipSeen.end(), 1));
+  std::vector<double> costs;
+  for (const GraphEdge& edge : largest.edges()) {
+    if (edge.kind == EdgeKind::Continuation) continue;
+    (edge.kind == EdgeKind::SelfLoop ? summary.sccSelfLoops : summary.sccTransitions) += 1;
+    costs.push_back(static_cast<double>(edge.cost));
+  }
+  if (costs.empty()) {
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    summary.costMin = summary.costMedian = summary.costP90 = summary.costMax = summary.costMean =
+        none;
+    return summary;
+  }
+  std::sort(costs.begin(), costs.end());
+  const auto at = [&costs](double fraction) {
+    return costs[static_cast<std::size_t>(
+        std::lround(fraction * static_cast<double>(costs.size() - 1)))];
+  };
+  summary.costMin = costs.front();
+  summary.costMedian = at(0.5);
+  summary.costP90 = at(0.9);
+  summary.costMax = costs.back();
+  double sum = 0.0;
+  for (const double cost : costs)
+    sum += cost;
+  summary.costMean = sum / static_cast<double>(costs.size());
+  return summary;
 }
 
 }  // namespace segue

@@ -1,5 +1,7 @@
 #include "segue/analysis/MotionGraphBuilder.h"
 
+#include <algorithm>
+
 namespace segue {
 namespace {
 
@@ -7,10 +9,69 @@ Status cancelled() {
   return Status(StatusCode::Cancelled, "motion graph cancelled");
 }
 
+bool sameClipPair(const TransitionEdge& a, const TransitionEdge& b) {
+  return a.sourceClip == b.sourceClip && a.targetClip == b.targetClip;
+}
+
+// Coverage mode: `edges` are every clip pair's local minima, sorted by clip pair then cost. The
+// first of each pair is the paper's best pair; of the rest, the cheapest k are added, with the
+// smallest k whose largest strongly connected component reaches the target. Adding a connection
+// only cuts nodes and adds paths, so coverage never falls as k grows: a binary search over k
+// builds about log2(candidates) graphs.
+Result<std::vector<TransitionEdge>> chooseForCoverage(const std::vector<MotionGraphClip>& clips,
+                                                      const std::vector<GraphConnection>& loops,
+                                                      const std::vector<TransitionEdge>& edges,
+                                                      double target, MotionGraphBuild& build,
+                                                      const ProgressReporter& progress) {
+  std::vector<TransitionEdge> chosen;
+  std::vector<TransitionEdge> extras;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    (i == 0 || !sameClipPair(edges[i], edges[i - 1]) ? chosen : extras).push_back(edges[i]);
+  }
+  std::stable_sort(
+      extras.begin(), extras.end(),
+      [](const TransitionEdge& a, const TransitionEdge& b) { return a.cost < b.cost; });
+  auto coverage = [&](std::size_t k) -> Result<double> {
+    std::vector<GraphConnection> connections = loops;
+    for (const TransitionEdge& edge : chosen)
+      connections.push_back(transitionConnection(edge));
+    for (std::size_t i = 0; i < k; ++i)
+      connections.push_back(transitionConnection(extras[i]));
+    auto graph = MotionGraph::build(clips, connections);
+    if (!graph) return graph.status();
+    return connectivityOf(*graph).frameShare();
+  };
+  std::size_t low = 0;
+  std::size_t high = extras.size();
+  auto all = coverage(high);
+  if (!all) return all.status();
+  build.coverageReached = *all >= target;
+  if (build.coverageReached) {
+    while (low < high) {  // smallest k with coverage(k) >= target
+      if (progress.cancelled()) return cancelled();
+      const std::size_t middle = low + (high - low) / 2;
+      auto share = coverage(middle);
+      if (!share) return share.status();
+      if (*share >= target) {
+        high = middle;
+      } else {
+        low = middle + 1;
+      }
+    }
+  }
+  build.bestPairTransitions = static_cast<std::int64_t>(chosen.size());
+  build.addedTransitions = static_cast<std::int64_t>(high);
+  chosen.insert(chosen.end(), extras.begin(), extras.begin() + static_cast<std::ptrdiff_t>(high));
+  return chosen;
+}
+
 }  // namespace
 
 Status MotionGraphBuildOptions::validate() const {
   SEGUE_RETURN_IF_ERROR(transitions.validate());
+  if (!(targetCoverage >= 0.0 && targetCoverage <= 1.0)) {
+    return Status(StatusCode::InvalidArgument, "target coverage must be in 0 .. 1");
+  }
   if (selfLoops) {
     SelfLoopOptions withWindow = loops;
     withWindow.window = transitions.window;
@@ -70,9 +131,18 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
     }
   }
   if (features.size() > 1) {
-    auto edges = findTransitionEdges(features, options.transitions, progress.stage(0.5, 0.95));
+    TransitionOptions search = options.transitions;
+    if (options.targetCoverage > 0.0) search.mode = TransitionMode::AllLocalMinima;
+    auto edges = findTransitionEdges(features, search, progress.stage(0.5, 0.9));
     if (progress.cancelled()) return cancelled();
     if (!edges) return edges.status();
+    if (options.targetCoverage > 0.0) {
+      progress.report(0.9, "adding transitions for coverage");
+      auto chosen = chooseForCoverage(graphClips, connections, *edges, options.targetCoverage,
+                                      build, progress);
+      if (!chosen) return chosen.status();
+      edges = std::move(chosen);
+    }
     for (const TransitionEdge& edge : *edges)
       connections.push_back(transitionConnection(edge));
     build.transitionCount = static_cast<std::int64_t>(edges->size());
@@ -85,7 +155,9 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
   const TransitionOptions& t = options.transitions;
   parameters["window"] = std::int64_t{t.window};
   parameters["threshold"] = t.threshold;
-  parameters["transition_mode"] = std::string(toString(t.mode));
+  parameters["transition_mode"] =
+      options.targetCoverage > 0.0 ? std::string("coverage") : std::string(toString(t.mode));
+  if (options.targetCoverage > 0.0) parameters["target_coverage"] = options.targetCoverage;
   parameters["neighbourhood_radius"] = std::int64_t{t.neighbourhoodRadius};
   parameters["max_edges_per_pair"] = std::int64_t{t.maxEdgesPerPair};
   parameters["features"] = options.features.describe();
@@ -93,6 +165,7 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
   parameters["loop_rule"] = std::string(toString(loopOptions.rule));
   parameters["loop_threshold"] = loopOptions.threshold;
   parameters["min_loop_seconds"] = loopOptions.minLoopSeconds;
+  parameters["max_period_seconds"] = loopOptions.maxPeriodSeconds;
   parameters["pruned"] = false;
   progress.report(1.0, "motion graph done");
   return build;

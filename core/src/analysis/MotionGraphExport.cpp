@@ -2,6 +2,8 @@
 
 #include "segue/analysis/MotionGraphExport.h"
 
+#include <cmath>
+
 #include <charconv>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -89,7 +91,8 @@ std::string parameterText(const GraphParameter& parameter) {
 
 }  // namespace
 
-std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruning) {
+std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruning,
+                              const GraphConnectivity* connectivity) {
   json root;
   root["format"] = kMotionGraphFormatName;
   root["version"] = kMotionGraphFormatVersion;
@@ -136,6 +139,26 @@ std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruni
                        {"pruned_edges", pruning->prunedEdges},
                        {"pruned_frames", pruning->prunedFrames},
                        {"pruned_nodes", pruned}};
+  }
+  if (connectivity != nullptr) {
+    const GraphConnectivity& c = *connectivity;
+    auto cost = [](double value) { return std::isfinite(value) ? json(value) : json(nullptr); };
+    root["connectivity"] = {{"frames", c.frames},
+                            {"scc_frames", c.sccFrames},
+                            {"scc_frame_share", c.frameShare()},
+                            {"clips", c.clips},
+                            {"scc_clips", c.sccClips},
+                            {"scc_clip_share", c.clipShare()},
+                            {"nodes", c.nodes},
+                            {"scc_nodes", c.sccNodes},
+                            {"scc_self_loops", c.sccSelfLoops},
+                            {"scc_transitions", c.sccTransitions},
+                            {"scc_cost",
+                             {{"min", cost(c.costMin)},
+                              {"median", cost(c.costMedian)},
+                              {"p90", cost(c.costP90)},
+                              {"max", cost(c.costMax)},
+                              {"mean", cost(c.costMean)}}}};
   }
   return root.dump(2) + "\n";
 }
@@ -228,8 +251,8 @@ std::string motionGraphToDot(const MotionGraph& graph) {
 }
 
 Status writeMotionGraphJson(const MotionGraph& graph, const std::filesystem::path& file,
-                            const PruneReport* pruning) {
-  return writeFileAtomically(file, motionGraphToJson(graph, pruning));
+                            const PruneReport* pruning, const GraphConnectivity* connectivity) {
+  return writeFileAtomically(file, motionGraphToJson(graph, pruning, connectivity));
 }
 
 Status writeMotionGraphGraphML(const MotionGraph& graph, const std::filesystem::path& file) {

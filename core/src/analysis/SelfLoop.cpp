@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -24,6 +25,10 @@ struct Candidate {
     return q < other.q;
   }
 };
+
+// A return must also dip this share of the match threshold below the departure (1 cm per feature
+// point at the defaults): a still pose's sensor noise gives relative dips, not absolute ones.
+constexpr double kMinReturnDip = 0.1;
 
 std::int64_t framesOf(double seconds, double fps) {
   return static_cast<std::int64_t>(std::ceil(seconds * fps - 1e-9));
@@ -123,6 +128,50 @@ Result<SelfLoop> paperRule(const PoseFeatures& clip, double fps, const SelfLoopO
   return makeLoop(*best, clip, fps, options, 0.0);
 }
 
+// Frames whose feature speed reaches options.pauseSpeedFraction of the clip's 90th-percentile
+// speed: 1 moving, 0 still or invalid.
+std::vector<char> movingFrames(const PoseFeatures& clip, double fps,
+                               const SelfLoopOptions& options) {
+  const std::vector<float> speed = featureSpeed(clip, fps);
+  std::vector<double> finite;
+  for (const float s : speed) {
+    if (std::isfinite(s)) finite.push_back(s);
+  }
+  std::sort(finite.begin(), finite.end());
+  const double still =
+      finite.empty()
+          ? 0.0
+          : options.pauseSpeedFraction *
+                finite[static_cast<std::size_t>(0.9 * static_cast<double>(finite.size() - 1))];
+  std::vector<char> moving(speed.size(), 0);
+  for (std::size_t t = 0; t < speed.size(); ++t)
+    moving[t] = speed[t] >= still ? 1 : 0;  // NaN: 0
+  return moving;
+}
+
+// When the profile is nearly as low at about half the period, the loop may span two repetitions
+// of a gesture whose tempo changed: say so with both candidates. (It is always low at twice the
+// period too; that is no ambiguity.)
+std::string ambiguityNote(const LagProfile& profile) {
+  const PeriodCandidate* chosen = nullptr;
+  for (const PeriodCandidate& candidate : profile.candidates) {
+    if (candidate.lag == profile.periodFrames) chosen = &candidate;
+  }
+  if (chosen == nullptr) return {};
+  for (const PeriodCandidate& other : profile.candidates) {
+    const double ratio = static_cast<double>(other.lag) / static_cast<double>(chosen->lag);
+    if (ratio > 0.4 && ratio < 0.6 && other.meanDistMotion < chosen->meanDistMotion * 1.15) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "ambiguous period: %lld frames (mean DistMotion %.3f) or %lld frames (%.3f)",
+                    static_cast<long long>(chosen->lag), chosen->meanDistMotion,
+                    static_cast<long long>(other.lag), other.meanDistMotion);
+      return text;
+    }
+  }
+  return {};
+}
+
 // Median of the finite values (NaN when none).
 double median(std::vector<double> values) {
   values.erase(
@@ -140,9 +189,20 @@ Result<SelfLoop> repetitionRule(const PoseFeatures& clip, double fps,
   if (!profile) return profile.status();
   const std::int64_t period = profile->periodFrames;
   if (period == 0) {
-    return Status(StatusCode::NotFound, "no repetition found in '" + clip.name() + "' between " +
-                                            shortestText(options.minLoopSeconds) + " s and " +
-                                            shortestText(options.maxPeriodSeconds) + " s");
+    std::string reason = "no repetition found in '" + clip.name() + "' between " +
+                         shortestText(options.minLoopSeconds) + " s and " +
+                         shortestText(options.maxPeriodSeconds) + " s";
+    // Repetitions further apart than the longest period (people pausing between them): look
+    // again over three times the range, only to say so.
+    SelfLoopOptions longer = options;
+    longer.maxPeriodSeconds = 3.0 * options.maxPeriodSeconds;
+    Result<LagProfile> wider = computeLagProfile(clip, fps, longer, {});
+    if (wider && wider->periodFrames > framesOf(options.maxPeriodSeconds, fps)) {
+      const double seconds = static_cast<double>(wider->periodFrames) / fps;
+      reason += ": it repeats about every " + shortestText(std::round(seconds * 10.0) / 10.0) +
+                " s, beyond the longest period looked for (raise --max-period)";
+    }
+    return Status(StatusCode::NotFound, reason);
   }
   const std::int64_t minLag =
       std::max<std::int64_t>({1, framesOf(options.minLoopSeconds, fps),
@@ -154,28 +214,18 @@ Result<SelfLoop> repetitionRule(const PoseFeatures& clip, double fps,
           std::floor(static_cast<double>(period) * (1.0 + options.periodTolerance))));
 
   // Loops must cover motion: count the moving frames so any span's share is O(1).
-  const std::vector<float> speed = featureSpeed(clip, fps);
-  std::vector<double> finite;
-  for (const float s : speed) {
-    if (std::isfinite(s)) finite.push_back(s);
-  }
-  std::sort(finite.begin(), finite.end());
-  const double still =
-      finite.empty()
-          ? 0.0
-          : options.pauseSpeedFraction *
-                finite[static_cast<std::size_t>(0.9 * static_cast<double>(finite.size() - 1))];
-  std::vector<std::int64_t> moving(speed.size() + 1, 0);
-  for (std::size_t t = 0; t < speed.size(); ++t)
-    moving[t + 1] = moving[t] + (speed[t] >= still ? 1 : 0);
+  const std::vector<char> isMoving = movingFrames(clip, fps, options);
+  std::vector<std::int64_t> moving(isMoving.size() + 1, 0);
+  for (std::size_t t = 0; t < isMoving.size(); ++t)
+    moving[t + 1] = moving[t] + isMoving[t];
 
   const double minMoving = options.minMovingFraction;
   Result<Candidate> best = bestPair(
       clip, options, minLag, maxLag, progress,
       [&moving, minMoving](Candidate& local, std::int64_t p, std::int64_t q, float distance) {
-        const auto movingFrames = static_cast<double>(moving[static_cast<std::size_t>(q + 1)] -
-                                                      moving[static_cast<std::size_t>(p)]);
-        if (movingFrames < minMoving * static_cast<double>(q - p + 1)) return;
+        const auto movingCount = static_cast<double>(moving[static_cast<std::size_t>(q + 1)] -
+                                                     moving[static_cast<std::size_t>(p)]);
+        if (movingCount < minMoving * static_cast<double>(q - p + 1)) return;
         const Candidate candidate{static_cast<double>(distance), p, q, distance};
         if (candidate.betterThan(local)) local = candidate;
       });
@@ -187,7 +237,9 @@ Result<SelfLoop> repetitionRule(const PoseFeatures& clip, double fps,
             " frames, but no pair that far apart over moving frames has DistMotion below " +
             shortestText(options.threshold));
   }
-  return makeLoop(*best, clip, fps, options, static_cast<double>(period));
+  SelfLoop loop = makeLoop(*best, clip, fps, options, static_cast<double>(period));
+  loop.note = ambiguityNote(*profile);
+  return loop;
 }
 
 }  // namespace
@@ -308,31 +360,38 @@ Result<LagProfile> computeLagProfile(const PoseFeatures& clip, double fps,
     }
     if (used > 0) smooth[lag] = sum / used;
   }
-  // A strong minimum: low relative to the spread between the lowest lag value and the median.
-  std::vector<double> searched(smooth.begin() + minLag, smooth.end());
-  const double middle = median(searched);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const double v : searched) {
-    if (std::isfinite(v)) lowest = std::min(lowest, v);
-  }
-  if (!std::isfinite(middle) || !(middle > lowest)) return profile;  // flat: no repetition
-  const double strong = lowest + options.strongMinimum * (middle - lowest);
-  // The profile rises from 0 at lag 0; a repetition is a return to low values after it has
-  // risen to the median at least once, and well below the highest value on the way (sensor
-  // noise alone gives a flat profile whose small dips are no repetition).
-  bool risen = false;
-  double peak = 0.0;
+  // Candidates: local minima at or beyond the minimum loop that lie minRepetitionDepth below
+  // the highest value at shorter lags. The profile rises from 0 at lag 0, returns low near the
+  // period and again near its multiples; a slow drift over the take (the person turning or
+  // stepping back) lifts later minima, so depth is read against what came before, not against
+  // the median. Sensor noise alone gives a flat profile without candidates.
+  // (kMinReturnDip keeps its millimetre dips out.)
+  double top = 0.0;
   for (std::int64_t lag = 1; lag < maxLag; ++lag) {
     const double v = smooth[static_cast<std::size_t>(lag)];
     if (!std::isfinite(v)) continue;
-    if (v >= middle) risen = true;
-    peak = std::max(peak, v);
-    if (!risen || lag < minLag) continue;
+    top = std::max(top, v);
+    if (lag < minLag) continue;
     const double before = smooth[static_cast<std::size_t>(lag - 1)];
     const double after = smooth[static_cast<std::size_t>(lag + 1)];
-    const bool deep = v <= (1.0 - options.minRepetitionDepth) * peak;
-    if (v <= strong && deep && !(before < v) && !(after < v)) {
-      profile.periodFrames = lag;
+    const bool deep = v <= (1.0 - options.minRepetitionDepth) * top &&
+                      top - v >= kMinReturnDip * options.threshold;
+    if (deep && !(before < v) && !(after < v)) profile.candidates.push_back({lag, v});
+  }
+  if (profile.candidates.empty()) return profile;
+  // The period: the first candidate nearly as low as the lowest (within strongMinimum of the
+  // way from the lowest to the profile's median), so a shallow early dip (half a gesture
+  // matching itself mirrored) loses to the full repetition, and a multiple of the period never
+  // wins over the period itself.
+  std::vector<double> searched(smooth.begin() + minLag, smooth.end());
+  const double middle = median(searched);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const PeriodCandidate& candidate : profile.candidates)
+    lowest = std::min(lowest, candidate.meanDistMotion);
+  const double strong = lowest + options.strongMinimum * std::max(0.0, middle - lowest);
+  for (const PeriodCandidate& candidate : profile.candidates) {
+    if (candidate.meanDistMotion <= strong) {
+      profile.periodFrames = candidate.lag;
       break;
     }
   }
@@ -349,6 +408,17 @@ Result<SelfLoop> detectSelfLoop(const PoseFeatures& clip, double fps,
       return repetitionRule(clip, fps, options, progress);
   }
   return Status(StatusCode::InvalidArgument, "unknown self-loop rule");
+}
+
+std::optional<double> medianMarkerInterval(std::span<const FrameMarker> markers) {
+  if (markers.size() < 2) return std::nullopt;
+  std::vector<double> intervals;
+  intervals.reserve(markers.size() - 1);
+  for (std::size_t i = 1; i < markers.size(); ++i)
+    intervals.push_back(static_cast<double>(markers[i].frame - markers[i - 1].frame));
+  std::sort(intervals.begin(), intervals.end());
+  const std::size_t n = intervals.size();
+  return n % 2 == 1 ? intervals[n / 2] : 0.5 * (intervals[n / 2 - 1] + intervals[n / 2]);
 }
 
 }  // namespace segue

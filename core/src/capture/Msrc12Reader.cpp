@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -223,6 +224,39 @@ bool isMsrc12Csv(const std::filesystem::path& file) {
   if (end == std::string::npos && line.size() == 4096) return false;
   ParsedFrame frame;
   return parseFrameLine(std::string_view(line).substr(0, end), frame).isOk();
+}
+
+std::optional<Msrc12Name> parseMsrc12Name(std::string_view stem) {
+  // P<A>_<B>_<C>[A]_p<D>: four '_'-separated fields.
+  std::vector<std::string_view> fields;
+  for (std::size_t start = 0;;) {
+    const std::size_t end = stem.find('_', start);
+    fields.push_back(stem.substr(start, end == std::string_view::npos ? end : end - start));
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  if (fields.size() != 4 || fields[0].size() < 2 || fields[0][0] != 'P' || fields[3].size() < 2 ||
+      fields[3][0] != 'p') {
+    return std::nullopt;
+  }
+  auto number = [](std::string_view text, int& value) {
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    return error == std::errc() && end == text.data() + text.size();
+  };
+  std::string_view gestureText = fields[2];
+  const bool twoInstructions = !gestureText.empty() && gestureText.back() == 'A';
+  if (twoInstructions) gestureText.remove_suffix(1);
+  Msrc12Name name;
+  int first = 0;
+  int second = 0;
+  if (!number(fields[0].substr(1), first) || !number(fields[1], second) ||
+      !number(gestureText, name.gesture) || !number(fields[3].substr(1), name.person)) {
+    return std::nullopt;
+  }
+  if (name.gesture < 1 || name.gesture > 12 || name.person < 1) return std::nullopt;
+  name.instruction =
+      std::to_string(first) + "_" + std::to_string(second) + (twoInstructions ? "A" : "");
+  return name;
 }
 
 Result<Capture> readMsrc12(const std::filesystem::path& csv) {

@@ -44,6 +44,8 @@ struct GraphOptions {
   std::string loopRule = "repetition";
   double loopThreshold = SelfLoopOptions{}.threshold;
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
+  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
+  double coverage = 0.0;
   bool noPrune = false;
   std::string out;
   std::string graphml;
@@ -94,6 +96,10 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, GraphOpt
     o.loopThreshold = p.getDouble(parameter_keys::kSelfLoopThreshold, o.loopThreshold);
   if (unset("--min-loop"))
     o.minLoopSeconds = p.getDouble(parameter_keys::kSelfLoopMinSeconds, o.minLoopSeconds);
+  if (unset("--max-period")) {
+    o.maxPeriodSeconds = p.getDouble(parameter_keys::kSelfLoopMaxPeriodSeconds, o.maxPeriodSeconds);
+  }
+  if (unset("--coverage")) o.coverage = p.getDouble(parameter_keys::kGraphCoverage, o.coverage);
   if (unset("--no-prune")) o.noPrune = !p.getBool("graph.prune", !o.noPrune);
   if (unset("--smooth-frames")) {
     o.smoothFrames = static_cast<int>(p.getInt(parameter_keys::kSmoothFrames, o.smoothFrames));
@@ -252,6 +258,7 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   loops.window = options.window;
   loops.threshold = options.loopThreshold;
   loops.minLoopSeconds = options.minLoopSeconds;
+  loops.maxPeriodSeconds = options.maxPeriodSeconds;
   const auto rule = selfLoopRuleFromString(options.loopRule);
   auto spec = featureSpecFrom(options.features, options.featureFrame, "--feature-frame");
   Status valid = transitions.validate();
@@ -281,12 +288,16 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   build.transitions = transitions;
   build.selfLoops = !options.noLoops;
   build.loops = loops;
+  build.targetCoverage = options.coverage;
   auto made = buildMotionGraph(inputs, build, progress);
   if (!made) return reportFailure(kCommand, made.status());
   for (std::size_t c = 0; c < inputs.size() && !options.noLoops; ++c) {
     if (!made->loopStatus[c]) {
       std::cerr << "segue graph: no self-loop in '" << inputs[c].name
                 << "': " << made->loopStatus[c].message() << "\n";
+    } else if (made->loops[c] && !made->loops[c]->note.empty()) {
+      std::cerr << "segue graph: self-loop of '" << inputs[c].name << "': " << made->loops[c]->note
+                << "\n";
     }
   }
   MotionGraph& built = made->graph;
@@ -302,13 +313,30 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   std::cout << clips->size() << " clips; " << built.edgeCount(EdgeKind::SelfLoop) << " self-loops, "
             << built.edgeCount(EdgeKind::Transition) << " transitions; graph of "
             << built.nodeCount() << " nodes, " << built.edgeCount() << " edges\n";
+  const GraphConnectivity connectivity = connectivityOf(built);
+  std::printf(
+      "largest strongly connected component: %lld of %lld frames (%.1f %%), %d of %d clips, %d "
+      "self-loops and %d transitions; their DistMotion median %.3f, 90th percentile %.3f, max "
+      "%.3f\n",
+      static_cast<long long>(connectivity.sccFrames), static_cast<long long>(connectivity.frames),
+      100.0 * connectivity.frameShare(), connectivity.sccClips, connectivity.clips,
+      connectivity.sccSelfLoops, connectivity.sccTransitions, connectivity.costMedian,
+      connectivity.costP90, connectivity.costMax);
+  if (options.coverage > 0.0) {
+    std::printf("coverage mode: %lld best-pair transitions and %lld further local minima%s\n",
+                static_cast<long long>(made->bestPairTransitions),
+                static_cast<long long>(made->addedTransitions),
+                made->coverageReached ? ""
+                                      : "; every minimum below the threshold is in and the "
+                                        "target is not reached (raise --threshold)");
+  }
   if (pruning != nullptr) {
     std::cout << "kept the largest strongly connected component: " << report.keptNodes << " nodes, "
               << report.keptEdges << " edges, " << report.keptFrames << " frames; pruned "
               << report.prunedNodes.size() << " nodes (" << report.prunedFrames << " frames), "
               << report.prunedEdges << " edges\n";
   }
-  if (Status s = writeMotionGraphJson(graph, options.out, pruning); !s) {
+  if (Status s = writeMotionGraphJson(graph, options.out, pruning, &connectivity); !s) {
     return reportFailure(kCommand, s);
   }
   if (!options.graphml.empty()) {
@@ -360,6 +388,14 @@ Command makeGraphCommand(CLI::App& parent) {
   app->add_option("--loop-threshold", o->loopThreshold, "Self-loop DistMotion threshold, metres")
       ->capture_default_str();
   app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
+      ->capture_default_str();
+  app->add_option("--max-period", o->maxPeriodSeconds,
+                  "Repetition rule: longest repetition looked for, seconds")
+      ->capture_default_str();
+  app->add_option("--coverage", o->coverage,
+                  "Coverage mode: the paper's best pair per clip pair, then the cheapest further "
+                  "local minima until the largest strongly connected component holds this share "
+                  "of the frames (0..1; 0: the paper's rule)")
       ->capture_default_str();
   app->add_flag("--no-prune", o->noPrune,
                 "Keep every node (no strongly connected component pruning)");

@@ -35,6 +35,7 @@ struct SimilarityCommandOptions {
   bool loops = false;
   double loopThreshold = SelfLoopOptions{}.threshold;
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
+  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   bool quiet = false;
 };
 
@@ -157,6 +158,7 @@ int runSimilarity(const SimilarityCommandOptions& options) {
       loopOptions.window = options.window;
       loopOptions.threshold = options.loopThreshold;
       loopOptions.minLoopSeconds = options.minLoopSeconds;
+      loopOptions.maxPeriodSeconds = options.maxPeriodSeconds;
       loopOptions.tileSize = options.tileSize;
       Result<SelfLoop> loop = detectSelfLoop(a, first->capture.fps(), loopOptions, progress);
       if (!loop) {
@@ -177,6 +179,7 @@ int runSimilarity(const SimilarityCommandOptions& options) {
           toString(rule), static_cast<long long>(loop->from), static_cast<long long>(loop->to),
           static_cast<long long>(loop->length), loop->lengthSeconds,
           static_cast<double>(loop->cost), loop->weightedCost, period.c_str());
+      if (!loop->note.empty()) std::printf("  note: %s\n", loop->note.c_str());
       // The repetition loop as a self-loop mark, the paper's as a highlight, at (p, q).
       marks.push_back({loop->to / picture.blockRows, loop->from / picture.blockCols,
                        rule == SelfLoopRule::Repetition ? render::HeatmapMarkKind::SelfLoop
@@ -231,6 +234,9 @@ Command makeSimilarityCommand(CLI::App& parent) {
   app->add_flag("--loops", o->loops,
                 "Also find the self-loop by the repetition rule and by the paper's rule");
   app->add_option("--loop-threshold", o->loopThreshold, "Self-loop DistMotion threshold, metres")
+      ->capture_default_str();
+  app->add_option("--max-period", o->maxPeriodSeconds,
+                  "Repetition rule: longest repetition looked for, seconds")
       ->capture_default_str();
   app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
       ->capture_default_str();

@@ -91,6 +91,34 @@ struct PruneReport {
   std::int64_t prunedFrames = 0;
 };
 
+// How much of the captured motion a walk can reach: the largest strongly connected component
+// (the one pruning keeps) against the whole graph, and what its jumps cost.
+struct GraphConnectivity {
+  std::int64_t frames = 0;     // of the whole graph
+  std::int64_t sccFrames = 0;  // of the largest strongly connected component
+  int clips = 0;
+  int sccClips = 0;  // clips with at least one node in it
+  int nodes = 0;
+  int sccNodes = 0;
+  int sccSelfLoops = 0;
+  int sccTransitions = 0;
+  // DistMotion of its self-loops and transitions (NaN when it has none).
+  double costMin = 0.0;
+  double costMedian = 0.0;
+  double costP90 = 0.0;
+  double costMax = 0.0;
+  double costMean = 0.0;
+  double frameShare() const {
+    return frames > 0 ? static_cast<double>(sccFrames) / static_cast<double>(frames) : 0.0;
+  }
+  double clipShare() const {
+    return clips > 0 ? static_cast<double>(sccClips) / static_cast<double>(clips) : 0.0;
+  }
+};
+
+class MotionGraph;
+GraphConnectivity connectivityOf(const MotionGraph& graph);
+
 class MotionGraph {
  public:
   MotionGraph() = default;

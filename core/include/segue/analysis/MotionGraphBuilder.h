@@ -31,6 +31,11 @@ struct MotionGraphBuildOptions {
   TransitionOptions transitions;  // its window is the window of the self-loops too
   bool selfLoops = true;
   SelfLoopOptions loops;  // window taken from `transitions`
+  // Above 0 (coverage mode): the paper's best pair of every clip pair, then the cheapest further
+  // local minima of the DistMotion fields (below the threshold, at most maxEdgesPerPair per pair
+  // when set) until the largest strongly connected component holds this share of the frames,
+  // or every candidate is in. 0: transitions.mode alone decides (the paper's rule by default).
+  double targetCoverage = 0.0;
   Status validate() const;
 };
 
@@ -39,6 +44,11 @@ struct MotionGraphBuild {
   std::vector<std::optional<SelfLoop>> loops;  // by clip; empty when the clip has none
   std::vector<Status> loopStatus;              // by clip: Ok, or why it has no self-loop
   std::int64_t transitionCount = 0;
+  // Coverage mode: the paper's best pairs, the further minima added, and whether the target
+  // was reached (false: every candidate below the threshold was not enough).
+  std::int64_t bestPairTransitions = 0;
+  std::int64_t addedTransitions = 0;
+  bool coverageReached = true;
 };
 
 // A clip without a self-loop (none below the threshold, or too short for one) stays a clip of

@@ -15,13 +15,16 @@ namespace segue {
 inline constexpr const char* kMotionGraphFormatName = "segue.motion_graph";
 inline constexpr int kMotionGraphFormatVersion = 1;
 
-// `pruning`, when given, is written as the "pruning" object (what the graph lost on the way).
-std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruning = nullptr);
+// `pruning`, when given, is written as the "pruning" object (what the graph lost on the way);
+// `connectivity` (of the graph before pruning) as the "connectivity" object.
+std::string motionGraphToJson(const MotionGraph& graph, const PruneReport* pruning = nullptr,
+                              const GraphConnectivity* connectivity = nullptr);
 std::string motionGraphToGraphML(const MotionGraph& graph);
 std::string motionGraphToDot(const MotionGraph& graph);
 
 Status writeMotionGraphJson(const MotionGraph& graph, const std::filesystem::path& file,
-                            const PruneReport* pruning = nullptr);
+                            const PruneReport* pruning = nullptr,
+                            const GraphConnectivity* connectivity = nullptr);
 Status writeMotionGraphGraphML(const MotionGraph& graph, const std::filesystem::path& file);
 Status writeMotionGraphDot(const MotionGraph& graph, const std::filesystem::path& file);
 

@@ -14,10 +14,13 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/capture/Capture.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -35,12 +38,14 @@ struct SelfLoopOptions {
   double minLoopSeconds = 0.5;  // both rules: W -> 0 as p -> q, so the paper rule needs a floor
 
   // Repetition rule only.
-  double maxPeriodSeconds = 10.0;    // longest repetition looked for
-  double periodTolerance = 0.15;     // loop length within period * (1 +- tolerance)
-  double strongMinimum = 0.35;       // a lag-profile minimum counts when it lies within this
-                                     // fraction of the way from the lowest value to the median
-  double minRepetitionDepth = 0.25;  // ... and lies this fraction below the profile's highest
-                                     // value at shorter lags (noise alone gives a flat profile)
+  // Chosen leave-one-person-out on the MSRC-12 development people (docs/motion-graph.md).
+  double maxPeriodSeconds = 15.0;    // longest repetition looked for (people pause between
+                                     // repetitions: MSRC-12 has tag intervals up to 13 s)
+  double periodTolerance = 0.05;     // loop length within period * (1 +- tolerance)
+  double strongMinimum = 0.3;        // the period is the first candidate within this fraction
+                                     // of the way from the lowest candidate to the median
+  double minRepetitionDepth = 0.05;  // a candidate lies this fraction below the profile's
+                                     // highest value at shorter lags (noise gives none)
   double pauseSpeedFraction = 0.2;   // a frame is still when its feature speed is below this
                                      // fraction of the clip's 90th-percentile speed
   double minMovingFraction = 0.25;   // of the loop's frames that must be moving (a loop inside
@@ -58,6 +63,7 @@ struct SelfLoop {
   double lengthSeconds = 0.0;
   double weightedCost = 0.0;   // W(p, q) * DistMotion(p, q): what the paper rule minimises
   double periodFrames = 0.0;   // repetition rule: the period found (0 for the paper rule)
+  std::string note;            // repetition rule: what the user should know (an ambiguous period)
   SelfLoopOptions parameters;  // that produced this loop
 };
 
@@ -70,10 +76,14 @@ Result<SelfLoop> detectSelfLoop(const PoseFeatures& clip, double fps,
 
 // What the repetition rule reads the period from: for each lag L = 0 .. maxLag, the mean of the
 // defined DistMotion(p, p + L) over p (NaN where none is defined).
+struct PeriodCandidate {
+  std::int64_t lag = 0;
+  double meanDistMotion = 0.0;  // of the smoothed profile at that lag
+};
 struct LagProfile {
   std::vector<double> meanDistMotion;
-  std::int64_t periodFrames =
-      0;  // the first strong minimum at or beyond the minimum loop; 0 if none
+  std::vector<PeriodCandidate> candidates;  // deep local minima, by lag
+  std::int64_t periodFrames = 0;            // the first strong candidate; 0 if none
 };
 Result<LagProfile> computeLagProfile(const PoseFeatures& clip, double fps,
                                      const SelfLoopOptions& options,
@@ -82,5 +92,10 @@ Result<LagProfile> computeLagProfile(const PoseFeatures& clip, double fps,
 // Feature speed per frame, DistPose(t, t + 1) * fps in metres per second summed over the feature
 // points (the last frame repeats the one before; NaN where either frame is invalid).
 std::vector<float> featureSpeed(const PoseFeatures& clip, double fps);
+
+// Tagged repetitions (MSRC-12 action points, a capture's markers): the median interval between
+// consecutive markers in frames, the period a loop over one repetition has; nullopt with fewer
+// than two markers.
+std::optional<double> medianMarkerInterval(std::span<const FrameMarker> markers);
 
 }  // namespace segue

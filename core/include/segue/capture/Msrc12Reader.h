@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string_view>
 
 #include "segue/capture/Capture.h"
 #include "segue/util/Status.h"
@@ -25,6 +27,15 @@ Result<Capture> readMsrc12(const std::filesystem::path& csv);
 
 // A .csv whose first line holds exactly 81 numbers: what openCapture hands to readMsrc12.
 bool isMsrc12Csv(const std::filesystem::path& file);
+
+// What an MSRC-12 file name says: `P<A>_<B>_<C>[A]_p<D>` is gesture C (1-12) performed by
+// person D (1-30) after instruction A_B (a trailing `A` after C marks two instructions).
+struct Msrc12Name {
+  int gesture = 0;
+  int person = 0;
+  std::string instruction;  // "1_1", "2_2A", ...
+};
+std::optional<Msrc12Name> parseMsrc12Name(std::string_view stem);
 
 // The dataset's own conversion of a tagstream tick to the csv clock (microseconds), in integer
 // arithmetic: (tick * 1000 + 49875 / 2) / 49875.

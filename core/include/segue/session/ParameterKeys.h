@@ -14,6 +14,10 @@ inline constexpr const char* kTransitionThreshold = "transition.threshold";  // 
 inline constexpr const char* kSelfLoopThreshold = "selfloop.threshold";      // metres
 inline constexpr const char* kSelfLoopMinSeconds = "selfloop.minLoopSeconds";
 inline constexpr const char* kSelfLoopRule = "selfloop.rule";  // "repetition" or "paper"
+inline constexpr const char* kSelfLoopMaxPeriodSeconds = "selfloop.maxPeriodSeconds";
+// Coverage mode of the motion graph: target share of frames in the largest strongly connected
+// component (0: the paper's best pair only).
+inline constexpr const char* kGraphCoverage = "graph.coverage";
 // Paper 000's policy threshold T: cross-fade when the source's normalised time s > T.
 inline constexpr const char* kPolicyThreshold = "policy.threshold";
 // Connection smoothing: frames replaced on each side of a transition (paper 001 §3.3).

@@ -1,0 +1,5 @@
+# Accuracy evaluations on real data (leave-one-person-out on ../shared/data): programs that
+# print tables for docs/, never run by ctest.
+add_executable(evaluate_self_loops evaluate_self_loops.cpp)
+target_link_libraries(evaluate_self_loops PRIVATE segue_analysis)
+segue_target_warnings(evaluate_self_loops)

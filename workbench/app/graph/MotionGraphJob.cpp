@@ -50,17 +50,20 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
   options.transitions.window = request.window;
   options.transitions.threshold = request.transitionThreshold;
   options.transitions.mode = request.mode;
-  if (request.mode == TransitionMode::AllLocalMinima) {
+  if (request.mode == TransitionMode::AllLocalMinima || request.targetCoverage > 0.0) {
     options.transitions.neighbourhoodRadius = request.neighbourhoodRadius;
     options.transitions.maxEdgesPerPair = request.maxEdgesPerPair;
   }
+  options.targetCoverage = request.targetCoverage;
   options.loops.threshold = request.selfLoopThreshold;
   options.loops.minLoopSeconds = request.minLoopSeconds;
+  options.loops.maxPeriodSeconds = request.maxPeriodSeconds;
   Result<MotionGraphBuild> built = buildMotionGraph(clips, options, progress);
   if (progress.cancelled()) return failed(cancelled());
   if (!built) return failed(built.status());
   result.graph = std::move(built->graph);
   result.selfLoopStatus = std::move(built->loopStatus);
+  result.coverageReached = built->coverageReached;
   result.graph.parameters()["track"] = std::string(toString(result.roleUsed));
 
   // Which nodes pruning keeps: the view greys out the others rather than hiding them.
@@ -71,6 +74,7 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
     result.inLargestComponent[n] =
         std::find(kept.nodes().begin(), kept.nodes().end(), node) != kept.nodes().end();
   }
+  result.connectivity = connectivityOf(result.graph);
   progress.report(1.0, "motion graph done");
   return result;
 }

@@ -29,6 +29,10 @@ struct MotionGraphRequest {
   int maxEdgesPerPair = 8;      // AllLocalMinima only: keeps the view readable
   double selfLoopThreshold = 0.5;
   double minLoopSeconds = 0.5;
+  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
+  // Above 0: coverage mode (MotionGraphBuildOptions::targetCoverage), searching like
+  // AllLocalMinima with its radius and per-pair cap.
+  double targetCoverage = 0.0;
   // Tracks computed outside the captures (re-estimated ones), by capture; null entries (or a
   // short vector) fall back to the role's track.
   std::vector<std::shared_ptr<const SkeletonTrack>> tracks;
@@ -39,6 +43,8 @@ struct MotionGraphResult {
   MotionGraph graph;
   std::vector<bool> inLargestComponent;  // by node: kept when the graph is pruned
   PruneReport pruning;
+  GraphConnectivity connectivity;      // of the whole graph: what its largest component covers
+  bool coverageReached = true;         // coverage mode: false when every candidate was not enough
   std::vector<Status> selfLoopStatus;  // by clip: Ok, or why it has no self-loop
   // The track each clip was built from (for posing the graph player), sharing the capture's
   // lifetime where it is the capture's own.

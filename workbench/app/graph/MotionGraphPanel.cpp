@@ -1,5 +1,7 @@
 #include "graph/MotionGraphPanel.h"
 
+#include <cmath>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFileDialog>
@@ -27,6 +29,9 @@ namespace segue::app {
 namespace {
 
 constexpr int kMaxCandidates = 9;  // number keys 1-9
+// The mode box's coverage entry (the others hold TransitionMode values) and its target.
+constexpr int kCoverageMode = 100;
+constexpr double kPanelCoverage = 0.9;
 
 QIcon swatch(const QColor& colour) {
   QPixmap pixmap(12, 12);
@@ -67,10 +72,13 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
   modeBox_ = new QComboBox(this);
   modeBox_->addItem(tr("Best pair (paper)"), static_cast<int>(TransitionMode::BestPair));
   modeBox_->addItem(tr("Local minima (Kovar)"), static_cast<int>(TransitionMode::AllLocalMinima));
+  modeBox_->addItem(tr("Coverage 90 %"), kCoverageMode);
   modeBox_->setToolTip(
       tr("Transition edges: the one best frame pair of each ordered clip pair "
-         "(paper 001), or every local minimum of DistMotion below the "
-         "threshold (at most 8 per clip pair)"));
+         "(paper 001), every local minimum of DistMotion below the "
+         "threshold (at most 8 per clip pair), or the best pairs plus the cheapest "
+         "further minima until the largest strongly connected component holds 90 % "
+         "of the frames"));
   controls->addWidget(modeBox_);
   for (QComboBox* box : {roleBox_, modeBox_}) {
     // Narrow docks: the boxes give way before the window grows.
@@ -259,12 +267,19 @@ void MotionGraphPanel::recompute() {
   if (captures.empty()) return;
   MotionGraphRequest request;
   request.role = static_cast<TrackRole>(roleBox_->currentData().toInt());
-  request.mode = static_cast<TransitionMode>(modeBox_->currentData().toInt());
+  if (modeBox_->currentData().toInt() == kCoverageMode) {
+    request.mode = TransitionMode::BestPair;
+    request.targetCoverage = kPanelCoverage;
+  } else {
+    request.mode = static_cast<TransitionMode>(modeBox_->currentData().toInt());
+  }
   request.window = parameters_.intValue(QStringLiteral("similarity.window"));
   request.features = parameters_.features();
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
+  request.maxPeriodSeconds =
+      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMaxPeriodSeconds));
   if (request.role == TrackRole::Reestimated && trackSource_) {
     for (int k = 0; k < static_cast<int>(captures.size()); ++k)
       request.tracks.push_back(trackSource_(k));
@@ -312,6 +327,22 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
   const QString cycle = result_->pruning.keptNodes > 0
                             ? tr("pruning keeps %1").arg(result_->pruning.keptNodes)
                             : tr("no cycle: pruning keeps none");
+  const GraphConnectivity& reach = result_->connectivity;
+  QString covered =
+      tr("largest strongly connected component: %1 of %2 frames (%3 %), %4 of %5 clips")
+          .arg(reach.sccFrames)
+          .arg(reach.frames)
+          .arg(100.0 * reach.frameShare(), 0, 'f', 1)
+          .arg(reach.sccClips)
+          .arg(reach.clips);
+  if (std::isfinite(reach.costMedian)) {
+    covered += tr("; its jumps cost median %1, 90th percentile %2, max %3 m")
+                   .arg(reach.costMedian, 0, 'f', 3)
+                   .arg(reach.costP90, 0, 'f', 3)
+                   .arg(reach.costMax, 0, 'f', 3);
+  }
+  if (!result_->coverageReached)
+    covered += tr(" (coverage target not reached below the threshold)");
   lines << tr("%1 nodes, %2 edges (%3 self-loops, %4 transitions, %5 continuations); %6")
                .arg(graph.nodeCount())
                .arg(graph.edgeCount())
@@ -333,7 +364,9 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
   if (!noLoop.isEmpty())
     settings += tr("; no self-loop: %1").arg(noLoop.join(QStringLiteral(", ")));
   lines << settings;
-  summary_->setText(lines.front());
+  lines.insert(1, covered);
+  summary_->setText(lines.front() + QStringLiteral("; ") +
+                    tr("%1 % of frames reachable").arg(100.0 * reach.frameShare(), 0, 'f', 0));
   summary_->setToolTip(lines.join(QStringLiteral("\n")));
   emit computed();
 }

@@ -316,12 +316,12 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   const GraphConnectivity connectivity = connectivityOf(built);
   std::printf(
       "largest strongly connected component: %lld of %lld frames (%.1f %%), %d of %d clips, %d "
-      "self-loops and %d transitions; their DistMotion median %.3f, 90th percentile %.3f, max "
-      "%.3f\n",
+      "self-loops and %d transitions; their DistMotion mean %.3f, median %.3f, 90th percentile "
+      "%.3f, max %.3f\n",
       static_cast<long long>(connectivity.sccFrames), static_cast<long long>(connectivity.frames),
       100.0 * connectivity.frameShare(), connectivity.sccClips, connectivity.clips,
-      connectivity.sccSelfLoops, connectivity.sccTransitions, connectivity.costMedian,
-      connectivity.costP90, connectivity.costMax);
+      connectivity.sccSelfLoops, connectivity.sccTransitions, connectivity.costMean,
+      connectivity.costMedian, connectivity.costP90, connectivity.costMax);
   if (options.coverage > 0.0) {
     std::printf("coverage mode: %lld best-pair transitions and %lld further local minima%s\n",
                 static_cast<long long>(made->bestPairTransitions),

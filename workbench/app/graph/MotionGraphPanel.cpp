@@ -278,8 +278,6 @@ void MotionGraphPanel::recompute() {
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
-  request.maxPeriodSeconds =
-      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMaxPeriodSeconds));
   if (request.role == TrackRole::Reestimated && trackSource_) {
     for (int k = 0; k < static_cast<int>(captures.size()); ++k)
       request.tracks.push_back(trackSource_(k));

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "segue/analysis/ConnectionSmoothing.h"
-#include "segue/analysis/SelfLoop.h"
 #include "segue/animation/TransitionPolicy.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
@@ -62,16 +61,6 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .maximum = 10.0,
        .step = 0.1,
        .defaultValue = 0.5,
-       .decimals = 1},
-      {.key = QString::fromLatin1(parameter_keys::kSelfLoopMaxPeriodSeconds),
-       .label = tr("Longest repetition"),
-       .unit = tr("s"),
-       .tooltip = tr("Repetition rule: the longest period looked for. People pause between "
-                     "repetitions; the default was chosen leave-one-person-out on MSRC-12."),
-       .minimum = 1.0,
-       .maximum = 60.0,
-       .step = 0.5,
-       .defaultValue = SelfLoopOptions{}.maxPeriodSeconds,
        .decimals = 1},
       {.key = QString::fromLatin1(parameter_keys::kPolicyThreshold),
        .label = tr("Transition policy T"),

@@ -220,8 +220,6 @@ void SimilarityPanel::recompute() {
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
-  request.maxPeriodSeconds =
-      parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMaxPeriodSeconds));
   const int indexA = clipA();
   const int indexB = clipB();
   if (request.role == TrackRole::Reestimated && trackSource_) {

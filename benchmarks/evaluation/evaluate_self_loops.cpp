@@ -61,12 +61,15 @@ std::vector<SelfLoopOptions> grid(const SelfLoopOptions& base) {
     for (const double strong : {0.2, 0.3, 0.35, 0.4, 0.5}) {
       for (const double depth : {0.05, 0.1, 0.15, 0.25}) {
         for (const double tolerance : {0.05, 0.1, 0.15}) {
-          SelfLoopOptions options = base;
-          options.maxPeriodSeconds = maxPeriod;
-          options.strongMinimum = strong;
-          options.minRepetitionDepth = depth;
-          options.periodTolerance = tolerance;
-          all.push_back(options);
+          for (const double margin : {0.0, 0.1, 0.15, 0.2}) {
+            SelfLoopOptions options = base;
+            options.submultipleMargin = margin;
+            options.maxPeriodSeconds = maxPeriod;
+            options.strongMinimum = strong;
+            options.minRepetitionDepth = depth;
+            options.periodTolerance = tolerance;
+            all.push_back(options);
+          }
         }
       }
     }
@@ -75,9 +78,11 @@ std::vector<SelfLoopOptions> grid(const SelfLoopOptions& base) {
 }
 
 std::string describe(const SelfLoopOptions& o) {
-  char text[160];
-  std::snprintf(text, sizeof text, "max period %.0f s, strong %.2f, depth %.2f, tolerance %.2f",
-                o.maxPeriodSeconds, o.strongMinimum, o.minRepetitionDepth, o.periodTolerance);
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "max period %.0f s, strong %.2f, depth %.2f, tolerance %.2f, submultiple %.2f",
+                o.maxPeriodSeconds, o.strongMinimum, o.minRepetitionDepth, o.periodTolerance,
+                o.submultipleMargin);
   return text;
 }
 
@@ -138,6 +143,8 @@ int run(int argc, char** argv) {
     if (std::string(argv[i]) == "--max-period") defaults.maxPeriodSeconds = std::stod(argv[i + 1]);
     if (std::string(argv[i]) == "--tolerance") defaults.periodTolerance = std::stod(argv[i + 1]);
     if (std::string(argv[i]) == "--depth") defaults.minRepetitionDepth = std::stod(argv[i + 1]);
+    if (std::string(argv[i]) == "--submultiple")
+      defaults.submultipleMargin = std::stod(argv[i + 1]);
   }
   std::map<int, std::pair<int, int>> byPerson;
   std::map<int, std::pair<int, int>> byGesture;

@@ -149,27 +149,22 @@ std::vector<char> movingFrames(const PoseFeatures& clip, double fps,
   return moving;
 }
 
-// When the profile is nearly as low at about half the period, the loop may span two repetitions
-// of a gesture whose tempo changed: say so with both candidates. (It is always low at twice the
-// period too; that is no ambiguity.)
+// When the period was taken at a half or a third of the lag the profile first pointed to, the
+// loop may span one repetition or several (a person who changes tempo): say so with both.
 std::string ambiguityNote(const LagProfile& profile) {
-  const PeriodCandidate* chosen = nullptr;
+  if (!profile.multipleCandidate) return {};
+  double chosenValue = 0.0;
   for (const PeriodCandidate& candidate : profile.candidates) {
-    if (candidate.lag == profile.periodFrames) chosen = &candidate;
+    if (candidate.lag == profile.periodFrames) chosenValue = candidate.meanDistMotion;
   }
-  if (chosen == nullptr) return {};
-  for (const PeriodCandidate& other : profile.candidates) {
-    const double ratio = static_cast<double>(other.lag) / static_cast<double>(chosen->lag);
-    if (ratio > 0.4 && ratio < 0.6 && other.meanDistMotion < chosen->meanDistMotion * 1.15) {
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "ambiguous period: %lld frames (mean DistMotion %.3f) or %lld frames (%.3f)",
-                    static_cast<long long>(chosen->lag), chosen->meanDistMotion,
-                    static_cast<long long>(other.lag), other.meanDistMotion);
-      return text;
-    }
-  }
-  return {};
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "ambiguous period: %lld frames (mean DistMotion %.3f) or %lld frames (%.3f); "
+                "the shorter is taken",
+                static_cast<long long>(profile.periodFrames), chosenValue,
+                static_cast<long long>(profile.multipleCandidate->lag),
+                profile.multipleCandidate->meanDistMotion);
+  return text;
 }
 
 // Median of the finite values (NaN when none).
@@ -389,12 +384,28 @@ Result<LagProfile> computeLagProfile(const PoseFeatures& clip, double fps,
   for (const PeriodCandidate& candidate : profile.candidates)
     lowest = std::min(lowest, candidate.meanDistMotion);
   const double strong = lowest + options.strongMinimum * std::max(0.0, middle - lowest);
+  const PeriodCandidate* chosen = nullptr;
   for (const PeriodCandidate& candidate : profile.candidates) {
     if (candidate.meanDistMotion <= strong) {
-      profile.periodFrames = candidate.lag;
+      chosen = &candidate;
       break;
     }
   }
+  if (chosen == nullptr) return profile;
+  // A multiple of the period (two or three repetitions) is low too; when an earlier candidate
+  // at a half or a third of the chosen lag is nearly as low, it is the period.
+  for (const PeriodCandidate& earlier : profile.candidates) {
+    if (earlier.lag >= chosen->lag) break;
+    const double ratio = static_cast<double>(chosen->lag) / static_cast<double>(earlier.lag);
+    const bool submultiple = (ratio >= 1.8 && ratio <= 2.2) || (ratio >= 2.7 && ratio <= 3.3);
+    if (submultiple &&
+        earlier.meanDistMotion <= chosen->meanDistMotion * (1.0 + options.submultipleMargin)) {
+      profile.multipleCandidate = *chosen;
+      chosen = &earlier;
+      break;
+    }
+  }
+  profile.periodFrames = chosen->lag;
   return profile;
 }
 

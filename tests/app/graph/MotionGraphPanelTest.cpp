@@ -4,6 +4,7 @@
 // takes a picked edge at its branch point (and the default one without a pick).
 #include <gtest/gtest.h>
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMouseEvent>
@@ -162,11 +163,41 @@ TEST_F(MotionGraphPanelTest, ShowsTheGraphTheCoreBuildsForTheSameParameters) {
   EXPECT_EQ(view.drawnNodeCount(), expected.nodeCount());
   EXPECT_EQ(view.drawnEdgeCount(), expected.edgeCount());
   const QString summary = panel().findChild<QLabel*>(QStringLiteral("summary"))->text();
-  EXPECT_TRUE(summary.startsWith(QStringLiteral("%1 nodes, %2 edges (2 self-loops, %3 transitions")
-                                     .arg(expected.nodeCount())
-                                     .arg(expected.edgeCount())
-                                     .arg(expected.edgeCount(EdgeKind::Transition))))
+  const GraphConnectivity reach = connectivityOf(expected);
+  EXPECT_TRUE(summary.startsWith(
+      QStringLiteral("%1 % of frames reachable; ").arg(100.0 * reach.frameShare(), 0, 'f', 0)))
       << summary.toStdString();
+  EXPECT_TRUE(summary.contains(QStringLiteral("%1 nodes, %2 edges (2 self-loops, %3 transitions")
+                                   .arg(expected.nodeCount())
+                                   .arg(expected.edgeCount())
+                                   .arg(expected.edgeCount(EdgeKind::Transition))))
+      << summary.toStdString();
+  EXPECT_EQ(panel().result()->connectivity.sccFrames, reach.sccFrames);
+}
+
+TEST_F(MotionGraphPanelTest, CoverageModeAddsMinimaUntilNinetyPercentOfTheFramesAreReachable) {
+  const GraphConnectivity paper = connectivityOf(shownGraph());
+  QComboBox* mode = nullptr;
+  for (QComboBox* box : panel().findChildren<QComboBox*>()) {
+    if (box->findText(QStringLiteral("Coverage 90 %")) >= 0) mode = box;
+  }
+  ASSERT_NE(mode, nullptr);
+  const std::uint64_t runs = panel().job().generation();
+  mode->setCurrentIndex(mode->findText(QStringLiteral("Coverage 90 %")));
+  waitForRecompute();
+  EXPECT_EQ(panel().job().generation(), runs + 1);
+  const GraphConnectivity covered = panel().result()->connectivity;
+  EXPECT_GE(covered.sccFrames, paper.sccFrames);
+  // Either 90 % is reached, or every minimum below the threshold is in and the summary says so.
+  const QString tip = panel().findChild<QLabel*>(QStringLiteral("summary"))->toolTip();
+  if (panel().result()->coverageReached) {
+    EXPECT_GE(covered.frameShare(), 0.9);
+  } else {
+    EXPECT_TRUE(tip.contains(QStringLiteral("coverage target not reached"))) << tip.toStdString();
+  }
+  EXPECT_EQ(std::get<std::string>(shownGraph().parameters().at("transition_mode")), "coverage");
+  EXPECT_TRUE(tip.contains(QStringLiteral("largest strongly connected component")))
+      << tip.toStdString();
 }
 
 TEST_F(MotionGraphPanelTest, LoweringTheTransitionThresholdRebuildsTheGraphWithFewerEdges) {

@@ -1,7 +1,7 @@
 // Self-loops on every MSRC-12 development sequence (people 1-6, ../shared/data/msrc12_dev): a
 // loop spans one repetition when its length is within 20 % of the median tag interval. The
 // defaults were chosen leave-one-person-out on these people (benchmarks/evaluation,
-// docs/motion-graph.md): 116 of 118 with the defaults, 114 held out.
+// docs/motion-graph.md): 117 of 118 with the defaults, 115 held out.
 
 #include <gtest/gtest.h>
 
@@ -65,7 +65,7 @@ TEST(Msrc12Dev, DefaultLoopsSpanOneRepetitionInNearlyEverySequenceOfEveryPerson)
   }
   const double share = static_cast<double>(hits) / static_cast<double>(files.size());
   std::cout << hits << " of " << files.size() << " loops span one repetition\n";
-  EXPECT_GE(share, 0.95);  // measured 116 of 118 (98.3 %)
+  EXPECT_GE(share, 0.95);  // measured 117 of 118 (99.2 %)
   for (const auto& [person, count] : byPerson)
     EXPECT_GE(count.first, count.second - 2) << "person " << person;
 }
@@ -89,8 +89,8 @@ TEST(Msrc12Dev, RepetitionsBeyondTheLongestPeriodAreNamedAsSuch) {
 }
 
 TEST(Msrc12Dev, AnAmbiguousPeriodGivesBothCandidates) {
-  // Person 6 speeds up from 170 to 85 frames per repetition: the profile is nearly as low at
-  // 84 frames as at 172, and the loop over 172 may hold two of the later repetitions.
+  // Person 6 speeds up from 170 to 85 frames per repetition: the profile is lowest at 172 frames
+  // (two of the later repetitions) and nearly as low at 84; the shorter is taken, with a note.
   SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_3_p06.csv", csv);
   const Loaded sequence = load(csv);
   Result<SelfLoop> loop =
@@ -99,6 +99,8 @@ TEST(Msrc12Dev, AnAmbiguousPeriodGivesBothCandidates) {
   EXPECT_NE(loop->note.find("ambiguous period"), std::string::npos) << loop->note;
   EXPECT_NE(loop->note.find(std::to_string(static_cast<long long>(loop->periodFrames))),
             std::string::npos);
+  EXPECT_LT(loop->periodFrames, 100.0);  // not the two-repetition lag
+  EXPECT_NE(loop->note.find("172"), std::string::npos) << loop->note;
 }
 
 TEST(Msrc12Names, FileNamesGiveGesturePersonAndInstruction) {

@@ -363,8 +363,9 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
     settings += tr("; no self-loop: %1").arg(noLoop.join(QStringLiteral(", ")));
   lines << settings;
   lines.insert(1, covered);
-  summary_->setText(lines.front() + QStringLiteral("; ") +
-                    tr("%1 % of frames reachable").arg(100.0 * reach.frameShare(), 0, 'f', 0));
+  // The reachable share first: a narrow dock cuts the end of the line.
+  summary_->setText(tr("%1 % of frames reachable; ").arg(100.0 * reach.frameShare(), 0, 'f', 0) +
+                    lines.front());
   summary_->setToolTip(lines.join(QStringLiteral("\n")));
   emit computed();
 }

@@ -42,10 +42,12 @@ struct SelfLoopOptions {
   double maxPeriodSeconds = 15.0;    // longest repetition looked for (people pause between
                                      // repetitions: MSRC-12 has tag intervals up to 13 s)
   double periodTolerance = 0.05;     // loop length within period * (1 +- tolerance)
-  double strongMinimum = 0.3;        // the period is the first candidate within this fraction
+  double strongMinimum = 0.2;        // the period is the first candidate within this fraction
                                      // of the way from the lowest candidate to the median
   double minRepetitionDepth = 0.05;  // a candidate lies this fraction below the profile's
                                      // highest value at shorter lags (noise gives none)
+  double submultipleMargin = 0.15;   // an earlier candidate at 1/2 or 1/3 of the chosen lag
+                                     // within this fraction above it is the period instead
   double pauseSpeedFraction = 0.2;   // a frame is still when its feature speed is below this
                                      // fraction of the clip's 90th-percentile speed
   double minMovingFraction = 0.25;   // of the loop's frames that must be moving (a loop inside
@@ -84,6 +86,9 @@ struct LagProfile {
   std::vector<double> meanDistMotion;
   std::vector<PeriodCandidate> candidates;  // deep local minima, by lag
   std::int64_t periodFrames = 0;            // the first strong candidate; 0 if none
+  // Set when the first strong candidate was a multiple of an earlier, nearly as low one, which
+  // was taken as the period instead (the loop's note says so).
+  std::optional<PeriodCandidate> multipleCandidate;
 };
 Result<LagProfile> computeLagProfile(const PoseFeatures& clip, double fps,
                                      const SelfLoopOptions& options,

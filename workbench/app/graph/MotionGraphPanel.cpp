@@ -364,8 +364,10 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
   lines << settings;
   lines.insert(1, covered);
   // The reachable share first: a narrow dock cuts the end of the line.
-  summary_->setText(tr("%1 % of frames reachable; ").arg(100.0 * reach.frameShare(), 0, 'f', 0) +
-                    lines.front());
+  QString reachable = tr("%1 % of frames reachable").arg(100.0 * reach.frameShare(), 0, 'f', 0);
+  if (!result_->coverageReached)
+    reachable += tr(" (%1 % not reachable below the threshold)").arg(kPanelCoverage * 100.0);
+  summary_->setText(reachable + QStringLiteral("; ") + lines.front());
   summary_->setToolTip(lines.join(QStringLiteral("\n")));
   emit computed();
 }

@@ -3,3 +3,6 @@
 add_executable(evaluate_self_loops evaluate_self_loops.cpp)
 target_link_libraries(evaluate_self_loops PRIVATE segue_analysis)
 segue_target_warnings(evaluate_self_loops)
+add_executable(evaluate_recognition evaluate_recognition.cpp)
+target_link_libraries(evaluate_recognition PRIVATE segue_analysis OpenMP::OpenMP_CXX)
+segue_target_warnings(evaluate_recognition)

@@ -1,0 +1,544 @@
+#include "segue/analysis/GestureRecognition.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "segue/util/AtomicFile.h"
+
+namespace segue {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormatName = "segue.gesture_vocabulary";
+constexpr int kFormatVersion = 1;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// Torsos shorter than this (metres) are a collapsed skeleton, not a person.
+constexpr float kMinTorsoMetres = 0.1F;
+// Examples averaged into a gesture's score (fewer when it has fewer).
+constexpr std::size_t kNearest = 3;
+
+bool usable(TrackingState state) {
+  return state != TrackingState::NotTracked;
+}
+
+Status invalid(const std::string& what) {
+  return Status(StatusCode::InvalidArgument, what);
+}
+
+}  // namespace
+
+Status GestureFeatureSpec::validate() const {
+  if (joints.empty()) return invalid("a gesture vocabulary needs at least one landmark");
+  if (windowSamples < 2 || windowSamples > 64) return invalid("window samples must be 2 .. 64");
+  if (sampleStride < 1 || sampleStride > 30) return invalid("sample stride must be 1 .. 30");
+  if (detectionOffset < -windowFrames() || detectionOffset > 60) {
+    return invalid("detection offset must lie within the window and at most 60 frames after");
+  }
+  if (backgroundStride < 1) return invalid("background stride must be at least 1");
+  if (backgroundGap < 0) return invalid("background gap must not be negative");
+  return Status::ok();
+}
+
+Result<GesturePoseNormaliser> GesturePoseNormaliser::create(const JointSet& joints,
+                                                            const GestureFeatureSpec& spec) {
+  SEGUE_RETURN_IF_ERROR(spec.validate());
+  GesturePoseNormaliser normaliser;
+  auto need = [&joints](Anatomy anatomy, int& index) -> Status {
+    const std::optional<int> found = joints.indexOf(anatomy);
+    if (!found) {
+      return Status(StatusCode::NotFound, std::string("joint set '") + joints.name() + "' has no " +
+                                              toString(anatomy) +
+                                              ", which gesture recognition needs");
+    }
+    index = *found;
+    return Status::ok();
+  };
+  for (const Anatomy anatomy : spec.joints) {
+    int index = -1;
+    SEGUE_RETURN_IF_ERROR(need(anatomy, index));
+    normaliser.featureJoints_.push_back(index);
+  }
+  SEGUE_RETURN_IF_ERROR(need(Anatomy::HipLeft, normaliser.hipLeft_));
+  SEGUE_RETURN_IF_ERROR(need(Anatomy::HipRight, normaliser.hipRight_));
+  SEGUE_RETURN_IF_ERROR(need(Anatomy::ShoulderLeft, normaliser.shoulderLeft_));
+  SEGUE_RETURN_IF_ERROR(need(Anatomy::ShoulderRight, normaliser.shoulderRight_));
+  normaliser.pelvis_ = joints.indexOf(Anatomy::Pelvis).value_or(-1);
+  normaliser.shoulderCentre_ = joints.indexOf(Anatomy::SpineShoulder).value_or(-1);
+  return normaliser;
+}
+
+bool GesturePoseNormaliser::normalise(std::span<const Eigen::Vector3f> positions,
+                                      std::span<const TrackingState> states, float* out) const {
+  const auto at = [&](int joint) { return positions[static_cast<std::size_t>(joint)]; };
+  const auto ok = [&](int joint) { return usable(states[static_cast<std::size_t>(joint)]); };
+  for (const int joint : {hipLeft_, hipRight_, shoulderLeft_, shoulderRight_}) {
+    if (!ok(joint)) return false;
+  }
+  for (const int joint : featureJoints_) {
+    if (!ok(joint)) return false;
+  }
+  const Eigen::Vector3f hipCentre =
+      pelvis_ >= 0 && ok(pelvis_) ? at(pelvis_) : 0.5F * (at(hipLeft_) + at(hipRight_));
+  const Eigen::Vector3f shoulderCentre = shoulderCentre_ >= 0 && ok(shoulderCentre_)
+                                             ? at(shoulderCentre_)
+                                             : 0.5F * (at(shoulderLeft_) + at(shoulderRight_));
+  const float torso = (shoulderCentre - hipCentre).norm();
+  if (!(torso >= kMinTorsoMetres)) return false;
+  // Heading: the person's right-to-left axis (shoulders and hips together) in the horizontal
+  // plane of the optical frame (x right, y down, z forward) is turned onto +x.
+  const Eigen::Vector3f across =
+      (at(shoulderLeft_) - at(shoulderRight_)) + (at(hipLeft_) - at(hipRight_));
+  const float length = std::hypot(across.x(), across.z());
+  if (!(length > 1e-4F)) return false;
+  const float c = across.x() / length;
+  const float s = across.z() / length;
+  const float scale = 1.0F / torso;
+  for (std::size_t k = 0; k < featureJoints_.size(); ++k) {
+    const Eigen::Vector3f v = at(featureJoints_[k]) - hipCentre;
+    out[3 * k + 0] = (c * v.x() + s * v.z()) * scale;
+    out[3 * k + 1] = v.y() * scale;
+    out[3 * k + 2] = (-s * v.x() + c * v.z()) * scale;
+  }
+  return true;
+}
+
+std::size_t GestureVocabulary::exampleCount() const {
+  std::size_t count = 0;
+  for (const GestureClass& gesture : gestures_)
+    count += gesture.examples.size();
+  return count;
+}
+
+Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTrack> tracks,
+                                                        const GestureFeatureSpec& spec,
+                                                        int* skipped) {
+  SEGUE_RETURN_IF_ERROR(spec.validate());
+  if (tracks.empty()) return invalid("no tagged tracks to build a gesture vocabulary from");
+  GestureVocabulary vocabulary;
+  vocabulary.spec_ = spec;
+  vocabulary.jointSetName_ = tracks.front().track->jointSet().name();
+  if (JointSet::builtIn(vocabulary.jointSetName_) == nullptr) {
+    return invalid("'" + tracks.front().name + "' has joint set '" + vocabulary.jointSetName_ +
+                   "': gesture vocabularies are of the built-in skeletons");
+  }
+  Result<GesturePoseNormaliser> normaliser =
+      GesturePoseNormaliser::create(tracks.front().track->jointSet(), spec);
+  if (!normaliser) return normaliser.status();
+  vocabulary.featureSize_ = normaliser->featureSize();
+  const auto size = static_cast<std::size_t>(vocabulary.featureSize_);
+  std::map<std::string, std::vector<GestureExample>> byName;
+  int dropped = 0;
+  for (const TaggedTrack& tagged : tracks) {
+    const SkeletonTrack& track = *tagged.track;
+    if (track.jointSet().name() != vocabulary.jointSetName_) {
+      return invalid("'" + tagged.name + "' has joint set '" + track.jointSet().name() +
+                     "', the vocabulary's is '" + vocabulary.jointSetName_ + "'");
+    }
+    // The window whose newest frame is `last`, or nothing when a sampled frame lacks a skeleton.
+    auto windowEndingAt = [&](std::int64_t last, std::int64_t actionFrame) {
+      const std::int64_t first = last - (spec.windowFrames() - 1);
+      std::optional<GestureExample> example(
+          GestureExample{tagged.name, actionFrame,
+                         std::vector<float>(static_cast<std::size_t>(spec.windowSamples) * size)});
+      if (first < 0 || last >= track.frameCount()) return std::optional<GestureExample>();
+      for (int k = 0; k < spec.windowSamples; ++k) {
+        const std::int64_t frame = first + static_cast<std::int64_t>(k) * spec.sampleStride;
+        if (!track.hasSkeleton(frame) ||
+            !normaliser->normalise(track.positions(frame), track.states(frame),
+                                   example->window.data() + static_cast<std::size_t>(k) * size)) {
+          return std::optional<GestureExample>();
+        }
+      }
+      return example;
+    };
+    for (const auto& [actionFrame, gestureName] : tagged.actions) {
+      std::optional<GestureExample> example =
+          windowEndingAt(actionFrame + spec.detectionOffset, actionFrame);
+      if (!example) {
+        ++dropped;
+        continue;
+      }
+      byName[gestureName].push_back(std::move(*example));
+    }
+    for (std::int64_t last = spec.windowFrames() - 1; last < track.frameCount();
+         last += spec.backgroundStride) {
+      const bool nearAction =
+          std::any_of(tagged.actions.begin(), tagged.actions.end(), [&](const auto& action) {
+            return std::abs(last - action.first - spec.detectionOffset) < spec.backgroundGap;
+          });
+      if (nearAction) continue;
+      if (std::optional<GestureExample> example = windowEndingAt(last, -1))
+        vocabulary.background_.push_back(std::move(*example));
+    }
+  }
+  if (skipped != nullptr) *skipped = dropped;
+  if (byName.empty()) return invalid("no tagged action has a full window with a skeleton");
+  for (auto& [name, examples] : byName)
+    vocabulary.gestures_.push_back({name, std::move(examples)});
+  return vocabulary;
+}
+
+std::string GestureVocabulary::toJson() const {
+  json gestures = json::array();
+  for (const GestureClass& gesture : gestures_) {
+    json examples = json::array();
+    for (const GestureExample& example : gesture.examples) {
+      examples.push_back({{"source", example.source},
+                          {"action_frame", example.actionFrame},
+                          {"window", example.window}});
+    }
+    gestures.push_back({{"name", gesture.name}, {"examples", examples}});
+  }
+  json background = json::array();
+  for (const GestureExample& example : background_)
+    background.push_back(example.window);
+  json joints = json::array();
+  for (const Anatomy anatomy : spec_.joints)
+    joints.push_back(toString(anatomy));
+  const json root = {{"format", kFormatName},
+                     {"version", kFormatVersion},
+                     {"joint_set", jointSetName_},
+                     {"landmarks", joints},
+                     {"window_samples", spec_.windowSamples},
+                     {"sample_stride", spec_.sampleStride},
+                     {"detection_offset", spec_.detectionOffset},
+                     {"background_stride", spec_.backgroundStride},
+                     {"background_gap", spec_.backgroundGap},
+                     {"gestures", gestures},
+                     {"background", background}};
+  return root.dump() + "\n";
+}
+
+Result<GestureVocabulary> GestureVocabulary::fromJson(std::string_view text,
+                                                      const std::string& where) {
+  const Location location{.file = where};
+  auto bad = [&location](const std::string& what) {
+    return Status(StatusCode::InvalidArgument, what, location);
+  };
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& error) {  // parse errors and out-of-range numbers alike
+    return bad(std::string("not a gesture vocabulary: ") + error.what());
+  }
+  try {
+    if (!root.is_object() || root.value("format", std::string()) != kFormatName) {
+      return bad(std::string("not a gesture vocabulary (\"format\" is not \"") + kFormatName +
+                 "\")");
+    }
+    if (root.at("version").get<int>() != kFormatVersion) {
+      return bad("gesture vocabulary version " + root.at("version").dump() + " is not supported");
+    }
+    GestureVocabulary vocabulary;
+    vocabulary.jointSetName_ = root.at("joint_set").get<std::string>();
+    if (JointSet::builtIn(vocabulary.jointSetName_) == nullptr) {
+      return bad("unknown joint set '" + vocabulary.jointSetName_ +
+                 "' (vocabularies are of the built-in skeletons: kinect_v1, kinect_v2, openni)");
+    }
+    GestureFeatureSpec& spec = vocabulary.spec_;
+    spec.joints.clear();
+    for (const json& name : root.at("landmarks")) {
+      const std::optional<Anatomy> anatomy = anatomyFromString(name.get<std::string>());
+      if (!anatomy || *anatomy == Anatomy::Other) return bad("unknown landmark " + name.dump());
+      spec.joints.push_back(*anatomy);
+    }
+    spec.windowSamples = root.at("window_samples").get<int>();
+    spec.sampleStride = root.at("sample_stride").get<int>();
+    spec.detectionOffset = root.at("detection_offset").get<int>();
+    spec.backgroundStride = root.value("background_stride", spec.backgroundStride);
+    spec.backgroundGap = root.value("background_gap", spec.backgroundGap);
+    if (Status valid = spec.validate(); !valid) return bad(valid.message());
+    vocabulary.featureSize_ = static_cast<int>(spec.joints.size()) * 3;
+    const std::size_t windowSize = static_cast<std::size_t>(spec.windowSamples) *
+                                   static_cast<std::size_t>(vocabulary.featureSize_);
+    for (const json& gesture : root.at("gestures")) {
+      GestureClass entry{gesture.at("name").get<std::string>(), {}};
+      for (const json& example : gesture.at("examples")) {
+        GestureExample loaded{example.value("source", std::string()),
+                              example.at("action_frame").get<std::int64_t>(),
+                              example.at("window").get<std::vector<float>>()};
+        if (loaded.window.size() != windowSize) {
+          return bad("gesture '" + entry.name + "': an example holds " +
+                     std::to_string(loaded.window.size()) + " numbers, the window " +
+                     std::to_string(windowSize));
+        }
+        if (!std::all_of(loaded.window.begin(), loaded.window.end(),
+                         [](float v) { return std::isfinite(v); })) {
+          return bad("gesture '" + entry.name + "': an example holds a number that is not finite");
+        }
+        entry.examples.push_back(std::move(loaded));
+      }
+      if (entry.examples.empty()) return bad("gesture '" + entry.name + "' has no examples");
+      vocabulary.gestures_.push_back(std::move(entry));
+    }
+    if (vocabulary.gestures_.empty()) return bad("the vocabulary has no gestures");
+    for (const json& window : root.value("background", json::array())) {
+      GestureExample example{"", -1, window.get<std::vector<float>>()};
+      if (example.window.size() != windowSize ||
+          !std::all_of(example.window.begin(), example.window.end(),
+                       [](float v) { return std::isfinite(v); })) {
+        return bad("a background window is not " + std::to_string(windowSize) + " finite numbers");
+      }
+      vocabulary.background_.push_back(std::move(example));
+    }
+    return vocabulary;
+  } catch (const json::exception& error) {
+    return bad(std::string("malformed gesture vocabulary: ") + error.what());
+  }
+}
+
+Result<GestureVocabulary> GestureVocabulary::read(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    return Status(std::filesystem::exists(file) ? StatusCode::IoError : StatusCode::NotFound,
+                  "cannot read the gesture vocabulary", Location{.file = file.string()});
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return fromJson(text.str(), file.string());
+}
+
+Status GestureVocabulary::write(const std::filesystem::path& file) const {
+  return writeFileAtomically(file, toJson());
+}
+
+GestureScorer::GestureScorer(const GestureVocabulary& vocabulary, GesturePoseNormaliser normaliser)
+    : vocabulary_(&vocabulary), normaliser_(std::move(normaliser)) {
+  const GestureFeatureSpec& spec = vocabulary.spec();
+  const auto frames = static_cast<std::size_t>(spec.windowFrames());
+  history_.assign(frames * static_cast<std::size_t>(vocabulary.featureSize()), 0.0F);
+  historyValid_.assign(frames, 0);
+  window_.resize(static_cast<std::size_t>(spec.windowSamples) *
+                 static_cast<std::size_t>(vocabulary.featureSize()));
+  scores_.assign(vocabulary.gestures().size() + 1, kNaN);
+}
+
+Result<GestureScorer> GestureScorer::create(const GestureVocabulary& vocabulary,
+                                            const JointSet& joints) {
+  if (joints.name() != vocabulary.jointSetName()) {
+    return invalid("the skeleton's joint set is '" + joints.name() + "', the vocabulary's '" +
+                   vocabulary.jointSetName() + "'");
+  }
+  Result<GesturePoseNormaliser> normaliser =
+      GesturePoseNormaliser::create(joints, vocabulary.spec());
+  if (!normaliser) return normaliser.status();
+  return GestureScorer(vocabulary, std::move(*normaliser));
+}
+
+void GestureScorer::reset() {
+  std::fill(historyValid_.begin(), historyValid_.end(), 0);
+  std::fill(scores_.begin(), scores_.end(), kNaN);
+  pushed_ = 0;
+}
+
+std::span<const float> GestureScorer::push(std::span<const Eigen::Vector3f> positions,
+                                           std::span<const TrackingState> states) {
+  const auto frames = historyValid_.size();
+  const auto slot = static_cast<std::size_t>(pushed_ % static_cast<std::int64_t>(frames));
+  const auto size = static_cast<std::size_t>(vocabulary_->featureSize());
+  historyValid_[slot] =
+      normaliser_.normalise(positions, states, history_.data() + slot * size) ? 1 : 0;
+  ++pushed_;
+  return score();
+}
+
+std::span<const float> GestureScorer::pushMissing() {
+  const auto frames = historyValid_.size();
+  historyValid_[static_cast<std::size_t>(pushed_ % static_cast<std::int64_t>(frames))] = 0;
+  ++pushed_;
+  return score();
+}
+
+std::span<const float> GestureScorer::score() {
+  const GestureFeatureSpec& spec = vocabulary_->spec();
+  const auto frames = static_cast<std::int64_t>(historyValid_.size());
+  const auto size = static_cast<std::size_t>(vocabulary_->featureSize());
+  std::fill(scores_.begin(), scores_.end(), kNaN);
+  if (pushed_ < frames) return scores_;
+  // Sample k of the window is the frame (samples - 1 - k) * stride before the newest.
+  for (int k = 0; k < spec.windowSamples; ++k) {
+    const std::int64_t back =
+        static_cast<std::int64_t>(spec.windowSamples - 1 - k) * spec.sampleStride;
+    const auto slot = static_cast<std::size_t>((pushed_ - 1 - back) % frames);
+    if (historyValid_[slot] == 0) return scores_;
+    std::copy_n(history_.begin() + static_cast<std::ptrdiff_t>(slot * size), size,
+                window_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * size));
+  }
+  const std::size_t points = window_.size() / 3;
+  const std::size_t gestures = vocabulary_->gestures().size();
+  for (std::size_t g = 0; g <= gestures; ++g) {
+    const std::vector<GestureExample>& examples =
+        g < gestures ? vocabulary_->gestures()[g].examples : vocabulary_->background();
+    // The mean of the k nearest examples: one odd example (a tag set late, a person who
+    // paused) does not decide alone. Kept sorted; the k-th bounds the early abandon.
+    const std::size_t k = std::min<std::size_t>(kNearest, examples.size());
+    std::array<float, kNearest> nearest;
+    nearest.fill(std::numeric_limits<float>::infinity());
+    for (const GestureExample& example : examples) {
+      const float bound = nearest[k - 1] * static_cast<float>(points);
+      float sum = 0.0F;
+      const float* a = window_.data();
+      const float* b = example.window.data();
+      for (std::size_t p = 0; p < points && sum < bound; ++p) {
+        const float dx = a[3 * p] - b[3 * p];
+        const float dy = a[3 * p + 1] - b[3 * p + 1];
+        const float dz = a[3 * p + 2] - b[3 * p + 2];
+        sum += std::sqrt(dx * dx + dy * dy + dz * dz);
+      }
+      if (!(sum < bound)) continue;
+      std::size_t slot = k - 1;
+      nearest[slot] = sum / static_cast<float>(points);
+      for (; slot > 0 && nearest[slot] < nearest[slot - 1]; --slot)
+        std::swap(nearest[slot], nearest[slot - 1]);
+    }
+    float best = 0.0F;
+    for (std::size_t i = 0; i < k; ++i)
+      best += nearest[i];
+    best /= static_cast<float>(std::max<std::size_t>(1, k));
+    scores_[g] = examples.empty() ? kNaN : best;
+  }
+  return scores_;
+}
+
+Status GestureDetectorOptions::validate() const {
+  if (!(threshold > 0.0) || !std::isfinite(threshold)) return invalid("threshold must be positive");
+  if (!(margin > 0.0 && margin <= 1.0)) return invalid("margin must be in (0, 1]");
+  if (peakFrames < 0 || peakFrames > 60) return invalid("peak frames must be 0 .. 60");
+  if (refractoryFrames < 0) return invalid("refractory frames must not be negative");
+  return Status::ok();
+}
+
+void GestureDetector::reset() {
+  pending_.reset();
+  quietUntil_ = -1;
+}
+
+std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,
+                                                  std::span<const float> scores) {
+  // A candidate: the best gesture, below the threshold and clearly below the runner-up.
+  std::optional<GestureEvent> candidate;
+  int best = -1;
+  float bestScore = std::numeric_limits<float>::infinity();
+  float second = std::numeric_limits<float>::infinity();
+  const std::size_t gestures = scores.empty() ? 0 : scores.size() - 1;
+  const float background = scores.empty() ? kNaN : scores.back();
+  for (std::size_t g = 0; g < gestures; ++g) {
+    const float s = scores[g];
+    if (std::isnan(s)) continue;
+    if (s < bestScore) {
+      second = bestScore;
+      bestScore = s;
+      best = static_cast<int>(g);
+    } else if (s < second) {
+      second = s;
+    }
+  }
+  if (!std::isnan(background)) second = std::min(second, background);
+  if (best >= 0 && frame >= quietUntil_ && bestScore < options_.threshold &&
+      (!std::isfinite(second) || bestScore <= options_.margin * second)) {
+    candidate = GestureEvent{best, frame, frame, bestScore, 1.0 - bestScore / options_.threshold};
+  }
+  if (candidate && (!pending_ || candidate->distance < pending_->distance)) pending_ = candidate;
+  if (pending_ && frame - pending_->matchedFrame >= options_.peakFrames) {
+    GestureEvent event = *pending_;
+    event.frame = frame;
+    pending_.reset();
+    quietUntil_ = event.matchedFrame + options_.refractoryFrames;
+    return event;
+  }
+  return std::nullopt;
+}
+
+Result<GestureTrace> scoreTrack(const GestureVocabulary& vocabulary, const SkeletonTrack& track) {
+  Result<GestureScorer> scorer = GestureScorer::create(vocabulary, track.jointSet());
+  if (!scorer) return scorer.status();
+  GestureTrace trace;
+  trace.gestures = scorer->gestureCount();
+  trace.scores.reserve(static_cast<std::size_t>(track.frameCount()) *
+                       static_cast<std::size_t>(trace.gestures + 1));
+  for (std::int64_t f = 0; f < track.frameCount(); ++f) {
+    const std::span<const float> scores = track.hasSkeleton(f)
+                                              ? scorer->push(track.positions(f), track.states(f))
+                                              : scorer->pushMissing();
+    trace.scores.insert(trace.scores.end(), scores.begin(), scores.end());
+  }
+  return trace;
+}
+
+std::vector<GestureEvent> detectEvents(const GestureTrace& trace,
+                                       const GestureDetectorOptions& options) {
+  GestureDetector detector(options);
+  std::vector<GestureEvent> events;
+  const auto width = static_cast<std::size_t>(trace.gestures) + 1;
+  const std::size_t frames = trace.scores.size() / width;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const std::span<const float> row(trace.scores.data() + f * width, width);
+    if (auto event = detector.push(static_cast<std::int64_t>(f), row)) events.push_back(*event);
+  }
+  // The stream's end settles a dip still waiting for its look-ahead.
+  const std::vector<float> silent(width, kNaN);
+  for (int k = 0; k < options.peakFrames; ++k) {
+    if (auto event = detector.push(static_cast<std::int64_t>(frames) + k, silent))
+      events.push_back(*event);
+  }
+  return events;
+}
+
+void scoreEvents(const GestureVocabulary& vocabulary, std::span<const GestureEvent> events,
+                 std::span<const std::pair<std::int64_t, std::string>> actions, int tolerance,
+                 std::vector<GestureScore>& scores) {
+  const auto& gestures = vocabulary.gestures();
+  if (scores.size() != gestures.size()) {
+    scores.assign(gestures.size(), {});
+    for (std::size_t g = 0; g < gestures.size(); ++g)
+      scores[g].name = gestures[g].name;
+  }
+  std::vector<std::pair<std::int64_t, int>> tagged;  // frame, gesture index
+  for (const auto& [frame, name] : actions) {
+    for (std::size_t g = 0; g < gestures.size(); ++g) {
+      if (gestures[g].name == name) {
+        tagged.emplace_back(frame, static_cast<int>(g));
+        ++scores[g].actions;
+      }
+    }
+  }
+  std::vector<char> matched(tagged.size(), 0);
+  for (const GestureEvent& event : events) {
+    GestureScore& score = scores[static_cast<std::size_t>(event.gesture)];
+    ++score.detections;
+    std::optional<std::size_t> nearest;
+    for (std::size_t a = 0; a < tagged.size(); ++a) {
+      if (matched[a] != 0 || tagged[a].second != event.gesture) continue;
+      const std::int64_t gap = event.frame - tagged[a].first;
+      if (std::abs(gap) > tolerance) continue;
+      if (!nearest || std::abs(gap) < std::abs(event.frame - tagged[*nearest].first)) nearest = a;
+    }
+    if (nearest) {
+      matched[*nearest] = 1;
+      ++score.truePositives;
+      score.latencies.push_back(event.frame - tagged[*nearest].first);
+    }
+  }
+}
+
+GestureScore totalScore(std::span<const GestureScore> scores) {
+  GestureScore total;
+  total.name = "all";
+  for (const GestureScore& score : scores) {
+    total.actions += score.actions;
+    total.detections += score.detections;
+    total.truePositives += score.truePositives;
+    total.latencies.insert(total.latencies.end(), score.latencies.begin(), score.latencies.end());
+  }
+  return total;
+}
+
+}  // namespace segue

@@ -1,0 +1,72 @@
+// Gesture recognition on real people: a vocabulary of MSRC-12 people 1-5 (every tagged action
+// of ../shared/data/msrc12_dev) recognises person 6, whom it has never seen, streamed frame by
+// frame at the default operating point. The full leave-one-person-out figures are in
+// docs/recognition.md (benchmarks/evaluation/evaluate_recognition).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <vector>
+
+#include "TestPaths.h"
+#include "segue/analysis/GestureRecognition.h"
+#include "segue/capture/Msrc12Reader.h"
+
+namespace segue {
+namespace {
+
+TEST(Msrc12Recognition, AVocabularyOfFivePeopleRecognisesTheSixth) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev", folder);
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() == ".csv") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Capture> captures;
+  std::vector<int> people;
+  captures.reserve(files.size());
+  for (const auto& file : files) {
+    Result<Capture> capture = readMsrc12(file);
+    ASSERT_TRUE(capture.isOk()) << capture.status().describe();
+    captures.push_back(std::move(*capture));
+    people.push_back(parseMsrc12Name(file.stem().string())->person);
+  }
+  const auto actionsOf = [](const Capture& capture) {
+    std::vector<std::pair<std::int64_t, std::string>> actions;
+    for (const FrameMarker& marker : capture.markers())
+      actions.emplace_back(marker.frame, marker.label);
+    return actions;
+  };
+  std::vector<TaggedTrack> training;
+  for (std::size_t i = 0; i < captures.size(); ++i) {
+    if (people[i] != 6)
+      training.push_back(
+          {files[i].stem().string(), &captures[i].tracks()[0], actionsOf(captures[i])});
+  }
+  Result<GestureVocabulary> vocabulary =
+      GestureVocabulary::fromTagged(training, GestureFeatureSpec{});
+  ASSERT_TRUE(vocabulary.isOk()) << vocabulary.status().describe();
+  EXPECT_EQ(vocabulary->gestures().size(), 12U);
+
+  std::vector<GestureScore> scores;
+  for (std::size_t i = 0; i < captures.size(); ++i) {
+    if (people[i] != 6) continue;
+    Result<GestureTrace> trace = scoreTrack(*vocabulary, captures[i].tracks()[0]);
+    ASSERT_TRUE(trace.isOk()) << trace.status().describe();
+    const std::vector<GestureEvent> events = detectEvents(*trace, GestureDetectorOptions{});
+    scoreEvents(*vocabulary, events, actionsOf(captures[i]), 10, scores);
+  }
+  const GestureScore total = totalScore(scores);
+  std::cout << "person 6: precision " << total.precision() << ", recall " << total.recall()
+            << ", F1 " << total.f1() << " (" << total.actions << " actions, " << total.detections
+            << " detections)\n";
+  EXPECT_GE(total.actions, 190);
+  EXPECT_GE(total.f1(), 0.5);  // measured 0.60 (precision 0.62, recall 0.57)
+  for (const std::int64_t latency : total.latencies)
+    EXPECT_LE(std::abs(latency), 10);
+}
+
+}  // namespace
+}  // namespace segue

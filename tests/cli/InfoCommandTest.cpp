@@ -199,5 +199,34 @@ TEST(InfoCommandOnSamples, EachSampleSessionReportsItsCapturesAndCounts) {
   }
 }
 
+TEST(InfoCommandOnBadNumbers, ANumberBeyondTheDoubleRangeInCaptureOrSessionIsAnErrorNotACrash) {
+  test::ScratchDir scratch("info-range");
+  const auto capture = scratch / "C";
+  ASSERT_EQ(test::runSegue("synth --motion ready --duration 1 --width 64 --height 48 --out " +
+                               test::shellQuoted(capture) + " -q",
+                           scratch.path())
+                .exitCode,
+            0);
+  std::string json = test::readText(capture / "capture.json");
+  const std::size_t fps = json.find("\"fps\": 30.0");
+  ASSERT_NE(fps, std::string::npos);
+  json.replace(fps, std::string("\"fps\": 30.0").size(), "\"fps\": 1e400");
+  std::ofstream(capture / "capture.json", std::ios::binary) << json;
+  const test::CliRunResult info =
+      test::runSegue("info " + test::shellQuoted(capture), scratch.path());
+  EXPECT_EQ(info.exitCode, 1) << info.err;
+  EXPECT_NE(info.err.find("capture.json, line"), std::string::npos) << info.err;
+  EXPECT_NE(info.err.find("1e400 is beyond the range of a double"), std::string::npos) << info.err;
+
+  const auto session = scratch / "s.segue.json";
+  std::ofstream(session, std::ios::binary)
+      << "{\n  \"format\": \"segue-session\",\n  \"version\": 1,\n  \"parameters\": "
+         "{\"fit.threshold\": 1e400}\n}\n";
+  const test::CliRunResult opened =
+      test::runSegue("info " + test::shellQuoted(session), scratch.path());
+  EXPECT_EQ(opened.exitCode, 1) << opened.err;
+  EXPECT_NE(opened.err.find("beyond the range of a double"), std::string::npos) << opened.err;
+}
+
 }  // namespace
 }  // namespace segue

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "segue/analysis/MotionGraphExport.h"
+#include "segue/util/JsonErrors.h"
 
 namespace segue {
 namespace {
@@ -169,6 +170,10 @@ Result<MotionGraph> parseMotionGraphJson(std::string_view text, const std::strin
         1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n');
     return Status(StatusCode::Malformed, std::string("not valid JSON: ") + error.what(),
                   Location{.file = sourceName, .line = line});
+  } catch (const json::out_of_range& error) {
+    const JsonNumberRangeError range = describeJsonNumberRange(text, error.what());
+    return Status(StatusCode::Malformed, "not valid JSON: " + range.reason,
+                  Location{.file = sourceName, .line = range.line});
   }
   if (!root.is_object()) return missing(sourceName, "", "a JSON object");
   auto format = stringField(root, "format", sourceName, "");

@@ -7,18 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "segue/util/JsonErrors.h"
 #include "segue/util/NumberText.h"
 
 namespace segue {
 namespace {
 
 using nlohmann::json;
-
-std::int64_t lineOfByte(std::string_view text, std::size_t byte) {
-  byte = std::min(byte, text.size());
-  return 1 + static_cast<std::int64_t>(
-                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n'));
-}
 
 Status eventError(const std::string& file, std::size_t index, const std::string& message) {
   return Status(StatusCode::Malformed, message,
@@ -66,6 +61,10 @@ Result<std::vector<TriggerEvent>> parseTriggerScript(std::string_view text,
     return Status(
         StatusCode::Malformed, std::string("not valid JSON: ") + error.what(),
         Location{.file = fileName, .line = lineOfByte(text, error.byte > 0 ? error.byte - 1 : 0)});
+  } catch (const json::out_of_range& error) {
+    const JsonNumberRangeError range = describeJsonNumberRange(text, error.what());
+    return Status(StatusCode::Malformed, "not valid JSON: " + range.reason,
+                  Location{.file = fileName, .line = range.line});
   }
   if (!document.is_array()) {
     return Status(

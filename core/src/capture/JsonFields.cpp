@@ -1,5 +1,7 @@
 #include "JsonFields.h"
 
+#include "segue/util/JsonErrors.h"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -8,11 +10,6 @@
 
 namespace segue {
 namespace {
-
-std::int64_t lineOfByte(const std::string& text, std::size_t byte) {
-  const std::size_t end = std::min(byte, text.size());
-  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n');
-}
 
 // nlohmann's message is "[json.exception.parse_error.101] parse error at line 3, column 5:
 // syntax error ..."; the line goes into the Location, the rest into the message.
@@ -51,6 +48,10 @@ Result<Json> readJsonFile(const std::filesystem::path& file, std::uintmax_t maxB
     return Status(
         StatusCode::Malformed, "invalid JSON: " + parseErrorReason(e.what()),
         Location{.file = here.file, .line = lineOfByte(text, e.byte == 0 ? 0 : e.byte - 1)});
+  } catch (const Json::out_of_range& e) {
+    const JsonNumberRangeError range = describeJsonNumberRange(text, e.what());
+    return Status(StatusCode::Malformed, "invalid JSON: " + range.reason,
+                  Location{.file = here.file, .line = range.line});
   }
 }
 

@@ -1,5 +1,7 @@
 #include "SessionJson.h"
 
+#include "segue/util/JsonErrors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -49,6 +51,10 @@ Result<Json> readFile(const std::filesystem::path& file) {
     return Status(StatusCode::Malformed,
                   "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)),
                   Location{.file = here.file, .line = line});
+  } catch (const Json::out_of_range& e) {
+    const JsonNumberRangeError range = describeJsonNumberRange(text, e.what());
+    return Status(StatusCode::Malformed, "invalid JSON: " + range.reason,
+                  Location{.file = here.file, .line = range.line});
   }
 }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "segue/capture/NativeFormat.h"
+#include "segue/util/JsonErrors.h"
 
 namespace segue {
 namespace {
@@ -191,6 +192,9 @@ Result<SynthRecipe> parseSynthRecipe(std::string_view text, const fs::path& file
   } catch (const Json::parse_error& error) {
     return malformed(file, "", std::string("not valid JSON: ") + error.what(),
                      lineOf(text, error.byte));
+  } catch (const Json::out_of_range& error) {
+    const JsonNumberRangeError range = describeJsonNumberRange(text, error.what());
+    return malformed(file, "", "not valid JSON: " + range.reason, range.line);
   }
   if (!root.is_object()) return malformed(file, "", "expected a JSON object");
   if (root.value("format", "") != "segue-synth-recipe") {

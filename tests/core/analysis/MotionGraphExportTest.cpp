@@ -277,5 +277,13 @@ TEST(MotionGraphExport, EmptyGraphExportsAndReadsBack) {
   EXPECT_EQ(parseDotMinimally(motionGraphToDot(empty)).nodes, 0);
 }
 
+TEST(MotionGraphJson, ANumberBeyondTheDoubleRangeIsMalformedWithItsLine) {
+  const auto graph = parseMotionGraphJson("{\n\"clips\": [{\"fps\": -1e400}]}", "g.json");
+  ASSERT_FALSE(graph.isOk());
+  EXPECT_EQ(graph.status().code(), StatusCode::Malformed);
+  EXPECT_NE(graph.status().describe().find("g.json, line 2"), std::string::npos)
+      << graph.status().describe();
+}
+
 }  // namespace
 }  // namespace segue

@@ -296,5 +296,15 @@ TEST(ClipLibrary, FillsUntrackedSamplesAndResamples) {
   EXPECT_FALSE(resampleTrack(track, JointSet::kinectV1(), 30.0, 5, 2, positions, usable).isOk());
 }
 
+TEST(TransitionScript, ANumberBeyondTheDoubleRangeIsMalformedWithItsLine) {
+  const auto events =
+      parseTriggerScript("[\n  {\"time\": 1e999, \"clip\": \"hurray\"}\n]", "s.json");
+  ASSERT_FALSE(events.isOk());
+  EXPECT_EQ(events.status().code(), StatusCode::Malformed);
+  EXPECT_NE(events.status().describe().find("s.json, line 2"), std::string::npos)
+      << events.status().describe();
+  EXPECT_NE(events.status().message().find("1e999 is beyond the range"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace segue

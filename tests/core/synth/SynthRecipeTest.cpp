@@ -179,5 +179,14 @@ TEST(SynthRecipe, CancelledGenerationLeavesNothingHalfDone) {
   }
 }
 
+TEST(SynthRecipe, ANumberBeyondTheDoubleRangeIsMalformedWithItsLine) {
+  auto recipe = parseSynthRecipe(
+      "{\n  \"format\": \"segue-synth-recipe\",\n  \"version\": 1e400\n}", "r.json");
+  ASSERT_FALSE(recipe.isOk());
+  EXPECT_EQ(recipe.status().code(), StatusCode::Malformed);
+  EXPECT_NE(recipe.status().describe().find("r.json, line 3"), std::string::npos)
+      << recipe.status().describe();
+}
+
 }  // namespace
 }  // namespace segue

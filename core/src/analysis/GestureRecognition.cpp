@@ -333,12 +333,6 @@ Result<GestureScorer> GestureScorer::create(const GestureVocabulary& vocabulary,
   return GestureScorer(vocabulary, std::move(*normaliser));
 }
 
-void GestureScorer::reset() {
-  std::fill(historyValid_.begin(), historyValid_.end(), 0);
-  std::fill(scores_.begin(), scores_.end(), kNaN);
-  pushed_ = 0;
-}
-
 std::span<const float> GestureScorer::push(std::span<const Eigen::Vector3f> positions,
                                            std::span<const TrackingState> states) {
   const auto frames = historyValid_.size();
@@ -406,19 +400,6 @@ std::span<const float> GestureScorer::score() {
     scores_[g] = examples.empty() ? kNaN : best;
   }
   return scores_;
-}
-
-Status GestureDetectorOptions::validate() const {
-  if (!(threshold > 0.0) || !std::isfinite(threshold)) return invalid("threshold must be positive");
-  if (!(margin > 0.0 && margin <= 1.0)) return invalid("margin must be in (0, 1]");
-  if (peakFrames < 0 || peakFrames > 60) return invalid("peak frames must be 0 .. 60");
-  if (refractoryFrames < 0) return invalid("refractory frames must not be negative");
-  return Status::ok();
-}
-
-void GestureDetector::reset() {
-  pending_.reset();
-  quietUntil_ = -1;
 }
 
 std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,

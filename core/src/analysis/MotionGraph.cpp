@@ -3,10 +3,9 @@
 
 #include "segue/analysis/MotionGraph.h"
 
-#include <limits>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -450,11 +449,14 @@ MotionGraph MotionGraph::largestStronglyConnectedComponent(PruneReport* report) 
 }
 
 GraphConnectivity connectivityOf(const MotionGraph& graph) {
+  return connectivityOf(graph, graph.largestStronglyConnectedComponent());
+}
+
+GraphConnectivity connectivityOf(const MotionGraph& graph, const MotionGraph& largest) {
   GraphConnectivity summary;
   summary.frames = graph.totalFrames();
   summary.clips = static_cast<int>(graph.clips().size());
   summary.nodes = graph.nodeCount();
-  const MotionGraph largest = graph.largestStronglyConnectedComponent();
   summary.sccFrames = largest.totalFrames();
   summary.sccNodes = largest.nodeCount();
   std::vector<char> clipSeen(graph.clips().size(), 0);

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <iostream>
 
 #include "TestPaths.h"
@@ -13,17 +12,6 @@
 namespace segue {
 namespace {
 
-double medianTagInterval(const Capture& capture) {
-  std::vector<double> intervals;
-  for (std::size_t i = 1; i < capture.markers().size(); ++i) {
-    intervals.push_back(
-        static_cast<double>(capture.markers()[i].frame - capture.markers()[i - 1].frame));
-  }
-  std::sort(intervals.begin(), intervals.end());
-  const std::size_t n = intervals.size();
-  return n % 2 == 1 ? intervals[n / 2] : 0.5 * (intervals[n / 2 - 1] + intervals[n / 2]);
-}
-
 class Msrc12SelfLoop : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Msrc12SelfLoop, DefaultLoopSpansOneRepetitionThePaperRuleDoesNot) {
@@ -32,7 +20,7 @@ TEST_P(Msrc12SelfLoop, DefaultLoopSpansOneRepetitionThePaperRuleDoesNot) {
   ASSERT_TRUE(capture.isOk()) << capture.status().describe();
   Result<PoseFeatures> clip = PoseFeatures::extract(capture->tracks()[0], FeatureSpec{});
   ASSERT_TRUE(clip.isOk()) << clip.status().describe();
-  const double period = medianTagInterval(*capture);
+  const double period = medianMarkerInterval(capture->markers()).value_or(0.0);
   ASSERT_GT(period, 40.0);  // about 1.5 s at 30 Hz
 
   Result<SelfLoop> loop = detectSelfLoop(*clip, capture->fps(), SelfLoopOptions{});

@@ -57,7 +57,6 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
   options.targetCoverage = request.targetCoverage;
   options.loops.threshold = request.selfLoopThreshold;
   options.loops.minLoopSeconds = request.minLoopSeconds;
-  options.loops.maxPeriodSeconds = request.maxPeriodSeconds;
   Result<MotionGraphBuild> built = buildMotionGraph(clips, options, progress);
   if (progress.cancelled()) return failed(cancelled());
   if (!built) return failed(built.status());
@@ -74,7 +73,7 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
     result.inLargestComponent[n] =
         std::find(kept.nodes().begin(), kept.nodes().end(), node) != kept.nodes().end();
   }
-  result.connectivity = connectivityOf(result.graph);
+  result.connectivity = connectivityOf(result.graph, kept);
   progress.report(1.0, "motion graph done");
   return result;
 }

@@ -29,7 +29,6 @@ struct MotionGraphRequest {
   int maxEdgesPerPair = 8;      // AllLocalMinima only: keeps the view readable
   double selfLoopThreshold = 0.5;
   double minLoopSeconds = 0.5;
-  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   // Above 0: coverage mode (MotionGraphBuildOptions::targetCoverage), searching like
   // AllLocalMinima with its radius and per-pair cap.
   double targetCoverage = 0.0;

@@ -24,7 +24,6 @@ struct SimilarityRequest {
   double transitionThreshold = kDefaultTransitionThreshold;
   double selfLoopThreshold = 0.5;
   double minLoopSeconds = 0.5;
-  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   std::int64_t maxDisplayCells = 2048;  // larger matrices are min-pooled to this
   int maxTransitionMarks = 40;
   // Tracks computed outside the captures (the re-estimated ones): used instead of the role's.

@@ -1,7 +1,5 @@
 #include "similarity/SimilarityPanel.h"
 
-#include "segue/session/ParameterKeys.h"
-
 #include <QComboBox>
 #include <QFileDialog>
 #include <QHBoxLayout>

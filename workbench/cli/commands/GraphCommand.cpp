@@ -307,13 +307,13 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   parameters["track"] = options.track.empty() ? std::string("default") : options.track;
 
   PruneReport report;
-  const MotionGraph graph =
-      options.noPrune ? built : built.largestStronglyConnectedComponent(&report);
+  const MotionGraph largest = built.largestStronglyConnectedComponent(&report);
+  const MotionGraph& graph = options.noPrune ? built : largest;
   const PruneReport* pruning = options.noPrune ? nullptr : &report;
   std::cout << clips->size() << " clips; " << built.edgeCount(EdgeKind::SelfLoop) << " self-loops, "
             << built.edgeCount(EdgeKind::Transition) << " transitions; graph of "
             << built.nodeCount() << " nodes, " << built.edgeCount() << " edges\n";
-  const GraphConnectivity connectivity = connectivityOf(built);
+  const GraphConnectivity connectivity = connectivityOf(built, largest);
   std::printf(
       "largest strongly connected component: %lld of %lld frames (%.1f %%), %d of %d clips, %d "
       "self-loops and %d transitions; their DistMotion mean %.3f, median %.3f, 90th percentile "

@@ -131,7 +131,6 @@ class GestureScorer {
   // A frame without a skeleton (the person left the view): scores are NaN until a full window
   // has been seen again.
   std::span<const float> pushMissing();
-  void reset();
   int gestureCount() const {
     return static_cast<int>(scores_.size()) - 1;
   }  // without the background
@@ -154,7 +153,6 @@ struct GestureDetectorOptions {
   double margin = 0.9;        // ... when it is below this times the next gesture's score
   int peakFrames = 2;         // look-ahead to find the dip's lowest point (declared latency)
   int refractoryFrames = 20;  // after an event, none for this many frames
-  Status validate() const;
 };
 
 struct GestureEvent {
@@ -174,7 +172,6 @@ class GestureDetector {
   // Scores of frame `frame` (frames in increasing order): one per gesture, then the background
   // (as GestureScorer gives them). Returns the event decided now, if any.
   std::optional<GestureEvent> push(std::int64_t frame, std::span<const float> scores);
-  void reset();
 
  private:
   GestureDetectorOptions options_;

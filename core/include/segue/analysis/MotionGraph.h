@@ -118,6 +118,8 @@ struct GraphConnectivity {
 
 class MotionGraph;
 GraphConnectivity connectivityOf(const MotionGraph& graph);
+// The same from `largest`, the graph's largestStronglyConnectedComponent() already computed.
+GraphConnectivity connectivityOf(const MotionGraph& graph, const MotionGraph& largest);
 
 class MotionGraph {
  public:

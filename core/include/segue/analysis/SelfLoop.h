@@ -76,12 +76,12 @@ Result<SelfLoop> detectSelfLoop(const PoseFeatures& clip, double fps,
                                 const SelfLoopOptions& options,
                                 const ProgressReporter& progress = {});
 
-// What the repetition rule reads the period from: for each lag L = 0 .. maxLag, the mean of the
-// defined DistMotion(p, p + L) over p (NaN where none is defined).
 struct PeriodCandidate {
   std::int64_t lag = 0;
   double meanDistMotion = 0.0;  // of the smoothed profile at that lag
 };
+// What the repetition rule reads the period from: for each lag L = 0 .. maxLag, the mean of the
+// defined DistMotion(p, p + L) over p (NaN where none is defined).
 struct LagProfile {
   std::vector<double> meanDistMotion;
   std::vector<PeriodCandidate> candidates;  // deep local minima, by lag

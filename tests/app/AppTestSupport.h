@@ -20,6 +20,8 @@
 #include <iterator>
 #include <string>
 
+#include "ReadText.h"
+
 namespace segue::test {
 
 class QtApplicationEnvironment : public ::testing::Environment {
@@ -92,11 +94,6 @@ inline ImageDifference compareImages(const QImage& a, const QImage& b) {
   d.meanAbsolute = sum / (3.0 * pixels);
   d.fractionDifferent = static_cast<double>(different) / pixels;
   return d;
-}
-
-inline std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // True when SEGUE_UPDATE_BASELINES is set: screenshot tests then write their baselines.

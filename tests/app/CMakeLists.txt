@@ -17,6 +17,10 @@ segue_add_test(test_app_motion_graph
   SOURCES main.cpp graph/MotionGraphPanelTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)
+# Also runs `segue graph` on the panel's session, to compare the two graphs.
+target_include_directories(test_app_motion_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+target_compile_definitions(test_app_motion_graph PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_app_motion_graph segue)
 segue_add_test(test_app_transition_preview
   SOURCES main.cpp transition/TransitionPreviewPanelTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test

@@ -40,3 +40,7 @@ segue_add_test(test_cli_export SOURCES ExportCommandTest.cpp LIBS segue_capture 
 target_compile_definitions(test_cli_export PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>"
                            SEGUE_BUILD_PLUGIN_FOLDER="${PROJECT_BINARY_DIR}/plugins")
 add_dependencies(test_cli_export segue segue_all_plugins)
+segue_add_test(test_cli_parameters SOURCES ParametersCommandTest.cpp
+               LIBS segue_capture nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_parameters PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_parameters segue)

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "ReadText.h"
+
 namespace segue::test {
 
 struct CliRunResult {
@@ -17,13 +19,6 @@ struct CliRunResult {
   std::string out;
   std::string err;
 };
-
-inline std::string readText(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  std::stringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
 
 // Single-quoted for the shell (test paths hold no quotes).
 inline std::string shellQuoted(const std::filesystem::path& path) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "CliRun.h"
@@ -51,6 +52,28 @@ TEST(ReestimateOnSamples, FastSearchPicksTheBruteForceExemplarForEveryFrame) {
   const auto& search = fast["search"];
   // Most pairs are ruled out by the lower bounds (about 37 % remain on this session).
   EXPECT_LT(search["exact_scores"].get<double>(), 0.6 * search["pool_pairs"].get<double>());
+}
+
+// A session's fit.threshold is the threshold reestimate uses, unless --threshold says otherwise;
+// and a looser threshold passes more frames with their own skeleton.
+TEST(ReestimateOnSamples, TakesTheFitThresholdFromTheSession) {
+  const auto folder = test::sampleSessionsDir() / "gymnastics";
+  auto recipe = readSynthRecipe(folder / "recipe.json");
+  ASSERT_TRUE(recipe.isOk()) << recipe.status().describe();
+  if (!recipeIsUpToDate(*recipe, folder / "captures")) {
+    GTEST_SKIP() << "sample frames not generated (build the sample_sessions target)";
+  }
+  test::ScratchDir scratch("cli-reestimate-session-threshold");
+  const auto session = scratch / "loose.segue.json";
+  std::ofstream(session) << R"({"format": "segue-session", "version": 1, "name": "loose",
+    "captures": [{"name": "stretching_arms", "path": ")"
+                         << (folder / "captures" / "stretching_arms").string() << R"("}],
+    "parameters": {"fit.threshold": 0.2}})";
+  const auto loose = reestimate(session, "", scratch, "loose");
+  EXPECT_DOUBLE_EQ(loose["parameters"]["threshold_m"].get<double>(), 0.2);
+  const auto paper = reestimate(session, "--threshold 0.1", scratch, "paper");
+  EXPECT_DOUBLE_EQ(paper["parameters"]["threshold_m"].get<double>(), 0.1);
+  EXPECT_GT(loose["captures"][0]["valid"].get<int>(), paper["captures"][0]["valid"].get<int>());
 }
 
 }  // namespace

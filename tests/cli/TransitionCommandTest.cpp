@@ -139,6 +139,36 @@ TEST_F(TransitionCommand, BadInputFailsClearlyAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(scratch_ / "bad.csv"));
 }
 
+// A session's policy.threshold is the T both commands play with, unless --threshold says
+// otherwise: at t = 1 s the source has played s = 0.405 of its clip, which blends under the
+// paper's T = 0.6 and cross-fades under the session's T = 0.3.
+TEST_F(TransitionCommand, BothCommandsTakeTheirThresholdFromTheSession) {
+  std::ofstream(scratch_ / "policy.segue.json") << R"({"format": "segue-session", "version": 1,
+    "name": "policy", "captures": [{"name": "ready", "path": "ready"},
+    {"name": "greeting", "path": "greeting"}, {"name": "hurray", "path": "hurray"}],
+    "parameters": {"policy.threshold": 0.3}})";
+  const std::string session = " " + shellQuoted((scratch_ / "policy.segue.json").string());
+  const std::string play = " --script " + shellQuoted((scratch_ / "events.json").string()) +
+                           " --start ready --out " + shellQuoted((scratch_ / "s.bvh").string()) +
+                           " --metrics " + shellQuoted((scratch_ / "s.json").string()) + " -q";
+  ASSERT_EQ(run("transition" + session + play).exitCode, 0);
+  auto metrics = nlohmann::json::parse(readText(scratch_ / "s.json"));
+  EXPECT_DOUBLE_EQ(metrics["parameters"]["threshold"].get<double>(), 0.3);
+  EXPECT_EQ(metrics["transitions"][0]["applied"], "crossfade");
+
+  ASSERT_EQ(run("transition" + session + play + " --threshold 0.6").exitCode, 0);
+  metrics = nlohmann::json::parse(readText(scratch_ / "s.json"));
+  EXPECT_EQ(metrics["transitions"][0]["applied"], "blend");
+
+  const auto out = scratch_ / "session-lab";
+  ASSERT_EQ(run("transition-lab" + session + " --out " + shellQuoted(out.string()) +
+                " --fractions 0.5 --methods policy --no-plots -q")
+                .exitCode,
+            0);
+  const auto summary = nlohmann::json::parse(readText(out / "transition-lab.json"));
+  EXPECT_DOUBLE_EQ(summary["parameters"]["threshold"].get<double>(), 0.3);
+}
+
 TEST_F(TransitionCommand, LabWritesItsTables) {
   const auto out = scratch_ / "lab";
   const test::CliRunResult result =

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ReadText.h"
 #include "segue/render/ColorMap.h"
 
 namespace segue::test {
@@ -60,11 +61,6 @@ inline RgbImage readPng(const std::filesystem::path& file) {
     }
   }
   return out;
-}
-
-inline std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace segue::test

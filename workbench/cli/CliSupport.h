@@ -44,6 +44,11 @@ void installInterruptHandler();
 // Progress as a single updating line on stderr (plain lines when stderr is not a terminal).
 ProgressReporter stderrProgress(bool quiet);
 
+// The --help footer of every command that takes a session.
+inline constexpr const char* kSessionParametersFooter =
+    "A session given as input supplies its parameters for every option the command line leaves "
+    "unset (`segue parameters` lists them, their defaults and who reads them).";
+
 // Prints "segue <command>: <description>" on stderr and returns the matching exit code.
 int reportFailure(const std::string& command, const Status& status);
 

@@ -15,8 +15,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "AppTestSupport.h"
+#include "CliRun.h"
 #include "MainWindow.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
@@ -27,6 +29,8 @@
 #include "graph/MotionGraphView.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/session/ParameterKeys.h"
+#include "segue/session/Session.h"
 #include "session/ParametersPanel.h"
 #include "similarity/HeatmapWidget.h"
 #include "similarity/SimilarityPanel.h"
@@ -173,6 +177,60 @@ TEST_F(MotionGraphPanelTest, ShowsTheGraphTheCoreBuildsForTheSameParameters) {
                                    .arg(expected.edgeCount(EdgeKind::Transition))))
       << summary.toStdString();
   EXPECT_EQ(panel().result()->connectivity.sccFrames, reach.sccFrames);
+}
+
+// What `segue graph` writes for a session file, read back (every node kept, the sensor track,
+// as the panel shows it).
+MotionGraph cliGraph(const std::filesystem::path& session, const test::ScratchDir& scratch) {
+  const auto out = scratch / "cli-graph.json";
+  const test::CliRunResult run =
+      test::runSegue("graph " + test::shellQuoted(session) +
+                         " --track sensor --no-prune -q --out " + test::shellQuoted(out),
+                     scratch.path());
+  EXPECT_EQ(run.exitCode, 0) << run.err;
+  Result<MotionGraph> read = readMotionGraphJson(out);
+  EXPECT_TRUE(read.isOk()) << read.status().describe();
+  return read.isOk() ? std::move(read).value() : MotionGraph();
+}
+
+void expectSameGraph(const MotionGraph& shown, const MotionGraph& cli) {
+  ASSERT_EQ(shown.nodes(), cli.nodes());
+  ASSERT_EQ(shown.edges().size(), cli.edges().size());
+  for (std::size_t e = 0; e < cli.edges().size(); ++e) {
+    const GraphEdge& a = shown.edges()[e];
+    const GraphEdge& b = cli.edges()[e];
+    EXPECT_EQ(a.kind, b.kind) << "edge " << e;
+    EXPECT_EQ(
+        std::tie(a.source, a.target, a.sourceClip, a.sourceFrame, a.targetClip, a.targetFrame),
+        std::tie(b.source, b.target, b.sourceClip, b.sourceFrame, b.targetClip, b.targetFrame))
+        << "edge " << e;
+    EXPECT_NEAR(a.cost, b.cost, 1e-6) << "edge " << e;  // JSON holds the cost in decimal
+  }
+}
+
+// One truth: the workbench and the command line build the same graph of the same session file,
+// with its parameters unsaid (the defaults) and with some saved (a threshold and the paper's
+// self-loop rule, which has no control of its own in the workbench).
+TEST_F(MotionGraphPanelTest, BuildsTheGraphSegueGraphBuildsFromTheSameSessionFile) {
+  test::ScratchDir scratch("app-graph-vs-cli");
+  EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("transition.threshold")),
+                   TransitionOptions{}.threshold);
+  expectSameGraph(shownGraph(), cliGraph(sessionFile_, scratch));
+
+  Result<Session> session = readSession(sessionFile_);
+  ASSERT_TRUE(session.isOk()) << session.status().describe();
+  session->parameters().set(parameter_keys::kSelfLoopRule, std::string("paper"));
+  session->parameters().set(parameter_keys::kTransitionThreshold, 0.4);
+  const auto saved = scratch / "saved.segue.json";
+  ASSERT_TRUE(writeSession(*session, saved).isOk());
+  ASSERT_TRUE(test::openAndSettle(*window_, saved, 2, [this] {
+    return panel().result() != nullptr &&
+           window_->parameters().selfLoopRule() == SelfLoopRule::Paper;
+  }));
+  waitForRecompute();
+  const QString details = panel().findChild<QLabel*>(QStringLiteral("summary"))->toolTip();
+  EXPECT_TRUE(details.contains(QStringLiteral("paper loop rule"))) << details.toStdString();
+  expectSameGraph(shownGraph(), cliGraph(saved, scratch));
 }
 
 TEST_F(MotionGraphPanelTest, CoverageModeAddsMinimaUntilNinetyPercentOfTheFramesAreReachable) {

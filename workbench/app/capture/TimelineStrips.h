@@ -12,6 +12,8 @@ class QPainter;
 #include <cstdint>
 #include <vector>
 
+#include "segue/session/ParameterKeys.h"
+
 namespace segue::app {
 
 // What one strip shows; statuses and fit are empty until re-estimation has run.
@@ -28,7 +30,7 @@ struct StripData {
   // Per frame: 0 valid, 1 exemplar, 2 re-estimated, 3 rejected (FrameStatus order).
   std::vector<std::uint8_t> statuses;
   std::vector<double> fit;  // per-frame fit distance (metres); NaN where undefined
-  double fitThreshold = 0.1;
+  double fitThreshold = parameter_defaults::kFitThreshold;
 };
 
 class TimelineStrips : public QWidget {

@@ -57,6 +57,8 @@ MotionGraphResult computeMotionGraph(const std::vector<std::shared_ptr<const Cap
   options.targetCoverage = request.targetCoverage;
   options.loops.threshold = request.selfLoopThreshold;
   options.loops.minLoopSeconds = request.minLoopSeconds;
+  options.loops.rule = request.selfLoopRule;
+  options.loops.maxPeriodSeconds = request.maxPeriodSeconds;
   Result<MotionGraphBuild> built = buildMotionGraph(clips, options, progress);
   if (progress.cancelled()) return failed(cancelled());
   if (!built) return failed(built.status());

@@ -14,6 +14,7 @@
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/capture/Capture.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -21,14 +22,16 @@ namespace segue::app {
 
 struct MotionGraphRequest {
   TrackRole role = TrackRole::Sensor;  // the track of each capture (the sensor's when absent)
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   FeatureSpec features;  // DistPose's feature points
   double transitionThreshold = kDefaultTransitionThreshold;
   TransitionMode mode = TransitionMode::BestPair;
   int neighbourhoodRadius = 5;  // AllLocalMinima only
   int maxEdgesPerPair = 8;      // AllLocalMinima only: keeps the view readable
-  double selfLoopThreshold = 0.5;
-  double minLoopSeconds = 0.5;
+  SelfLoopRule selfLoopRule = SelfLoopRule::Repetition;
+  double selfLoopThreshold = parameter_defaults::kSelfLoopThreshold;
+  double minLoopSeconds = parameter_defaults::kSelfLoopMinSeconds;
+  double maxPeriodSeconds = parameter_defaults::kSelfLoopMaxPeriodSeconds;  // repetition rule
   // Above 0: coverage mode (MotionGraphBuildOptions::targetCoverage), searching like
   // AllLocalMinima with its radius and per-pair cap.
   double targetCoverage = 0.0;

@@ -278,6 +278,8 @@ void MotionGraphPanel::recompute() {
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
+  request.selfLoopRule = parameters_.selfLoopRule();
+  request.maxPeriodSeconds = parameters_.maxPeriodSeconds();
   if (request.role == TrackRole::Reestimated && trackSource_) {
     for (int k = 0; k < static_cast<int>(captures.size()); ++k)
       request.tracks.push_back(trackSource_(k));
@@ -359,6 +361,7 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
           .arg(parameters_.value(QStringLiteral("transition.threshold")), 0, 'f', 2)
           .arg(parameters_.value(QStringLiteral("selfloop.threshold")), 0, 'f', 2)
           .arg(parameters_.value(QStringLiteral("selfloop.minLoopSeconds")), 0, 'f', 1);
+  if (parameters_.selfLoopRule() == SelfLoopRule::Paper) settings += tr(", paper loop rule");
   if (!noLoop.isEmpty())
     settings += tr("; no self-loop: %1").arg(noLoop.join(QStringLiteral(", ")));
   lines << settings;

@@ -398,16 +398,18 @@ void PlotsPanel::buildRepetition() {
   } else {
     note_->setText(tr("No repetition between %1 s and %2 s: the profile has no strong minimum.")
                        .arg(minLoop, 0, 'f', 2)
-                       .arg(SelfLoopOptions{}.maxPeriodSeconds, 0, 'f', 0));
+                       .arg(wanted.maxPeriodSeconds, 0, 'f', 0));
   }
 }
 
 PlotsPanel::ProfileKey PlotsPanel::wantedProfile() const {
-  return {.capture = session_.capture(session_.primary().capture),
-          .spec = parameters_.features(),
-          .window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow)),
-          .minLoopSeconds =
-              parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds))};
+  return {
+      .capture = session_.capture(session_.primary().capture),
+      .spec = parameters_.features(),
+      .window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow)),
+      .minLoopSeconds = parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopMinSeconds)),
+      .maxPeriodSeconds = parameters_.maxPeriodSeconds(),
+      .threshold = parameters_.value(QString::fromLatin1(parameter_keys::kSelfLoopThreshold))};
 }
 
 void PlotsPanel::computeLagProfile(const ProfileKey& key) {
@@ -416,6 +418,8 @@ void PlotsPanel::computeLagProfile(const ProfileKey& key) {
   SelfLoopOptions options;
   options.window = key.window;
   options.minLoopSeconds = key.minLoopSeconds;
+  options.maxPeriodSeconds = key.maxPeriodSeconds;
+  options.threshold = key.threshold;
   auto clip = std::make_shared<const PoseFeatures>(*features);
   const double fps = key.capture->fps();
   profileRunning_ = key;

@@ -118,6 +118,8 @@ class PlotsPanel : public QWidget {
     FeatureSpec spec;
     int window = 0;
     double minLoopSeconds = 0.0;
+    double maxPeriodSeconds = 0.0;
+    double threshold = 0.0;  // the self-loop threshold: the smallest dip counted is a share of it
     bool operator==(const ProfileKey&) const = default;
   };
   struct ProfileCache {

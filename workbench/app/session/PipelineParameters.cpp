@@ -1,7 +1,10 @@
 #include "session/PipelineParameters.h"
 
+#include <QStringList>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "segue/analysis/ConnectionSmoothing.h"
 #include "segue/animation/TransitionPolicy.h"
@@ -20,7 +23,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0.02,
        .maximum = 0.5,
        .step = 0.005,
-       .defaultValue = 0.1,
+       .defaultValue = parameter_defaults::kFitThreshold,
        .decimals = 3},
       {.key = QStringLiteral("similarity.window"),
        .label = tr("DistMotion window N"),
@@ -30,7 +33,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 1,
        .maximum = 30,
        .step = 1,
-       .defaultValue = 5,
+       .defaultValue = parameter_defaults::kSimilarityWindow,
        .decimals = 0},
       {.key = QStringLiteral("transition.threshold"),
        .label = tr("Transition threshold"),
@@ -40,7 +43,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0.01,
        .maximum = 3.0,
        .step = 0.01,
-       .defaultValue = 0.30,
+       .defaultValue = parameter_defaults::kTransitionThreshold,
        .decimals = 2},
       {.key = QStringLiteral("selfloop.threshold"),
        .label = tr("Self-loop threshold"),
@@ -50,7 +53,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0.01,
        .maximum = 3.0,
        .step = 0.01,
-       .defaultValue = 0.5,
+       .defaultValue = parameter_defaults::kSelfLoopThreshold,
        .decimals = 2},
       {.key = QStringLiteral("selfloop.minLoopSeconds"),
        .label = tr("Minimum loop length"),
@@ -60,7 +63,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0.1,
        .maximum = 10.0,
        .step = 0.1,
-       .defaultValue = 0.5,
+       .defaultValue = parameter_defaults::kSelfLoopMinSeconds,
        .decimals = 1},
       {.key = QString::fromLatin1(parameter_keys::kPolicyThreshold),
        .label = tr("Transition policy T"),
@@ -71,7 +74,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0.0,
        .maximum = 1.0,
        .step = 0.05,
-       .defaultValue = TransitionParameters{}.threshold,
+       .defaultValue = parameter_defaults::kPolicyThreshold,
        .decimals = 2},
       {.key = QString::fromLatin1(parameter_keys::kSmoothFrames),
        .label = tr("Smoothing frames"),
@@ -82,7 +85,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .minimum = 0,
        .maximum = 15,
        .step = 1,
-       .defaultValue = kDefaultSmoothedFrames,
+       .defaultValue = parameter_defaults::kSmoothFrames,
        .decimals = 0},
   };
   for (const ParameterSpec& spec : specs_)
@@ -132,15 +135,35 @@ void PipelineParameters::load(const ParameterSet& parameters) {
     setValue(specs_[k].key, parameters.getDouble(key, specs_[k].defaultValue));
   }
   namespace keys = parameter_keys;
+  namespace defaults = parameter_defaults;
   auto features =
       FeatureSpec::fromNames(parameters.getStrings(keys::kSimilarityFeatures, {}),
                              parameters.getString(keys::kSimilarityFeatureFrame, "root"));
-  problems_.clear();
+  QStringList problems;
   if (!features) {
-    problems_ = tr("session parameter %1: %2; the default feature points are used")
+    problems << tr("session parameter %1: %2; the default feature points are used")
                     .arg(QString::fromLatin1(keys::kSimilarityFeatures),
                          QString::fromStdString(features.status().message()));
   }
+  const std::string rule = parameters.getString(keys::kSelfLoopRule, defaults::kSelfLoopRule);
+  const std::optional<SelfLoopRule> parsedRule = selfLoopRuleFromString(rule);
+  if (!parsedRule) {
+    problems << tr("session parameter %1: '%2' is neither repetition nor paper; the repetition "
+                   "rule is used")
+                    .arg(QString::fromLatin1(keys::kSelfLoopRule), QString::fromStdString(rule));
+  }
+  selfLoopRule_ = parsedRule.value_or(SelfLoopRule::Repetition);
+  const double maxPeriod =
+      parameters.getDouble(keys::kSelfLoopMaxPeriodSeconds, defaults::kSelfLoopMaxPeriodSeconds);
+  if (!(std::isfinite(maxPeriod) && maxPeriod > 0.0)) {
+    problems << tr("session parameter %1: %2 is not a positive number of seconds; %3 s is used")
+                    .arg(QString::fromLatin1(keys::kSelfLoopMaxPeriodSeconds))
+                    .arg(maxPeriod)
+                    .arg(defaults::kSelfLoopMaxPeriodSeconds);
+  }
+  maxPeriodSeconds_ =
+      std::isfinite(maxPeriod) && maxPeriod > 0.0 ? maxPeriod : defaults::kSelfLoopMaxPeriodSeconds;
+  problems_ = problems.join(QStringLiteral("; "));
   setFeatures(features ? *features : FeatureSpec{});
 }
 
@@ -155,6 +178,8 @@ void PipelineParameters::store(ParameterSet& parameters) const {
   }
   parameters.set(parameter_keys::kSimilarityFeatures, features_.landmarkNames());
   parameters.set(parameter_keys::kSimilarityFeatureFrame, std::string(toString(features_.frame)));
+  parameters.set(parameter_keys::kSelfLoopRule, std::string(toString(selfLoopRule_)));
+  parameters.set(parameter_keys::kSelfLoopMaxPeriodSeconds, maxPeriodSeconds_);
 }
 
 }  // namespace segue::app

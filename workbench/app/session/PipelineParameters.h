@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/analysis/SelfLoop.h"
 
 namespace segue {
 class ParameterSet;
@@ -47,6 +48,11 @@ class PipelineParameters : public QObject {
   const FeatureSpec& features() const { return features_; }
   void setFeatures(const FeatureSpec& features);
 
+  // Kept from the session without a control of their own, so that the workbench builds the
+  // graph `segue graph` builds from the same session file.
+  SelfLoopRule selfLoopRule() const { return selfLoopRule_; }
+  double maxPeriodSeconds() const { return maxPeriodSeconds_; }
+
   // From and to a session's parameters (unknown keys are left alone; missing ones default).
   // Feature points a session names wrongly keep the defaults; problems() says why.
   void load(const ParameterSet& parameters);
@@ -60,6 +66,8 @@ class PipelineParameters : public QObject {
   std::vector<ParameterSpec> specs_;
   std::vector<double> values_;
   FeatureSpec features_;
+  SelfLoopRule selfLoopRule_ = SelfLoopOptions{}.rule;
+  double maxPeriodSeconds_ = parameter_defaults::kSelfLoopMaxPeriodSeconds;
   QString problems_;
 };
 

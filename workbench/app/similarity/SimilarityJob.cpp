@@ -92,6 +92,8 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
     loopOptions.window = request.window;
     loopOptions.threshold = request.selfLoopThreshold;
     loopOptions.minLoopSeconds = request.minLoopSeconds;
+    loopOptions.rule = request.selfLoopRule;
+    loopOptions.maxPeriodSeconds = request.maxPeriodSeconds;
     Result<SelfLoop> loop = detectSelfLoop(fa, a.fps(), loopOptions, progress.stage(0.7, 1.0));
     if (loop) {
       result.selfLoop = *loop;

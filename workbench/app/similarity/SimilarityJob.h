@@ -12,6 +12,7 @@
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/capture/Capture.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -19,11 +20,13 @@ namespace segue::app {
 
 struct SimilarityRequest {
   TrackRole role = TrackRole::Sensor;  // the track compared (the sensor's when absent)
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   FeatureSpec features;  // DistPose's feature points
   double transitionThreshold = kDefaultTransitionThreshold;
-  double selfLoopThreshold = 0.5;
-  double minLoopSeconds = 0.5;
+  double selfLoopThreshold = parameter_defaults::kSelfLoopThreshold;
+  double minLoopSeconds = parameter_defaults::kSelfLoopMinSeconds;
+  SelfLoopRule selfLoopRule = SelfLoopRule::Repetition;
+  double maxPeriodSeconds = parameter_defaults::kSelfLoopMaxPeriodSeconds;  // repetition rule
   std::int64_t maxDisplayCells = 2048;  // larger matrices are min-pooled to this
   int maxTransitionMarks = 40;
   // Tracks computed outside the captures (the re-estimated ones): used instead of the role's.

@@ -218,6 +218,8 @@ void SimilarityPanel::recompute() {
   request.transitionThreshold = parameters_.value(QStringLiteral("transition.threshold"));
   request.selfLoopThreshold = parameters_.value(QStringLiteral("selfloop.threshold"));
   request.minLoopSeconds = parameters_.value(QStringLiteral("selfloop.minLoopSeconds"));
+  request.selfLoopRule = parameters_.selfLoopRule();
+  request.maxPeriodSeconds = parameters_.maxPeriodSeconds();
   const int indexA = clipA();
   const int indexB = clipB();
   if (request.role == TrackRole::Reestimated && trackSource_) {

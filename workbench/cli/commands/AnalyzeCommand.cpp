@@ -39,11 +39,12 @@ struct AnalyzeOptions {
   ExemplarReestimatorOptions reestimation;
   PersonSegmenterOptions segmentation;
   std::string pool = "capture";
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   double transitionThreshold = kDefaultTransitionThreshold;
-  std::string loopRule = "repetition";
+  std::string loopRule = parameter_defaults::kSelfLoopRule;
   double loopThreshold = SelfLoopOptions{}.threshold;
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
+  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   std::string graphTrack = "reestimated";  // or "sensor"
   bool noCache = false;
   bool noPlots = false;
@@ -72,6 +73,10 @@ void applySessionParameters(const ParameterSet& p, const CLI::App& app, AnalyzeO
   }
   if (unset("--min-loop")) {
     options.minLoopSeconds = p.getDouble(keys::kSelfLoopMinSeconds, options.minLoopSeconds);
+  }
+  if (unset("--max-period")) {
+    options.maxPeriodSeconds =
+        p.getDouble(keys::kSelfLoopMaxPeriodSeconds, options.maxPeriodSeconds);
   }
 }
 
@@ -234,6 +239,7 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
   graphOptions.transitions.threshold = options.transitionThreshold;
   graphOptions.loops.threshold = options.loopThreshold;
   graphOptions.loops.minLoopSeconds = options.minLoopSeconds;
+  graphOptions.loops.maxPeriodSeconds = options.maxPeriodSeconds;
   const auto rule = selfLoopRuleFromString(options.loopRule);
   Status valid = options.pool == "capture" || options.pool == "session"
                      ? Status::ok()
@@ -486,6 +492,9 @@ Command makeAnalyzeCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--min-loop", options->minLoopSeconds, "Shortest self-loop, seconds")
       ->capture_default_str();
+  app->add_option("--max-period", options->maxPeriodSeconds,
+                  "Repetition rule: longest repetition looked for, seconds")
+      ->capture_default_str();
   app->add_option("--graph-track", options->graphTrack,
                   "Build self-loops and the graph on the re-estimated skeletons (the paper; "
                   "rejected frames are holes) or on the sensor's")
@@ -495,6 +504,7 @@ Command makeAnalyzeCommand(CLI::App& parent) {
   app->add_flag("--no-plots", options->noPlots, "Write the tables only");
   app->add_flag("--force", options->force, "Write into an existing --out folder");
   app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
+  app->footer(kSessionParametersFooter);
   return {app, [options, app] { return runAnalyze(*options, *app); }};
 }
 

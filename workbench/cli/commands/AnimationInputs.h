@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "TrackSelection.h"
 #include "segue/animation/Clip.h"
 #include "segue/animation/TransitionPolicy.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::cli {
 
@@ -50,11 +52,11 @@ inline Result<const SkeletonTrack*> animationTrack(const Capture& capture,
 }
 
 // Builds the library; `notes` receives what the user should know (a capture without markers
-// played whole).
+// played whole), `sessionParameters` (when given) the parameters of the first session.
 inline Result<std::shared_ptr<const ClipLibrary>> buildClipLibrary(
     const ClipInputOptions& options, const ProgressReporter& progress,
-    std::vector<std::string>& notes) {
-  auto loaded = loadCaptureInputs(options.inputs, progress);
+    std::vector<std::string>& notes, std::optional<ParameterSet>* sessionParameters = nullptr) {
+  auto loaded = loadCaptureInputs(options.inputs, progress, sessionParameters);
   if (!loaded) return loaded.status();
   const WrapMode wrap = wrapModeFromString(options.wrap).value_or(WrapMode::Clamp);
   std::vector<ClipSource> sources;
@@ -85,9 +87,19 @@ inline Result<std::shared_ptr<const ClipLibrary>> buildClipLibrary(
   return std::make_shared<const ClipLibrary>(std::move(library).value());
 }
 
+// A session's policy.threshold where the command line gave no --threshold.
+inline void applySessionPolicy(const std::optional<ParameterSet>& sessionParameters,
+                               const CLI::App& app, TransitionParameters& p) {
+  if (sessionParameters && app.count("--threshold") == 0) {
+    p.threshold = sessionParameters->getDouble(parameter_keys::kPolicyThreshold, p.threshold);
+  }
+}
+
 // The transition constants every animation command exposes.
 inline void addTransitionOptions(CLI::App& app, TransitionParameters& p, bool& unitySourceEnd) {
-  app.add_option("--threshold", p.threshold, "T: cross-fade when s > T, else blend (paper: 0.6)");
+  app.add_option("--threshold", p.threshold,
+                 "T: cross-fade when s > T, else blend (paper: 0.6); default: the session's "
+                 "policy.threshold, else 0.6");
   app.add_option("--min-fade", p.minimumFadeLength, "Shortest fade, s");
   app.add_option("--fixed-fade", p.fixedFadeLength,
                  "Fade length in s instead of target length x (1 - s); negative: the rule");

@@ -33,15 +33,15 @@ constexpr const char* kCommand = "graph";
 struct GraphOptions {
   std::vector<std::string> inputs;
   std::string track;  // role or track name; empty: re-estimated, else sensor, else the first
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   double threshold = kDefaultTransitionThreshold;
   bool allMinima = false;
   int radius = 1;
   int maxPerPair = 0;
   std::vector<std::string> features;  // landmark names; empty: the default five
-  std::string featureFrame = "root";
+  std::string featureFrame = parameter_defaults::kSimilarityFeatureFrame;
   bool noLoops = false;
-  std::string loopRule = "repetition";
+  std::string loopRule = parameter_defaults::kSelfLoopRule;
   double loopThreshold = SelfLoopOptions{}.threshold;
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
   double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
@@ -415,9 +415,9 @@ Command makeGraphCommand(CLI::App& parent) {
                   "Write the walk's seam and smoothness metrics (JSON)");
   app->add_option("--bvh", o->bvh, "Write the stitched walk as BVH (needs a BVH exporter)");
   app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
-  app->footer(
-      "Exit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command line, "
-      "130 interrupted.");
+  app->footer(std::string(kSessionParametersFooter) +
+              "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
+              "line, 130 interrupted.");
   return {app, [o, app] { return runGraph(*o, *app); }};
 }
 

@@ -16,6 +16,7 @@
 #include "segue/analysis/ExemplarReestimator.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::cli {
 namespace {
@@ -148,7 +149,7 @@ void printSummary(const ReestimationResult& result) {
               static_cast<long long>(result.search.poolPairs), result.search.searchSeconds);
 }
 
-int runReestimate(ReestimateCommandOptions options) {
+int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
   const ProgressReporter progress = stderrProgress(options.quiet);
   if (options.pool != "capture" && options.pool != "session") {
     std::cerr << "segue reestimate: --pool must be capture or session\n";
@@ -167,8 +168,16 @@ int runReestimate(ReestimateCommandOptions options) {
   if (Status valid = options.reestimation.validate(); !valid) return reportFailure(kCommand, valid);
   if (Status valid = options.segmentation.validate(); !valid) return reportFailure(kCommand, valid);
 
-  auto loaded = loadCaptureInputs(options.inputs, progress);
+  std::optional<ParameterSet> sessionParameters;
+  auto loaded = loadCaptureInputs(options.inputs, progress, &sessionParameters);
   if (!loaded) return reportFailure(kCommand, loaded.status());
+  if (sessionParameters && app.count("--threshold") == 0) {
+    options.reestimation.thresholdMetres = sessionParameters->getDouble(
+        parameter_keys::kFitThreshold, options.reestimation.thresholdMetres);
+    if (Status valid = options.reestimation.validate(); !valid) {
+      return reportFailure(kCommand, valid);
+    }
+  }
   if (!options.out.empty() && loaded->size() != 1) {
     std::cerr << "segue reestimate: --out writes one capture; give a single capture\n";
     return kExitUsageError;
@@ -212,8 +221,8 @@ Command makeReestimateCommand(CLI::App& parent) {
       kCommand, "Re-estimate the sensor skeleton from exemplar frames (paper 001 section 3.1)");
   app->add_option("inputs", options->inputs, "Captures or sessions")->required();
   app->add_option("--threshold", options->reestimation.thresholdMetres,
-                  "Fit threshold, metres: a frame passes at or below it")
-      ->capture_default_str();
+                  "Fit threshold, metres: a frame passes at or below it; default: the session's "
+                  "fit.threshold, else 0.1");
   app->add_option("--pool", options->pool, "Exemplars from the same capture or the whole session")
       ->capture_default_str();
   app->add_option("--measure", options->measure, "Fit to the nearest joint (paper) or bone")
@@ -229,7 +238,8 @@ Command makeReestimateCommand(CLI::App& parent) {
   app->add_option("--report", options->report,
                   "Write a JSON report (summaries and per-frame results)");
   app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
-  return {app, [options] { return runReestimate(*options); }};
+  app->footer(kSessionParametersFooter);
+  return {app, [options, app] { return runReestimate(*options, *app); }};
 }
 
 }  // namespace

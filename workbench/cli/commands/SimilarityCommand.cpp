@@ -25,9 +25,9 @@ constexpr const char* kCommand = "similarity";
 struct SimilarityCommandOptions {
   std::vector<std::string> inputs;
   std::string track;  // role or name; empty: re-estimated, else sensor, else the first
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   std::vector<std::string> features;  // landmark names; empty: the default five
-  std::string frame = "root";
+  std::string frame = parameter_defaults::kSimilarityFeatureFrame;
   std::string out;
   std::string png;
   std::int64_t overview = 0;  // 0: the full matrix

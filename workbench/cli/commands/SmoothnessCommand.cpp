@@ -13,6 +13,7 @@
 #include "CliSupport.h"
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/Smoothness.h"
+#include "segue/session/ParameterKeys.h"
 
 namespace segue::cli {
 namespace {
@@ -21,15 +22,20 @@ constexpr const char* kCommand = "smoothness";
 
 struct SmoothnessCommandOptions {
   std::vector<std::string> inputs;
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   bool json = false;
   bool quiet = false;
 };
 
-int runSmoothness(const SmoothnessCommandOptions& options) {
+int runSmoothness(SmoothnessCommandOptions options, const CLI::App& app) {
   const ProgressReporter progress = stderrProgress(options.quiet || options.json);
-  auto loaded = loadCaptureInputs(options.inputs, progress);
+  std::optional<ParameterSet> sessionParameters;
+  auto loaded = loadCaptureInputs(options.inputs, progress, &sessionParameters);
   if (!loaded) return reportFailure(kCommand, loaded.status());
+  if (sessionParameters && app.count("--window") == 0) {
+    options.window = static_cast<int>(
+        sessionParameters->getInt(parameter_keys::kSimilarityWindow, options.window));
+  }
   SmoothnessOptions smoothnessOptions;
   smoothnessOptions.window = options.window;
   nlohmann::json report = nlohmann::json::array();
@@ -78,10 +84,12 @@ Command makeSmoothnessCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       kCommand, "Temporal smoothness of raw, re-estimated, Holt-filtered and true skeletons");
   app->add_option("inputs", options->inputs, "Captures or sessions")->required();
-  app->add_option("--window", options->window, "DistMotion window N")->capture_default_str();
+  app->add_option("--window", options->window,
+                  "DistMotion window N; default: the session's similarity.window, else 5");
   app->add_flag("--json", options->json, "Print JSON instead of a table");
   app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
-  return {app, [options] { return runSmoothness(*options); }};
+  app->footer(kSessionParametersFooter);
+  return {app, [options, app] { return runSmoothness(*options, *app); }};
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ struct TransitionCommandOptions {
   bool quiet = false;
 };
 
-int runTransition(const TransitionCommandOptions& o) {
+int runTransition(const TransitionCommandOptions& o, const CLI::App& app) {
   const ProgressReporter progress = stderrProgress(o.quiet);
   ScriptOptions options;
   options.startClip = o.start;
@@ -55,8 +55,11 @@ int runTransition(const TransitionCommandOptions& o) {
   auto events = readTriggerScript(o.script);
   if (!events) return reportFailure(kCommand, events.status());
   std::vector<std::string> notes;
-  auto library = buildClipLibrary(o.clips, progress, notes);
+  std::optional<ParameterSet> sessionParameters;
+  auto library = buildClipLibrary(o.clips, progress, notes, &sessionParameters);
   if (!library) return reportFailure(kCommand, library.status());
+  applySessionPolicy(sessionParameters, app, options.transition);
+  if (Status valid = options.validate(); !valid.isOk()) return reportFailure(kCommand, valid);
   for (const std::string& note : notes)
     std::cerr << "segue " << kCommand << ": " << note << "\n";
   if (Status valid = validateTriggerEvents(*events, **library, o.script); !valid.isOk()) {
@@ -120,7 +123,8 @@ Command makeTransitionCommand(CLI::App& parent) {
   app->add_option("--rotation-order", options->rotationOrder, "BVH rotation channel order")
       ->check(CLI::IsMember({"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}));
   app->add_flag("-q,--quiet", options->quiet, "No progress or summary");
-  return {app, [options] { return runTransition(*options); }};
+  app->footer(kSessionParametersFooter);
+  return {app, [options, app] { return runTransition(*options, *app); }};
 }
 
 }  // namespace

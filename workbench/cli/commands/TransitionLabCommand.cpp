@@ -80,7 +80,7 @@ Status writePlots(const TransitionLabResult& result, const TransitionLabParamete
   return Status::ok();
 }
 
-int runLab(const LabCommandOptions& o) {
+int runLab(const LabCommandOptions& o, const CLI::App& app) {
   const ProgressReporter reporter = stderrProgress(o.quiet);
   TransitionLabParameters parameters;
   parameters.transition = o.transition;
@@ -101,8 +101,11 @@ int runLab(const LabCommandOptions& o) {
   if (Status valid = parameters.validate(); !valid.isOk()) return reportFailure(kCommand, valid);
 
   std::vector<std::string> notes;
-  auto library = buildClipLibrary(o.clips, reporter, notes);
+  std::optional<ParameterSet> sessionParameters;
+  auto library = buildClipLibrary(o.clips, reporter, notes, &sessionParameters);
   if (!library) return reportFailure(kCommand, library.status());
+  applySessionPolicy(sessionParameters, app, parameters.transition);
+  if (Status valid = parameters.validate(); !valid.isOk()) return reportFailure(kCommand, valid);
   for (const std::string& note : notes)
     std::cerr << "segue " << kCommand << ": " << note << "\n";
   auto similarity = ClipSimilarity::compute(**library);
@@ -170,7 +173,8 @@ Command makeTransitionLabCommand(CLI::App& parent) {
   app->add_option("--plot-format", options->plotFormat, "svg, png or pdf")
       ->check(CLI::IsMember({"svg", "png", "pdf"}));
   app->add_flag("-q,--quiet", options->quiet, "No progress or summary");
-  return {app, [options] { return runLab(*options); }};
+  app->footer(kSessionParametersFooter);
+  return {app, [options, app] { return runLab(*options, *app); }};
 }
 
 }  // namespace

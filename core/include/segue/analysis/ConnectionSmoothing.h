@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Status.h"
 
 namespace segue {
@@ -25,7 +26,7 @@ namespace segue {
 // 3 frames a side at 30 fps replace 0.2 s around a seam: long enough to spread a jump of a few
 // centimetres below the frame-to-frame motion, short enough to keep the motion's own detail
 // (docs/motion-graph.md gives the measurements).
-inline constexpr int kDefaultSmoothedFrames = 3;
+inline constexpr int kDefaultSmoothedFrames = parameter_defaults::kSmoothFrames;
 
 struct ConnectionSmoothingOptions {
   int replacedFrames = kDefaultSmoothedFrames;  // n, replaced on each side; 0 turns smoothing off

@@ -16,6 +16,7 @@
 
 #include "segue/analysis/FitAccuracy.h"
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -32,7 +33,7 @@ const char* toString(ExemplarSearch search);
 
 struct ExemplarReestimatorOptions {
   FitMeasure measure = FitMeasure::NearestJoint;
-  double thresholdMetres = 0.1;
+  double thresholdMetres = parameter_defaults::kFitThreshold;
   ExemplarPool pool = ExemplarPool::Capture;
   // Translate the exemplar so that its frame's point centroid lands on the failing frame's
   // point centroid before scoring (and in the output). Off in the paper.

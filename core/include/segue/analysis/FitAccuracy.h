@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Status.h"
 
 namespace segue {
@@ -41,7 +42,8 @@ const char* toString(FitMeasure measure);
 
 struct FitOptions {
   FitMeasure measure = FitMeasure::NearestJoint;
-  double thresholdMetres = 0.1;  // a frame passes when its fit is at most this (paper: 0.1 m)
+  double thresholdMetres = parameter_defaults::kFitThreshold;  // a frame passes when its fit is at
+                                                               // most this (paper: 0.1 m)
   Status validate() const;
 };
 

@@ -15,6 +15,7 @@
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/TransitionEdges.h"
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -35,7 +36,7 @@ struct MotionGraphBuildOptions {
   // local minima of the DistMotion fields (below the threshold, at most maxEdgesPerPair per pair
   // when set) until the largest strongly connected component holds this share of the frames,
   // or every candidate is in. 0: transitions.mode alone decides (the paper's rule by default).
-  double targetCoverage = 0.0;
+  double targetCoverage = parameter_defaults::kGraphCoverage;
   Status validate() const;
 };
 

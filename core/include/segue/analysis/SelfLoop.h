@@ -21,6 +21,7 @@
 
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/capture/Capture.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -32,15 +33,21 @@ std::optional<SelfLoopRule> selfLoopRuleFromString(std::string_view text);
 
 struct SelfLoopOptions {
   SelfLoopRule rule = SelfLoopRule::Repetition;
-  int window = 5;               // N of DistMotion
-  double threshold = 0.5;       // DistMotion below this (metres summed over the feature points:
-                                // 0.5 is 10 cm per point for the default five)
-  double minLoopSeconds = 0.5;  // both rules: W -> 0 as p -> q, so the paper rule needs a floor
+  int window = parameter_defaults::kSimilarityWindow;  // N of DistMotion
+  double threshold =
+      parameter_defaults::kSelfLoopThreshold;  // DistMotion below this (metres summed over the
+                                               // feature points: 0.5 is 10 cm per point for the
+                                               // default five)
+  double minLoopSeconds =
+      parameter_defaults::kSelfLoopMinSeconds;  // both rules: W -> 0 as p -> q, so the paper rule
+                                                // needs a floor
 
   // Repetition rule only.
   // Chosen leave-one-person-out on the MSRC-12 development people (docs/motion-graph.md).
-  double maxPeriodSeconds = 15.0;    // longest repetition looked for (people pause between
-                                     // repetitions: MSRC-12 has tag intervals up to 13 s)
+  double maxPeriodSeconds =
+      parameter_defaults::kSelfLoopMaxPeriodSeconds;  // longest repetition looked for (people pause
+                                                      // between repetitions: MSRC-12 has tag
+                                                      // intervals up to 13 s)
   double periodTolerance = 0.05;     // loop length within period * (1 +- tolerance)
   double strongMinimum = 0.2;        // the period is the first candidate within this fraction
                                      // of the way from the lowest candidate to the median

@@ -10,13 +10,14 @@
 #include <vector>
 
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
 namespace segue {
 
 struct SimilarityOptions {
-  int window = 5;  // N of eq. 3
+  int window = parameter_defaults::kSimilarityWindow;  // N of eq. 3
   // Tile edge for the streamed computation; the full matrix is tiled the same way. 512 keeps a
   // tile (1 MiB) in a core's L2 while the visitor reads it: about 20 % faster than 1024 on the
   // benchmark machine (docs/benchmarks.md).

@@ -7,13 +7,14 @@
 
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Status.h"
 
 namespace segue {
 
 struct SmoothnessOptions {
   FeatureSpec features;  // DistPose's feature points (default head, hands, feet, hip-relative)
-  int window = 5;        // N of eq. 3
+  int window = parameter_defaults::kSimilarityWindow;  // N of eq. 3
   Status validate() const;
 };
 

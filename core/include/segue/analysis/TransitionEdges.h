@@ -11,6 +11,7 @@
 
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/analysis/SimilarityMatrix.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
 
@@ -26,11 +27,11 @@ const char* toString(TransitionMode mode);
 // point across the window, the self-loop default too (one threshold scale for the graph). On
 // the MSRC-12 recordings it admits most matches one repetition apart (medians 0.19 and 0.35)
 // and refuses the closest pair between a lift-arms and a kick (0.56): docs/motion-graph.md.
-inline constexpr double kDefaultTransitionThreshold = 0.5;
+inline constexpr double kDefaultTransitionThreshold = parameter_defaults::kTransitionThreshold;
 
 struct TransitionOptions {
-  double threshold = kDefaultTransitionThreshold;  // metres of DistMotion; pairs must lie below
-  int window = 5;                                  // N of eq. 3
+  double threshold = kDefaultTransitionThreshold;      // metres of DistMotion; pairs must lie below
+  int window = parameter_defaults::kSimilarityWindow;  // N of eq. 3
   TransitionMode mode = TransitionMode::BestPair;
   // AllLocalMinima: a pair is a minimum when no pair within this Chebyshev distance (a
   // (2r+1) x (2r+1) neighbourhood) beats it. Larger radii give fewer, better separated edges.

@@ -8,6 +8,7 @@
 
 #include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Status.h"
 
 namespace segue {
@@ -26,7 +27,7 @@ struct SeamMetrics {
 };
 
 struct WalkMetrics {
-  int window = 5;
+  int window = parameter_defaults::kSimilarityWindow;
   std::vector<SeamMetrics> seams;
   // Mean DistPose(t, t + 1) of the raw track away from seams: what a jump compares against.
   double typicalStep = 0.0;

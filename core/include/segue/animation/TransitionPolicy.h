@@ -14,6 +14,7 @@
 
 #include "segue/animation/Animator.h"
 #include "segue/animation/ClipSimilarity.h"
+#include "segue/session/ParameterKeys.h"
 #include "segue/util/Status.h"
 
 namespace segue {
@@ -41,7 +42,7 @@ enum class AppliedTransition : std::uint8_t {
 const char* toString(AppliedTransition applied);
 
 struct TransitionParameters {
-  double threshold = 0.6;  // T: cross-fade when s > T
+  double threshold = parameter_defaults::kPolicyThreshold;  // T: cross-fade when s > T
   // Fade length = max(minimumFadeLength, target length x (1 - s)); a non-negative
   // fixedFadeLength replaces the rule.
   double minimumFadeLength = 0.0;

@@ -27,26 +27,17 @@ Result<SmoothnessResult> smoothness(const SkeletonTrack& track, const Smoothness
                       std::to_string(n) + " (needs at least " + std::to_string(2 * n + 1) + ")",
                   where);
   }
-  // The joints DistPose reads: the features, and the hip centre they are relative to.
-  std::vector<int> needed;
-  for (Anatomy a : options.features.joints)
-    needed.push_back(*track.jointSet().indexOf(a));
-  if (options.features.frame == FeatureFrame::RootRelative) {
-    needed.push_back(*track.jointSet().indexOf(Anatomy::Pelvis));
-  }
-  // complete[f]: frame f holds every needed joint; prefix sums answer "is this window whole".
+  // The features decide which frames are whole (every feature joint and the hip centre, by the
+  // same Pelvis-or-both-hips rule DistPose uses); prefix sums answer "is this window whole".
+  auto features = PoseFeatures::extract(track, options.features);
+  if (!features) return features.status();
   std::vector<std::int64_t> incomplete(static_cast<std::size_t>(frames) + 1, 0);
   for (std::int64_t f = 0; f < frames; ++f) {
-    bool whole = true;
-    for (int j : needed) {
-      whole = whole && track.states(f)[static_cast<std::size_t>(j)] != TrackingState::NotTracked &&
-              track.position(f, j).allFinite();
-    }
     incomplete[static_cast<std::size_t>(f) + 1] =
-        incomplete[static_cast<std::size_t>(f)] + (whole ? 0 : 1);
+        incomplete[static_cast<std::size_t>(f)] + (features->frameValid(f) ? 0 : 1);
   }
-  // Which pairs count, before any pose is read: a track whose feature joints are never all
-  // tracked is refused with that reason.
+  // Which pairs count: a track whose feature joints are never all tracked is refused with that
+  // reason.
   std::vector<std::int64_t> pairs;
   SmoothnessResult result;
   for (std::int64_t t = n - 1; t + 1 < frames - n; ++t) {
@@ -65,8 +56,6 @@ Result<SmoothnessResult> smoothness(const SkeletonTrack& track, const Smoothness
                       std::to_string(result.skippedTerms) + " pairs skipped)",
                   where);
   }
-  auto features = PoseFeatures::extract(track, options.features);
-  if (!features) return features.status();
 
   double sum = 0.0;
   for (const std::int64_t t : pairs) {

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/Smoothness.h"
 
 namespace segue {
@@ -67,6 +70,62 @@ TEST(Smoothness, ConstantVelocityGivesTheStepTimesTheFeatureCount) {
   EXPECT_EQ(result->skippedTerms, 0);
 }
 
+// Smoothness and self-loops on every built-in joint set: OpenNI/NiTE has no pelvis joint, so its
+// hip centre is halfway between the hips, as DistPose takes it.
+class OnEveryJointSet : public ::testing::TestWithParam<const JointSet*> {
+ protected:
+  // The five feature landmarks follow `offset(f)` along x; the other joints stand still.
+  SkeletonTrack track(std::int64_t frames, const std::function<float(std::int64_t)>& offset) {
+    const JointSet& joints = *GetParam();
+    std::vector<int> moving;
+    for (Anatomy a : FeatureSpec::defaultJoints())
+      moving.push_back(*joints.indexOf(a));
+    const auto count = static_cast<std::size_t>(joints.size());
+    SkeletonTrack t("sensor", TrackRole::Sensor, sharedJointSet(joints));
+    std::vector<Eigen::Vector3f> p(count);
+    for (std::int64_t f = 0; f < frames; ++f) {
+      for (std::size_t j = 0; j < count; ++j) {
+        const bool feature =
+            std::find(moving.begin(), moving.end(), static_cast<int>(j)) != moving.end();
+        p[j] = Eigen::Vector3f(feature ? offset(f) : 0.0F, 0.1F * static_cast<float>(j), 2.0F);
+      }
+      t.appendFrame(static_cast<double>(f) / 30.0, p,
+                    std::vector<TrackingState>(count, TrackingState::Tracked),
+                    std::vector<float>(count, 1.0F));
+    }
+    return t;
+  }
+};
+
+TEST_P(OnEveryJointSet, SmoothnessOfConstantVelocityIsTheStepTimesTheFeatureCount) {
+  const auto moving = track(40, [](std::int64_t f) { return 0.01F * static_cast<float>(f); });
+  auto result = smoothness(moving, {});
+  ASSERT_TRUE(result.isOk()) << result.status().describe();
+  EXPECT_NEAR(result->meanDistMotion, 0.05, 1e-5);
+  EXPECT_EQ(result->terms, 30);
+}
+
+TEST_P(OnEveryJointSet, APeriodicMotionLoopsAtItsPeriod) {
+  // A 1 s swing of the hands, head and feet, repeated four times at 30 fps.
+  const auto swinging = track(120, [](std::int64_t f) {
+    return 0.3F * std::sin(6.2831853F * static_cast<float>(f) / 30.0F);
+  });
+  auto features = PoseFeatures::extract(swinging, FeatureSpec{});
+  ASSERT_TRUE(features.isOk()) << features.status().describe();
+  auto loop = detectSelfLoop(*features, 30.0, SelfLoopOptions{});
+  ASSERT_TRUE(loop.isOk()) << loop.status().describe();
+  EXPECT_NEAR(loop->periodFrames, 30.0, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltInSets, OnEveryJointSet,
+                         ::testing::Values(&JointSet::kinectV1(), &JointSet::kinectV2(),
+                                           &JointSet::openNI()),
+                         [](const auto& param) {
+                           return std::string(param.index == 0   ? "kinect_v1"
+                                              : param.index == 1 ? "kinect_v2"
+                                                                 : "openni");
+                         });
+
 TEST(Smoothness, JitterIsLessSmoothAndTheHoltFilterSmoothsIt) {
   std::uint64_t state = 1;
   auto noise = [&state] {
@@ -115,7 +174,9 @@ TEST(Smoothness, UntrackedFramesAreSkippedAndShortClipsRefused) {
   }
   auto none = smoothness(lost, {});
   ASSERT_FALSE(none.isOk());
-  EXPECT_NE(none.status().message().find("no frame pair"), std::string::npos);
+  EXPECT_NE(none.status().message().find("no frame has every feature joint tracked"),
+            std::string::npos)
+      << none.status().describe();
 }
 
 }  // namespace

@@ -10,10 +10,11 @@ namespace segue {
 namespace {
 
 // Frames a segment of `length` can give one seam: the replaced run plus two control frames
-// (length - 2), and at most half of it when a seam at its other end needs frames too.
+// (length - 2), and half of that when a seam at its other end needs frames too, so that neither
+// seam's control frames fall inside the other's replaced run (n1 + n2 <= length - 2).
 std::int64_t framesAvailable(std::int64_t length, bool sharedWithAnotherSeam) {
   std::int64_t available = length - 2;
-  if (sharedWithAnotherSeam) available = std::min(available, length / 2);
+  if (sharedWithAnotherSeam) available /= 2;
   return std::max<std::int64_t>(available, 0);
 }
 

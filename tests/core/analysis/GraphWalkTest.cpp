@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 
@@ -152,27 +154,43 @@ TEST(GraphWalk, SmoothingASeamlessJoinChangesAlmostNothing) {
 }
 
 TEST(GraphWalk, ShortSegmentsSmoothLess) {
-  // A 3-frame middle segment shared by two seams gives each seam one frame; a 2-frame first
-  // segment has no room for two control frames.
+  // A segment between two seams gives each (length - 2) / 2 frames, so that neither seam's
+  // control frames fall inside the other's replaced run: a 6-frame middle segment gives each 2
+  // (its frames 2 and 3 are control frames of both seams and stay raw), a 3-frame one none; a
+  // 2-frame first segment has no room for two control frames.
   const ArticulatedMotion motion(91);
   const SkeletonTrack a = sampleMotion(motion, "a", 100);
   const SkeletonTrack b = sampleMotion(motion, "b", 100, 0.0, 30.0, 0.0, 7, 1.0);
-  const std::vector<GraphConnection> connections = {transitionConnection({0, 49, 1, 49, 0.2F}),
-                                                    transitionConnection({1, 52, 0, 52, 0.2F}),
-                                                    transitionConnection({0, 1, 1, 1, 0.2F})};
+  const std::vector<GraphConnection> connections = {
+      transitionConnection({0, 49, 1, 49, 0.2F}), transitionConnection({1, 52, 0, 52, 0.2F}),
+      transitionConnection({1, 55, 0, 55, 0.2F}), transitionConnection({0, 1, 1, 1, 0.2F})};
   auto graph = MotionGraph::build({{"a", 100, 30.0}, {"b", 100, 30.0}}, connections);
   ASSERT_TRUE(graph.isOk());
   const std::vector<const SkeletonTrack*> tracks = {&a, &b};
   StitchOptions options;
   options.smoothing.replacedFrames = 5;
 
-  auto walk = parseGraphWalk("a:30-49,b:50-52,a:53-80", *graph);
-  ASSERT_TRUE(walk.isOk()) << walk.status().describe();
-  auto stitched = stitchGraphWalk(*walk, *graph, tracks, options);
-  ASSERT_TRUE(stitched.isOk());
-  ASSERT_EQ(stitched->seams.size(), 2U);
-  EXPECT_EQ(stitched->seams[0].replacedEachSide, 1);
-  EXPECT_EQ(stitched->seams[1].replacedEachSide, 1);
+  auto six = parseGraphWalk("a:30-49,b:50-55,a:56-80", *graph);
+  ASSERT_TRUE(six.isOk()) << six.status().describe();
+  auto stitchedSix = stitchGraphWalk(*six, *graph, tracks, options);
+  ASSERT_TRUE(stitchedSix.isOk());
+  ASSERT_EQ(stitchedSix->seams.size(), 2U);
+  EXPECT_EQ(stitchedSix->seams[0].replacedEachSide, 2);
+  EXPECT_EQ(stitchedSix->seams[1].replacedEachSide, 2);
+  for (const std::int64_t control : {22, 23}) {
+    const auto smoothed = stitchedSix->smoothed.positions(control);
+    const auto raw = stitchedSix->raw.positions(control);
+    EXPECT_TRUE(std::equal(smoothed.begin(), smoothed.end(), raw.begin()))
+        << "frame " << control << " is a control frame of both seams";
+  }
+
+  auto three = parseGraphWalk("a:30-49,b:50-52,a:53-80", *graph);
+  ASSERT_TRUE(three.isOk()) << three.status().describe();
+  auto stitchedThree = stitchGraphWalk(*three, *graph, tracks, options);
+  ASSERT_TRUE(stitchedThree.isOk());
+  ASSERT_EQ(stitchedThree->seams.size(), 2U);
+  EXPECT_EQ(stitchedThree->seams[0].replacedEachSide, 0);
+  EXPECT_EQ(stitchedThree->seams[1].replacedEachSide, 0);
 
   auto early = parseGraphWalk("a:0-1,b:2-60", *graph);
   ASSERT_TRUE(early.isOk()) << early.status().describe();

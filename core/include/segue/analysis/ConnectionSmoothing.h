@@ -10,8 +10,9 @@
 // Two kept frames per side pin position and direction where the spline meets the raw motion;
 // the midpoint splits the jump evenly between both sides, whichever clip is "right". Each joint
 // coordinate follows a natural cubic spline over frame time through these points (C2 inside,
-// passes through every control point). Control values always come from the raw stitched
-// frames, so seams close together do not feed on each other's output.
+// passes through every control point). A segment between two seams gives each at most
+// (length - 2) / 2 frames, so no seam's control frames lie in another's replaced run: the
+// output still holds every control value the splines were fitted to.
 
 #include <cstdint>
 #include <span>
@@ -36,8 +37,8 @@ struct ConnectionSmoothingOptions {
 struct SeamSmoothing {
   std::int64_t seamFrame = 0;  // k: the last stitched frame before the seam
   // n actually used: less than asked where a segment is too short to hold the replaced run and
-  // its two control frames (segments shared by two seams give each at most half); 0 when no
-  // joint could be smoothed.
+  // its two control frames (segments shared by two seams give each (length - 2) / 2); 0 when
+  // no joint could be smoothed.
   int replacedEachSide = 0;
   int jointsSmoothed = 0;  // joints tracked in every control frame (the others keep raw values)
   bool operator==(const SeamSmoothing&) const = default;

@@ -20,6 +20,8 @@ const char* toString(StatusCode code) {
       return "invalid argument";
     case StatusCode::Cancelled:
       return "cancelled";
+    case StatusCode::Internal:
+      return "internal error";
   }
   return "unknown";
 }

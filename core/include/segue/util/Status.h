@@ -20,6 +20,7 @@ enum class StatusCode : std::uint8_t {
   IoError,          // the operating system refused a read or write
   InvalidArgument,  // a caller-supplied parameter is out of range
   Cancelled,        // the user or a newer job stopped the work
+  Internal,         // a defect in Segue, reported rather than hidden (a failure with no reason)
 };
 
 const char* toString(StatusCode code);
@@ -62,10 +63,13 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : state_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
-  Result(Status error) : state_(std::move(error)) {  // NOLINT(google-explicit-constructor)
-    assert(!std::get<Status>(state_).isOk() && "a Result error must not be Ok");
-  }
+  Result(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  // An OK status carries no value: the Result is then an Internal error (as Abseil's StatusOr
+  // does), so a release build never reports "not ok" with an OK status().
+  Result(Status error)  // NOLINT(google-explicit-constructor)
+      : state_(error.isOk() ? Status(StatusCode::Internal,
+                                     "a result was made from an OK status without a value")
+                            : std::move(error)) {}
 
   bool isOk() const { return std::holds_alternative<T>(state_); }
   explicit operator bool() const { return isOk(); }

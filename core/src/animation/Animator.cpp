@@ -91,6 +91,13 @@ Animator::Animator(std::shared_ptr<const ClipLibrary> library, AnimatorOptions o
   assert(options_.validate().isOk());
 }
 
+Result<Animator> Animator::create(std::shared_ptr<const ClipLibrary> library,
+                                  AnimatorOptions options) {
+  if (!library) return Status(StatusCode::InvalidArgument, "an animator needs a clip library");
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  return Animator(std::move(library), options);
+}
+
 float Animator::Instance::weightAt(double time) const {
   if (time < startTime || time >= stopTime || time >= silentFrom) return 0.0F;
   std::size_t k = keys.size();
@@ -595,26 +602,35 @@ void Animator::samplePositions(double time, std::span<Eigen::Vector3f> out,
 }
 
 int Animator::layers(double time, std::span<LayerState> out) const {
-  AnimatorScratch scratch;
-  scratch.weights.assign(static_cast<std::size_t>(instanceCount()) + 1, 0.0F);
-  scratch.instances.assign(scratch.weights.size(), -1);
-  const int count = gatherLayers(time, scratch);
+  // The heaviest out.size() layers, kept sorted in `out` itself so that the query allocates
+  // nothing; the later instance first on a tie, as sampling orders them.
+  const int capacity = static_cast<int>(out.size());
+  int written = 0;
   float total = 0.0F;
-  for (int k = 0; k < count; ++k)
-    total += scratch.weights[static_cast<std::size_t>(k)];
-  const int written = std::min<int>(count, static_cast<int>(out.size()));
-  for (int k = 0; k < written; ++k) {
-    const int index = scratch.instances[static_cast<std::size_t>(k)];
-    const Instance& instance = instances_[static_cast<std::size_t>(index)];
+  for (int i = 0; i < instanceCount(); ++i) {
+    const Instance& instance = instances_[static_cast<std::size_t>(i)];
+    const float weight = instance.weightAt(time);
+    if (!(weight > 0.0F)) continue;
+    total += weight;
+    int slot = written < capacity ? written++ : capacity;
+    while (slot > 0 && out[static_cast<std::size_t>(slot) - 1].weight <= weight) {
+      if (slot < capacity)
+        out[static_cast<std::size_t>(slot)] = out[static_cast<std::size_t>(slot) - 1];
+      --slot;
+    }
+    if (slot >= capacity) continue;
     const Clip& clip = library_->clip(instance.clip);
-    LayerState& layer = out[static_cast<std::size_t>(k)];
-    layer.instance = index;
+    LayerState& layer = out[static_cast<std::size_t>(slot)];
+    layer.instance = i;
     layer.clip = instance.clip;
     layer.clipTime = instance.clipTime(time, clip);
     layer.speed = instance.speed;
     layer.wrap = instance.wrap;
-    layer.weight = scratch.weights[static_cast<std::size_t>(k)];
+    layer.weight = weight;
     layer.targetWeight = instance.keys.back().weight;
+  }
+  for (int k = 0; k < written; ++k) {
+    LayerState& layer = out[static_cast<std::size_t>(k)];
     layer.normalizedWeight = layer.weight / total;
   }
   return written;

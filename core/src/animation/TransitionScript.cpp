@@ -217,7 +217,9 @@ Result<ScriptResult> runTriggerScript(std::shared_ptr<const ClipLibrary> library
   SEGUE_RETURN_IF_ERROR(validateTriggerEvents(events, *library));
 
   // Every command first (the animator is a timeline), then the frames.
-  Animator animator(library, options.animator);
+  Result<Animator> made = Animator::create(library, options.animator);
+  if (!made) return made.status();
+  Animator& animator = *made;
   const TransitionPolicy policy(options.transition, similarity);
   SEGUE_RETURN_IF_ERROR(animator.play(0.0, *start));
   ScriptResult result;

@@ -100,6 +100,39 @@ TEST(Animator, WeightsAreNormalised) {
   EXPECT_LT((pose.rootTranslation - expected).norm(), 1e-6F);
 }
 
+// A span shorter than the playing layers gets the heaviest, in order, with weights normalised
+// over every layer (as dominantLayer reads the first).
+TEST(Animator, AShortLayerSpanHoldsTheHeaviestLayers) {
+  Animator animator(greetingsLibrary());
+  ASSERT_TRUE(animator.play(0.0, kReady).isOk());
+  ASSERT_TRUE(animator.fadeInstance(0.0, 0, 0.2, 0.0).isOk());
+  ASSERT_TRUE(animator.blend(0.0, kGreeting, 0.6, 0.0).isOk());
+  ASSERT_TRUE(animator.blend(0.0, kHurray, 0.2, 0.0).isOk());
+  LayerState heaviest[2];
+  ASSERT_EQ(animator.layers(0.5, heaviest), 2);
+  EXPECT_EQ(heaviest[0].clip, kGreeting);
+  EXPECT_NEAR(heaviest[0].normalizedWeight, 0.6F, 1e-6);
+  // A tie (ready and hurray at 0.2): the later instance first.
+  EXPECT_EQ(heaviest[1].clip, kHurray);
+  EXPECT_NEAR(heaviest[1].normalizedWeight, 0.2F, 1e-6);
+  EXPECT_EQ(animator.dominantLayer(0.5)->clip, kGreeting);
+}
+
+// Options a user gave are checked: a bad one is an error naming it, not an assertion.
+TEST(Animator, CreateRefusesBadOptionsAndAMissingLibrary) {
+  const auto made = Animator::create(greetingsLibrary(), {.maxLayers = 3});
+  ASSERT_TRUE(made.isOk()) << made.status().describe();
+  EXPECT_EQ(made->options().maxLayers, 3);
+  const auto fewLayers = Animator::create(greetingsLibrary(), {.maxLayers = 1});
+  ASSERT_FALSE(fewLayers.isOk());
+  EXPECT_EQ(fewLayers.status().code(), StatusCode::InvalidArgument);
+  EXPECT_NE(fewLayers.status().message().find("maxLayers"), std::string::npos);
+  const auto badStep = Animator::create(greetingsLibrary(), {.velocityStep = 0.0});
+  EXPECT_NE(badStep.status().message().find("velocityStep"), std::string::npos);
+  const auto noLibrary = Animator::create(nullptr);
+  EXPECT_NE(noLibrary.status().message().find("clip library"), std::string::npos);
+}
+
 TEST(Animator, BlendLeavesOtherLayersAlone) {
   Animator animator(greetingsLibrary());
   ASSERT_TRUE(animator.play(0.0, kReady).isOk());

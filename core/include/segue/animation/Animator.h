@@ -87,6 +87,10 @@ struct AnimatorScratch {
 
 class Animator {
  public:
+  // Options from a user (a file, a command line, a control) go through create(), which refuses
+  // a missing library or bad options; the constructor takes them as valid (asserts only).
+  static Result<Animator> create(std::shared_ptr<const ClipLibrary> library,
+                                 AnimatorOptions options = {});
   explicit Animator(std::shared_ptr<const ClipLibrary> library, AnimatorOptions options = {});
 
   const ClipLibrary& library() const { return *library_; }
@@ -126,7 +130,8 @@ class Animator {
   void sample(double time, LocalPose& out, AnimatorScratch& scratch) const;
   // Joint positions at `time` in the animator's pose space.
   void samplePositions(double time, std::span<Eigen::Vector3f> out, AnimatorScratch& scratch) const;
-  // The layers holding weight at `time`, heaviest first; returns how many were written.
+  // The layers holding weight at `time`, heaviest first; returns how many were written (at most
+  // out.size()). Allocates nothing.
   int layers(double time, std::span<LayerState> out) const;
   // The heaviest layer at `time` (the "source" of a transition), if any holds weight.
   std::optional<LayerState> dominantLayer(double time) const;

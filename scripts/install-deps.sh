@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libpng-dev libjpeg-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libtbb-dev
+  libeigen3-dev libpng-dev libjpeg-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
   libpcl-dev libvtk9-dev libvtk9-qt-dev qtbase5-dev libopenni2-dev
   libcairo2-dev  # figures (plots, bar charts, heatmaps) as PNG and PDF without OpenGL
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -20,6 +20,18 @@ TEST(ColorMap, EndsAreTheFirstAndLastStops) {
   EXPECT_EQ(greys.at(0.5), (Rgb{128, 128, 128}));
 }
 
+// Entries of the published 256-entry viridis table, as 8-bit colours: the map is the table
+// itself, not an approximation through a few stops (those were up to 13/255 off).
+TEST(ColorMap, ViridisIsThePublishedTable) {
+  const ColorMap viridis = ColorMap::of(ColorMapKind::Viridis);
+  EXPECT_EQ(viridis.stops().size(), 256U);
+  const std::pair<int, Rgb> published[] = {
+      {0, {68, 1, 84}},     {32, {71, 45, 123}},   {64, {59, 82, 139}},  {128, {33, 145, 140}},
+      {192, {94, 201, 98}}, {230, {189, 223, 38}}, {255, {253, 231, 37}}};
+  for (const auto& [index, colour] : published)
+    EXPECT_EQ(viridis.at(index / 255.0), colour) << "entry " << index;
+}
+
 TEST(ColorMap, ViridisGetsBrighterThroughout) {
   // Perceived lightness rises monotonically: what makes the map readable in greyscale print.
   const ColorMap viridis = ColorMap::of(ColorMapKind::Viridis);

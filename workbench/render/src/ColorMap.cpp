@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "ViridisTable.h"
+
 namespace segue::render {
 
 const char* toString(ColorMapKind kind) {
@@ -19,19 +21,7 @@ const char* toString(ColorMapKind kind) {
 ColorMap ColorMap::of(ColorMapKind kind) {
   switch (kind) {
     case ColorMapKind::Viridis:
-      // Samples of matplotlib's viridis (public domain); the extra stop near the top keeps the
-      // steep green-to-yellow end close to the original under linear interpolation.
-      return ColorMap({{0.267, 0.005, 0.329},
-                       {0.283, 0.141, 0.458},
-                       {0.254, 0.265, 0.530},
-                       {0.207, 0.372, 0.553},
-                       {0.164, 0.471, 0.558},
-                       {0.128, 0.567, 0.551},
-                       {0.135, 0.659, 0.518},
-                       {0.267, 0.749, 0.441},
-                       {0.478, 0.821, 0.318},
-                       {0.741, 0.873, 0.150},
-                       {0.993, 0.906, 0.144}});
+      return ColorMap({kViridisTable.begin(), kViridisTable.end()});
     case ColorMapKind::Greys:
       return ColorMap({{0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}});
   }

@@ -15,7 +15,7 @@
 
 namespace segue::test {
 
-// Two short clips of paper 001's motions (60 and 45 frames), kept in the build tree.
+// Two short clips of the motion-graph paper's motions (60 and 45 frames), kept in the build tree.
 inline Result<std::filesystem::path> workbenchSession() {
   return cachedSyntheticSession("workbench",
                                 {{.motion = "stretching_arms", .seconds = 2.0, .seed = 3},

@@ -80,7 +80,7 @@ TEST(LinePlot, PdfIsAPdfDocument) {
 
 TEST(BarChart, GroupsOneBarPerSeriesInEachCategory) {
   test::ScratchDir dir("bars");
-  // Paper 001 Fig. 4 layout: smoothness per motion for three methods.
+  // The motion-graph paper Fig. 4 layout: smoothness per motion for three methods.
   const BarChartData data{.categories = {"Motion 1", "Motion 2", "Motion 3", "Motion 4"},
                           .series = {{.name = "Kinect", .values = {0.30, 0.22, 0.41, 0.35}},
                                      {.name = "Holt filter", .values = {0.25, 0.18, 0.33, 0.30}},

@@ -1,6 +1,7 @@
 #pragma once
 // A small session of synthetic captures written to disk, for tests that must not depend on
-// the generated sample sessions: a few seconds of two of paper 001's motions, with ground truth.
+// the generated sample sessions: a few seconds of two of the motion-graph paper's motions, with
+// ground truth.
 
 #include <unistd.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""DistMotion (paper 001 eq. 3) the way one would write it with numpy and scipy.
+"""DistMotion (the motion-graph paper eq. 3) the way one would write it with numpy and scipy.
 
 DistPose(i, j) is the sum over feature points of the Euclidean distance (scipy's cdist per
 feature, summed); DistMotion(p, q) is the mean of DistPose(p + i, q + i) for i = 1 - N .. N, a

@@ -14,5 +14,5 @@ segue_add_test(test_motion_graph
 # Fit accuracy and exemplar re-estimation on synthetic scenes (pruned search == brute force).
 segue_add_test(test_reestimation SOURCES FitAccuracyTest.cpp ExemplarReestimatorTest.cpp
                LIBS segue_analysis LABELS unit)
-# Smoothness (paper 001 §4.1) and the Kinect SDK's Holt joint filter.
+# Smoothness (the motion-graph paper §4.1) and the Kinect SDK's Holt joint filter.
 segue_add_test(test_smoothness SOURCES SmoothnessTest.cpp LIBS segue_analysis LABELS unit)

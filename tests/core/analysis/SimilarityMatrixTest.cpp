@@ -1,5 +1,6 @@
-// DistPose / DistMotion (paper 001 eq. 2, 3) and the similarity matrices: the fast tiled engine
-// against a direct evaluation of the equations, the undefined band, symmetry, bad input.
+// DistPose / DistMotion (the motion-graph paper eq. 2, 3) and the similarity matrices: the fast
+// tiled engine against a direct evaluation of the equations, the undefined band, symmetry, bad
+// input.
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // How often the sensor skeleton is badly wrong at the default severity, per motion, and the
-// paper 001 fit measure (mean distance from the person's points to the nearest joint) for the
-// truth and the sensor tracks. Prints the table docs/synthetic-captures.md quotes.
+// the motion-graph paper fit measure (mean distance from the person's points to the nearest joint)
+// for the truth and the sensor tracks. Prints the table docs/synthetic-captures.md quotes.
 
 #include <gtest/gtest.h>
 

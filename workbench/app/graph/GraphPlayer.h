@@ -1,7 +1,7 @@
 #pragma once
-// The graph player of paper 001's viewing system: plays a walk through a motion graph frame by
-// frame. At the end of each node it takes an outgoing edge: the one the user picked, else the
-// default (the node's self-loop, so a motion repeats; else the clip's continuation; else the
+// The graph player of the motion-graph paper's viewing system: plays a walk through a motion graph
+// frame by frame. At the end of each node it takes an outgoing edge: the one the user picked, else
+// the default (the node's self-loop, so a motion repeats; else the clip's continuation; else the
 // cheapest transition). As a branch point (a node end with several edges) comes within the
 // look-ahead, its edges are offered as candidates; a pick applies when playback reaches it.
 //

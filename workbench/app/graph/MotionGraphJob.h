@@ -1,9 +1,9 @@
 #pragma once
 // The motion graph of a session as the motion-graph view shows it: a self-loop per clip and the
-// transition edges between every ordered pair of clips (paper 001 section 3.2), built into a
-// MotionGraph by buildMotionGraph (MotionGraphBuilder.h), as `segue graph` builds it. The whole
-// graph is kept, with the nodes of its largest strongly connected component marked, so the view
-// can show what pruning would drop. Plain data, computed on a worker.
+// transition edges between every ordered pair of clips (the motion-graph paper section 3.2), built
+// into a MotionGraph by buildMotionGraph (MotionGraphBuilder.h), as `segue graph` builds it. The
+// whole graph is kept, with the nodes of its largest strongly connected component marked, so the
+// view can show what pruning would drop. Plain data, computed on a worker.
 
 #include <cstdint>
 #include <memory>

@@ -75,7 +75,7 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
   modeBox_->addItem(tr("Coverage 90 %"), kCoverageMode);
   modeBox_->setToolTip(
       tr("Transition edges: the one best frame pair of each ordered clip pair "
-         "(paper 001), every local minimum of DistMotion below the "
+         "(the motion-graph paper), every local minimum of DistMotion below the "
          "threshold (at most 8 per clip pair), or the best pairs plus the cheapest "
          "further minima until the largest strongly connected component holds 90 % "
          "of the frames"));

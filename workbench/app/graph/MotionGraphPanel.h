@@ -4,10 +4,10 @@
 // self-loop thresholds, minimum loop length) and rebuilt when one of them changes; a newer
 // change cancels the running build. Hovering an edge reads out its clips, frames and cost;
 // clicking one selects it and says so through connectionSelected(). The player plays a walk
-// through the graph (paper 001's viewing system): as a branch point comes within a second,
-// the candidate next motions appear as ghosted poses, and a click or a number key picks one.
-// Keys while the panel has focus: Space play / pause, 1-9 pick a candidate, Esc drop the
-// pick, Right one frame on.
+// through the graph (the motion-graph paper's viewing system): as a branch point comes within a
+// second, the candidate next motions appear as ghosted poses, and a click or a number key picks
+// one. Keys while the panel has focus: Space play / pause, 1-9 pick a candidate, Esc drop the pick,
+// Right one frame on.
 
 #include <QString>
 #include <QTimer>

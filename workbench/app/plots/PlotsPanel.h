@@ -2,10 +2,10 @@
 // Plots of the analysis, drawn with the same chart code as exported figures: the per-frame fit
 // accuracy of the main view's capture (sensor against re-estimated, with the threshold and the
 // current frame), the valid / re-estimated / rejected fractions per capture, and the smoothness
-// comparison of paper 001 Fig. 4 (sensor, Holt filter, re-estimated, ground truth); and, for any
-// skeleton track with or without depth, its tracking state over time, its repetition profile
-// (the lag profile the self-loop rule reads, the period marked) and the DistMotion of every frame
-// to the current one. The capture's markers (MSRC-12 action points) stand on every time axis.
+// comparison of the motion-graph paper Fig. 4 (sensor, Holt filter, re-estimated, ground truth);
+// and, for any skeleton track with or without depth, its tracking state over time, its repetition
+// profile (the lag profile the self-loop rule reads, the period marked) and the DistMotion of every
+// frame to the current one. The capture's markers (MSRC-12 action points) stand on every time axis.
 // Each can be exported as PNG, SVG or PDF.
 
 #include <QWidget>

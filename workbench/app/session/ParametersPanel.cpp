@@ -137,7 +137,8 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
 
 void ParametersPanel::buildFeatureRow(QGridLayout& grid, int line) {
   const QString tooltip =
-      tr("The joints DistPose compares (paper 001 eq. 2; default head, hands and feet), and "
+      tr("The joints DistPose compares (the motion-graph paper eq. 2; default head, hands and "
+         "feet), and "
          "whether they are taken relative to the hip centre or in the camera frame.");
   auto* label = new QLabel(tr("Feature points"), this);
   label->setToolTip(tooltip);

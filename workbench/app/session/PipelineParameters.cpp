@@ -18,8 +18,9 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
       {.key = QStringLiteral("fit.threshold"),
        .label = tr("Fit accuracy threshold"),
        .unit = tr("m"),
-       .tooltip = tr("A frame's skeleton fits its person points when their mean distance to "
-                     "the nearest joint is at most this (paper 001 section 3.1: 0.1 m)."),
+       .tooltip =
+           tr("A frame's skeleton fits its person points when their mean distance to "
+              "the nearest joint is at most this (the motion-graph paper section 3.1: 0.1 m)."),
        .minimum = 0.02,
        .maximum = 0.5,
        .step = 0.005,
@@ -28,8 +29,9 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
       {.key = QStringLiteral("similarity.window"),
        .label = tr("DistMotion window N"),
        .unit = tr("frames"),
-       .tooltip = tr("Half-length of the motion window of DistMotion (paper 001 eq. 3): 2N "
-                     "pose distances are averaged."),
+       .tooltip =
+           tr("Half-length of the motion window of DistMotion (the motion-graph paper eq. 3): 2N "
+              "pose distances are averaged."),
        .minimum = 1,
        .maximum = 30,
        .step = 1,
@@ -39,7 +41,7 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
        .label = tr("Transition threshold"),
        .unit = tr("m"),
        .tooltip = tr("Frame pairs of two clips with DistMotion below this are transition "
-                     "candidates (paper 001 section 3.2)."),
+                     "candidates (the motion-graph paper section 3.2)."),
        .minimum = 0.01,
        .maximum = 3.0,
        .step = 0.01,
@@ -68,9 +70,10 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
       {.key = QString::fromLatin1(parameter_keys::kPolicyThreshold),
        .label = tr("Transition policy T"),
        .unit = tr("of clip"),
-       .tooltip = tr("Paper 000's policy: a transition triggered when the source has played "
-                     "more than this fraction s of its clip cross-fades, earlier ones blend. "
-                     "Also set in the transition preview."),
+       .tooltip =
+           tr("The transition paper's policy: a transition triggered when the source has played "
+              "more than this fraction s of its clip cross-fades, earlier ones blend. "
+              "Also set in the transition preview."),
        .minimum = 0.0,
        .maximum = 1.0,
        .step = 0.05,
@@ -79,9 +82,10 @@ PipelineParameters::PipelineParameters(QObject* parent) : QObject(parent) {
       {.key = QString::fromLatin1(parameter_keys::kSmoothFrames),
        .label = tr("Smoothing frames"),
        .unit = tr("frames"),
-       .tooltip = tr("Frames replaced on each side of every connection of an exported walk by "
-                     "a spline through five frames around it (paper 001 section 3.3); 0 keeps "
-                     "the plain cut."),
+       .tooltip = tr(
+           "Frames replaced on each side of every connection of an exported walk by "
+           "a spline through five frames around it (the motion-graph paper section 3.3); 0 keeps "
+           "the plain cut."),
        .minimum = 0,
        .maximum = 15,
        .step = 1,

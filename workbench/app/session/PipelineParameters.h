@@ -42,8 +42,8 @@ class PipelineParameters : public QObject {
   // Clamped to the spec's range; emits changed() when the value moves.
   void setValue(const QString& key, double value);
 
-  // DistPose's feature points (paper 001 §3.2: head, hands and feet, hip-relative). A change
-  // emits changed(kFeaturesKey, 0).
+  // DistPose's feature points (the motion-graph paper §3.2: head, hands and feet, hip-relative). A
+  // change emits changed(kFeaturesKey, 0).
   static inline const QString kFeaturesKey = QStringLiteral("similarity.features");
   const FeatureSpec& features() const { return features_; }
   void setFeatures(const FeatureSpec& features);

@@ -110,7 +110,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   framesBox_->addItem(tr("one rep."), static_cast<int>(ClipFrames::Repetition));
   framesBox_->addItem(tr("whole"), static_cast<int>(ClipFrames::Whole));
   framesBox_->setToolTip(
-      tr("A clip is one repetition of its capture (paper 000's gestures) or all of it"));
+      tr("A clip is one repetition of its capture (the transition paper's gestures) or all of it"));
   // Long clip names must not widen the window: the boxes give way first.
   for (QComboBox* box : {sourceBox_, targetBox_, methodBox_, framesBox_}) {
     box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);

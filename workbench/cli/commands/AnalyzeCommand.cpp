@@ -1,5 +1,5 @@
-// segue analyze <session|captures...> --out <folder>: the whole pipeline of paper 001 on a
-// session, written as a report folder: exemplar re-estimation (valid fractions before and
+// segue analyze <session|captures...> --out <folder>: the whole pipeline of the motion-graph paper
+// on a session, written as a report folder: exemplar re-estimation (valid fractions before and
 // after, error against the ground truth where there is one), smoothness of the raw,
 // re-estimated, Holt-filtered and true skeletons (the paper's Figure 4 as a bar chart), the
 // self-loop of every clip against its marked repetitions, and the motion graph.

@@ -2,7 +2,8 @@
 // The clips the animation commands (transition, transition-lab) play: one clip per capture of
 // the inputs (captures or sessions), named after the capture, all solved onto one rig.
 // A clip is one repetition of the capture's motion by default (the captures' "repetition"
-// markers), which is what paper 000 calls an animation; --clip-frames whole takes it all.
+// markers), which is what the transition paper calls an animation; --clip-frames whole takes it
+// all.
 
 #include <CLI/CLI.hpp>
 

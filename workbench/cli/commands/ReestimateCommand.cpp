@@ -1,5 +1,5 @@
 // segue reestimate <capture|session>...: exemplar re-estimation of the sensor skeleton
-// (paper 001 §3.1). Person clouds come from the segmentation cache beside each capture
+// (the motion-graph paper §3.1). Person clouds come from the segmentation cache beside each capture
 // (computed and cached on first use), so another threshold does not segment again.
 
 #include <nlohmann/json.hpp>
@@ -218,7 +218,8 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
 Command makeReestimateCommand(CLI::App& parent) {
   auto options = std::make_shared<ReestimateCommandOptions>();
   CLI::App* app = parent.add_subcommand(
-      kCommand, "Re-estimate the sensor skeleton from exemplar frames (paper 001 section 3.1)");
+      kCommand,
+      "Re-estimate the sensor skeleton from exemplar frames (the motion-graph paper section 3.1)");
   app->add_option("inputs", options->inputs, "Captures or sessions")->required();
   app->add_option("--threshold", options->reestimation.thresholdMetres,
                   "Fit threshold, metres: a frame passes at or below it; default: the session's "

@@ -1,5 +1,5 @@
-// segue similarity <capture> [<capture2>]: the DistMotion matrix (paper 001 eq. 3) of one
-// capture against itself or against a second one, as float32 .npy, optionally a heatmap figure
+// segue similarity <capture> [<capture2>]: the DistMotion matrix (the motion-graph paper eq. 3) of
+// one capture against itself or against a second one, as float32 .npy, optionally a heatmap figure
 // and the self-loops both rules find. Clips too large to hold N x N are computed in tiles into
 // a min-pooled overview (--overview K) in constant memory.
 
@@ -207,10 +207,10 @@ int runSimilarity(const SimilarityCommandOptions& options) {
 }
 
 Command makeSimilarityCommand(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "similarity",
-      "DistMotion matrix (paper 001 eq. 3) of a capture against itself or a second capture, as "
-      "float32 .npy; NaN where the window leaves a clip");
+  CLI::App* app = parent.add_subcommand("similarity",
+                                        "DistMotion matrix (the motion-graph paper eq. 3) of a "
+                                        "capture against itself or a second capture, as "
+                                        "float32 .npy; NaN where the window leaves a clip");
   auto o = std::make_shared<SimilarityCommandOptions>();
   app->add_option("captures", o->inputs, "One capture (self-similarity) or two")->required();
   app->add_option("--track", o->track,

@@ -1,5 +1,5 @@
-// segue smoothness <capture|session>...: paper 001 §4.1's smoothness (mean DistMotion between
-// consecutive frames) of the raw sensor track, the re-estimated track (when the capture has
+// segue smoothness <capture|session>...: the motion-graph paper §4.1's smoothness (mean DistMotion
+// between consecutive frames) of the raw sensor track, the re-estimated track (when the capture has
 // one, e.g. written by `segue reestimate --out`), the Kinect SDK's Holt filter of the raw
 // track, and the ground truth where present.
 

@@ -1,6 +1,6 @@
 #pragma once
-// Connection smoothing (paper 001 §3.3): around each seam of a stitched track, n frames on each
-// side are replaced by a spline through five control frames.
+// Connection smoothing (the motion-graph paper §3.3): around each seam of a stitched track, n
+// frames on each side are replaced by a spline through five control frames.
 //
 // For a seam between stitched frames k (last frame before it) and k + 1 (first after it), with
 // n frames replaced on each side (frames k - n + 1 .. k + n), the five control points are

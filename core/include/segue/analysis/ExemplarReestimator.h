@@ -1,6 +1,6 @@
 #pragma once
-// Exemplar re-estimation (paper 001 §3.1): frames whose sensor skeleton fits their person
-// points are exemplars; every failing frame takes the exemplar skeleton that fits its points
+// Exemplar re-estimation (the motion-graph paper §3.1): frames whose sensor skeleton fits their
+// person points are exemplars; every failing frame takes the exemplar skeleton that fits its points
 // best, and is rejected when even that one does not pass.
 //
 // Two searches return the same answer for every frame: a brute-force reference that scores

@@ -1,6 +1,6 @@
 #pragma once
-// How well a skeleton explains a person's points (paper 001 §3.1): the mean over the points of
-// the distance to the nearest joint, or (an option) to the nearest bone segment. Works on
+// How well a skeleton explains a person's points (the motion-graph paper §3.1): the mean over the
+// points of the distance to the nearest joint, or (an option) to the nearest bone segment. Works on
 // points and joints only, so any segmentation can feed it.
 
 #include <Eigen/Core>

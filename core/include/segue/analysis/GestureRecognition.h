@@ -1,6 +1,7 @@
 #pragma once
-// Online gesture recognition: the character of paper 000 (Kinect-based interactive animation)
-// answers what the person does, so each new motion must be recognised the moment it happens.
+// Online gesture recognition: the character of the transition paper (Kinect-based interactive
+// animation) answers what the person does, so each new motion must be recognised the moment it
+// happens.
 //
 // A gesture is defined by examples: windows of body-normalised poses ending a fixed number of
 // frames after a tagged action point (MSRC-12 tagstreams, a capture's markers). The recogniser

@@ -1,7 +1,7 @@
 #pragma once
-// The motion graph (paper 001 §3.2, after Kovar et al. 2002): nodes are clip segments, edges
-// are the ways playback may go on from the end of a segment, i.e. into the next segment of the
-// same clip, back through a self-loop, or across a transition into another clip.
+// The motion graph (the motion-graph paper §3.2, after Kovar et al. 2002): nodes are clip segments,
+// edges are the ways playback may go on from the end of a segment, i.e. into the next segment of
+// the same clip, back through a self-loop, or across a transition into another clip.
 //
 // Connection convention, shared by every edge: "after source frame s, continue as if at target
 // frame t", so the frame shown after s is t + 1. Matched frames s and t are near-identical
@@ -24,7 +24,7 @@ namespace segue {
 
 enum class EdgeKind : std::uint8_t {
   Continuation,  // the next segment of the same clip (cost 0)
-  SelfLoop,      // a jump back within one clip (paper 001 self-loop)
+  SelfLoop,      // a jump back within one clip (the motion-graph paper's self-loop)
   Transition,    // a jump into another clip, or elsewhere in the same clip
 };
 const char* toString(EdgeKind kind);  // "continuation", "self_loop", "transition"

@@ -1,6 +1,6 @@
 #pragma once
-// Paper 001 §3.2 from skeleton tracks to a motion graph, in one call: pose features of every
-// clip, a self-loop per clip, the transition edges between every ordered pair of clips, and
+// The motion-graph paper §3.2 from skeleton tracks to a motion graph, in one call: pose features of
+// every clip, a self-loop per clip, the transition edges between every ordered pair of clips, and
 // the MotionGraph they cut the clips into (with the parameters recorded in it). The command
 // line, the report and the workbench all build their graphs here.
 

@@ -1,6 +1,6 @@
 #pragma once
-// Feature points of a skeleton track (paper 001 eq. 2, after Krueger et al. 2010), laid out
-// for fast pairwise distances: one contiguous float array per feature and axis.
+// Feature points of a skeleton track (the motion-graph paper eq. 2, after Krueger et al. 2010),
+// laid out for fast pairwise distances: one contiguous float array per feature and axis.
 
 #include <cstdint>
 #include <string>
@@ -27,7 +27,7 @@ struct FeatureSpec {
     return {Anatomy::Head, Anatomy::HandLeft, Anatomy::HandRight, Anatomy::FootLeft,
             Anatomy::FootRight};
   }
-  // Default: head, both hands, both feet (paper 001 §3.2 names hands and head).
+  // Default: head, both hands, both feet (the motion-graph paper §3.2 names hands and head).
   std::vector<Anatomy> joints = defaultJoints();
   FeatureFrame frame = FeatureFrame::RootRelative;
   // The track's joint set must hold every listed landmark (and the hip centre for RootRelative).

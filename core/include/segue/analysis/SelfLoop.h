@@ -2,7 +2,7 @@
 // Self-loops: where a clip can jump from a later frame back to an earlier one and play on as if
 // nothing happened, so that one recorded motion repeats for as long as wanted.
 //
-// Two rules are offered on the same DistMotion (paper 001 eq. 3):
+// Two rules are offered on the same DistMotion (the motion-graph paper eq. 3):
 // - Paper (001 §3.2): among pairs (p, q) with DistMotion below the threshold and a loop at least
 //   minLoopSeconds long, the one minimising W(p, q) * DistMotion(p, q), W = |(p - q) / frames|^2.
 //   W favours short loops so strongly that the winner is the shortest loop allowed, which on real

@@ -1,5 +1,5 @@
 #pragma once
-// Temporal smoothness of a skeleton track (paper 001 §4.1): the mean over a clip of
+// Temporal smoothness of a skeleton track (the motion-graph paper §4.1): the mean over a clip of
 // DistMotion(t, t + 1), the distance between consecutive multi-frame poses. A correctly
 // estimated motion is smooth, so lower is better.
 

@@ -1,8 +1,8 @@
 #pragma once
-// Transition edges between clips (paper 001 §3.2): frame pairs (p in A, q in B) whose motion
-// windows match, i.e. DistMotion(p, q) below a threshold. Either the single best pair of a clip
-// pair (the paper) or every local minimum of the DistMotion field below the threshold (Kovar et
-// al. 2002). The field is streamed tile by tile, so memory stays bounded for long clips.
+// Transition edges between clips (the motion-graph paper §3.2): frame pairs (p in A, q in B) whose
+// motion windows match, i.e. DistMotion(p, q) below a threshold. Either the single best pair of a
+// clip pair (the paper) or every local minimum of the DistMotion field below the threshold (Kovar
+// et al. 2002). The field is streamed tile by tile, so memory stays bounded for long clips.
 
 #include <cstdint>
 #include <memory>

@@ -116,8 +116,8 @@ class Animator {
   // damped spring whose half-life is `halfLife` s. Needs PoseSpace::LocalRotations.
   Status inertialize(double time, int clip, double halfLife, const PlayOptions& options = {});
   // Switches to `clip` and replaces the seam by a Catmull-Rom spline through five knots
-  // `knotSpacing` s apart (paper 001 §3.3, live: the knots start at the switch): two of the
-  // previous motion, one halfway between both, two of the new clip. Needs LocalRotations.
+  // `knotSpacing` s apart (the motion-graph paper §3.3, live: the knots start at the switch): two
+  // of the previous motion, one halfway between both, two of the new clip. Needs LocalRotations.
   Status splineSwitch(double time, int clip, double knotSpacing, const PlayOptions& options = {});
 
   // --- queries

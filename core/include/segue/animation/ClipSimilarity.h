@@ -1,5 +1,5 @@
 #pragma once
-// How alike two animations are, as paper 000 uses it for the blend weight: the cosine
+// How alike two animations are, as the transition paper uses it for the blend weight: the cosine
 // similarity of their motion-state vectors (eq. 4-6, with the square roots eq. 6 lost in print).
 //
 // The vectors compared (docs/animation.md, "Similarity"): a clip's states s_i are its

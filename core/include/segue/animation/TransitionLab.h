@@ -1,6 +1,6 @@
 #pragma once
-// The transition lab: the evaluation paper 000 did not do. For every ordered clip pair of a
-// library and trigger times s sampled over [0, 1], every method plays the source from its
+// The transition lab: the evaluation the transition paper did not do. For every ordered clip pair
+// of a library and trigger times s sampled over [0, 1], every method plays the source from its
 // start, triggers the target at s x source length, and the artifact metrics of
 // TransitionMetrics.h are measured over one window shared by all methods at that (pair, s).
 // The result tells, per metric, from which s on cross-fade beats blend: the paper's threshold

@@ -1,5 +1,6 @@
 #pragma once
-// Paper 000's transition policy (Fig. 1, eqs. 1-3) and the alternatives it is compared with.
+// The transition paper's transition policy (Fig. 1, eqs. 1-3) and the alternatives it is compared
+// with.
 //
 // At a trigger the source is the heaviest playing layer; s = source clip time / source length.
 // Policy: s > T (0.6) -> cross-fade, otherwise blend; fade length = target length x (1 - s);
@@ -23,7 +24,7 @@ enum class TransitionMethod : std::uint8_t {
   Policy,           // the paper: cross-fade above the threshold, blend below
   CrossFade,        // always cross-fade (fade length by the paper's rule)
   Blend,            // always blend (weight by similarity, fade length by the rule)
-  Spline,           // immediate switch smoothed by a five-knot spline (paper 001)
+  Spline,           // immediate switch smoothed by a five-knot spline (the motion-graph paper)
   Inertialization,  // immediate switch with a decaying offset (motion matching)
   Immediate,        // play(): the new clip at once
 };

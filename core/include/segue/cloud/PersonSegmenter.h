@@ -2,7 +2,7 @@
 // The person's points of one depth frame (or point set): far background dropped, the floor
 // and a wall removed as RANSAC planes constrained by orientation, the Euclidean cluster nearest
 // the sensor skeleton (or a seed point) kept, voxel-downsampled. Fit accuracy and exemplar
-// re-estimation work on these points only (paper 001 §3.1).
+// re-estimation work on these points only (the motion-graph paper §3.1).
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -17,12 +17,12 @@
 namespace segue {
 
 enum class MotionKind : std::uint8_t {
-  // Paper 001's gymnastic exercises.
+  // The motion-graph paper's gymnastic exercises.
   StretchingArms,
   SpreadingArmsKneesBent,
   SwingingArms,
   DeepBreathing,
-  // Paper 000's interaction gestures, each from and back to the "ready" pose.
+  // The transition paper's interaction gestures, each from and back to the "ready" pose.
   Ready,
   Greeting,
   Hurray,

@@ -50,7 +50,7 @@ struct PlotStyle {
 };
 
 // Grouped bars: one group per category (e.g. "Motion 1".."Motion 4"), one bar per series in
-// each group (e.g. sensor / Holt filter / re-estimated), as in paper 001 Fig. 4.
+// each group (e.g. sensor / Holt filter / re-estimated), as in the motion-graph paper Fig. 4.
 struct BarSeries {
   std::string name;
   std::vector<double> values;  // one per category

@@ -100,47 +100,12 @@ std::vector<Anatomy> bvhAnatomies(const std::vector<std::string>& jointNames) {
   return result;
 }
 
-std::size_t bvhPointCount(const BvhDocument& bvh) {
-  std::size_t count = bvh.joints.size();
-  for (const BvhJoint& joint : bvh.joints)
-    count += joint.endSite ? 1 : 0;
-  return count;
-}
-
-void bvhPositions(const BvhDocument& bvh, std::int64_t f, std::span<Eigen::Vector3d> out) {
-  assert(out.size() == bvhPointCount(bvh));
-  // World transforms of the joints (the hierarchy lists parents first).
-  thread_local std::vector<Eigen::Quaterniond> rotations;
-  thread_local std::vector<std::size_t> slots;  // each joint's index in `out`
-  rotations.resize(bvh.joints.size());
-  slots.resize(bvh.joints.size());
-  const bool rest = bvh.frameCount < 1;
-  std::size_t next = 0;
-  for (std::size_t j = 0; j < bvh.joints.size(); ++j) {
-    const BvhJoint& joint = bvh.joints[j];
-    Eigen::Vector3d translation = joint.offset;
-    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
-    if (!rest) bvh.localTransform(f, static_cast<int>(j), translation, rotation);
-    const std::size_t slot = next++;
-    slots[j] = slot;
-    if (joint.parent < 0) {
-      rotations[j] = rotation;
-      out[slot] = translation;
-    } else {
-      const auto p = static_cast<std::size_t>(joint.parent);
-      rotations[j] = rotations[p] * rotation;
-      out[slot] = out[slots[p]] + rotations[p] * translation;
-    }
-    if (joint.endSite) out[next++] = out[slot] + rotations[j] * *joint.endSite;
-  }
-}
-
 double guessMetresPerUnit(const BvhDocument& bvh) {
   // Height of the rest pose (every channel zero), in file units.
   BvhDocument rest;
   rest.joints = bvh.joints;
-  std::vector<Eigen::Vector3d> positions(bvhPointCount(bvh));
-  bvhPositions(rest, 0, positions);
+  std::vector<Eigen::Vector3d> positions;
+  rest.globalPositions(0, positions, /*withEndSites=*/true);
   double low = 0.0, high = 0.0;
   for (const auto& p : positions) {
     low = std::min(low, p.y());
@@ -169,7 +134,7 @@ Result<Capture> bvhToCapture(const BvhDocument& bvh, const BvhCaptureOptions& op
   if (bvh.joints.empty() || bvh.frameCount < 1) {
     return Status(StatusCode::Malformed, "no joints or no frames");
   }
-  // The points in bvhPositions' order: each joint, then its End Site (named <joint>End).
+  // The points in globalPositions' order: each joint, then its End Site (named <joint>End).
   std::vector<std::string> names;
   std::vector<int> parents;
   std::vector<int> slots(bvh.joints.size());
@@ -199,18 +164,16 @@ Result<Capture> bvhToCapture(const BvhDocument& bvh, const BvhCaptureOptions& op
   const std::size_t count = names.size();
   SkeletonTrack track("bvh", TrackRole::Sensor, shared);
   track.reserve(bvh.frameCount);
-  std::vector<Eigen::Vector3d> positions(count);
+  std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Vector3f> converted(count);
+  const Eigen::Vector3f inFrontOfTheCamera(0.0F, 0.0F, static_cast<float>(options.cameraDistance));
   std::vector<TrackingState> states;
   states.assign(count, TrackingState::Tracked);
   const std::vector<float> confidences(count, 1.0F);
   for (std::int64_t f = 0; f < bvh.frameCount; ++f) {
-    bvhPositions(bvh, f, positions);
+    bvh.globalPositions(f, positions, /*withEndSites=*/true);
     for (std::size_t j = 0; j < count; ++j) {
-      const Eigen::Vector3d& p = positions[j];
-      converted[j] =
-          Eigen::Vector3f(static_cast<float>(p.x() * unit), static_cast<float>(-p.y() * unit),
-                          static_cast<float>(-p.z() * unit + options.cameraDistance));
+      converted[j] = bvhToOptical((positions[j] * unit).cast<float>().eval()) + inFrontOfTheCamera;
       if (!converted[j].allFinite()) {
         return Status(StatusCode::Malformed, "position is not finite",
                       Location{.frame = f, .field = names[j]});

@@ -17,13 +17,8 @@
 namespace segue::plugins {
 
 // Parsing is the animation area's (segue/animation/Bvh.h: parseBvh, readBvh); this adds what
-// importing a BVH as a capture needs: End Sites as points, the length unit, the landmarks.
-
-// Joints plus End Sites: the points bvhPositions writes.
-std::size_t bvhPointCount(const BvhDocument& bvh);
-// Every joint's position in frame `f`, each followed by its End Site when it has one; file
-// units and axes. A document without frames gives the rest pose. `out` holds bvhPointCount.
-void bvhPositions(const BvhDocument& bvh, std::int64_t f, std::span<Eigen::Vector3d> out);
+// importing a BVH as a capture needs: End Sites as points (BvhDocument::globalPositions with
+// them), the length unit, the landmarks.
 
 // Known BVH length units: metres, centimetres, millimetres, inches, CMU's (about 5.64 cm).
 // "auto" picks the one that makes the first frame's figure closest to 1.7 m tall.

@@ -95,14 +95,15 @@ TEST(Bvh, ChannelOrderIsTheOrderOfApplication) {
   // R = Rz(90) Rx(90): (0,1,0) -> Rx -> (0,0,1) -> Rz -> (0,0,1).
   auto zx = parseBvh(withOrder("Zrotation Xrotation Yrotation"), "zx.bvh");
   ASSERT_TRUE(zx) << zx.status().describe();
-  std::vector<Eigen::Vector3d> p(3);
-  bvhPositions(*zx, 0, p);
+  std::vector<Eigen::Vector3d> p;
+  zx->globalPositions(0, p, /*withEndSites=*/true);
+  ASSERT_EQ(p.size(), 3U);
   EXPECT_TRUE(p[0].isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE(p[1].isApprox(Eigen::Vector3d(1, 2, 4), 1e-9)) << p[1].transpose();
   // R = Rx(90) Rz(90): (0,1,0) -> Rz -> (-1,0,0) -> Rx -> (-1,0,0).
   auto xz = parseBvh(withOrder("Xrotation Zrotation Yrotation"), "xz.bvh");
   ASSERT_TRUE(xz);
-  bvhPositions(*xz, 0, p);
+  xz->globalPositions(0, p, /*withEndSites=*/true);
   EXPECT_TRUE(p[1].isApprox(Eigen::Vector3d(0, 2, 3), 1e-9)) << p[1].transpose();
 
   // Into the optical frame at 1 cm per unit, 3 m in front of the camera: (x, -y, 3 - z).

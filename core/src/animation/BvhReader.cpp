@@ -286,22 +286,41 @@ void BvhDocument::localTransform(std::int64_t f, int joint, Eigen::Vector3d& tra
   }
 }
 
-void BvhDocument::globalPositions(std::int64_t f, std::vector<Eigen::Vector3d>& out) const {
-  out.resize(joints.size());
-  std::vector<Eigen::Quaterniond> globals(joints.size());
+std::size_t BvhDocument::pointCount(bool withEndSites) const {
+  std::size_t count = joints.size();
+  if (withEndSites) {
+    for (const BvhJoint& joint : joints)
+      count += joint.endSite ? 1 : 0;
+  }
+  return count;
+}
+
+void BvhDocument::globalPositions(std::int64_t f, std::vector<Eigen::Vector3d>& out,
+                                  bool withEndSites) const {
+  out.resize(pointCount(withEndSites));
+  // Per-thread buffers: importing calls this once per frame. The hierarchy lists parents first.
+  thread_local std::vector<Eigen::Quaterniond> globals;
+  thread_local std::vector<std::size_t> slots;  // each joint's index in `out`
+  globals.resize(joints.size());
+  slots.resize(joints.size());
+  const bool rest = frameCount < 1;
+  std::size_t next = 0;
   for (std::size_t j = 0; j < joints.size(); ++j) {
-    Eigen::Vector3d translation;
-    Eigen::Quaterniond rotation;
-    localTransform(f, static_cast<int>(j), translation, rotation);
-    const int parent = joints[j].parent;
-    if (parent < 0) {
-      out[j] = translation;
+    const BvhJoint& joint = joints[j];
+    Eigen::Vector3d translation = joint.offset;
+    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+    if (!rest) localTransform(f, static_cast<int>(j), translation, rotation);
+    const std::size_t slot = next++;
+    slots[j] = slot;
+    if (joint.parent < 0) {
+      out[slot] = translation;
       globals[j] = rotation;
     } else {
-      const auto p = static_cast<std::size_t>(parent);
-      out[j] = out[p] + globals[p] * translation;
+      const auto p = static_cast<std::size_t>(joint.parent);
+      out[slot] = out[slots[p]] + globals[p] * translation;
       globals[j] = globals[p] * rotation;
     }
+    if (withEndSites && joint.endSite) out[next++] = out[slot] + globals[j] * *joint.endSite;
   }
 }
 

@@ -101,8 +101,13 @@ struct BvhDocument {
   // the rotation channels in their listed order (degrees). File units and axes.
   void localTransform(std::int64_t f, int joint, Eigen::Vector3d& translation,
                       Eigen::Quaterniond& rotation) const;
-  // World positions of every joint in frame f (file units and axes).
-  void globalPositions(std::int64_t f, std::vector<Eigen::Vector3d>& out) const;
+  // The points globalPositions writes: the joints, plus their End Sites when asked.
+  std::size_t pointCount(bool withEndSites = false) const;
+  // World positions of every joint in frame f (file units and axes), each followed by its End
+  // Site when `withEndSites` and it has one. A document without frames gives the rest pose.
+  // `out` is resized to pointCount(withEndSites). The one forward kinematics of BVH in Segue.
+  void globalPositions(std::int64_t f, std::vector<Eigen::Vector3d>& out,
+                       bool withEndSites = false) const;
 };
 
 // Errors name the file and line.

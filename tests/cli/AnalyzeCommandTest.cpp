@@ -67,6 +67,12 @@ TEST_F(AnalyzeCommand, ReportHoldsThePipelineAndItsFigures) {
     for (const char* track : {"raw", "reestimated", "holt", "truth"}) {
       ASSERT_TRUE(s[track].contains("mean_dist_motion_m")) << track;
     }
+    // Fig. 4 compares the tracks on the same frames: the pairs every track defines (the
+    // re-estimated track's holes are left out of all four means).
+    for (const char* track : {"reestimated", "holt", "truth"}) {
+      EXPECT_EQ(s[track]["pairs"], s["raw"]["pairs"]) << track;
+    }
+    EXPECT_GT(s["raw"]["skipped_pairs"].get<int>(), 0);
     const double raw = s["raw"]["mean_dist_motion_m"].get<double>();
     EXPECT_LT(s["truth"]["mean_dist_motion_m"].get<double>(), raw);
     EXPECT_LT(s["reestimated"]["mean_dist_motion_m"].get<double>(), raw);
@@ -79,17 +85,18 @@ TEST_F(AnalyzeCommand, ReportHoldsThePipelineAndItsFigures) {
   // A clip whose re-estimated track has too many holes may have no self-loop (see below).
   EXPECT_GE(report["graph"]["self_loops"].get<int>(), 1);
 
-  // The Figure 4 table: a header and one row per capture, four numbers each.
+  // The Figure 4 table: a header and one row per capture, the common pair count and four
+  // numbers each.
   const std::string csv = readText(out / "smoothness.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "capture,raw_m,reestimated_m,holt_m,truth_m");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "capture,pairs,raw_m,reestimated_m,holt_m,truth_m");
   EXPECT_NE(readText(out / "graph.graphml").find("<graphml"), std::string::npos);
   EXPECT_NE(readText(out / "graph.dot").find("digraph"), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(readText(out / "graph.json"))["format"], "segue.motion_graph");
   // The figures, as text (SVG) and image (PNG): the bar chart names every capture and series.
   const std::string svg = readText(out / "plots" / "smoothness.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
-  for (const char* text : {"stretching_arms", "swinging_arms", "Holt", "ground truth"}) {
+  for (const char* text : {"stretching_arms", "swinging_arms", "Holt", "ground truth", "pairs)"}) {
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   }
   const std::string png = readText(out / "plots" / "smoothness.png");

@@ -17,6 +17,7 @@
 #include "capture/ReestimationController.h"
 #include "capture/TimelinePanel.h"
 #include "plots/PlotsPanel.h"
+#include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/Smoothness.h"
 #include "session/ParametersPanel.h"
 
@@ -126,10 +127,29 @@ TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {
   ASSERT_EQ(bars.series.size(), 4U);
   EXPECT_EQ(bars.series[0].name, "Kinect (sensor)");
   EXPECT_EQ(bars.series[3].name, "ground truth");
-  const auto truth = smoothness(*window_->session().capture(0)->track(TrackRole::GroundTruth),
-                                SmoothnessOptions{});
-  ASSERT_TRUE(truth.isOk());
-  EXPECT_DOUBLE_EQ(bars.series[3].values[0], truth->meanDistMotion);
+  // Every bar of a capture averages the same frame pairs: those the sensor, Holt, re-estimated
+  // and true tracks all define, counted in the capture's label.
+  const auto capture = window_->session().capture(0);
+  const auto holt = HoltJointFilter{}.run(*capture->track(TrackRole::Sensor));
+  ASSERT_TRUE(holt.isOk());
+  const SkeletonTrack* tracks[] = {capture->track(TrackRole::Sensor), &*holt,
+                                   window_->reestimation().track(0).get(),
+                                   capture->track(TrackRole::GroundTruth)};
+  ASSERT_NE(tracks[2], nullptr);
+  const auto common = smoothnessOnCommonPairs(tracks, SmoothnessOptions{});
+  ASSERT_TRUE(common[3].isOk()) << common[3].status().describe();
+  EXPECT_DOUBLE_EQ(bars.series[3].values[0], common[3]->meanDistMotion);
+  EXPECT_EQ(bars.categories[0], "stretching_arms (" + std::to_string(common[3]->terms) + " pairs)");
+  const auto ownTruth = smoothness(*tracks[3], SmoothnessOptions{});
+  ASSERT_TRUE(ownTruth.isOk());
+  if (common[2]) {
+    EXPECT_DOUBLE_EQ(bars.series[2].values[0], common[2]->meanDistMotion);
+    EXPECT_LT(common[3]->terms, ownTruth->terms);  // the re-estimated track's holes are left out
+  } else {
+    // This 2 s clip's re-estimated track has no whole pair: no bar, and the others keep theirs.
+    EXPECT_TRUE(std::isnan(bars.series[2].values[0]));
+    EXPECT_EQ(common[3]->terms, ownTruth->terms);
+  }
   // The simulated sensor jitters: its skeleton moves less smoothly than the truth.
   EXPECT_GT(bars.series[0].values[0], bars.series[3].values[0]);
 

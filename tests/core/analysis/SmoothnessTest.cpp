@@ -70,6 +70,64 @@ TEST(Smoothness, ConstantVelocityGivesTheStepTimesTheFeatureCount) {
   EXPECT_EQ(result->skippedTerms, 0);
 }
 
+// Fig. 4 compares tracks of one capture: on the pairs every track defines, so a track with a
+// hole is not compared on fewer, different frames than the others.
+TEST(Smoothness, TracksAreComparedOnTheirCommonPairs) {
+  // The feature joints speed up: 1 cm per frame at the start, more later, so the mean depends
+  // on which pairs enter it.
+  const auto speeding = [](std::int64_t f, int j) {
+    const bool feature = j == 3 || j == 7 || j == 11 || j == 15 || j == 19;
+    const auto t = static_cast<float>(f);
+    return Eigen::Vector3f(feature ? 0.01F * t + 0.0005F * t * t : 0.0F,
+                           0.1F * static_cast<float>(j), 2.0F);
+  };
+  const SkeletonTrack whole = trackOf(40, speeding);
+  SkeletonTrack holed = whole;
+  for (std::int64_t f = 28; f <= 30; ++f) {
+    for (auto& s : holed.states(f))
+      s = TrackingState::NotTracked;
+  }
+  const auto own = smoothness(whole, {});
+  const auto holedOwn = smoothness(holed, {});
+  ASSERT_TRUE(own.isOk() && holedOwn.isOk());
+  EXPECT_EQ(own->terms, 30);
+  EXPECT_LT(holedOwn->terms, own->terms);
+  EXPECT_GT(own->meanDistMotion, holedOwn->meanDistMotion + 1e-4);  // the late, fast pairs
+
+  const SkeletonTrack* tracks[] = {&whole, nullptr, &holed};
+  const auto common = smoothnessOnCommonPairs(tracks, {});
+  ASSERT_EQ(common.size(), 3U);
+  ASSERT_TRUE(common[0].isOk()) << common[0].status().describe();
+  ASSERT_TRUE(common[2].isOk()) << common[2].status().describe();
+  EXPECT_EQ(common[1].status().code(), StatusCode::NotFound);
+  EXPECT_EQ(common[0]->terms, holedOwn->terms);
+  EXPECT_EQ(common[2]->terms, holedOwn->terms);
+  EXPECT_EQ(common[0]->skippedTerms, holedOwn->skippedTerms);
+  // The same pairs of the same motion: the same mean.
+  EXPECT_NEAR(common[0]->meanDistMotion, holedOwn->meanDistMotion, 1e-9);
+  EXPECT_NEAR(common[2]->meanDistMotion, holedOwn->meanDistMotion, 1e-9);
+
+  // A track whose whole pairs lie where the first track has none is left out, not everyone.
+  SkeletonTrack early = whole;
+  SkeletonTrack late = whole;
+  for (std::int64_t f = 0; f < 40; ++f) {
+    for (auto& s : (f < 20 ? late : early).states(f))
+      s = TrackingState::NotTracked;
+  }
+  const SkeletonTrack* disjoint[] = {&late, &early};
+  const auto apart = smoothnessOnCommonPairs(disjoint, {});
+  ASSERT_TRUE(apart[0].isOk()) << apart[0].status().describe();
+  EXPECT_NE(apart[1].status().message().find("none of its"), std::string::npos)
+      << apart[1].status().describe();
+
+  const SkeletonTrack shorter = trackOf(30, speeding);
+  const SkeletonTrack* mismatched[] = {&whole, &shorter};
+  const auto refused = smoothnessOnCommonPairs(mismatched, {});
+  EXPECT_FALSE(refused[0].isOk());
+  EXPECT_NE(refused[1].status().message().find("40 and 30 frames"), std::string::npos)
+      << refused[1].status().describe();
+}
+
 // Smoothness and self-loops on every built-in joint set: OpenNI/NiTE has no pelvis joint, so its
 // hip centre is halfway between the hips, as DistPose takes it.
 class OnEveryJointSet : public ::testing::TestWithParam<const JointSet*> {

@@ -15,8 +15,11 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include "capture/ReestimationController.h"
 #include "plots/SkeletonPlots.h"
@@ -86,6 +89,12 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
     if (key.startsWith(QStringLiteral("similarity.")) ||
         key.startsWith(QStringLiteral("selfloop."))) {
       if (plot() == Plot::Repetition || plot() == Plot::DistMotionToFrame) redraw();
+    }
+    // Smoothness is DistMotion(t, t + 1) with the session's window and feature points.
+    if (key.startsWith(QStringLiteral("similarity.")) && smoothness_) {
+      smoothness_.reset();
+      computeSmoothness();
+      if (plot() == Plot::Smoothness) redraw();
     }
   });
   redraw();
@@ -232,32 +241,41 @@ void PlotsPanel::computeSmoothness() {
     names.push_back(session_.captureName(k).toStdString());
   }
   if (captures.empty()) return;
-  smoothnessJob_.start([this, captures, reestimated,
-                        names](const ProgressReporter& progress) -> std::function<void()> {
+  SmoothnessOptions options;
+  options.window = parameters_.intValue(QString::fromLatin1(parameter_keys::kSimilarityWindow));
+  options.features = parameters_.features();
+  smoothnessJob_.start([this, captures, reestimated, names,
+                        options](const ProgressReporter& progress) -> std::function<void()> {
     auto chart = std::make_shared<render::BarChartData>();
     render::BarSeries sensor{.name = "Kinect (sensor)"};
     render::BarSeries holt{.name = "Holt filter"};
     render::BarSeries proposed{.name = "re-estimated"};
     render::BarSeries truth{.name = "ground truth"};
-    auto measure = [](const SkeletonTrack* track) {
-      if (track == nullptr) return kNaN;
-      const Result<SmoothnessResult> result = smoothness(*track, SmoothnessOptions{});
-      return result ? result->meanDistMotion : kNaN;
-    };
     for (std::size_t k = 0; k < captures.size() && !progress.cancelled(); ++k) {
       progress.report(static_cast<double>(k) / static_cast<double>(captures.size()),
                       "smoothness of " + names[k]);
       const SkeletonTrack* raw = captures[k]->track(TrackRole::Sensor);
-      chart->categories.push_back(names[k]);
-      sensor.values.push_back(measure(raw));
-      double filtered = kNaN;
+      std::optional<SkeletonTrack> filtered;
       if (raw != nullptr) {
-        const Result<SkeletonTrack> track = HoltJointFilter{}.run(*raw);
-        if (track) filtered = measure(&*track);
+        Result<SkeletonTrack> track = HoltJointFilter{}.run(*raw);
+        if (track) filtered = std::move(track).value();
       }
-      holt.values.push_back(filtered);
-      proposed.values.push_back(measure(reestimated[k].get()));
-      truth.values.push_back(measure(captures[k]->track(TrackRole::GroundTruth)));
+      // Every track on the frame pairs all of them define, as the paper's figure compares them.
+      const SkeletonTrack* tracks[] = {raw, filtered ? &*filtered : nullptr, reestimated[k].get(),
+                                       captures[k]->track(TrackRole::GroundTruth)};
+      const auto results = smoothnessOnCommonPairs(tracks, options);
+      std::int64_t pairs = 0;
+      std::array<double, 4> means{kNaN, kNaN, kNaN, kNaN};
+      for (std::size_t r = 0; r < results.size(); ++r) {
+        if (!results[r]) continue;
+        means[r] = results[r]->meanDistMotion;
+        pairs = results[r]->terms;
+      }
+      chart->categories.push_back(names[k] + " (" + std::to_string(pairs) + " pairs)");
+      sensor.values.push_back(means[0]);
+      holt.values.push_back(means[1]);
+      proposed.values.push_back(means[2]);
+      truth.values.push_back(means[3]);
     }
     chart->series = {sensor, holt, proposed, truth};
     // A method no capture has (no truth on real captures) is left out of the chart.

@@ -113,6 +113,7 @@ constexpr SmoothnessRow kSmoothnessRows[] = {{"raw", "raw sensor"},
 struct CaptureAnalysis {
   Json json;
   std::array<double, 4> smoothness{NAN, NAN, NAN, NAN};  // by kSmoothnessRows
+  std::int64_t smoothnessPairs = 0;  // the frame pairs every track's smoothness averages
   const CaptureReestimation* reestimation = nullptr;
 };
 
@@ -126,8 +127,10 @@ Status writePlots(const std::vector<CaptureAnalysis>& analyses,
                   Location{.file = folder.string()});
   }
   render::BarChartData bars;
-  for (const LoadedCapture& entry : loaded)
-    bars.categories.push_back(entry.capture->name());
+  for (std::size_t c = 0; c < loaded.size(); ++c) {
+    bars.categories.push_back(loaded[c].capture->name() + " (" +
+                              std::to_string(analyses[c].smoothnessPairs) + " pairs)");
+  }
   for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
     render::BarSeries series{.name = kSmoothnessRows[r].label, .values = {}, .colour = {}};
     bool any = false;
@@ -202,13 +205,13 @@ Status writePlots(const std::vector<CaptureAnalysis>& analyses,
 std::string smoothnessCsv(const std::vector<CaptureAnalysis>& analyses,
                           const std::vector<LoadedCapture>& loaded) {
   std::ostringstream csv;
-  csv << "capture";
+  csv << "capture,pairs";
   for (const SmoothnessRow& row : kSmoothnessRows)
     csv << "," << row.key << "_m";
   csv << "\n";
   csv.precision(6);
   for (std::size_t c = 0; c < analyses.size(); ++c) {
-    csv << loaded[c].capture->name();
+    csv << loaded[c].capture->name() << "," << analyses[c].smoothnessPairs;
     for (double value : analyses[c].smoothness) {
       csv << ",";
       if (std::isfinite(value)) csv << std::fixed << value;
@@ -335,15 +338,18 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
     }
     const SkeletonTrack* tracks[] = {sensor, reestimated, holt ? &*holt : nullptr,
                                      capture.track(TrackRole::GroundTruth)};
+    // Every track on the same frame pairs: those all of them define.
     Json smooth = Json::object();
+    const auto results = smoothnessOnCommonPairs(tracks, smoothnessOptions);
     for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
       if (tracks[r] == nullptr) continue;
-      auto result = smoothness(*tracks[r], smoothnessOptions);
+      const Result<SmoothnessResult>& result = results[r];
       if (!result) {
         smooth[kSmoothnessRows[r].key] = {{"error", result.status().describe()}};
         continue;
       }
       analysis.smoothness[r] = result->meanDistMotion;
+      analysis.smoothnessPairs = result->terms;
       smooth[kSmoothnessRows[r].key] = {{"mean_dist_motion_m", result->meanDistMotion},
                                         {"pairs", result->terms},
                                         {"skipped_pairs", result->skippedTerms}};
@@ -436,8 +442,8 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
     return reportFailure(kCommand, s);
   }
 
-  std::printf("%-28s %9s %9s %9s %9s %9s %9s\n", "capture", "valid%", "after%", "raw_m", "reest_m",
-              "holt_m", "truth_m");
+  std::printf("%-28s %9s %9s %9s %9s %9s %9s %6s\n", "capture", "valid%", "after%", "raw_m",
+              "reest_m", "holt_m", "truth_m", "pairs");
   for (std::size_t c = 0; c < analyses.size(); ++c) {
     const CaptureReestimation* r = analyses[c].reestimation;
     auto cell = [](double v, double scale) {
@@ -450,11 +456,12 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
       return std::string(text);
     };
     std::printf(
-        "%-28s %s %s %s %s %s %s\n", (*loaded)[c].capture->name().c_str(),
+        "%-28s %s %s %s %s %s %s %6lld\n", (*loaded)[c].capture->name().c_str(),
         cell(r ? r->summary.fractionValidBefore() : NAN, 100.0).c_str(),
         cell(r ? r->summary.fractionValidAfter() : NAN, 100.0).c_str(),
         cell(analyses[c].smoothness[0], 1.0).c_str(), cell(analyses[c].smoothness[1], 1.0).c_str(),
-        cell(analyses[c].smoothness[2], 1.0).c_str(), cell(analyses[c].smoothness[3], 1.0).c_str());
+        cell(analyses[c].smoothness[2], 1.0).c_str(), cell(analyses[c].smoothness[3], 1.0).c_str(),
+        static_cast<long long>(analyses[c].smoothnessPairs));
   }
   std::printf("motion graph: %d nodes, %d edges (%d self-loops, %d transitions); wrote %s\n",
               graph->graph.nodeCount(), graph->graph.edgeCount(),

@@ -49,29 +49,33 @@ int runSmoothness(SmoothnessCommandOptions options, const CLI::App& app) {
     }
     auto holt = HoltJointFilter{}.run(*sensor);
     if (!holt) return reportFailure(kCommand, holt.status());
-    const std::pair<const char*, const SkeletonTrack*> rows[] = {
-        {"raw sensor", sensor},
-        {"re-estimated", capture.track(TrackRole::Reestimated)},
-        {"holt filter (Kinect SDK defaults)", &*holt},
-        {"ground truth", capture.track(TrackRole::GroundTruth)}};
+    const char* labels[] = {"raw sensor", "re-estimated", "holt filter (Kinect SDK defaults)",
+                            "ground truth"};
+    const SkeletonTrack* tracks[] = {sensor, capture.track(TrackRole::Reestimated), &*holt,
+                                     capture.track(TrackRole::GroundTruth)};
+    // Every track on the same frame pairs (those all of them define), so that the numbers
+    // compare like with like.
+    const auto results = smoothnessOnCommonPairs(tracks, smoothnessOptions);
     nlohmann::json entryJson = {{"capture", capture.name()}, {"window", options.window}};
     if (!options.json) std::printf("%s (window %d):\n", capture.name().c_str(), options.window);
-    for (const auto& [label, track] : rows) {
-      if (track == nullptr) continue;
-      auto result = smoothness(*track, smoothnessOptions);
+    for (std::size_t r = 0; r < std::size(tracks); ++r) {
+      if (tracks[r] == nullptr) continue;
+      const Result<SmoothnessResult>& result = results[r];
       if (!result) {
-        if (!options.json) std::printf("  %-36s %s\n", label, result.status().describe().c_str());
-        entryJson["tracks"][label] = {{"error", result.status().describe()}};
+        if (!options.json) {
+          std::printf("  %-36s %s\n", labels[r], result.status().describe().c_str());
+        }
+        entryJson["tracks"][labels[r]] = {{"error", result.status().describe()}};
         continue;
       }
       if (!options.json) {
-        std::printf("  %-36s %.5f m  (%lld pairs, %lld skipped)\n", label, result->meanDistMotion,
-                    static_cast<long long>(result->terms),
+        std::printf("  %-36s %.5f m  (%lld pairs, %lld skipped)\n", labels[r],
+                    result->meanDistMotion, static_cast<long long>(result->terms),
                     static_cast<long long>(result->skippedTerms));
       }
-      entryJson["tracks"][label] = {{"mean_dist_motion_m", result->meanDistMotion},
-                                    {"pairs", result->terms},
-                                    {"skipped_pairs", result->skippedTerms}};
+      entryJson["tracks"][labels[r]] = {{"mean_dist_motion_m", result->meanDistMotion},
+                                        {"pairs", result->terms},
+                                        {"skipped_pairs", result->skippedTerms}};
     }
     report.push_back(std::move(entryJson));
   }

@@ -4,6 +4,8 @@
 // estimated motion is smooth, so lower is better.
 
 #include <cstdint>
+#include <span>
+#include <vector>
 
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/capture/SkeletonTrack.h"
@@ -30,5 +32,15 @@ struct SmoothnessResult {
 // and whose frames all hold the feature joints counts. A clip shorter than 2N + 1 frames, or
 // one where no pair qualifies, is an error that says which.
 Result<SmoothnessResult> smoothness(const SkeletonTrack& track, const SmoothnessOptions& options);
+
+// Smoothness of several tracks of one capture (raw, re-estimated, filtered, truth) on the same
+// frame pairs: those every track defines. Averaging each over its own pairs would compare
+// different frames (a re-estimated track drops every window touching a rejected frame). Result
+// k is track k's: terms is the common pair count, skippedTerms the pairs left out. A null track
+// is NotFound; a track unusable on its own keeps its own error, and one that shares no pair
+// with the usable tracks before it is an error of its own; both are left out of the
+// intersection. Tracks of different lengths are an error for all.
+std::vector<Result<SmoothnessResult>> smoothnessOnCommonPairs(
+    std::span<const SkeletonTrack* const> tracks, const SmoothnessOptions& options);
 
 }  // namespace segue

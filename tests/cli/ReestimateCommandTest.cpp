@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,18 @@ TEST(ReestimateOnSamples, TakesTheFitThresholdFromTheSession) {
   const auto paper = reestimate(session, "--threshold 0.1", scratch, "paper");
   EXPECT_DOUBLE_EQ(paper["parameters"]["threshold_m"].get<double>(), 0.1);
   EXPECT_GT(loose["captures"][0]["valid"].get<int>(), paper["captures"][0]["valid"].get<int>());
+
+  // One floor plane for the whole capture: no frame keeps floor in its person cluster (frame
+  // 75 did, fitting at 0.53 m with a skeleton that lies on the truth), so no fit spikes.
+  const auto& fits = paper["captures"][0]["frames_detail"]["fit_before_m"];
+  ASSERT_EQ(fits.size(), 600U);
+  EXPECT_LT(fits[75].get<double>(), 0.15);
+  double worst = 0.0;
+  for (const auto& fit : fits) {
+    if (fit.is_number()) worst = std::max(worst, fit.get<double>());
+  }
+  EXPECT_LT(worst, 0.2);
+  EXPECT_EQ(paper["captures"][0]["implausible_segmentation"], 0);
 }
 
 }  // namespace

@@ -13,6 +13,11 @@
 namespace segue {
 namespace {
 
+// Frames with nothing to fit: no person points, or points dropped as a segmentation glitch.
+bool withoutPoints(FitProblem problem) {
+  return problem == FitProblem::NoPoints || problem == FitProblem::ImplausibleSegmentation;
+}
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct PoolMember {
@@ -90,6 +95,8 @@ const char* toString(RejectReason reason) {
       return "none";
     case RejectReason::NoPoints:
       return "no person points";
+    case RejectReason::ImplausibleSegmentation:
+      return "segmentation implausible";
     case RejectReason::NoExemplars:
       return "no exemplar in the pool";
     case RejectReason::AboveThreshold:
@@ -228,7 +235,7 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
     const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
     for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
       const FrameFit& fit = fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)];
-      if (fit.passes(options_.thresholdMetres) || fit.problem == FitProblem::NoPoints) continue;
+      if (fit.passes(options_.thresholdMetres) || withoutPoints(fit.problem)) continue;
       queries.push_back({c, f, poolCount == 1 ? 0 : c});
     }
   }
@@ -320,9 +327,11 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
         frame.status = FrameStatus::Valid;
       } else {
         frame.status = FrameStatus::Rejected;
-        frame.reason = fit.problem == FitProblem::NoPoints ? RejectReason::NoPoints
-                                                           : RejectReason::NoExemplars;
-        if (fit.problem == FitProblem::NoPoints) frame.fitAfter = kNaN;
+        frame.reason = fit.problem == FitProblem::ImplausibleSegmentation
+                           ? RejectReason::ImplausibleSegmentation
+                       : fit.problem == FitProblem::NoPoints ? RejectReason::NoPoints
+                                                             : RejectReason::NoExemplars;
+        if (withoutPoints(fit.problem)) frame.fitAfter = kNaN;
       }
     }
     capture.summary.exemplarCandidates = candidates[static_cast<std::size_t>(c)];
@@ -372,7 +381,10 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
           ++summary.rejected;
           break;
       }
-      if (frame.sensorProblem == FitProblem::NoPoints) ++summary.noPoints;
+      if (withoutPoints(frame.sensorProblem)) ++summary.noPoints;
+      if (frame.sensorProblem == FitProblem::ImplausibleSegmentation) {
+        ++summary.implausibleSegmentation;
+      }
       if (frame.sensorProblem == FitProblem::NoUsableJoints) ++summary.noSensorSkeleton;
     }
     if (input.truth != nullptr) {

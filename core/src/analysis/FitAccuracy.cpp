@@ -121,6 +121,8 @@ const char* toString(FitProblem problem) {
       return "no person points";
     case FitProblem::NoUsableJoints:
       return "no tracked joint with a finite position";
+    case FitProblem::ImplausibleSegmentation:
+      return "segmentation implausible against the neighbouring frames";
   }
   return "none";
 }
@@ -228,7 +230,9 @@ Result<std::vector<FrameFit>> fitTrack(const SkeletonTrack& track,
     const PointSetView cloud = clouds[static_cast<std::size_t>(f)];
     const SkeletonGeometry skeleton =
         SkeletonGeometry::fromFrame(track.jointSet(), track.positions(f), track.states(f));
-    if (cloud.empty()) {
+    if (cloud.implausibleSegmentation) {
+      fit.problem = FitProblem::ImplausibleSegmentation;
+    } else if (cloud.empty()) {
       fit.problem = FitProblem::NoPoints;
     } else if (!skeleton.usable(options.measure)) {
       fit.problem = FitProblem::NoUsableJoints;

@@ -1,8 +1,12 @@
 #include "segue/cloud/CaptureSegmentation.h"
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <optional>
+#include <span>
 #include <sstream>
 
 namespace segue {
@@ -35,17 +39,153 @@ std::uint64_t fnv1a(const std::string& text) {
 std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& seedTrack) {
   std::ostringstream key;
   key.precision(9);
-  key << "segmenter=1;seed-track=" << seedTrack << ";depth=" << o.minDepthMetres << ".."
-      << o.maxDepthMetres << ";stride=" << o.pixelStride << ";leaf=" << o.voxelLeafMetres
-      << ";floor=" << o.removeFloor << ";wall=" << o.removeWall << ";up=" << o.up.x() << ","
-      << o.up.y() << "," << o.up.z() << ";floor-tilt=" << o.floorMaxTiltDegrees
-      << ";wall-tilt=" << o.wallMaxTiltDegrees << ";plane-band=" << o.planeDistanceMetres
-      << ";plane-iterations=" << o.planeIterations << ";plane-share=" << o.minPlaneFraction
-      << ";plane-points=" << o.minPlanePoints << ";plane-clearance=" << o.planeSeedClearanceMetres
+  key << "segmenter=2;planes=capture;plausibility=1;seed-track=" << seedTrack
+      << ";depth=" << o.minDepthMetres << ".." << o.maxDepthMetres << ";stride=" << o.pixelStride
+      << ";leaf=" << o.voxelLeafMetres << ";floor=" << o.removeFloor << ";wall=" << o.removeWall
+      << ";up=" << o.up.x() << "," << o.up.y() << "," << o.up.z()
+      << ";floor-tilt=" << o.floorMaxTiltDegrees << ";wall-tilt=" << o.wallMaxTiltDegrees
+      << ";plane-band=" << o.planeDistanceMetres << ";plane-iterations=" << o.planeIterations
+      << ";plane-share=" << o.minPlaneFraction << ";plane-points=" << o.minPlanePoints
+      << ";plane-clearance=" << o.planeSeedClearanceMetres
       << ";cluster=" << o.clusterToleranceMetres << ";cluster-points=" << o.minClusterPoints
       << ";seed-distance=" << o.maxSeedDistanceMetres;
   return key.str();
 }
+
+namespace {
+
+// What one frame gave: its points and outcome, and the planes its own search found.
+struct FrameResult {
+  std::vector<Eigen::Vector3f> points;
+  FrameSegmentation outcome = FrameSegmentation::NoSeed;
+  std::optional<Eigen::Vector4f> floor, wall;
+};
+
+// Segments `frames` (indices into the capture) in parallel; results in the same order.
+std::vector<FrameResult> segmentFrames(const Capture& capture, const SkeletonTrack& seedTrack,
+                                       const std::vector<std::int64_t>& seedFrame,
+                                       const PersonSegmenter& segmenter,
+                                       std::span<const std::int64_t> frames) {
+  std::vector<FrameResult> results(frames.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::int64_t f = frames[i];
+    FrameResult& result = results[i];
+    const std::int64_t seedFrom = seedFrame[static_cast<std::size_t>(f)];
+    if (seedFrom < 0) continue;  // NoSeed
+    auto depth = capture.depthFrame(f);
+    if (!depth) {
+      result.outcome = FrameSegmentation::NoDepth;
+      continue;
+    }
+    auto person = segmenter.run(**depth, trackedJoints(seedTrack, seedFrom));
+    if (!person) {
+      result.outcome = FrameSegmentation::NoPerson;
+      continue;
+    }
+    result.outcome = FrameSegmentation::Ok;
+    result.points = std::move(person->points);
+    const SegmentationStatistics& stats = person->statistics;
+    if (stats.floorFound) result.floor = stats.floorPlane;
+    if (stats.wallFound) result.wall = stats.wallPlane;
+  }
+  return results;
+}
+
+// The plane most sample frames agree on: each oriented with the camera on its positive side,
+// the component-wise median, then only the planes within 10 degrees and 5 cm of it; none when
+// fewer than half the sampled frames found an agreeing plane.
+std::optional<Eigen::Vector4f> consensusPlane(std::vector<Eigen::Vector4f> planes,
+                                              std::size_t sampled) {
+  if (planes.size() < 3 || 2 * planes.size() < sampled) return std::nullopt;
+  for (Eigen::Vector4f& plane : planes) {
+    if (plane[3] < 0.0F) plane = -plane;
+  }
+  const auto median = [](const std::vector<Eigen::Vector4f>& of) {
+    Eigen::Vector4f m;
+    for (int c = 0; c < 4; ++c) {
+      std::vector<float> values;
+      for (const auto& plane : of)
+        values.push_back(plane[c]);
+      std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
+                       values.end());
+      m[c] = values[values.size() / 2];
+    }
+    const float norm = m.head<3>().norm();
+    return norm > 0.0F ? Eigen::Vector4f(m / norm) : m;
+  };
+  const Eigen::Vector4f first = median(planes);
+  std::vector<Eigen::Vector4f> agreeing;
+  const float cosLimit = std::cos(10.0F * static_cast<float>(std::numbers::pi) / 180.0F);
+  for (const auto& plane : planes) {
+    if (plane.head<3>().dot(first.head<3>()) >= cosLimit && std::abs(plane[3] - first[3]) <= 0.05F)
+      agreeing.push_back(plane);
+  }
+  if (agreeing.size() < 3 || 2 * agreeing.size() < sampled) return std::nullopt;
+  return median(agreeing);
+}
+
+// The person's size in a frame, for telling a glitch from a body in motion.
+struct CloudSize {
+  double points = 0.0;
+  double width = 0.0;   // the larger of the x and z extents, metres
+  double height = 0.0;  // the y extent
+};
+
+CloudSize sizeOf(const std::vector<Eigen::Vector3f>& points) {
+  if (points.empty()) return {};
+  Eigen::Vector3f low = points.front(), high = points.front();
+  for (const auto& p : points) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const Eigen::Vector3f extent = high - low;
+  return {static_cast<double>(points.size()), std::max(extent.x(), extent.z()), extent.y()};
+}
+
+double medianOf(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
+                   values.end());
+  return values[values.size() / 2];
+}
+
+// Marks Ok frames whose person differs from the segmented frames within a second either side
+// beyond what a body does in that time: more than twice or under 0.4 times their median point
+// count, or 0.8 m wider or 0.5 m taller than their median. A frame with fewer than five such
+// neighbours is not judged.
+void markImplausibleFrames(std::vector<FrameResult>& results, double fps) {
+  const auto radius = static_cast<std::int64_t>(std::max(1.0, std::round(fps)));
+  std::vector<CloudSize> sizes(results.size());
+  for (std::size_t f = 0; f < results.size(); ++f)
+    sizes[f] = sizeOf(results[f].points);
+  std::vector<std::uint8_t> implausible(results.size(), 0);
+  const auto frames = static_cast<std::int64_t>(results.size());
+  for (std::int64_t f = 0; f < frames; ++f) {
+    if (results[static_cast<std::size_t>(f)].outcome != FrameSegmentation::Ok) continue;
+    std::vector<double> counts, widths, heights;
+    for (std::int64_t g = std::max<std::int64_t>(0, f - radius);
+         g <= std::min(frames - 1, f + radius); ++g) {
+      if (g == f || results[static_cast<std::size_t>(g)].outcome != FrameSegmentation::Ok) continue;
+      const CloudSize& s = sizes[static_cast<std::size_t>(g)];
+      counts.push_back(s.points);
+      widths.push_back(s.width);
+      heights.push_back(s.height);
+    }
+    if (counts.size() < 5) continue;
+    const CloudSize& s = sizes[static_cast<std::size_t>(f)];
+    const double count = medianOf(counts);
+    implausible[static_cast<std::size_t>(f)] = s.points > 2.0 * count || s.points < 0.4 * count ||
+                                               s.width > medianOf(widths) + 0.8 ||
+                                               s.height > medianOf(heights) + 0.5;
+  }
+  for (std::size_t f = 0; f < results.size(); ++f) {
+    if (implausible[f] == 0) continue;
+    results[f].outcome = FrameSegmentation::Implausible;
+    results[f].points.clear();
+  }
+}
+
+}  // namespace
 
 Result<PersonCloudSequence> segmentCapture(const Capture& capture, const SkeletonTrack& seedTrack,
                                            const PersonSegmenterOptions& options,
@@ -64,63 +204,78 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
   }
   // The frame whose joints seed each frame (itself, or the last earlier one with joints).
   std::vector<std::int64_t> seedFrame(static_cast<std::size_t>(frames), -1);
+  std::vector<std::int64_t> seeded;
   std::int64_t last = -1;
   for (std::int64_t f = 0; f < frames; ++f) {
     if (!trackedJoints(seedTrack, f).empty()) last = f;
     seedFrame[static_cast<std::size_t>(f)] = last;
+    if (last >= 0) seeded.push_back(f);
   }
-  const PersonSegmenter segmenter(options);
-  PersonCloudSequence sequence;
-  sequence.setKey(segmentationKey(options, seedTrack.name()));
-  constexpr std::int64_t kBatch = 128;  // frames segmented in parallel before appending in order
-  std::vector<std::vector<Eigen::Vector3f>> batchPoints(kBatch);
-  std::vector<FrameSegmentation> batchOutcome(kBatch);
-  std::int64_t failed = 0;
   const auto started = std::chrono::steady_clock::now();
+
+  // Pass 1: the floor and wall of the room, from frames spread over the capture. A camera that
+  // stands still sees the same planes in every frame; one frame's search can miss or tilt them
+  // (the person hides part of the floor), leaving floor in the person's cluster.
+  PersonSegmenterOptions withPlanes = options;
+  CaptureSegmentationStatistics stats;
+  constexpr std::size_t kPlaneSamples = 24;
+  std::vector<std::int64_t> samples;
+  for (std::size_t k = 0; k < kPlaneSamples && !seeded.empty(); ++k) {
+    const std::size_t at = (2 * k + 1) * seeded.size() / (2 * kPlaneSamples);
+    if (samples.empty() || samples.back() != seeded[at]) samples.push_back(seeded[at]);
+  }
+  if ((options.removeFloor && !options.knownFloor) || (options.removeWall && !options.knownWall)) {
+    progress.report(0.0, "finding the floor and wall of " + capture.name());
+    const std::vector<FrameResult> sampled =
+        segmentFrames(capture, seedTrack, seedFrame, PersonSegmenter(options), samples);
+    std::vector<Eigen::Vector4f> floors, walls;
+    for (const FrameResult& r : sampled) {
+      if (r.floor) floors.push_back(*r.floor);
+      if (r.wall) walls.push_back(*r.wall);
+    }
+    if (options.removeFloor && !options.knownFloor) {
+      withPlanes.knownFloor = consensusPlane(floors, samples.size());
+    }
+    if (options.removeWall && !options.knownWall) {
+      withPlanes.knownWall = consensusPlane(walls, samples.size());
+    }
+  }
+  stats.captureFloor = withPlanes.knownFloor.has_value();
+  stats.captureWall = withPlanes.knownWall.has_value();
+
+  // Pass 2: every frame with those planes, in batches so that progress and cancelling work.
+  const PersonSegmenter segmenter(withPlanes);
+  std::vector<FrameResult> results;
+  results.reserve(static_cast<std::size_t>(frames));
+  constexpr std::int64_t kBatch = 128;
   for (std::int64_t begin = 0; begin < frames; begin += kBatch) {
     if (progress.cancelled()) return Status(StatusCode::Cancelled, "segmentation cancelled");
     const std::int64_t count = std::min(kBatch, frames - begin);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::int64_t i = 0; i < count; ++i) {
-      const std::int64_t f = begin + i;
-      auto& points = batchPoints[static_cast<std::size_t>(i)];
-      auto& outcome = batchOutcome[static_cast<std::size_t>(i)];
-      points.clear();
-      const std::int64_t seedFrom = seedFrame[static_cast<std::size_t>(f)];
-      if (seedFrom < 0) {
-        outcome = FrameSegmentation::NoSeed;
-        continue;
-      }
-      auto depth = capture.depthFrame(f);
-      if (!depth) {
-        outcome = FrameSegmentation::NoDepth;
-        continue;
-      }
-      const auto seeds = trackedJoints(seedTrack, seedFrom);
-      auto person = segmenter.run(**depth, seeds);
-      if (!person) {
-        outcome = FrameSegmentation::NoPerson;
-        continue;
-      }
-      points = std::move(person->points);
-      outcome = FrameSegmentation::Ok;
-    }
-    for (std::int64_t i = 0; i < count; ++i) {
-      sequence.append(batchPoints[static_cast<std::size_t>(i)],
-                      batchOutcome[static_cast<std::size_t>(i)]);
-      if (batchOutcome[static_cast<std::size_t>(i)] != FrameSegmentation::Ok) ++failed;
-    }
+    std::vector<std::int64_t> batch(static_cast<std::size_t>(count));
+    for (std::int64_t i = 0; i < count; ++i)
+      batch[static_cast<std::size_t>(i)] = begin + i;
+    for (FrameResult& r : segmentFrames(capture, seedTrack, seedFrame, segmenter, batch))
+      results.push_back(std::move(r));
     progress.report(static_cast<double>(begin + count) / static_cast<double>(frames),
                     "segmented " + std::to_string(begin + count) + " of " + std::to_string(frames) +
                         " frames of " + capture.name());
   }
+  markImplausibleFrames(results, capture.fps());
+
+  PersonCloudSequence sequence;
+  sequence.setKey(segmentationKey(options, seedTrack.name()));
+  for (const FrameResult& r : results) {
+    sequence.append(r.points, r.outcome);
+    if (r.outcome != FrameSegmentation::Ok) ++stats.failedFrames;
+    if (r.outcome == FrameSegmentation::Implausible) ++stats.implausibleFrames;
+  }
   if (statistics != nullptr) {
-    statistics->frames = frames;
-    statistics->failedFrames = failed;
+    stats.frames = frames;
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
             .count();
-    statistics->millisecondsPerFrame = frames == 0 ? 0.0 : ms / static_cast<double>(frames);
+    stats.millisecondsPerFrame = frames == 0 ? 0.0 : ms / static_cast<double>(frames);
+    *statistics = stats;
   }
   return sequence;
 }

@@ -36,6 +36,8 @@ const char* toString(FrameSegmentation outcome) {
       return "no person cluster near the skeleton";
     case FrameSegmentation::NoDepth:
       return "depth frame unreadable";
+    case FrameSegmentation::Implausible:
+      return "segmentation implausible against the neighbouring frames";
   }
   return "ok";
 }
@@ -156,7 +158,7 @@ Result<PersonCloudSequence> readPersonCloudSequence(const std::filesystem::path&
   for (std::uint64_t f = 0; f < frames; ++f) {
     std::uint8_t outcome = 0;
     if (!get(in, outcome)) return truncated("the frame outcomes");
-    if (outcome > static_cast<std::uint8_t>(FrameSegmentation::NoDepth)) {
+    if (outcome > static_cast<std::uint8_t>(FrameSegmentation::Implausible)) {
       return Status(StatusCode::Malformed,
                     "unknown segmentation outcome " + std::to_string(outcome),
                     Location{.file = file.string(), .frame = static_cast<std::int64_t>(f)});

@@ -210,6 +210,18 @@ std::vector<pcl::PointIndices> splitByHeads(const Cloud& cloud, const pcl::Point
   return parts;
 }
 
+// The points within `band` of a plane (n.p + d = 0, |n| = 1).
+pcl::PointIndices bandAround(const Cloud& cloud, const Eigen::Vector4f& plane, double band) {
+  pcl::PointIndices indices;
+  const Eigen::Vector3f normal = plane.head<3>();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (std::abs(normal.dot(cloud[i].getVector3fMap()) + plane[3]) <= band) {
+      indices.indices.push_back(static_cast<int>(i));
+    }
+  }
+  return indices;
+}
+
 Cloud::Ptr withoutIndices(const Cloud::Ptr& cloud, const pcl::PointIndices& removed) {
   std::vector<char> drop(cloud->size(), 0);
   for (int i : removed.indices)
@@ -257,6 +269,11 @@ ClusterSummary summarise(const Cloud& cloud, const pcl::PointIndices& cluster,
 
 Status PersonSegmenterOptions::validate() const {
   auto bad = [](const std::string& what) { return Status(StatusCode::InvalidArgument, what); };
+  for (const auto* plane : {&knownFloor, &knownWall}) {
+    if (*plane && !((*plane)->allFinite() && std::abs((*plane)->head<3>().norm() - 1.0F) < 1e-3F)) {
+      return bad("a known plane needs a finite unit normal");
+    }
+  }
   if (!(minDepthMetres >= 0.0 && maxDepthMetres > minDepthMetres &&
         std::isfinite(maxDepthMetres))) {
     return bad("depth range must satisfy 0 <= min < max");
@@ -342,18 +359,32 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
   stats.voxelPoints = static_cast<std::int64_t>(cloud->size());
 
   // Step 2: the floor (normal along up), then a wall (normal horizontal).
+  // A plane known from the whole capture is removed as it is; otherwise the frame is searched.
   const Eigen::Vector3f up = options_.up.normalized();
   pcl::PointIndices inliers;
-  if (options_.removeFloor &&
-      findPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up, radians(options_.floorMaxTiltDegrees),
-                0.0, options_, seedCentre, inliers, stats.floorPlane)) {
+  if (options_.removeFloor && options_.knownFloor) {
+    inliers = bandAround(*cloud, *options_.knownFloor, options_.planeDistanceMetres);
+    stats.floorFound = true;
+    stats.floorPlane = *options_.knownFloor;
+    stats.floorPoints = static_cast<std::int64_t>(inliers.indices.size());
+    cloud = withoutIndices(cloud, inliers);
+  } else if (options_.removeFloor && findPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up,
+                                               radians(options_.floorMaxTiltDegrees), 0.0, options_,
+                                               seedCentre, inliers, stats.floorPlane)) {
     stats.floorFound = true;
     stats.floorPoints = static_cast<std::int64_t>(inliers.indices.size());
     cloud = withoutIndices(cloud, inliers);
   }
-  if (options_.removeWall &&
-      findPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up, radians(options_.wallMaxTiltDegrees),
-                options_.minWallExtentMetres, options_, seedCentre, inliers, stats.wallPlane)) {
+  if (options_.removeWall && options_.knownWall) {
+    inliers = bandAround(*cloud, *options_.knownWall, options_.planeDistanceMetres);
+    stats.wallFound = true;
+    stats.wallPlane = *options_.knownWall;
+    stats.wallPoints = static_cast<std::int64_t>(inliers.indices.size());
+    cloud = withoutIndices(cloud, inliers);
+  } else if (options_.removeWall &&
+             findPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up,
+                       radians(options_.wallMaxTiltDegrees), options_.minWallExtentMetres, options_,
+                       seedCentre, inliers, stats.wallPlane)) {
     stats.wallFound = true;
     stats.wallPoints = static_cast<std::int64_t>(inliers.indices.size());
     cloud = withoutIndices(cloud, inliers);

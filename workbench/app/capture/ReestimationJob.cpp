@@ -1,5 +1,6 @@
 #include "capture/ReestimationJob.h"
 
+#include "segue/analysis/PersonCloudViews.h"
 #include "segue/cloud/CaptureSegmentation.h"
 #include "segue/cloud/PersonSegmenter.h"
 
@@ -63,11 +64,7 @@ ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capt
   for (std::size_t c = 0; c < captures.size(); ++c) {
     const PersonCloudSequence* sequence = (*clouds)[c].get();
     if (sequence == nullptr) continue;
-    std::vector<PointSetView>& frameViews = views.emplace_back();
-    for (std::int64_t f = 0; f < sequence->frameCount(); ++f) {
-      frameViews.push_back({sequence->xs(f).data(), sequence->ys(f).data(), sequence->zs(f).data(),
-                            sequence->pointCount(f)});
-    }
+    std::vector<PointSetView>& frameViews = views.emplace_back(pointSetViews(*sequence));
     const Capture& capture = *captures[c];
     inputs.push_back({capture.name(), capture.track(TrackRole::Sensor), frameViews,
                       capture.track(TrackRole::GroundTruth)});

@@ -317,6 +317,7 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
                     {"reestimated", s.reestimated},
                     {"rejected", s.rejected},
                     {"no_points", s.noPoints},
+                    {"implausible_segmentation", s.implausibleSegmentation},
                     {"fraction_valid_before", number(s.fractionValidBefore())},
                     {"fraction_valid_after", number(s.fractionValidAfter())},
                     {"fraction_rejected", number(s.fractionRejected())}};

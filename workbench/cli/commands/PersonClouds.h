@@ -9,6 +9,7 @@
 
 #include "CaptureInputs.h"
 #include "segue/analysis/ExemplarReestimator.h"
+#include "segue/analysis/PersonCloudViews.h"
 #include "segue/cloud/CaptureSegmentation.h"
 
 namespace segue::cli {
@@ -52,22 +53,21 @@ inline Result<PersonClouds> loadPersonClouds(const std::vector<LoadedCapture>& l
         std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
                      cacheFile.string().c_str());
       } else {
-        std::fprintf(stderr, "%s: segmented %lld frames at %.1f ms/frame (%lld without a person)\n",
+        std::fprintf(stderr,
+                     "%s: segmented %lld frames at %.1f ms/frame (%lld without a person, %lld of "
+                     "them implausible; floor %s, wall %s)\n",
                      capture.name().c_str(), static_cast<long long>(stats.frames),
-                     stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames));
+                     stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames),
+                     static_cast<long long>(stats.implausibleFrames),
+                     stats.captureFloor ? "one for the capture" : "per frame",
+                     stats.captureWall ? "one for the capture" : "per frame");
       }
     }
     clouds.sequences.push_back(std::move(sequence).value());
   }
   clouds.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  clouds.views.resize(clouds.sequences.size());
-  for (std::size_t c = 0; c < clouds.sequences.size(); ++c) {
-    const PersonCloudSequence& sequence = clouds.sequences[c];
-    for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-      clouds.views[c].push_back({sequence.xs(f).data(), sequence.ys(f).data(),
-                                 sequence.zs(f).data(), sequence.pointCount(f)});
-    }
-  }
+  for (const PersonCloudSequence& sequence : clouds.sequences)
+    clouds.views.push_back(pointSetViews(sequence));
   return clouds;
 }
 

@@ -76,6 +76,7 @@ nlohmann::json reportJson(const ReestimationResult& result, const ReestimateComm
                             {"reestimated", s.reestimated},
                             {"rejected", s.rejected},
                             {"no_points", s.noPoints},
+                            {"implausible_segmentation", s.implausibleSegmentation},
                             {"no_sensor_skeleton", s.noSensorSkeleton},
                             {"fraction_valid_before", number(s.fractionValidBefore())},
                             {"fraction_valid_after", number(s.fractionValidAfter())},

@@ -63,7 +63,9 @@ const char* toString(FrameStatus status);
 
 enum class RejectReason : std::uint8_t {
   None,
-  NoPoints,        // the frame has no person points: nothing to fit
+  NoPoints,  // the frame has no person points: nothing to fit
+  // The frame's person points were dropped as a segmentation glitch: not a skeleton failure.
+  ImplausibleSegmentation,
   NoExemplars,     // the pool is empty
   AboveThreshold,  // the best exemplar still fits worse than the threshold
 };
@@ -96,8 +98,9 @@ struct TruthComparison {
 struct CaptureReestimationSummary {
   std::int64_t frames = 0;
   std::int64_t valid = 0, exemplar = 0, reestimated = 0, rejected = 0;
-  std::int64_t noPoints = 0;          // frames without person points
-  std::int64_t noSensorSkeleton = 0;  // frames whose sensor skeleton has no usable joint
+  std::int64_t noPoints = 0;                 // frames without person points
+  std::int64_t implausibleSegmentation = 0;  // of those, dropped as a segmentation glitch
+  std::int64_t noSensorSkeleton = 0;         // frames whose sensor skeleton has no usable joint
   std::int64_t exemplarCandidates = 0;
   double fractionValidBefore() const;  // (valid + exemplar) / frames
   double fractionValidAfter() const;   // (valid + exemplar + reestimated) / frames

@@ -23,6 +23,9 @@ struct PointSetView {
   const float* y = nullptr;
   const float* z = nullptr;
   std::size_t size = 0;
+  // The segmentation of this frame was judged implausible (FrameSegmentation::Implausible): it
+  // has no points, and the fit is undefined for that reason, not the skeleton's.
+  bool implausibleSegmentation = false;
   bool empty() const { return size == 0; }
 };
 
@@ -91,7 +94,7 @@ double fitDistanceSum(PointSetView points, const SkeletonGeometry& skeleton, Fit
 double fitDistance(PointSetView points, const SkeletonGeometry& skeleton, FitMeasure measure);
 
 // Why a frame's fit could not be computed.
-enum class FitProblem : std::uint8_t { None, NoPoints, NoUsableJoints };
+enum class FitProblem : std::uint8_t { None, NoPoints, NoUsableJoints, ImplausibleSegmentation };
 const char* toString(FitProblem problem);
 
 struct FrameFit {

@@ -17,13 +17,19 @@ std::string segmentationKey(const PersonSegmenterOptions& options, const std::st
 
 struct CaptureSegmentationStatistics {
   std::int64_t frames = 0;
-  std::int64_t failedFrames = 0;      // outcome other than Ok
+  std::int64_t failedFrames = 0;       // outcome other than Ok
+  std::int64_t implausibleFrames = 0;  // of those, FrameSegmentation::Implausible
+  bool captureFloor = false;  // one floor plane served every frame (else each searched its own)
+  bool captureWall = false;
   double millisecondsPerFrame = 0.0;  // wall time (all threads) per frame, depth reading included
 };
 
 // Seeds for frame f are the seed track's tracked joints; a frame without any takes the last
 // earlier frame that has some (a sensor loses a person for a moment, the person stays put).
 // A frame that cannot be segmented gets no points and an outcome saying why.
+// The floor and wall are found once for the capture (the planes most of 24 frames spread over
+// it agree on), not per frame, and a frame whose person differs from its neighbours' beyond
+// what a body does in a second is marked Implausible (docs/reestimation.md, section 1).
 Result<PersonCloudSequence> segmentCapture(const Capture& capture, const SkeletonTrack& seedTrack,
                                            const PersonSegmenterOptions& options,
                                            const ProgressReporter& progress = {},

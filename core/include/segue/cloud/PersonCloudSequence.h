@@ -22,6 +22,10 @@ enum class FrameSegmentation : std::uint8_t {
   NoSeed = 1,    // the skeleton had no tracked joint in this frame or any earlier one
   NoPerson = 2,  // no cluster near the skeleton (or nothing in range)
   NoDepth = 3,   // the depth frame could not be read
+  // The person's points differ from the neighbouring frames' beyond what a body does in a
+  // moment (far more or fewer points, a cluster far wider or taller): a segmentation glitch,
+  // such as floor left in the cluster. The points are dropped; this is not a skeleton failure.
+  Implausible = 4,
 };
 const char* toString(FrameSegmentation outcome);
 

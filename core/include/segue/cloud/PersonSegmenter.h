@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -49,6 +50,12 @@ struct PersonSegmenterOptions {
   bool splitPeople = false;
   double minPersonSeparationMetres = 0.4;
   double minHeadHeightMetres = 1.0;  // above the floor (or the cluster's lowest point)
+
+  // Planes measured over a whole capture (segmentCapture sets them): when given, the points
+  // within planeDistanceMetres of the plane are removed instead of searching the frame for one,
+  // so that every frame loses the same floor and wall. (n.x, n.y, n.z, d), |n| = 1.
+  std::optional<Eigen::Vector4f> knownFloor;
+  std::optional<Eigen::Vector4f> knownWall;
 
   Status validate() const;
 };

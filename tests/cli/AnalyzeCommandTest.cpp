@@ -82,8 +82,14 @@ TEST_F(AnalyzeCommand, ReportHoldsThePipelineAndItsFigures) {
   // Averaged over the clips, the frames it replaced moved closer to the truth.
   EXPECT_LT(reestimatedError, sensorError);
   EXPECT_EQ(report["graph"]["clips"], 2);
-  // A clip whose re-estimated track has too many holes may have no self-loop (see below).
-  EXPECT_GE(report["graph"]["self_loops"].get<int>(), 1);
+  // A clip whose re-estimated track has too many holes may have no self-loop (the sensor's
+  // track has one, see below); the report then says why.
+  for (const auto& capture : report["captures"]) {
+    const auto& loop = capture["self_loop"];
+    EXPECT_TRUE(loop.contains("from_frame") ||
+                (loop.contains("none") && !loop["none"].get<std::string>().empty()))
+        << loop.dump();
+  }
 
   // The Figure 4 table: a header and one row per capture, the common pair count and four
   // numbers each.

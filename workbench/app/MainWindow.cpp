@@ -46,7 +46,26 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   setAcceptDrops(true);
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
                  QMainWindow::AllowTabbedDocks);
+  buildCaptureViews();
+  buildAnalysisPanels();
+  buildGraphAndTransitionPanels();
+  buildStatusBar();
+  connectParameters();
+  connectSession();
+  buildMenus();
+  resize(1280, 900);
 
+  mainView_->setFocus();  // not the capture list: arrows step frames
+  if (options_.restoreLayout) {
+    QSettings settings;
+    restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+    layoutRestored_ = restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  }
+  updateTitle();
+}
+
+// The main view in the centre and the second capture view docked at the right.
+void MainWindow::buildCaptureViews() {
   mainView_ = new CaptureView(tr("Main view"), this);
   mainView_->setObjectName(QStringLiteral("mainCaptureView"));
   setCentralWidget(mainView_);
@@ -62,6 +81,10 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   });
   addPanel(QStringLiteral("capture2"), tr("Second capture view"), secondView_,
            Qt::RightDockWidgetArea);
+}
+
+// Similarity, session, parameters, timeline and plots, and the re-estimation they share.
+void MainWindow::buildAnalysisPanels() {
   similarity_ = new SimilarityPanel(session_, parameters_, this);
   addPanel(QStringLiteral("similarity"), tr("Similarity"), similarity_, Qt::RightDockWidgetArea);
   sessionPanel_ = new SessionPanel(session_, this);
@@ -79,6 +102,11 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
                   Qt::Horizontal);
   settledChecks_.push_back([this] { return plots_->settled(); });
   watchJobs(plots_->job());
+}
+
+// The motion graph and the transition preview, tabbed and split with the plots along the bottom.
+void MainWindow::buildGraphAndTransitionPanels() {
+  QDockWidget* plotsDock = findChild<QDockWidget*>(QStringLiteral("plotsDock"));
   graph_ = new MotionGraphPanel(session_, parameters_, this);
   QDockWidget* graphDock =
       addPanel(QStringLiteral("graph"), tr("Motion graph"), graph_, Qt::BottomDockWidgetArea);
@@ -111,7 +139,9 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   settledChecks_.push_back([this] { return reestimation_->settled(); });
   similarity_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
   connect(reestimation_, &ReestimationController::updated, this, &MainWindow::showReestimation);
+}
 
+void MainWindow::buildStatusBar() {
   // The bottom dock spans the full width; side docks keep their corners.
   setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
@@ -129,7 +159,9 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   watchJobs(session_.loader());
   watchJobs(similarity_->job());
   watchJobs(reestimation_->job());
+}
 
+void MainWindow::connectParameters() {
   // Parameters live in the session: loaded with it, written back on every change, so that every
   // way of saving (Save, Save as, the prompt on closing) writes the live set.
   connect(&session_, &SessionController::sessionChanged, this, [this] {
@@ -156,7 +188,9 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
             if (QDoubleSpinBox* box = parametersPanel_->spinBox(policyKey))
               box->setValue(threshold);
           });
+}
 
+void MainWindow::connectSession() {
   connect(&session_, &SessionController::primaryChanged, this,
           [this](FrameRef ref) { showInView(*mainView_, ref); });
   connect(&session_, &SessionController::secondaryChanged, this,
@@ -169,17 +203,6 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     statusText_->setText(tr("Saved %1").arg(file));
     updateTitle();
   });
-
-  buildMenus();
-  resize(1280, 900);
-
-  mainView_->setFocus();  // not the capture list: arrows step frames
-  if (options_.restoreLayout) {
-    QSettings settings;
-    restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-    layoutRestored_ = restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
-  }
-  updateTitle();
 }
 
 MainWindow::~MainWindow() = default;

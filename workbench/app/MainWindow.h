@@ -86,6 +86,13 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  // The constructor's steps, in order.
+  void buildCaptureViews();
+  void buildAnalysisPanels();
+  void buildGraphAndTransitionPanels();
+  void buildStatusBar();
+  void connectParameters();
+  void connectSession();
   void buildMenus();
   void showInView(CaptureView& view, FrameRef ref);
   void showReestimation();

@@ -175,79 +175,111 @@ Status ExemplarReestimator::validate(std::span<const ReestimationInput> inputs) 
   return Status::ok();
 }
 
-Result<ReestimationResult> ExemplarReestimator::run(std::span<const ReestimationInput> inputs,
-                                                    const ProgressReporter& progress) const {
-  SEGUE_RETURN_IF_ERROR(validate(inputs));
-  const int captureCount = static_cast<int>(inputs.size());
-  const bool align = options_.alignTranslation;
-  const FitOptions fitOptions{options_.measure, options_.thresholdMetres};
+namespace {
 
-  // Step 1: every frame scored with its own sensor skeleton.
-  std::vector<std::vector<FrameFit>> fits(inputs.size());
-  std::vector<std::vector<Eigen::Vector3f>> centres(inputs.size());
-  for (int c = 0; c < captureCount; ++c) {
-    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
-    auto fitted = fitTrack(*input.sensor, input.clouds, fitOptions);
+using Inputs = std::span<const ReestimationInput>;
+
+// Step 1: every frame scored with its own sensor skeleton (and, when aligning, its points'
+// centroid).
+struct SensorFits {
+  std::vector<std::vector<FrameFit>> fits;            // by capture, by frame
+  std::vector<std::vector<Eigen::Vector3f>> centres;  // by capture, by frame; empty unless aligning
+  const FrameFit& at(int capture, std::int64_t frame) const {
+    return fits[static_cast<std::size_t>(capture)][static_cast<std::size_t>(frame)];
+  }
+  Eigen::Vector3f centre(int capture, std::int64_t frame) const {
+    return centres[static_cast<std::size_t>(capture)].empty()
+               ? Eigen::Vector3f::Zero()
+               : centres[static_cast<std::size_t>(capture)][static_cast<std::size_t>(frame)];
+  }
+};
+
+Result<SensorFits> scoreSensorSkeletons(Inputs inputs, const ExemplarReestimatorOptions& options) {
+  SensorFits result;
+  result.fits.resize(inputs.size());
+  result.centres.resize(inputs.size());
+  for (std::size_t c = 0; c < inputs.size(); ++c) {
+    const ReestimationInput& input = inputs[c];
+    auto fitted = fitTrack(*input.sensor, input.clouds, {options.measure, options.thresholdMetres});
     if (!fitted) return fitted.status();
-    fits[static_cast<std::size_t>(c)] = std::move(fitted).value();
-    if (align) {
-      auto& centre = centres[static_cast<std::size_t>(c)];
-      centre.resize(input.clouds.size());
-      for (std::size_t f = 0; f < input.clouds.size(); ++f)
-        centre[f] = centroid(input.clouds[f]);
+    result.fits[c] = std::move(fitted).value();
+    if (options.alignTranslation) {
+      for (const PointSetView& cloud : input.clouds)
+        result.centres[c].push_back(centroid(cloud));
     }
   }
-  progress.report(0.05, "scored the sensor skeletons");
-  if (progress.cancelled()) return Status(StatusCode::Cancelled, "re-estimation cancelled");
+  return result;
+}
 
-  // Step 2: exemplar pools, in capture then frame order (the order ties are broken in).
-  const int poolCount = options_.pool == ExemplarPool::Session ? 1 : captureCount;
-  std::vector<std::vector<PoolMember>> members(static_cast<std::size_t>(poolCount));
+// Step 2: exemplar pools, in capture then frame order (the order ties are broken in).
+struct ExemplarPools {
+  std::vector<std::vector<PoolMember>> members;  // by pool
+  std::vector<detail::ExemplarPoolLayout> layouts;
+  std::vector<std::int64_t> candidates;  // by capture: frames that may serve as exemplars
+  int poolOf(int capture) const { return layouts.size() == 1 ? 0 : capture; }
+};
+
+ExemplarPools buildPools(Inputs inputs, const SensorFits& fits,
+                         const ExemplarReestimatorOptions& options) {
+  const int captureCount = static_cast<int>(inputs.size());
+  const int poolCount = options.pool == ExemplarPool::Session ? 1 : captureCount;
+  ExemplarPools pools;
+  pools.members.resize(static_cast<std::size_t>(poolCount));
+  pools.candidates.assign(inputs.size(), 0);
   std::vector<std::vector<SkeletonGeometry>> geometries(static_cast<std::size_t>(poolCount));
-  std::vector<std::int64_t> candidates(inputs.size(), 0);
   for (int c = 0; c < captureCount; ++c) {
     const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
     const auto pool = static_cast<std::size_t>(poolCount == 1 ? 0 : c);
     for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
-      if (!fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)].passes(
-              options_.thresholdMetres) ||
-          !completeSkeleton(*input.sensor, f)) {
+      if (!fits.at(c, f).passes(options.thresholdMetres) || !completeSkeleton(*input.sensor, f)) {
         continue;
       }
-      ++candidates[static_cast<std::size_t>(c)];
-      members[pool].push_back({c, f});
-      const Eigen::Vector3f offset =
-          align
-              ? Eigen::Vector3f(-centres[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)])
-              : Eigen::Vector3f::Zero();
+      ++pools.candidates[static_cast<std::size_t>(c)];
+      pools.members[pool].push_back({c, f});
       geometries[pool].push_back(SkeletonGeometry::fromPositions(
-          input.sensor->jointSet(), input.sensor->positions(f), offset));
+          input.sensor->jointSet(), input.sensor->positions(f), -fits.centre(c, f)));
     }
   }
-  std::vector<detail::ExemplarPoolLayout> pools;
-  pools.reserve(static_cast<std::size_t>(poolCount));
+  pools.layouts.reserve(static_cast<std::size_t>(poolCount));
   for (auto& g : geometries)
-    pools.emplace_back(std::move(g), options_.measure);
+    pools.layouts.emplace_back(std::move(g), options.measure);
+  return pools;
+}
 
-  // Step 3: the failing frames that have points, searched in parallel.
+// Step 3: the failing frames that have points, and the best exemplar of each, searched in
+// parallel in chunks of consecutive frames (the previous answer is a hint).
+std::vector<Query> failingFrames(Inputs inputs, const SensorFits& fits, const ExemplarPools& pools,
+                                 double threshold) {
   std::vector<Query> queries;
-  for (int c = 0; c < captureCount; ++c) {
-    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
-    for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
-      const FrameFit& fit = fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)];
-      if (fit.passes(options_.thresholdMetres) || withoutPoints(fit.problem)) continue;
-      queries.push_back({c, f, poolCount == 1 ? 0 : c});
+  for (int c = 0; c < static_cast<int>(inputs.size()); ++c) {
+    for (std::int64_t f = 0; f < inputs[static_cast<std::size_t>(c)].sensor->frameCount(); ++f) {
+      const FrameFit& fit = fits.at(c, f);
+      if (fit.passes(threshold) || withoutPoints(fit.problem)) continue;
+      queries.push_back({c, f, pools.poolOf(c)});
     }
   }
-  std::vector<detail::SearchOutcome> outcomes(queries.size());
-  const detail::PrunedSearchOptions pruned{options_.coarseCellMetres, options_.fineCellMetres};
-  const bool bruteForce = options_.search == ExemplarSearch::BruteForce;
-  constexpr std::int64_t kChunk = 32;  // consecutive frames per task: the previous answer is a hint
+  return queries;
+}
+
+struct SearchRun {
+  std::vector<detail::SearchOutcome> outcomes;  // by query
+  detail::SearchCounters counters;
+  double seconds = 0.0;
+};
+
+Result<SearchRun> searchExemplars(Inputs inputs, const SensorFits& fits, const ExemplarPools& pools,
+                                  const std::vector<Query>& queries,
+                                  const ExemplarReestimatorOptions& options,
+                                  const ProgressReporter& progress) {
+  SearchRun run;
+  run.outcomes.resize(queries.size());
+  const detail::PrunedSearchOptions pruned{options.coarseCellMetres, options.fineCellMetres};
+  const bool bruteForce = options.search == ExemplarSearch::BruteForce;
+  constexpr std::int64_t kChunk = 32;
   const auto queryCount = static_cast<std::int64_t>(queries.size());
   const std::int64_t chunks = (queryCount + kChunk - 1) / kChunk;
   std::atomic<std::int64_t> done{0};
   std::atomic<bool> cancelled{false};
-  detail::SearchCounters totals;
   const auto started = std::chrono::steady_clock::now();
 #pragma omp parallel
   {
@@ -261,16 +293,14 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
       const std::int64_t end = std::min(queryCount, (chunk + 1) * kChunk);
       for (std::int64_t q = chunk * kChunk; q < end; ++q) {
         const Query& query = queries[static_cast<std::size_t>(q)];
-        const ReestimationInput& input = inputs[static_cast<std::size_t>(query.capture)];
-        const PointSetView cloud = input.clouds[static_cast<std::size_t>(query.frame)];
-        const Eigen::Vector3f centre = align ? centres[static_cast<std::size_t>(query.capture)]
-                                                      [static_cast<std::size_t>(query.frame)]
-                                             : Eigen::Vector3f::Zero();
-        const PointSetView points = queryPoints(cloud, align, centre, buffer);
-        const auto& pool = pools[static_cast<std::size_t>(query.pool)];
+        const PointSetView cloud = inputs[static_cast<std::size_t>(query.capture)]
+                                       .clouds[static_cast<std::size_t>(query.frame)];
+        const PointSetView points = queryPoints(cloud, options.alignTranslation,
+                                                fits.centre(query.capture, query.frame), buffer);
+        const auto& pool = pools.layouts[static_cast<std::size_t>(query.pool)];
         if (q > chunk * kChunk && queries[static_cast<std::size_t>(q - 1)].pool != query.pool)
           hint = -1;
-        auto& outcome = outcomes[static_cast<std::size_t>(q)];
+        auto& outcome = run.outcomes[static_cast<std::size_t>(q)];
         outcome = bruteForce ? detail::searchBruteForce(points, pool)
                              : detail::searchPruned(points, pool, pruned, hint, scratch, counters);
         hint = outcome.exemplar;
@@ -286,63 +316,69 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
     }
 #pragma omp critical(segueReestimationCounters)
     {
-      totals.coarseBounds += counters.coarseBounds;
-      totals.fineBounds += counters.fineBounds;
-      totals.exactScores += counters.exactScores;
-      totals.abandonedScores += counters.abandonedScores;
+      run.counters.coarseBounds += counters.coarseBounds;
+      run.counters.fineBounds += counters.fineBounds;
+      run.counters.exactScores += counters.exactScores;
+      run.counters.abandonedScores += counters.abandonedScores;
     }
   }
   if (cancelled.load()) return Status(StatusCode::Cancelled, "re-estimation cancelled");
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return run;
+}
 
-  ReestimationResult result;
-  result.options = options_;
-  result.search.queries = queryCount;
-  for (const Query& query : queries) {
-    result.search.poolPairs += pools[static_cast<std::size_t>(query.pool)].size();
-  }
-  result.search.coarseBounds = totals.coarseBounds;
-  result.search.fineBounds = totals.fineBounds;
-  result.search.exactScores = bruteForce ? result.search.poolPairs : totals.exactScores;
-  result.search.abandonedScores = totals.abandonedScores;
-  result.search.searchSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+ReestimationSearchStatistics searchStatistics(const SearchRun& run, const ExemplarPools& pools,
+                                              const std::vector<Query>& queries, bool bruteForce) {
+  ReestimationSearchStatistics statistics;
+  statistics.queries = static_cast<std::int64_t>(queries.size());
+  for (const Query& query : queries)
+    statistics.poolPairs += pools.layouts[static_cast<std::size_t>(query.pool)].size();
+  statistics.coarseBounds = run.counters.coarseBounds;
+  statistics.fineBounds = run.counters.fineBounds;
+  statistics.exactScores = bruteForce ? statistics.poolPairs : run.counters.exactScores;
+  statistics.abandonedScores = run.counters.abandonedScores;
+  statistics.searchSeconds = run.seconds;
+  return statistics;
+}
 
-  // Step 4: statuses, the re-estimated tracks and the summaries.
-  result.captures.reserve(inputs.size());
-  for (int c = 0; c < captureCount; ++c) {
-    const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
-    result.captures.push_back(CaptureReestimation{
-        .captureName = input.captureName,
-        .track =
-            SkeletonTrack("reestimated", TrackRole::Reestimated, input.sensor->jointSetPtr())});
-    auto& capture = result.captures.back();
-    capture.frames.resize(static_cast<std::size_t>(input.sensor->frameCount()));
-    for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
-      const FrameFit& fit = fits[static_cast<std::size_t>(c)][static_cast<std::size_t>(f)];
-      FrameReestimation& frame = capture.frames[static_cast<std::size_t>(f)];
-      frame.sensorProblem = fit.problem;
-      frame.fitBefore = fit.distance;
-      frame.fitAfter = fit.distance;
-      if (fit.passes(options_.thresholdMetres)) {
-        frame.status = FrameStatus::Valid;
-      } else {
-        frame.status = FrameStatus::Rejected;
-        frame.reason = fit.problem == FitProblem::ImplausibleSegmentation
-                           ? RejectReason::ImplausibleSegmentation
-                       : fit.problem == FitProblem::NoPoints ? RejectReason::NoPoints
-                                                             : RejectReason::NoExemplars;
-        if (withoutPoints(fit.problem)) frame.fitAfter = kNaN;
-      }
+// Step 4a: each frame's status from its own fit (Valid, or Rejected with why).
+CaptureReestimation ownStatuses(const ReestimationInput& input, int capture, const SensorFits& fits,
+                                double threshold) {
+  CaptureReestimation result{
+      .captureName = input.captureName,
+      .track = SkeletonTrack("reestimated", TrackRole::Reestimated, input.sensor->jointSetPtr())};
+  result.frames.resize(static_cast<std::size_t>(input.sensor->frameCount()));
+  for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f) {
+    const FrameFit& fit = fits.at(capture, f);
+    FrameReestimation& frame = result.frames[static_cast<std::size_t>(f)];
+    frame.sensorProblem = fit.problem;
+    frame.fitBefore = fit.distance;
+    frame.fitAfter = fit.distance;
+    if (fit.passes(threshold)) {
+      frame.status = FrameStatus::Valid;
+      continue;
     }
-    capture.summary.exemplarCandidates = candidates[static_cast<std::size_t>(c)];
+    frame.status = FrameStatus::Rejected;
+    frame.reason = fit.problem == FitProblem::ImplausibleSegmentation
+                       ? RejectReason::ImplausibleSegmentation
+                   : fit.problem == FitProblem::NoPoints ? RejectReason::NoPoints
+                                                         : RejectReason::NoExemplars;
+    if (withoutPoints(fit.problem)) frame.fitAfter = kNaN;
   }
+  return result;
+}
+
+// Step 4b: each searched frame takes its best exemplar when that passes.
+void applyExemplars(Inputs inputs, const ExemplarPools& pools, const std::vector<Query>& queries,
+                    const SearchRun& run, double threshold,
+                    std::vector<CaptureReestimation>& captures) {
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const Query& query = queries[q];
-    const detail::SearchOutcome& outcome = outcomes[q];
+    const detail::SearchOutcome& outcome = run.outcomes[q];
     if (outcome.exemplar < 0) continue;  // empty pool: stays NoExemplars
-    const PoolMember& member =
-        members[static_cast<std::size_t>(query.pool)][static_cast<std::size_t>(outcome.exemplar)];
-    auto& frame = result.captures[static_cast<std::size_t>(query.capture)]
+    const PoolMember& member = pools.members[static_cast<std::size_t>(query.pool)]
+                                            [static_cast<std::size_t>(outcome.exemplar)];
+    auto& frame = captures[static_cast<std::size_t>(query.capture)]
                       .frames[static_cast<std::size_t>(query.frame)];
     const auto points = inputs[static_cast<std::size_t>(query.capture)]
                             .clouds[static_cast<std::size_t>(query.frame)]
@@ -350,43 +386,78 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
     frame.fitAfter = outcome.sum / static_cast<double>(points);
     frame.exemplarCapture = member.capture;
     frame.exemplarFrame = member.frame;
-    if (frame.fitAfter <= options_.thresholdMetres) {
+    if (frame.fitAfter <= threshold) {
       frame.status = FrameStatus::Reestimated;
       frame.reason = RejectReason::None;
-      result.captures[static_cast<std::size_t>(member.capture)]
+      captures[static_cast<std::size_t>(member.capture)]
           .frames[static_cast<std::size_t>(member.frame)]
           .status = FrameStatus::Exemplar;
     } else {
       frame.reason = RejectReason::AboveThreshold;
     }
   }
-  for (int c = 0; c < captureCount; ++c) {
+}
+
+// Step 4c: the counts of a capture's statuses and problems.
+CaptureReestimationSummary summarise(const CaptureReestimation& capture,
+                                     std::int64_t exemplarCandidates) {
+  CaptureReestimationSummary summary;
+  summary.frames = static_cast<std::int64_t>(capture.frames.size());
+  summary.exemplarCandidates = exemplarCandidates;
+  for (const FrameReestimation& frame : capture.frames) {
+    switch (frame.status) {
+      case FrameStatus::Valid:
+        ++summary.valid;
+        break;
+      case FrameStatus::Exemplar:
+        ++summary.exemplar;
+        break;
+      case FrameStatus::Reestimated:
+        ++summary.reestimated;
+        break;
+      case FrameStatus::Rejected:
+        ++summary.rejected;
+        break;
+    }
+    if (withoutPoints(frame.sensorProblem)) ++summary.noPoints;
+    if (frame.sensorProblem == FitProblem::ImplausibleSegmentation) {
+      ++summary.implausibleSegmentation;
+    }
+    if (frame.sensorProblem == FitProblem::NoUsableJoints) ++summary.noSensorSkeleton;
+  }
+  return summary;
+}
+
+}  // namespace
+
+Result<ReestimationResult> ExemplarReestimator::run(std::span<const ReestimationInput> inputs,
+                                                    const ProgressReporter& progress) const {
+  SEGUE_RETURN_IF_ERROR(validate(inputs));
+  auto fits = scoreSensorSkeletons(inputs, options_);
+  if (!fits) return fits.status();
+  progress.report(0.05, "scored the sensor skeletons");
+  if (progress.cancelled()) return Status(StatusCode::Cancelled, "re-estimation cancelled");
+
+  const ExemplarPools pools = buildPools(inputs, *fits, options_);
+  const std::vector<Query> queries = failingFrames(inputs, *fits, pools, options_.thresholdMetres);
+  auto search = searchExemplars(inputs, *fits, pools, queries, options_, progress);
+  if (!search) return search.status();
+
+  ReestimationResult result;
+  result.options = options_;
+  result.search =
+      searchStatistics(*search, pools, queries, options_.search == ExemplarSearch::BruteForce);
+  for (int c = 0; c < static_cast<int>(inputs.size()); ++c) {
+    result.captures.push_back(
+        ownStatuses(inputs[static_cast<std::size_t>(c)], c, *fits, options_.thresholdMetres));
+  }
+  applyExemplars(inputs, pools, queries, *search, options_.thresholdMetres, result.captures);
+  for (int c = 0; c < static_cast<int>(inputs.size()); ++c) {
     const ReestimationInput& input = inputs[static_cast<std::size_t>(c)];
     auto& capture = result.captures[static_cast<std::size_t>(c)];
-    capture.track = detail::buildReestimatedTrack(c, inputs, capture.frames, align, centres);
-    auto& summary = capture.summary;
-    summary.frames = input.sensor->frameCount();
-    for (const FrameReestimation& frame : capture.frames) {
-      switch (frame.status) {
-        case FrameStatus::Valid:
-          ++summary.valid;
-          break;
-        case FrameStatus::Exemplar:
-          ++summary.exemplar;
-          break;
-        case FrameStatus::Reestimated:
-          ++summary.reestimated;
-          break;
-        case FrameStatus::Rejected:
-          ++summary.rejected;
-          break;
-      }
-      if (withoutPoints(frame.sensorProblem)) ++summary.noPoints;
-      if (frame.sensorProblem == FitProblem::ImplausibleSegmentation) {
-        ++summary.implausibleSegmentation;
-      }
-      if (frame.sensorProblem == FitProblem::NoUsableJoints) ++summary.noSensorSkeleton;
-    }
+    capture.track = detail::buildReestimatedTrack(c, inputs, capture.frames,
+                                                  options_.alignTranslation, fits->centres);
+    capture.summary = summarise(capture, pools.candidates[static_cast<std::size_t>(c)]);
     if (input.truth != nullptr) {
       capture.truth =
           detail::compareWithTruth(*input.sensor, capture.track, *input.truth, capture.frames);

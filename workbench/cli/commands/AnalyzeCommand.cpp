@@ -221,6 +221,177 @@ std::string smoothnessCsv(const std::vector<CaptureAnalysis>& analyses,
   return csv.str();
 }
 
+// The graph's options from the command line and the session; a usage error when they are bad.
+Result<MotionGraphBuildOptions> graphOptionsOf(const AnalyzeOptions& options,
+                                               const std::optional<ParameterSet>& session) {
+  MotionGraphBuildOptions graph;
+  if (session) {
+    auto features = featureSpecFromSession(*session);
+    if (!features) return features.status();
+    graph.features = *features;
+  }
+  graph.transitions.window = options.window;
+  graph.transitions.threshold = options.transitionThreshold;
+  graph.loops.threshold = options.loopThreshold;
+  graph.loops.minLoopSeconds = options.minLoopSeconds;
+  graph.loops.maxPeriodSeconds = options.maxPeriodSeconds;
+  const auto invalid = [](const std::string& what) {
+    return Status(StatusCode::InvalidArgument, what);
+  };
+  if (options.pool != "capture" && options.pool != "session") {
+    return invalid("--pool must be capture or session");
+  }
+  const auto rule = selfLoopRuleFromString(options.loopRule);
+  if (!rule) return invalid("--loop-rule must be repetition or paper");
+  graph.loops.rule = *rule;
+  if (options.graphTrack != "reestimated" && options.graphTrack != "sensor") {
+    return invalid("--graph-track must be reestimated or sensor");
+  }
+  SEGUE_RETURN_IF_ERROR(options.reestimation.validate());
+  SEGUE_RETURN_IF_ERROR(options.segmentation.validate());
+  SEGUE_RETURN_IF_ERROR(graph.validate());
+  return graph;
+}
+
+Status createReportFolder(const fs::path& out, bool force) {
+  if (fs::exists(out) && !force) {
+    return Status(StatusCode::InvalidArgument, "already exists (use --force to replace its files)",
+                  Location{.file = out});
+  }
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) {
+    return Status(StatusCode::IoError, "cannot create the report folder", Location{.file = out});
+  }
+  return Status::ok();
+}
+
+Json reestimationJson(const CaptureReestimation& r) {
+  const auto& s = r.summary;
+  Json entry = {{"valid", s.valid},
+                {"exemplar", s.exemplar},
+                {"reestimated", s.reestimated},
+                {"rejected", s.rejected},
+                {"no_points", s.noPoints},
+                {"implausible_segmentation", s.implausibleSegmentation},
+                {"fraction_valid_before", number(s.fractionValidBefore())},
+                {"fraction_valid_after", number(s.fractionValidAfter())},
+                {"fraction_rejected", number(s.fractionRejected())}};
+  if (r.truth) {
+    entry["truth_error_m"] = {
+        {"sensor_accepted", number(r.truth->sensorAccepted.overallMetres)},
+        {"reestimated_accepted", number(r.truth->reestimatedAccepted.overallMetres)},
+        {"sensor_on_reestimated_frames", number(r.truth->sensorChanged.overallMetres)},
+        {"reestimated_on_reestimated_frames", number(r.truth->reestimatedChanged.overallMetres)}};
+  }
+  return entry;
+}
+
+// Smoothness of the raw, re-estimated, Holt-filtered and true tracks of one capture, every
+// track on the same frame pairs (those all of them define).
+Status measureSmoothness(const Capture& capture, const SkeletonTrack* reestimated,
+                         const SmoothnessOptions& options, CaptureAnalysis& analysis) {
+  const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
+  std::optional<SkeletonTrack> holt;
+  if (sensor != nullptr) {
+    auto filtered = HoltJointFilter{}.run(*sensor);
+    if (!filtered) return filtered.status();
+    holt.emplace(std::move(filtered).value());
+  }
+  const SkeletonTrack* tracks[] = {sensor, reestimated, holt ? &*holt : nullptr,
+                                   capture.track(TrackRole::GroundTruth)};
+  Json smooth = Json::object();
+  const auto results = smoothnessOnCommonPairs(tracks, options);
+  for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
+    if (tracks[r] == nullptr) continue;
+    const Result<SmoothnessResult>& result = results[r];
+    if (!result) {
+      smooth[kSmoothnessRows[r].key] = {{"error", result.status().describe()}};
+      continue;
+    }
+    analysis.smoothness[r] = result->meanDistMotion;
+    analysis.smoothnessPairs = result->terms;
+    smooth[kSmoothnessRows[r].key] = {{"mean_dist_motion_m", result->meanDistMotion},
+                                      {"pairs", result->terms},
+                                      {"skipped_pairs", result->skippedTerms}};
+  }
+  analysis.json["smoothness"] = std::move(smooth);
+  return Status::ok();
+}
+
+// A clip's self-loop against the repetitions marked in its capture.
+Json selfLoopJson(const MotionGraphBuild& graph, std::size_t clip, const Capture& capture,
+                  double fps) {
+  const double marked = medianRepetitionFrames(capture);
+  Json loop = {{"marked_repetition_s", marked > 0.0 ? Json(marked / fps) : Json(nullptr)}};
+  if (const auto& found = graph.loops[clip]) {
+    loop["from_frame"] = found->from;
+    loop["to_frame"] = found->to;
+    loop["length_s"] = found->lengthSeconds;
+    loop["cost_m"] = found->cost;
+    if (marked > 0.0) loop["length_vs_marked"] = static_cast<double>(found->length) / marked;
+  } else {
+    loop["none"] = graph.loopStatus[clip].message();
+  }
+  return loop;
+}
+
+Json parametersJson(const AnalyzeOptions& options, const MotionGraphBuildOptions& graph,
+                    bool graphOnReestimated) {
+  return {{"fit_threshold_m", options.reestimation.thresholdMetres},
+          {"fit_measure", toString(options.reestimation.measure)},
+          {"exemplar_pool", options.pool},
+          {"window", options.window},
+          {"features", graph.features.describe()},
+          {"transition_threshold_m", options.transitionThreshold},
+          {"graph_track", graphOnReestimated ? "reestimated" : "sensor"},
+          {"loop_rule", options.loopRule},
+          {"loop_threshold_m", options.loopThreshold},
+          {"min_loop_s", options.minLoopSeconds},
+          {"segmentation", segmentationKey(options.segmentation, "sensor")}};
+}
+
+Json graphJson(const MotionGraph& graph, const PruneReport& pruning) {
+  return {{"clips", graph.clips().size()},
+          {"nodes", graph.nodeCount()},
+          {"edges", graph.edgeCount()},
+          {"self_loops", graph.edgeCount(EdgeKind::SelfLoop)},
+          {"transitions", graph.edgeCount(EdgeKind::Transition)},
+          {"kept_nodes", pruning.keptNodes},
+          {"kept_edges", pruning.keptEdges},
+          {"kept_frames", pruning.keptFrames},
+          {"pruned_frames", pruning.prunedFrames}};
+}
+
+void printSummary(const std::vector<CaptureAnalysis>& analyses,
+                  const std::vector<LoadedCapture>& loaded, const MotionGraph& graph,
+                  const fs::path& out) {
+  std::printf("%-28s %9s %9s %9s %9s %9s %9s %6s\n", "capture", "valid%", "after%", "raw_m",
+              "reest_m", "holt_m", "truth_m", "pairs");
+  const auto cell = [](double v, double scale) {
+    char text[32];
+    if (std::isfinite(v)) {
+      std::snprintf(text, sizeof(text), "%9.3f", v * scale);
+    } else {
+      std::snprintf(text, sizeof(text), "%9s", "-");
+    }
+    return std::string(text);
+  };
+  for (std::size_t c = 0; c < analyses.size(); ++c) {
+    const CaptureReestimation* r = analyses[c].reestimation;
+    const auto& smooth = analyses[c].smoothness;
+    std::printf("%-28s %s %s %s %s %s %s %6lld\n", loaded[c].capture->name().c_str(),
+                cell(r ? r->summary.fractionValidBefore() : NAN, 100.0).c_str(),
+                cell(r ? r->summary.fractionValidAfter() : NAN, 100.0).c_str(),
+                cell(smooth[0], 1.0).c_str(), cell(smooth[1], 1.0).c_str(),
+                cell(smooth[2], 1.0).c_str(), cell(smooth[3], 1.0).c_str(),
+                static_cast<long long>(analyses[c].smoothnessPairs));
+  }
+  std::printf("motion graph: %d nodes, %d edges (%d self-loops, %d transitions); wrote %s\n",
+              graph.nodeCount(), graph.edgeCount(), graph.edgeCount(EdgeKind::SelfLoop),
+              graph.edgeCount(EdgeKind::Transition), out.string().c_str());
+}
+
 int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
   const ProgressReporter progress = stderrProgress(options.quiet);
   std::optional<ParameterSet> sessionParameters;
@@ -232,46 +403,14 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
   if (sessionParameters) applySessionParameters(*sessionParameters, app, options);
   options.reestimation.pool =
       options.pool == "session" ? ExemplarPool::Session : ExemplarPool::Capture;
-  MotionGraphBuildOptions graphOptions;
-  if (sessionParameters) {
-    auto features = featureSpecFromSession(*sessionParameters);
-    if (!features) return reportFailure(kCommand, features.status());
-    graphOptions.features = *features;
-  }
-  graphOptions.transitions.window = options.window;
-  graphOptions.transitions.threshold = options.transitionThreshold;
-  graphOptions.loops.threshold = options.loopThreshold;
-  graphOptions.loops.minLoopSeconds = options.minLoopSeconds;
-  graphOptions.loops.maxPeriodSeconds = options.maxPeriodSeconds;
-  const auto rule = selfLoopRuleFromString(options.loopRule);
-  Status valid = options.pool == "capture" || options.pool == "session"
-                     ? Status::ok()
-                     : Status(StatusCode::InvalidArgument, "--pool must be capture or session");
-  if (valid && !rule) {
-    valid = Status(StatusCode::InvalidArgument, "--loop-rule must be repetition or paper");
-  }
-  if (valid && options.graphTrack != "reestimated" && options.graphTrack != "sensor") {
-    valid = Status(StatusCode::InvalidArgument, "--graph-track must be reestimated or sensor");
-  }
-  if (rule) graphOptions.loops.rule = *rule;
-  if (valid) valid = options.reestimation.validate();
-  if (valid) valid = options.segmentation.validate();
-  if (valid) valid = graphOptions.validate();
-  if (!valid) {
-    std::cerr << "segue analyze: " << valid.describe() << "\n";
+  auto graphOptions = graphOptionsOf(options, sessionParameters);
+  if (!graphOptions) {
+    std::cerr << "segue analyze: " << graphOptions.status().describe() << "\n";
     return kExitUsageError;
   }
   const fs::path out(options.out);
-  if (fs::exists(out) && !options.force) {
-    std::cerr << "segue analyze: " << out.string()
-              << " already exists (use --force to replace its files)\n";
-    return kExitDataError;
-  }
-  std::error_code error;
-  fs::create_directories(out, error);
-  if (error) {
-    return reportFailure(kCommand, Status(StatusCode::IoError, "cannot create the report folder",
-                                          Location{.file = out.string()}));
+  if (Status created = createReportFolder(out, options.force); !created) {
+    return reportFailure(kCommand, created);
   }
 
   // 1. Exemplar re-estimation, when every capture has depth to fit against.
@@ -305,85 +444,29 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
     CaptureAnalysis& analysis = analyses[c];
     analysis.json = {
         {"name", capture.name()}, {"frames", capture.frameCount()}, {"fps", capture.fps()}};
-    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
     const SkeletonTrack* reestimated = nullptr;
     if (reestimation) {
-      const CaptureReestimation& r = reestimation->captures[c];
-      analysis.reestimation = &r;
-      reestimated = &r.track;
-      const auto& s = r.summary;
-      Json entry = {{"valid", s.valid},
-                    {"exemplar", s.exemplar},
-                    {"reestimated", s.reestimated},
-                    {"rejected", s.rejected},
-                    {"no_points", s.noPoints},
-                    {"implausible_segmentation", s.implausibleSegmentation},
-                    {"fraction_valid_before", number(s.fractionValidBefore())},
-                    {"fraction_valid_after", number(s.fractionValidAfter())},
-                    {"fraction_rejected", number(s.fractionRejected())}};
-      if (r.truth) {
-        entry["truth_error_m"] = {
-            {"sensor_accepted", number(r.truth->sensorAccepted.overallMetres)},
-            {"reestimated_accepted", number(r.truth->reestimatedAccepted.overallMetres)},
-            {"sensor_on_reestimated_frames", number(r.truth->sensorChanged.overallMetres)},
-            {"reestimated_on_reestimated_frames",
-             number(r.truth->reestimatedChanged.overallMetres)}};
-      }
-      analysis.json["reestimation"] = std::move(entry);
+      analysis.reestimation = &reestimation->captures[c];
+      reestimated = &analysis.reestimation->track;
+      analysis.json["reestimation"] = reestimationJson(*analysis.reestimation);
     }
-    std::optional<SkeletonTrack> holt;
-    if (sensor != nullptr) {
-      auto filtered = HoltJointFilter{}.run(*sensor);
-      if (!filtered) return reportFailure(kCommand, filtered.status());
-      holt.emplace(std::move(filtered).value());
+    if (Status s = measureSmoothness(capture, reestimated, smoothnessOptions, analysis); !s) {
+      return reportFailure(kCommand, s);
     }
-    const SkeletonTrack* tracks[] = {sensor, reestimated, holt ? &*holt : nullptr,
-                                     capture.track(TrackRole::GroundTruth)};
-    // Every track on the same frame pairs: those all of them define.
-    Json smooth = Json::object();
-    const auto results = smoothnessOnCommonPairs(tracks, smoothnessOptions);
-    for (std::size_t r = 0; r < std::size(kSmoothnessRows); ++r) {
-      if (tracks[r] == nullptr) continue;
-      const Result<SmoothnessResult>& result = results[r];
-      if (!result) {
-        smooth[kSmoothnessRows[r].key] = {{"error", result.status().describe()}};
-        continue;
-      }
-      analysis.smoothness[r] = result->meanDistMotion;
-      analysis.smoothnessPairs = result->terms;
-      smooth[kSmoothnessRows[r].key] = {{"mean_dist_motion_m", result->meanDistMotion},
-                                        {"pairs", result->terms},
-                                        {"skipped_pairs", result->skippedTerms}};
-    }
-    analysis.json["smoothness"] = std::move(smooth);
-    const SkeletonTrack* graphTrack =
-        reestimated != nullptr && options.graphTrack == "reestimated" ? reestimated : sensor;
+    const SkeletonTrack* graphTrack = reestimated != nullptr && options.graphTrack == "reestimated"
+                                          ? reestimated
+                                          : capture.track(TrackRole::Sensor);
     if (graphTrack == nullptr && !capture.tracks().empty()) graphTrack = &capture.tracks().front();
     clips.push_back({capture.name(), graphTrack, capture.fps()});
   }
 
   // 3. Self-loops and the motion graph, on the re-estimated skeletons where there are some.
-  auto graph = buildMotionGraph(clips, graphOptions, progress);
+  auto graph = buildMotionGraph(clips, *graphOptions, progress);
   if (!graph) return reportFailure(kCommand, graph.status());
   const bool graphOnReestimated = reestimation && options.graphTrack == "reestimated";
   graph->graph.parameters()["track"] = std::string(graphOnReestimated ? "reestimated" : "sensor");
-  for (std::size_t c = 0; c < clips.size(); ++c) {
-    const double fps = clips[c].fps;
-    const double marked = medianRepetitionFrames(*(*loaded)[c].capture);
-    Json loop = {{"marked_repetition_s", marked > 0.0 ? Json(marked / fps) : Json(nullptr)}};
-    if (const auto& found = graph->loops[c]) {
-      loop["from_frame"] = found->from;
-      loop["to_frame"] = found->to;
-      loop["length_s"] = found->lengthSeconds;
-      loop["cost_m"] = found->cost;
-      if (marked > 0.0) {
-        loop["length_vs_marked"] = static_cast<double>(found->length) / marked;
-      }
-    } else {
-      loop["none"] = graph->loopStatus[c].message();
-    }
-    analyses[c].json["self_loop"] = std::move(loop);
-  }
+  for (std::size_t c = 0; c < clips.size(); ++c)
+    analyses[c].json["self_loop"] = selfLoopJson(*graph, c, *(*loaded)[c].capture, clips[c].fps);
   PruneReport pruning;
   const MotionGraph pruned = graph->graph.largestStronglyConnectedComponent(&pruning);
   for (Status written : {writeMotionGraphJson(pruned, out / "graph.json", &pruning),
@@ -392,33 +475,16 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
     if (!written) return reportFailure(kCommand, written);
   }
 
+  // 4. The report, the tables and the figures.
   Json report;
   report["format"] = "segue.analysis_report";
   report["version"] = 1;
-  report["parameters"] = {{"fit_threshold_m", options.reestimation.thresholdMetres},
-                          {"fit_measure", toString(options.reestimation.measure)},
-                          {"exemplar_pool", options.pool},
-                          {"window", options.window},
-                          {"features", graphOptions.features.describe()},
-                          {"transition_threshold_m", options.transitionThreshold},
-                          {"graph_track", graphOnReestimated ? "reestimated" : "sensor"},
-                          {"loop_rule", options.loopRule},
-                          {"loop_threshold_m", options.loopThreshold},
-                          {"min_loop_s", options.minLoopSeconds},
-                          {"segmentation", segmentationKey(options.segmentation, "sensor")}};
+  report["parameters"] = parametersJson(options, *graphOptions, graphOnReestimated);
   Json captures = Json::array();
   for (CaptureAnalysis& analysis : analyses)
     captures.push_back(std::move(analysis.json));
   report["captures"] = std::move(captures);
-  report["graph"] = {{"clips", graph->graph.clips().size()},
-                     {"nodes", graph->graph.nodeCount()},
-                     {"edges", graph->graph.edgeCount()},
-                     {"self_loops", graph->graph.edgeCount(EdgeKind::SelfLoop)},
-                     {"transitions", graph->graph.edgeCount(EdgeKind::Transition)},
-                     {"kept_nodes", pruning.keptNodes},
-                     {"kept_edges", pruning.keptEdges},
-                     {"kept_frames", pruning.keptFrames},
-                     {"pruned_frames", pruning.prunedFrames}};
+  report["graph"] = graphJson(graph->graph, pruning);
   if (reestimation) {
     report["reestimation_search"] = {{"failing_frames", reestimation->search.queries},
                                      {"pool_pairs", reestimation->search.poolPairs},
@@ -442,32 +508,7 @@ int runAnalyze(AnalyzeOptions options, const CLI::App& app) {
   if (Status s = writeFileAtomically(out / "report.json", report.dump(1) + "\n"); !s) {
     return reportFailure(kCommand, s);
   }
-
-  std::printf("%-28s %9s %9s %9s %9s %9s %9s %6s\n", "capture", "valid%", "after%", "raw_m",
-              "reest_m", "holt_m", "truth_m", "pairs");
-  for (std::size_t c = 0; c < analyses.size(); ++c) {
-    const CaptureReestimation* r = analyses[c].reestimation;
-    auto cell = [](double v, double scale) {
-      char text[32];
-      if (std::isfinite(v)) {
-        std::snprintf(text, sizeof(text), "%9.3f", v * scale);
-      } else {
-        std::snprintf(text, sizeof(text), "%9s", "-");
-      }
-      return std::string(text);
-    };
-    std::printf(
-        "%-28s %s %s %s %s %s %s %6lld\n", (*loaded)[c].capture->name().c_str(),
-        cell(r ? r->summary.fractionValidBefore() : NAN, 100.0).c_str(),
-        cell(r ? r->summary.fractionValidAfter() : NAN, 100.0).c_str(),
-        cell(analyses[c].smoothness[0], 1.0).c_str(), cell(analyses[c].smoothness[1], 1.0).c_str(),
-        cell(analyses[c].smoothness[2], 1.0).c_str(), cell(analyses[c].smoothness[3], 1.0).c_str(),
-        static_cast<long long>(analyses[c].smoothnessPairs));
-  }
-  std::printf("motion graph: %d nodes, %d edges (%d self-loops, %d transitions); wrote %s\n",
-              graph->graph.nodeCount(), graph->graph.edgeCount(),
-              graph->graph.edgeCount(EdgeKind::SelfLoop),
-              graph->graph.edgeCount(EdgeKind::Transition), out.string().c_str());
+  printSummary(analyses, *loaded, graph->graph, out);
   if (!plotted) {
     std::cerr << "segue analyze: the plots were not written: " << plotted.describe()
               << " (the tables are; --no-plots skips the plots)\n";

@@ -41,6 +41,7 @@ add_library(segue_workbench_app STATIC
   graph/MotionGraphPanel.cpp
   graph/MotionGraphView.cpp
   # The transition preview.
+  transition/PreviewExport.cpp
   transition/TransitionCurves.cpp
   transition/TransitionPreview.cpp
   transition/TransitionPreviewPanel.cpp

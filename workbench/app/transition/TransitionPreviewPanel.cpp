@@ -22,9 +22,8 @@
 
 #include "capture/ReestimationController.h"
 #include "runtime/OpenGlProbe.h"
-#include "segue/animation/Bvh.h"
-#include "segue/render/AnimationExport.h"
 #include "segue/render/CaptureScene.h"
+#include "transition/PreviewExport.h"
 #include "transition/TransitionCurves.h"
 
 namespace segue::app {
@@ -211,8 +210,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
 
   timer_.setInterval(16);
   connect(&timer_, &QTimer::timeout, this, &TransitionPreviewPanel::tick);
-  exportTimer_.setInterval(0);
-  connect(&exportTimer_, &QTimer::timeout, this, &TransitionPreviewPanel::stepExport);
+  connect(&export_, &PreviewExport::finished, this, &TransitionPreviewPanel::exportFinished);
   debounce_.setSingleShot(true);
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, [this] {
@@ -658,75 +656,16 @@ bool TransitionPreviewPanel::eventFilter(QObject* watched, QEvent* event) {
 
 bool TransitionPreviewPanel::exportPngSequence(const QString& folder, int width, int height,
                                                QString* error) {
-  return startExport(folder, QString(), width, height, error);
+  return export_.startPngSequence(preview(), folder, width, height, error);
 }
 
 bool TransitionPreviewPanel::exportVideo(const QString& file, int width, int height,
                                          QString* error) {
-  return startExport(QString(), file, width, height, error);
-}
-
-bool TransitionPreviewPanel::startExport(const QString& folder, const QString& videoFile, int width,
-                                         int height, QString* error) {
-  auto fail = [error](const QString& message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
-  if (!preview_) return fail(tr("nothing to export: no preview"));
-  if (exporting()) return fail(tr("an export is running"));
-  const render::AnimationRenderOptions options{.width = width, .height = height};
-  auto renderer = render::AnimationRenderer::create(preview_->animator->rig().jointSet(),
-                                                    preview_->result.positions, options);
-  if (!renderer) return fail(QString::fromStdString(renderer.status().describe()));
-  if (!videoFile.isEmpty()) {
-    auto video = render::AnimationVideoWriter::open(**renderer, videoFile.toStdString(),
-                                                    preview_->result.sampleRate);
-    if (!video) return fail(QString::fromStdString(video.status().describe()));
-    video_ = std::move(video).value();
-  } else {
-    std::error_code ignored;
-    std::filesystem::create_directories(folder.toStdString(), ignored);
-  }
-  exporter_ = std::move(renderer).value();
-  exportFolder_ = folder;
-  exportTarget_ = videoFile.isEmpty() ? folder : videoFile;
-  exportFrame_ = 0;
-  exportTimer_.start();  // one frame per event-loop turn: the GUI stays responsive
-  return true;
-}
-
-void TransitionPreviewPanel::stepExport() {
-  Status status;
-  if (video_) {
-    status = video_->writeFrame(exportFrame_);
-  } else {
-    status = exporter_->writeFramePng(
-        exportFrame_,
-        render::sequenceFramePath(exportFolder_.toStdString(), "frame", exportFrame_));
-  }
-  ++exportFrame_;
-  const bool done = exportFrame_ >= exporter_->frameCount();
-  if (status.isOk() && done && video_) status = video_->finish();
-  if (!status.isOk() || done) {
-    exportTimer_.stop();
-    const std::int64_t frames = exporter_->frameCount();
-    video_.reset();
-    exporter_.reset();
-    emit exportFinished(status.isOk(),
-                        status.isOk() ? tr("%1 frames written to %2").arg(frames).arg(exportTarget_)
-                                      : QString::fromStdString(status.describe()));
-  }
+  return export_.startVideo(preview(), file, width, height, error);
 }
 
 bool TransitionPreviewPanel::exportBvh(const QString& file, QString* error) const {
-  if (!preview_) {
-    if (error != nullptr) *error = tr("nothing to export: no preview");
-    return false;
-  }
-  const Status written = writeBvh(file.toStdString(), preview_->animator->rig(),
-                                  preview_->result.poses, preview_->result.sampleRate);
-  if (!written.isOk() && error != nullptr) *error = QString::fromStdString(written.describe());
-  return written.isOk();
+  return PreviewExport::writeBvh(preview(), file, error);
 }
 
 void TransitionPreviewPanel::chooseExport(ExportKind kind) {

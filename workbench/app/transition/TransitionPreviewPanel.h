@@ -24,6 +24,7 @@
 #include "runtime/JobSlot.h"
 #include "segue/render/CharacterScene.h"
 #include "session/SessionController.h"
+#include "transition/PreviewExport.h"
 #include "transition/TransitionPreview.h"
 
 class QComboBox;
@@ -34,11 +35,6 @@ class QToolButton;
 class QVTKOpenGLNativeWidget;
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
-
-namespace segue::render {
-class AnimationRenderer;
-class AnimationVideoWriter;
-}  // namespace segue::render
 
 namespace segue::app {
 
@@ -94,7 +90,7 @@ class TransitionPreviewPanel : public QWidget {
   const std::vector<ArtifactMetrics>& sweep() const { return sweep_; }
   bool settled() const;
   // Whether an export spread over the event loop is still writing.
-  bool exporting() const { return exporter_ != nullptr; }
+  bool exporting() const { return export_.running(); }
 
   // --- export (the same code as the command line: render/AnimationExport.h, core Bvh.h)
   // Starts writing every frame of the preview as folder/<prefix>_NNNNN.png, one frame per
@@ -132,9 +128,6 @@ class TransitionPreviewPanel : public QWidget {
   void updateReadout();
   void scheduleSweep();
   void tick();
-  void stepExport();
-  bool startExport(const QString& folder, const QString& videoFile, int width, int height,
-                   QString* error);
   void applyPendingConnection();
   bool handleKey(QEvent* event);
   QString sweepTitle() const;
@@ -197,12 +190,7 @@ class TransitionPreviewPanel : public QWidget {
   std::vector<double> sweepFractions_;
   JobSlot sweepJob_{QStringLiteral("trigger sweep")};
 
-  std::unique_ptr<render::AnimationRenderer> exporter_;
-  std::unique_ptr<render::AnimationVideoWriter> video_;
-  QString exportFolder_;
-  QString exportTarget_;
-  std::int64_t exportFrame_ = 0;
-  QTimer exportTimer_;
+  PreviewExport export_;
 };
 
 }  // namespace segue::app

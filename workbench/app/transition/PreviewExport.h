@@ -1,0 +1,55 @@
+#pragma once
+// Writes a played transition preview as a PNG sequence or an Ogg Theora video, one frame per
+// event-loop turn so that the workbench stays responsive, or as BVH at once. The same code as
+// the command line (render/AnimationExport.h, core Bvh.h); finished() says how it went.
+
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <cstdint>
+#include <memory>
+
+namespace segue::render {
+class AnimationRenderer;
+class AnimationVideoWriter;
+}  // namespace segue::render
+
+namespace segue::app {
+
+struct PlayedPreview;
+
+class PreviewExport : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit PreviewExport(QObject* parent = nullptr);
+  ~PreviewExport() override;
+
+  // Start writing `preview` (which is copied from: it may change while the export runs). False
+  // with `error` when nothing could start: no preview, an export already running, a bad size
+  // or an unwritable video file.
+  bool startPngSequence(const PlayedPreview* preview, const QString& folder, int width, int height,
+                        QString* error);
+  bool startVideo(const PlayedPreview* preview, const QString& file, int width, int height,
+                  QString* error);
+  static bool writeBvh(const PlayedPreview* preview, const QString& file, QString* error);
+  bool running() const { return renderer_ != nullptr; }
+
+ signals:
+  void finished(bool ok, const QString& message);
+
+ private:
+  bool start(const PlayedPreview* preview, const QString& folder, const QString& videoFile,
+             int width, int height, QString* error);
+  void step();
+
+  std::unique_ptr<render::AnimationRenderer> renderer_;
+  std::unique_ptr<render::AnimationVideoWriter> video_;
+  QString folder_;
+  QString target_;
+  std::int64_t frame_ = 0;
+  QTimer timer_;
+};
+
+}  // namespace segue::app

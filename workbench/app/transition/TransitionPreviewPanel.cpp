@@ -86,7 +86,30 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);
+  layout->addLayout(buildChoices());
+  layout->addLayout(buildTransport());
+  caption_ = new QLabel(this);
+  caption_->setObjectName(QStringLiteral("transitionCaption"));
+  caption_->setTextFormat(Qt::RichText);
+  caption_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  layout->addWidget(caption_);
+  readout_ = new QLabel(this);
+  readout_->setObjectName(QStringLiteral("transitionMetrics"));
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  readout_->setToolTip(
+      tr("The engine's artifact metrics of the transition shown, over its window (shaded): "
+         "bounce = largest change of a joint's velocity between frames; jerk = jerk energy; "
+         "bone error = largest bone-length deviation; foot sliding while a foot should stay "
+         "planted; natural = distance to the nearest captured pose (docs/transition-lab.md)"));
+  layout->addWidget(readout_);
 
+  layout->addWidget(buildView(), 1);
+  connectControls();
+  updateReadout();
+}
+
+// Source, target, method and clip frames.
+QHBoxLayout* TransitionPreviewPanel::buildChoices() {
   auto* choices = new QHBoxLayout;
   sourceBox_ = new QComboBox(this);
   sourceBox_->setToolTip(tr("Source clip: plays from its start"));
@@ -120,8 +143,12 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   choices->addWidget(targetBox_, 2);
   choices->addWidget(methodBox_, 2);
   choices->addWidget(framesBox_, 1);
-  layout->addLayout(choices);
 
+  return choices;
+}
+
+// Play, the trigger time, T and the export menu.
+QHBoxLayout* TransitionPreviewPanel::buildTransport() {
   auto* transport = new QHBoxLayout;
   playButton_ = new QToolButton(this);
   playButton_->setText(tr("Play"));
@@ -147,28 +174,16 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   transport->addWidget(triggerLabel_);
   transport->addWidget(thresholdBox_);
   transport->addWidget(exportButton_);
-  layout->addLayout(transport);
 
-  caption_ = new QLabel(this);
-  caption_->setObjectName(QStringLiteral("transitionCaption"));
-  caption_->setTextFormat(Qt::RichText);
-  caption_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  layout->addWidget(caption_);
-  readout_ = new QLabel(this);
-  readout_->setObjectName(QStringLiteral("transitionMetrics"));
-  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  readout_->setToolTip(
-      tr("The engine's artifact metrics of the transition shown, over its window (shaded): "
-         "bounce = largest change of a joint's velocity between frames; jerk = jerk energy; "
-         "bone error = largest bone-length deviation; foot sliding while a foot should stay "
-         "planted; natural = distance to the nearest captured pose (docs/transition-lab.md)"));
-  layout->addWidget(readout_);
+  return transport;
+}
 
+// The 3D view and the curves side by side: the panel usually lives in a wide, low dock.
+QSplitter* TransitionPreviewPanel::buildView() {
   vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(130, 120));
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
   scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
-  // View and curves side by side: the panel usually lives in a wide, low dock.
   auto* splitter = new QSplitter(Qt::Horizontal, this);
   splitter->setChildrenCollapsible(false);
   splitter->addWidget(vtkWidget_);
@@ -181,8 +196,11 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
   splitter->addWidget(metrics);
   splitter->setStretchFactor(0, 2);
   splitter->setStretchFactor(1, 3);
-  layout->addWidget(splitter, 1);
 
+  return splitter;
+}
+
+void TransitionPreviewPanel::connectControls() {
   // Keys 1-9 and space belong to the panel wherever its focus is, except while typing T.
   for (QWidget* child :
        std::initializer_list<QWidget*>{sourceBox_, targetBox_, methodBox_, framesBox_,
@@ -230,7 +248,6 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
           &TransitionPreviewPanel::scheduleLibrary);
   connect(&reestimation_, &ReestimationController::updated, this,
           &TransitionPreviewPanel::scheduleLibrary);
-  updateReadout();
 }
 
 TransitionPreviewPanel::~TransitionPreviewPanel() = default;

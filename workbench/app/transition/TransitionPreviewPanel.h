@@ -28,6 +28,8 @@
 #include "transition/TransitionPreview.h"
 
 class QComboBox;
+class QHBoxLayout;
+class QSplitter;
 class QDoubleSpinBox;
 class QLabel;
 class QSlider;
@@ -117,6 +119,11 @@ class TransitionPreviewPanel : public QWidget {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  // The constructor's steps.
+  QHBoxLayout* buildChoices();
+  QHBoxLayout* buildTransport();
+  QSplitter* buildView();
+  void connectControls();
   void scheduleLibrary();
   void adoptLibrary(std::shared_ptr<const PreviewLibrary> library);
   void fillClipBoxes();

@@ -95,7 +95,9 @@ Json describeSession(const Session& session) {
   json["captures"] = std::move(captures);
   Json parameters = Json::object();
   for (const auto& [key, value] : session.parameters().values()) {
-    std::visit([&parameters, &key](const auto& v) { parameters[key] = v; }, value);
+    // A named reference: clang before 16 cannot capture a structured binding.
+    const std::string& name = key;
+    std::visit([&parameters, &name](const auto& v) { parameters[name] = v; }, value);
   }
   json["parameters"] = std::move(parameters);
   Json results = Json::array();

@@ -42,6 +42,7 @@ add_library(segue_workbench_app STATIC
   graph/MotionGraphView.cpp
   # The transition preview.
   transition/PreviewExport.cpp
+  transition/PreviewJobs.cpp
   transition/TransitionCurves.cpp
   transition/TransitionPreview.cpp
   transition/TransitionPreviewPanel.cpp

@@ -24,13 +24,13 @@
 #include "runtime/OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
 #include "transition/PreviewExport.h"
+#include "transition/PreviewJobs.h"
 #include "transition/TransitionCurves.h"
 
 namespace segue::app {
 namespace {
 
 constexpr int kSliderSteps = 1000;
-constexpr int kSweepSteps = 21;  // s = 0, 0.05, ..., 1, as the transition lab samples it
 
 constexpr std::array<TransitionMethod, 6> kMethods = {
     TransitionMethod::Policy, TransitionMethod::CrossFade,       TransitionMethod::Blend,
@@ -79,7 +79,12 @@ QString describeDecision(const TransitionDecision& d, const ClipLibrary& clips,
 TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
                                                ReestimationController& reestimation,
                                                QWidget* parent)
-    : QWidget(parent), session_(session), reestimation_(reestimation) {
+    : QWidget(parent), session_(session), reestimation_(reestimation), jobs_([this] {
+        std::vector<PreviewCaptureInput> inputs;
+        for (int k = 0; k < session_.captureCount(); ++k)
+          inputs.push_back({session_.capture(k), reestimation_.track(k)});
+        return inputs;
+      }) {
   setFocusPolicy(Qt::StrongFocus);
   // Below this the curves and the character stop being readable.
   setMinimumWidth(460);
@@ -229,20 +234,14 @@ void TransitionPreviewPanel::connectControls() {
   timer_.setInterval(16);
   connect(&timer_, &QTimer::timeout, this, &TransitionPreviewPanel::tick);
   connect(&export_, &PreviewExport::finished, this, &TransitionPreviewPanel::exportFinished);
-  debounce_.setSingleShot(true);
-  debounce_.setInterval(150);
-  connect(&debounce_, &QTimer::timeout, this, [this] {
-    std::vector<PreviewCaptureInput> inputs;
-    for (int k = 0; k < session_.captureCount(); ++k)
-      inputs.push_back({session_.capture(k), reestimation_.track(k)});
-    const auto frames = static_cast<ClipFrames>(framesBox_->currentData().toInt());
-    libraryJob_.start([this, inputs = std::move(inputs),
-                       frames](const ProgressReporter& progress) -> std::function<void()> {
-      auto built =
-          std::make_shared<const PreviewLibrary>(buildPreviewLibrary(inputs, frames, progress));
-      if (built->status.code() == StatusCode::Cancelled) return {};
-      return [this, built] { adoptLibrary(built); };
-    });
+  connect(&jobs_, &PreviewJobs::libraryReady, this, &TransitionPreviewPanel::adoptLibrary);
+  connect(&jobs_, &PreviewJobs::previewReady, this,
+          [this](std::shared_ptr<Result<PlayedPreview>> played, int target) {
+            adoptPreview(std::move(*played), target);
+          });
+  connect(&jobs_, &PreviewJobs::sweepReady, this, [this] {
+    curves_->setSweep(sweepTitle(), jobs_.sweepFractions(), sweepValues(), triggerFraction(),
+                      threshold(), false);
   });
   connect(&session_, &SessionController::sessionChanged, this,
           &TransitionPreviewPanel::scheduleLibrary);
@@ -255,11 +254,10 @@ TransitionPreviewPanel::~TransitionPreviewPanel() = default;
 // --- the clips
 
 void TransitionPreviewPanel::scheduleLibrary() {
-  debounce_.start();
+  jobs_.scheduleLibrary(static_cast<ClipFrames>(framesBox_->currentData().toInt()));
 }
 
-void TransitionPreviewPanel::adoptLibrary(std::shared_ptr<const PreviewLibrary> library) {
-  library_ = std::move(library);
+void TransitionPreviewPanel::adoptLibrary() {
   // The old preview played the old clips: nothing may index the new ones with it.
   preview_.reset();
   requestedTriggers_.clear();
@@ -267,7 +265,7 @@ void TransitionPreviewPanel::adoptLibrary(std::shared_ptr<const PreviewLibrary> 
   const int source = sourceClip();
   const int target = targetClip();
   fillClipBoxes();
-  const int count = library_->library ? library_->library->size() : 0;
+  const int count = library()->library ? library()->library->size() : 0;
   {
     const QSignalBlocker blockSource(sourceBox_);
     const QSignalBlocker blockTarget(targetBox_);
@@ -275,7 +273,6 @@ void TransitionPreviewPanel::adoptLibrary(std::shared_ptr<const PreviewLibrary> 
     targetBox_->setCurrentIndex(target >= 0 && target < count ? target : std::min(1, count - 1));
   }
   framedPair_ = {-1, -1};
-  sweepKey_.reset();
   entryPair_ = {-1, -1};
   if (pendingConnection_) {
     applyPendingConnection();
@@ -289,8 +286,8 @@ void TransitionPreviewPanel::fillClipBoxes() {
   const QSignalBlocker blockTarget(targetBox_);
   sourceBox_->clear();
   targetBox_->clear();
-  if (!library_ || !library_->library) return;
-  const ClipLibrary& clips = *library_->library;
+  if (!library() || !library()->library) return;
+  const ClipLibrary& clips = *library()->library;
   for (int c = 0; c < clips.size(); ++c) {
     const Clip& clip = clips.clip(c);
     // The number is the key that triggers the clip.
@@ -299,7 +296,7 @@ void TransitionPreviewPanel::fillClipBoxes() {
             .arg(c + 1)
             .arg(QString::fromStdString(clip.name()))
             .arg(clip.length(), 0, 'f', 1)
-            .arg(QString::fromStdString(library_->trackOfClip[static_cast<std::size_t>(c)]));
+            .arg(QString::fromStdString(library()->trackOfClip[static_cast<std::size_t>(c)]));
     sourceBox_->addItem(label);
     targetBox_->addItem(label);
   }
@@ -358,11 +355,11 @@ void TransitionPreviewPanel::setMethod(TransitionMethod method) {
 
 void TransitionPreviewPanel::rebuildFromControls() {
   triggerLabel_->setText(QStringLiteral("s %1").arg(triggerFraction(), 0, 'f', 2));
-  if (!library_ || !library_->library || sourceClip() < 0 || targetClip() < 0) {
+  if (!library() || !library()->library || sourceClip() < 0 || targetClip() < 0) {
     updateReadout();
     return;
   }
-  const ClipLibrary& clips = *library_->library;
+  const ClipLibrary& clips = *library()->library;
   const double triggerTime = triggerFraction() * clips.clip(sourceClip()).length();
   triggerLabel_->setText(
       QStringLiteral("s %1 · %2 s").arg(triggerFraction(), 0, 'f', 2).arg(triggerTime, 0, 'f', 2));
@@ -373,26 +370,14 @@ void TransitionPreviewPanel::rebuildFromControls() {
 }
 
 void TransitionPreviewPanel::rebuild(std::vector<TriggerEvent> triggers) {
-  if (!library_ || !library_->library) return;
+  if (!library() || !library()->library) return;
   PreviewRequest request;
   request.sourceClip = sourceClip();
   request.triggers = std::move(triggers);
   request.method = method();
   request.transition.threshold = threshold();
   requestedTriggers_ = request.triggers;
-  const int target = targetClip();
-  // A few hundred poses and their metrics: tens of milliseconds optimised, more in a debug
-  // build, so on a worker; a newer request cancels this one, playback goes on meanwhile.
-  previewJob_.start([this, library = library_, request,
-                     target](const ProgressReporter& progress) -> std::function<void()> {
-    auto played = playPreview(*library, request);
-    if (progress.cancelled()) return {};
-    auto shared = std::make_shared<Result<PlayedPreview>>(std::move(played));
-    return [this, library, shared, target] {
-      if (library != library_) return;  // the clips changed meanwhile
-      adoptPreview(std::move(*shared), target);
-    };
-  });
+  jobs_.requestPreview(std::move(request), targetClip());
 }
 
 void TransitionPreviewPanel::adoptPreview(Result<PlayedPreview> played, int targetClip) {
@@ -426,14 +411,15 @@ void TransitionPreviewPanel::adoptPreview(Result<PlayedPreview> played, int targ
 }
 
 void TransitionPreviewPanel::triggerNow(int clip) {
-  if (!preview_ || !library_ || !library_->library || clip < 0 || clip >= library_->library->size())
+  if (!preview_ || !library() || !library()->library || clip < 0 ||
+      clip >= library()->library->size())
     return;
   // Triggers from before now are kept; a later one is overtaken by this one.
   std::vector<TriggerEvent> triggers;
   for (const TriggerEvent& event : requestedTriggers_) {
     if (event.time < time_) triggers.push_back(event);
   }
-  triggers.push_back({time_, library_->library->clip(clip).name()});
+  triggers.push_back({time_, library()->library->clip(clip).name()});
   {
     const QSignalBlocker block(targetBox_);
     targetBox_->setCurrentIndex(clip);
@@ -446,14 +432,13 @@ void TransitionPreviewPanel::triggerNow(int clip) {
 void TransitionPreviewPanel::previewConnection(int sourceCapture, qint64 sourceFrame,
                                                int targetCapture, qint64 targetFrame) {
   pendingConnection_ = Connection{sourceCapture, sourceFrame, targetCapture, targetFrame};
-  if (library_ && library_->frames == ClipFrames::Whole && !libraryJob_.running() &&
-      !debounce_.isActive()) {
+  if (library() && library()->frames == ClipFrames::Whole && !jobs_.libraryPending()) {
     applyPendingConnection();
     return;
   }
   if (framesBox_->currentData().toInt() != static_cast<int>(ClipFrames::Whole)) {
     setClipFrames(ClipFrames::Whole);
-  } else if (!libraryJob_.running() && !debounce_.isActive()) {
+  } else if (!jobs_.libraryPending()) {
     scheduleLibrary();
   }
 }
@@ -461,18 +446,18 @@ void TransitionPreviewPanel::previewConnection(int sourceCapture, qint64 sourceF
 void TransitionPreviewPanel::applyPendingConnection() {
   const Connection connection = *pendingConnection_;
   pendingConnection_.reset();
-  const auto source = library_->clipOfCapture(connection.sourceCapture);
-  const auto target = library_->clipOfCapture(connection.targetCapture);
+  const auto source = library()->clipOfCapture(connection.sourceCapture);
+  const auto target = library()->clipOfCapture(connection.targetCapture);
   if (!source || !target) {
     caption_->setText(tr("The edge's captures %1 and %2 have no clips")
                           .arg(connection.sourceCapture)
                           .arg(connection.targetCapture));
     return;
   }
-  const ClipLibrary& clips = *library_->library;
+  const ClipLibrary& clips = *library()->library;
   auto clipTime = [&](int clip, qint64 frame) {
     const Clip& c = clips.clip(clip);
-    const auto first = library_->firstFrame[static_cast<std::size_t>(clip)];
+    const auto first = library()->firstFrame[static_cast<std::size_t>(clip)];
     return std::clamp(static_cast<double>(frame - first) / c.fps(), 0.0, c.length());
   };
   const double triggerTime = clipTime(*source, connection.sourceFrame);
@@ -576,13 +561,13 @@ QString TransitionPreviewPanel::metricsText() const {
 }
 
 void TransitionPreviewPanel::updateReadout() {
-  if (!library_) {
+  if (!library()) {
     caption_->setText(tr("Waiting for the session's clips..."));
     readout_->clear();
     return;
   }
-  if (!library_->library) {
-    caption_->setText(QString::fromStdString(library_->status.describe()).toHtmlEscaped());
+  if (!library()->library) {
+    caption_->setText(QString::fromStdString(library()->status.describe()).toHtmlEscaped());
     readout_->clear();
     return;
   }
@@ -592,37 +577,21 @@ void TransitionPreviewPanel::updateReadout() {
   }
   const ScriptTransition& t =
       preview_->result.transitions[static_cast<std::size_t>(shownTransition_)];
-  caption_->setText(describeDecision(t.decision, *library_->library, preview_->request.transition));
+  caption_->setText(
+      describeDecision(t.decision, *library()->library, preview_->request.transition));
   readout_->setText(metricsText());
 }
 
 // --- the sweep of the metric over trigger times
 
 void TransitionPreviewPanel::scheduleSweep() {
-  if (!library_ || !library_->library || sourceClip() < 0 || targetClip() < 0) return;
-  const SweepKey key{sourceClip(), targetClip(), method(), threshold()};
-  if (sweepKey_ && *sweepKey_ == key) {
-    curves_->setSweep(sweepTitle(), sweepFractions_, sweepValues(), triggerFraction(), threshold(),
-                      sweepJob_.running());
-    return;
+  if (!library() || !library()->library || sourceClip() < 0 || targetClip() < 0) return;
+  if (jobs_.requestSweep({sourceClip(), targetClip(), method(), threshold()})) {
+    curves_->setSweep(sweepTitle(), {}, {}, triggerFraction(), threshold(), true);
+  } else {
+    curves_->setSweep(sweepTitle(), jobs_.sweepFractions(), sweepValues(), triggerFraction(),
+                      threshold(), jobs_.sweepJob().running());
   }
-  sweepKey_ = key;
-  sweep_.clear();
-  sweepFractions_ = sweepFractions(kSweepSteps);
-  curves_->setSweep(sweepTitle(), {}, {}, triggerFraction(), threshold(), true);
-  TransitionParameters transition;
-  transition.threshold = key.threshold;
-  sweepJob_.start([this, library = library_, key, transition, fractions = sweepFractions_](
-                      const ProgressReporter& progress) -> std::function<void()> {
-    auto swept =
-        sweepTrigger(*library, key.source, key.target, key.method, transition, fractions, progress);
-    if (!swept) return {};
-    return [this, metrics = std::move(swept).value()] {
-      sweep_ = metrics;
-      curves_->setSweep(sweepTitle(), sweepFractions_, sweepValues(), triggerFraction(),
-                        threshold(), false);
-    };
-  });
 }
 
 QString TransitionPreviewPanel::sweepTitle() const {
@@ -631,14 +600,13 @@ QString TransitionPreviewPanel::sweepTitle() const {
 
 std::vector<double> TransitionPreviewPanel::sweepValues() const {
   std::vector<double> values;
-  for (const ArtifactMetrics& m : sweep_)
+  for (const ArtifactMetrics& m : jobs_.sweep())
     values.push_back(m.bounce);
   return values;
 }
 
 bool TransitionPreviewPanel::settled() const {
-  return !debounce_.isActive() && !libraryJob_.running() && !previewJob_.running() &&
-         !sweepJob_.running() && !exporting();
+  return jobs_.settled() && !exporting();
 }
 
 // --- keyboard

@@ -25,6 +25,7 @@
 #include "segue/render/CharacterScene.h"
 #include "session/SessionController.h"
 #include "transition/PreviewExport.h"
+#include "transition/PreviewJobs.h"
 #include "transition/TransitionPreview.h"
 
 class QComboBox;
@@ -69,7 +70,7 @@ class TransitionPreviewPanel : public QWidget {
   void seek(double time);
 
   // --- state, for tests and the screenshot mode
-  const PreviewLibrary* library() const { return library_.get(); }
+  const PreviewLibrary* library() const { return jobs_.library().get(); }
   const PlayedPreview* preview() const { return preview_ ? &*preview_ : nullptr; }
   int sourceClip() const;
   int targetClip() const;
@@ -86,10 +87,10 @@ class TransitionPreviewPanel : public QWidget {
   QString metricsText() const;
   const render::CharacterScene& scene() const { return *scene_; }
   TransitionCurves& curves() { return *curves_; }
-  JobSlot& libraryJob() { return libraryJob_; }
-  JobSlot& sweepJob() { return sweepJob_; }
-  JobSlot& previewJob() { return previewJob_; }
-  const std::vector<ArtifactMetrics>& sweep() const { return sweep_; }
+  JobSlot& libraryJob() { return jobs_.libraryJob(); }
+  JobSlot& sweepJob() { return jobs_.sweepJob(); }
+  JobSlot& previewJob() { return jobs_.previewJob(); }
+  const std::vector<ArtifactMetrics>& sweep() const { return jobs_.sweep(); }
   bool settled() const;
   // Whether an export spread over the event loop is still writing.
   bool exporting() const { return export_.running(); }
@@ -125,7 +126,7 @@ class TransitionPreviewPanel : public QWidget {
   QSplitter* buildView();
   void connectControls();
   void scheduleLibrary();
-  void adoptLibrary(std::shared_ptr<const PreviewLibrary> library);
+  void adoptLibrary();
   void fillClipBoxes();
   void rebuild(std::vector<TriggerEvent> triggers);
   void adoptPreview(Result<PlayedPreview> played, int targetClip);
@@ -160,7 +161,7 @@ class TransitionPreviewPanel : public QWidget {
   std::unique_ptr<render::CharacterScene> scene_;
   TransitionCurves* curves_ = nullptr;
 
-  std::shared_ptr<const PreviewLibrary> library_;
+  PreviewJobs jobs_;
   std::optional<PlayedPreview> preview_;
   std::vector<Eigen::Vector3f> shownPose_;
   AnimatorScratch scratch_;
@@ -177,26 +178,11 @@ class TransitionPreviewPanel : public QWidget {
     qint64 targetFrame;
   };
   std::optional<Connection> pendingConnection_;
-  QTimer debounce_;  // reestimation updates arrive in bursts
-  JobSlot libraryJob_{QStringLiteral("transition clips")};
-  JobSlot previewJob_{QStringLiteral("transition preview")};
   std::vector<TriggerEvent> requestedTriggers_;  // of the newest preview asked for
   std::pair<int, int> framedPair_{-1, -1};       // the clip pair the camera was framed on
   // Where the target is entered (a motion-graph edge's frame), for that clip pair.
   std::pair<int, int> entryPair_{-1, -1};
   double entryClipTime_ = 0.0;
-  struct SweepKey {
-    int source;
-    int target;
-    TransitionMethod method;
-    double threshold;
-    bool operator==(const SweepKey&) const = default;
-  };
-  std::optional<SweepKey> sweepKey_;  // what sweep_ (or the running sweep) is of
-  std::vector<ArtifactMetrics> sweep_;
-  std::vector<double> sweepFractions_;
-  JobSlot sweepJob_{QStringLiteral("trigger sweep")};
-
   PreviewExport export_;
 };
 

@@ -44,7 +44,7 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   plotBox_->setObjectName(QStringLiteral("plotChoice"));
   plotBox_->addItem(tr("Fit accuracy over time"));
   plotBox_->addItem(tr("Valid frames per capture"));
-  plotBox_->addItem(tr("Smoothness (paper 001 Fig. 4)"));
+  plotBox_->addItem(tr("Smoothness (motion-graph paper, Fig. 4)"));
   plotBox_->addItem(tr("Tracking state over time"));
   plotBox_->addItem(tr("Repetition profile (self-loop period)"));
   plotBox_->addItem(tr("DistMotion to the current frame"));
@@ -212,7 +212,8 @@ void PlotsPanel::buildValidity() {
   if (barData_.categories.empty()) {
     note_->setText(tr("The fractions appear once re-estimation has run."));
   } else {
-    note_->setText(tr("Paper 001 reports 10 % valid before and 50 % after on its captures."));
+    note_->setText(
+        tr("The motion-graph paper reports 10 % valid before and 50 % after on its captures."));
   }
 }
 
@@ -227,8 +228,9 @@ void PlotsPanel::buildSmoothness() {
   }
   barData_ = *smoothness_;
   note_->setText(
-      tr("Mean of DistMotion between consecutive frames over each capture "
-         "(paper 001 section 4.1)."));
+      tr("Mean of DistMotion between consecutive frames, every track of a capture on the frame "
+         "pairs all of them define, counted beside its name (the motion-graph paper, "
+         "section 4.1)."));
 }
 
 void PlotsPanel::computeSmoothness() {

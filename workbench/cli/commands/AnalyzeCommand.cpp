@@ -141,7 +141,8 @@ Status writePlots(const std::vector<CaptureAnalysis>& analyses,
     if (any) bars.series.push_back(std::move(series));
   }
   render::PlotStyle style;
-  style.title = "Smoothness: mean DistMotion(t, t+1), lower is smoother (paper 001 Fig. 4)";
+  style.title =
+      "Smoothness: mean DistMotion(t, t+1), lower is smoother (motion-graph paper, Fig. 4)";
   style.yAxisTitle = "mean DistMotion (m)";
   for (const char* extension : {".svg", ".png"}) {
     const fs::path file = folder / (std::string("smoothness") + extension);

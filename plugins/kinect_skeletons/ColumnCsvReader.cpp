@@ -171,8 +171,8 @@ Result<ColumnMapping> readColumnMapping(const std::filesystem::path& file) {
         return Status(StatusCode::Malformed, "units must be a positive number", where);
       }
     } else if (keyword == "fps" && args.size() == 1) {
-      if (!numberArg(0, mapping.fps)) {
-        return Status(StatusCode::Malformed, "fps must be a positive number", where);
+      if (!numberArg(0, mapping.fps) || !plausibleFrameRate(mapping.fps)) {
+        return Status(StatusCode::Malformed, "fps must lie in (0, 10000]", where);
       }
     } else if (keyword == "space" && args.size() == 1 &&
                (args[0] == "kinect" || args[0] == "optical")) {

@@ -228,5 +228,31 @@ TEST(InfoCommandOnBadNumbers, ANumberBeyondTheDoubleRangeInCaptureOrSessionIsAnE
   EXPECT_NE(opened.err.find("beyond the range of a double"), std::string::npos) << opened.err;
 }
 
+// A rate no recording has (1e308 frames per second) is refused where it is read: accepted, the
+// loop search and the graph sized their buffers from it and aborted.
+TEST(InfoCommandOnBadNumbers, AnAbsurdFrameRateIsRefusedWhereItIsRead) {
+  test::ScratchDir scratch("info-absurd-rate");
+  const auto capture = scratch / "C";
+  ASSERT_EQ(test::runSegue("synth --motion ready --duration 1 --width 64 --height 48 --out " +
+                               test::shellQuoted(capture) + " -q",
+                           scratch.path())
+                .exitCode,
+            0);
+  std::string json = test::readText(capture / "capture.json");
+  const std::size_t fps = json.find("\"fps\": 30.0");
+  ASSERT_NE(fps, std::string::npos);
+  json.replace(fps, std::string("\"fps\": 30.0").size(), "\"fps\": 1e308");
+  std::ofstream(capture / "capture.json", std::ios::binary) << json;
+  const std::string commands[] = {
+      "info ", "similarity --loops --out " + test::shellQuoted(scratch / "m.npy") + " "};
+  for (const std::string& command : commands) {
+    const test::CliRunResult run =
+        test::runSegue(command + test::shellQuoted(capture), scratch.path());
+    EXPECT_EQ(run.exitCode, 1) << command << run.err;
+    EXPECT_NE(run.err.find("capture.json"), std::string::npos) << command << run.err;
+    EXPECT_NE(run.err.find("fps must lie in (0, 10000]"), std::string::npos) << command << run.err;
+  }
+}
+
 }  // namespace
 }  // namespace segue

@@ -41,9 +41,9 @@ std::int64_t longestLag(const PoseFeatures& clip, int window) {
 
 Status checkClip(const PoseFeatures& clip, double fps, const SelfLoopOptions& options) {
   SEGUE_RETURN_IF_ERROR(options.validate());
-  if (!(fps > 0.0) || !std::isfinite(fps)) {
+  if (!plausibleFrameRate(fps)) {
     return Status(StatusCode::InvalidArgument,
-                  "frame rate must be positive, got " + std::to_string(fps));
+                  "frame rate must lie in (0, 10000], got " + std::to_string(fps));
   }
   SEGUE_RETURN_IF_ERROR(validateDistMotionInputs(clip, clip, options.window));
   const std::int64_t minimum = std::max<std::int64_t>(1, framesOf(options.minLoopSeconds, fps));

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "segue/animation/Bvh.h"
+#include "segue/capture/Capture.h"
 
 namespace segue {
 namespace {
@@ -65,8 +66,9 @@ class Parser {
     SEGUE_RETURN_IF_ERROR(expect("Frame"));
     SEGUE_RETURN_IF_ERROR(expect("Time:"));
     SEGUE_RETURN_IF_ERROR(number(document.frameTime, "the frame time"));
-    if (!(document.frameTime > 0.0) || !std::isfinite(document.frameTime)) {
-      return error(StatusCode::Malformed, "frame time must be positive", -1);
+    if (!(document.frameTime > 0.0) || !plausibleFrameRate(1.0 / document.frameTime)) {
+      return error(StatusCode::Malformed,
+                   "frame time must be at least 1/10000 s (no recording is faster)", -1);
     }
     document.frameCount = static_cast<std::int64_t>(frames);
     // Sizes from the file are checked against what the file holds before allocating.

@@ -6,6 +6,8 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "segue/util/NumberText.h"
+
 namespace segue {
 
 struct DepthFrameCache::State {
@@ -135,8 +137,9 @@ Result<ColourFrame> Capture::colourFrame(std::int64_t frame) const {
 }
 
 Status Capture::validate() const {
-  if (!(std::isfinite(fps_) && fps_ > 0.0)) {
-    return Status(StatusCode::Malformed, "fps must be positive, found " + std::to_string(fps_));
+  if (!plausibleFrameRate(fps_)) {
+    return Status(StatusCode::Malformed, "fps must lie in (0, " + shortestText(kMaxFrameRate) +
+                                             "], found " + shortestText(fps_));
   }
   const std::int64_t frames = frameCount();
   for (const auto& t : tracks_) {

@@ -8,9 +8,8 @@ namespace segue {
 
 Status Intrinsics::validate() const {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    return Status(StatusCode::InvalidArgument,
-                  "image size " + std::to_string(width) + "x" + std::to_string(height) +
-                      " is outside 1..16384");
+    return Status(StatusCode::InvalidArgument, "image size " + std::to_string(width) + "x" +
+                                                   std::to_string(height) + " is outside 1..16384");
   }
   if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0.0 && fy > 0.0)) {
     return Status(StatusCode::InvalidArgument, "focal lengths fx, fy must be positive");
@@ -33,15 +32,15 @@ Eigen::Vector2d Intrinsics::project(const Eigen::Vector3f& point) const {
 
 DepthFrame::DepthFrame(Intrinsics intrinsics, std::vector<std::uint16_t> millimetres)
     : intrinsics_(intrinsics), millimetres_(std::move(millimetres)) {
-  assert(millimetres_.size() ==
-         static_cast<std::size_t>(intrinsics_.width) * static_cast<std::size_t>(intrinsics_.height));
+  assert(millimetres_.size() == static_cast<std::size_t>(intrinsics_.width) *
+                                    static_cast<std::size_t>(intrinsics_.height));
 }
 
 DepthFrame::DepthFrame(Intrinsics intrinsics)
     : intrinsics_(intrinsics),
-      millimetres_(static_cast<std::size_t>(intrinsics.width) *
-                       static_cast<std::size_t>(intrinsics.height),
-                   0) {}
+      millimetres_(
+          static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height),
+          0) {}
 
 std::int64_t DepthFrame::validPixelCount() const {
   return std::count_if(millimetres_.begin(), millimetres_.end(),
@@ -66,7 +65,8 @@ void depthToCloud(const DepthFrame& frame, std::vector<Eigen::Vector3f>& points,
   const auto depth = frame.millimetres();
   for (int v = 0; v < k.height; v += stride) {
     const auto yFactor = static_cast<float>((v - k.cy) / k.fy);
-    const std::uint16_t* row = depth.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width);
+    const std::uint16_t* row =
+        depth.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width);
     for (int u = 0; u < k.width; u += stride) {
       const std::uint32_t mm = row[u];
       if (mm == 0 || mm < minMm || mm > maxMm) continue;

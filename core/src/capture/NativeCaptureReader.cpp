@@ -134,7 +134,9 @@ class DescriptionParser {
     if (!fpsMember) return fpsMember.status();
     auto fps = fields_.number(**fpsMember, "fps");
     if (!fps) return fps.status();
-    if (!(*fps > 0.0)) return fields_.fail("fps", "fps must be positive");
+    if (!plausibleFrameRate(*fps)) {
+      return fields_.fail("fps", "fps must lie in (0, 10000] frames per second");
+    }
     description_.fps = *fps;
     auto framesMember = fields_.require(document, "frame_count", "");
     if (!framesMember) return framesMember.status();

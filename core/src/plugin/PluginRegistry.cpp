@@ -236,7 +236,11 @@ Result<Capture> PluginRegistry::open(const std::filesystem::path& path,
                   "no importer recognises this file (see segue plugins for the formats)", where);
   }
   try {
-    return chosen->open(path, options);
+    // Whatever an importer built must hold together (frame counts, a plausible rate): a
+    // capture that does not is refused here, naming the file, before anything sizes from it.
+    Result<Capture> opened = chosen->open(path, options);
+    if (opened) SEGUE_RETURN_IF_ERROR(opened->validate().within(where));
+    return opened;
   } catch (const std::exception& thrown) {
     return Status(StatusCode::Malformed, "importer " + chosen->name() + " failed: " + thrown.what(),
                   where);

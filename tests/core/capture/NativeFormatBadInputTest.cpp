@@ -307,7 +307,12 @@ TEST_F(NativeFormatBadInput, MissingOrMistypedMembers) {
   status = open();
   EXPECT_TRUE(mentions(status, "expected a number, found string")) << status.describe();
   editJson([](json& j) { j["fps"] = -30.0; });
-  EXPECT_TRUE(mentions(open(), "fps must be positive"));
+  EXPECT_TRUE(mentions(open(), "fps must lie in (0, 10000]"));
+  // No recording runs at 1e308 frames per second; sizes derived from it would not fit.
+  editJson([](json& j) { j["fps"] = 1e308; });
+  status = open();
+  EXPECT_EQ(status.where().field, "fps");
+  EXPECT_TRUE(mentions(status, "fps must lie in (0, 10000]")) << status.describe();
 }
 
 TEST_F(NativeFormatBadInput, UnknownRoleAndJointSet) {

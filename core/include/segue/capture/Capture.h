@@ -64,6 +64,16 @@ struct FrameSegment {
   bool operator==(const FrameSegment&) const = default;
 };
 
+// No depth camera or skeleton tracker records faster than this; a file giving a higher rate (or
+// a shorter frame time) is broken, and sizes derived from it (loop periods in frames, walk
+// lengths) would not fit in memory.
+inline constexpr double kMaxFrameRate = 10000.0;
+
+// A frame rate a capture can have: positive, finite and at most kMaxFrameRate.
+inline bool plausibleFrameRate(double fps) {
+  return fps > 0.0 && fps <= kMaxFrameRate;
+}
+
 class Capture {
  public:
   static constexpr std::size_t kDefaultCacheBytes = 256U << 20U;  // ~400 VGA frames
@@ -123,7 +133,7 @@ class Capture {
   std::vector<FrameSegment>& segments() { return segments_; }
   const std::vector<FrameSegment>& segments() const { return segments_; }
 
-  // Streams agree in frame count, tracks valid, fps positive.
+  // Streams agree in frame count, tracks valid, fps plausible (plausibleFrameRate).
   Status validate() const;
 
  private:

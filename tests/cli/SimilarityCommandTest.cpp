@@ -123,11 +123,16 @@ TEST_F(SimilarityCommand, BadInputIsAMessageAndAnExitCode) {
   test::CliRunResult result = run(path("nowhere") + " --out " + path("m.npy"));
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("nowhere"), std::string::npos) << result.err;
+  // Bad flags are a bad command line (2), as in `segue graph`; data that does not fit them is 1.
   result = run(path("walk") + " --features Head,Tail --out " + path("m.npy"));
-  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_EQ(result.exitCode, 2);
   EXPECT_NE(result.err.find("unknown feature landmark 'Tail'"), std::string::npos) << result.err;
   result = run(path("walk") + " --frame sideways --out " + path("m.npy"));
-  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_EQ(result.exitCode, 2);
+  result = run(path("walk") + " --window 0 --out " + path("m.npy"));
+  EXPECT_EQ(result.exitCode, 2);
+  EXPECT_NE(result.err.find("window N must be in 1 .. 10000, got 0"), std::string::npos)
+      << result.err;
   result = run(path("walk") + " --window 40 --out " + path("m.npy"));
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("'walk' has 60 frames"), std::string::npos) << result.err;

@@ -106,8 +106,17 @@ int runSimilarity(const SimilarityCommandOptions& options) {
     std::cerr << "segue similarity: --loops needs a single capture\n";
     return kExitUsageError;
   }
+  // A bad flag is a bad command line (exit 2, as in every command), found before any loading.
+  SimilarityOptions similarity;
+  similarity.window = options.window;
+  similarity.tileSize = options.tileSize;
+  Status valid = similarity.validate();
   Result<FeatureSpec> spec = featureSpecFrom(options.features, options.frame, "--frame");
-  if (!spec) return reportFailure(kCommand, spec.status());
+  if (valid && !spec) valid = spec.status();
+  if (!valid) {
+    std::cerr << "segue similarity: " << valid.describe() << "\n";
+    return kExitUsageError;
+  }
   Result<Clip> first = loadClip(options.inputs[0], options.track, *spec);
   if (!first) return reportFailure(kCommand, first.status());
   std::unique_ptr<Clip> second;
@@ -119,9 +128,6 @@ int runSimilarity(const SimilarityCommandOptions& options) {
   const PoseFeatures& a = first->features;
   const PoseFeatures& b = second ? second->features : a;  // the same object: self-similarity
 
-  SimilarityOptions similarity;
-  similarity.window = options.window;
-  similarity.tileSize = options.tileSize;
   const auto start = std::chrono::steady_clock::now();
   Picture picture;
   if (options.overview > 0) {

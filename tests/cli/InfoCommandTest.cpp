@@ -199,19 +199,26 @@ TEST(InfoCommandOnSamples, EachSampleSessionReportsItsCapturesAndCounts) {
   }
 }
 
-TEST(InfoCommandOnBadNumbers, ANumberBeyondTheDoubleRangeInCaptureOrSessionIsAnErrorNotACrash) {
-  test::ScratchDir scratch("info-range");
-  const auto capture = scratch / "C";
+// A small synthetic capture whose capture.json gives `fps` as the text `value`.
+void writeCaptureWithFps(const std::filesystem::path& capture, const std::string& value,
+                         const test::ScratchDir& scratch) {
   ASSERT_EQ(test::runSegue("synth --motion ready --duration 1 --width 64 --height 48 --out " +
                                test::shellQuoted(capture) + " -q",
                            scratch.path())
                 .exitCode,
             0);
   std::string json = test::readText(capture / "capture.json");
-  const std::size_t fps = json.find("\"fps\": 30.0");
+  const std::string written = "\"fps\": 30.0";
+  const std::size_t fps = json.find(written);
   ASSERT_NE(fps, std::string::npos);
-  json.replace(fps, std::string("\"fps\": 30.0").size(), "\"fps\": 1e400");
+  json.replace(fps, written.size(), "\"fps\": " + value);
   std::ofstream(capture / "capture.json", std::ios::binary) << json;
+}
+
+TEST(InfoCommandOnBadNumbers, ANumberBeyondTheDoubleRangeInCaptureOrSessionIsAnErrorNotACrash) {
+  test::ScratchDir scratch("info-range");
+  const auto capture = scratch / "C";
+  ASSERT_NO_FATAL_FAILURE(writeCaptureWithFps(capture, "1e400", scratch));
   const test::CliRunResult info =
       test::runSegue("info " + test::shellQuoted(capture), scratch.path());
   EXPECT_EQ(info.exitCode, 1) << info.err;
@@ -233,16 +240,7 @@ TEST(InfoCommandOnBadNumbers, ANumberBeyondTheDoubleRangeInCaptureOrSessionIsAnE
 TEST(InfoCommandOnBadNumbers, AnAbsurdFrameRateIsRefusedWhereItIsRead) {
   test::ScratchDir scratch("info-absurd-rate");
   const auto capture = scratch / "C";
-  ASSERT_EQ(test::runSegue("synth --motion ready --duration 1 --width 64 --height 48 --out " +
-                               test::shellQuoted(capture) + " -q",
-                           scratch.path())
-                .exitCode,
-            0);
-  std::string json = test::readText(capture / "capture.json");
-  const std::size_t fps = json.find("\"fps\": 30.0");
-  ASSERT_NE(fps, std::string::npos);
-  json.replace(fps, std::string("\"fps\": 30.0").size(), "\"fps\": 1e308");
-  std::ofstream(capture / "capture.json", std::ios::binary) << json;
+  ASSERT_NO_FATAL_FAILURE(writeCaptureWithFps(capture, "1e308", scratch));
   const std::string commands[] = {
       "info ", "similarity --loops --out " + test::shellQuoted(scratch / "m.npy") + " "};
   for (const std::string& command : commands) {

@@ -362,33 +362,36 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
   // A plane known from the whole capture is removed as it is; otherwise the frame is searched.
   const Eigen::Vector3f up = options_.up.normalized();
   pcl::PointIndices inliers;
-  if (options_.removeFloor && options_.knownFloor) {
-    inliers = bandAround(*cloud, *options_.knownFloor, options_.planeDistanceMetres);
-    stats.floorFound = true;
-    stats.floorPlane = *options_.knownFloor;
-    stats.floorPoints = static_cast<std::int64_t>(inliers.indices.size());
+  const auto removePlane = [&](bool wanted, const std::optional<Eigen::Vector4f>& known,
+                               const auto& search, bool& found, Eigen::Vector4f& plane,
+                               std::int64_t& removed) {
+    if (!wanted) return;
+    if (known) {
+      inliers = bandAround(*cloud, *known, options_.planeDistanceMetres);
+      plane = *known;
+    } else if (!search()) {
+      return;
+    }
+    found = true;
+    removed = static_cast<std::int64_t>(inliers.indices.size());
     cloud = withoutIndices(cloud, inliers);
-  } else if (options_.removeFloor && findPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up,
-                                               radians(options_.floorMaxTiltDegrees), 0.0, options_,
-                                               seedCentre, inliers, stats.floorPlane)) {
-    stats.floorFound = true;
-    stats.floorPoints = static_cast<std::int64_t>(inliers.indices.size());
-    cloud = withoutIndices(cloud, inliers);
-  }
-  if (options_.removeWall && options_.knownWall) {
-    inliers = bandAround(*cloud, *options_.knownWall, options_.planeDistanceMetres);
-    stats.wallFound = true;
-    stats.wallPlane = *options_.knownWall;
-    stats.wallPoints = static_cast<std::int64_t>(inliers.indices.size());
-    cloud = withoutIndices(cloud, inliers);
-  } else if (options_.removeWall &&
-             findPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up,
-                       radians(options_.wallMaxTiltDegrees), options_.minWallExtentMetres, options_,
-                       seedCentre, inliers, stats.wallPlane)) {
-    stats.wallFound = true;
-    stats.wallPoints = static_cast<std::int64_t>(inliers.indices.size());
-    cloud = withoutIndices(cloud, inliers);
-  }
+  };
+  removePlane(
+      options_.removeFloor, options_.knownFloor,
+      [&] {
+        return findPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up,
+                         radians(options_.floorMaxTiltDegrees), 0.0, options_, seedCentre, inliers,
+                         stats.floorPlane);
+      },
+      stats.floorFound, stats.floorPlane, stats.floorPoints);
+  removePlane(
+      options_.removeWall, options_.knownWall,
+      [&] {
+        return findPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up,
+                         radians(options_.wallMaxTiltDegrees), options_.minWallExtentMetres,
+                         options_, seedCentre, inliers, stats.wallPlane);
+      },
+      stats.wallFound, stats.wallPlane, stats.wallPoints);
 
   // Step 3: Euclidean clusters; the person is the one nearest the seeds.
   std::vector<pcl::PointIndices> clusters;

@@ -3,3 +3,4 @@ segue_add_benchmark(bench_reestimation SOURCES bench_reestimation.cpp LIBS segue
 target_include_directories(bench_reestimation PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
 segue_add_benchmark(bench_motion_graph SOURCES bench_motion_graph.cpp LIBS segue_analysis)
 target_include_directories(bench_motion_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
+segue_add_benchmark(bench_recognition SOURCES bench_recognition.cpp LIBS segue_analysis)

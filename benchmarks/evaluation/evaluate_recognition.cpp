@@ -1,19 +1,23 @@
 // Online gesture recognition on MSRC-12, leave-one-person-out: for each held-out person, the
 // vocabulary is built from the other people's tagged actions, the held-out sequences are
 // streamed through the recogniser, and detections within +-10 frames of a tagged action point of
-// the same gesture count. The detector's threshold is chosen on the training people only (an
-// inner leave-one-person-out among them) for precision: the highest recall whose precision
-// reaches --min-precision. Prints per person, per gesture, the latency distribution and the
-// precision/recall curve over thresholds on the held-out people.
+// the same gesture count. The detector's margin (or, with --knob threshold, its threshold) is
+// chosen on the training people only (an inner leave-one-person-out among them) for precision:
+// the highest recall whose precision reaches --min-precision. Prints per person, per gesture, the
+// latency distribution and the precision/recall curve over the knob on the held-out people.
 //
 //   evaluate_recognition <folder of MSRC-12 .csv + .tagstream> [--curve] [--min-precision 0.9]
 //       [--samples 12] [--stride 4] [--offset 0] [--peak 2] [--margin 0.9] [--refractory 20]
-//       [--tolerance 10]
-// --curve skips the inner selection and prints the held-out curve only (about 40 s, not 150).
-
-#include <omp.h>
+//       [--tolerance 10] [--metric discriminant|landmark] [--ridge 0.3] [--threshold T]
+//       [--nearest 3] [--knob margin|threshold] [--min-precision 0.8]
+//       [--respond]
+// --respond replays every held-out sequence into the live loop (recogniser and transition
+// engine) and prints the response latency and its parts instead.
+// --curve skips the inner selection and prints the held-out curve only (`segue recognize
+// --evaluate` prints the same curve).
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,71 +27,115 @@
 #include <string>
 #include <vector>
 
-#include "segue/analysis/GestureRecognition.h"
+#include "segue/analysis/GestureEvaluation.h"
+#include "segue/animation/GestureResponse.h"
 #include "segue/capture/Msrc12Reader.h"
 
 namespace segue {
 namespace {
 
 struct Sequence {
-  std::string name;
-  int person = 0;
   Capture capture;
-  std::vector<std::pair<std::int64_t, std::string>> actions;
+  GroupedTrack grouped;
 };
 
-int gTolerance = 10;  // frames either side of an action point (MSRC-12's protocol: 333 ms)
-std::vector<double> thresholds() {
-  std::vector<double> all;
-  for (double t = 0.10; t <= 0.80 + 1e-9; t += 0.02)
-    all.push_back(t);
-  return all;
+// Response latency parts over every held-out person (frames at 30 frames/s).
+std::vector<double> gRecognitionDelays;
+std::vector<double> gEngineDelays;
+
+void printScores(const std::vector<GestureScore>& perGesture) {
+  std::printf("%-28s %9s %9s %9s %8s %10s\n", "gesture", "precision", "recall", "F1", "actions",
+              "detections");
+  for (const GestureScore& g : perGesture) {
+    std::printf("%-28s %9.3f %9.3f %9.3f %8d %10d\n", g.name.c_str(), g.precision(), g.recall(),
+                g.f1(), g.actions, g.detections);
+  }
+  std::vector<std::int64_t> latencies = totalScore(perGesture).latencies;
+  std::sort(latencies.begin(), latencies.end());
+  if (latencies.empty()) return;
+  auto at = [&latencies](double q) {
+    return static_cast<long long>(
+        latencies[static_cast<std::size_t>(q * static_cast<double>(latencies.size() - 1))]);
+  };
+  std::printf(
+      "latency (detection - action point, frames): min %lld, 10%% %lld, median %lld, 90%% %lld, "
+      "max %lld\n",
+      at(0.0), at(0.1), at(0.5), at(0.9), at(1.0));
 }
 
-// Traces of `tests` scored against a vocabulary of the `train` people.
-std::vector<GestureTrace> traces(const std::vector<Sequence>& sequences, const std::set<int>& train,
-                                 const std::vector<int>& tests, const GestureFeatureSpec& spec,
-                                 GestureVocabulary& vocabulary) {
-  std::vector<TaggedTrack> tagged;
+// The live loop end to end: every held-out sequence replayed frame by frame into a responder
+// whose character has one clip per gesture (cut from a training recording of it; what the clips
+// show does not change when they start). For every recognised action: the recognition delay
+// (decision minus action point) and the engine's (the first output frame, at the stream's rate,
+// that shows the target clip, minus the decision).
+void measureResponse(const std::vector<Sequence>& sequences, const std::string& person,
+                     const GestureEvaluationOptions& options) {
+  std::vector<TaggedTrack> training;
+  std::map<std::string, const Sequence*> clipSource;
   for (const Sequence& s : sequences) {
-    if (train.count(s.person) != 0) tagged.push_back({s.name, &s.capture.tracks()[0], s.actions});
+    if (s.grouped.group == person) continue;
+    training.push_back(s.grouped.tagged);
+    const std::string gesture =
+        s.grouped.tagged.actions.empty() ? std::string() : s.grouped.tagged.actions.front().second;
+    if (!gesture.empty() && clipSource.count(gesture) == 0) clipSource[gesture] = &s;
   }
-  vocabulary = *GestureVocabulary::fromTagged(tagged, spec);
-  std::vector<GestureTrace> out(tests.size());
-#pragma omp parallel for schedule(dynamic)
-  for (std::size_t i = 0; i < tests.size(); ++i)
-    out[i] =
-        *scoreTrack(vocabulary, sequences[static_cast<std::size_t>(tests[i])].capture.tracks()[0]);
-  return out;
+  auto vocabulary = std::make_shared<const GestureVocabulary>(
+      GestureVocabulary::fromTagged(training, options.spec).value());
+  std::vector<ClipSource> sources;
+  GestureResponderOptions responder;
+  responder.detector = options.detector;
+  for (const auto& [gesture, s] : clipSource) {
+    sources.push_back({gesture, s->grouped.tagged.track, 30.0, WrapMode::Loop, 0, 89});
+    responder.clipOfGesture.emplace_back(gesture, gesture);
+  }
+  auto library = std::make_shared<const ClipLibrary>(ClipLibrary::build(sources).value());
+  for (const Sequence& s : sequences) {
+    if (s.grouped.group != person) continue;
+    auto animator = std::make_shared<Animator>(library);
+    auto loop = GestureResponder::create(vocabulary, s.grouped.tagged.track->jointSet(), animator,
+                                         TransitionPolicy({}, nullptr), responder)
+                    .value();
+    const SkeletonTrack& track = *s.grouped.tagged.track;
+    std::vector<GestureResponse> responses;
+    for (std::int64_t f = 0; f < track.frameCount(); ++f) {
+      std::optional<GestureResponse> response;
+      const Status pushed = track.hasSkeleton(f) ? loop.push(track.timestamp(f), track.positions(f),
+                                                             track.states(f), response)
+                                                 : loop.pushMissing(track.timestamp(f), response);
+      if (pushed && response) responses.push_back(*response);
+    }
+    std::array<LayerState, 16> layers{};
+    for (const GestureResponse& r : responses) {
+      // The tagged action it answers (same gesture, within the tolerance), if any.
+      std::optional<std::int64_t> action;
+      for (const auto& [frame, name] : s.grouped.tagged.actions) {
+        if (name == r.gesture && std::abs(r.event.frame - frame) <= options.tolerance)
+          action = frame;
+      }
+      if (!action) continue;
+      std::int64_t shown = r.event.frame;
+      for (; shown < track.frameCount(); ++shown) {
+        const int count = animator->layers(track.timestamp(shown), layers);
+        const bool plays = std::any_of(layers.begin(), layers.begin() + count, [&](const auto& l) {
+          return l.clip == r.decision.targetClip && l.normalizedWeight > 0.0F;
+        });
+        if (plays) break;
+      }
+      gRecognitionDelays.push_back(static_cast<double>(r.event.frame - *action));
+      gEngineDelays.push_back(static_cast<double>(shown - r.event.frame));
+    }
+  }
 }
 
-GestureScore evaluateAt(const std::vector<Sequence>& sequences, const GestureVocabulary& vocabulary,
-                        const std::vector<int>& tests, const std::vector<GestureTrace>& traced,
-                        const GestureDetectorOptions& options,
-                        std::vector<GestureScore>* perGesture) {
-  std::vector<GestureScore> scores;
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    const std::vector<GestureEvent> events = detectEvents(traced[i], options);
-    scoreEvents(vocabulary, events, sequences[static_cast<std::size_t>(tests[i])].actions,
-                gTolerance, scores);
-  }
-  if (perGesture != nullptr) *perGesture = scores;
-  return totalScore(scores);
-}
-
-// Adds per-gesture scores (same vocabulary order) into `into`.
-void accumulate(std::vector<GestureScore>& into, const std::vector<GestureScore>& add) {
-  if (into.empty()) {
-    into = add;
-    return;
-  }
-  for (std::size_t g = 0; g < add.size() && g < into.size(); ++g) {
-    into[g].actions += add[g].actions;
-    into[g].detections += add[g].detections;
-    into[g].truePositives += add[g].truePositives;
-    into[g].latencies.insert(into[g].latencies.end(), add[g].latencies.begin(),
-                             add[g].latencies.end());
-  }
+void printDistribution(const char* what, std::vector<double> frames) {
+  if (frames.empty()) return;
+  std::sort(frames.begin(), frames.end());
+  auto at = [&frames](double q) {
+    return frames[static_cast<std::size_t>(q * static_cast<double>(frames.size() - 1))] * 1000.0 /
+           30.0;
+  };
+  std::printf("  %-38s 10%% %6.0f ms, median %6.0f ms, 90%% %6.0f ms, max %6.0f ms (n %zu)\n", what,
+              at(0.1), at(0.5), at(0.9), at(1.0), frames.size());
 }
 
 int run(int argc, char** argv) {
@@ -95,137 +143,146 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "usage: evaluate_recognition <msrc12 folder> [options]\n");
     return 2;
   }
-  GestureFeatureSpec spec;
-  GestureDetectorOptions detector;
-  double minPrecision = 0.9;
+  GestureEvaluationOptions options;
+  double minPrecision = 0.8;
   bool curveOnly = false;  // --curve: no inner selection, the held-out curve alone (fast)
-  for (int i = 2; i < argc; ++i)
+  bool respond = false;    // --respond: the live loop's latency at the default setting
+  for (int i = 2; i < argc; ++i) {
     curveOnly = curveOnly || std::string(argv[i]) == "--curve";
+    respond = respond || std::string(argv[i]) == "--respond";
+  }
   for (int i = 2; i + 1 < argc; ++i) {
     const std::string flag = argv[i];
     const double value = std::atof(argv[i + 1]);
     if (flag == "--min-precision") minPrecision = value;
-    if (flag == "--samples") spec.windowSamples = static_cast<int>(value);
-    if (flag == "--stride") spec.sampleStride = static_cast<int>(value);
-    if (flag == "--offset") spec.detectionOffset = static_cast<int>(value);
-    if (flag == "--peak") detector.peakFrames = static_cast<int>(value);
-    if (flag == "--margin") detector.margin = value;
-    if (flag == "--tolerance") gTolerance = static_cast<int>(value);
-    if (flag == "--refractory") detector.refractoryFrames = static_cast<int>(value);
+    if (flag == "--samples") options.spec.windowSamples = static_cast<int>(value);
+    if (flag == "--stride") options.spec.sampleStride = static_cast<int>(value);
+    if (flag == "--offset") options.spec.detectionOffset = static_cast<int>(value);
+    if (flag == "--ridge") options.spec.ridge = value;
+    if (flag == "--nearest") options.spec.nearest = static_cast<int>(value);
+    if (flag == "--background-gap") options.spec.backgroundGap = static_cast<int>(value);
+    if (flag == "--background-stride") options.spec.backgroundStride = static_cast<int>(value);
+    if (flag == "--metric") {
+      options.spec.metric = std::string(argv[i + 1]) == "landmark" ? GestureMetric::Landmark
+                                                                   : GestureMetric::Discriminant;
+    }
+    if (flag == "--tolerance") options.tolerance = static_cast<int>(value);
   }
+  options.detector = defaultDetectorOptions(options.spec.metric);
+  for (int i = 2; i + 1 < argc; ++i) {  // the flags again: they override the metric's defaults
+    const std::string flag = argv[i];
+    const double value = std::atof(argv[i + 1]);
+    if (flag == "--peak") options.detector.peakFrames = static_cast<int>(value);
+    if (flag == "--margin") options.detector.margin = value;
+    if (flag == "--refractory") options.detector.refractoryFrames = static_cast<int>(value);
+    if (flag == "--threshold") options.detector.threshold = value;
+    if (flag == "--knob") {
+      options.knob =
+          std::string(argv[i + 1]) == "threshold" ? GestureKnob::Threshold : GestureKnob::Margin;
+    }
+  }
+  options.values = defaultSweep(options.knob, options.spec.metric);
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(argv[1])) {
     if (entry.path().extension() == ".csv") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   std::vector<Sequence> sequences;
-  std::set<int> people;
+  sequences.reserve(files.size());
+  std::set<std::string> people;
   for (const auto& file : files) {
-    const auto id = parseMsrc12Name(file.stem().string());
     Result<Capture> capture = readMsrc12(file);
-    if (!id || !capture) continue;
-    Sequence s{file.stem().string(), id->person, std::move(*capture), {}};
+    if (!capture) continue;
+    Sequence& s = sequences.emplace_back(Sequence{std::move(*capture), {}});
+    s.grouped.tagged.name = file.stem().string();
+    s.grouped.group = performerOf(s.grouped.tagged.name);
     for (const FrameMarker& marker : s.capture.markers())
-      s.actions.emplace_back(marker.frame, marker.label);
-    people.insert(s.person);
-    sequences.push_back(std::move(s));
+      s.grouped.tagged.actions.emplace_back(marker.frame, marker.label);
+    people.insert(s.grouped.group);
   }
+  for (Sequence& s : sequences)
+    s.grouped.tagged.track = &s.capture.tracks()[0];
   std::printf("%zu sequences of %zu people\n", sequences.size(), people.size());
   const auto start = std::chrono::steady_clock::now();
 
-  const std::vector<double> sweep = thresholds();
-  std::map<double, GestureScore> curve;  // held-out totals per threshold
-  std::vector<GestureScore> heldOutPerGesture;
-  GestureScore heldOut;
-  for (const int person : people) {
-    // Inner leave-one-person-out on the training people picks the threshold.
-    std::set<int> train(people);
-    train.erase(person);
-    std::map<double, GestureScore> inner;
-    for (const int validation : train) {
-      if (curveOnly) break;
-      std::set<int> innerTrain(train);
-      innerTrain.erase(validation);
-      std::vector<int> tests;
-      for (std::size_t i = 0; i < sequences.size(); ++i)
-        if (sequences[i].person == validation) tests.push_back(static_cast<int>(i));
-      GestureVocabulary vocabulary;
-      const std::vector<GestureTrace> traced =
-          traces(sequences, innerTrain, tests, spec, vocabulary);
-      for (const double t : sweep) {
-        GestureDetectorOptions options = detector;
-        options.threshold = t;
-        const GestureScore score =
-            evaluateAt(sequences, vocabulary, tests, traced, options, nullptr);
-        GestureScore& sum = inner[t];
-        sum.actions += score.actions;
-        sum.detections += score.detections;
-        sum.truePositives += score.truePositives;
-      }
-    }
-    double chosen = sweep.front();
-    double bestRecall = -1.0;
-    for (const auto& [t, score] : inner) {
-      if (score.precision() >= minPrecision && score.recall() > bestRecall) {
-        bestRecall = score.recall();
-        chosen = t;
-      }
-    }
-    std::vector<int> tests;
-    for (std::size_t i = 0; i < sequences.size(); ++i)
-      if (sequences[i].person == person) tests.push_back(static_cast<int>(i));
-    GestureVocabulary vocabulary;
-    const std::vector<GestureTrace> traced = traces(sequences, train, tests, spec, vocabulary);
-    GestureDetectorOptions options = detector;
-    options.threshold = chosen;
-    std::vector<GestureScore> perGesture;
-    const GestureScore score =
-        evaluateAt(sequences, vocabulary, tests, traced, options, &perGesture);
-    accumulate(heldOutPerGesture, perGesture);
+  if (respond) {
+    for (const std::string& person : people)
+      measureResponse(sequences, person, options);
     std::printf(
-        "held out person %d: threshold %.2f (inner precision %.3f, recall %.3f): "
-        "precision %.3f, recall %.3f, F1 %.3f (%d actions, %d detections)\n",
-        person, chosen, inner[chosen].precision(), inner[chosen].recall(), score.precision(),
+        "response latency, action point to the character's first frame of the "
+        "transition (threshold %.2f, margin %.2f):\n",
+        options.detector.threshold, options.detector.margin);
+    printDistribution("recognition (decision - action)", gRecognitionDelays);
+    printDistribution("engine (first frame shown - decision)", gEngineDelays);
+    std::vector<double> total;
+    for (std::size_t i = 0; i < gRecognitionDelays.size(); ++i)
+      total.push_back(gRecognitionDelays[i] + gEngineDelays[i]);
+    printDistribution("total", total);
+    return 0;
+  }
+  GestureSweep curve;
+  GestureSweep atChosen;  // each held-out person at the setting chosen without them
+  for (const std::string& person : people) {
+    std::vector<const GroupedTrack*> training;
+    std::vector<const GroupedTrack*> tests;
+    std::vector<GroupedTrack> trainingCopies;
+    for (const Sequence& s : sequences) {
+      (s.grouped.group == person ? tests : training).push_back(&s.grouped);
+      if (s.grouped.group != person) trainingCopies.push_back(s.grouped);
+    }
+    // Inner leave-one-person-out on the training people picks the knob's setting.
+    std::size_t chosen = 0;
+    std::vector<GestureScore> innerTotals;
+    if (!curveOnly) {
+      Result<GestureSweep> inner = leaveOneGroupOut(trainingCopies, options);
+      if (!inner) {
+        std::fprintf(stderr, "%s\n", inner.status().describe().c_str());
+        return 1;
+      }
+      innerTotals = inner->totals();
+      chosen = precisionOperatingPoint(innerTotals, minPrecision);
+    }
+    Result<GestureSweep> heldOut = sweepHeldOut(training, tests, options);
+    if (!heldOut) {
+      std::fprintf(stderr, "%s\n", heldOut.status().describe().c_str());
+      return 1;
+    }
+    curve.add(*heldOut);
+    if (curveOnly) continue;
+    GestureSweep at;
+    at.knob = options.knob;
+    at.values = {options.values[chosen]};
+    at.perGesture = {heldOut->perGesture[chosen]};
+    atChosen.add(at);
+    const GestureScore score = totalScore(heldOut->perGesture[chosen]);
+    std::printf(
+        "held out %s: %s %.2f (inner precision %.3f, recall %.3f): precision %.3f, "
+        "recall %.3f, F1 %.3f (%d actions, %d detections)\n",
+        person.c_str(), toString(options.knob), options.values[chosen],
+        innerTotals[chosen].precision(), innerTotals[chosen].recall(), score.precision(),
         score.recall(), score.f1(), score.actions, score.detections);
-    for (const double t : sweep) {
-      GestureDetectorOptions at = detector;
-      at.threshold = t;
-      const GestureScore s = evaluateAt(sequences, vocabulary, tests, traced, at, nullptr);
-      GestureScore& sum = curve[t];
-      sum.actions += s.actions;
-      sum.detections += s.detections;
-      sum.truePositives += s.truePositives;
-    }
   }
-  heldOut = totalScore(heldOutPerGesture);
-  std::printf(
-      "\nleave-one-person-out at the chosen thresholds: precision %.3f, recall %.3f, F1 %.3f "
-      "(%d actions, %d detections)\n",
-      heldOut.precision(), heldOut.recall(), heldOut.f1(), heldOut.actions, heldOut.detections);
-  std::printf("%-28s %9s %9s %9s %8s %10s\n", "gesture", "precision", "recall", "F1", "actions",
-              "detections");
-  for (const GestureScore& g : heldOutPerGesture) {
-    std::printf("%-28s %9.3f %9.3f %9.3f %8d %10d\n", g.name.c_str(), g.precision(), g.recall(),
-                g.f1(), g.actions, g.detections);
-  }
-  std::vector<std::int64_t> latencies = heldOut.latencies;
-  std::sort(latencies.begin(), latencies.end());
-  if (!latencies.empty()) {
-    auto at = [&latencies](double q) {
-      return latencies[static_cast<std::size_t>(q * static_cast<double>(latencies.size() - 1))];
-    };
+  if (!curveOnly) {
+    const std::vector<GestureScore>& chosenPerGesture = atChosen.perGesture.front();
+    const GestureScore total = totalScore(chosenPerGesture);
     std::printf(
-        "latency (detection - action point, frames): min %lld, 10%% %lld, median %lld, "
-        "90%% %lld, max %lld\n",
-        static_cast<long long>(latencies.front()), static_cast<long long>(at(0.1)),
-        static_cast<long long>(at(0.5)), static_cast<long long>(at(0.9)),
-        static_cast<long long>(latencies.back()));
+        "\nleave-one-person-out at the chosen settings: precision %.3f, recall %.3f, F1 %.3f "
+        "(%d actions, %d detections)\n",
+        total.precision(), total.recall(), total.f1(), total.actions, total.detections);
+    printScores(chosenPerGesture);
   }
-  std::printf("\nprecision/recall over thresholds (held-out people, one threshold for all):\n");
-  for (const auto& [t, s] : curve) {
-    std::printf("  %.2f: precision %.3f recall %.3f F1 %.3f\n", t, s.precision(), s.recall(),
-                s.f1());
+  std::printf("\nprecision/recall over the %s (held-out people, one setting for all):\n",
+              toString(options.knob));
+  const std::vector<GestureScore> totals = curve.totals();
+  std::size_t best = 0;
+  for (std::size_t t = 0; t < totals.size(); ++t) {
+    std::printf("  %.2f: precision %.3f recall %.3f F1 %.3f\n", curve.values[t],
+                totals[t].precision(), totals[t].recall(), totals[t].f1());
+    if (totals[t].f1() > totals[best].f1()) best = t;
   }
+  std::printf("\nper gesture at the best F1 (%s %.2f):\n", toString(options.knob),
+              curve.values[best]);
+  printScores(curve.perGesture[best]);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("evaluated in %.1f s\n", seconds);

@@ -44,3 +44,7 @@ segue_add_test(test_cli_parameters SOURCES ParametersCommandTest.cpp
                LIBS segue_capture nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_parameters PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_parameters segue)
+segue_add_test(test_cli_recognize SOURCES RecognizeCommandTest.cpp
+               LIBS segue_capture segue_animation nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_recognize PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_recognize segue)

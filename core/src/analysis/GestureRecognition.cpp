@@ -1,10 +1,12 @@
 #include "segue/analysis/GestureRecognition.h"
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -22,8 +24,8 @@ constexpr int kFormatVersion = 1;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // Torsos shorter than this (metres) are a collapsed skeleton, not a person.
 constexpr float kMinTorsoMetres = 0.1F;
-// Examples averaged into a gesture's score (fewer when it has fewer).
-constexpr std::size_t kNearest = 3;
+// The most examples a score may average (GestureFeatureSpec::nearest).
+constexpr std::size_t kMaxNearest = 16;
 
 bool usable(TrackingState state) {
   return state != TrackingState::NotTracked;
@@ -32,6 +34,47 @@ bool usable(TrackingState state) {
 Status invalid(const std::string& what) {
   return Status(StatusCode::InvalidArgument, what);
 }
+
+std::string nearMissName(const std::string& gesture, int offset) {
+  return gesture + (offset < 0 ? " early " : " late ") + std::to_string(std::abs(offset));
+}
+
+const char* metricName(GestureMetric metric) {
+  return metric == GestureMetric::Discriminant ? "discriminant" : "landmark";
+}
+
+std::optional<GestureMetric> metricFromName(const std::string& name) {
+  if (name == "discriminant") return GestureMetric::Discriminant;
+  if (name == "landmark") return GestureMetric::Landmark;
+  return std::nullopt;
+}
+
+// Keeps the k smallest of the values offered, sorted; the k-th bounds an early abandon.
+template <std::size_t N>
+class NearestValues {
+ public:
+  explicit NearestValues(std::size_t k) : k_(std::min(k, N)) {
+    values_.fill(std::numeric_limits<float>::infinity());
+  }
+  float bound() const { return values_[k_ - 1]; }
+  void offer(float value) {
+    if (!(value < bound())) return;
+    std::size_t slot = k_ - 1;
+    values_[slot] = value;
+    for (; slot > 0 && values_[slot] < values_[slot - 1]; --slot)
+      std::swap(values_[slot], values_[slot - 1]);
+  }
+  float mean() const {
+    float sum = 0.0F;
+    for (std::size_t i = 0; i < k_; ++i)
+      sum += values_[i];
+    return sum / static_cast<float>(k_);
+  }
+
+ private:
+  std::size_t k_;
+  std::array<float, N> values_;
+};
 
 }  // namespace
 
@@ -44,6 +87,13 @@ Status GestureFeatureSpec::validate() const {
   }
   if (backgroundStride < 1) return invalid("background stride must be at least 1");
   if (backgroundGap < 0) return invalid("background gap must not be negative");
+  for (const int offset : nearMissOffsets) {
+    if (offset < 1 || offset > 120) return invalid("near-miss offsets must be 1 .. 120 frames");
+  }
+  if (nearest < 1 || nearest > static_cast<int>(kMaxNearest)) {
+    return invalid("the nearest examples a score averages must be 1 .. 16");
+  }
+  if (!(ridge > 0.0 && ridge <= 10.0)) return invalid("the discriminant ridge must be in (0, 10]");
   return Status::ok();
 }
 
@@ -135,6 +185,7 @@ Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTr
   vocabulary.featureSize_ = normaliser->featureSize();
   const auto size = static_cast<std::size_t>(vocabulary.featureSize_);
   std::map<std::string, std::vector<GestureExample>> byName;
+  std::map<std::string, std::vector<GestureExample>> nearMisses;
   int dropped = 0;
   for (const TaggedTrack& tagged : tracks) {
     const SkeletonTrack& track = *tagged.track;
@@ -167,6 +218,15 @@ Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTr
         continue;
       }
       byName[gestureName].push_back(std::move(*example));
+      for (const int offset : spec.nearMissOffsets) {
+        for (const int side : {-1, 1}) {
+          std::optional<GestureExample> nearMiss =
+              windowEndingAt(actionFrame + spec.detectionOffset + side * offset, actionFrame);
+          if (nearMiss) {
+            nearMisses[nearMissName(gestureName, side * offset)].push_back(std::move(*nearMiss));
+          }
+        }
+      }
     }
     for (std::int64_t last = spec.windowFrames() - 1; last < track.frameCount();
          last += spec.backgroundStride) {
@@ -183,7 +243,65 @@ Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTr
   if (byName.empty()) return invalid("no tagged action has a full window with a skeleton");
   for (auto& [name, examples] : byName)
     vocabulary.gestures_.push_back({name, std::move(examples)});
+  for (auto& [name, examples] : nearMisses)
+    vocabulary.nearMisses_.push_back({name, std::move(examples)});
+  SEGUE_RETURN_IF_ERROR(vocabulary.prepareMetric());
   return vocabulary;
+}
+
+Status GestureVocabulary::prepareMetric() {
+  projection_.resize(0, 0);
+  projected_.clear();
+  if (spec_.metric != GestureMetric::Discriminant) return Status::ok();
+  std::vector<const std::vector<GestureExample>*> classes;
+  for (const GestureClass& gesture : gestures_)
+    classes.push_back(&gesture.examples);
+  if (!background_.empty()) classes.push_back(&background_);
+  for (const GestureClass& nearMiss : nearMisses_)
+    classes.push_back(&nearMiss.examples);
+  if (classes.size() < 2) {
+    return invalid(
+        "the discriminant metric needs two classes: two gestures, or one and background");
+  }
+  const auto entries = static_cast<Eigen::Index>(classes.front()->front().window.size());
+  // Within: the mean of the classes' covariances (a class of many background windows does not
+  // outweigh the gestures). Between: the scatter of the class means, equally weighted.
+  Eigen::MatrixXd within = Eigen::MatrixXd::Zero(entries, entries);
+  Eigen::MatrixXd means(entries, static_cast<Eigen::Index>(classes.size()));
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    const std::vector<GestureExample>& examples = *classes[c];
+    Eigen::MatrixXd centred(entries, static_cast<Eigen::Index>(examples.size()));
+    for (std::size_t e = 0; e < examples.size(); ++e) {
+      centred.col(static_cast<Eigen::Index>(e)) =
+          Eigen::Map<const Eigen::VectorXf>(examples[e].window.data(), entries).cast<double>();
+    }
+    means.col(static_cast<Eigen::Index>(c)) = centred.rowwise().mean();
+    centred.colwise() -= means.col(static_cast<Eigen::Index>(c));
+    within += centred * centred.transpose() / static_cast<double>(examples.size());
+  }
+  within /= static_cast<double>(classes.size());
+  within.diagonal().array() += spec_.ridge * within.trace() / static_cast<double>(entries);
+  const Eigen::MatrixXd spread = means.colwise() - means.rowwise().mean();
+  const Eigen::MatrixXd between = spread * spread.transpose() / static_cast<double>(classes.size());
+  // between v = lambda within v, v normalised to unit within-class variance; the classes - 1
+  // largest are every direction the class means differ in.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(between, within);
+  if (solver.info() != Eigen::Success) {
+    return invalid("the discriminant projection of the examples could not be computed");
+  }
+  const auto axes = std::min<Eigen::Index>(static_cast<Eigen::Index>(classes.size()) - 1, entries);
+  projection_ = solver.eigenvectors().rightCols(axes).transpose().cast<float>();
+  const float perAxis = 1.0F / std::sqrt(static_cast<float>(axes));  // scores: RMS per axis
+  projection_ *= perAxis;
+  for (const std::vector<GestureExample>* examples : classes) {
+    Eigen::MatrixXf projected(axes, static_cast<Eigen::Index>(examples->size()));
+    for (std::size_t e = 0; e < examples->size(); ++e) {
+      projected.col(static_cast<Eigen::Index>(e)) =
+          projection_ * Eigen::Map<const Eigen::VectorXf>((*examples)[e].window.data(), entries);
+    }
+    projected_.push_back(std::move(projected));
+  }
+  return Status::ok();
 }
 
 std::string GestureVocabulary::toJson() const {
@@ -200,6 +318,13 @@ std::string GestureVocabulary::toJson() const {
   json background = json::array();
   for (const GestureExample& example : background_)
     background.push_back(example.window);
+  json nearMisses = json::array();
+  for (const GestureClass& nearMiss : nearMisses_) {
+    json windows = json::array();
+    for (const GestureExample& example : nearMiss.examples)
+      windows.push_back(example.window);
+    nearMisses.push_back({{"name", nearMiss.name}, {"windows", windows}});
+  }
   json joints = json::array();
   for (const Anatomy anatomy : spec_.joints)
     joints.push_back(toString(anatomy));
@@ -212,8 +337,13 @@ std::string GestureVocabulary::toJson() const {
                      {"detection_offset", spec_.detectionOffset},
                      {"background_stride", spec_.backgroundStride},
                      {"background_gap", spec_.backgroundGap},
+                     {"metric", metricName(spec_.metric)},
+                     {"ridge", spec_.ridge},
+                     {"nearest", spec_.nearest},
+                     {"near_miss_offsets", spec_.nearMissOffsets},
                      {"gestures", gestures},
-                     {"background", background}};
+                     {"background", background},
+                     {"near_misses", nearMisses}};
   return root.dump() + "\n";
 }
 
@@ -255,6 +385,15 @@ Result<GestureVocabulary> GestureVocabulary::fromJson(std::string_view text,
     spec.detectionOffset = root.at("detection_offset").get<int>();
     spec.backgroundStride = root.value("background_stride", spec.backgroundStride);
     spec.backgroundGap = root.value("background_gap", spec.backgroundGap);
+    // Vocabularies written before the discriminant metric compared landmarks.
+    const std::string metric = root.value("metric", std::string("landmark"));
+    const std::optional<GestureMetric> parsed = metricFromName(metric);
+    if (!parsed) return bad("unknown metric '" + metric + "' (landmark or discriminant)");
+    spec.metric = *parsed;
+    spec.ridge = root.value("ridge", spec.ridge);
+    spec.nearest = root.value("nearest", spec.nearest);
+    // Vocabularies written before near misses had none.
+    spec.nearMissOffsets = root.value("near_miss_offsets", std::vector<int>());
     if (Status valid = spec.validate(); !valid) return bad(valid.message());
     vocabulary.featureSize_ = static_cast<int>(spec.joints.size()) * 3;
     const std::size_t windowSize = static_cast<std::size_t>(spec.windowSamples) *
@@ -280,15 +419,30 @@ Result<GestureVocabulary> GestureVocabulary::fromJson(std::string_view text,
       vocabulary.gestures_.push_back(std::move(entry));
     }
     if (vocabulary.gestures_.empty()) return bad("the vocabulary has no gestures");
-    for (const json& window : root.value("background", json::array())) {
-      GestureExample example{"", -1, window.get<std::vector<float>>()};
-      if (example.window.size() != windowSize ||
-          !std::all_of(example.window.begin(), example.window.end(),
-                       [](float v) { return std::isfinite(v); })) {
-        return bad("a background window is not " + std::to_string(windowSize) + " finite numbers");
+    // Windows of the classes that never trigger.
+    auto readWindows = [&](const json& windows, const std::string& what,
+                           std::vector<GestureExample>& into) -> Status {
+      for (const json& window : windows) {
+        GestureExample example{"", -1, window.get<std::vector<float>>()};
+        if (example.window.size() != windowSize ||
+            !std::all_of(example.window.begin(), example.window.end(),
+                         [](float v) { return std::isfinite(v); })) {
+          return bad("a " + what + " window is not " + std::to_string(windowSize) +
+                     " finite numbers");
+        }
+        into.push_back(std::move(example));
       }
-      vocabulary.background_.push_back(std::move(example));
+      return Status::ok();
+    };
+    SEGUE_RETURN_IF_ERROR(
+        readWindows(root.value("background", json::array()), "background", vocabulary.background_));
+    for (const json& nearMiss : root.value("near_misses", json::array())) {
+      GestureClass entry{nearMiss.at("name").get<std::string>(), {}};
+      SEGUE_RETURN_IF_ERROR(
+          readWindows(nearMiss.at("windows"), "near-miss '" + entry.name + "'", entry.examples));
+      if (!entry.examples.empty()) vocabulary.nearMisses_.push_back(std::move(entry));
     }
+    if (Status prepared = vocabulary.prepareMetric(); !prepared) return bad(prepared.message());
     return vocabulary;
   } catch (const json::exception& error) {
     return bad(std::string("malformed gesture vocabulary: ") + error.what());
@@ -366,18 +520,41 @@ std::span<const float> GestureScorer::score() {
     std::copy_n(history_.begin() + static_cast<std::ptrdiff_t>(slot * size), size,
                 window_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * size));
   }
-  const std::size_t points = window_.size() / 3;
   const std::size_t gestures = vocabulary_->gestures().size();
-  for (std::size_t g = 0; g <= gestures; ++g) {
+  if (vocabulary_->spec().metric == GestureMetric::Discriminant) {
+    projectedWindow_.noalias() =
+        vocabulary_->projection() * Eigen::Map<const Eigen::VectorXf>(
+                                        window_.data(), static_cast<Eigen::Index>(window_.size()));
+    const std::vector<Eigen::MatrixXf>& projected = vocabulary_->projectedExamples();
+    for (std::size_t c = 0; c < projected.size(); ++c) {
+      const Eigen::MatrixXf& examples = projected[c];
+      NearestValues<kMaxNearest> nearest(
+          static_cast<std::size_t>(std::min<Eigen::Index>(examples.cols(), spec.nearest)));
+      for (Eigen::Index e = 0; e < examples.cols(); ++e)
+        nearest.offer((examples.col(e) - projectedWindow_).squaredNorm());
+      const float score = std::sqrt(nearest.mean());
+      // After the gestures: the background and the near misses, which never trigger; the
+      // entry after the gestures is the nearest of them.
+      if (c < gestures) {
+        scores_[c] = score;
+      } else if (!(scores_[gestures] <= score)) {
+        scores_[gestures] = score;
+      }
+    }
+    return scores_;
+  }
+  const std::size_t points = window_.size() / 3;
+  const std::size_t competitors = 1 + vocabulary_->nearMisses().size();
+  for (std::size_t c = 0; c < gestures + competitors; ++c) {
     const std::vector<GestureExample>& examples =
-        g < gestures ? vocabulary_->gestures()[g].examples : vocabulary_->background();
-    // The mean of the k nearest examples: one odd example (a tag set late, a person who
-    // paused) does not decide alone. Kept sorted; the k-th bounds the early abandon.
-    const std::size_t k = std::min<std::size_t>(kNearest, examples.size());
-    std::array<float, kNearest> nearest;
-    nearest.fill(std::numeric_limits<float>::infinity());
+        c < gestures    ? vocabulary_->gestures()[c].examples
+        : c == gestures ? vocabulary_->background()
+                        : vocabulary_->nearMisses()[c - gestures - 1].examples;
+    if (examples.empty()) continue;
+    NearestValues<kMaxNearest> nearest(
+        std::min<std::size_t>(examples.size(), static_cast<std::size_t>(spec.nearest)));
     for (const GestureExample& example : examples) {
-      const float bound = nearest[k - 1] * static_cast<float>(points);
+      const float bound = nearest.bound() * static_cast<float>(points);
       float sum = 0.0F;
       const float* a = window_.data();
       const float* b = example.window.data();
@@ -387,19 +564,25 @@ std::span<const float> GestureScorer::score() {
         const float dz = a[3 * p + 2] - b[3 * p + 2];
         sum += std::sqrt(dx * dx + dy * dy + dz * dz);
       }
-      if (!(sum < bound)) continue;
-      std::size_t slot = k - 1;
-      nearest[slot] = sum / static_cast<float>(points);
-      for (; slot > 0 && nearest[slot] < nearest[slot - 1]; --slot)
-        std::swap(nearest[slot], nearest[slot - 1]);
+      if (sum < bound) nearest.offer(sum / static_cast<float>(points));
     }
-    float best = 0.0F;
-    for (std::size_t i = 0; i < k; ++i)
-      best += nearest[i];
-    best /= static_cast<float>(std::max<std::size_t>(1, k));
-    scores_[g] = examples.empty() ? kNaN : best;
+    const float score = nearest.mean();
+    if (c < gestures) {
+      scores_[c] = score;
+    } else if (!(scores_[gestures] <= score)) {
+      scores_[gestures] = score;
+    }
   }
   return scores_;
+}
+
+GestureDetectorOptions defaultDetectorOptions(GestureMetric metric) {
+  GestureDetectorOptions options;
+  if (metric == GestureMetric::Landmark) {  // torso lengths
+    options.threshold = 0.5;
+    options.margin = 0.9;
+  }
+  return options;
 }
 
 std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,
@@ -425,7 +608,10 @@ std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,
   if (!std::isnan(background)) second = std::min(second, background);
   if (best >= 0 && frame >= quietUntil_ && bestScore < options_.threshold &&
       (!std::isfinite(second) || bestScore <= options_.margin * second)) {
-    candidate = GestureEvent{best, frame, frame, bestScore, 1.0 - bestScore / options_.threshold};
+    const double confidence = std::isfinite(second) && second > 0.0F
+                                  ? 1.0 - static_cast<double>(bestScore) / second
+                                  : 1.0;
+    candidate = GestureEvent{best, frame, frame, bestScore, confidence};
   }
   if (candidate && (!pending_ || candidate->distance < pending_->distance)) pending_ = candidate;
   if (pending_ && frame - pending_->matchedFrame >= options_.peakFrames) {

@@ -63,7 +63,8 @@ TEST(Msrc12Recognition, AVocabularyOfFivePeopleRecognisesTheSixth) {
             << ", F1 " << total.f1() << " (" << total.actions << " actions, " << total.detections
             << " detections)\n";
   EXPECT_GE(total.actions, 190);
-  EXPECT_GE(total.f1(), 0.5);  // measured 0.60 (precision 0.62, recall 0.57)
+  EXPECT_GE(total.precision(), 0.65);  // measured 0.746
+  EXPECT_GE(total.f1(), 0.6);          // measured 0.702 (recall 0.663)
   for (const std::int64_t latency : total.latencies)
     EXPECT_LE(std::abs(latency), 10);
 }

@@ -149,8 +149,8 @@ TEST(GestureDetector, FiresOnceAtTheBottomOfADipAfterItsLookAhead) {
   ASSERT_EQ(events.size(), 1U);
   EXPECT_EQ(events[0].gesture, 0);
   EXPECT_EQ(events[0].matchedFrame, 5);
-  EXPECT_EQ(events[0].frame, 7);  // two frames of look-ahead
-  EXPECT_NEAR(events[0].confidence, 1.0 - 0.2 / 0.5, 1e-6);
+  EXPECT_EQ(events[0].frame, 7);                             // two frames of look-ahead
+  EXPECT_NEAR(events[0].confidence, 1.0 - 0.2 / 1.0, 1e-6);  // against the runner-up's 1.0
 
   // A score close to the background's is no event (margin), nor is a stream without skeleton.
   GestureDetector strict(options);

@@ -29,6 +29,17 @@
 
 namespace segue {
 
+// How a window is compared with the examples.
+enum class GestureMetric {
+  // Mean landmark distance in torso lengths over the window's poses: every landmark and every
+  // moment weighs the same.
+  Landmark,
+  // Euclidean distance after a linear discriminant projection learnt from the examples (the
+  // gestures and the background as classes): the directions that tell gestures apart, scaled to
+  // their spread within a gesture. Scores are in those spreads (root mean square per axis).
+  Discriminant,
+};
+
 struct GestureFeatureSpec {
   // Hands, elbows, head, knees and feet: what gestures move, present in every built-in set.
   static std::vector<Anatomy> defaultJoints() {
@@ -48,6 +59,17 @@ struct GestureFeatureSpec {
   // must beat them too, which is what keeps a person standing still from triggering anything.
   int backgroundStride = 15;
   int backgroundGap = 20;
+  GestureMetric metric = GestureMetric::Discriminant;
+  // Examples whose distances are averaged into a gesture's score (fewer when it has fewer): one
+  // odd example (a tag set late, a person who paused) does not decide alone.
+  int nearest = 3;
+  // Discriminant metric: added to the within-gesture covariance, as a fraction of its mean
+  // variance, so that directions no example varies in do not dominate.
+  double ridge = 0.3;
+  // Windows this many frames before and after each action point form classes of their own
+  // ("G1 early 24", "G1 late 24") that never trigger: a detection must beat them too, so that
+  // events come at the action point and not on the way into or out of the gesture.
+  std::vector<int> nearMissOffsets = {24};
 
   int windowFrames() const { return (windowSamples - 1) * sampleStride + 1; }
   Status validate() const;
@@ -108,15 +130,28 @@ class GestureVocabulary {
   const std::string& jointSetName() const { return jointSetName_; }
   const std::vector<GestureClass>& gestures() const { return gestures_; }
   const std::vector<GestureExample>& background() const { return background_; }
+  const std::vector<GestureClass>& nearMisses() const { return nearMisses_; }
   int featureSize() const { return featureSize_; }
   std::size_t exampleCount() const;
 
+  // Discriminant metric: the projection (rows: axes, columns: window entries) and every class's
+  // projected examples (columns): the gestures, the background (when it has windows), the near
+  // misses. Empty for the landmark metric.
+  const Eigen::MatrixXf& projection() const { return projection_; }
+  const std::vector<Eigen::MatrixXf>& projectedExamples() const { return projected_; }
+
  private:
+  // Derives what the metric needs from the examples (after they are built or read).
+  Status prepareMetric();
+
   GestureFeatureSpec spec_;
   std::string jointSetName_;
   int featureSize_ = 0;
   std::vector<GestureClass> gestures_;
   std::vector<GestureExample> background_;
+  Eigen::MatrixXf projection_;
+  std::vector<Eigen::MatrixXf> projected_;
+  std::vector<GestureClass> nearMisses_;
 };
 
 // Per frame, per gesture: the mean landmark distance (torso lengths) between the window ending
@@ -146,22 +181,32 @@ class GestureScorer {
   std::vector<char> historyValid_;  // by slot
   std::int64_t pushed_ = 0;
   std::vector<float> window_;
+  Eigen::VectorXf projectedWindow_;
   std::vector<float> scores_;
 };
 
 struct GestureDetectorOptions {
-  double threshold = 0.5;     // a score below this (torso lengths) may be an event
-  double margin = 0.9;        // ... when it is below this times the next gesture's score
+  // A score below this may be an event: a loose gate, in within-gesture spreads for the
+  // discriminant metric (the default; defaultDetectorOptions gives the landmark metric's).
+  double threshold = 2.0;
+  // ... when it is at most this times the next gesture's and every non-triggering class's score
+  // (background, near misses). The precision knob: lower is surer and rarer.
+  double margin = 0.8;
   int peakFrames = 2;         // look-ahead to find the dip's lowest point (declared latency)
   int refractoryFrames = 20;  // after an event, none for this many frames
 };
+
+// The measured operating point of each metric (docs/recognition.md).
+GestureDetectorOptions defaultDetectorOptions(GestureMetric metric);
 
 struct GestureEvent {
   int gesture = 0;
   std::int64_t frame = 0;         // the frame at which it is emitted (stream time of the decision)
   std::int64_t matchedFrame = 0;  // the frame whose window matched (peakFrames or fewer before)
   double distance = 0.0;
-  double confidence = 0.0;  // 1 - distance / threshold, in (0, 1]
+  // 1 - distance / the runner-up's (next gesture, background, near miss), in [1 - margin, 1]:
+  // how clearly this gesture won.
+  double confidence = 0.0;
 };
 
 // Turns score streams into events: within a dip of one gesture's score below the threshold

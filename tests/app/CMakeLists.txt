@@ -43,3 +43,9 @@ if(SEGUE_OPENNI2_ROOT)
     LABELS gui ENVIRONMENT "LD_LIBRARY_PATH=${SEGUE_OPENNI2_ROOT}")
   add_dependencies(test_app_record segue_all_plugins segue_virtual_camera)
 endif()
+
+# The Response panel on real MSRC-12 recordings (../shared/data/msrc12_dev).
+segue_add_test(test_app_response
+  SOURCES main.cpp response/ResponsePanelTest.cpp
+  LIBS segue_workbench_app Qt5::Test nlohmann_json::nlohmann_json
+  LABELS gui)

@@ -79,7 +79,7 @@ TEST_P(ScreenshotTest, PanelMatchesItsBaseline) {
 INSTANTIATE_TEST_SUITE_P(Panels, ScreenshotTest,
                          ::testing::Values("capture", "capture2", "similarity", "parameters",
                                            "plots", "timeline", "session", "graph", "transition",
-                                           "window"),
+                                           "response", "window"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                            return std::string(param.param);
                          });

@@ -46,6 +46,10 @@ add_library(segue_workbench_app STATIC
   transition/TransitionCurves.cpp
   transition/TransitionPreview.cpp
   transition/TransitionPreviewPanel.cpp
+  # The live loop: a capture played as the person, recognised gestures driving the character.
+  response/ResponsePanel.cpp
+  response/ResponseSession.cpp
+  response/ResponseStrip.cpp
   # The Plots panel.
   plots/PlotsPanel.cpp
   plots/SkeletonPlots.cpp)

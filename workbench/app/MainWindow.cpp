@@ -29,6 +29,7 @@
 #include "capture/TimelinePanel.h"
 #include "graph/MotionGraphPanel.h"
 #include "plots/PlotsPanel.h"
+#include "response/ResponsePanel.h"
 #include "runtime/ProgressIndicator.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
@@ -130,6 +131,14 @@ void MainWindow::buildGraphAndTransitionPanels() {
   connect(graph_, &MotionGraphPanel::connectionSelected, transition_,
           &TransitionPreviewPanel::previewConnection);
   settledChecks_.push_back([this] { return transition_->settled(); });
+  // The live loop shares the transition preview's corner, as a tab beside it.
+  response_ = new ResponsePanel(session_, *reestimation_, this);
+  QDockWidget* responseDock =
+      addPanel(QStringLiteral("response"), tr("Response"), response_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(transitionDock, responseDock);
+  transitionDock->raise();
+  settledChecks_.push_back([this] { return response_->settled(); });
+  watchJobs(response_->libraryJob());
   watchJobs(transition_->libraryJob());
   watchJobs(transition_->sweepJob());
   watchJobs(transition_->previewJob());

@@ -32,6 +32,7 @@ class SessionPanel;
 class SimilarityPanel;
 class TimelinePanel;
 class TransitionPreviewPanel;
+class ResponsePanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -57,6 +58,7 @@ class MainWindow : public QMainWindow {
   ReestimationController& reestimation() { return *reestimation_; }
   PlotsPanel& plots() { return *plots_; }
   TransitionPreviewPanel& transitionPreview() { return *transition_; }
+  ResponsePanel& response() { return *response_; }
   MotionGraphPanel& motionGraph() { return *graph_; }
   QUndoStack& undoStack() { return undo_; }
 
@@ -125,6 +127,7 @@ class MainWindow : public QMainWindow {
   PlotsPanel* plots_ = nullptr;
   MotionGraphPanel* graph_ = nullptr;
   TransitionPreviewPanel* transition_ = nullptr;
+  ResponsePanel* response_ = nullptr;
   std::vector<std::function<bool()>> settledChecks_;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;

@@ -1,0 +1,476 @@
+#include "response/ResponsePanel.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QListWidget>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+
+#include "capture/ReestimationController.h"
+#include "response/ResponseStrip.h"
+#include "runtime/OpenGlProbe.h"
+#include "segue/render/CaptureScene.h"
+
+namespace segue::app {
+namespace {
+
+constexpr int kFrameIntervalMs = 33;
+
+// Every `step`-th pose of a track, for framing the camera on where the person goes.
+std::vector<Eigen::Vector3f> sampledPositions(const SkeletonTrack& track, std::int64_t step) {
+  std::vector<Eigen::Vector3f> out;
+  for (std::int64_t f = 0; f < track.frameCount(); f += step) {
+    if (!track.hasSkeleton(f)) continue;
+    const auto positions = track.positions(f);
+    out.insert(out.end(), positions.begin(), positions.end());
+  }
+  return out;
+}
+
+QString describeDecision(const TransitionDecision& decision, const ClipLibrary& clips) {
+  const QString target = QString::fromStdString(clips.clip(decision.targetClip).name());
+  switch (decision.applied) {
+    case AppliedTransition::Start:
+      return QObject::tr("starts %1").arg(target);
+    case AppliedTransition::CrossFade:
+      return QObject::tr("cross-fade to %1 (s %2, fade %3 s)")
+          .arg(target)
+          .arg(decision.normalizedTime, 0, 'f', 2)
+          .arg(decision.fadeLength, 0, 'f', 2);
+    case AppliedTransition::Blend:
+      return QObject::tr("blend into %1 (s %2, weight %3, fade %4 s)")
+          .arg(target)
+          .arg(decision.normalizedTime, 0, 'f', 2)
+          .arg(decision.targetWeight, 0, 'f', 2)
+          .arg(decision.fadeLength, 0, 'f', 2);
+    default:
+      return QObject::tr("%1 to %2").arg(QString::fromLatin1(toString(decision.applied)), target);
+  }
+}
+
+}  // namespace
+
+ResponsePanel::ResponsePanel(SessionController& session, ReestimationController& reestimation,
+                             QWidget* parent)
+    : QWidget(parent), session_(session), reestimation_(reestimation), jobs_([this] {
+        std::vector<PreviewCaptureInput> inputs;
+        for (int k = 0; k < session_.captureCount(); ++k)
+          inputs.push_back({session_.capture(k), reestimation_.track(k)});
+        return inputs;
+      }) {
+  setFocusPolicy(Qt::StrongFocus);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+  layout->addWidget(buildControls());
+  status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("responseStatus"));
+  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  layout->addWidget(status_);
+  auto* splitter = new QSplitter(Qt::Vertical, this);
+  splitter->setChildrenCollapsible(false);
+  splitter->addWidget(buildViews());
+  strip_ = new ResponseStrip(splitter);
+  strip_->setObjectName(QStringLiteral("responseStrip"));
+  splitter->addWidget(strip_);
+  splitter->setStretchFactor(0, 3);
+  splitter->setStretchFactor(1, 2);
+  layout->addWidget(splitter, 1);
+
+  timer_.setInterval(kFrameIntervalMs);
+  connect(&timer_, &QTimer::timeout, this, &ResponsePanel::tick);
+  connect(&jobs_, &PreviewJobs::libraryReady, this, &ResponsePanel::adoptLibrary);
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    fillPeople();
+    jobs_.scheduleLibrary(ClipFrames::Repetition);
+  });
+  connect(&reestimation_, &ReestimationController::updated, this,
+          [this] { jobs_.scheduleLibrary(ClipFrames::Repetition); });
+  for (QWidget* child : std::initializer_list<QWidget*>{personBox_, playButton_, mapping_, log_,
+                                                        personWidget_, characterWidget_})
+    child->installEventFilter(this);
+  setStatus(
+      tr("Open a vocabulary (segue recognize --build) or learn one from the session's "
+         "markers, then play a capture as the person."));
+}
+
+ResponsePanel::~ResponsePanel() = default;
+
+QWidget* ResponsePanel::buildControls() {
+  auto* row = new QWidget(this);
+  auto* layout = new QHBoxLayout(row);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(new QLabel(tr("Person:"), row));
+  personBox_ = new QComboBox(row);
+  personBox_->setObjectName(QStringLiteral("responsePerson"));
+  personBox_->setToolTip(tr("The capture played as the person the character answers"));
+  personBox_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  layout->addWidget(personBox_, 1);
+  auto* open = new QToolButton(row);
+  open->setText(tr("Open vocabulary..."));
+  open->setToolTip(tr("A gesture vocabulary written by `segue recognize --build`"));
+  layout->addWidget(open);
+  auto* learn = new QToolButton(row);
+  learn->setText(tr("Learn from session"));
+  learn->setToolTip(tr("Gestures from the markers of every other capture of the session"));
+  layout->addWidget(learn);
+  playButton_ = new QToolButton(row);
+  playButton_->setObjectName(QStringLiteral("responsePlay"));
+  playButton_->setText(tr("Play"));
+  playButton_->setToolTip(tr("Play the person in real time (space); the character answers"));
+  layout->addWidget(playButton_);
+  auto* restartButton = new QToolButton(row);
+  restartButton->setText(tr("Restart"));
+  layout->addWidget(restartButton);
+
+  connect(personBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int) { rebuildSession(); });
+  connect(open, &QToolButton::clicked, this, [this] {
+    const QString file = QFileDialog::getOpenFileName(this, tr("Open gesture vocabulary"), {},
+                                                      tr("Gesture vocabularies (*.json)"));
+    QString error;
+    if (!file.isEmpty() && !loadVocabulary(file, &error)) setStatus(error);
+  });
+  connect(learn, &QToolButton::clicked, this, [this] {
+    QString error;
+    if (!buildVocabularyFromSession(&error)) setStatus(error);
+  });
+  connect(playButton_, &QToolButton::clicked, this, &ResponsePanel::togglePlay);
+  connect(restartButton, &QToolButton::clicked, this, &ResponsePanel::restart);
+  return row;
+}
+
+QWidget* ResponsePanel::buildViews() {
+  auto* splitter = new QSplitter(Qt::Horizontal, this);
+  splitter->setChildrenCollapsible(false);
+  personWidget_ = makeLiveSceneWidget(splitter, *personWindow_, *personRenderer_, QSize(140, 140));
+  personScene_ = std::make_unique<render::CharacterScene>(personRenderer_);
+  personScene_->setBodyVisible(false);
+  personScene_->setSkeletonColour(render::trackColour(TrackRole::Sensor));
+  characterWidget_ =
+      makeLiveSceneWidget(splitter, *characterWindow_, *characterRenderer_, QSize(140, 140));
+  render::attachOverlay(*characterRenderer_, *characterOverlay_);
+  character_ = std::make_unique<render::CharacterScene>(characterRenderer_, characterOverlay_);
+  character_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
+  splitter->addWidget(personWidget_);
+  splitter->addWidget(characterWidget_);
+
+  auto* side = new QWidget(splitter);
+  auto* sideLayout = new QVBoxLayout(side);
+  sideLayout->setContentsMargins(0, 0, 0, 0);
+  sideLayout->setSpacing(2);
+  mapping_ = new QTableWidget(0, 2, side);
+  mapping_->setObjectName(QStringLiteral("responseMapping"));
+  mapping_->setHorizontalHeaderLabels({tr("gesture"), tr("starts clip")});
+  mapping_->horizontalHeader()->setStretchLastSection(true);
+  mapping_->verticalHeader()->hide();
+  mapping_->setToolTip(tr("The clip each recognised gesture starts"));
+  sideLayout->addWidget(mapping_, 1);
+  log_ = new QListWidget(side);
+  log_->setObjectName(QStringLiteral("responseLog"));
+  log_->setToolTip(tr("What each recognised gesture (or key) started"));
+  sideLayout->addWidget(log_, 1);
+  splitter->addWidget(side);
+  splitter->setStretchFactor(0, 2);
+  splitter->setStretchFactor(1, 2);
+  splitter->setStretchFactor(2, 3);
+  return splitter;
+}
+
+void ResponsePanel::fillPeople() {
+  const QSignalBlocker block(personBox_);
+  const int previous = personBox_->currentIndex();
+  personBox_->clear();
+  for (int k = 0; k < session_.captureCount(); ++k)
+    personBox_->addItem(session_.captureName(k), k);
+  personBox_->setCurrentIndex(previous >= 0 && previous < personBox_->count() ? previous : 0);
+  rebuildSession();
+}
+
+void ResponsePanel::setPerson(int capture) {
+  const int index = personBox_->findData(capture);
+  if (index >= 0) personBox_->setCurrentIndex(index);
+}
+
+int ResponsePanel::person() const {
+  return personBox_->currentIndex() < 0 ? -1 : personBox_->currentData().toInt();
+}
+
+bool ResponsePanel::loadVocabulary(const QString& file, QString* error) {
+  Result<GestureVocabulary> read = GestureVocabulary::read(file.toStdString());
+  if (!read) {
+    if (error != nullptr) *error = QString::fromStdString(read.status().describe());
+    return false;
+  }
+  adoptVocabulary(std::make_shared<const GestureVocabulary>(std::move(*read)), file);
+  return true;
+}
+
+bool ResponsePanel::buildVocabularyFromSession(QString* error) {
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k)
+    captures.push_back(session_.capture(k));
+  auto built = ResponseSession::vocabularyFromCaptures(captures, person());
+  if (!built) {
+    if (error != nullptr) *error = QString::fromStdString(built.status().describe());
+    return false;
+  }
+  adoptVocabulary(std::move(*built), tr("the session's markers"));
+  return true;
+}
+
+void ResponsePanel::adoptVocabulary(std::shared_ptr<const GestureVocabulary> vocabulary,
+                                    const QString& from) {
+  vocabulary_ = std::move(vocabulary);
+  vocabularySource_ = from;
+  clipOfGesture_.assign(vocabulary_->gestures().size(), -1);
+  fillMapping();
+  rebuildSession();
+}
+
+void ResponsePanel::adoptLibrary() {
+  fillMapping();
+  rebuildSession();
+}
+
+// One row per gesture: a clip whose name is the gesture's, else the gestures in turn over the
+// clips; the user may change any.
+void ResponsePanel::fillMapping() {
+  const QSignalBlocker block(mapping_);
+  const PreviewLibrary* clips = library();
+  const int gestures = vocabulary_ ? static_cast<int>(vocabulary_->gestures().size()) : 0;
+  mapping_->setRowCount(gestures);
+  if (!clips || !clips->library || gestures == 0) return;
+  const ClipLibrary& library = *clips->library;
+  for (int g = 0; g < gestures; ++g) {
+    const std::string& name = vocabulary_->gestures()[static_cast<std::size_t>(g)].name;
+    int& clip = clipOfGesture_[static_cast<std::size_t>(g)];
+    if (clip < 0 || clip >= library.size()) clip = library.find(name).value_or(g % library.size());
+    auto* item = new QTableWidgetItem(QString::fromStdString(name));
+    item->setFlags(Qt::ItemIsEnabled);
+    mapping_->setItem(g, 0, item);
+    auto* box = new QComboBox(mapping_);
+    box->addItem(tr("(nothing)"), -1);
+    for (int c = 0; c < library.size(); ++c)
+      box->addItem(QString::fromStdString(library.clip(c).name()), c);
+    box->setCurrentIndex(box->findData(clip));
+    connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this, g, box](int) { setClipOfGesture(g, box->currentData().toInt()); });
+    mapping_->setCellWidget(g, 1, box);
+  }
+  mapping_->resizeColumnToContents(0);
+}
+
+void ResponsePanel::setClipOfGesture(int gesture, int clip) {
+  if (gesture < 0 || gesture >= static_cast<int>(clipOfGesture_.size())) return;
+  clipOfGesture_[static_cast<std::size_t>(gesture)] = clip;
+  if (auto* box = qobject_cast<QComboBox*>(mapping_->cellWidget(gesture, 1))) {
+    const QSignalBlocker block(box);
+    box->setCurrentIndex(box->findData(clip));
+  }
+  rebuildSession();
+}
+
+int ResponsePanel::clipOfGesture(int gesture) const {
+  return gesture >= 0 && gesture < static_cast<int>(clipOfGesture_.size())
+             ? clipOfGesture_[static_cast<std::size_t>(gesture)]
+             : -1;
+}
+
+// A fresh person, recogniser and character from the current choices.
+void ResponsePanel::rebuildSession() {
+  setPlaying(false);
+  response_.reset();
+  log_->clear();
+  framed_ = false;
+  const int capture = person();
+  if (!vocabulary_ || capture < 0 || !jobs_.library() || !jobs_.library()->library) {
+    strip_->setData(nullptr, nullptr, {}, {}, 0.0);
+    return;
+  }
+  auto created = ResponseSession::create(jobs_.library(), vocabulary_, session_.capture(capture),
+                                         clipOfGesture_, TransitionParameters{});
+  if (!created) {
+    setStatus(QString::fromStdString(created.status().describe()));
+    strip_->setData(nullptr, nullptr, {}, {}, 0.0);
+    return;
+  }
+  response_.emplace(std::move(*created));
+  std::vector<QString> names;
+  for (const GestureClass& gesture : vocabulary_->gestures())
+    names.push_back(QString::fromStdString(gesture.name));
+  strip_->setGestures(std::move(names), 1.0 - response_->margin());
+  setStatus(tr("%1 gestures from %2; %3 plays the person (%4 s)")
+                .arg(vocabulary_->gestures().size())
+                .arg(vocabularySource_)
+                .arg(session_.captureName(capture))
+                .arg(response_->duration(), 0, 'f', 1));
+  showNow();
+}
+
+void ResponsePanel::restart() {
+  rebuildSession();
+}
+
+void ResponsePanel::setPlaying(bool playing) {
+  if (playing == this->playing()) return;
+  if (playing && response_) {
+    if (response_->time() >= response_->duration()) rebuildSession();
+    if (!response_) return;
+    clockStart_ = response_->time();
+    clock_.start();
+    timer_.start();
+  } else {
+    timer_.stop();
+  }
+  playButton_->setText(this->playing() ? tr("Pause") : tr("Play"));
+}
+
+void ResponsePanel::tick() {
+  if (!response_) {
+    setPlaying(false);
+    return;
+  }
+  const double now = clockStart_ + static_cast<double>(clock_.elapsed()) / 1000.0;
+  advanceTo(std::min(now, response_->duration()));
+  if (now >= response_->duration()) setPlaying(false);
+}
+
+void ResponsePanel::advanceTo(double time) {
+  if (!response_) return;
+  const std::size_t before = response_->log().size();
+  response_->advanceTo(time);
+  for (std::size_t k = before; k < response_->log().size(); ++k)
+    appendLog(response_->log()[k]);
+  showNow();
+}
+
+void ResponsePanel::triggerNow(int clip) {
+  if (!response_ || !library() || clip < 0 || clip >= library()->library->size()) return;
+  if (Status triggered = response_->trigger(clip); !triggered) {
+    setStatus(QString::fromStdString(triggered.describe()));
+    return;
+  }
+  appendLog(response_->log().back());
+  showNow();
+}
+
+void ResponsePanel::appendLog(const ResponseLogEntry& entry) {
+  const ClipLibrary& clips = *library()->library;
+  QString text = QStringLiteral("%1 s  ").arg(entry.time, 6, 'f', 2);
+  text += entry.gesture.isEmpty()
+              ? tr("key")
+              : tr("%1 (confidence %2)").arg(entry.gesture).arg(entry.confidence, 0, 'f', 2);
+  text += QStringLiteral(": ");
+  text += entry.decision ? describeDecision(*entry.decision, clips) : tr("starts nothing");
+  log_->addItem(text);
+  log_->item(log_->count() - 1)->setToolTip(text);
+  log_->scrollToBottom();
+}
+
+int ResponsePanel::logRows() const {
+  return log_->count();
+}
+
+QString ResponsePanel::logRow(int row) const {
+  return row >= 0 && row < log_->count() ? log_->item(row)->text() : QString();
+}
+
+QString ResponsePanel::statusText() const {
+  return status_->text();
+}
+
+void ResponsePanel::setStatus(const QString& text) {
+  status_->setText(text);
+  status_->setToolTip(text);
+}
+
+void ResponsePanel::showNow() {
+  if (!response_) return;
+  const SkeletonTrack& track = response_->personTrack();
+  if (!framed_) {
+    // Each camera frames where its figure goes over the whole recording, once, so that it stays
+    // put while playing.
+    framed_ = true;
+    Eigen::Vector3f low;
+    Eigen::Vector3f high;
+    const std::vector<Eigen::Vector3f> person = sampledPositions(track, 10);
+    if (!person.empty()) {
+      render::animationBounds(person, 0.15F, low, high);
+      personScene_->frame(low, high);
+    }
+    const ClipLibrary& clips = *response_->library().library;
+    std::vector<Eigen::Vector3f> character;
+    for (int c = 0; c < clips.size(); ++c) {
+      const Clip& clip = clips.clip(c);
+      if (!clip.hasSourcePositions()) continue;
+      for (std::int64_t f = 0; f < clip.frameCount(); f += 10) {
+        const auto positions = clip.sourcePositions(f);
+        character.insert(character.end(), positions.begin(), positions.end());
+      }
+    }
+    if (!character.empty()) {
+      render::animationBounds(character, 0.15F, low, high);
+      character_->frame(low, high);
+    }
+  }
+  const std::span<const Eigen::Vector3f> pose = response_->personPose();
+  if (pose.empty()) {
+    personScene_->clear();
+  } else {
+    personScene_->setPose(pose, track.jointSet());
+  }
+  character_->setPose(response_->characterPose(), response_->characterRig().jointSet());
+  personWindow_->Render();
+  characterWindow_->Render();
+
+  std::vector<ResponseStrip::Event> events;
+  const auto& gestures = response_->vocabulary().gestures();
+  for (const ResponseLogEntry& entry : response_->log()) {
+    int index = -1;
+    for (std::size_t g = 0; g < gestures.size(); ++g) {
+      if (QString::fromStdString(gestures[g].name) == entry.gesture) index = static_cast<int>(g);
+    }
+    events.push_back({entry.time, index});
+  }
+  std::vector<std::pair<double, int>> tagged;
+  for (const auto& [time, name] : response_->taggedActions())
+    tagged.emplace_back(time, 0);
+  strip_->setData(&response_->frameTimes(), &response_->leads(), std::move(events),
+                  std::move(tagged), response_->time());
+}
+
+void ResponsePanel::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Space) {
+    togglePlay();
+    return;
+  }
+  if (event->key() >= Qt::Key_1 && event->key() <= Qt::Key_9) {
+    triggerNow(event->key() - Qt::Key_1);
+    return;
+  }
+  QWidget::keyPressEvent(event);
+}
+
+bool ResponsePanel::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::KeyPress) {
+    const int key = static_cast<QKeyEvent*>(event)->key();
+    if (key == Qt::Key_Space || (key >= Qt::Key_1 && key <= Qt::Key_9)) {
+      keyPressEvent(static_cast<QKeyEvent*>(event));
+      return true;
+    }
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+}  // namespace segue::app

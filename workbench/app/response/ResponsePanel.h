@@ -1,0 +1,127 @@
+#pragma once
+// The Response panel: the transition paper's live loop in the workbench. A capture of the
+// session plays as "the person" (in real time, as a sensor would deliver it); the gesture
+// recogniser watches it frame by frame, and each recognised gesture starts the transition of the
+// character (the session's clips, as in the transition preview) to the clip it is mapped to, by
+// the paper's policy. Beside the two figures: a scrolling strip of every gesture's lead over its
+// runner-up with the events and the capture's tagged actions, and a log of what each event
+// started (method, s, fade length). Keys 1-9 still trigger clip k by hand; space plays and
+// pauses.
+//
+// The vocabulary comes from a file (segue recognize --build) or from the session's other
+// captures' markers; the person's own capture is always left out of it.
+
+#include <QElapsedTimer>
+#include <QTimer>
+#include <QWidget>
+
+#include <memory>
+#include <optional>
+
+#include <vtkNew.h>
+
+#include "response/ResponseSession.h"
+#include "segue/render/CharacterScene.h"
+#include "session/SessionController.h"
+#include "transition/PreviewJobs.h"
+
+class QComboBox;
+class QLabel;
+class QListWidget;
+class QTableWidget;
+class QToolButton;
+class QVTKOpenGLNativeWidget;
+class vtkGenericOpenGLRenderWindow;
+class vtkRenderer;
+
+namespace segue::app {
+
+class ReestimationController;
+class ResponseStrip;
+
+class ResponsePanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  ResponsePanel(SessionController& session, ReestimationController& reestimation,
+                QWidget* parent = nullptr);
+  ~ResponsePanel() override;
+
+  // --- what the controls do
+  void setPerson(int capture);
+  // Reads a vocabulary file; false (and the reason in `error`) when it cannot be used.
+  bool loadVocabulary(const QString& file, QString* error);
+  // Learns the gestures from the markers of the session's captures other than the person's.
+  bool buildVocabularyFromSession(QString* error);
+  // The clip `gesture` (an index of the vocabulary) starts; -1: none.
+  void setClipOfGesture(int gesture, int clip);
+  void setPlaying(bool playing);
+  void togglePlay() { setPlaying(!playing()); }
+  // From the start of the person's capture, with a fresh character.
+  void restart();
+  // Plays to person time `time` at once (no waiting: for tests and scripts).
+  void advanceTo(double time);
+  void triggerNow(int clip);
+
+  // --- state
+  bool playing() const { return timer_.isActive(); }
+  int person() const;
+  const ResponseSession* response() const { return response_ ? &*response_ : nullptr; }
+  const GestureVocabulary* vocabulary() const { return vocabulary_.get(); }
+  const PreviewLibrary* library() const { return jobs_.library().get(); }
+  int clipOfGesture(int gesture) const;
+  QString statusText() const;
+  int logRows() const;
+  QString logRow(int row) const;
+  bool settled() const { return !jobs_.libraryPending(); }
+  JobSlot& libraryJob() { return jobs_.libraryJob(); }
+  const render::CharacterScene& characterScene() const { return *character_; }
+  const render::CharacterScene& personScene() const { return *personScene_; }
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  QWidget* buildControls();
+  QWidget* buildViews();
+  void fillPeople();
+  void adoptLibrary();
+  void adoptVocabulary(std::shared_ptr<const GestureVocabulary> vocabulary, const QString& from);
+  void fillMapping();
+  void rebuildSession();
+  void showNow();
+  void appendLog(const ResponseLogEntry& entry);
+  void tick();
+  void setStatus(const QString& text);
+
+  SessionController& session_;
+  ReestimationController& reestimation_;
+  PreviewJobs jobs_;
+  std::shared_ptr<const GestureVocabulary> vocabulary_;
+  QString vocabularySource_;
+  std::vector<int> clipOfGesture_;
+  std::optional<ResponseSession> response_;
+
+  QComboBox* personBox_ = nullptr;
+  QToolButton* playButton_ = nullptr;
+  QLabel* status_ = nullptr;
+  QTableWidget* mapping_ = nullptr;
+  QListWidget* log_ = nullptr;
+  ResponseStrip* strip_ = nullptr;
+  QVTKOpenGLNativeWidget* personWidget_ = nullptr;
+  QVTKOpenGLNativeWidget* characterWidget_ = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> personWindow_;
+  vtkNew<vtkRenderer> personRenderer_;
+  vtkNew<vtkGenericOpenGLRenderWindow> characterWindow_;
+  vtkNew<vtkRenderer> characterRenderer_;
+  vtkNew<vtkRenderer> characterOverlay_;
+  std::unique_ptr<render::CharacterScene> personScene_;
+  std::unique_ptr<render::CharacterScene> character_;
+  bool framed_ = false;
+  QTimer timer_;
+  QElapsedTimer clock_;
+  double clockStart_ = 0.0;
+};
+
+}  // namespace segue::app

@@ -1,0 +1,171 @@
+#include "response/ResponseSession.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace segue::app {
+namespace {
+
+const SkeletonTrack* personTrackOf(const Capture& capture) {
+  if (const SkeletonTrack* sensor = capture.track(TrackRole::Sensor)) return sensor;
+  return capture.tracks().empty() ? nullptr : &capture.tracks().front();
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const GestureVocabulary>> ResponseSession::vocabularyFromCaptures(
+    const std::vector<std::shared_ptr<const Capture>>& captures, int person) {
+  std::vector<TaggedTrack> tagged;
+  for (std::size_t k = 0; k < captures.size(); ++k) {
+    if (static_cast<int>(k) == person || !captures[k]) continue;
+    const Capture& capture = *captures[k];
+    const SkeletonTrack* track = personTrackOf(capture);
+    if (track == nullptr || capture.markers().empty()) continue;
+    TaggedTrack entry{capture.name(), track, {}};
+    for (const FrameMarker& marker : capture.markers())
+      entry.actions.emplace_back(marker.frame, marker.label);
+    tagged.push_back(std::move(entry));
+  }
+  if (tagged.empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "no other capture of the session has markers to learn gestures from (a "
+                  "marker names the gesture at its action point, as MSRC-12's tags do)");
+  }
+  Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(tagged, {});
+  if (!vocabulary) return vocabulary.status();
+  return std::make_shared<const GestureVocabulary>(std::move(*vocabulary));
+}
+
+Result<ResponseSession> ResponseSession::create(std::shared_ptr<const PreviewLibrary> library,
+                                                std::shared_ptr<const GestureVocabulary> vocabulary,
+                                                std::shared_ptr<const Capture> person,
+                                                std::vector<int> clipOfGesture,
+                                                const TransitionParameters& transition) {
+  if (!library || !library->library) {
+    return Status(StatusCode::InvalidArgument, "the character has no clips yet");
+  }
+  if (!vocabulary || !person) {
+    return Status(StatusCode::InvalidArgument, "choose a person and a gesture vocabulary");
+  }
+  const SkeletonTrack* track = personTrackOf(*person);
+  if (track == nullptr || track->frameCount() == 0) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + person->name() + "' has no skeleton to recognise gestures in");
+  }
+  if (clipOfGesture.size() != vocabulary->gestures().size()) {
+    return Status(StatusCode::InvalidArgument,
+                  "the gesture-to-clip map does not fit the vocabulary");
+  }
+  ResponseSession session;
+  session.library_ = std::move(library);
+  session.vocabulary_ = std::move(vocabulary);
+  session.person_ = std::move(person);
+  session.track_ = track;
+  session.clipOfGesture_ = std::move(clipOfGesture);
+  session.transition_ = transition;
+  session.detector_ = defaultDetectorOptions(session.vocabulary_->spec().metric);
+  const ClipLibrary& clips = *session.library_->library;
+  GestureResponderOptions options;
+  options.detector = session.detector_;
+  for (std::size_t g = 0; g < session.clipOfGesture_.size(); ++g) {
+    const int clip = session.clipOfGesture_[g];
+    if (clip < 0) continue;
+    if (clip >= clips.size()) {
+      return Status(StatusCode::InvalidArgument, "gesture mapped to a clip the library lacks");
+    }
+    options.clipOfGesture.emplace_back(session.vocabulary_->gestures()[g].name,
+                                       clips.clip(clip).name());
+  }
+  // The character waits in the first clip until the person does something.
+  session.animator_ = std::make_shared<Animator>(session.library_->library, AnimatorOptions{});
+  SEGUE_RETURN_IF_ERROR(session.animator_->play(0.0, 0));
+  Result<GestureResponder> responder =
+      GestureResponder::create(session.vocabulary_, track->jointSet(), session.animator_,
+                               TransitionPolicy(transition, session.library_->similarity), options);
+  if (!responder) return responder.status();
+  session.responder_.emplace(std::move(*responder));
+  session.scratch_ = session.animator_->makeScratch();
+  const double start = track->timestamp(0);
+  for (const FrameMarker& marker : session.person_->markers()) {
+    const auto& gestures = session.vocabulary_->gestures();
+    const bool known = std::any_of(gestures.begin(), gestures.end(),
+                                   [&](const GestureClass& g) { return g.name == marker.label; });
+    if (known && marker.frame >= 0 && marker.frame < track->frameCount()) {
+      session.tagged_.emplace_back(track->timestamp(marker.frame) - start,
+                                   QString::fromStdString(marker.label));
+    }
+  }
+  return session;
+}
+
+double ResponseSession::duration() const {
+  return track_->frameCount() > 0
+             ? track_->timestamp(track_->frameCount() - 1) - track_->timestamp(0)
+             : 0.0;
+}
+
+int ResponseSession::advanceTo(double time) {
+  const std::size_t logged = log_.size();
+  const double start = track_->timestamp(0);
+  const auto gestures = static_cast<std::size_t>(vocabulary_->gestures().size());
+  while (nextFrame_ < track_->frameCount() && track_->timestamp(nextFrame_) - start <= time) {
+    const std::int64_t f = nextFrame_++;
+    const double at = track_->timestamp(f) - start;
+    std::optional<GestureResponse> response;
+    const Status pushed = track_->hasSkeleton(f) ? responder_->push(at, track_->positions(f),
+                                                                    track_->states(f), response)
+                                                 : responder_->pushMissing(at, response);
+    frameTimes_.push_back(at);
+    const std::span<const float> scores = responder_->scores();
+    for (std::size_t g = 0; g < gestures; ++g) {
+      float runnerUp = scores.back();
+      for (std::size_t o = 0; o < gestures; ++o) {
+        if (o != g && !(scores[o] >= runnerUp)) runnerUp = scores[o];
+      }
+      const float lead = std::isnan(scores[g]) || !(runnerUp > 0.0F)
+                             ? std::numeric_limits<float>::quiet_NaN()
+                             : std::max(0.0F, 1.0F - scores[g] / runnerUp);
+      leads_.push_back(lead);
+    }
+    if (response) {
+      log_.push_back({at, QString::fromStdString(response->gesture), response->event.confidence,
+                      response->decision});
+    } else if (pushed && !responder_->events().empty() &&
+               responder_->events().back().frame == static_cast<std::int64_t>(f)) {
+      // Recognised, but the gesture starts no clip.
+      const GestureEvent& event = responder_->events().back();
+      log_.push_back({at,
+                      QString::fromStdString(
+                          vocabulary_->gestures()[static_cast<std::size_t>(event.gesture)].name),
+                      event.confidence, std::nullopt});
+    }
+  }
+  time_ = std::max(time_, time);
+  return static_cast<int>(log_.size() - logged);
+}
+
+Status ResponseSession::trigger(int clip) {
+  const TransitionPolicy policy(transition_, library_->similarity);
+  Result<TransitionDecision> decision = policy.trigger(
+      *animator_, std::max(time_, animator_->lastCommandTime()), clip, TransitionMethod::Policy);
+  if (!decision) return decision.status();
+  log_.push_back({time_, QString(), 1.0, *decision});
+  return Status::ok();
+}
+
+std::span<const Eigen::Vector3f> ResponseSession::personPose() const {
+  for (std::int64_t f = std::min(nextFrame_, track_->frameCount()) - 1; f >= 0; --f) {
+    if (track_->hasSkeleton(f)) return track_->positions(f);
+    if (nextFrame_ - f > 5) break;  // the person has gone: show nothing stale
+  }
+  return {};
+}
+
+const std::vector<Eigen::Vector3f>& ResponseSession::characterPose() {
+  characterPose_.resize(static_cast<std::size_t>(characterRig().jointCount()));
+  animator_->samplePositions(time_, characterPose_, scratch_);
+  return characterPose_;
+}
+
+}  // namespace segue::app

@@ -1,0 +1,94 @@
+#pragma once
+// What the Response panel plays, without widgets: one capture of the session replayed as "the
+// person" (a virtual person: its skeleton frames at their own times), fed frame by frame to the
+// gesture recogniser, whose events start transitions of the character (the session's clips) by
+// the transition paper's policy. Keys 1-9 still trigger by hand. Playback only moves forward;
+// restarting rebuilds the responder, so the same capture gives the same events every time.
+
+#include <QString>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "segue/animation/GestureResponse.h"
+#include "segue/capture/Capture.h"
+#include "transition/TransitionPreview.h"
+
+namespace segue::app {
+
+// One row of the panel's log: a recognised gesture (clip < 0: it maps to none) or a key.
+struct ResponseLogEntry {
+  double time = 0.0;  // person time of the decision
+  QString gesture;    // empty: triggered by hand
+  double confidence = 0.0;
+  std::optional<TransitionDecision> decision;  // none: nothing started
+};
+
+class ResponseSession {
+ public:
+  // Builds a vocabulary from tagged captures (their markers), leaving `person` out so that the
+  // recogniser never holds examples of the recording it is shown. Errors name the problem.
+  static Result<std::shared_ptr<const GestureVocabulary>> vocabularyFromCaptures(
+      const std::vector<std::shared_ptr<const Capture>>& captures, int person);
+
+  // `clipOfGesture`: per gesture of the vocabulary, a clip of `library` or -1.
+  static Result<ResponseSession> create(std::shared_ptr<const PreviewLibrary> library,
+                                        std::shared_ptr<const GestureVocabulary> vocabulary,
+                                        std::shared_ptr<const Capture> person,
+                                        std::vector<int> clipOfGesture,
+                                        const TransitionParameters& transition);
+
+  // Feeds every person frame up to person time `time` (seconds from its first frame) to the
+  // recogniser; returns how many log entries were added.
+  int advanceTo(double time);
+  // A transition to `clip` now, by hand (keys 1-9).
+  Status trigger(int clip);
+
+  double time() const { return time_; }
+  double duration() const;
+  const SkeletonTrack& personTrack() const { return *track_; }
+  const Capture& person() const { return *person_; }
+  // The person's pose at time(): the latest frame at or before it (empty when it has none).
+  std::span<const Eigen::Vector3f> personPose() const;
+  // The character's joint positions at time().
+  const std::vector<Eigen::Vector3f>& characterPose();
+  const Rig& characterRig() const { return library_->library->rig(); }
+  const PreviewLibrary& library() const { return *library_; }
+  const GestureVocabulary& vocabulary() const { return *vocabulary_; }
+  const std::vector<int>& clipOfGesture() const { return clipOfGesture_; }
+
+  // Per fed frame: its person time and each gesture's lead over its runner-up,
+  // max(0, 1 - score / runner-up's score) (what the detector's margin is set against); NaN while
+  // the recogniser is silent.
+  const std::vector<double>& frameTimes() const { return frameTimes_; }
+  const std::vector<float>& leads() const { return leads_; }  // frames x gestures
+  const std::vector<ResponseLogEntry>& log() const { return log_; }
+  // The person capture's tagged actions (markers naming a gesture of the vocabulary), as times.
+  const std::vector<std::pair<double, QString>>& taggedActions() const { return tagged_; }
+  double margin() const { return detector_.margin; }
+
+ private:
+  ResponseSession() = default;
+
+  std::shared_ptr<const PreviewLibrary> library_;
+  std::shared_ptr<const GestureVocabulary> vocabulary_;
+  std::shared_ptr<const Capture> person_;
+  const SkeletonTrack* track_ = nullptr;
+  std::vector<int> clipOfGesture_;
+  GestureDetectorOptions detector_;
+  std::shared_ptr<Animator> animator_;
+  std::optional<GestureResponder> responder_;
+  TransitionParameters transition_;
+  std::int64_t nextFrame_ = 0;
+  double time_ = 0.0;
+  std::vector<double> frameTimes_;
+  std::vector<float> leads_;
+  std::vector<ResponseLogEntry> log_;
+  std::vector<std::pair<double, QString>> tagged_;
+  std::vector<Eigen::Vector3f> characterPose_;
+  AnimatorScratch scratch_;
+};
+
+}  // namespace segue::app

@@ -10,6 +10,7 @@
 #include <QDockWidget>
 #include <QTest>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -129,6 +130,40 @@ TEST_F(ResponsePanelTest, PlaysInRealTimeAndRestartsFromTheBeginning) {
   panel().restart();
   EXPECT_EQ(panel().response()->time(), 0.0);
   EXPECT_EQ(panel().logRows(), 0);
+}
+
+TEST_F(ResponsePanelTest, ExamplesMarkedAtTheTimelinesFrameBecomeAGestureAndSaveAsAVocabulary) {
+  panel().setPerson(0);
+  QString error;
+  // Nothing to mark in the person's own capture, nor without a name.
+  window_->session().setPrimary({.capture = 0, .frame = 100});
+  EXPECT_FALSE(panel().addExample(QStringLiteral("lift"), &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("person's own capture"))) << error.toStdString();
+  // Three action points of P2_1_1_p03 (capture 2): its first three tags, as "lift".
+  const std::shared_ptr<const Capture> other = window_->session().capture(2);
+  ASSERT_GE(other->markers().size(), 3U);
+  for (int k = 0; k < 3; ++k) {
+    window_->session().setPrimary({.capture = 2, .frame = other->markers()[k].frame});
+    EXPECT_FALSE(panel().addExample(QString(), &error));
+    ASSERT_TRUE(panel().addExample(QStringLiteral("lift"), &error)) << error.toStdString();
+  }
+  EXPECT_EQ(panel().markedActions().size(), 3U);
+  EXPECT_TRUE(panel().statusText().contains(QStringLiteral("example 3")))
+      << panel().statusText().toStdString();
+  ASSERT_TRUE(panel().buildVocabularyFromSession(&error)) << error.toStdString();
+  const auto& gestures = panel().vocabulary()->gestures();
+  const auto lift = std::find_if(gestures.begin(), gestures.end(),
+                                 [](const GestureClass& g) { return g.name == "lift"; });
+  ASSERT_NE(lift, gestures.end());
+  EXPECT_EQ(lift->examples.size(), 3U);
+  EXPECT_EQ(lift->examples.front().source, "P2_1_1_p03");
+
+  const auto file = scratch_ / "marked.json";
+  ASSERT_TRUE(panel().saveVocabulary(QString::fromStdString(file.string()), &error))
+      << error.toStdString();
+  Result<GestureVocabulary> read = GestureVocabulary::read(file);
+  ASSERT_TRUE(read.isOk()) << read.status().describe();
+  EXPECT_EQ(read->toJson(), panel().vocabulary()->toJson());
 }
 
 TEST_F(ResponsePanelTest, ABadVocabularyFileIsRefusedInTheStatusLine) {

@@ -1,6 +1,5 @@
 #include "response/ResponsePanel.h"
 
-#include <QVTKOpenGLNativeWidget.h>
 #include <QComboBox>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -13,6 +12,9 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
+#include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
 
@@ -73,6 +75,7 @@ ResponsePanel::ResponsePanel(SessionController& session, ReestimationController&
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);
   layout->addWidget(buildControls());
+  layout->addWidget(buildExampleControls());
   status_ = new QLabel(this);
   status_->setObjectName(QStringLiteral("responseStatus"));
   status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
@@ -83,14 +86,16 @@ ResponsePanel::ResponsePanel(SessionController& session, ReestimationController&
   strip_ = new ResponseStrip(splitter);
   strip_->setObjectName(QStringLiteral("responseStrip"));
   splitter->addWidget(strip_);
-  splitter->setStretchFactor(0, 3);
-  splitter->setStretchFactor(1, 2);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 1);
+  splitter->setSizes({200, 150});  // the strip must stay readable in a low dock
   layout->addWidget(splitter, 1);
 
   timer_.setInterval(kFrameIntervalMs);
   connect(&timer_, &QTimer::timeout, this, &ResponsePanel::tick);
   connect(&jobs_, &PreviewJobs::libraryReady, this, &ResponsePanel::adoptLibrary);
   connect(&session_, &SessionController::sessionChanged, this, [this] {
+    marked_.clear();
     fillPeople();
     jobs_.scheduleLibrary(ClipFrames::Repetition);
   });
@@ -150,15 +155,100 @@ QWidget* ResponsePanel::buildControls() {
   return row;
 }
 
+// Examples by hand: a gesture name and the main view's frame (where the timeline stands) as its
+// action point; the vocabulary learnt from them can be saved for `segue recognize`.
+QWidget* ResponsePanel::buildExampleControls() {
+  auto* row = new QWidget(this);
+  auto* layout = new QHBoxLayout(row);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(new QLabel(tr("Gesture:"), row));
+  gestureName_ = new QComboBox(row);
+  gestureName_->setObjectName(QStringLiteral("responseGestureName"));
+  gestureName_->setEditable(true);
+  gestureName_->setInsertPolicy(QComboBox::InsertAtBottom);
+  gestureName_->setToolTip(tr("Name of the gesture whose action point 'Add example' marks"));
+  gestureName_->setMinimumWidth(90);
+  layout->addWidget(gestureName_, 1);
+  auto* add = new QToolButton(row);
+  add->setText(tr("Add example at main view frame"));
+  add->setToolTip(
+      tr("The main view's capture and frame (move there with the timeline) is an action point of "
+         "the gesture; 'Learn from session' uses it"));
+  layout->addWidget(add);
+  auto* save = new QToolButton(row);
+  save->setText(tr("Save vocabulary..."));
+  save->setToolTip(tr("Write the vocabulary in use, for `segue recognize --vocabulary`"));
+  layout->addWidget(save);
+  connect(add, &QToolButton::clicked, this, [this] {
+    QString error;
+    if (!addExample(gestureName_->currentText(), &error)) setStatus(error);
+  });
+  connect(save, &QToolButton::clicked, this, [this] {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Save gesture vocabulary"), {},
+                                                      tr("Gesture vocabularies (*.json)"));
+    QString error;
+    if (file.isEmpty()) return;
+    if (saveVocabulary(file, &error)) {
+      setStatus(tr("Saved %1").arg(file));
+    } else {
+      setStatus(error);
+    }
+  });
+  return row;
+}
+
+bool ResponsePanel::addExample(const QString& gesture, QString* error) {
+  const QString name = gesture.trimmed();
+  const FrameRef at = session_.primary();
+  QString problem;
+  if (name.isEmpty()) {
+    problem = tr("Type the gesture's name first");
+  } else if (at.capture < 0) {
+    problem = tr("No capture in the main view to mark an action in");
+  } else if (at.capture == person()) {
+    problem =
+        tr("The person's own capture is left out of the vocabulary: mark examples in "
+           "another capture");
+  }
+  if (!problem.isEmpty()) {
+    if (error != nullptr) *error = problem;
+    return false;
+  }
+  marked_.push_back({at.capture, at.frame, name.toStdString()});
+  if (gestureName_->findText(name) < 0) gestureName_->addItem(name);
+  const auto count = std::count_if(marked_.begin(), marked_.end(), [&](const auto& action) {
+    return action.gesture == name.toStdString();
+  });
+  setStatus(tr("%1: example %2 at %3, frame %4 (%5 marked in all); 'Learn from session' uses them")
+                .arg(name)
+                .arg(count)
+                .arg(session_.captureName(at.capture))
+                .arg(at.frame)
+                .arg(marked_.size()));
+  return true;
+}
+
+bool ResponsePanel::saveVocabulary(const QString& file, QString* error) const {
+  if (!vocabulary_) {
+    if (error != nullptr) *error = tr("No vocabulary to save: open or learn one first");
+    return false;
+  }
+  if (Status written = vocabulary_->write(file.toStdString()); !written) {
+    if (error != nullptr) *error = QString::fromStdString(written.describe());
+    return false;
+  }
+  return true;
+}
+
 QWidget* ResponsePanel::buildViews() {
   auto* splitter = new QSplitter(Qt::Horizontal, this);
   splitter->setChildrenCollapsible(false);
-  personWidget_ = makeLiveSceneWidget(splitter, *personWindow_, *personRenderer_, QSize(140, 140));
+  personWidget_ = makeLiveSceneWidget(splitter, *personWindow_, *personRenderer_, QSize(110, 80));
   personScene_ = std::make_unique<render::CharacterScene>(personRenderer_);
   personScene_->setBodyVisible(false);
   personScene_->setSkeletonColour(render::trackColour(TrackRole::Sensor));
   characterWidget_ =
-      makeLiveSceneWidget(splitter, *characterWindow_, *characterRenderer_, QSize(140, 140));
+      makeLiveSceneWidget(splitter, *characterWindow_, *characterRenderer_, QSize(110, 80));
   render::attachOverlay(*characterRenderer_, *characterOverlay_);
   character_ = std::make_unique<render::CharacterScene>(characterRenderer_, characterOverlay_);
   character_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
@@ -175,10 +265,12 @@ QWidget* ResponsePanel::buildViews() {
   mapping_->horizontalHeader()->setStretchLastSection(true);
   mapping_->verticalHeader()->hide();
   mapping_->setToolTip(tr("The clip each recognised gesture starts"));
+  mapping_->setMinimumHeight(40);
   sideLayout->addWidget(mapping_, 1);
   log_ = new QListWidget(side);
   log_->setObjectName(QStringLiteral("responseLog"));
   log_->setToolTip(tr("What each recognised gesture (or key) started"));
+  log_->setMinimumHeight(40);
   sideLayout->addWidget(log_, 1);
   splitter->addWidget(side);
   splitter->setStretchFactor(0, 2);
@@ -220,12 +312,15 @@ bool ResponsePanel::buildVocabularyFromSession(QString* error) {
   std::vector<std::shared_ptr<const Capture>> captures;
   for (int k = 0; k < session_.captureCount(); ++k)
     captures.push_back(session_.capture(k));
-  auto built = ResponseSession::vocabularyFromCaptures(captures, person());
+  auto built = ResponseSession::vocabularyFromCaptures(captures, person(), marked_);
   if (!built) {
     if (error != nullptr) *error = QString::fromStdString(built.status().describe());
     return false;
   }
-  adoptVocabulary(std::move(*built), tr("the session's markers"));
+  adoptVocabulary(std::move(*built),
+                  marked_.empty()
+                      ? tr("the session's markers")
+                      : tr("the session's markers and %1 marked actions").arg(marked_.size()));
   return true;
 }
 

@@ -51,8 +51,15 @@ class ResponsePanel : public QWidget {
   void setPerson(int capture);
   // Reads a vocabulary file; false (and the reason in `error`) when it cannot be used.
   bool loadVocabulary(const QString& file, QString* error);
-  // Learns the gestures from the markers of the session's captures other than the person's.
+  // Learns the gestures from the markers of the session's captures other than the person's and
+  // from the actions marked here.
   bool buildVocabularyFromSession(QString* error);
+  // Marks an action point of `gesture` at the main view's capture and frame (the timeline's
+  // position): an example for the next "Learn from session". False when there is none to mark.
+  bool addExample(const QString& gesture, QString* error);
+  const std::vector<ResponseSession::MarkedAction>& markedActions() const { return marked_; }
+  // Writes the vocabulary in use (JSON, as `segue recognize --build` writes it).
+  bool saveVocabulary(const QString& file, QString* error) const;
   // The clip `gesture` (an index of the vocabulary) starts; -1: none.
   void setClipOfGesture(int gesture, int clip);
   void setPlaying(bool playing);
@@ -84,6 +91,7 @@ class ResponsePanel : public QWidget {
 
  private:
   QWidget* buildControls();
+  QWidget* buildExampleControls();
   QWidget* buildViews();
   void fillPeople();
   void adoptLibrary();
@@ -101,9 +109,11 @@ class ResponsePanel : public QWidget {
   std::shared_ptr<const GestureVocabulary> vocabulary_;
   QString vocabularySource_;
   std::vector<int> clipOfGesture_;
+  std::vector<ResponseSession::MarkedAction> marked_;
   std::optional<ResponseSession> response_;
 
   QComboBox* personBox_ = nullptr;
+  QComboBox* gestureName_ = nullptr;
   QToolButton* playButton_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* mapping_ = nullptr;

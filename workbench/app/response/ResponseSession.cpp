@@ -15,22 +15,28 @@ const SkeletonTrack* personTrackOf(const Capture& capture) {
 }  // namespace
 
 Result<std::shared_ptr<const GestureVocabulary>> ResponseSession::vocabularyFromCaptures(
-    const std::vector<std::shared_ptr<const Capture>>& captures, int person) {
+    const std::vector<std::shared_ptr<const Capture>>& captures, int person,
+    const std::vector<MarkedAction>& marked) {
   std::vector<TaggedTrack> tagged;
   for (std::size_t k = 0; k < captures.size(); ++k) {
     if (static_cast<int>(k) == person || !captures[k]) continue;
     const Capture& capture = *captures[k];
     const SkeletonTrack* track = personTrackOf(capture);
-    if (track == nullptr || capture.markers().empty()) continue;
+    if (track == nullptr) continue;
     TaggedTrack entry{capture.name(), track, {}};
     for (const FrameMarker& marker : capture.markers())
       entry.actions.emplace_back(marker.frame, marker.label);
-    tagged.push_back(std::move(entry));
+    for (const MarkedAction& action : marked) {
+      if (action.capture == static_cast<int>(k))
+        entry.actions.emplace_back(action.frame, action.gesture);
+    }
+    if (!entry.actions.empty()) tagged.push_back(std::move(entry));
   }
   if (tagged.empty()) {
     return Status(StatusCode::InvalidArgument,
-                  "no other capture of the session has markers to learn gestures from (a "
-                  "marker names the gesture at its action point, as MSRC-12's tags do)");
+                  "no capture but the person's has a tagged action to learn gestures from: mark "
+                  "actions with 'Add example' (or use captures whose markers name a gesture at "
+                  "its action point, as MSRC-12's tags do)");
   }
   Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(tagged, {});
   if (!vocabulary) return vocabulary.status();

@@ -28,10 +28,18 @@ struct ResponseLogEntry {
 
 class ResponseSession {
  public:
-  // Builds a vocabulary from tagged captures (their markers), leaving `person` out so that the
-  // recogniser never holds examples of the recording it is shown. Errors name the problem.
+  // An action point marked in the workbench: `gesture` happens at `frame` of capture `capture`.
+  struct MarkedAction {
+    int capture = -1;
+    std::int64_t frame = 0;
+    std::string gesture;
+  };
+  // Builds a vocabulary from tagged captures (their markers, and the actions marked in the
+  // workbench), leaving `person` out so that the recogniser never holds examples of the
+  // recording it is shown. Errors name the problem.
   static Result<std::shared_ptr<const GestureVocabulary>> vocabularyFromCaptures(
-      const std::vector<std::shared_ptr<const Capture>>& captures, int person);
+      const std::vector<std::shared_ptr<const Capture>>& captures, int person,
+      const std::vector<MarkedAction>& marked = {});
 
   // `clipOfGesture`: per gesture of the vocabulary, a clip of `library` or -1.
   static Result<ResponseSession> create(std::shared_ptr<const PreviewLibrary> library,

@@ -19,7 +19,7 @@ QColor gestureColour(int gesture) {
 }  // namespace
 
 ResponseStrip::ResponseStrip(QWidget* parent) : QWidget(parent) {
-  setMinimumHeight(110);
+  setMinimumHeight(80);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
 }
 

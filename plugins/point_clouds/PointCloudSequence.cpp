@@ -1,8 +1,10 @@
 #include "PointCloudSequence.h"
 
 #include "CloudHeaderCheck.h"
+#include "segue/util/AtomicFile.h"
 
 #include <pcl/common/io.h>
+#include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -353,6 +355,35 @@ int writeCloudFile(const std::filesystem::path& file, bool ply, const Cloud& clo
                 : writer.writeASCII(file.string(), cloud);
 }
 
+// Reads a cloud file just written back: it must parse and hold `points` points (a write that
+// ran out of space leaves a short or broken file).
+Status checkWrittenCloud(const std::filesystem::path& file, bool ply, std::size_t points) {
+  pcl::PCLPointCloud2 blob;
+  int rc = -1;
+  // A broken file is the expected failure here: PCL's complaints would only repeat ours.
+  const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  try {
+    rc =
+        ply ? pcl::io::loadPLYFile(file.string(), blob) : pcl::io::loadPCDFile(file.string(), blob);
+  } catch (const std::exception&) {
+    rc = -1;
+  }
+  pcl::console::setVerbosityLevel(verbosity);
+  if (rc < 0) {
+    return Status(StatusCode::IoError,
+                  "the written cloud does not read back (a short or broken file): the disk may "
+                  "be full");
+  }
+  const std::size_t read = static_cast<std::size_t>(blob.width) * blob.height;
+  if (read != points) {
+    return Status(StatusCode::IoError, "the written cloud reads back " + std::to_string(read) +
+                                           " of " + std::to_string(points) +
+                                           " points: the disk may be full");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file,
@@ -420,9 +451,10 @@ Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file
   if (!std::filesystem::is_directory(folder, error)) {
     return Status(StatusCode::NotFound, "no such folder: " + folder.string(), where);
   }
-  // Beside the target, renamed over it once whole.
-  std::filesystem::path partial = file;
-  partial += ".partial" + extension;
+  // Beside the target, checked, flushed and renamed over it once whole. PCL's ASCII writers
+  // do not check their stream, so a full disk would pass as written: the file is read back and
+  // must hold every point.
+  AtomicFileWriter out(file);
   const bool ply = extension == ".ply";
   int result = -1;
   std::string reason = "PCL could not write the cloud";
@@ -430,23 +462,19 @@ Status writeFrameCloud(const Capture& capture, const std::filesystem::path& file
     if (colour.empty()) {
       pcl::PointCloud<pcl::PointXYZ> plain;
       pcl::copyPointCloud(cloud, plain);
-      result = writeCloudFile(partial, ply, plain, options.binary);
+      result = writeCloudFile(out.temporary(), ply, plain, options.binary);
     } else {
-      result = writeCloudFile(partial, ply, cloud, options.binary);
+      result = writeCloudFile(out.temporary(), ply, cloud, options.binary);
     }
   } catch (const std::exception& thrown) {
     result = -1;  // PCL throws on some I/O failures, returns -1 on others
     reason += std::string(": ") + thrown.what();
   }
-  if (result < 0) {
-    std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, reason + " (writing " + partial.string() + ")", where);
+  if (result < 0) return Status(StatusCode::IoError, reason, where);
+  if (Status complete = checkWrittenCloud(out.temporary(), ply, cloud.size()); !complete) {
+    return complete.within(where);
   }
-  std::filesystem::rename(partial, file, error);
-  if (error) {
-    std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, "cannot replace the file: " + error.message(), where);
-  }
+  SEGUE_RETURN_IF_ERROR(out.commit(false));
   return Status::ok();
 }
 

@@ -2,8 +2,11 @@
 // and colour image, a skeleton track as BVH, and every mistake refused with a message while an
 // existing file stays as it was.
 
+#include <sys/wait.h>
+
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 
 #include "CliRun.h"
@@ -186,6 +189,38 @@ TEST(ExportCommand, MistakesAreRefusedAndTheExistingFileIsKept) {
   expectRefused(shellQuoted(test::testDataDir() / "ntu" / "two_bodies.skeleton") + to,
                 "has no depth frames");
   EXPECT_FALSE(std::filesystem::exists(scratch / "figure.txt"));
+}
+
+// A disk that fills: the shell's file-size limit (SIGXFSZ ignored, as the signal's disposition
+// survives exec) makes every write past it fail, as ENOSPC would. Every cloud format must then
+// fail with exit 1, leave the existing file as it was and no temporary file behind.
+TEST(ExportCommand, AFullDiskFailsTheExportAndKeepsTheExistingFile) {
+  test::ScratchDir scratch("cli-export-full");
+  const auto source = writeColouredCapture(scratch / "coloured");
+  for (const std::string format : {"pcd", "ply"}) {
+    for (const char* binary : {"0", "1"}) {
+      const auto out = scratch / ("kept." + format);
+      std::ofstream(out) << "the previous export";
+      const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 2; exec " +
+                                  shellQuoted(SEGUE_CLI_BINARY) + " export " + shellQuoted(source) +
+                                  " --out " + shellQuoted(out) + " --option binary=" + binary +
+                                  " --option organised=1\" 2>" + shellQuoted(scratch / "err.txt");
+      const int status = std::system(command.c_str());
+      const std::string what = format + " binary=" + binary;
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << what << ": " << status;
+      const std::string err = test::readText(scratch / "err.txt");
+      // Ours (a checked write, the read-back) or PCL's own (its compressed writer checks).
+      EXPECT_TRUE(err.find("File too large") != std::string::npos ||
+                  err.find("the disk may be full") != std::string::npos ||
+                  err.find("PCL could not write") != std::string::npos)
+          << what << ": " << err;
+      EXPECT_EQ(test::readText(out), "the previous export") << what;
+      for (const auto& entry : std::filesystem::directory_iterator(scratch.path())) {
+        EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
+            << what << ": left " << entry.path();
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ void installInterruptHandler() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);  // a closed terminal stops as cleanly as Ctrl-C
 }
 
 ProgressReporter stderrProgress(bool quiet) {

@@ -21,7 +21,6 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 
 add_library(segue_render STATIC
   src/AnimationExport.cpp
-  src/AtomicFile.cpp
   src/CairoCanvas.cpp
   src/CaptureScene.cpp
   src/CharacterScene.cpp

@@ -220,8 +220,9 @@ Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTr
       byName[gestureName].push_back(std::move(*example));
       for (const int offset : spec.nearMissOffsets) {
         for (const int side : {-1, 1}) {
-          std::optional<GestureExample> nearMiss =
-              windowEndingAt(actionFrame + spec.detectionOffset + side * offset, actionFrame);
+          std::optional<GestureExample> nearMiss = windowEndingAt(
+              actionFrame + spec.detectionOffset + static_cast<std::int64_t>(side) * offset,
+              actionFrame);
           if (nearMiss) {
             nearMisses[nearMissName(gestureName, side * offset)].push_back(std::move(*nearMiss));
           }

@@ -28,7 +28,9 @@ Result<GestureResponder> GestureResponder::create(
   Result<GestureScorer> scorer = GestureScorer::create(*vocabulary, streamJoints);
   if (!scorer) return scorer.status();
   std::vector<int> clips(vocabulary->gestures().size(), -1);
-  for (const auto& [gesture, clip] : options.clipOfGesture) {
+  for (const auto& entry : options.clipOfGesture) {
+    const std::string& gesture = entry.first;
+    const std::string& clip = entry.second;
     const auto& gestures = vocabulary->gestures();
     const auto found = std::find_if(gestures.begin(), gestures.end(),
                                     [&](const GestureClass& g) { return g.name == gesture; });

@@ -17,6 +17,7 @@
 #include "JointSetJson.h"
 #include "TrackCsv.h"
 #include "segue/capture/NativeFormat.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue {
 namespace {
@@ -63,6 +64,9 @@ Result<std::filesystem::path> createSiblingFolder(const std::filesystem::path& t
                                                   const char* purpose) {
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path parent = target.parent_path();
+  // What a writer killed here before (kill -9, a power cut) left behind goes first.
+  removeStaleTemporaries(parent.empty() ? std::filesystem::path(".") : parent,
+                         "." + target.filename().string() + "." + purpose + "-");
   for (int attempt = 0; attempt < 100; ++attempt) {
     const std::filesystem::path candidate =
         parent / ("." + target.filename().string() + "." + purpose + "-" +

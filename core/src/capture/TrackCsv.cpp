@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "segue/capture/NativeFormat.h"
+#include "segue/util/AtomicFile.h"
 
 namespace segue {
 namespace {
@@ -274,60 +275,40 @@ Status writeTrackCsv(const SkeletonTrack& track, const std::filesystem::path& fi
       }
     }
   }
-  std::FILE* handle = std::fopen(file.c_str(), "wb");
-  if (handle == nullptr) {
-    return Status(StatusCode::IoError, std::string("cannot create: ") + std::strerror(errno), here);
-  }
-  std::string row = trackCsvHeader(track.jointSet());
-  row += '\n';
-  bool written = std::fwrite(row.data(), 1, row.size(), handle) == row.size();
-  for (std::int64_t f = 0; written && f < track.frameCount(); ++f) {
-    row.clear();
-    appendNumber(row, f);
-    row += ',';
-    appendNumber(row, track.timestamp(f));
+  // Rows go out in blocks of about 1 MB; every write, the flush and the close are checked.
+  AtomicFileWriter out(file);
+  std::string block = trackCsvHeader(track.jointSet());
+  block += '\n';
+  for (std::int64_t f = 0; f < track.frameCount(); ++f) {
+    appendNumber(block, f);
+    block += ',';
+    appendNumber(block, track.timestamp(f));
     const auto positions = track.positions(f);
     const auto states = track.states(f);
     const auto confidences = track.confidences(f);
     for (std::size_t j = 0; j < positions.size(); ++j) {
       for (Eigen::Index axis = 0; axis < 3; ++axis) {
-        row += ',';
-        appendNumber(row, positions[j][axis]);
+        block += ',';
+        appendNumber(block, positions[j][axis]);
       }
-      row += ',';
-      row += static_cast<char>('0' + static_cast<int>(states[j]));
-      row += ',';
-      appendNumber(row, confidences[j]);
+      block += ',';
+      block += static_cast<char>('0' + static_cast<int>(states[j]));
+      block += ',';
+      appendNumber(block, confidences[j]);
     }
-    row += '\n';
-    written = std::fwrite(row.data(), 1, row.size(), handle) == row.size();
+    block += '\n';
+    if (block.size() > (1U << 20U)) {
+      SEGUE_RETURN_IF_ERROR(out.append(block));
+      block.clear();
+    }
   }
-  const int writeError = errno;
-  const bool closed = std::fclose(handle) == 0;
-  if (written && closed) return Status::ok();
-  std::error_code ignored;
-  std::filesystem::remove(file, ignored);
-  return Status(StatusCode::IoError, std::string("cannot write: ") + std::strerror(writeError),
-                here);
+  SEGUE_RETURN_IF_ERROR(out.append(block));
+  return out.commit();
 }
 
 Status exportTrackCsv(const SkeletonTrack& track, const std::filesystem::path& file) {
   // Written beside the target, then renamed over it: a reader never sees half a file.
-  std::filesystem::path partial = file;
-  partial += ".partial-" + std::to_string(std::random_device{}());
-  if (Status written = writeTrackCsv(track, partial); !written) {
-    Location where = written.where();
-    where.file = file.string();
-    return Status(written.code(), written.message(), where);
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, file, error);
-  if (error) {
-    std::filesystem::remove(partial, error);
-    return Status(StatusCode::IoError, "cannot move the CSV into place: " + error.message(),
-                  Location{.file = file.string()});
-  }
-  return Status::ok();
+  return writeTrackCsv(track, file);
 }
 
 }  // namespace segue

@@ -6,6 +6,9 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
+
+#include "segue/util/AtomicFile.h"
 
 namespace segue {
 namespace {
@@ -15,7 +18,7 @@ constexpr std::uint64_t kFixedHeader = 8 + 4 + 4;  // magic, version, key length
 constexpr std::uint64_t kMaxKeyBytes = 1U << 16U;
 
 template <typename T>
-void put(std::ofstream& out, const T& value) {
+void put(std::ostream& out, const T& value) {
   out.write(reinterpret_cast<const char*>(&value), sizeof(T));
 }
 
@@ -72,45 +75,32 @@ void PersonCloudSequence::reserve(std::int64_t frames, std::size_t points) {
 Status writePersonCloudSequence(const PersonCloudSequence& sequence,
                                 const std::filesystem::path& file) {
   const Location where{.file = file.string()};
-  std::filesystem::path temporary = file;
-  temporary += ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return Status(StatusCode::IoError, "cannot create the person-cloud cache", where);
-    out.write(kMagic, sizeof(kMagic));
-    put(out, kPersonCloudFileVersion);
-    put(out, static_cast<std::uint32_t>(sequence.key().size()));
-    out.write(sequence.key().data(), static_cast<std::streamsize>(sequence.key().size()));
-    const auto frames = static_cast<std::uint64_t>(sequence.frameCount());
-    put(out, frames);
-    put(out, static_cast<std::uint64_t>(sequence.pointCount()));
+  // The whole cache is formatted in memory first (it is what was just computed, and of the
+  // same size), then written, flushed and renamed in place by one checked writer.
+  std::ostringstream out(std::ios::binary);
+  out.write(kMagic, sizeof(kMagic));
+  put(out, kPersonCloudFileVersion);
+  put(out, static_cast<std::uint32_t>(sequence.key().size()));
+  out.write(sequence.key().data(), static_cast<std::streamsize>(sequence.key().size()));
+  const auto frames = static_cast<std::uint64_t>(sequence.frameCount());
+  put(out, frames);
+  put(out, static_cast<std::uint64_t>(sequence.pointCount()));
+  for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
+    put(out, static_cast<std::uint8_t>(sequence.outcome(f)));
+  }
+  for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
+    put(out, static_cast<std::uint32_t>(sequence.pointCount(f)));
+  }
+  for (int axis = 0; axis < 3; ++axis) {
     for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-      put(out, static_cast<std::uint8_t>(sequence.outcome(f)));
-    }
-    for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-      put(out, static_cast<std::uint32_t>(sequence.pointCount(f)));
-    }
-    for (int axis = 0; axis < 3; ++axis) {
-      for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-        const auto values = axis == 0   ? sequence.xs(f)
-                            : axis == 1 ? sequence.ys(f)
-                                        : sequence.zs(f);
-        out.write(reinterpret_cast<const char*>(values.data()),
-                  static_cast<std::streamsize>(values.size() * sizeof(float)));
-      }
-    }
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return Status(StatusCode::IoError, "writing the person-cloud cache failed", where);
+      const auto values = axis == 0 ? sequence.xs(f) : axis == 1 ? sequence.ys(f) : sequence.zs(f);
+      out.write(reinterpret_cast<const char*>(values.data()),
+                static_cast<std::streamsize>(values.size() * sizeof(float)));
     }
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    return Status(StatusCode::IoError, "cannot move the person-cloud cache into place", where);
+  if (Status written = writeFileAtomically(file, out.view()); !written) {
+    return Status(written.code(), "cannot write the person-cloud cache: " + written.message(),
+                  where);
   }
   return Status::ok();
 }

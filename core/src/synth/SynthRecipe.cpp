@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "segue/capture/NativeFormat.h"
+#include "segue/util/AtomicFile.h"
 #include "segue/util/JsonErrors.h"
 
 namespace segue {
@@ -144,23 +145,7 @@ Json readStamp(const fs::path& folder) {
 }
 
 Status writeStamp(const fs::path& folder, const Json& stamp) {
-  const fs::path target = folder / kSynthStampFile;
-  const fs::path temporary = folder / (std::string(kSynthStampFile) + ".writing");
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << stamp.dump(2) << "\n";
-    if (!out) {
-      return Status(StatusCode::IoError, "cannot write the stamp",
-                    Location{.file = temporary.string()});
-    }
-  }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) {
-    return Status(StatusCode::IoError, "cannot move the stamp into place: " + error.message(),
-                  Location{.file = target.string()});
-  }
-  return Status::ok();
+  return writeFileAtomically(folder / kSynthStampFile, stamp.dump(2) + "\n");
 }
 
 }  // namespace

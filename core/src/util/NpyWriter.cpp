@@ -1,38 +1,12 @@
 #include "segue/util/NpyWriter.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <bit>
-#include <cerrno>
-#include <cstring>
 #include <vector>
 
+#include "segue/util/AtomicFile.h"
+
 namespace segue {
-namespace {
-
-Status ioError(const std::filesystem::path& file, const std::string& what) {
-  return Status(StatusCode::IoError, what + ": " + std::strerror(errno),
-                Location{.file = file.string()});
-}
-
-// Writes all of `bytes`, retrying short writes.
-bool writeAll(int descriptor, const char* bytes, std::size_t size) {
-  while (size > 0) {
-    const ssize_t written = ::write(descriptor, bytes, size);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    bytes += written;
-    size -= static_cast<std::size_t>(written);
-  }
-  return true;
-}
-
-}  // namespace
 
 std::string npyFloat32Header(std::int64_t rows, std::int64_t cols) {
   std::string dictionary = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
@@ -59,25 +33,11 @@ Status writeNpyFloat32(const std::filesystem::path& file, std::span<const float>
                       " array needs that many values, got " + std::to_string(values.size()),
                   where);
   }
-  static std::atomic<unsigned> counter{0};
-  std::filesystem::path temporary = file;
-  temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  const int descriptor = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (descriptor < 0) return ioError(file, "cannot create " + temporary.string());
-
-  auto fail = [&](const std::string& what) {
-    Status status = ioError(file, what);
-    ::close(descriptor);
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return status;
-  };
-  const std::string header = npyFloat32Header(rows, cols);
-  if (!writeAll(descriptor, header.data(), header.size())) return fail("cannot write the header");
+  AtomicFileWriter out(file);
+  SEGUE_RETURN_IF_ERROR(out.append(npyFloat32Header(rows, cols)));
   if constexpr (std::endian::native == std::endian::little) {
-    if (!writeAll(descriptor, reinterpret_cast<const char*>(values.data()), values.size_bytes())) {
-      return fail("cannot write the data");
-    }
+    SEGUE_RETURN_IF_ERROR(out.append(
+        std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes())));
   } else {
     // Byte-swap in chunks so the file is little-endian whatever the host.
     std::vector<std::uint32_t> chunk;
@@ -89,25 +49,11 @@ Status writeNpyFloat32(const std::filesystem::path& file, std::span<const float>
         chunk[i - begin] = ((bits & 0xFFU) << 24U) | ((bits & 0xFF00U) << 8U) |
                            ((bits >> 8U) & 0xFF00U) | (bits >> 24U);
       }
-      if (!writeAll(descriptor, reinterpret_cast<const char*>(chunk.data()), chunk.size() * 4)) {
-        return fail("cannot write the data");
-      }
+      SEGUE_RETURN_IF_ERROR(out.append(
+          std::string_view(reinterpret_cast<const char*>(chunk.data()), chunk.size() * 4)));
     }
   }
-  if (::fsync(descriptor) != 0) return fail("cannot flush to disk");
-  if (::close(descriptor) != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return ioError(file, "cannot close");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    const std::string reason = error.message();
-    std::filesystem::remove(temporary, error);
-    return Status(StatusCode::IoError, "cannot move the finished file into place: " + reason,
-                  where);
-  }
+  SEGUE_RETURN_IF_ERROR(out.commit());
   return Status::ok();
 }
 

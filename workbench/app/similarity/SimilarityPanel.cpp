@@ -13,8 +13,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "segue/render/Heatmap.h"
+#include "segue/util/AtomicFile.h"
 #include "segue/util/NpyWriter.h"
 #include "similarity/HeatmapWidget.h"
 
@@ -38,27 +40,16 @@ std::vector<render::HeatmapMark> marksOf(const SimilarityResult& result) {
 }
 
 Status writeCsv(const std::string& file, const SimilarityResult& result) {
-  const std::string partial = file + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    for (std::int64_t i = 0; i < result.rows; ++i) {
-      for (std::int64_t j = 0; j < result.cols; ++j) {
-        const float v = result.values[static_cast<std::size_t>(i * result.cols + j)];
-        if (j > 0) out << ',';
-        if (std::isfinite(v)) out << v;  // NaN (not a candidate): an empty field
-      }
-      out << '\n';
+  std::ostringstream out;
+  for (std::int64_t i = 0; i < result.rows; ++i) {
+    for (std::int64_t j = 0; j < result.cols; ++j) {
+      const float v = result.values[static_cast<std::size_t>(i * result.cols + j)];
+      if (j > 0) out << ',';
+      if (std::isfinite(v)) out << v;  // NaN (not a candidate): an empty field
     }
-    if (!out) {
-      std::remove(partial.c_str());
-      return Status(StatusCode::IoError, "cannot write the CSV file", {.file = file});
-    }
+    out << '\n';
   }
-  if (std::rename(partial.c_str(), file.c_str()) != 0) {
-    std::remove(partial.c_str());
-    return Status(StatusCode::IoError, "cannot replace the CSV file", {.file = file});
-  }
-  return Status::ok();
+  return writeFileAtomically(file, out.view());
 }
 
 }  // namespace

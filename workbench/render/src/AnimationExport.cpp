@@ -1,4 +1,5 @@
 #include "segue/render/AnimationExport.h"
+#include "segue/util/AtomicFile.h"
 
 #include <vtkNew.h>
 #include <vtkOggTheoraWriter.h>
@@ -10,7 +11,6 @@
 #include <cstdio>
 #include <system_error>
 
-#include "AtomicFile.h"
 #include "WindowPng.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/CharacterScene.h"
@@ -133,7 +133,7 @@ Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3
 struct AnimationVideoWriter::Impl {
   AnimationRenderer* frames = nullptr;
   std::filesystem::path file;
-  std::filesystem::path partial;
+  std::unique_ptr<AtomicFileWriter> out;  // the video's temporary file and its commit
   vtkNew<vtkWindowToImageFilter> grab;
   vtkNew<vtkOggTheoraWriter> writer;
   bool open = false;
@@ -150,12 +150,12 @@ Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
   Impl& impl = *video->impl_;
   impl.frames = &frames;
   impl.file = file;
-  impl.partial = detail::partialPathFor(file);
+  impl.out = std::make_unique<AtomicFileWriter>(file);
   impl.grab->SetInput(frames.renderWindow());
   impl.grab->SetInputBufferTypeToRGB();
   impl.grab->ReadFrontBufferOff();
   impl.writer->SetInputConnection(impl.grab->GetOutputPort());
-  impl.writer->SetFileName(impl.partial.c_str());
+  impl.writer->SetFileName(impl.out->temporary().c_str());
   impl.writer->SetRate(static_cast<int>(std::lround(fps)));
   impl.writer->SetQuality(2);  // the best of 0..2
   frames.draw(0);
@@ -170,9 +170,7 @@ Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
 
 AnimationVideoWriter::~AnimationVideoWriter() {
   if (impl_ && impl_->open) {
-    impl_->writer->End();
-    std::error_code ignored;
-    std::filesystem::remove(impl_->partial, ignored);
+    impl_->writer->End();  // the writer's temporary goes with impl_->out
   }
 }
 
@@ -198,11 +196,9 @@ Status AnimationVideoWriter::finish() {
   impl_->writer->End();
   impl_->open = false;
   if (impl_->writer->GetError() != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(impl_->partial, ignored);
     return Status(StatusCode::IoError, "cannot write the video", {.file = impl_->file.string()});
   }
-  return detail::commitPartial(impl_->partial, impl_->file);
+  return impl_->out->commit(false);
 }
 
 Status writeAnimationVideo(const JointSet& set, std::vector<Eigen::Vector3f> positions, double fps,

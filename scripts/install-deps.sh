@@ -14,6 +14,7 @@ packages=(
   libexpat1-dev
   graphviz  # checks that exported DOT files parse
   poppler-utils  # pdftoppm, pdftotext: the figure tests read written PDFs back
+  strace  # the replacement test kills the writer between its system calls
   clang libclang-rt-14-dev libomp-dev  # libFuzzer targets of the plugin parsers (preset fuzz)
 )
 

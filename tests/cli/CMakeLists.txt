@@ -48,3 +48,6 @@ segue_add_test(test_cli_recognize SOURCES RecognizeCommandTest.cpp
                LIBS segue_capture segue_animation nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_recognize PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_recognize segue)
+segue_add_test(test_cli_replace SOURCES ReplaceCaptureTest.cpp LIBS segue_capture LABELS io)
+target_compile_definitions(test_cli_replace PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_replace segue)

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -270,6 +271,21 @@ Status commit(const std::filesystem::path& finished, const std::filesystem::path
     }
     return syncToDisk(target.parent_path(), true);
   }
+  // One system call swaps the new folder and the old (Linux 3.15+): at every moment the target
+  // is one whole capture or the other. The old one, now under the finished name, goes after.
+  if (::renameat2(AT_FDCWD, finished.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    Status synced = syncToDisk(target.parent_path(), true);
+    std::filesystem::remove_all(finished, error);
+    return synced;
+  }
+  if (errno != EINVAL && errno != ENOSYS) {
+    return Status(StatusCode::IoError,
+                  std::string("cannot swap the capture into place: ") + std::strerror(errno),
+                  Location{.file = target.string()});
+  }
+  // A file system that cannot exchange: the old folder aside, then the new one in. A crash
+  // between the two leaves the old capture complete beside the target, as ".name.replaced-*"
+  // (docs/native-format.md).
   auto old = createSiblingFolder(target, "replaced");
   if (!old) return old.status();
   std::filesystem::rename(target, *old, error);  // onto the empty placeholder: POSIX allows it

@@ -3,6 +3,8 @@
 // and text stays text (SVG <text>, PDF text that pdftotext reads). PDFs are read back through
 // poppler-utils (pdftoppm at 72 dpi, so one point is one pixel; pdftotext).
 #include <gtest/gtest.h>
+#include <vtkNew.h>
+#include <vtkXMLDataParser.h>
 
 #include <cmath>
 #include <cstdio>
@@ -236,6 +238,23 @@ TEST(FigureFormats, HeatmapCellsLandWhereTheLayoutSays) {
     EXPECT_NE(svg.find(expected), std::string::npos) << expected;
   }
   EXPECT_NE(svg.find("class=\"transition\""), std::string::npos);
+}
+
+// A title made of a capture's name holds what the name holds: a bell, a NUL, bytes that are not
+// UTF-8. The SVG must still be XML (VTK's expat-based parser reads it).
+TEST(FigureFormats, AHostileNameInATitleKeepsTheSvgValidXml) {
+  test::ScratchDir dir("figure-hostile");
+  const std::vector<float> values(16, 0.5F);
+  HeatmapStyle style;
+  style.title = std::string("bell\a nul\0 bad\xff <&>", 22);
+  ASSERT_TRUE(writeHeatmap(values, 4, 4, style, dir / "h.svg", nullptr).isOk());
+  vtkNew<vtkXMLDataParser> parser;
+  const std::string file = (dir / "h.svg").string();
+  parser->SetFileName(file.c_str());
+  EXPECT_EQ(parser->Parse(), 1) << readText(dir / "h.svg");
+  const std::string svg = readText(dir / "h.svg");
+  EXPECT_NE(svg.find("bell\xEF\xBF\xBD"), std::string::npos);
+  EXPECT_NE(svg.find("&lt;&amp;&gt;"), std::string::npos);
 }
 
 TEST(FigureFormats, AnUnwritableFolderIsAnIoErrorAndLeavesNothing) {

@@ -3,7 +3,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "CliSupport.h"
 #include "segue/plugin/PluginRegistry.h"
@@ -37,7 +39,20 @@ int main(int argc, char** argv) {
   segue::installPluginCaptureOpener();  // openCapture reads every plugin format
 
   for (const Command& command : commands) {
-    if (command.app->parsed()) return command.run();
+    if (!command.app->parsed()) continue;
+    // Nothing a command meets may end the program without a message: memory that cannot be had
+    // (a matrix too large for this machine) or a library's exception is reported and exits 1.
+    try {
+      return command.run();
+    } catch (const std::bad_alloc&) {
+      std::cerr << "segue " << command.app->get_name()
+                << ": out of memory: the work is larger than this machine can hold (options such "
+                   "as --tile, --overview or fewer frames make it smaller)\n";
+    } catch (const std::exception& error) {
+      std::cerr << "segue " << command.app->get_name() << ": internal error: " << error.what()
+                << "\n";
+    }
+    return kExitDataError;
   }
   return kExitUsageError;
 }

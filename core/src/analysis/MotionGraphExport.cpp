@@ -43,12 +43,20 @@ json nodeToJson(const GraphNode& node, std::size_t id) {
               {"last_frame", node.lastFrame}};
 }
 
-std::string dotQuoted(std::string_view text) {
+// A DOT string: printable UTF-8 (no NUL or other control character), at most 4,096 bytes, well
+// under Graphviz's limit of 16,384 characters per string.
+std::string dotQuoted(std::string_view raw) {
+  constexpr std::size_t kMaxLabelBytes = 4096;
+  const std::string text = shortenedUtf8(raw, kMaxLabelBytes);
   std::string out = "\"";
   for (char c : text) {
     if (c == '"' || c == '\\') out += '\\';
     if (c == '\n') {
       out += "\\n";
+      continue;
+    }
+    if (c == '\r' || c == '\t') {
+      out += ' ';
       continue;
     }
     out += c;

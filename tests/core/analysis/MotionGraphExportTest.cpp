@@ -248,6 +248,51 @@ TEST(MotionGraphExport, DotIsAcceptedByGraphviz) {
   EXPECT_EQ(dotEdges, graph.edgeCount());
 }
 
+// Capture names are whatever a file or a user called them: a bell (U+0007), a NUL, bytes that
+// are not UTF-8, 100,000 characters. GraphML must stay XML that expat parses, DOT a file that
+// Graphviz accepts (its strings hold at most 16,384 characters).
+TEST(MotionGraphExport, HostileNamesKeepEveryFormatValid) {
+  const std::vector<GraphConnection> connections = {transitionConnection({0, 50, 1, 30, 0.2F}),
+                                                    transitionConnection({1, 20, 2, 10, 0.1F}),
+                                                    transitionConnection({2, 40, 3, 5, 0.3F})};
+  const std::string huge(100000, 'a');
+  auto built = MotionGraph::build({{"bell\arings", 100, 30.0},
+                                   {std::string("nul\0inside", 11), 80, 30.0},
+                                   {"bad \xff\xfe utf-8 \xe2\x82", 60, 30.0},
+                                   {huge, 60, 30.0}},
+                                  connections);
+  ASSERT_TRUE(built.isOk()) << built.status().describe();
+  const test::ScratchDir scratch("graph-hostile-names");
+  const auto graphml = scratch / "g.graphml";
+  ASSERT_TRUE(writeMotionGraphGraphML(*built, graphml).isOk());
+  const std::string text = readText(graphml);
+  GraphMLContents contents;
+  XML_Parser parser = XML_ParserCreate("UTF-8");
+  XML_SetUserData(parser, &contents);
+  XML_SetElementHandler(parser, startElement, endElement);
+  XML_SetCharacterDataHandler(parser, characters);
+  const bool parsed =
+      XML_Parse(parser, text.data(), static_cast<int>(text.size()), 1) == XML_STATUS_OK;
+  const std::string error = parsed ? "" : XML_ErrorString(XML_GetErrorCode(parser));
+  XML_ParserFree(parser);
+  ASSERT_TRUE(parsed) << error;
+  EXPECT_EQ(contents.nodeIds.size(), static_cast<std::size_t>(built->nodeCount()));
+  EXPECT_NE(text.find("bell\xEF\xBF\xBDrings"), std::string::npos);  // U+FFFD in its place
+  EXPECT_NE(text.find(huge), std::string::npos);                     // GraphML keeps the whole name
+
+  const auto dot = scratch / "g.dot";
+  ASSERT_TRUE(writeMotionGraphDot(*built, dot).isOk());
+  const std::string dotText = readText(dot);
+  EXPECT_EQ(dotText.find('\0'), std::string::npos);
+  EXPECT_EQ(dotText.find('\a'), std::string::npos);
+  EXPECT_EQ(dotText.find(huge.substr(0, 20000)), std::string::npos);  // shortened
+  if (std::system("command -v dot > /dev/null 2>&1") == 0) {
+    const std::string command =
+        "dot -Tplain '" + dot.string() + "' > '" + (scratch / "g.plain").string() + "' 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << readText(scratch / "g.plain");
+  }
+}
+
 TEST(MotionGraphExport, WritesAreAtomic) {
   const test::ScratchDir scratch("graph-atomic");
   const auto file = scratch / "graph.json";

@@ -51,3 +51,7 @@ add_dependencies(test_cli_recognize segue)
 segue_add_test(test_cli_replace SOURCES ReplaceCaptureTest.cpp LIBS segue_capture LABELS io)
 target_compile_definitions(test_cli_replace PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_replace segue)
+segue_add_test(test_cli_unreadable_depth SOURCES UnreadableDepthTest.cpp LIBS segue_capture
+               LABELS io)
+target_compile_definitions(test_cli_unreadable_depth PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_unreadable_depth segue)

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <sstream>
+#include <vector>
 
 namespace segue {
 namespace {
@@ -58,6 +59,7 @@ namespace {
 struct FrameResult {
   std::vector<Eigen::Vector3f> points;
   FrameSegmentation outcome = FrameSegmentation::NoSeed;
+  Status depthError = Status::ok();  // NoDepth: why the frame could not be read
   std::optional<Eigen::Vector4f> floor, wall;
 };
 
@@ -76,6 +78,7 @@ std::vector<FrameResult> segmentFrames(const Capture& capture, const SkeletonTra
     auto depth = capture.depthFrame(f);
     if (!depth) {
       result.outcome = FrameSegmentation::NoDepth;
+      result.depthError = Status(depth.status()).within(Location{.frame = f});
       continue;
     }
     auto person = segmenter.run(**depth, trackedJoints(seedTrack, seedFrom));
@@ -260,6 +263,18 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
                     "segmented " + std::to_string(begin + count) + " of " + std::to_string(frames) +
                         " frames of " + capture.name());
   }
+  // A frame that cannot be read is an error, not a frame without a person.
+  for (const FrameResult& r : results) {
+    if (r.outcome != FrameSegmentation::NoDepth) continue;
+    ++stats.unreadableFrames;
+    if (!options.skipUnreadableFrames) {
+      return Status(r.depthError.code(),
+                    "a depth frame cannot be read (--skip-unreadable leaves such frames without "
+                    "a person): " +
+                        r.depthError.message(),
+                    r.depthError.where());
+    }
+  }
   markImplausibleFrames(results, capture.fps());
 
   PersonCloudSequence sequence;
@@ -280,6 +295,56 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
   return sequence;
 }
 
+std::string captureContentFingerprint(const Capture& capture) {
+  const std::filesystem::path& source = capture.sourcePath();
+  if (source.empty()) return {};
+  std::error_code error;
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  std::int64_t files = 0;
+  const auto mix = [&hash](const std::string& text) {
+    for (unsigned char c : text) {
+      hash ^= c;
+      hash *= 0x100000001b3ULL;
+    }
+  };
+  const auto add = [&](const std::filesystem::path& file, const std::string& name) {
+    const auto size = std::filesystem::file_size(file, error);
+    const auto time = std::filesystem::last_write_time(file, error);
+    if (error) return;
+    mix(name + '\0' + std::to_string(size) + '\0' +
+        std::to_string(time.time_since_epoch().count()) + '\n');
+    ++files;
+  };
+  if (std::filesystem::is_directory(source, error)) {
+    // Sorted, so that the order a file system lists entries in does not matter.
+    std::vector<std::filesystem::path> entries;
+    for (auto it = std::filesystem::recursive_directory_iterator(source, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+      const std::string name = it->path().filename().string();
+      if (it->is_directory(error) && (name == "cache" || name.starts_with("."))) {
+        it.disable_recursion_pending();
+        continue;
+      }
+      if (!name.starts_with(".") && it->is_regular_file(error)) entries.push_back(it->path());
+    }
+    std::sort(entries.begin(), entries.end());
+    for (const auto& file : entries)
+      add(file, file.lexically_relative(source).string());
+  } else {
+    add(source, source.filename().string());
+  }
+  char text[48];
+  std::snprintf(text, sizeof(text), "%lld-%016llx", static_cast<long long>(files),
+                static_cast<unsigned long long>(hash));
+  return text;
+}
+
+std::string personCloudCacheKey(const PersonSegmenterOptions& options,
+                                const SkeletonTrack& seedTrack, const Capture& capture) {
+  return segmentationKey(options, seedTrack.name()) +
+         ";content=" + captureContentFingerprint(capture);
+}
+
 std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
                                            const std::string& key) {
   char name[64];
@@ -294,7 +359,9 @@ Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
                                                  const std::filesystem::path& cacheFile,
                                                  const ProgressReporter& progress, bool* fromCache,
                                                  CaptureSegmentationStatistics* statistics) {
-  const std::string key = segmentationKey(options, seedTrack.name());
+  // The cache file is named by the parameters; inside it, the key also holds the content, so
+  // that replaced frames are segmented again (into the same file).
+  const std::string key = personCloudCacheKey(options, seedTrack, capture);
   if (fromCache != nullptr) *fromCache = false;
   std::error_code error;
   if (!cacheFile.empty() && std::filesystem::exists(cacheFile, error)) {
@@ -306,6 +373,7 @@ Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
   }
   auto sequence = segmentCapture(capture, seedTrack, options, progress, statistics);
   if (!sequence) return sequence;
+  sequence->setKey(key);
   if (!cacheFile.empty()) {
     std::filesystem::create_directories(cacheFile.parent_path(), error);
     if (!error) (void)writePersonCloudSequence(*sequence, cacheFile);

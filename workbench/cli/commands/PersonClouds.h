@@ -61,6 +61,10 @@ inline Result<PersonClouds> loadPersonClouds(const std::vector<LoadedCapture>& l
                      static_cast<long long>(stats.implausibleFrames),
                      stats.captureFloor ? "one for the capture" : "per frame",
                      stats.captureWall ? "one for the capture" : "per frame");
+        if (stats.unreadableFrames > 0) {
+          std::fprintf(stderr, "%s: %lld depth frames could not be read and were skipped\n",
+                       capture.name().c_str(), static_cast<long long>(stats.unreadableFrames));
+        }
       }
     }
     clouds.sequences.push_back(std::move(sequence).value());

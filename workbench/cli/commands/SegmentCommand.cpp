@@ -61,6 +61,7 @@ int runSegment(const SegmentCommandOptions& options) {
     CaptureSegmentationStatistics stats;
     auto sequence = segmentCapture(capture, *sensor, options.segmentation, progress, &stats);
     if (!sequence) return reportFailure(kCommand, sequence.status());
+    sequence->setKey(personCloudCacheKey(options.segmentation, *sensor, capture));
     if (!cacheFile.empty()) {
       std::filesystem::create_directories(cacheFile.parent_path());
       if (Status written = writePersonCloudSequence(*sequence, cacheFile); !written) {
@@ -69,10 +70,10 @@ int runSegment(const SegmentCommandOptions& options) {
     }
     std::printf(
         "segmented %lld frames: %.1f ms/frame (depth reading included, all threads), "
-        "%lld frames without a person, %zu points in all%s%s\n",
+        "%lld frames without a person (%lld unreadable, skipped), %zu points in all%s%s\n",
         static_cast<long long>(stats.frames), stats.millisecondsPerFrame,
-        static_cast<long long>(stats.failedFrames), sequence->pointCount(),
-        cacheFile.empty() ? "" : "; cache ", cacheFile.string().c_str());
+        static_cast<long long>(stats.failedFrames), static_cast<long long>(stats.unreadableFrames),
+        sequence->pointCount(), cacheFile.empty() ? "" : "; cache ", cacheFile.string().c_str());
     return kExitOk;
   }
   std::vector<Eigen::Vector3f> seeds;

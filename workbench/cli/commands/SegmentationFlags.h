@@ -22,6 +22,9 @@ inline void addSegmentationFlags(CLI::App* app, PersonSegmenterOptions& options)
   app->add_flag("!--keep-wall", options.removeWall, "Do not remove a wall plane");
   app->add_flag("--split-people", options.splitPeople,
                 "Split clusters of people standing close at their heads");
+  app->add_flag("--skip-unreadable", options.skipUnreadableFrames,
+                "A depth frame that cannot be read is counted and left without a person instead "
+                "of stopping with its error");
 }
 
 }  // namespace segue::cli

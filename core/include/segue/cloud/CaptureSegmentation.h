@@ -19,6 +19,7 @@ struct CaptureSegmentationStatistics {
   std::int64_t frames = 0;
   std::int64_t failedFrames = 0;       // outcome other than Ok
   std::int64_t implausibleFrames = 0;  // of those, FrameSegmentation::Implausible
+  std::int64_t unreadableFrames = 0;   // of those, depth frames that could not be read (skipped)
   bool captureFloor = false;  // one floor plane served every frame (else each searched its own)
   bool captureWall = false;
   double millisecondsPerFrame = 0.0;  // wall time (all threads) per frame, depth reading included
@@ -35,12 +36,22 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
                                            const ProgressReporter& progress = {},
                                            CaptureSegmentationStatistics* statistics = nullptr);
 
+// What identifies the capture's data on disk: the name, size and modification time of every file
+// under its source folder (the cache folder aside), or of its source file; empty when it has no
+// source on disk. A cache made before any of its frames changed no longer matches.
+std::string captureContentFingerprint(const Capture& capture);
+
+// The key a cached sequence of `capture` holds: the parameters and the content fingerprint.
+std::string personCloudCacheKey(const PersonSegmenterOptions& options,
+                                const SkeletonTrack& seedTrack, const Capture& capture);
+
 // The cache file the CLI uses for a capture: <capture folder>/cache/person-clouds-<hash>.bin.
 std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
                                            const std::string& key);
 
-// Reads the cache when it exists and its key matches, else segments and writes it. `fromCache`
-// tells which happened. A cache that cannot be written is not an error (a read-only capture).
+// Reads the cache when it exists and its key (the parameters and the capture's content
+// fingerprint) matches, else segments and writes it. `fromCache` tells which happened. A cache that
+// cannot be written is not an error (a read-only capture).
 Result<PersonCloudSequence> loadOrSegmentCapture(
     const Capture& capture, const SkeletonTrack& seedTrack, const PersonSegmenterOptions& options,
     const std::filesystem::path& cacheFile, const ProgressReporter& progress,

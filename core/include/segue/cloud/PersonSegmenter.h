@@ -57,6 +57,11 @@ struct PersonSegmenterOptions {
   std::optional<Eigen::Vector4f> knownFloor;
   std::optional<Eigen::Vector4f> knownWall;
 
+  // segmentCapture: a depth frame that cannot be read stops it with that frame's error (the file
+  // and the problem), unless this is set; then the frame is counted, reported and left without
+  // a person. Not part of the cache key: it changes what fails, not what is computed.
+  bool skipUnreadableFrames = false;
+
   Status validate() const;
 };
 

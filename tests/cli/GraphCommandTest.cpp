@@ -1,6 +1,7 @@
 // `segue graph` run as a user would: captures in, graph files and a stitched walk out.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -124,6 +125,18 @@ TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
                                    " --walk first:0-10,second:50-60");
   EXPECT_EQ(badWalk.exitCode, 2);
   EXPECT_NE(badWalk.err.find("--walk"), std::string::npos) << badWalk.err;
+
+  // A walk longer than memory can hold is refused before it is stitched (under `ulimit -v`,
+  // so that the answer does not depend on the machine's memory), the flag that shortens it named.
+  const std::string longWalk =
+      "bash -c \"ulimit -v 3000000; exec " + shellQuoted(SEGUE_CLI_BINARY) + " graph " +
+      captures() + " -q --out " + out + " --walk 2000000 --stitched " +
+      shellQuoted(scratch_ / "long.csv") + "\" 2>" + shellQuoted(scratch_ / "long.txt");
+  EXPECT_EQ(WEXITSTATUS(std::system(longWalk.c_str())), 1);
+  const std::string refused = test::readText(scratch_ / "long.txt");
+  EXPECT_NE(refused.find("GB of memory"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--walk N"), std::string::npos) << refused;
+  EXPECT_FALSE(std::filesystem::exists(scratch_ / "long.csv"));
 
   // Nothing below a tiny threshold and no loops: the graph files are written (empty) and the
   // command says why it cannot go on.

@@ -298,6 +298,11 @@ void MainWindow::watchJobs(JobSlot& slot) {
     statusText_->setText(tr("%1: cancelled").arg(name));
     hideWhenIdle();
   });
+  connect(&slot, &JobSlot::failed, this,
+          [this, hideWhenIdle](const QString& name, const QString& message) {
+            hideWhenIdle();
+            showFailure(tr("%1 failed").arg(name), message);
+          });
 }
 
 bool MainWindow::settled() const {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "DistMotionTileKernel.h"
+#include "segue/util/MemoryBudget.h"
 
 namespace segue {
 namespace {
@@ -129,13 +130,12 @@ Result<SimilarityMatrix> computeSimilarityMatrix(const PoseFeatures& a, const Po
   SEGUE_RETURN_IF_ERROR(validateDistMotionInputs(a, b, options.window));
   const double bytes = static_cast<double>(a.frameCount()) * static_cast<double>(b.frameCount()) *
                        static_cast<double>(sizeof(float));
-  if (bytes > static_cast<double>(options.maxMatrixBytes)) {
-    return Status(StatusCode::InvalidArgument,
-                  "a " + std::to_string(a.frameCount()) + " x " + std::to_string(b.frameCount()) +
-                      " matrix needs " + std::to_string(bytes / 1e9) + " GB, over the limit of " +
-                      std::to_string(static_cast<double>(options.maxMatrixBytes) / 1e9) +
-                      " GB: compute it in tiles (visitSimilarityTiles, or an overview)");
-  }
+  SEGUE_RETURN_IF_ERROR(
+      checkMemoryFits(bytes,
+                      "a " + std::to_string(a.frameCount()) + " x " +
+                          std::to_string(b.frameCount()) + " DistMotion matrix",
+                      "compute it in tiles or as an overview (segue similarity --overview K)",
+                      options.maxMatrixBytes));
   // The same clip on both sides: the matrix is symmetric, so compute the upper half only.
   const bool self = &a == &b;
   const std::int64_t tile = options.tileSize;

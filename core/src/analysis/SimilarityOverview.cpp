@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <string>
+#include "segue/util/MemoryBudget.h"
 
 namespace segue {
 
@@ -27,6 +28,12 @@ Result<SimilarityOverview> SimilarityOverview::create(std::int64_t rows, std::in
   overview.cellRows_ = (rows + overview.blockRows_ - 1) / overview.blockRows_;
   overview.cellCols_ = (cols + overview.blockCols_ - 1) / overview.blockCols_;
   overview.mirrored_ = mirrored;
+  const Status fits = checkMemoryFits(static_cast<double>(overview.cellRows_) *
+                                          static_cast<double>(overview.cellCols_) * sizeof(float),
+                                      "an overview of " + std::to_string(overview.cellRows_) +
+                                          " x " + std::to_string(overview.cellCols_) + " cells",
+                                      "ask for fewer cells (--overview K)");
+  if (!fits) return fits;
   overview.cells_.assign(
       static_cast<std::size_t>(overview.cellRows_) * static_cast<std::size_t>(overview.cellCols_),
       std::numeric_limits<float>::quiet_NaN());

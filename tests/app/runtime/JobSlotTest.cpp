@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <new>
 #include <thread>
 
 #include "AppTestSupport.h"
@@ -57,6 +58,30 @@ TEST(JobSlot, ALongJobRunsOffTheGuiThreadWhileTheEventLoopKeepsRunning) {
   // loaded machine, where a blocked loop would manage one or two).
   EXPECT_GT(ticks, 30);
   EXPECT_FALSE(slot.running());
+}
+
+TEST(JobSlot, AJobThatRunsOutOfMemoryFailsAloneWithAMessage) {
+  JobSlot slot(QStringLiteral("similarity"));
+  QString failedName;
+  QString failedMessage;
+  bool finished = false;
+  QObject::connect(&slot, &JobSlot::failed, [&](const QString& name, const QString& message) {
+    failedName = name;
+    failedMessage = message;
+  });
+  QObject::connect(&slot, &JobSlot::finished, [&] { finished = true; });
+  slot.start([](const ProgressReporter&) -> std::function<void()> { throw std::bad_alloc(); });
+  ASSERT_TRUE(waitUntil([&] { return !failedName.isEmpty(); }, 10000));
+  EXPECT_EQ(failedName, QStringLiteral("similarity"));
+  EXPECT_TRUE(failedMessage.contains(QStringLiteral("out of memory")))
+      << failedMessage.toStdString();
+  EXPECT_FALSE(finished);
+  EXPECT_FALSE(slot.running());
+  // The slot still works.
+  bool delivered = false;
+  slot.start(
+      [&](const ProgressReporter&) -> std::function<void()> { return [&] { delivered = true; }; });
+  EXPECT_TRUE(waitUntil([&] { return delivered; }, 10000));
 }
 
 TEST(JobSlot, ANewerJobSupersedesTheRunningOne) {

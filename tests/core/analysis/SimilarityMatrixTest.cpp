@@ -3,13 +3,18 @@
 // input.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <mutex>
 
 #include "RandomWalkTrack.h"
 #include "segue/analysis/SimilarityMatrix.h"
+#include "segue/analysis/SimilarityOverview.h"
 
 namespace segue {
 namespace {
@@ -338,6 +343,35 @@ TEST(SimilarityValidation, RejectsShortClipsMissingLandmarksMismatchedSpecsAndBa
   Result<SimilarityMatrix> tooBig = computeSimilarityMatrix(longClip, longClip, small);
   ASSERT_FALSE(tooBig.isOk());
   EXPECT_NE(tooBig.status().message().find("tiles"), std::string::npos);
+}
+
+// Memory is checked before it is allocated: under an address-space limit (`ulimit -v`) a matrix
+// or an overview larger than the limit allows is refused with its size and what lowers it,
+// instead of std::bad_alloc.
+TEST(SimilarityValidation, WorkLargerThanTheMemoryLimitIsRefusedBeforeAllocating) {
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &saved), 0);
+  long pages = 0;
+  std::ifstream("/proc/self/statm") >> pages;
+  rlimit limited = saved;
+  limited.rlim_cur = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) +
+                     (rlim_t{512} << 20U);
+  if (saved.rlim_cur != RLIM_INFINITY)
+    limited.rlim_cur = std::min(limited.rlim_cur, saved.rlim_cur);
+  const PoseFeatures longClip = features(randomWalkTrack(20000, 85));
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &limited), 0);
+  Result<SimilarityMatrix> matrix =
+      computeSimilarityMatrix(longClip, longClip, SimilarityOptions{});
+  Result<SimilarityOverview> overview = SimilarityOverview::create(30000, 30000, 65536, true);
+  setrlimit(RLIMIT_AS, &saved);
+  ASSERT_FALSE(matrix.isOk());
+  EXPECT_NE(matrix.status().message().find("1.6 GB of memory"), std::string::npos)
+      << matrix.status().message();
+  EXPECT_NE(matrix.status().message().find("--overview"), std::string::npos);
+  ASSERT_FALSE(overview.isOk());
+  EXPECT_NE(overview.status().message().find("3.6 GB of memory"), std::string::npos)
+      << overview.status().message();
+  EXPECT_NE(overview.status().message().find("fewer cells"), std::string::npos);
 }
 
 TEST(SimilarityValidation, TrackWithoutAnyTrackedFrameIsAnError) {

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <new>
 
 #ifdef __linux__
 #include <sys/resource.h>
@@ -94,16 +96,31 @@ void JobSlot::start(Work work) {
                                            sink = std::move(sink)] {
     lowerThisWorkerThread();
     const ProgressReporter reporter(sink, token);
-    std::function<void()> deliver = work(reporter);
+    // A job that meets an exception (memory that cannot be had, a library's error) fails
+    // alone: the window says why and stays usable.
+    std::function<void()> deliver;
+    QString failure;
+    try {
+      deliver = work(reporter);
+    } catch (const std::bad_alloc&) {
+      failure = tr("out of memory: the work is larger than this machine can hold");
+    } catch (const std::exception& error) {
+      failure = tr("internal error: %1").arg(QString::fromUtf8(error.what()));
+    }
+
     // Results are applied through the GUI task queue, one per turn of the event loop.
     QMetaObject::invokeMethod(
         this,
-        [this, deliver = std::move(deliver), token, generation]() mutable {
-          GuiTaskQueue::instance().enqueue(this, [this, deliver = std::move(deliver), token,
-                                                  generation] {
+        [this, deliver = std::move(deliver), failure, token, generation]() mutable {
+          GuiTaskQueue::instance().enqueue(this, [this, deliver = std::move(deliver), failure,
+                                                  token, generation] {
             --running_;
             if (token.isCancelled() || generation != generation_) {
               emit cancelled(name_);
+              return;
+            }
+            if (!failure.isEmpty()) {
+              emit failed(name_, failure);
               return;
             }
             QElapsedTimer clock;

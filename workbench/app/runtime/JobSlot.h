@@ -41,6 +41,8 @@ class JobSlot : public QObject {
   // Emitted after the result was delivered (not for cancelled or superseded jobs).
   void finished(const QString& name);
   void cancelled(const QString& name);
+  // The work threw (out of memory, a library's exception): no result, no `finished`.
+  void failed(const QString& name, const QString& message);
 
  private:
   struct Shared;

@@ -23,6 +23,7 @@
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 #include "segue/util/AtomicFile.h"
+#include "segue/util/MemoryBudget.h"
 
 namespace segue::cli {
 namespace {
@@ -191,6 +192,18 @@ int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::ve
   std::vector<const SkeletonTrack*> tracks;
   for (const Clip& clip : clips)
     tracks.push_back(clip.track);
+  // The stitched walk is held twice (as cut and smoothed) and its CSV formatted in blocks: about
+  // 40 bytes per joint and frame for each. A walk this machine cannot hold is refused first.
+  const double joints = tracks.empty() || tracks.front() == nullptr
+                            ? 25.0
+                            : static_cast<double>(tracks.front()->jointCount());
+  if (Status fits =
+          checkMemoryFits(static_cast<double>(walk->frameCount()) * joints * 80.0,
+                          "a stitched walk of " + std::to_string(walk->frameCount()) + " frames",
+                          "ask for fewer segments (--walk N)");
+      !fits) {
+    return reportFailure(kCommand, fits);
+  }
   StitchOptions stitch;
   stitch.smoothing.replacedFrames = options.smoothFrames;
   auto stitched = stitchGraphWalk(*walk, graph, tracks, stitch);

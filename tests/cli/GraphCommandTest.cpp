@@ -107,6 +107,25 @@ TEST_F(GraphCommand, StitchedCsvIsTheNativeTrackCsv) {
   EXPECT_EQ(entries, 0);
 }
 
+// Progress written to a log (stderr not a terminal) is one bar that only rises, though the
+// command reads captures first and its self-loop search reports from parallel tiles.
+TEST_F(GraphCommand, ProgressToALogOnlyRises) {
+  test::CliRunResult result = run(captures() + " --out " + shellQuoted(scratch_ / "p.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  std::istringstream lines(result.err);
+  int previous = -1;
+  int reports = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("[", 0) != 0 || line.find("%]") == std::string::npos) continue;
+    const int percent = std::stoi(line.substr(1, line.find('%') - 1));
+    EXPECT_GE(percent, previous) << line;
+    previous = percent;
+    ++reports;
+  }
+  EXPECT_GE(reports, 2);
+  EXPECT_EQ(previous, 100);
+}
+
 TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
   const auto out = shellQuoted(scratch_ / "g.json");
   test::CliRunResult negative = run(captures() + " --threshold -1 -q --out " + out);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -51,12 +52,17 @@ ProgressReporter stderrProgress(bool quiet) {
   auto state = std::make_shared<State>();
   auto sink = [state, terminal](double fraction, std::string_view message) {
     std::lock_guard lock(state->mutex);
-    const int percent = static_cast<int>(fraction * 100.0 + 0.5);
+    // One bar that only rises: parallel parts of a step may report out of order.
+    const int percent = std::max(state->lastPercent, static_cast<int>(fraction * 100.0 + 0.5));
     const auto now = std::chrono::steady_clock::now();
-    // Throttle: a terminal line updates at most 10 times a second, a log every 10%.
+    // Throttle: a terminal line updates at most 10 times a second; a log gets a line every 10 %
+    // and, on long work, at least one every 5 seconds, so that a batch job shows it is alive.
     if (terminal) {
       if (percent != 100 && now - state->last < std::chrono::milliseconds(100)) return;
-    } else if (percent / 10 == state->lastPercent / 10 && percent != 100) {
+    } else if (percent / 10 == state->lastPercent / 10 && percent != 100 &&
+               now - state->last < std::chrono::seconds(5)) {
+      return;
+    } else if (percent == state->lastPercent && now - state->last < std::chrono::seconds(5)) {
       return;
     }
     state->last = now;

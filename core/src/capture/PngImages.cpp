@@ -185,6 +185,11 @@ template <typename Sample>
 Status readPixels(const std::filesystem::path& file, const PngExpectation& expected,
                   std::vector<Sample>& pixels) {
   const Location here{.file = file.string()};
+  std::error_code kind;
+  if (std::filesystem::is_directory(file, kind)) {
+    return Status(StatusCode::Malformed,
+                  std::string(expected.imageName) + " is a folder, not a PNG file", here);
+  }
   FilePtr handle(std::fopen(file.c_str(), "rb"));
   if (!handle) {
     const int error = errno;

@@ -17,6 +17,24 @@
 namespace segue {
 namespace {
 
+// A field as a message shows it: control characters (a NUL in a broken file) as \xNN, so that
+// what is wrong is visible, and at most 40 characters of it.
+std::string shown(std::string_view field) {
+  std::string out;
+  for (const char c : field.substr(0, 40)) {
+    if (static_cast<unsigned char>(c) < 0x20U || c == 0x7F) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02X",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  if (field.size() > 40) out += "...";
+  return out;
+}
+
 constexpr std::array<const char*, kTrackCsvColumnsPerJoint> kJointColumnSuffixes{"_x", "_y", "_z",
                                                                                  "_state", "_conf"};
 
@@ -86,7 +104,7 @@ class RowParser {
     for (std::size_t c = 0; c < found.size(); ++c) {
       if (found[c] != columnName(joints_, c)) {
         return fail(1, -1, expectedColumns_,
-                    "header column " + std::to_string(c + 1) + " is '" + std::string(found[c]) +
+                    "header column " + std::to_string(c + 1) + " is '" + shown(found[c]) +
                         "'; expected '" + columnName(joints_, c) + "' (" + why + ")");
       }
     }
@@ -110,12 +128,12 @@ class RowParser {
     std::int64_t frameColumn = 0;
     if (!parseNumber(fields[0], frameColumn) || frameColumn != frame) {
       return fail(lineNumber, frame, 0,
-                  "is '" + std::string(fields[0]) + "'; expected " + std::to_string(frame) +
+                  "is '" + shown(fields[0]) + "'; expected " + std::to_string(frame) +
                       " (rows are consecutive frames from 0)");
     }
     if (!parseNumber(fields[1], timestamp) || !std::isfinite(timestamp)) {
       return fail(lineNumber, frame, 1,
-                  "is '" + std::string(fields[1]) + "'; expected a finite time in seconds");
+                  "is '" + shown(fields[1]) + "'; expected a finite time in seconds");
     }
     if (frame > 0 && !(timestamp > previousTimestamp)) {
       return fail(lineNumber, frame, 1,
@@ -127,24 +145,24 @@ class RowParser {
       for (std::size_t axis = 0; axis < 3; ++axis) {
         float coordinate = 0.0F;
         if (!parseNumber(fields[base + axis], coordinate) || !std::isfinite(coordinate)) {
-          return fail(lineNumber, frame, base + axis,
-                      "is '" + std::string(fields[base + axis]) +
-                          "'; expected a finite coordinate in metres");
+          return fail(
+              lineNumber, frame, base + axis,
+              "is '" + shown(fields[base + axis]) + "'; expected a finite coordinate in metres");
         }
         positions[j][static_cast<Eigen::Index>(axis)] = coordinate;
       }
       const std::string_view state = fields[base + 3];
       if (state.size() != 1 || state[0] < '0' || state[0] > '2') {
-        return fail(lineNumber, frame, base + 3,
-                    "is '" + std::string(state) +
-                        "'; expected 0 (not tracked), 1 (inferred) or 2 (tracked)");
+        return fail(
+            lineNumber, frame, base + 3,
+            "is '" + shown(state) + "'; expected 0 (not tracked), 1 (inferred) or 2 (tracked)");
       }
       states[j] = static_cast<TrackingState>(state[0] - '0');
       float confidence = 0.0F;
       if (!parseNumber(fields[base + 4], confidence) ||
           !(confidence >= 0.0F && confidence <= 1.0F)) {
         return fail(lineNumber, frame, base + 4,
-                    "is '" + std::string(fields[base + 4]) + "'; expected a confidence in [0, 1]");
+                    "is '" + shown(fields[base + 4]) + "'; expected a confidence in [0, 1]");
       }
       confidences[j] = confidence;
     }

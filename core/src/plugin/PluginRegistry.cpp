@@ -235,6 +235,36 @@ Result<Capture> PluginRegistry::open(const std::filesystem::path& path,
     return Status(StatusCode::Unsupported,
                   "no importer recognises this file (see segue plugins for the formats)", where);
   }
+  // An option the importer does not take is a mistake (a typo, another format's option), not
+  // something to ignore: the capture would open without what the user asked for.
+  const std::vector<PluginOptionInfo> known = chosen->options();
+  for (const auto& [key, value] : options.values()) {
+    // An entry may name several options that go together ("fx, fy, cx, cy").
+    const bool takes =
+        std::any_of(known.begin(), known.end(), [&key](const PluginOptionInfo& info) {
+          std::string_view names = info.name;
+          while (!names.empty()) {
+            const std::size_t comma = names.find(',');
+            std::string_view name = names.substr(0, comma);
+            while (!name.empty() && name.front() == ' ')
+              name.remove_prefix(1);
+            while (!name.empty() && name.back() == ' ')
+              name.remove_suffix(1);
+            if (name == key) return true;
+            names = comma == std::string_view::npos ? std::string_view() : names.substr(comma + 1);
+          }
+          return false;
+        });
+    if (takes) continue;
+    std::string offered;
+    for (const PluginOptionInfo& info : known)
+      offered += (offered.empty() ? "" : ", ") + info.name;
+    return Status(StatusCode::InvalidArgument,
+                  "importer " + chosen->name() + " takes no option '" + key + "' (" +
+                      (offered.empty() ? std::string("it takes none") : "it takes: " + offered) +
+                      ")",
+                  where);
+  }
   try {
     // Whatever an importer built must hold together (frame counts, a plausible rate): a
     // capture that does not is refused here, naming the file, before anything sizes from it.

@@ -122,6 +122,15 @@ TEST_F(NativeFormatBadInput, MissingDepthPngIsFoundAtOpenTime) {
   EXPECT_TRUE(mentions(status, "declares 3 frames, the folder holds 2")) << status.describe();
 }
 
+TEST_F(NativeFormatBadInput, ADepthFrameThatIsAFolderIsSaidToBeOne) {
+  std::filesystem::remove(file("depth/000001.png"));
+  std::filesystem::create_directory(file("depth/000001.png"));
+  const Status status = openAndReadDepth();
+  EXPECT_EQ(status.code(), StatusCode::Malformed);
+  EXPECT_EQ(status.where().file, file("depth/000001.png").string());
+  EXPECT_TRUE(mentions(status, "is a folder, not a PNG file")) << status.describe();
+}
+
 TEST_F(NativeFormatBadInput, ExtraDepthPng) {
   std::filesystem::copy_file(file("depth/000000.png"), file("depth/000003.png"));
   const Status status = open();
@@ -220,6 +229,10 @@ TEST_F(NativeFormatBadInput, BadStateAndConfidence) {
   Status status = open();
   EXPECT_EQ(status.where().field, "column HipCenter_state");
   EXPECT_TRUE(mentions(status, "expected 0 (not tracked), 1 (inferred) or 2 (tracked)"));
+  // A NUL in a field (a broken file) is shown, not printed raw.
+  setCsvField(2, 5, std::string("2\0", 2));
+  status = open();
+  EXPECT_TRUE(mentions(status, "is '2\\x00'")) << status.describe();
   setCsvField(2, 5, "2");
   setCsvField(2, 6, "1.5");
   status = open();

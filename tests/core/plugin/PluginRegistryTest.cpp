@@ -111,6 +111,16 @@ TEST(PluginRegistry, ImportsExportsAndMeasuresThroughALoadedPlugin) {
   const int head = *JointSet::kinectV1().indexOf("Head");
   EXPECT_FLOAT_EQ(capture->tracks()[0].position(1, head).z(), 5.0F);
 
+  // An option the importer does not take (a typo) is refused, naming the ones it takes.
+  PluginOptions typo;
+  typo.set("scael", "2");
+  const auto refused = registry.open(input, typo);
+  ASSERT_FALSE(refused.isOk());
+  EXPECT_EQ(refused.status().code(), StatusCode::InvalidArgument);
+  EXPECT_NE(refused.status().message().find("takes no option 'scael' (it takes: scale)"),
+            std::string::npos)
+      << refused.status().describe();
+
   PluginOptions badScale;
   badScale.set("scale", "two");
   auto badOption = registry.open(input, badScale);

@@ -254,8 +254,9 @@ int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::ve
 }
 
 int runGraph(GraphOptions options, const CLI::App& app) {
+  // One bar that only rises: reading the captures, then the graph.
   const ProgressReporter progress = stderrProgress(options.quiet);
-  auto clips = loadClips(options, app, progress);
+  auto clips = loadClips(options, app, progress.stage(0.0, 0.1));
   if (!clips) return reportFailure(kCommand, clips.status());
   if (clips->empty()) {
     return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
@@ -302,7 +303,7 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   build.selfLoops = !options.noLoops;
   build.loops = loops;
   build.targetCoverage = options.coverage;
-  auto made = buildMotionGraph(inputs, build, progress);
+  auto made = buildMotionGraph(inputs, build, progress.stage(0.1, 1.0));
   if (!made) return reportFailure(kCommand, made.status());
   for (std::size_t c = 0; c < inputs.size() && !options.noLoops; ++c) {
     if (!made->loopStatus[c]) {

@@ -8,12 +8,10 @@ function(segue_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  if(ARG_ENVIRONMENT)
-    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${ARG_ENVIRONMENT}"
-                         DISCOVERY_TIMEOUT 60)
-  else()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
-  endif()
+  # Caches the tests make stay in the build tree, not in the user's cache folder.
+  list(APPEND ARG_ENVIRONMENT "SEGUE_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${ARG_ENVIRONMENT}"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_library(segue_test_support INTERFACE)

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include "segue/util/CacheFolder.h"
+
 namespace segue {
 namespace {
 
@@ -347,10 +349,17 @@ std::string personCloudCacheKey(const PersonSegmenterOptions& options,
 
 std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
                                            const std::string& key) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "person-clouds-%016llx.bin",
+  const std::filesystem::path cache = userCacheFolder();
+  if (cache.empty() || captureFolder.empty()) return {};
+  // One file per capture (by its absolute path) and parameter set.
+  std::error_code error;
+  std::filesystem::path capture = std::filesystem::absolute(captureFolder, error);
+  if (error) capture = captureFolder;
+  char name[80];
+  std::snprintf(name, sizeof(name), "%016llx-%016llx.bin",
+                static_cast<unsigned long long>(fnv1a(capture.lexically_normal().string())),
                 static_cast<unsigned long long>(fnv1a(key)));
-  return captureFolder / "cache" / name;
+  return cache / "person-clouds" / name;
 }
 
 Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
@@ -376,7 +385,9 @@ Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
   sequence->setKey(key);
   if (!cacheFile.empty()) {
     std::filesystem::create_directories(cacheFile.parent_path(), error);
-    if (!error) (void)writePersonCloudSequence(*sequence, cacheFile);
+    if (!error && writePersonCloudSequence(*sequence, cacheFile)) {
+      pruneCacheFolder(cacheFile.parent_path(), kDefaultCacheBytes);
+    }
   }
   return sequence;
 }

@@ -7,6 +7,7 @@
 #include "TestPaths.h"
 #include "segue/cloud/CaptureSegmentation.h"
 #include "segue/cloud/PointCloudFile.h"
+#include "segue/util/CacheFolder.h"
 
 namespace segue {
 namespace {
@@ -72,6 +73,10 @@ TEST(PersonCloudSequence, CaptureIsSegmentedOnceAndReadBackFromTheCache) {
   test::ScratchDir dir("capture-cache");
   const PersonSegmenterOptions options;
   const auto cacheFile = personCloudCachePath(dir.path(), segmentationKey(options, "sensor"));
+  // In the user's cache folder (the tests': the build tree's), never in the capture.
+  ASSERT_FALSE(cacheFile.empty());
+  EXPECT_EQ(cacheFile.parent_path(), userCacheFolder() / "person-clouds");
+  EXPECT_NE(cacheFile.string().rfind(dir.path().string(), 0), 0U);
   bool fromCache = true;
   CaptureSegmentationStatistics stats;
   auto first = loadOrSegmentCapture(capture, sensor, options, cacheFile, {}, &fromCache, &stats);

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/cloud/PersonCloudSequence.h"
+#include "segue/util/CacheFolder.h"
 #include "segue/util/NpyWriter.h"
 
 namespace segue {
@@ -182,6 +184,24 @@ TEST(AtomicFile, WhatAKilledWriterLeftIsRemovedByTheNextWriteToThePlace) {
   capture.addTrack(std::move(track));
   ASSERT_TRUE(writeNativeCapture(capture, scratch / "walk").isOk());
   EXPECT_FALSE(std::filesystem::exists(half));
+}
+
+TEST(CacheFolder, IsTheUsersAndKeepsToItsSizeByDroppingTheOldest) {
+  // ctest points it into the build tree; a user's would be ~/.cache/segue.
+  ASSERT_NE(std::getenv("SEGUE_CACHE_DIR"), nullptr);
+  EXPECT_EQ(userCacheFolder(), std::filesystem::path(std::getenv("SEGUE_CACHE_DIR")));
+  test::ScratchDir scratch("cache-prune");
+  const auto now = std::filesystem::file_time_type::clock::now();
+  for (int k = 0; k < 4; ++k) {
+    const auto file = scratch / ("c" + std::to_string(k) + ".bin");
+    ASSERT_TRUE(writeFileAtomically(file, std::string(1000, 'x')).isOk());
+    std::filesystem::last_write_time(file, now - std::chrono::minutes(10 - k));  // c0 oldest
+  }
+  EXPECT_EQ(pruneCacheFolder(scratch.path(), 2500), 2);
+  EXPECT_FALSE(std::filesystem::exists(scratch / "c0.bin"));
+  EXPECT_FALSE(std::filesystem::exists(scratch / "c1.bin"));
+  EXPECT_TRUE(std::filesystem::exists(scratch / "c3.bin"));
+  EXPECT_EQ(pruneCacheFolder(scratch.path(), 2500), 0);
 }
 
 }  // namespace

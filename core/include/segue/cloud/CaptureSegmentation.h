@@ -45,7 +45,9 @@ std::string captureContentFingerprint(const Capture& capture);
 std::string personCloudCacheKey(const PersonSegmenterOptions& options,
                                 const SkeletonTrack& seedTrack, const Capture& capture);
 
-// The cache file the CLI uses for a capture: <capture folder>/cache/person-clouds-<hash>.bin.
+// The cache file of a capture's person clouds: <user cache folder>/person-clouds/<hash of the
+// capture's path>-<hash of the key>.bin, never inside the capture (segue/util/CacheFolder.h).
+// Empty (no caching) when there is no user cache folder or the capture has no folder.
 std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
                                            const std::string& key);
 

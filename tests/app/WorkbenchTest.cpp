@@ -33,6 +33,7 @@
 #include "TestPaths.h"
 #include "WorkbenchWindow.h"
 #include "capture/CaptureView.h"
+#include "capture/ReestimationController.h"
 #include "capture/TimelinePanel.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/plugin/PluginRegistry.h"
@@ -185,6 +186,47 @@ TEST_F(WorkbenchTest, KeyboardStepsAndJumps) {
   EXPECT_TRUE(window_->timeline().playing());
   pressKey(*window_, Qt::Key_Space);
   EXPECT_FALSE(window_->timeline().playing());
+}
+
+// The frames a researcher looks for are a key away: Ctrl+Right / Ctrl+Left go to the next and
+// previous rejected frame, Ctrl+Shift+Right / Left to re-estimated ones, Ctrl+B to the worst fit.
+TEST_F(WorkbenchTest, KeysJumpToRejectedReestimatedAndWorstFittingFrames) {
+  openSession();
+  ASSERT_TRUE(waitUntil([this] { return window_->reestimation().capture(0) != nullptr; }));
+  const auto result = window_->reestimation().capture(0);
+  std::vector<std::int64_t> rejected;
+  std::vector<std::int64_t> reestimated;
+  std::int64_t worst = -1;
+  double worstFit = -1.0;
+  for (std::size_t f = 0; f < result->frames.size(); ++f) {
+    const FrameReestimation& frame = result->frames[f];
+    if (frame.status == FrameStatus::Rejected) rejected.push_back(static_cast<std::int64_t>(f));
+    if (frame.status == FrameStatus::Reestimated)
+      reestimated.push_back(static_cast<std::int64_t>(f));
+    if (std::isfinite(frame.fitBefore) && frame.fitBefore > worstFit) {
+      worstFit = frame.fitBefore;
+      worst = static_cast<std::int64_t>(f);
+    }
+  }
+  ASSERT_GE(rejected.size(), 2U);
+  ASSERT_FALSE(reestimated.empty());
+  SessionController& session = window_->session();
+  session.setPrimaryFrame(0);
+  window_->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_.get()));
+  QTest::keyClick(window_.get(), Qt::Key_Right, Qt::ControlModifier);
+  EXPECT_EQ(session.primary().frame, rejected[rejected[0] == 0 ? 1 : 0]);
+  session.setPrimaryFrame(rejected.back());
+  QTest::keyClick(window_.get(), Qt::Key_Left, Qt::ControlModifier);
+  EXPECT_EQ(session.primary().frame, rejected[rejected.size() - 2]);
+  QTest::keyClick(window_.get(), Qt::Key_Right, Qt::ControlModifier);
+  QTest::keyClick(window_.get(), Qt::Key_Right, Qt::ControlModifier);  // none after the last
+  EXPECT_EQ(session.primary().frame, rejected.back());
+  session.setPrimaryFrame(0);
+  QTest::keyClick(window_.get(), Qt::Key_Right, Qt::ControlModifier | Qt::ShiftModifier);
+  EXPECT_EQ(session.primary().frame, reestimated[reestimated[0] == 0 && reestimated.size() > 1]);
+  QTest::keyClick(window_.get(), Qt::Key_B, Qt::ControlModifier);
+  EXPECT_EQ(session.primary().frame, worst);
 }
 
 TEST_F(WorkbenchTest, PlaybackAdvancesPausesAndLoops) {

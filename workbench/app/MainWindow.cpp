@@ -21,6 +21,7 @@
 #include <QStatusBar>
 #include <QToolButton>
 
+#include <cmath>
 #include <cstdio>
 
 #include "ScreenshotRunner.h"
@@ -381,6 +382,22 @@ void MainWindow::buildMenus() {
   shortcut(tr("Previous frame"), QKeySequence(Qt::Key_Left), &TimelinePanel::stepBack);
   shortcut(tr("First frame"), QKeySequence(Qt::Key_Home), &TimelinePanel::goToStart);
   shortcut(tr("Last frame"), QKeySequence(Qt::Key_End), &TimelinePanel::goToEnd);
+  playback->addSeparator();
+  auto jump = [this, playback](const QString& text, const QKeySequence& keys, auto go) {
+    QAction* action = playback->addAction(text, this, go);
+    action->setShortcut(keys);
+    action->setShortcutContext(Qt::WindowShortcut);
+    addAction(action);
+  };
+  jump(tr("Next rejected frame"), QKeySequence(tr("Ctrl+Right")),
+       [this] { jumpToFrame(FrameKind::Rejected, +1); });
+  jump(tr("Previous rejected frame"), QKeySequence(tr("Ctrl+Left")),
+       [this] { jumpToFrame(FrameKind::Rejected, -1); });
+  jump(tr("Next re-estimated frame"), QKeySequence(tr("Ctrl+Shift+Right")),
+       [this] { jumpToFrame(FrameKind::Reestimated, +1); });
+  jump(tr("Previous re-estimated frame"), QKeySequence(tr("Ctrl+Shift+Left")),
+       [this] { jumpToFrame(FrameKind::Reestimated, -1); });
+  jump(tr("Worst-fitting frame"), QKeySequence(tr("Ctrl+B")), [this] { jumpToWorstFit(); });
 
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* dock : findChildren<QDockWidget*>())
@@ -441,6 +458,48 @@ void MainWindow::showFailure(const QString& title, const QString& message) {
   } else {
     std::fprintf(stderr, "segue-workbench: %s: %s\n", qPrintable(title), qPrintable(message));
   }
+}
+
+bool MainWindow::jumpToFrame(FrameKind kind, int direction) {
+  const FrameRef at = session_.primary();
+  const std::shared_ptr<const CaptureReestimation> result = reestimation_->capture(at.capture);
+  const QString what = kind == FrameKind::Rejected ? tr("rejected") : tr("re-estimated");
+  if (!result) {
+    statusText_->setText(tr("no re-estimation yet to find %1 frames in").arg(what));
+    return false;
+  }
+  const FrameStatus wanted =
+      kind == FrameKind::Rejected ? FrameStatus::Rejected : FrameStatus::Reestimated;
+  const auto frames = static_cast<std::int64_t>(result->frames.size());
+  for (std::int64_t f = at.frame + direction; f >= 0 && f < frames; f += direction) {
+    if (result->frames[static_cast<std::size_t>(f)].status != wanted) continue;
+    session_.setPrimaryFrame(f);
+    return true;
+  }
+  statusText_->setText(direction > 0 ? tr("no %1 frame after frame %2").arg(what).arg(at.frame)
+                                     : tr("no %1 frame before frame %2").arg(what).arg(at.frame));
+  return false;
+}
+
+bool MainWindow::jumpToWorstFit() {
+  const FrameRef at = session_.primary();
+  const std::shared_ptr<const CaptureReestimation> result = reestimation_->capture(at.capture);
+  std::int64_t worst = -1;
+  double worstFit = -1.0;
+  for (std::size_t f = 0; result && f < result->frames.size(); ++f) {
+    const double fit = result->frames[f].fitBefore;
+    if (std::isfinite(fit) && fit > worstFit) {
+      worstFit = fit;
+      worst = static_cast<std::int64_t>(f);
+    }
+  }
+  if (worst < 0) {
+    statusText_->setText(tr("no fitted frame to compare"));
+    return false;
+  }
+  session_.setPrimaryFrame(worst);
+  statusText_->setText(tr("worst fit: frame %1, %2 m").arg(worst).arg(worstFit, 0, 'f', 3));
+  return true;
 }
 
 bool MainWindow::confirmDiscard() {

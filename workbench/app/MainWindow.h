@@ -75,6 +75,15 @@ class MainWindow : public QMainWindow {
   // `file` is empty. False when nothing was written (no capture, cancelled, or the write
   // failed: the message is shown).
   bool exportFrameCloud(const QString& file = {});
+  // The frames re-estimation could not repair and those it did, and the worst fit, a key away
+  // (Playback menu).
+  enum class FrameKind { Rejected, Reestimated };
+  // Moves the main view to the next (direction +1) or previous (-1) frame of that kind; false,
+  // with a note in the status bar, when there is none.
+  bool jumpToFrame(FrameKind kind, int direction);
+  // Moves the main view to the frame whose sensor skeleton fits its points worst.
+  bool jumpToWorstFit();
+
   // True when nothing is loading or computing and every view shows what was asked for.
   bool settled() const;
 

@@ -146,14 +146,8 @@ void XMLCALL characters(void* user, const XML_Char* text, int length) {
   static_cast<GraphMLContents*>(user)->text.append(text, static_cast<std::size_t>(length));
 }
 
-TEST(MotionGraphExport, GraphMLIsValidXmlWithDeclaredKeys) {
-  const test::ScratchDir scratch("graph-graphml");
-  const MotionGraph graph = exampleGraph();
-  const auto file = scratch / "graph.graphml";
-  ASSERT_TRUE(writeMotionGraphGraphML(graph, file).isOk());
-  const std::string text = readText(file);
-
-  GraphMLContents contents;
+// Parses `text` with expat into `contents`; the parser's error, empty when it is well-formed.
+std::string parseGraphML(const std::string& text, GraphMLContents& contents) {
   XML_Parser parser = XML_ParserCreate("UTF-8");
   XML_SetUserData(parser, &contents);
   XML_SetElementHandler(parser, startElement, endElement);
@@ -162,7 +156,19 @@ TEST(MotionGraphExport, GraphMLIsValidXmlWithDeclaredKeys) {
       XML_Parse(parser, text.data(), static_cast<int>(text.size()), 1) == XML_STATUS_OK;
   const std::string error = parsed ? "" : XML_ErrorString(XML_GetErrorCode(parser));
   XML_ParserFree(parser);
-  ASSERT_TRUE(parsed) << error;
+  return error;
+}
+
+TEST(MotionGraphExport, GraphMLIsValidXmlWithDeclaredKeys) {
+  const test::ScratchDir scratch("graph-graphml");
+  const MotionGraph graph = exampleGraph();
+  const auto file = scratch / "graph.graphml";
+  ASSERT_TRUE(writeMotionGraphGraphML(graph, file).isOk());
+  const std::string text = readText(file);
+
+  GraphMLContents contents;
+  const std::string error = parseGraphML(text, contents);
+  ASSERT_TRUE(error.empty()) << error;
 
   EXPECT_TRUE(contents.directed);
   EXPECT_EQ(contents.nodeIds.size(), static_cast<std::size_t>(graph.nodeCount()));
@@ -267,15 +273,8 @@ TEST(MotionGraphExport, HostileNamesKeepEveryFormatValid) {
   ASSERT_TRUE(writeMotionGraphGraphML(*built, graphml).isOk());
   const std::string text = readText(graphml);
   GraphMLContents contents;
-  XML_Parser parser = XML_ParserCreate("UTF-8");
-  XML_SetUserData(parser, &contents);
-  XML_SetElementHandler(parser, startElement, endElement);
-  XML_SetCharacterDataHandler(parser, characters);
-  const bool parsed =
-      XML_Parse(parser, text.data(), static_cast<int>(text.size()), 1) == XML_STATUS_OK;
-  const std::string error = parsed ? "" : XML_ErrorString(XML_GetErrorCode(parser));
-  XML_ParserFree(parser);
-  ASSERT_TRUE(parsed) << error;
+  const std::string error = parseGraphML(text, contents);
+  ASSERT_TRUE(error.empty()) << error;
   EXPECT_EQ(contents.nodeIds.size(), static_cast<std::size_t>(built->nodeCount()));
   EXPECT_NE(text.find("bell\xEF\xBF\xBDrings"), std::string::npos);  // U+FFFD in its place
   EXPECT_NE(text.find(huge), std::string::npos);                     // GraphML keeps the whole name

@@ -1,12 +1,11 @@
 // Session files: exact round trip, relative paths, every bad file, and atomic saves.
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
-#include <csignal>
 #include <fstream>
 #include <sstream>
 
+#include "FileSizeLimit.h"
 #include "RandomCapture.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
@@ -242,27 +241,7 @@ TEST_F(SessionFile, NonFiniteParameterIsRefusedAndNothingIsWritten) {
   EXPECT_FALSE(std::filesystem::exists(scratch_ / "s.json"));
 }
 
-// Limits the size of files this process writes, as a full disk would, for one scope.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_FSIZE, &original_);
-    rlimit small = original_;
-    small.rlim_cur = bytes;
-    oldHandler_ = std::signal(SIGXFSZ, SIG_IGN);  // write() then fails with EFBIG
-    EXPECT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
-  }
-  ~FileSizeLimit() {
-    setrlimit(RLIMIT_FSIZE, &original_);
-    std::signal(SIGXFSZ, oldHandler_);
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
- private:
-  rlimit original_{};
-  void (*oldHandler_)(int) = nullptr;
-};
+using test::FileSizeLimit;
 
 // A disk that fills up mid-save (here: a file size limit, which holds even for root).
 TEST_F(SessionFile, PreviousSaveSurvivesAFailedWrite) {

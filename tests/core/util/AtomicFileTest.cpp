@@ -5,18 +5,17 @@
 #include "segue/util/AtomicFile.h"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <signal.h>
 
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "FileSizeLimit.h"
 #include "ReadText.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
@@ -27,28 +26,7 @@
 namespace segue {
 namespace {
 
-// Writes past `bytes` fail (EFBIG) while it lives; the signal that would kill the process is
-// ignored, as the writers must see the error.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_FSIZE, &saved_);
-    previous_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limited = saved_;
-    limited.rlim_cur = bytes;
-    setrlimit(RLIMIT_FSIZE, &limited);
-  }
-  ~FileSizeLimit() {
-    setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, previous_);
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
- private:
-  rlimit saved_{};
-  void (*previous_)(int) = nullptr;
-};
+using test::FileSizeLimit;
 
 std::vector<std::string> leftovers(const std::filesystem::path& folder) {
   std::vector<std::string> names;

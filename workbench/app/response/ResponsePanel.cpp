@@ -64,12 +64,10 @@ QString describeDecision(const TransitionDecision& decision, const ClipLibrary& 
 
 ResponsePanel::ResponsePanel(SessionController& session, ReestimationController& reestimation,
                              QWidget* parent)
-    : QWidget(parent), session_(session), reestimation_(reestimation), jobs_([this] {
-        std::vector<PreviewCaptureInput> inputs;
-        for (int k = 0; k < session_.captureCount(); ++k)
-          inputs.push_back({session_.capture(k), reestimation_.track(k)});
-        return inputs;
-      }) {
+    : QWidget(parent),
+      session_(session),
+      reestimation_(reestimation),
+      jobs_(session, reestimation) {
   setFocusPolicy(Qt::StrongFocus);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);

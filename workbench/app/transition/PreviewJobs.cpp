@@ -1,5 +1,8 @@
 #include "transition/PreviewJobs.h"
 
+#include "capture/ReestimationController.h"
+#include "session/SessionController.h"
+
 namespace segue::app {
 namespace {
 
@@ -7,8 +10,14 @@ constexpr int kSweepSteps = 21;  // s = 0, 0.05, ..., 1, as the transition lab s
 
 }  // namespace
 
-PreviewJobs::PreviewJobs(std::function<std::vector<PreviewCaptureInput>()> inputs, QObject* parent)
-    : QObject(parent), inputs_(std::move(inputs)) {
+PreviewJobs::PreviewJobs(const SessionController& session,
+                         const ReestimationController& reestimation, QObject* parent)
+    : QObject(parent), inputs_([&session, &reestimation] {
+        std::vector<PreviewCaptureInput> inputs;
+        for (int k = 0; k < session.captureCount(); ++k)
+          inputs.push_back({session.capture(k), reestimation.track(k)});
+        return inputs;
+      }) {
   debounce_.setSingleShot(true);
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, [this] {

@@ -18,12 +18,17 @@
 
 namespace segue::app {
 
+class ReestimationController;
+class SessionController;
+
 class PreviewJobs : public QObject {
   Q_OBJECT
 
  public:
-  // `inputs` says, when the clips are rebuilt, which captures and tracks they come from.
-  PreviewJobs(std::function<std::vector<PreviewCaptureInput>()> inputs, QObject* parent = nullptr);
+  // The clips are the session's captures, each with its re-estimated track when it has one
+  // (read when the clips are rebuilt).
+  PreviewJobs(const SessionController& session, const ReestimationController& reestimation,
+              QObject* parent = nullptr);
 
   // The clips: rebuilt 150 ms after the last call (re-estimation updates come in bursts).
   void scheduleLibrary(ClipFrames frames);

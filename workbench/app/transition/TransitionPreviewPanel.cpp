@@ -79,12 +79,10 @@ QString describeDecision(const TransitionDecision& d, const ClipLibrary& clips,
 TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
                                                ReestimationController& reestimation,
                                                QWidget* parent)
-    : QWidget(parent), session_(session), reestimation_(reestimation), jobs_([this] {
-        std::vector<PreviewCaptureInput> inputs;
-        for (int k = 0; k < session_.captureCount(); ++k)
-          inputs.push_back({session_.capture(k), reestimation_.track(k)});
-        return inputs;
-      }) {
+    : QWidget(parent),
+      session_(session),
+      reestimation_(reestimation),
+      jobs_(session, reestimation) {
   setFocusPolicy(Qt::StrongFocus);
   // Below this the curves and the character stop being readable.
   setMinimumWidth(460);

@@ -75,30 +75,32 @@ void PersonCloudSequence::reserve(std::int64_t frames, std::size_t points) {
 Status writePersonCloudSequence(const PersonCloudSequence& sequence,
                                 const std::filesystem::path& file) {
   const Location where{.file = file.string()};
-  // The whole cache is formatted in memory first (it is what was just computed, and of the
-  // same size), then written, flushed and renamed in place by one checked writer.
-  std::ostringstream out(std::ios::binary);
-  out.write(kMagic, sizeof(kMagic));
-  put(out, kPersonCloudFileVersion);
-  put(out, static_cast<std::uint32_t>(sequence.key().size()));
-  out.write(sequence.key().data(), static_cast<std::streamsize>(sequence.key().size()));
-  const auto frames = static_cast<std::uint64_t>(sequence.frameCount());
-  put(out, frames);
-  put(out, static_cast<std::uint64_t>(sequence.pointCount()));
+  // The header, outcomes and counts are formatted first (a few bytes per frame); the point
+  // coordinates go straight from the sequence to the checked writer, never copied.
+  std::ostringstream head(std::ios::binary);
+  head.write(kMagic, sizeof(kMagic));
+  put(head, kPersonCloudFileVersion);
+  put(head, static_cast<std::uint32_t>(sequence.key().size()));
+  head.write(sequence.key().data(), static_cast<std::streamsize>(sequence.key().size()));
+  put(head, static_cast<std::uint64_t>(sequence.frameCount()));
+  put(head, static_cast<std::uint64_t>(sequence.pointCount()));
   for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-    put(out, static_cast<std::uint8_t>(sequence.outcome(f)));
+    put(head, static_cast<std::uint8_t>(sequence.outcome(f)));
   }
   for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-    put(out, static_cast<std::uint32_t>(sequence.pointCount(f)));
+    put(head, static_cast<std::uint32_t>(sequence.pointCount(f)));
   }
-  for (int axis = 0; axis < 3; ++axis) {
-    for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
+  AtomicFileWriter out(file);
+  Status written = out.append(head.view());
+  for (int axis = 0; axis < 3 && written; ++axis) {
+    for (std::int64_t f = 0; f < sequence.frameCount() && written; ++f) {
       const auto values = axis == 0 ? sequence.xs(f) : axis == 1 ? sequence.ys(f) : sequence.zs(f);
-      out.write(reinterpret_cast<const char*>(values.data()),
-                static_cast<std::streamsize>(values.size() * sizeof(float)));
+      written = out.append(std::string_view(reinterpret_cast<const char*>(values.data()),
+                                            values.size() * sizeof(float)));
     }
   }
-  if (Status written = writeFileAtomically(file, out.view()); !written) {
+  if (written) written = out.commit();
+  if (!written) {
     return Status(written.code(), "cannot write the person-cloud cache: " + written.message(),
                   where);
   }

@@ -40,16 +40,20 @@ std::vector<render::HeatmapMark> marksOf(const SimilarityResult& result) {
 }
 
 Status writeCsv(const std::string& file, const SimilarityResult& result) {
-  std::ostringstream out;
+  // Row by row into the checked writer: a matrix of many frames is large as text.
+  AtomicFileWriter out(file);
+  std::ostringstream row;
   for (std::int64_t i = 0; i < result.rows; ++i) {
+    row.str({});
     for (std::int64_t j = 0; j < result.cols; ++j) {
       const float v = result.values[static_cast<std::size_t>(i * result.cols + j)];
-      if (j > 0) out << ',';
-      if (std::isfinite(v)) out << v;  // NaN (not a candidate): an empty field
+      if (j > 0) row << ',';
+      if (std::isfinite(v)) row << v;  // NaN (not a candidate): an empty field
     }
-    out << '\n';
+    row << '\n';
+    SEGUE_RETURN_IF_ERROR(out.append(row.view()));
   }
-  return writeFileAtomically(file, out.view());
+  return out.commit();
 }
 
 }  // namespace

@@ -66,19 +66,13 @@ GestureDetectorOptions withKnob(GestureDetectorOptions detector, GestureKnob kno
   return detector;
 }
 
-Result<GestureSweep> sweepHeldOut(const std::vector<const GroupedTrack*>& training,
-                                  const std::vector<const GroupedTrack*>& tests,
-                                  const GestureEvaluationOptions& options) {
-  std::vector<TaggedTrack> tagged;
-  tagged.reserve(training.size());
-  for (const GroupedTrack* track : training)
-    tagged.push_back(track->tagged);
-  Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(tagged, options.spec);
-  if (!vocabulary) return vocabulary.status();
+Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
+                                     const std::vector<const GroupedTrack*>& tests,
+                                     const GestureEvaluationOptions& options) {
   std::vector<Result<GestureTrace>> traces(tests.size(), Status(StatusCode::Internal, "not run"));
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t i = 0; i < tests.size(); ++i)
-    traces[i] = scoreTrack(*vocabulary, *tests[i]->tagged.track);
+    traces[i] = scoreTrack(vocabulary, *tests[i]->tagged.track);
   GestureSweep sweep;
   sweep.knob = options.knob;
   sweep.values = options.values;
@@ -95,13 +89,25 @@ Result<GestureSweep> sweepHeldOut(const std::vector<const GroupedTrack*>& traini
         return Status(traces[i].status().code(),
                       "'" + tests[i]->tagged.name + "': " + traces[i].status().message());
       }
-      scoreEvents(*vocabulary, detectEvents(*traces[i], detector), tests[i]->tagged.actions,
+      scoreEvents(vocabulary, detectEvents(*traces[i], detector), tests[i]->tagged.actions,
                   options.tolerance, sweep.perGesture[t]);
     }
     // A held-out set with no action of some gesture still lists it, so that sums line up.
-    if (sweep.perGesture[t].empty()) scoreEvents(*vocabulary, {}, {}, 0, sweep.perGesture[t]);
+    if (sweep.perGesture[t].empty()) scoreEvents(vocabulary, {}, {}, 0, sweep.perGesture[t]);
   }
   return sweep;
+}
+
+Result<GestureSweep> sweepHeldOut(const std::vector<const GroupedTrack*>& training,
+                                  const std::vector<const GroupedTrack*>& tests,
+                                  const GestureEvaluationOptions& options) {
+  std::vector<TaggedTrack> tagged;
+  tagged.reserve(training.size());
+  for (const GroupedTrack* track : training)
+    tagged.push_back(track->tagged);
+  Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(tagged, options.spec);
+  if (!vocabulary) return vocabulary.status();
+  return sweepVocabulary(*vocabulary, tests, options);
 }
 
 Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,

@@ -156,19 +156,10 @@ int runEvaluate(const RecognizeCommandOptions& o, const GestureFeatureSpec& spec
                 margins.end());
   Result<GestureSweep> sweep = Status(StatusCode::Internal, "not run");
   if (given) {
-    const GestureVocabulary* vocabulary = &*given;
-    GestureSweep measured{GestureKnob::Margin, margins, {}};
-    measured.perGesture.resize(margins.size());
-    for (const GroupedTrack& track : inputs->tracks) {
-      auto trace = scoreTrack(*vocabulary, *track.tagged.track);
-      if (!trace) return reportFailure(kCommand, trace.status());
-      for (std::size_t t = 0; t < margins.size(); ++t) {
-        scoreEvents(*vocabulary,
-                    detectEvents(*trace, withKnob(detector, GestureKnob::Margin, margins[t])),
-                    track.tagged.actions, o.tolerance, measured.perGesture[t]);
-      }
-    }
-    sweep = std::move(measured);
+    std::vector<const GroupedTrack*> tests;
+    for (const GroupedTrack& track : inputs->tracks)
+      tests.push_back(&track);
+    sweep = sweepVocabulary(*given, tests, options);
   } else {
     sweep = leaveOneGroupOut(inputs->tracks, options, progress);
   }

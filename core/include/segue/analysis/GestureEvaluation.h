@@ -50,8 +50,13 @@ std::vector<double> defaultSweep(GestureKnob knob, GestureMetric metric);
 // `detector` with the knob set to `value`.
 GestureDetectorOptions withKnob(GestureDetectorOptions detector, GestureKnob knob, double value);
 
-// A vocabulary from `training`, then every track of `tests` streamed frame by frame through it
-// and its events scored at each value of the knob.
+// Every track of `tests` streamed frame by frame through `vocabulary`, its events scored at each
+// value of the knob.
+Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
+                                     const std::vector<const GroupedTrack*>& tests,
+                                     const GestureEvaluationOptions& options);
+
+// The same through a vocabulary built from `training` (the held-out protocol).
 Result<GestureSweep> sweepHeldOut(const std::vector<const GroupedTrack*>& training,
                                   const std::vector<const GroupedTrack*>& tests,
                                   const GestureEvaluationOptions& options);

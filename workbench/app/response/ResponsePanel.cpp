@@ -528,14 +528,8 @@ void ResponsePanel::showNow() {
   characterWindow_->Render();
 
   std::vector<ResponseStrip::Event> events;
-  const auto& gestures = response_->vocabulary().gestures();
-  for (const ResponseLogEntry& entry : response_->log()) {
-    int index = -1;
-    for (std::size_t g = 0; g < gestures.size(); ++g) {
-      if (QString::fromStdString(gestures[g].name) == entry.gesture) index = static_cast<int>(g);
-    }
-    events.push_back({entry.time, index});
-  }
+  for (const ResponseLogEntry& entry : response_->log())
+    events.push_back({entry.time, entry.gestureIndex});
   std::vector<std::pair<double, int>> tagged;
   for (const auto& [time, name] : response_->taggedActions())
     tagged.emplace_back(time, 0);

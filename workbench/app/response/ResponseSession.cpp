@@ -119,6 +119,7 @@ int ResponseSession::advanceTo(double time) {
     const std::int64_t f = nextFrame_++;
     const double at = track_->timestamp(f) - start;
     std::optional<GestureResponse> response;
+    const std::size_t eventsBefore = responder_->events().size();
     const Status pushed = track_->hasSkeleton(f) ? responder_->push(at, track_->positions(f),
                                                                     track_->states(f), response)
                                                  : responder_->pushMissing(at, response);
@@ -134,17 +135,14 @@ int ResponseSession::advanceTo(double time) {
                              : std::max(0.0F, 1.0F - scores[g] / runnerUp);
       leads_.push_back(lead);
     }
-    if (response) {
-      log_.push_back({at, QString::fromStdString(response->gesture), response->event.confidence,
-                      response->decision});
-    } else if (pushed && !responder_->events().empty() &&
-               responder_->events().back().frame == static_cast<std::int64_t>(f)) {
-      // Recognised, but the gesture starts no clip.
+    if (pushed && responder_->events().size() > eventsBefore) {
+      // Recognised; the decision is absent when the gesture starts no clip.
       const GestureEvent& event = responder_->events().back();
-      log_.push_back({at,
+      log_.push_back({at, event.gesture,
                       QString::fromStdString(
                           vocabulary_->gestures()[static_cast<std::size_t>(event.gesture)].name),
-                      event.confidence, std::nullopt});
+                      event.confidence,
+                      response ? std::optional(response->decision) : std::nullopt});
     }
   }
   time_ = std::max(time_, time);
@@ -156,7 +154,7 @@ Status ResponseSession::trigger(int clip) {
   Result<TransitionDecision> decision = policy.trigger(
       *animator_, std::max(time_, animator_->lastCommandTime()), clip, TransitionMethod::Policy);
   if (!decision) return decision.status();
-  log_.push_back({time_, QString(), 1.0, *decision});
+  log_.push_back({time_, -1, QString(), 1.0, *decision});
   return Status::ok();
 }
 

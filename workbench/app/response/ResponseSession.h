@@ -20,8 +20,9 @@ namespace segue::app {
 
 // One row of the panel's log: a recognised gesture (clip < 0: it maps to none) or a key.
 struct ResponseLogEntry {
-  double time = 0.0;  // person time of the decision
-  QString gesture;    // empty: triggered by hand
+  double time = 0.0;      // person time of the decision
+  int gestureIndex = -1;  // into the vocabulary's gestures; -1: triggered by hand
+  QString gesture;        // its name; empty: triggered by hand
   double confidence = 0.0;
   std::optional<TransitionDecision> decision;  // none: nothing started
 };

@@ -7,7 +7,7 @@ target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue PRIVATE segue_core CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(segue PRIVATE segue_session nlohmann_json::nlohmann_json)  # segue info
 target_link_libraries(segue PRIVATE segue_analysis segue_render)  # segue similarity
-target_link_libraries(segue PRIVATE segue_cloud)  # segue segment, reestimate
+target_link_libraries(segue PRIVATE segue_cloud segue_fitting)  # segue segment, reestimate, fit
 target_link_libraries(segue PRIVATE segue_animation)  # segue transition, transition-lab
 target_link_libraries(segue PRIVATE segue_synth segue_session)  # segue synth
 segue_target_warnings(segue)

@@ -86,6 +86,8 @@ const char* toString(FrameStatus status) {
       return "reestimated";
     case FrameStatus::Rejected:
       return "rejected";
+    case FrameStatus::Refined:
+      return "refined";
   }
   return "rejected";
 }
@@ -111,7 +113,8 @@ double CaptureReestimationSummary::fractionValidBefore() const {
 double CaptureReestimationSummary::fractionValidAfter() const {
   return frames == 0
              ? kNaN
-             : static_cast<double>(valid + exemplar + reestimated) / static_cast<double>(frames);
+             : static_cast<double>(valid + exemplar + reestimated + refined) /
+                   static_cast<double>(frames);
 }
 double CaptureReestimationSummary::fractionRejected() const {
   return frames == 0 ? kNaN : static_cast<double>(rejected) / static_cast<double>(frames);
@@ -399,12 +402,14 @@ void applyExemplars(Inputs inputs, const ExemplarPools& pools, const std::vector
 }
 
 // Step 4c: the counts of a capture's statuses and problems.
-CaptureReestimationSummary summarise(const CaptureReestimation& capture,
-                                     std::int64_t exemplarCandidates) {
+}  // namespace
+
+CaptureReestimationSummary summariseReestimation(std::span<const FrameReestimation> frames,
+                                                 std::int64_t exemplarCandidates) {
   CaptureReestimationSummary summary;
-  summary.frames = static_cast<std::int64_t>(capture.frames.size());
+  summary.frames = static_cast<std::int64_t>(frames.size());
   summary.exemplarCandidates = exemplarCandidates;
-  for (const FrameReestimation& frame : capture.frames) {
+  for (const FrameReestimation& frame : frames) {
     switch (frame.status) {
       case FrameStatus::Valid:
         ++summary.valid;
@@ -418,6 +423,9 @@ CaptureReestimationSummary summarise(const CaptureReestimation& capture,
       case FrameStatus::Rejected:
         ++summary.rejected;
         break;
+      case FrameStatus::Refined:
+        ++summary.refined;
+        break;
     }
     if (withoutPoints(frame.sensorProblem)) ++summary.noPoints;
     if (frame.sensorProblem == FitProblem::ImplausibleSegmentation) {
@@ -427,8 +435,6 @@ CaptureReestimationSummary summarise(const CaptureReestimation& capture,
   }
   return summary;
 }
-
-}  // namespace
 
 Result<ReestimationResult> ExemplarReestimator::run(std::span<const ReestimationInput> inputs,
                                                     const ProgressReporter& progress) const {
@@ -457,10 +463,10 @@ Result<ReestimationResult> ExemplarReestimator::run(std::span<const Reestimation
     auto& capture = result.captures[static_cast<std::size_t>(c)];
     capture.track = detail::buildReestimatedTrack(c, inputs, capture.frames,
                                                   options_.alignTranslation, fits->centres);
-    capture.summary = summarise(capture, pools.candidates[static_cast<std::size_t>(c)]);
+    capture.summary =
+        summariseReestimation(capture.frames, pools.candidates[static_cast<std::size_t>(c)]);
     if (input.truth != nullptr) {
-      capture.truth =
-          detail::compareWithTruth(*input.sensor, capture.track, *input.truth, capture.frames);
+      capture.truth = compareWithTruth(*input.sensor, capture.track, *input.truth, capture.frames);
     }
   }
   progress.report(1.0, "re-estimation done");

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace segue::detail {
+namespace segue {
 namespace {
 
 bool present(const SkeletonTrack& track, std::int64_t frame, int joint) {
@@ -38,7 +38,7 @@ struct ErrorAccumulator {
 
 }  // namespace
 
-SkeletonTrack buildReestimatedTrack(int capture, std::span<const ReestimationInput> inputs,
+SkeletonTrack detail::buildReestimatedTrack(int capture, std::span<const ReestimationInput> inputs,
                                     std::span<const FrameReestimation> frames, bool align,
                                     const std::vector<std::vector<Eigen::Vector3f>>& centres) {
   const SkeletonTrack& sensor = *inputs[static_cast<std::size_t>(capture)].sensor;
@@ -91,7 +91,7 @@ TruthComparison compareWithTruth(const SkeletonTrack& sensor, const SkeletonTrac
   for (std::int64_t f = 0; f < sensor.frameCount(); ++f) {
     const FrameStatus status = frames[static_cast<std::size_t>(f)].status;
     if (status == FrameStatus::Rejected) continue;
-    const bool changed = status == FrameStatus::Reestimated;
+    const bool changed = status == FrameStatus::Reestimated || status == FrameStatus::Refined;
     for (int j = 0; j < joints; ++j) {
       const int t = mapping.fromToTarget[static_cast<std::size_t>(j)];
       if (t < 0 || !present(truth, f, t)) continue;
@@ -114,4 +114,4 @@ TruthComparison compareWithTruth(const SkeletonTrack& sensor, const SkeletonTrac
   return comparison;
 }
 
-}  // namespace segue::detail
+}  // namespace segue

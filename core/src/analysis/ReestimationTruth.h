@@ -15,8 +15,4 @@ SkeletonTrack buildReestimatedTrack(int capture, std::span<const ReestimationInp
                                     std::span<const FrameReestimation> frames, bool align,
                                     const std::vector<std::vector<Eigen::Vector3f>>& centres);
 
-TruthComparison compareWithTruth(const SkeletonTrack& sensor, const SkeletonTrack& reestimated,
-                                 const SkeletonTrack& truth,
-                                 std::span<const FrameReestimation> frames);
-
 }  // namespace segue::detail

@@ -28,13 +28,15 @@ const char* toString(TrackRole role) {
       return "truth";
     case TrackRole::Derived:
       return "derived";
+    case TrackRole::Fitted:
+      return "fitted";
   }
   return "derived";
 }
 
 std::optional<TrackRole> trackRoleFromString(std::string_view text) {
-  for (TrackRole role :
-       {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth, TrackRole::Derived}) {
+  for (TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
+                         TrackRole::Derived, TrackRole::Fitted}) {
     if (text == toString(role)) return role;
   }
   return std::nullopt;

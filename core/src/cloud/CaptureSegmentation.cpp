@@ -51,7 +51,8 @@ std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& 
       << ";plane-share=" << o.minPlaneFraction << ";plane-points=" << o.minPlanePoints
       << ";plane-clearance=" << o.planeSeedClearanceMetres
       << ";cluster=" << o.clusterToleranceMetres << ";cluster-points=" << o.minClusterPoints
-      << ";seed-distance=" << o.maxSeedDistanceMetres;
+      << ";seed-distance=" << o.maxSeedDistanceMetres << ";join=" << o.joinSeededClusters
+      << "," << o.minSeedsToJoin << "," << o.joinSeedMetres;
   return key.str();
 }
 

@@ -238,7 +238,8 @@ Cloud::Ptr withoutIndices(const Cloud::Ptr& cloud, const pcl::PointIndices& remo
 }
 
 ClusterSummary summarise(const Cloud& cloud, const pcl::PointIndices& cluster,
-                         std::span<const Eigen::Vector3f> seeds) {
+                         std::span<const Eigen::Vector3f> seeds,
+                         std::vector<float>* seedNearest = nullptr) {
   ClusterSummary summary;
   summary.points = static_cast<std::int64_t>(cluster.indices.size());
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -253,6 +254,7 @@ ClusterSummary summarise(const Cloud& cloud, const pcl::PointIndices& cluster,
   summary.centroid =
       (sum / static_cast<double>(std::max<std::int64_t>(summary.points, 1))).cast<float>();
   double total = 0.0;
+  if (seedNearest != nullptr) seedNearest->clear();
   for (const auto& seed : seeds) {
     float nearest = std::numeric_limits<float>::infinity();
     for (int i : cluster.indices) {
@@ -260,6 +262,7 @@ ClusterSummary summarise(const Cloud& cloud, const pcl::PointIndices& cluster,
           nearest, (cloud[static_cast<std::size_t>(i)].getVector3fMap() - seed).squaredNorm());
     }
     total += std::sqrt(static_cast<double>(nearest));
+    if (seedNearest != nullptr) seedNearest->push_back(std::sqrt(nearest));
   }
   summary.seedDistance = total / static_cast<double>(seeds.size());
   return summary;
@@ -299,6 +302,8 @@ Status PersonSegmenterOptions::validate() const {
     return bad("cluster tolerance must lie in (0, 1) m and the minimum size be positive");
   }
   if (!(maxSeedDistanceMetres > 0.0)) return bad("max seed distance must be positive");
+  if (minSeedsToJoin < 1) return bad("a joined cluster must hold at least one seed");
+  if (!(joinSeedMetres > 0.0)) return bad("the join distance must be positive");
   if (!(minWallExtentMetres >= 0.0)) return bad("minimum wall extent must not be negative");
   if (!(minPersonSeparationMetres > 0.0 && minHeadHeightMetres >= 0.0)) {
     return bad("person separation must be positive and head height not negative");
@@ -426,8 +431,9 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
   std::sort(clusters.begin(), clusters.end(),
             [](const auto& a, const auto& b) { return a.indices.size() > b.indices.size(); });
   int best = 0;
+  std::vector<std::vector<float>> seedNearest(clusters.size());
   for (std::size_t c = 0; c < clusters.size(); ++c) {
-    result.clusters.push_back(summarise(*cloud, clusters[c], finiteSeeds));
+    result.clusters.push_back(summarise(*cloud, clusters[c], finiteSeeds, &seedNearest[c]));
     if (result.clusters[c].seedDistance <
         result.clusters[static_cast<std::size_t>(best)].seedDistance) {
       best = static_cast<int>(c);
@@ -441,9 +447,25 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
                       shortestText(options_.maxSeedDistanceMetres) + " allowed)");
   }
   stats.chosenCluster = best;
-  result.points.reserve(clusters[static_cast<std::size_t>(best)].indices.size());
-  for (int i : clusters[static_cast<std::size_t>(best)].indices) {
-    result.points.push_back((*cloud)[static_cast<std::size_t>(i)].getVector3fMap());
+  // Clusters that hold enough of the skeleton's seeds are parts of the same person.
+  std::vector<int> person{best};
+  if (options_.joinSeededClusters && static_cast<int>(finiteSeeds.size()) >= 2 * options_.minSeedsToJoin) {
+    std::vector<int> owned(clusters.size(), 0);
+    for (std::size_t s = 0; s < finiteSeeds.size(); ++s) {
+      std::size_t owner = 0;
+      for (std::size_t c = 1; c < clusters.size(); ++c)
+        if (seedNearest[c][s] < seedNearest[owner][s]) owner = c;
+      if (seedNearest[owner][s] <= options_.joinSeedMetres) ++owned[owner];
+    }
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      if (static_cast<int>(c) != best && owned[c] >= options_.minSeedsToJoin)
+        person.push_back(static_cast<int>(c));
+    }
+    stats.joinedClusters = static_cast<int>(person.size()) - 1;
+  }
+  for (int c : person) {
+    for (int i : clusters[static_cast<std::size_t>(c)].indices)
+      result.points.push_back((*cloud)[static_cast<std::size_t>(i)].getVector3fMap());
   }
   stats.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

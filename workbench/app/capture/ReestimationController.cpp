@@ -14,6 +14,8 @@ QString frameStatusColour(FrameStatus status) {
       return QStringLiteral("#ebaa32");
     case FrameStatus::Rejected:
       return QStringLiteral("#d23c3c");
+    case FrameStatus::Refined:
+      return QStringLiteral("#3cb4aa");
   }
   return QStringLiteral("#888888");
 }
@@ -128,6 +130,10 @@ QString ReestimationController::frameDetail(FrameRef ref) const {
     case FrameStatus::Rejected:
       return tr("Rejected: %1 (sensor fit %2).")
           .arg(QString::fromUtf8(toString(frame.reason)), metres(frame.fitBefore));
+    case FrameStatus::Refined:
+      return tr("The sensor skeleton did not fit (%1); a body fitted to the points does (%2).")
+          .arg(metres(frame.fitBefore))
+          .arg(metres(frame.fitAfter));
   }
   return {};
 }

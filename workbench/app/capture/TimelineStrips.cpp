@@ -14,7 +14,8 @@ constexpr int kNameWidth = 130;
 constexpr int kStripHeight = 34;
 constexpr int kGap = 4;
 
-// Colours of FrameStatus: valid green, exemplar blue, re-estimated amber, rejected red.
+// Colours of FrameStatus: valid green, exemplar blue, re-estimated amber, rejected red, refined
+// teal.
 QColor statusColour(std::uint8_t status) {
   switch (status) {
     case 0:
@@ -23,6 +24,8 @@ QColor statusColour(std::uint8_t status) {
       return {70, 130, 220};
     case 2:
       return {235, 170, 50};
+    case 4:
+      return {60, 180, 170};
     default:
       return {210, 60, 60};
   }

@@ -16,6 +16,7 @@
 #include "segue/analysis/ExemplarReestimator.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/fitting/ReestimationRefinement.h"
 #include "segue/session/ParameterKeys.h"
 
 namespace segue::cli {
@@ -30,6 +31,7 @@ struct ReestimateCommandOptions {
   std::string pool = "capture";
   std::string measure = "joint";
   bool bruteForce = false;
+  bool refine = false;
   bool noCache = false;
   std::string out;
   std::string report;
@@ -75,6 +77,7 @@ nlohmann::json reportJson(const ReestimationResult& result, const ReestimateComm
                             {"exemplar", s.exemplar},
                             {"reestimated", s.reestimated},
                             {"rejected", s.rejected},
+                            {"refined", s.refined},
                             {"no_points", s.noPoints},
                             {"implausible_segmentation", s.implausibleSegmentation},
                             {"no_sensor_skeleton", s.noSensorSkeleton},
@@ -118,11 +121,12 @@ void printSummary(const ReestimationResult& result) {
     const auto& s = capture.summary;
     std::printf(
         "%s: %lld frames, valid before %.1f%%, after %.1f%%, rejected %.1f%% "
-        "(%lld re-estimated from %lld exemplar candidates)\n",
+        "(%lld re-estimated from %lld exemplar candidates%s)\n",
         capture.captureName.c_str(), static_cast<long long>(s.frames),
         100.0 * s.fractionValidBefore(), 100.0 * s.fractionValidAfter(),
         100.0 * s.fractionRejected(), static_cast<long long>(s.reestimated),
-        static_cast<long long>(s.exemplarCandidates));
+        static_cast<long long>(s.exemplarCandidates),
+        s.refined > 0 ? (", " + std::to_string(s.refined) + " refined by a body fit").c_str() : "");
     if (s.noPoints > 0) {
       std::printf("  %lld frames have no person points (segmentation found no one)\n",
                   static_cast<long long>(s.noPoints));
@@ -190,11 +194,37 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
   const std::vector<ReestimationInput> inputs = reestimationInputs(*loaded, *clouds);
   auto result = ExemplarReestimator(options.reestimation).run(inputs, progress);
   if (!result) return reportFailure(kCommand, result.status());
+  std::optional<RefinementStatistics> refinement;
+  if (options.refine) {
+    std::vector<std::optional<Intrinsics>> intrinsics;
+    for (const LoadedCapture& entry : *loaded) {
+      const DepthSource* depth = entry.capture->depthSource();
+      intrinsics.push_back(depth != nullptr ? std::optional<Intrinsics>(depth->intrinsics())
+                                            : std::nullopt);
+    }
+    auto refined = refineReestimation(inputs, intrinsics, {}, *result, progress);
+    if (!refined) return reportFailure(kCommand, refined.status());
+    refinement = *refined;
+  }
   printSummary(*result);
+  if (refinement) {
+    std::printf("refinement: %lld of %lld failing or re-estimated frames refined (%lld of them "
+                "rejected by the exemplars), %.2f s\n",
+                static_cast<long long>(refinement->refined),
+                static_cast<long long>(refinement->attempted),
+                static_cast<long long>(refinement->rescued), refinement->seconds);
+  }
 
   if (!options.report.empty()) {
     std::ofstream out(options.report);
-    out << reportJson(*result, options, segmentationSeconds).dump(1) << "\n";
+    nlohmann::json report = reportJson(*result, options, segmentationSeconds);
+    if (refinement) {
+      report["refinement"] = {{"attempted", refinement->attempted},
+                              {"refined", refinement->refined},
+                              {"rescued", refinement->rescued},
+                              {"seconds", refinement->seconds}};
+    }
+    out << report.dump(1) << "\n";
     if (!out) {
       return reportFailure(kCommand, Status(StatusCode::IoError, "cannot write the report",
                                             Location{.file = options.report}));
@@ -232,6 +262,9 @@ Command makeReestimateCommand(CLI::App& parent) {
   app->add_flag("--align", options->reestimation.alignTranslation,
                 "Move the exemplar onto the frame's point centroid before scoring");
   app->add_flag("--brute-force", options->bruteForce, "Score every exemplar (reference search)");
+  app->add_flag("--refine", options->refine,
+                "Then fit an articulated body to every re-estimated or rejected frame, from its "
+                "exemplar and its sensor skeleton, and keep the fits that pass the threshold");
   app->add_flag("--no-cache", options->noCache, "Segment again and do not write the cache");
   addSegmentationFlags(app, options->segmentation);
   app->add_option("--out", options->out,

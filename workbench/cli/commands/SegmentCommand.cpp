@@ -2,6 +2,7 @@
 // cluster nearest the sensor skeleton kept, voxel-downsampled), written as PLY or PCD; with
 // --all, every frame into the person-cloud cache that reestimate reads.
 
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -106,19 +107,25 @@ int runSegment(const SegmentCommandOptions& options) {
   const auto& s = person->statistics;
   std::printf(
       "frame %lld: %lld points in range, %lld after the voxel grid; floor %s (%lld points), "
-      "wall %s (%lld points); %zu clusters; person %zu points; %.1f ms\n",
+      "wall %s (%lld points); %zu clusters (%d joined to the person's); person %zu points; "
+      "%.1f ms\n",
       static_cast<long long>(options.frame), static_cast<long long>(s.inputPoints),
       static_cast<long long>(s.voxelPoints), s.floorFound ? "removed" : "not found",
       static_cast<long long>(s.floorPoints), s.wallFound ? "removed" : "not found",
-      static_cast<long long>(s.wallPoints), person->clusters.size(), person->points.size(),
-      s.milliseconds);
-  const ClusterSummary& chosen = person->clusters[static_cast<std::size_t>(s.chosenCluster)];
+      static_cast<long long>(s.wallPoints), person->clusters.size(), s.joinedClusters,
+      person->points.size(), s.milliseconds);
+  Eigen::Vector3f low = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f high = -low;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : person->points) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+    sum += p.cast<double>();
+  }
+  const Eigen::Vector3d centroid = sum / static_cast<double>(std::max<std::size_t>(person->points.size(), 1));
   std::printf("person extent %.2f x %.2f x %.2f m, centroid %.2f %.2f %.2f\n",
-              static_cast<double>(chosen.high.x() - chosen.low.x()),
-              static_cast<double>(chosen.high.y() - chosen.low.y()),
-              static_cast<double>(chosen.high.z() - chosen.low.z()),
-              static_cast<double>(chosen.centroid.x()), static_cast<double>(chosen.centroid.y()),
-              static_cast<double>(chosen.centroid.z()));
+              static_cast<double>(high.x() - low.x()), static_cast<double>(high.y() - low.y()),
+              static_cast<double>(high.z() - low.z()), centroid.x(), centroid.y(), centroid.z());
   if (!options.out.empty()) {
     if (Status written = writePointCloudFile(options.out, person->points); !written) {
       return reportFailure(kCommand, written);

@@ -27,6 +27,8 @@ Rgb trackColour(TrackRole role) {
       return {80, 170, 255};
     case TrackRole::Derived:
       return {230, 90, 220};
+    case TrackRole::Fitted:
+      return {245, 225, 60};
   }
   return {255, 255, 255};
 }

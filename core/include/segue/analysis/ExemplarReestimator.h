@@ -58,6 +58,9 @@ enum class FrameStatus : std::uint8_t {
   Exemplar,     // passes with its own skeleton, and some failing frame took it
   Reestimated,  // failed, an exemplar's skeleton passes
   Rejected,     // failed, and no exemplar passes (or none could be tried)
+  // Failed (or re-estimated), and an articulated fit started from its exemplar or sensor skeleton
+  // passes (segue/fitting/ReestimationRefinement.h); not produced by the paper's method.
+  Refined,
 };
 const char* toString(FrameStatus status);
 
@@ -97,13 +100,13 @@ struct TruthComparison {
 
 struct CaptureReestimationSummary {
   std::int64_t frames = 0;
-  std::int64_t valid = 0, exemplar = 0, reestimated = 0, rejected = 0;
+  std::int64_t valid = 0, exemplar = 0, reestimated = 0, rejected = 0, refined = 0;
   std::int64_t noPoints = 0;                 // frames without person points
   std::int64_t implausibleSegmentation = 0;  // of those, dropped as a segmentation glitch
   std::int64_t noSensorSkeleton = 0;         // frames whose sensor skeleton has no usable joint
   std::int64_t exemplarCandidates = 0;
   double fractionValidBefore() const;  // (valid + exemplar) / frames
-  double fractionValidAfter() const;   // (valid + exemplar + reestimated) / frames
+  double fractionValidAfter() const;   // (valid + exemplar + reestimated + refined) / frames
   double fractionRejected() const;
 };
 
@@ -131,6 +134,16 @@ struct ReestimationResult {
   ReestimationSearchStatistics search;
   ExemplarReestimatorOptions options;
 };
+
+// The counts of a capture's statuses and problems (again after a refinement changed statuses).
+CaptureReestimationSummary summariseReestimation(std::span<const FrameReestimation> frames,
+                                                 std::int64_t exemplarCandidates);
+
+// The sensor and the re-estimated track against ground truth, on the same samples: frames
+// accepted after re-estimation, and the frames whose skeleton changed (re-estimated, refined).
+TruthComparison compareWithTruth(const SkeletonTrack& sensor, const SkeletonTrack& reestimated,
+                                 const SkeletonTrack& truth,
+                                 std::span<const FrameReestimation> frames);
 
 class ExemplarReestimator {
  public:

@@ -23,6 +23,7 @@ enum class TrackRole : std::uint8_t {
   Reestimated,  // Segue's exemplar re-estimation of the sensor track
   GroundTruth,  // known truth (synthetic captures)
   Derived,      // anything else computed (filtered, stitched)
+  Fitted,       // an articulated body fitted to the person's points (segue/fitting)
 };
 const char* toString(TrackRole role);
 std::optional<TrackRole> trackRoleFromString(std::string_view text);

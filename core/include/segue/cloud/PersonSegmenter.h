@@ -43,6 +43,13 @@ struct PersonSegmenterOptions {
   int minClusterPoints = 60;
   // The chosen cluster's mean distance from the seed points must stay under this.
   double maxSeedDistanceMetres = 0.5;
+  // A body part can come apart from the rest in the cloud: hands held in front of the belly
+  // hide the pelvis, and the legs become a cluster of their own. With a skeleton as seeds, every
+  // cluster that holds at least `minSeedsToJoin` seeds (a seed belongs to the cluster with the
+  // point nearest it, within joinSeedMetres) joins the chosen one.
+  bool joinSeededClusters = true;
+  int minSeedsToJoin = 2;
+  double joinSeedMetres = 0.15;
   // People standing close touch in the point cloud and form one cluster. With this on, a
   // cluster with several head-like maxima of height above the floor (at least
   // minPersonSeparationMetres apart on the floor) is split among them. Off by default: a hand
@@ -83,6 +90,7 @@ struct SegmentationStatistics {
   Eigen::Vector4f floorPlane = Eigen::Vector4f::Zero();  // n.x, n.y, n.z, d with n.p + d = 0
   Eigen::Vector4f wallPlane = Eigen::Vector4f::Zero();
   int chosenCluster = -1;     // index into PersonCloud::clusters
+  int joinedClusters = 0;     // further clusters joined to it (joinSeededClusters)
   double milliseconds = 0.0;  // wall time of the whole segmentation
 };
 

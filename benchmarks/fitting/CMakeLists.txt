@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_fitting SOURCES bench_fitting.cpp LIBS segue_fitting segue_cloud segue_session)

@@ -1,0 +1,416 @@
+#include "segue/fitting/SkeletonFitting.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "segue/synth/BodyModel.h"
+
+namespace segue {
+namespace {
+
+using J = SynthJoint;
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Vector3f centroidOf(PointSetView points) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) sum += Eigen::Vector3d(points.x[i], points.y[i], points.z[i]);
+  return (sum / static_cast<double>(std::max<std::size_t>(points.size, 1))).cast<float>();
+}
+
+// The pose a fresh start gives the arms: the upper arm turned from its rest direction to hang
+// `abduction` radians out from straight down, in the plane facing the camera.
+void setArms(const CapsuleBody& body, double abduction, LocalPose& pose) {
+  const Rig& rig = body.rig();
+  for (int side = 0; side < 2; ++side) {
+    const int shoulder = side == 0 ? J::ShoulderLeft : J::ShoulderRight;
+    const Eigen::Vector3f rest = rig.restOffset(shoulder + 1).normalized();
+    const float outward = side == 0 ? 1.0F : -1.0F;  // the person's left is the camera's +x
+    const Eigen::Vector3f target(outward * static_cast<float>(std::sin(abduction)),
+                                 static_cast<float>(std::cos(abduction)), 0.0F);
+    pose.localRotations[static_cast<std::size_t>(shoulder)] =
+        Eigen::Quaternionf::FromTwoVectors(rest, target);
+  }
+}
+
+// Legs straight down whatever the rig's rest: the hip joints' rotations turn the thighs there.
+void setLegsStraight(const CapsuleBody& body, LocalPose& pose) {
+  const Rig& rig = body.rig();
+  for (int hip : {static_cast<int>(J::HipLeft), static_cast<int>(J::HipRight)}) {
+    const Eigen::Vector3f rest = rig.restOffset(hip + 1).normalized();
+    pose.localRotations[static_cast<std::size_t>(hip)] =
+        Eigen::Quaternionf::FromTwoVectors(rest, Eigen::Vector3f(0.0F, 1.0F, 0.0F));
+  }
+}
+
+// The height a person's points span (median over frames of the vertical extent): standing,
+// from the soles to the top of the head.
+double heightFromPoints(std::span<const PointSetView> frames) {
+  std::vector<double> extents;
+  for (const PointSetView& points : frames) {
+    if (points.empty()) continue;
+    const auto [low, high] = std::minmax_element(points.y, points.y + points.size);
+    extents.push_back(static_cast<double>(*high - *low));
+  }
+  if (extents.empty()) return 0.0;
+  std::nth_element(extents.begin(), extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
+                   extents.end());
+  return extents[extents.size() / 2];
+}
+
+struct Candidate {
+  PoseFit fit;
+  double score = 0.0;  // the cost without the temporal term: comparable across starts
+};
+
+// The best of several starts, by the cost without the temporal term.
+Candidate bestOf(const ArticulatedFitter& fitter, std::span<const LocalPose> starts,
+                 const FitFrameData& data) {
+  Candidate best;
+  best.score = std::numeric_limits<double>::infinity();
+  FitFrameData untimed = data;
+  untimed.previousJoints = {};
+  for (const LocalPose& start : starts) {
+    PoseFit fit = fitter.fit(start, untimed);
+    const double score = fit.cost.total();
+    if (score < best.score) best = {std::move(fit), score};
+  }
+  return best;
+}
+
+bool lost(const FitCost& cost, const SkeletonFittingOptions& options) {
+  return cost.meanSurfaceMetres > options.lostSurfaceMetres ||
+         cost.outsideFraction > options.lostOutsideFraction ||
+         cost.unexplainedFraction > options.lostUnexplainedFraction;
+}
+
+// The sensor skeleton of a frame as a pose on the body's rig, when every joint has a position.
+std::optional<LocalPose> sensorPose(const CapsuleBody& body, const SkeletonTrack* sensor,
+                                    std::int64_t frame) {
+  if (sensor == nullptr || frame >= sensor->frameCount()) return std::nullopt;
+  for (TrackingState state : sensor->states(frame))
+    if (state == TrackingState::NotTracked) return std::nullopt;
+  return body.rig().toLocalPose(sensor->positions(frame));
+}
+
+}  // namespace
+
+Status SkeletonFittingOptions::validate() const {
+  SEGUE_RETURN_IF_ERROR(fit.validate());
+  auto bad = [](const std::string& what) {
+    return Status(StatusCode::InvalidArgument, "skeleton fitting: " + what);
+  };
+  if (minimumPoints < 10) return bad("at least 10 points per frame are needed");
+  if (!(lostSurfaceMetres > 0.0)) return bad("the lost-tracking distance must be positive");
+  if (!(lostOutsideFraction > 0.0 && lostOutsideFraction <= 1.0) ||
+      !(lostUnexplainedFraction > 0.0 && lostUnexplainedFraction <= 1.0))
+    return bad("the lost-tracking fractions must lie in (0, 1]");
+  if (!(calibrationSeconds > 0.0) || calibrationFrameLimit < 1)
+    return bad("calibration needs a positive duration and at least one frame");
+  if (silhouetteCellPixels < 0) return bad("the silhouette cell must not be negative");
+  if (!(voxelLeafMetres >= 0.0)) return bad("the voxel leaf must not be negative");
+  if (!(floorBandMetres >= 0.0 && floorBandMetres < 0.5))
+    return bad("the floor band must lie in [0, 0.5) m");
+  return {};
+}
+
+const char* toString(FittedFrameStatus status) {
+  switch (status) {
+    case FittedFrameStatus::Tracked:
+      return "tracked";
+    case FittedFrameStatus::Reinitialised:
+      return "reinitialised";
+    case FittedFrameStatus::NotTracked:
+      return "not tracked";
+  }
+  return "not tracked";
+}
+
+const char* toString(NotTrackedReason reason) {
+  switch (reason) {
+    case NotTrackedReason::None:
+      return "none";
+    case NotTrackedReason::NoPoints:
+      return "no person points";
+    case NotTrackedReason::TooFewPoints:
+      return "too few person points";
+    case NotTrackedReason::PoorFit:
+      return "no pose explains the points";
+  }
+  return "none";
+}
+
+double SkeletonFitSummary::framesPerSecond() const {
+  return fitSeconds > 0.0 ? static_cast<double>(frames) / fitSeconds : 0.0;
+}
+
+std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView points) {
+  // The visible surface is the front of the body: its axis lies about a torso's depth behind.
+  const Eigen::Vector3f root = centroidOf(points) + Eigen::Vector3f(0.0F, 0.0F, 0.08F);
+  std::vector<LocalPose> starts;
+  for (double degrees : {10.0, 50.0, 90.0, 170.0}) {
+    LocalPose pose = body.standingPose(root);
+    setArms(body, degrees * kPi / 180.0, pose);
+    setLegsStraight(body, pose);
+    starts.push_back(std::move(pose));
+  }
+  return starts;
+}
+
+PersonSilhouette silhouetteOf(PointSetView points, const Intrinsics& intrinsics,
+                              const SkeletonFittingOptions& options) {
+  int cell = options.silhouetteCellPixels;
+  if (cell == 0) {
+    // About the spacing of the voxel-downsampled points where the person stands.
+    double depth = 0.0;
+    for (std::size_t i = 0; i < points.size; ++i) depth += points.z[i];
+    depth = points.size > 0 ? depth / static_cast<double>(points.size) : 2.5;
+    const double leaf = std::max(options.voxelLeafMetres, 0.005);
+    cell = std::clamp(static_cast<int>(std::lround(leaf * intrinsics.fx / std::max(depth, 0.5))), 1, 16);
+  }
+  return PersonSilhouette::fromPoints(points, intrinsics, cell, 1);
+}
+
+Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
+                                     const SkeletonFittingOptions& options,
+                                     std::span<const std::uint8_t> sensorUsable) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  const auto frameCount = static_cast<std::int64_t>(input.clouds.size());
+  if (static_cast<std::int64_t>(input.timestamps.size()) != frameCount) {
+    return Status(StatusCode::InvalidArgument,
+                  input.captureName + ": one timestamp per person cloud is needed");
+  }
+  auto framesWithPerson = [&](std::int64_t limit) {
+    std::vector<std::int64_t> frames;
+    const double first = frameCount > 0 ? input.timestamps.front() : 0.0;
+    for (std::int64_t f = 0; f < frameCount && static_cast<std::int64_t>(frames.size()) < limit; ++f) {
+      if (input.timestamps[static_cast<std::size_t>(f)] - first > options.calibrationSeconds && !frames.empty()) break;
+      if (static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >= options.minimumPoints)
+        frames.push_back(f);
+    }
+    // Nobody in the first seconds: calibrate on the first frames that show someone.
+    for (std::int64_t f = 0; frames.empty() && f < frameCount; ++f) {
+      if (static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >= options.minimumPoints) {
+        for (std::int64_t g = f; g < frameCount && static_cast<std::int64_t>(frames.size()) < limit; ++g)
+          if (static_cast<int>(input.clouds[static_cast<std::size_t>(g)].size) >= options.minimumPoints)
+            frames.push_back(g);
+      }
+    }
+    return frames;
+  };
+  const std::vector<std::int64_t> calibration = framesWithPerson(options.calibrationFrameLimit);
+  if (calibration.empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  input.captureName + ": no frame shows a person with at least " +
+                      std::to_string(options.minimumPoints) + " points: nothing to fit");
+  }
+  auto silhouetteFor = [&](std::int64_t f) {
+    return input.intrinsics ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)],
+                                           *input.intrinsics, options)
+                            : PersonSilhouette();
+  };
+
+  // Step 1: the person's build. Bones from the sensor skeleton where there is one (a median over
+  // its frames), else from the height the calibration frames span; then the height scale (no
+  // sensor) and the girth that explain the calibration frames best.
+  std::optional<CapsuleBody> body;
+  bool bonesFromSensor = false;
+  if (options.bonesFromSensor && input.sensor != nullptr && !input.sensor->empty() &&
+      input.sensor->jointSet() == JointSet::kinectV1()) {
+    std::vector<std::uint8_t> usable(sensorUsable.begin(), sensorUsable.end());
+    if (usable.empty()) {
+      usable.reserve(input.sensor->allPositions().size());
+      for (std::int64_t f = 0; f < input.sensor->frameCount(); ++f)
+        for (TrackingState state : input.sensor->states(f))
+          usable.push_back(static_cast<std::uint8_t>(state));
+    }
+    auto rig = Rig::estimate(input.sensor->jointSetPtr(), input.sensor->allPositions(), usable);
+    if (rig) {
+      auto fromRig = CapsuleBody::fromRig(std::move(rig).value());
+      if (fromRig) {
+        body = std::move(fromRig).value();
+        bonesFromSensor = true;
+      }
+    }
+  }
+  std::vector<PersonSilhouette> calibrationSilhouettes;
+  for (std::int64_t f : calibration) calibrationSilhouettes.push_back(silhouetteFor(f));
+  auto calibrationCost = [&](const CapsuleBody& candidate) {
+    ArticulatedFitter fitter(candidate, options.fit);
+    double total = 0.0;
+    for (std::size_t i = 0; i < calibration.size(); ++i) {
+      const PointSetView points = input.clouds[static_cast<std::size_t>(calibration[i])];
+      std::vector<LocalPose> starts = freshStartPoses(candidate, points);
+      if (auto pose = sensorPose(candidate, input.sensor, calibration[i])) starts.push_back(*pose);
+      total += bestOf(fitter, starts, {points, &calibrationSilhouettes[i], {}}).score;
+    }
+    return total;
+  };
+  // A few values, then the vertex of the parabola through the best and its neighbours.
+  auto bestFactor = [](const std::vector<double>& factors, const std::vector<double>& costs) {
+    const auto best = static_cast<std::size_t>(
+        std::min_element(costs.begin(), costs.end()) - costs.begin());
+    if (best == 0 || best + 1 == factors.size()) return factors[best];
+    const double a = costs[best - 1], b = costs[best], c = costs[best + 1];
+    const double denominator = a - 2.0 * b + c;
+    const double step = factors[best + 1] - factors[best];
+    if (!(denominator > 0.0)) return factors[best];
+    return factors[best] + 0.5 * step * (a - c) / denominator;
+  };
+  if (!body) {
+    const double spanned = heightFromPoints(
+        [&] {
+          std::vector<PointSetView> views;
+          for (std::int64_t f : calibration) views.push_back(input.clouds[static_cast<std::size_t>(f)]);
+          return views;
+        }());
+    const double guess = std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
+    std::vector<double> factors{0.88, 0.94, 1.0, 1.06, 1.12};
+    std::vector<double> costs;
+    for (double factor : factors) {
+      auto candidate = CapsuleBody::fromHeight(std::clamp(guess * factor, 1.0, 2.3));
+      costs.push_back(candidate ? calibrationCost(*candidate) : std::numeric_limits<double>::infinity());
+    }
+    const double height = std::clamp(guess * bestFactor(factors, costs), 1.0, 2.3);
+    body = CapsuleBody::fromHeight(height).value();
+  }
+  {
+    std::vector<double> girths{0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2};
+    std::vector<double> costs;
+    for (double girth : girths) costs.push_back(calibrationCost(body->withGirth(girth)));
+    body = body->withGirth(std::clamp(bestFactor(girths, costs), 0.6, 1.8));
+  }
+
+  return CalibratedBody{std::move(body).value(), bonesFromSensor, calibration.front()};
+}
+
+Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
+                                     const SkeletonFittingOptions& options,
+                                     const ProgressReporter& progress) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  const auto frameCount = static_cast<std::int64_t>(input.clouds.size());
+  if (static_cast<std::int64_t>(input.timestamps.size()) != frameCount) {
+    return Status(StatusCode::InvalidArgument,
+                  input.captureName + ": one timestamp per person cloud is needed");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto calibrated = calibrateBody(input, options);
+  if (!calibrated) return calibrated.status();
+  auto silhouetteFor = [&](std::int64_t f) {
+    return input.intrinsics ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)],
+                                           *input.intrinsics, options)
+                            : PersonSilhouette();
+  };
+  const bool bonesFromSensor = calibrated->bonesFromSensor;
+  std::optional<CapsuleBody> body = std::move(calibrated->body);
+  const std::vector<std::int64_t> calibration{calibrated->firstFrame};
+
+  // Step 2: every frame, from the previous fit; a fresh start where tracking is lost.
+  SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted,
+                                sharedJointSet(JointSet::kinectV1())),
+                  {}, {}, body};
+  out.frames.resize(static_cast<std::size_t>(frameCount));
+  out.track.reserve(frameCount);
+  const ArticulatedFitter fitter(*out.body, options.fit);
+  const int jointCount = out.body->rig().jointCount();
+  std::vector<Eigen::Vector3f> lastJoints = out.body->rig().toPositions(
+      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(calibration.front())]).front());
+  std::optional<LocalPose> previous;
+  std::vector<TrackingState> tracked(static_cast<std::size_t>(jointCount), TrackingState::Tracked);
+  std::vector<TrackingState> notTracked(static_cast<std::size_t>(jointCount), TrackingState::NotTracked);
+  std::vector<float> ones(static_cast<std::size_t>(jointCount), 1.0F), zeros(static_cast<std::size_t>(jointCount), 0.0F);
+  double surfaceSum = 0.0;
+  for (std::int64_t f = 0; f < frameCount; ++f) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "fitting cancelled");
+    if (f % 30 == 0) {
+      progress.report(static_cast<double>(f) / static_cast<double>(std::max<std::int64_t>(frameCount, 1)),
+                      "fitting " + input.captureName);
+    }
+    FittedFrame& frame = out.frames[static_cast<std::size_t>(f)];
+    const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
+    frame.points = static_cast<std::int64_t>(points.size);
+    const double timestamp = input.timestamps[static_cast<std::size_t>(f)];
+    auto notTrackedFrame = [&](NotTrackedReason reason) {
+      frame.status = FittedFrameStatus::NotTracked;
+      frame.reason = reason;
+      out.track.appendFrame(timestamp, lastJoints, notTracked, zeros);
+      previous.reset();
+    };
+    if (points.empty()) {
+      notTrackedFrame(NotTrackedReason::NoPoints);
+      continue;
+    }
+    if (static_cast<int>(points.size) < options.minimumPoints) {
+      notTrackedFrame(NotTrackedReason::TooFewPoints);
+      continue;
+    }
+    const PersonSilhouette silhouette = silhouetteFor(f);
+    const FitFrameData data{points, &silhouette, previous ? std::span<const Eigen::Vector3f>(lastJoints) : std::span<const Eigen::Vector3f>()};
+    std::optional<PoseFit> chosen;
+    bool fresh = false;
+    if (previous) {
+      PoseFit fit = fitter.fit(*previous, data);
+      if (!lost(fit.cost, options)) chosen = std::move(fit);
+    }
+    if (!chosen) {
+      std::vector<LocalPose> starts = freshStartPoses(*out.body, points);
+      if (auto pose = sensorPose(*out.body, input.sensor, f)) starts.push_back(*pose);
+      if (previous) {
+        // The last pose, moved onto this frame's points (a person who stepped aside), and the
+        // last pose with the arms reset to each start's (an arm caught in a wrong fold).
+        LocalPose moved = *previous;
+        moved.rootTranslation += centroidOf(points) - centroidOf(input.clouds[static_cast<std::size_t>(f - 1)]);
+        const std::size_t standing = starts.size();
+        for (std::size_t s = 0; s < std::min<std::size_t>(standing, 4); ++s) {
+          LocalPose armsReset = moved;
+          for (int shoulder : {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ShoulderRight)}) {
+            for (int j = shoulder; j < shoulder + 4; ++j)
+              armsReset.localRotations[static_cast<std::size_t>(j)] =
+                  starts[s].localRotations[static_cast<std::size_t>(j)];
+          }
+          starts.push_back(std::move(armsReset));
+        }
+        starts.push_back(std::move(moved));
+      }
+      Candidate best = bestOf(fitter, starts, data);
+      if (!lost(best.fit.cost, options)) {
+        chosen = std::move(best.fit);
+        fresh = true;
+      } else {
+        frame.meanSurfaceMetres = best.fit.cost.meanSurfaceMetres;
+        frame.outsideFraction = best.fit.cost.outsideFraction;
+        frame.unexplainedFraction = best.fit.cost.unexplainedFraction;
+        notTrackedFrame(NotTrackedReason::PoorFit);
+        continue;
+      }
+    }
+    frame.status = fresh ? FittedFrameStatus::Reinitialised : FittedFrameStatus::Tracked;
+    frame.meanSurfaceMetres = chosen->cost.meanSurfaceMetres;
+    frame.outsideFraction = chosen->cost.outsideFraction;
+    frame.unexplainedFraction = chosen->cost.unexplainedFraction;
+    frame.iterations = chosen->iterations;
+    surfaceSum += frame.meanSurfaceMetres;
+    lastJoints = chosen->joints;
+    previous = chosen->pose;
+    out.track.appendFrame(timestamp, lastJoints, tracked, ones);
+  }
+
+  SkeletonFitSummary& s = out.summary;
+  s.frames = frameCount;
+  for (const FittedFrame& frame : out.frames) {
+    if (frame.status == FittedFrameStatus::Tracked) ++s.tracked;
+    if (frame.status == FittedFrameStatus::Reinitialised) ++s.reinitialised;
+    if (frame.status == FittedFrameStatus::NotTracked) ++s.notTracked;
+  }
+  const std::int64_t fitted = s.tracked + s.reinitialised;
+  s.meanSurfaceMetres = fitted > 0 ? surfaceSum / static_cast<double>(fitted) : 0.0;
+  s.fitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.heightMetres = out.body->height();
+  s.girth = out.body->girth();
+  s.bonesFromSensor = bonesFromSensor;
+  progress.report(1.0, "fitted " + input.captureName);
+  return out;
+}
+
+}  // namespace segue

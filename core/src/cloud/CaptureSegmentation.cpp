@@ -393,4 +393,79 @@ Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
   return sequence;
 }
 
+Result<Eigen::Vector3f> centreSeed(const Capture& capture) {
+  if (!capture.hasDepth() || capture.frameCount() == 0) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no depth frames to find a person in");
+  }
+  auto depth = capture.depthFrame(0);
+  if (!depth) return depth.status();
+  const DepthFrame& frame = **depth;
+  const Intrinsics& k = frame.intrinsics();
+  std::vector<std::uint16_t> readings;
+  for (int v = 2 * k.height / 5; v < 3 * k.height / 5; ++v) {
+    for (int u = 2 * k.width / 5; u < 3 * k.width / 5; ++u) {
+      const std::uint16_t mm = frame.at(u, v);
+      if (mm != 0) readings.push_back(mm);
+    }
+  }
+  if (readings.empty()) {
+    return Status(StatusCode::InvalidArgument,
+                  "the first depth frame of '" + capture.name() +
+                      "' has no reading in the middle of the image: give a seed point");
+  }
+  std::nth_element(readings.begin(), readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2),
+                   readings.end());
+  return k.unproject(k.cx, k.cy, readings[readings.size() / 2] / 1000.0);
+}
+
+Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f& firstSeed,
+                                   const PersonSegmenterOptions& options,
+                                   const ProgressReporter& progress, int followStride) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  if (!capture.hasDepth()) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no depth frames to follow a person in");
+  }
+  static const JointSet centreSet =
+      JointSet::create("centre", {{"Centre", -1, Anatomy::Pelvis}}).value();
+  std::ostringstream name;
+  name.precision(3);
+  name << std::fixed << "follow@" << firstSeed.x() << "," << firstSeed.y() << "," << firstSeed.z();
+  SkeletonTrack track(name.str(), TrackRole::Derived, sharedJointSet(centreSet));
+  PersonSegmenterOptions quick = options;
+  quick.pixelStride = std::max(options.pixelStride, followStride);
+  quick.voxelLeafMetres = std::max(options.voxelLeafMetres, 0.04);
+  quick.minClusterPoints = std::max(10, options.minClusterPoints / (followStride * followStride));
+  const PersonSegmenter segmenter(quick);
+  Eigen::Vector3f seed = firstSeed;
+  const std::int64_t frames = capture.frameCount();
+  track.reserve(frames);
+  for (std::int64_t f = 0; f < frames; ++f) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "following the person cancelled");
+    if (f % 30 == 0) {
+      progress.report(static_cast<double>(f) / static_cast<double>(frames),
+                      "following the person through " + capture.name());
+    }
+    auto depth = capture.depthFrame(f);
+    if (!depth && !options.skipUnreadableFrames) return depth.status();
+    bool found = false;
+    if (depth) {
+      auto person = segmenter.run(**depth, std::span(&seed, 1));
+      if (person && !person->points.empty()) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3f& p : person->points) sum += p.cast<double>();
+        seed = (sum / static_cast<double>(person->points.size())).cast<float>();
+        found = true;
+      }
+    }
+    const TrackingState state = found ? TrackingState::Tracked : TrackingState::NotTracked;
+    const float confidence = found ? 1.0F : 0.0F;
+    track.appendFrame(static_cast<double>(f) / capture.fps(), std::span(&seed, 1), std::span(&state, 1),
+                      std::span(&confidence, 1));
+  }
+  progress.report(1.0, "followed the person through " + capture.name());
+  return track;
+}
+
 }  // namespace segue

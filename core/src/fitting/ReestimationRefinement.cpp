@@ -43,11 +43,22 @@ std::vector<std::uint8_t> validSamples(const SkeletonTrack& sensor,
 
 }  // namespace
 
+const char* toString(RefinementAcceptance acceptance) {
+  switch (acceptance) {
+    case RefinementAcceptance::BodyFit:
+      return "body-fit";
+    case RefinementAcceptance::PaperMeasure:
+      return "paper";
+  }
+  return "body-fit";
+}
+
 Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInput> inputs,
                                                 std::span<const std::optional<Intrinsics>> intrinsics,
-                                                const SkeletonFittingOptions& options,
+                                                const RefinementOptions& refinement,
                                                 ReestimationResult& result,
                                                 const ProgressReporter& progress) {
+  const SkeletonFittingOptions& options = refinement.fitting;
   SEGUE_RETURN_IF_ERROR(options.validate());
   if (inputs.size() != result.captures.size() || intrinsics.size() != inputs.size()) {
     return Status(StatusCode::InvalidArgument,
@@ -143,7 +154,9 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
       const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
       const double distance =
           fitDistance(points, SkeletonGeometry::fromPositions(joints, fits[t]->joints), paper.measure);
-      if (!(distance <= paper.thresholdMetres)) continue;
+      if (refinement.acceptance == RefinementAcceptance::PaperMeasure &&
+          !(distance <= paper.thresholdMetres))
+        continue;
       FrameReestimation& frame = capture.frames[static_cast<std::size_t>(f)];
       if (frame.status == FrameStatus::Rejected) ++statistics.rescued;
       frame.status = FrameStatus::Refined;

@@ -236,14 +236,25 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
   }
   std::vector<PersonSilhouette> calibrationSilhouettes;
   for (std::int64_t f : calibration) calibrationSilhouettes.push_back(silhouetteFor(f));
+  // The first body tried searches every start on every calibration frame; later candidates
+  // (another height or girth) start from the poses it found, which is most of the search's cost.
+  std::vector<LocalPose> calibrationPoses;
   auto calibrationCost = [&](const CapsuleBody& candidate) {
     ArticulatedFitter fitter(candidate, options.fit);
     double total = 0.0;
+    const bool search = calibrationPoses.empty();
     for (std::size_t i = 0; i < calibration.size(); ++i) {
       const PointSetView points = input.clouds[static_cast<std::size_t>(calibration[i])];
-      std::vector<LocalPose> starts = freshStartPoses(candidate, points);
-      if (auto pose = sensorPose(candidate, input.sensor, calibration[i])) starts.push_back(*pose);
-      total += bestOf(fitter, starts, {points, &calibrationSilhouettes[i], {}}).score;
+      const FitFrameData data{points, &calibrationSilhouettes[i], {}};
+      if (search) {
+        std::vector<LocalPose> starts = freshStartPoses(candidate, points);
+        if (auto pose = sensorPose(candidate, input.sensor, calibration[i])) starts.push_back(*pose);
+        Candidate best = bestOf(fitter, starts, data);
+        total += best.score;
+        calibrationPoses.push_back(std::move(best.fit.pose));
+      } else {
+        total += fitter.fit(calibrationPoses[i], data).cost.total();
+      }
     }
     return total;
   };
@@ -266,19 +277,19 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
           return views;
         }());
     const double guess = std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
-    std::vector<double> factors{0.88, 0.94, 1.0, 1.06, 1.12};
-    std::vector<double> costs;
-    for (double factor : factors) {
-      auto candidate = CapsuleBody::fromHeight(std::clamp(guess * factor, 1.0, 2.3));
-      costs.push_back(candidate ? calibrationCost(*candidate) : std::numeric_limits<double>::infinity());
+    const std::vector<double> factors{0.94, 1.0, 1.06};
+    std::vector<double> costs(factors.size());
+    for (std::size_t k : {1, 0, 2}) {  // the guess itself first: it searches the starts
+      auto candidate = CapsuleBody::fromHeight(std::clamp(guess * factors[k], 1.0, 2.3));
+      costs[k] = candidate ? calibrationCost(*candidate) : std::numeric_limits<double>::infinity();
     }
     const double height = std::clamp(guess * bestFactor(factors, costs), 1.0, 2.3);
     body = CapsuleBody::fromHeight(height).value();
   }
   {
-    std::vector<double> girths{0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2};
-    std::vector<double> costs;
-    for (double girth : girths) costs.push_back(calibrationCost(body->withGirth(girth)));
+    const std::vector<double> girths{0.6, 0.75, 0.9, 1.05, 1.2};
+    std::vector<double> costs(girths.size());
+    for (std::size_t k : {2, 0, 1, 3, 4}) costs[k] = calibrationCost(body->withGirth(girths[k]));
     body = body->withGirth(std::clamp(bestFactor(girths, costs), 0.6, 1.8));
   }
 

@@ -32,6 +32,7 @@ struct ReestimateCommandOptions {
   std::string measure = "joint";
   bool bruteForce = false;
   bool refine = false;
+  std::string refineAccept = "body";
   bool noCache = false;
   std::string out;
   std::string report;
@@ -160,6 +161,10 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
     std::cerr << "segue reestimate: --pool must be capture or session\n";
     return kExitUsageError;
   }
+  if (options.refineAccept != "body" && options.refineAccept != "paper") {
+    std::cerr << "segue reestimate: --refine-accept must be body or paper\n";
+    return kExitUsageError;
+  }
   if (options.measure != "joint" && options.measure != "bone") {
     std::cerr << "segue reestimate: --measure must be joint or bone\n";
     return kExitUsageError;
@@ -202,7 +207,11 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
       intrinsics.push_back(depth != nullptr ? std::optional<Intrinsics>(depth->intrinsics())
                                             : std::nullopt);
     }
-    auto refined = refineReestimation(inputs, intrinsics, {}, *result, progress);
+    RefinementOptions refinementOptions;
+    refinementOptions.acceptance = options.refineAccept == "paper"
+                                       ? RefinementAcceptance::PaperMeasure
+                                       : RefinementAcceptance::BodyFit;
+    auto refined = refineReestimation(inputs, intrinsics, refinementOptions, *result, progress);
     if (!refined) return reportFailure(kCommand, refined.status());
     refinement = *refined;
   }
@@ -219,7 +228,8 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
     std::ofstream out(options.report);
     nlohmann::json report = reportJson(*result, options, segmentationSeconds);
     if (refinement) {
-      report["refinement"] = {{"attempted", refinement->attempted},
+      report["refinement"] = {{"acceptance", options.refineAccept},
+                              {"attempted", refinement->attempted},
                               {"refined", refinement->refined},
                               {"rescued", refinement->rescued},
                               {"seconds", refinement->seconds}};
@@ -264,7 +274,12 @@ Command makeReestimateCommand(CLI::App& parent) {
   app->add_flag("--brute-force", options->bruteForce, "Score every exemplar (reference search)");
   app->add_flag("--refine", options->refine,
                 "Then fit an articulated body to every re-estimated or rejected frame, from its "
-                "exemplar and its sensor skeleton, and keep the fits that pass the threshold");
+                "exemplar and its sensor skeleton, and keep the fits that are accepted");
+  app->add_option("--refine-accept", options->refineAccept,
+                  "Accept a refined frame when the body explains its points (body), or when the "
+                  "fitted skeleton passes the threshold by the measure (paper: a correct skeleton "
+                  "rarely does, docs/fitting.md)")
+      ->capture_default_str();
   app->add_flag("--no-cache", options->noCache, "Segment again and do not write the cache");
   addSegmentationFlags(app, options->segmentation);
   app->add_option("--out", options->out,

@@ -36,6 +36,19 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
                                            const ProgressReporter& progress = {},
                                            CaptureSegmentationStatistics* statistics = nullptr);
 
+// Seeds for a capture without a skeleton (a depth-only recording): the person is followed
+// through the frames, each frame segmented quickly (every `followStride`-th pixel) from a single
+// seed at the previous frame's person centroid, starting at `firstSeed`. The result is a track
+// of one joint ("Centre", at the centroid; NotTracked where the person was not found) named
+// after the first seed, to pass to segmentCapture as its seed track.
+Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f& firstSeed,
+                                   const PersonSegmenterOptions& options,
+                                   const ProgressReporter& progress = {}, int followStride = 3);
+
+// Where to look for the person in a capture's first frame when nothing says: the median depth
+// of the middle fifth of the image, at its centre.
+Result<Eigen::Vector3f> centreSeed(const Capture& capture);
+
 // What identifies the capture's data on disk: the name, size and modification time of every file
 // under its source folder (the cache folder aside), or of its source file; empty when it has no
 // source on disk. A cache made before any of its frames changed no longer matches.

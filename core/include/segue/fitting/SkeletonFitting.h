@@ -32,7 +32,7 @@ struct SkeletonFittingOptions {
   double lostUnexplainedFraction = 0.03;
   // Build calibration: the first frames with a person (seconds of the capture).
   double calibrationSeconds = 1.0;
-  int calibrationFrameLimit = 10;
+  int calibrationFrameLimit = 5;
   // Take bone lengths from the sensor skeleton when the capture has one (else from the
   // person's height in the calibration frames).
   bool bonesFromSensor = true;

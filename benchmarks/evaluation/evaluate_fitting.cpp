@@ -1,9 +1,11 @@
 // Articulated fitting against ground truth: for every capture given (synthetic captures carry a
 // truth track), the mean per-joint position error (MPJPE) of the sensor skeleton and of the
 // fitted tracks (depth only; bones from the sensor), the share of frames tracked, and the fit's
-// speed. Prints the table of docs/fitting.md. Not run by ctest.
+// speed. Prints the tables of docs/fitting.md. Not run by ctest.
 //
 //   evaluate_fitting <capture folder | session file>...
+//   SEGUE_FIT_REFINE=1 evaluate_fitting ...      the paper's re-estimation, then refined
+//   SEGUE_FIT_TRUTH_PASS=1 evaluate_fitting ...  how often the true skeleton passes 0.1 m
 
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +16,7 @@
 
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/fitting/ReestimationRefinement.h"
 #include "segue/fitting/SkeletonFitting.h"
 #include "segue/session/Session.h"
 
@@ -62,54 +65,40 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
     return 1;
   }
   const std::vector<PointSetView> views = pointSetViews(*clouds);
-  if (std::getenv("SEGUE_FIT_DIAGNOSE") != nullptr) {
-    const CapsuleBody body = CapsuleBody::fromHeight(1.75, 1.0).value();
-    ArticulatedFitter fitter(body, {});
-    SkeletonFittingOptions o;
-    const Intrinsics intrinsics = capture->depthSource()->intrinsics();
-    std::vector<double> perJoint(20, 0.0);
-    double before = 0, after = 0, surfaceTruth = 0, surfaceFit = 0, outside = 0;
-    int n = 0;
-    for (std::int64_t f = 0; f < truth->frameCount(); f += 20) {
-      if (views[static_cast<std::size_t>(f)].size < 150) continue;
-      const LocalPose pose = body.rig().toLocalPose(truth->positions(f));
-      const PersonSilhouette sil = silhouetteOf(views[static_cast<std::size_t>(f)], intrinsics, o);
-      FitFrameData data{views[static_cast<std::size_t>(f)], &sil, {}};
-      const FitCost c0 = fitter.evaluate(pose, data);
-      const PoseFit fit = fitter.fit(pose, data);
-      const auto p0 = body.rig().toPositions(pose);
-      for (int j = 0; j < 20; ++j) {
-        before += (p0[j] - truth->position(f, j)).norm();
-        const double e = (fit.joints[j] - truth->position(f, j)).norm();
-        after += e;
-        perJoint[j] += e;
+  if (std::getenv("SEGUE_FIT_REFINE") != nullptr) {
+    const ReestimationInput input{name, sensor, views, truth};
+    ReestimationResult result = ExemplarReestimator({}).run(std::span(&input, 1)).value();
+    const CaptureReestimation exemplars = result.captures[0];
+    const std::optional<Intrinsics> intrinsics = capture->depthSource()->intrinsics();
+    const RefinementStatistics statistics =
+        refineReestimation(std::span(&input, 1), std::span(&intrinsics, 1), {}, result).value();
+    const CaptureReestimation& refined = result.captures[0];
+    // Errors on the frames the exemplar method accepted, for both tracks, and on all frames.
+    Error exemplarOnAccepted, refinedOnAccepted, refinedAll, sensorAll;
+    for (std::int64_t f = 0; f < sensor->frameCount(); ++f) {
+      const bool accepted = exemplars.frames[static_cast<std::size_t>(f)].status != FrameStatus::Rejected;
+      for (int j = 0; j < sensor->jointCount(); ++j) {
+        const double e = (refined.track.position(f, j) - truth->position(f, j)).norm();
+        const double s0 = (sensor->position(f, j) - truth->position(f, j)).norm();
+        if (refined.track.states(f)[static_cast<std::size_t>(j)] != TrackingState::NotTracked) {
+          refinedAll.sum += e;
+          ++refinedAll.samples;
+        }
+        sensorAll.sum += s0;
+        ++sensorAll.samples;
+        if (!accepted) continue;
+        exemplarOnAccepted.sum += (exemplars.track.position(f, j) - truth->position(f, j)).norm();
+        ++exemplarOnAccepted.samples;
+        refinedOnAccepted.sum += e;
+        ++refinedOnAccepted.samples;
       }
-      surfaceTruth += c0.meanSurfaceMetres;
-      if (n % 5 == 0) std::printf("truth unexplained %.3f\n", c0.unexplainedFraction);
-      surfaceFit += fit.cost.meanSurfaceMetres;
-      outside += c0.outsideFraction;
-      ++n;
     }
-    for (double girth : {0.6, 0.7, 0.8, 0.9, 1.0}) {
-      const CapsuleBody b = body.withGirth(girth);
-      ArticulatedFitter ft(b, {});
-      double cost = 0, err = 0;
-      int m = 0;
-      for (std::int64_t f = 0; f < truth->frameCount(); f += 40) {
-        if (views[static_cast<std::size_t>(f)].size < 150) continue;
-        const LocalPose pose = b.rig().toLocalPose(truth->positions(f));
-        const PersonSilhouette sil = silhouetteOf(views[static_cast<std::size_t>(f)], intrinsics, o);
-        FitFrameData data{views[static_cast<std::size_t>(f)], &sil, {}};
-        const PoseFit fit = ft.fit(pose, data);
-        cost += fit.cost.total();
-        for (int j = 0; j < 20; ++j) err += (fit.joints[j] - truth->position(f, j)).norm() / 20;
-        ++m;
-      }
-      std::printf("girth %.1f: cost %.6f error %.4f\n", girth, cost / m, err / m);
-    }
-    std::printf("truth-start: rig error %.4f, after fit %.4f; surface truth %.4f fit %.4f outside %.3f\n",
-                before / (20 * n), after / (20 * n), surfaceTruth / n, surfaceFit / n, outside / n);
-    for (int j = 0; j < 20; ++j) std::printf("  %s %.3f\n", truth->jointSet().joint(j).name.c_str(), perJoint[j] / n);
+    std::printf("| %s | %.1f %% | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.3f | %.1f |\n", name.c_str(),
+                100.0 * exemplars.summary.fractionValidBefore(), 100.0 * exemplars.summary.fractionValidAfter(),
+                100.0 * refined.summary.fractionValidAfter(), sensorAll.mean(), exemplarOnAccepted.mean(),
+                refinedOnAccepted.mean(), refinedAll.mean(), statistics.seconds);
+    std::fflush(stdout);
+    return 0;
   }
   if (std::getenv("SEGUE_FIT_TRUTH_PASS") != nullptr) {
     const auto fits = fitTrack(*truth, views, FitOptions{});
@@ -138,19 +127,6 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
       continue;
     }
     const auto& s = fit->summary;
-    if (std::getenv("SEGUE_FIT_DIAGNOSE") != nullptr) {
-      for (std::int64_t f0 = 0; f0 < fit->track.frameCount(); f0 += 50) {
-        double e = 0;
-        int m = 0;
-        for (std::int64_t f = f0; f < std::min<std::int64_t>(f0 + 50, fit->track.frameCount()); ++f)
-          for (int j = 0; j < 20; ++j, ++m) e += (fit->track.position(f, j) - truth->position(f, j)).norm();
-        std::printf("  frames %lld: %.3f surface %.4f outside %.3f |", static_cast<long long>(f0), e / m,
-                    fit->frames[static_cast<std::size_t>(f0)].meanSurfaceMetres, fit->frames[static_cast<std::size_t>(f0)].outsideFraction);
-        std::printf(" unexpl %.3f %s|", fit->frames[static_cast<std::size_t>(f0)].unexplainedFraction, toString(fit->frames[static_cast<std::size_t>(f0)].status));
-        for (int j = 0; j < 20; ++j) std::printf(" %.2f", (fit->track.position(f0, j) - truth->position(f0, j)).norm());
-        std::printf("\n");
-      }
-    }
     std::printf(" %.3f | %.1f %% (%lld fresh) | %.2f m, girth %.2f | %.0f |",
                 mpjpe(fit->track, *truth).mean(),
                 100.0 * static_cast<double>(s.tracked + s.reinitialised) / static_cast<double>(s.frames),

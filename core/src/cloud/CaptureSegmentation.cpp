@@ -52,7 +52,7 @@ std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& 
       << ";plane-clearance=" << o.planeSeedClearanceMetres
       << ";cluster=" << o.clusterToleranceMetres << ";cluster-points=" << o.minClusterPoints
       << ";seed-distance=" << o.maxSeedDistanceMetres << ";join=" << o.joinSeededClusters
-      << "," << o.minSeedsToJoin << "," << o.joinSeedMetres;
+      << "," << o.minSeedsToJoin << "," << o.joinSeedMetres << "," << o.joinBodyMetres;
   return key.str();
 }
 

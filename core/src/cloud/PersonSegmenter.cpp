@@ -303,7 +303,8 @@ Status PersonSegmenterOptions::validate() const {
   }
   if (!(maxSeedDistanceMetres > 0.0)) return bad("max seed distance must be positive");
   if (minSeedsToJoin < 1) return bad("a joined cluster must hold at least one seed");
-  if (!(joinSeedMetres > 0.0)) return bad("the join distance must be positive");
+  if (!(joinSeedMetres > 0.0) || !(joinBodyMetres > 0.0))
+    return bad("the join distances must be positive");
   if (!(minWallExtentMetres >= 0.0)) return bad("minimum wall extent must not be negative");
   if (!(minPersonSeparationMetres > 0.0 && minHeadHeightMetres >= 0.0)) {
     return bad("person separation must be positive and head height not negative");
@@ -457,8 +458,24 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
         if (seedNearest[c][s] < seedNearest[owner][s]) owner = c;
       if (seedNearest[owner][s] <= options_.joinSeedMetres) ++owned[owner];
     }
+    // Nearly every point of a body part lies near one of the skeleton's joints.
+    const auto alongTheSkeleton = [&](const pcl::PointIndices& cluster) {
+      const auto reach = static_cast<float>(options_.joinBodyMetres * options_.joinBodyMetres);
+      std::size_t near = 0;
+      for (int i : cluster.indices) {
+        const Eigen::Vector3f p = (*cloud)[static_cast<std::size_t>(i)].getVector3fMap();
+        for (const Eigen::Vector3f& seed : finiteSeeds) {
+          if ((p - seed).squaredNorm() <= reach) {
+            ++near;
+            break;
+          }
+        }
+      }
+      return static_cast<double>(near) >= 0.9 * static_cast<double>(cluster.indices.size());
+    };
     for (std::size_t c = 0; c < clusters.size(); ++c) {
-      if (static_cast<int>(c) != best && owned[c] >= options_.minSeedsToJoin)
+      if (static_cast<int>(c) != best && owned[c] >= options_.minSeedsToJoin &&
+          alongTheSkeleton(clusters[c]))
         person.push_back(static_cast<int>(c));
     }
     stats.joinedClusters = static_cast<int>(person.size()) - 1;

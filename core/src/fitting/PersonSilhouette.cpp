@@ -122,11 +122,13 @@ float PersonSilhouette::distance(const Eigen::Vector3f& point, Eigen::Vector3f* 
   // Continuous cell coordinates with cell centres at integers.
   const float cu = (fx * point.x() / z + static_cast<float>(intrinsics_.cx)) / cell - 0.5F;
   const float cv = (fy * point.y() / z + static_cast<float>(intrinsics_.cy)) / cell - 0.5F;
-  // Outside the grid: the distance at the nearest border cell plus the way out to it.
+  // Outside the image the camera saw nothing, free space included: a body part there (legs
+  // below the bottom edge of a close-up) is not contradicted.
   const float maxU = static_cast<float>(widthCells_ - 1), maxV = static_cast<float>(heightCells_ - 1);
+  if (cu < -0.5F || cv < -0.5F || cu > maxU + 0.5F || cv > maxV + 0.5F) return 0.0F;
   const float u = std::clamp(cu, 0.0F, maxU), v = std::clamp(cv, 0.0F, maxV);
-  const int u0 = std::min(static_cast<int>(std::floor(u)), widthCells_ - 2 < 0 ? 0 : widthCells_ - 2);
-  const int v0 = std::min(static_cast<int>(std::floor(v)), heightCells_ - 2 < 0 ? 0 : heightCells_ - 2);
+  const int u0 = std::max(0, std::min(static_cast<int>(std::floor(u)), widthCells_ - 2));
+  const int v0 = std::max(0, std::min(static_cast<int>(std::floor(v)), heightCells_ - 2));
   const int u1 = std::min(u0 + 1, widthCells_ - 1), v1 = std::min(v0 + 1, heightCells_ - 1);
   const float a = u - static_cast<float>(u0), b = v - static_cast<float>(v0);
   auto at = [&](int x, int y) {
@@ -134,16 +136,9 @@ float PersonSilhouette::distance(const Eigen::Vector3f& point, Eigen::Vector3f* 
                           static_cast<std::size_t>(x)];
   };
   const float d00 = at(u0, v0), d10 = at(u1, v0), d01 = at(u0, v1), d11 = at(u1, v1);
-  float value = (1 - a) * (1 - b) * d00 + a * (1 - b) * d10 + (1 - a) * b * d01 + a * b * d11;
-  float dU = (1 - b) * (d10 - d00) + b * (d11 - d01);
-  float dV = (1 - a) * (d01 - d00) + a * (d11 - d10);
-  const float outU = cu - u, outV = cv - v;
-  if (outU != 0.0F || outV != 0.0F) {
-    const float out = std::sqrt(outU * outU + outV * outV);
-    value += out;
-    dU = outU / out;
-    dV = outV / out;
-  }
+  const float value = (1 - a) * (1 - b) * d00 + a * (1 - b) * d10 + (1 - a) * b * d01 + a * b * d11;
+  const float dU = (1 - b) * (d10 - d00) + b * (d11 - d01);
+  const float dV = (1 - a) * (d01 - d00) + a * (d11 - d10);
   if (value <= 0.0F) return 0.0F;
   // Metres at depth z: one cell spans cell * z / f metres.
   const float metresPerCell = cell * z / fx;

@@ -276,10 +276,29 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
           for (std::int64_t f : calibration) views.push_back(input.clouds[static_cast<std::size_t>(f)]);
           return views;
         }());
-    const double guess = std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
-    const std::vector<double> factors{0.94, 1.0, 1.06};
+    // A person cut off by the image's bottom edge (a close-up of the upper body) spans less
+    // than their height: then the heights of adults are searched instead.
+    bool cutOff = false;
+    if (input.intrinsics) {
+      const Intrinsics& k = *input.intrinsics;
+      for (std::int64_t f : calibration) {
+        const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
+        for (std::size_t i = 0; i < points.size && !cutOff; ++i) {
+          const double v = k.fy * points.y[i] / std::max(points.z[i], 0.05F) + k.cy;
+          cutOff = v > 0.97 * k.height;
+        }
+      }
+    }
+    const double guess = cutOff ? 1.7 : std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
+    const std::vector<double> factors =
+        cutOff ? std::vector<double>{0.85, 0.91, 0.97, 1.03, 1.09, 1.15}
+               : std::vector<double>{0.94, 1.0, 1.06};
     std::vector<double> costs(factors.size());
-    for (std::size_t k : {1, 0, 2}) {  // the guess itself first: it searches the starts
+    std::vector<std::size_t> order(factors.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    // The middle first: the first body tried searches the starts for the others.
+    std::swap(order[0], order[order.size() / 2]);
+    for (std::size_t k : order) {
       auto candidate = CapsuleBody::fromHeight(std::clamp(guess * factors[k], 1.0, 2.3));
       costs[k] = candidate ? calibrationCost(*candidate) : std::numeric_limits<double>::infinity();
     }

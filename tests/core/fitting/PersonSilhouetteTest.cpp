@@ -31,8 +31,9 @@ TEST(PersonSilhouetteTest, DistanceIsZeroOnThePersonAndMetricOutside) {
   EXPECT_NEAR(gradient.y(), 0.0F, 0.1F);
   // Behind the camera nothing is seen: no distance.
   EXPECT_EQ(silhouette.distance(Eigen::Vector3f(0.5F, 0.0F, -1.0F)), 0.0F);
-  // Off the image: still grows.
-  EXPECT_GT(silhouette.distance(Eigen::Vector3f(3.0F, 0.0F, 2.0F)), 2.0F);
+  // Off the image the camera saw nothing: a leg below a close-up's bottom edge is not pushed in.
+  EXPECT_EQ(silhouette.distance(Eigen::Vector3f(3.0F, 0.0F, 2.0F)), 0.0F);
+  EXPECT_EQ(silhouette.distance(Eigen::Vector3f(0.0F, 2.5F, 2.0F)), 0.0F);
 }
 
 TEST(PersonSilhouetteTest, NoPointsNoSilhouette) {

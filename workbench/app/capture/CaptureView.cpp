@@ -71,8 +71,8 @@ QImage toImage(const ColourFrame& colour) {
 // The inset takes at most this share of the 3D view's width and half its height.
 constexpr double kColourInsetShare = 0.32;
 
-constexpr std::array<TrackRole, 3> kToggledRoles = {TrackRole::Sensor, TrackRole::Reestimated,
-                                                    TrackRole::GroundTruth};
+constexpr std::array<TrackRole, 4> kToggledRoles = {TrackRole::Sensor, TrackRole::Reestimated,
+                                                    TrackRole::GroundTruth, TrackRole::Fitted};
 
 }  // namespace
 
@@ -115,10 +115,11 @@ CaptureView::CaptureView(QString title, QWidget* parent)
          "colour stream)"));
   header->addWidget(colourButton_);
   connect(colourButton_, &QToolButton::toggled, this, &CaptureView::setColourVisible);
-  const std::array<QString, 3> names = {tr("Sensor"), tr("Re-est."), tr("Truth")};
-  const std::array<QString, 3> tips = {tr("The sensor's skeleton"),
-                                       tr("The re-estimated skeleton (exemplar re-estimation)"),
-                                       tr("The ground-truth skeleton (synthetic captures)")};
+  const std::array<QString, 4> names = {tr("Sensor"), tr("Re-est."), tr("Truth"), tr("Fitted")};
+  const std::array<QString, 4> tips = {
+      tr("The sensor's skeleton"), tr("The re-estimated skeleton (exemplar re-estimation)"),
+      tr("The ground-truth skeleton (synthetic captures)"),
+      tr("The skeleton of a body fitted to the person's points (segue fit)")};
   for (std::size_t k = 0; k < kToggledRoles.size(); ++k) {
     const TrackRole role = kToggledRoles[k];
     auto* button = new QToolButton(this);
@@ -128,6 +129,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
     button->setCheckable(true);
     button->setChecked(true);
     button->setToolTip(tips[k]);
+    button->setVisible(role != TrackRole::Fitted);
     header->addWidget(button);
     trackButtons_[static_cast<std::size_t>(role)] = button;
     connect(button, &QToolButton::toggled, this,
@@ -460,7 +462,10 @@ void CaptureView::updateSkeletons() {
   updateEmptyNote();
   for (const TrackRole role : kToggledRoles) {
     const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
-    trackButtons_[static_cast<std::size_t>(role)]->setEnabled(track != nullptr);
+    QToolButton* button = trackButtons_[static_cast<std::size_t>(role)];
+    // Most captures have no fitted track: its button appears only where there is one.
+    if (role == TrackRole::Fitted) button->setVisible(track != nullptr);
+    button->setEnabled(track != nullptr);
   }
 }
 

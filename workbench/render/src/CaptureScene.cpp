@@ -1,5 +1,6 @@
 #include "segue/render/CaptureScene.h"
 
+#include <cassert>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkNew.h>
@@ -50,7 +51,9 @@ vtkPolyData* inputOf(vtkActor* actor) {
 }
 
 std::size_t slot(TrackRole role) {
-  return static_cast<std::size_t>(role);
+  const auto index = static_cast<std::size_t>(role);
+  assert(index < CaptureScene::kRoles);
+  return index;
 }
 
 }  // namespace

@@ -46,10 +46,13 @@ struct PersonSegmenterOptions {
   // A body part can come apart from the rest in the cloud: hands held in front of the belly
   // hide the pelvis, and the legs become a cluster of their own. With a skeleton as seeds, every
   // cluster that holds at least `minSeedsToJoin` seeds (a seed belongs to the cluster with the
-  // point nearest it, within joinSeedMetres) joins the chosen one.
+  // point nearest it, within joinSeedMetres), and lies along the skeleton (nearly all of its
+  // points within joinBodyMetres of a seed: not the floor left around the feet), joins the
+  // chosen one.
   bool joinSeededClusters = true;
   int minSeedsToJoin = 2;
   double joinSeedMetres = 0.15;
+  double joinBodyMetres = 0.25;
   // People standing close touch in the point cloud and form one cluster. With this on, a
   // cluster with several head-like maxima of height above the floor (at least
   // minPersonSeparationMetres apart on the floor) is split among them. Off by default: a hand

@@ -27,8 +27,8 @@ class PersonSilhouette {
   bool isPerson(int cellU, int cellV) const;
 
   // Distance, in metres at the point's depth, from the point's projection to the nearest person
-  // cell (0 inside the person), and its gradient with respect to the point. Points behind or
-  // at the camera have distance 0 (they are not seen).
+  // cell (0 inside the person), and its gradient with respect to the point. Points behind the
+  // camera or outside its image have distance 0: nothing was seen there.
   float distance(const Eigen::Vector3f& point, Eigen::Vector3f* gradient = nullptr) const;
 
  private:

@@ -127,6 +127,15 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
       continue;
     }
     const auto& s = fit->summary;
+    if (std::getenv("SEGUE_FIT_JOINTS") != nullptr) {  // per-joint errors, for a closer look
+      for (int j = 0; j < truth->jointCount(); ++j) {
+        double sum = 0.0;
+        for (std::int64_t f = 0; f < truth->frameCount(); ++f)
+          sum += static_cast<double>((fit->track.position(f, j) - truth->position(f, j)).norm());
+        std::printf(" %s %.3f", truth->jointSet().joint(j).name.c_str(), sum / static_cast<double>(truth->frameCount()));
+      }
+      std::printf("\n");
+    }
     std::printf(" %.3f | %.1f %% (%lld fresh) | %.2f m, girth %.2f | %.0f |",
                 mpjpe(fit->track, *truth).mean(),
                 100.0 * static_cast<double>(s.tracked + s.reinitialised) / static_cast<double>(s.frames),

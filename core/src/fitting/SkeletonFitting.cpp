@@ -34,6 +34,22 @@ void setArms(const CapsuleBody& body, double abduction, LocalPose& pose) {
   }
 }
 
+// Forearms pointing forward and in, so that the hands meet in front of the belly.
+void setForearms(const CapsuleBody& body, LocalPose& pose) {
+  const Rig& rig = body.rig();
+  for (int side = 0; side < 2; ++side) {
+    const int shoulder = side == 0 ? J::ShoulderLeft : J::ShoulderRight;
+    const int elbow = shoulder + 1;
+    const Eigen::Vector3f rest = rig.restOffset(elbow + 1).normalized();
+    const float inward = side == 0 ? -0.5F : 0.5F;
+    const Eigen::Vector3f target = Eigen::Vector3f(inward, 0.2F, -1.0F).normalized();
+    // The shoulder's parent is upright in a standing pose: its global rotation is its local one.
+    const Eigen::Quaternionf& upper = pose.localRotations[static_cast<std::size_t>(shoulder)];
+    pose.localRotations[static_cast<std::size_t>(elbow)] =
+        upper.conjugate() * Eigen::Quaternionf::FromTwoVectors(rest, target);
+  }
+}
+
 // Legs straight down whatever the rig's rest: the hip joints' rotations turn the thighs there.
 void setLegsStraight(const CapsuleBody& body, LocalPose& pose) {
   const Rig& rig = body.rig();
@@ -155,6 +171,12 @@ std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView poi
     setLegsStraight(body, pose);
     starts.push_back(std::move(pose));
   }
+  // Hands held together in front of the body (a ready stance, a handshake about to happen).
+  LocalPose inFront = body.standingPose(root);
+  setArms(body, 10.0 * kPi / 180.0, inFront);
+  setLegsStraight(body, inFront);
+  setForearms(body, inFront);
+  starts.push_back(std::move(inFront));
   return starts;
 }
 
@@ -292,7 +314,7 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     const double guess = cutOff ? 1.7 : std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
     const std::vector<double> factors =
         cutOff ? std::vector<double>{0.85, 0.91, 0.97, 1.03, 1.09, 1.15}
-               : std::vector<double>{0.94, 1.0, 1.06};
+               : std::vector<double>{1.0};
     std::vector<double> costs(factors.size());
     std::vector<std::size_t> order(factors.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

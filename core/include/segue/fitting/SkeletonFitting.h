@@ -115,7 +115,8 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
                                      const ProgressReporter& progress = {});
 
 // The poses a fit may start from when nothing is known: the body standing at the points'
-// centroid with the arms at four heights (hanging, half raised, horizontal, overhead).
+// centroid with the arms at four heights (hanging, half raised, horizontal, overhead), and with
+// the hands together in front of the belly.
 std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView points);
 
 // The silhouette of a frame's points with a cell size matching their voxel leaf.

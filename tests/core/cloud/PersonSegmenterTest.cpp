@@ -139,6 +139,42 @@ TEST(PersonSegmenter, FloorAndWallGoAndThePersonStays) {
   EXPECT_EQ(onFloor, 0);
 }
 
+// Hands held in front of the belly hide the pelvis: the legs come apart from the upper body in
+// the cloud. Both hold skeleton seeds, so both are the person; a chair the hand is near is not.
+TEST(PersonSegmenter, TheClustersASkeletonSpansAreOnePerson) {
+  std::vector<Eigen::Vector3f> points;
+  auto slab = [&](float x0, float x1, float y0, float y1, float z) {
+    for (float x = x0; x <= x1; x += 0.02F)
+      for (float y = y0; y <= y1; y += 0.02F) points.emplace_back(x, y, z);
+  };
+  slab(-0.2F, 0.2F, -0.9F, 0.0F, 2.5F);   // upper body
+  slab(-0.15F, 0.15F, 0.1F, 0.9F, 2.6F);  // legs, 10 cm below and behind
+  slab(0.6F, 0.9F, 0.5F, 0.9F, 2.5F);     // a chair
+  const Eigen::Vector3f seeds[] = {{0, -0.8F, 2.55F}, {0, -0.5F, 2.55F}, {0, -0.2F, 2.55F},
+                                   {-0.15F, -0.4F, 2.55F}, {0.15F, -0.4F, 2.55F},
+                                   {0.5F, 0.6F, 2.5F},  // a hand reaching towards the chair
+                                   {-0.1F, 0.3F, 2.65F}, {0.1F, 0.3F, 2.65F},
+                                   {-0.1F, 0.8F, 2.65F}, {0.1F, 0.8F, 2.65F}};
+  PersonSegmenterOptions options;
+  options.removeFloor = options.removeWall = false;
+  options.voxelLeafMetres = 0.0;
+  auto person = PersonSegmenter(options).run(points, seeds);
+  ASSERT_TRUE(person.isOk()) << person.status().describe();
+  EXPECT_EQ(person->statistics.joinedClusters, 1);
+  float lowest = -1.0F, rightmost = -1.0F;
+  for (const Eigen::Vector3f& p : person->points) {
+    lowest = std::max(lowest, p.y());
+    rightmost = std::max(rightmost, p.x());
+  }
+  EXPECT_GT(lowest, 0.85F);     // the legs are in
+  EXPECT_LT(rightmost, 0.25F);  // the chair is not
+  options.joinSeededClusters = false;
+  auto alone = PersonSegmenter(options).run(points, seeds);
+  ASSERT_TRUE(alone.isOk());
+  EXPECT_LT(alone->points.size(), person->points.size());
+  EXPECT_EQ(alone->statistics.joinedClusters, 0);
+}
+
 TEST(PersonSegmenter, BadInputIsAClearStatus) {
   const PersonSegmenter segmenter({});
   const Eigen::Vector3f seed(0, 0, 2);

@@ -8,8 +8,8 @@
 //   SEGUE_FIT_TRUTH_PASS=1 evaluate_fitting ...  how often the true skeleton passes 0.1 m
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,8 +58,8 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
   }
   PersonSegmenterOptions segmentation;
   const std::string key = personCloudCacheKey(segmentation, *sensor, *capture);
-  auto clouds = loadOrSegmentCapture(*capture, *sensor, segmentation,
-                                     personCloudCachePath(folder, key), {});
+  auto clouds =
+      loadOrSegmentCapture(*capture, *sensor, segmentation, personCloudCachePath(folder, key), {});
   if (!clouds) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), clouds.status().message().c_str());
     return 1;
@@ -76,7 +76,8 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
     // Errors on the frames the exemplar method accepted, for both tracks, and on all frames.
     Error exemplarOnAccepted, refinedOnAccepted, refinedAll, sensorAll;
     for (std::int64_t f = 0; f < sensor->frameCount(); ++f) {
-      const bool accepted = exemplars.frames[static_cast<std::size_t>(f)].status != FrameStatus::Rejected;
+      const bool accepted =
+          exemplars.frames[static_cast<std::size_t>(f)].status != FrameStatus::Rejected;
       for (int j = 0; j < sensor->jointCount(); ++j) {
         const double e = (refined.track.position(f, j) - truth->position(f, j)).norm();
         const double s0 = (sensor->position(f, j) - truth->position(f, j)).norm();
@@ -93,10 +94,12 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
         ++refinedOnAccepted.samples;
       }
     }
-    std::printf("| %s | %.1f %% | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.3f | %.1f |\n", name.c_str(),
-                100.0 * exemplars.summary.fractionValidBefore(), 100.0 * exemplars.summary.fractionValidAfter(),
-                100.0 * refined.summary.fractionValidAfter(), sensorAll.mean(), exemplarOnAccepted.mean(),
-                refinedOnAccepted.mean(), refinedAll.mean(), statistics.seconds);
+    std::printf("| %s | %.1f %% | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+                name.c_str(), 100.0 * exemplars.summary.fractionValidBefore(),
+                100.0 * exemplars.summary.fractionValidAfter(),
+                100.0 * refined.summary.fractionValidAfter(), sensorAll.mean(),
+                exemplarOnAccepted.mean(), refinedOnAccepted.mean(), refinedAll.mean(),
+                statistics.seconds);
     std::fflush(stdout);
     return 0;
   }
@@ -110,8 +113,10 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
       sum += fit.distance;
       if (fit.passes(0.1)) ++pass;
     }
-    std::printf("%s: truth passes 0.1 m (nearest joint) on %.1f %% of %lld frames, mean fit %.3f m\n", name.c_str(),
-                100.0 * pass / std::max<std::int64_t>(defined, 1), static_cast<long long>(defined), sum / std::max<std::int64_t>(defined, 1));
+    std::printf(
+        "%s: truth passes 0.1 m (nearest joint) on %.1f %% of %lld frames, mean fit %.3f m\n",
+        name.c_str(), 100.0 * pass / std::max<std::int64_t>(defined, 1),
+        static_cast<long long>(defined), sum / std::max<std::int64_t>(defined, 1));
     return 0;
   }
   std::printf("| %s | %lld | %.3f |", name.c_str(), static_cast<long long>(sensor->frameCount()),
@@ -132,15 +137,16 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
         double sum = 0.0;
         for (std::int64_t f = 0; f < truth->frameCount(); ++f)
           sum += static_cast<double>((fit->track.position(f, j) - truth->position(f, j)).norm());
-        std::printf(" %s %.3f", truth->jointSet().joint(j).name.c_str(), sum / static_cast<double>(truth->frameCount()));
+        std::printf(" %s %.3f", truth->jointSet().joint(j).name.c_str(),
+                    sum / static_cast<double>(truth->frameCount()));
       }
       std::printf("\n");
     }
-    std::printf(" %.3f | %.1f %% (%lld fresh) | %.2f m, girth %.2f | %.0f |",
-                mpjpe(fit->track, *truth).mean(),
-                100.0 * static_cast<double>(s.tracked + s.reinitialised) / static_cast<double>(s.frames),
-                static_cast<long long>(s.reinitialised), s.heightMetres, s.girth,
-                s.framesPerSecond());
+    std::printf(
+        " %.3f | %.1f %% (%lld fresh) | %.2f m, girth %.2f | %.0f |",
+        mpjpe(fit->track, *truth).mean(),
+        100.0 * static_cast<double>(s.tracked + s.reinitialised) / static_cast<double>(s.frames),
+        static_cast<long long>(s.reinitialised), s.heightMetres, s.girth, s.framesPerSecond());
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -154,8 +160,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: evaluate_fitting <capture folder | session file>...\n");
     return 2;
   }
-  std::printf("| capture | frames | sensor MPJPE m | depth-only MPJPE m | tracked | build | frames/s "
-              "| sensor-bones MPJPE m | tracked | build | frames/s |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  if (std::getenv("SEGUE_FIT_REFINE") != nullptr) {
+    std::printf("| capture | valid before | after exemplars | after refinement | sensor MPJPE m | "
+                "exemplar MPJPE m (accepted) | refined MPJPE m (same frames) | refined MPJPE m "
+                "(all) | refinement s |\n|---|---|---|---|---|---|---|---|---|\n");
+  } else if (std::getenv("SEGUE_FIT_TRUTH_PASS") == nullptr) {
+    std::printf("| capture | frames | sensor MPJPE m | depth-only MPJPE m | tracked | build | "
+                "frames/s | sensor-bones MPJPE m | tracked | build | frames/s |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  }
   int failures = 0;
   for (int a = 1; a < argc; ++a) {
     const std::filesystem::path path = argv[a];

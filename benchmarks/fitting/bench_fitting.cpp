@@ -32,13 +32,16 @@ const Data& data() {
     d.capture = openCapture(folder).value();
     const SkeletonTrack& sensor = *d.capture->track(TrackRole::Sensor);
     PersonSegmenterOptions options;
-    d.clouds = loadOrSegmentCapture(*d.capture, sensor, options,
-                                    personCloudCachePath(folder, personCloudCacheKey(options, sensor, *d.capture)), {})
-                   .value();
+    d.clouds =
+        loadOrSegmentCapture(
+            *d.capture, sensor, options,
+            personCloudCachePath(folder, personCloudCacheKey(options, sensor, *d.capture)), {})
+            .value();
     d.views = pointSetViews(d.clouds);
     d.intrinsics = d.capture->depthSource()->intrinsics();
-    d.fit = fitSkeletonTrack({"swinging_arms", d.views, sensor.timestamps(), d.intrinsics, nullptr}, {})
-                .value();
+    d.fit =
+        fitSkeletonTrack({"swinging_arms", d.views, sensor.timestamps(), d.intrinsics, nullptr}, {})
+            .value();
     return d;
   }();
   return loaded;
@@ -46,7 +49,8 @@ const Data& data() {
 
 double meanPoints(const Data& d) {
   double points = 0.0;
-  for (const PointSetView& view : d.views) points += static_cast<double>(view.size);
+  for (const PointSetView& view : d.views)
+    points += static_cast<double>(view.size);
   return points / static_cast<double>(d.views.size());
 }
 
@@ -60,14 +64,17 @@ void BM_TrackFrame(benchmark::State& state) {
     const auto f = static_cast<std::size_t>(frame);
     const LocalPose start = d.fit->body->rig().toLocalPose(d.fit->track.positions(frame - 1));
     const PersonSilhouette silhouette = silhouetteOf(d.views[f], d.intrinsics, options);
-    const PoseFit fit = fitter.fit(start, {d.views[f], &silhouette, d.fit->track.positions(frame - 1)});
+    const PoseFit fit =
+        fitter.fit(start, {d.views[f], &silhouette, d.fit->track.positions(frame - 1)});
     iterations += fit.iterations;
     benchmark::DoNotOptimize(fit.cost);
     frame = frame + 1 < static_cast<std::int64_t>(d.views.size()) ? frame + 1 : 1;
   }
   state.counters["points"] = meanPoints(d);
-  state.counters["lm_iterations"] = static_cast<double>(iterations) / static_cast<double>(state.iterations());
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["lm_iterations"] =
+      static_cast<double>(iterations) / static_cast<double>(state.iterations());
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TrackFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -89,7 +96,8 @@ void BM_FitCapture(benchmark::State& state) {
   const Data& d = data();
   const SkeletonTrack& sensor = *d.capture->track(TrackRole::Sensor);
   for (auto _ : state) {
-    auto fit = fitSkeletonTrack({"swinging_arms", d.views, sensor.timestamps(), d.intrinsics, nullptr}, {});
+    auto fit = fitSkeletonTrack(
+        {"swinging_arms", d.views, sensor.timestamps(), d.intrinsics, nullptr}, {});
     benchmark::DoNotOptimize(fit);
   }
   state.counters["frames"] = static_cast<double>(d.views.size());

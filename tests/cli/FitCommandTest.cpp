@@ -26,8 +26,8 @@ const Written& written(const test::ScratchDir& scratch) {
     spec.motion = "swinging_arms";
     spec.durationSeconds = 2.0;
     spec.seed = 5;
-    spec.camera.intrinsics = Intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5,
-                                        .cx = 159.5, .cy = 119.5};
+    spec.camera.intrinsics =
+        Intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
     SyntheticCapture made = makeSyntheticCapture(spec).value();
     Written w;
     w.withSkeletons = scratch / "with-skeletons";
@@ -68,10 +68,10 @@ TEST_F(FitCommandTest, ADepthOnlyCaptureGetsAFittedTrackNearTheTruth) {
   const Written& w = written(*scratch_);
   const auto out = *scratch_ / "fitted";
   const auto report = *scratch_ / "fit.json";
-  const auto result = test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --out " +
-                                         test::shellQuoted(out) + " --report " +
-                                         test::shellQuoted(report) + " -q",
-                                     scratch_->path());
+  const auto result =
+      test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --out " + test::shellQuoted(out) +
+                         " --report " + test::shellQuoted(report) + " -q",
+                     scratch_->path());
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("bones from the person's height"), std::string::npos) << result.out;
   const auto json = nlohmann::json::parse(test::readText(report));
@@ -96,7 +96,8 @@ TEST_F(FitCommandTest, WithASensorSkeletonItsBonesSizeTheBody) {
   const auto& entry = json["captures"][0];
   EXPECT_TRUE(entry["bones_from_sensor"].get<bool>());
   // Closer to the truth than the sensor's own skeleton.
-  EXPECT_LT(entry["mean_joint_error_m"].get<double>(), entry["sensor_mean_joint_error_m"].get<double>());
+  EXPECT_LT(entry["mean_joint_error_m"].get<double>(),
+            entry["sensor_mean_joint_error_m"].get<double>());
 }
 
 TEST_F(FitCommandTest, RefinementTurnsRejectedFramesIntoRefinedOnes) {
@@ -128,10 +129,12 @@ TEST_F(FitCommandTest, BadInputsAreRefusedByName) {
   auto result = test::runSegue("fit " + test::shellQuoted(skeletonOnly) + " -q", scratch_->path());
   EXPECT_EQ(result.exitCode, 1);
   EXPECT_NE(result.err.find("no depth frames"), std::string::npos) << result.err;
-  result = test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --seed 1,2 -q", scratch_->path());
+  result =
+      test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --seed 1,2 -q", scratch_->path());
   EXPECT_NE(result.exitCode, 0);
   EXPECT_NE(result.err.find("--seed must be x,y,z"), std::string::npos) << result.err;
-  result = test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --bones knees -q", scratch_->path());
+  result = test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --bones knees -q",
+                          scratch_->path());
   EXPECT_EQ(result.exitCode, 2);
   // A seed where nobody stands: no frame shows a person.
   result = test::runSegue("fit " + test::shellQuoted(w.depthOnly) + " --seed 3,0,1 --no-cache -q",

@@ -111,10 +111,9 @@ double CaptureReestimationSummary::fractionValidBefore() const {
   return frames == 0 ? kNaN : static_cast<double>(valid + exemplar) / static_cast<double>(frames);
 }
 double CaptureReestimationSummary::fractionValidAfter() const {
-  return frames == 0
-             ? kNaN
-             : static_cast<double>(valid + exemplar + reestimated + refined) /
-                   static_cast<double>(frames);
+  return frames == 0 ? kNaN
+                     : static_cast<double>(valid + exemplar + reestimated + refined) /
+                           static_cast<double>(frames);
 }
 double CaptureReestimationSummary::fractionRejected() const {
   return frames == 0 ? kNaN : static_cast<double>(rejected) / static_cast<double>(frames);

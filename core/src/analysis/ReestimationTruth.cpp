@@ -38,9 +38,10 @@ struct ErrorAccumulator {
 
 }  // namespace
 
-SkeletonTrack detail::buildReestimatedTrack(int capture, std::span<const ReestimationInput> inputs,
-                                    std::span<const FrameReestimation> frames, bool align,
-                                    const std::vector<std::vector<Eigen::Vector3f>>& centres) {
+SkeletonTrack detail::buildReestimatedTrack(
+    int capture, std::span<const ReestimationInput> inputs,
+    std::span<const FrameReestimation> frames, bool align,
+    const std::vector<std::vector<Eigen::Vector3f>>& centres) {
   const SkeletonTrack& sensor = *inputs[static_cast<std::size_t>(capture)].sensor;
   SkeletonTrack track("reestimated", TrackRole::Reestimated, sensor.jointSetPtr());
   track.reserve(sensor.frameCount());

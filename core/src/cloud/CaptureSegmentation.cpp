@@ -51,8 +51,8 @@ std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& 
       << ";plane-share=" << o.minPlaneFraction << ";plane-points=" << o.minPlanePoints
       << ";plane-clearance=" << o.planeSeedClearanceMetres
       << ";cluster=" << o.clusterToleranceMetres << ";cluster-points=" << o.minClusterPoints
-      << ";seed-distance=" << o.maxSeedDistanceMetres << ";join=" << o.joinSeededClusters
-      << "," << o.minSeedsToJoin << "," << o.joinSeedMetres << "," << o.joinBodyMetres;
+      << ";seed-distance=" << o.maxSeedDistanceMetres << ";join=" << o.joinSeededClusters << ","
+      << o.minSeedsToJoin << "," << o.joinSeedMetres << "," << o.joinBodyMetres;
   return key.str();
 }
 
@@ -414,7 +414,8 @@ Result<Eigen::Vector3f> centreSeed(const Capture& capture) {
                   "the first depth frame of '" + capture.name() +
                       "' has no reading in the middle of the image: give a seed point");
   }
-  std::nth_element(readings.begin(), readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2),
+  std::nth_element(readings.begin(),
+                   readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2),
                    readings.end());
   return k.unproject(k.cx, k.cy, readings[readings.size() / 2] / 1000.0);
 }
@@ -442,7 +443,8 @@ Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f
   const std::int64_t frames = capture.frameCount();
   track.reserve(frames);
   for (std::int64_t f = 0; f < frames; ++f) {
-    if (progress.cancelled()) return Status(StatusCode::Cancelled, "following the person cancelled");
+    if (progress.cancelled())
+      return Status(StatusCode::Cancelled, "following the person cancelled");
     if (f % 30 == 0) {
       progress.report(static_cast<double>(f) / static_cast<double>(frames),
                       "following the person through " + capture.name());
@@ -454,15 +456,16 @@ Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f
       auto person = segmenter.run(**depth, std::span(&seed, 1));
       if (person && !person->points.empty()) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        for (const Eigen::Vector3f& p : person->points) sum += p.cast<double>();
+        for (const Eigen::Vector3f& p : person->points)
+          sum += p.cast<double>();
         seed = (sum / static_cast<double>(person->points.size())).cast<float>();
         found = true;
       }
     }
     const TrackingState state = found ? TrackingState::Tracked : TrackingState::NotTracked;
     const float confidence = found ? 1.0F : 0.0F;
-    track.appendFrame(static_cast<double>(f) / capture.fps(), std::span(&seed, 1), std::span(&state, 1),
-                      std::span(&confidence, 1));
+    track.appendFrame(static_cast<double>(f) / capture.fps(), std::span(&seed, 1),
+                      std::span(&state, 1), std::span(&confidence, 1));
   }
   progress.report(1.0, "followed the person through " + capture.name());
   return track;

@@ -450,7 +450,8 @@ Result<PersonCloud> PersonSegmenter::run(std::span<const Eigen::Vector3f> points
   stats.chosenCluster = best;
   // Clusters that hold enough of the skeleton's seeds are parts of the same person.
   std::vector<int> person{best};
-  if (options_.joinSeededClusters && static_cast<int>(finiteSeeds.size()) >= 2 * options_.minSeedsToJoin) {
+  if (options_.joinSeededClusters &&
+      static_cast<int>(finiteSeeds.size()) >= 2 * options_.minSeedsToJoin) {
     std::vector<int> owned(clusters.size(), 0);
     for (std::size_t s = 0; s < finiteSeeds.size(); ++s) {
       std::size_t owner = 0;

@@ -38,8 +38,8 @@ double rotationAngle(const Eigen::Quaternionf& q, Eigen::Vector3d* axis) {
 Eigen::Quaternionf rotationFromVector(const Eigen::Vector3d& omega) {
   const double angle = omega.norm();
   if (angle < 1e-12) return Eigen::Quaternionf::Identity();
-  return Eigen::Quaternionf(Eigen::AngleAxisf(static_cast<float>(angle),
-                                              (omega / angle).cast<float>()));
+  return Eigen::Quaternionf(
+      Eigen::AngleAxisf(static_cast<float>(angle), (omega / angle).cast<float>()));
 }
 
 }  // namespace
@@ -109,13 +109,15 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
   work.capsuleA.resize(static_cast<std::size_t>(capsuleCount));
   work.capsuleB.resize(static_cast<std::size_t>(capsuleCount));
   for (int c = 0; c < capsuleCount; ++c) {
-    work.capsuleA[static_cast<std::size_t>(c)] = capsules[static_cast<std::size_t>(c)].a.at(work.joints);
-    work.capsuleB[static_cast<std::size_t>(c)] = capsules[static_cast<std::size_t>(c)].b.at(work.joints);
+    work.capsuleA[static_cast<std::size_t>(c)] =
+        capsules[static_cast<std::size_t>(c)].a.at(work.joints);
+    work.capsuleB[static_cast<std::size_t>(c)] =
+        capsules[static_cast<std::size_t>(c)].b.at(work.joints);
   }
 
   const auto pointCount = static_cast<Eigen::Index>(data.points.size);
-  const bool freeSpace = data.silhouette != nullptr && !data.silhouette->empty() &&
-                         options_.freeSpaceWeight > 0.0;
+  const bool freeSpace =
+      data.silhouette != nullptr && !data.silhouette->empty() && options_.freeSpaceWeight > 0.0;
   const int samples = options_.axisSamples;
   const Eigen::Index sampleRows = freeSpace ? capsuleCount * samples : 0;
   const bool temporal = !data.previousJoints.empty() && options_.temporalWeight > 0.0;
@@ -166,8 +168,9 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
     AxisProjection bestProjection;
     float bestDistance = std::numeric_limits<float>::infinity();
     for (int c = 0; c < capsuleCount; ++c) {
-      const AxisProjection projection = projectOntoAxis(
-          point, work.capsuleA[static_cast<std::size_t>(c)], work.capsuleB[static_cast<std::size_t>(c)]);
+      const AxisProjection projection =
+          projectOntoAxis(point, work.capsuleA[static_cast<std::size_t>(c)],
+                          work.capsuleB[static_cast<std::size_t>(c)]);
       const float surface = projection.axisDistance - capsules[static_cast<std::size_t>(c)].radius;
       if (surface < bestDistance) {
         bestDistance = surface;
@@ -205,8 +208,9 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
     for (int c = 0; c < capsuleCount; ++c) {
       for (int k = 0; k < samples; ++k, ++row) {
         const double s = static_cast<double>(k) / static_cast<double>(samples - 1);
-        const Eigen::Vector3f q = (1.0F - static_cast<float>(s)) * work.capsuleA[static_cast<std::size_t>(c)] +
-                                  static_cast<float>(s) * work.capsuleB[static_cast<std::size_t>(c)];
+        const Eigen::Vector3f q =
+            (1.0F - static_cast<float>(s)) * work.capsuleA[static_cast<std::size_t>(c)] +
+            static_cast<float>(s) * work.capsuleB[static_cast<std::size_t>(c)];
         Eigen::Vector3f gradient;
         const float e = data.silhouette->distance(q, withJacobian ? &gradient : nullptr);
         if (e > 0.02F) ++outside;
@@ -214,7 +218,8 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
         work.weight[row] = scale;
         cost.freeSpace += 0.5 * scale * static_cast<double>(e) * static_cast<double>(e);
         if (withJacobian && e > 0.0F)
-          addCapsuleGradient(row, capsules[static_cast<std::size_t>(c)], s, gradient.cast<double>());
+          addCapsuleGradient(row, capsules[static_cast<std::size_t>(c)], s,
+                             gradient.cast<double>());
       }
     }
     cost.outsideFraction = static_cast<double>(outside) / static_cast<double>(sampleRows);
@@ -272,8 +277,10 @@ LocalPose ArticulatedFitter::applyStep(const LocalPose& pose, const Eigen::Vecto
     const Eigen::Vector3d omega = delta.segment<3>(3 + 3 * static_cast<Eigen::Index>(a));
     const int parent = rig.jointSet().parent(joint);
     const Eigen::Vector3d local =
-        parent < 0 ? omega
-                   : Eigen::Vector3d(globals[static_cast<std::size_t>(parent)].conjugate().cast<double>() * omega);
+        parent < 0
+            ? omega
+            : Eigen::Vector3d(globals[static_cast<std::size_t>(parent)].conjugate().cast<double>() *
+                              omega);
     auto& rotation = out.localRotations[static_cast<std::size_t>(joint)];
     rotation = (rotationFromVector(local) * rotation).normalized();
   }

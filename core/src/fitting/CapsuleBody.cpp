@@ -33,7 +33,8 @@ double heightPerBoneSum() {
   static const double ratio = [] {
     const BodyModel body = BodyModel::create({.heightMetres = kReferenceHeight}).value();
     std::vector<Eigen::Vector3f> offsets(static_cast<std::size_t>(J::Count));
-    for (int j = 0; j < J::Count; ++j) offsets[static_cast<std::size_t>(j)] = toOptical(body.restOffset(j));
+    for (int j = 0; j < J::Count; ++j)
+      offsets[static_cast<std::size_t>(j)] = toOptical(body.restOffset(j));
     const Rig rig = Rig::create(sharedJointSet(JointSet::kinectV1()), offsets).value();
     return kReferenceHeight / verticalBoneSum(rig);
   }();
@@ -87,7 +88,9 @@ Result<CapsuleBody> CapsuleBody::fromRig(Rig rig, double girth) {
   return CapsuleBody(std::move(rig), height, girth);
 }
 
-CapsuleBody CapsuleBody::withGirth(double girth) const { return CapsuleBody(rig_, height_, girth); }
+CapsuleBody CapsuleBody::withGirth(double girth) const {
+  return CapsuleBody(rig_, height_, girth);
+}
 
 void CapsuleBody::buildCapsules() {
   // Radii of the synthetic person's flesh at this height and girth (segue/synth/BodyModel.cpp);

@@ -16,7 +16,9 @@ void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std
                          std::vector<float>& z) {
   const int n = static_cast<int>(f.size());
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  auto at = [](auto& values, int i) -> auto& { return values[static_cast<std::size_t>(i)]; };
+  auto at = [](auto& values, int i) -> auto& {
+    return values[static_cast<std::size_t>(i)];
+  };
   int k = 0;
   at(v, 0) = 0;
   at(z, 0) = -kInf;
@@ -38,7 +40,8 @@ void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std
   }
   k = 0;
   for (int q = 0; q < n; ++q) {
-    while (at(z, k + 1) < static_cast<float>(q)) ++k;
+    while (at(z, k + 1) < static_cast<float>(q))
+      ++k;
     const float dq = static_cast<float>(q - at(v, k));
     at(d, q) = dq * dq + at(f, at(v, k));
   }
@@ -78,7 +81,8 @@ PersonSilhouette PersonSilhouette::fromPoints(PointSetView points, const Intrins
   if (!any) return out;
 
   std::vector<float> grid(person.size());
-  for (std::size_t i = 0; i < person.size(); ++i) grid[i] = person[i] != 0 ? 0.0F : kFar;
+  for (std::size_t i = 0; i < person.size(); ++i)
+    grid[i] = person[i] != 0 ? 0.0F : kFar;
   const int longest = std::max(w, h);
   std::vector<float> f(static_cast<std::size_t>(longest)), d(static_cast<std::size_t>(longest));
   std::vector<int> v(static_cast<std::size_t>(longest));
@@ -88,11 +92,12 @@ PersonSilhouette PersonSilhouette::fromPoints(PointSetView points, const Intrins
     d.resize(static_cast<std::size_t>(h));
     for (int y = 0; y < h; ++y)
       f[static_cast<std::size_t>(y)] =
-          grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+          grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+               static_cast<std::size_t>(x)];
     distanceTransform1d(f, d, v, z);
     for (int y = 0; y < h; ++y)
-      grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          d[static_cast<std::size_t>(y)];
+      grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+           static_cast<std::size_t>(x)] = d[static_cast<std::size_t>(y)];
   }
   f.resize(static_cast<std::size_t>(w));
   d.resize(static_cast<std::size_t>(w));
@@ -124,7 +129,8 @@ float PersonSilhouette::distance(const Eigen::Vector3f& point, Eigen::Vector3f* 
   const float cv = (fy * point.y() / z + static_cast<float>(intrinsics_.cy)) / cell - 0.5F;
   // Outside the image the camera saw nothing, free space included: a body part there (legs
   // below the bottom edge of a close-up) is not contradicted.
-  const float maxU = static_cast<float>(widthCells_ - 1), maxV = static_cast<float>(heightCells_ - 1);
+  const float maxU = static_cast<float>(widthCells_ - 1),
+              maxV = static_cast<float>(heightCells_ - 1);
   if (cu < -0.5F || cv < -0.5F || cu > maxU + 0.5F || cv > maxV + 0.5F) return 0.0F;
   const float u = std::clamp(cu, 0.0F, maxU), v = std::clamp(cv, 0.0F, maxV);
   const int u0 = std::max(0, std::min(static_cast<int>(std::floor(u)), widthCells_ - 2));

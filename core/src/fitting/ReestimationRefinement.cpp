@@ -7,13 +7,6 @@
 namespace segue {
 namespace {
 
-Eigen::Vector3f centroidOf(PointSetView points) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < points.size; ++i)
-    sum += Eigen::Vector3d(points.x[i], points.y[i], points.z[i]);
-  return (sum / static_cast<double>(std::max<std::size_t>(points.size, 1))).cast<float>();
-}
-
 bool complete(std::span<const TrackingState> states) {
   for (TrackingState state : states)
     if (state == TrackingState::NotTracked) return false;
@@ -34,7 +27,7 @@ std::vector<std::uint8_t> validSamples(const SkeletonTrack& sensor,
         usable.push_back(0);
       } else {
         usable.push_back(valid && state == TrackingState::Tracked ? Rig::kPreferredSample
-                                                                   : Rig::kFallbackSample);
+                                                                  : Rig::kFallbackSample);
       }
     }
   }
@@ -53,11 +46,10 @@ const char* toString(RefinementAcceptance acceptance) {
   return "body-fit";
 }
 
-Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInput> inputs,
-                                                std::span<const std::optional<Intrinsics>> intrinsics,
-                                                const RefinementOptions& refinement,
-                                                ReestimationResult& result,
-                                                const ProgressReporter& progress) {
+Result<RefinementStatistics> refineReestimation(
+    std::span<const ReestimationInput> inputs,
+    std::span<const std::optional<Intrinsics>> intrinsics, const RefinementOptions& refinement,
+    ReestimationResult& result, const ProgressReporter& progress) {
   const SkeletonFittingOptions& options = refinement.fitting;
   SEGUE_RETURN_IF_ERROR(options.validate());
   if (inputs.size() != result.captures.size() || intrinsics.size() != inputs.size()) {
@@ -72,18 +64,20 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
     CaptureReestimation& capture = result.captures[c];
     if (input.sensor->jointSet() != JointSet::kinectV1()) {
       return Status(StatusCode::Unsupported,
-                    input.captureName + ": refinement fits the kinect_v1 body; this capture's "
-                                        "skeleton is '" + input.sensor->jointSet().name() + "'");
+                    input.captureName +
+                        ": refinement fits the kinect_v1 body; this capture's "
+                        "skeleton is '" +
+                        input.sensor->jointSet().name() + "'");
     }
     std::vector<std::int64_t> todo;
     for (std::int64_t f = 0; f < static_cast<std::int64_t>(capture.frames.size()); ++f) {
       const FrameReestimation& frame = capture.frames[static_cast<std::size_t>(f)];
-      const bool failing = frame.status == FrameStatus::Reestimated ||
-                           (frame.status == FrameStatus::Rejected &&
-                            frame.reason != RejectReason::NoPoints &&
-                            frame.reason != RejectReason::ImplausibleSegmentation);
-      if (failing && static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >=
-                         options.minimumPoints)
+      const bool failing =
+          frame.status == FrameStatus::Reestimated ||
+          (frame.status == FrameStatus::Rejected && frame.reason != RejectReason::NoPoints &&
+           frame.reason != RejectReason::ImplausibleSegmentation);
+      if (failing &&
+          static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >= options.minimumPoints)
         todo.push_back(f);
     }
     statistics.attempted += static_cast<std::int64_t>(todo.size());
@@ -121,12 +115,14 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
         std::vector<Eigen::Vector3f> positions(from.sensor->positions(frame.exemplarFrame).begin(),
                                                from.sensor->positions(frame.exemplarFrame).end());
         const Eigen::Vector3f shift =
-            centroidOf(points) -
-            centroidOf(from.clouds[static_cast<std::size_t>(frame.exemplarFrame)]);
-        for (auto& p : positions) p += shift;
+            pointCentroid(points) -
+            pointCentroid(from.clouds[static_cast<std::size_t>(frame.exemplarFrame)]);
+        for (auto& p : positions)
+          p += shift;
         starts.push_back(body.rig().toLocalPose(positions));
       }
-      if (complete(input.sensor->states(f))) starts.push_back(body.rig().toLocalPose(input.sensor->positions(f)));
+      if (complete(input.sensor->states(f)))
+        starts.push_back(body.rig().toLocalPose(input.sensor->positions(f)));
       const PersonSilhouette silhouette =
           intrinsics[c] ? silhouetteOf(points, *intrinsics[c], options) : PersonSilhouette();
       const FitFrameData data{points, &silhouette, {}};
@@ -135,14 +131,16 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
         PoseFit fit = fitter.fit(from, data);
         if (!best || fit.cost.total() < best->cost.total()) best = std::move(fit);
       };
-      for (const LocalPose& from : starts) consider(from);
+      for (const LocalPose& from : starts)
+        consider(from);
       const auto explains = [&](const FitCost& cost) {
         return cost.meanSurfaceMetres <= options.lostSurfaceMetres &&
                cost.outsideFraction <= options.lostOutsideFraction &&
                cost.unexplainedFraction <= options.lostUnexplainedFraction;
       };
       if (!best || !explains(best->cost)) {
-        for (const LocalPose& from : freshStartPoses(body, points)) consider(from);
+        for (const LocalPose& from : freshStartPoses(body, points))
+          consider(from);
       }
       if (best && explains(best->cost)) fits[t] = std::move(best);
     }
@@ -152,8 +150,8 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
       if (!fits[t]) continue;
       const std::int64_t f = todo[t];
       const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
-      const double distance =
-          fitDistance(points, SkeletonGeometry::fromPositions(joints, fits[t]->joints), paper.measure);
+      const double distance = fitDistance(
+          points, SkeletonGeometry::fromPositions(joints, fits[t]->joints), paper.measure);
       if (refinement.acceptance == RefinementAcceptance::PaperMeasure &&
           !(distance <= paper.thresholdMetres))
         continue;
@@ -164,8 +162,10 @@ Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInpu
       frame.fitAfter = distance;
       auto positions = capture.track.positions(f);
       std::copy(fits[t]->joints.begin(), fits[t]->joints.end(), positions.begin());
-      for (TrackingState& state : capture.track.states(f)) state = TrackingState::Tracked;
-      for (float& confidence : capture.track.confidences(f)) confidence = 1.0F;
+      for (TrackingState& state : capture.track.states(f))
+        state = TrackingState::Tracked;
+      for (float& confidence : capture.track.confidences(f))
+        confidence = 1.0F;
       ++statistics.refined;
     }
     capture.summary = summariseReestimation(capture.frames, capture.summary.exemplarCandidates);

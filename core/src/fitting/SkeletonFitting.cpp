@@ -13,17 +13,12 @@ namespace {
 using J = SynthJoint;
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Vector3f centroidOf(PointSetView points) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < points.size; ++i) sum += Eigen::Vector3d(points.x[i], points.y[i], points.z[i]);
-  return (sum / static_cast<double>(std::max<std::size_t>(points.size, 1))).cast<float>();
-}
-
-// The pose a fresh start gives the arms: the upper arm turned from its rest direction to hang
-// `abduction` radians out from straight down, in the plane facing the camera.
-void setArms(const CapsuleBody& body, double abduction, LocalPose& pose) {
+// The pose a fresh start gives the arms: each upper arm turned from its rest direction to hang
+// `left` / `right` radians out from straight down, in the plane facing the camera.
+void setArms(const CapsuleBody& body, double left, double right, LocalPose& pose) {
   const Rig& rig = body.rig();
   for (int side = 0; side < 2; ++side) {
+    const double abduction = side == 0 ? left : right;
     const int shoulder = side == 0 ? J::ShoulderLeft : J::ShoulderRight;
     const Eigen::Vector3f rest = rig.restOffset(shoulder + 1).normalized();
     const float outward = side == 0 ? 1.0F : -1.0F;  // the person's left is the camera's +x
@@ -70,7 +65,8 @@ double heightFromPoints(std::span<const PointSetView> frames) {
     extents.push_back(static_cast<double>(*high - *low));
   }
   if (extents.empty()) return 0.0;
-  std::nth_element(extents.begin(), extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
+  std::nth_element(extents.begin(),
+                   extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
                    extents.end());
   return extents[extents.size() / 2];
 }
@@ -163,21 +159,36 @@ double SkeletonFitSummary::framesPerSecond() const {
 
 std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView points) {
   // The visible surface is the front of the body: its axis lies about a torso's depth behind.
-  const Eigen::Vector3f root = centroidOf(points) + Eigen::Vector3f(0.0F, 0.0F, 0.08F);
+  const Eigen::Vector3f root = pointCentroid(points) + Eigen::Vector3f(0.0F, 0.0F, 0.08F);
   std::vector<LocalPose> starts;
   for (double degrees : {10.0, 50.0, 90.0, 170.0}) {
     LocalPose pose = body.standingPose(root);
-    setArms(body, degrees * kPi / 180.0, pose);
+    setArms(body, degrees * kPi / 180.0, degrees * kPi / 180.0, pose);
+    setLegsStraight(body, pose);
+    starts.push_back(std::move(pose));
+  }
+  // One arm raised (overhead or sideways), the other hanging: waving, pointing, reaching.
+  for (const auto& [left, right] : {std::pair{170.0, 10.0}, std::pair{10.0, 170.0},
+                                    std::pair{90.0, 10.0}, std::pair{10.0, 90.0}}) {
+    LocalPose pose = body.standingPose(root);
+    setArms(body, left * kPi / 180.0, right * kPi / 180.0, pose);
     setLegsStraight(body, pose);
     starts.push_back(std::move(pose));
   }
   // Hands held together in front of the body (a ready stance, a handshake about to happen).
   LocalPose inFront = body.standingPose(root);
-  setArms(body, 10.0 * kPi / 180.0, inFront);
+  setArms(body, 10.0 * kPi / 180.0, 10.0 * kPi / 180.0, inFront);
   setLegsStraight(body, inFront);
   setForearms(body, inFront);
   starts.push_back(std::move(inFront));
   return starts;
+}
+
+Eigen::Vector3f pointCentroid(PointSetView points) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i)
+    sum += Eigen::Vector3d(points.x[i], points.y[i], points.z[i]);
+  return (sum / static_cast<double>(std::max<std::size_t>(points.size, 1))).cast<float>();
 }
 
 PersonSilhouette silhouetteOf(PointSetView points, const Intrinsics& intrinsics,
@@ -186,10 +197,12 @@ PersonSilhouette silhouetteOf(PointSetView points, const Intrinsics& intrinsics,
   if (cell == 0) {
     // About the spacing of the voxel-downsampled points where the person stands.
     double depth = 0.0;
-    for (std::size_t i = 0; i < points.size; ++i) depth += points.z[i];
+    for (std::size_t i = 0; i < points.size; ++i)
+      depth += points.z[i];
     depth = points.size > 0 ? depth / static_cast<double>(points.size) : 2.5;
     const double leaf = std::max(options.voxelLeafMetres, 0.005);
-    cell = std::clamp(static_cast<int>(std::lround(leaf * intrinsics.fx / std::max(depth, 0.5))), 1, 16);
+    cell = std::clamp(static_cast<int>(std::lround(leaf * intrinsics.fx / std::max(depth, 0.5))), 1,
+                      16);
   }
   return PersonSilhouette::fromPoints(points, intrinsics, cell, 1);
 }
@@ -206,16 +219,22 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
   auto framesWithPerson = [&](std::int64_t limit) {
     std::vector<std::int64_t> frames;
     const double first = frameCount > 0 ? input.timestamps.front() : 0.0;
-    for (std::int64_t f = 0; f < frameCount && static_cast<std::int64_t>(frames.size()) < limit; ++f) {
-      if (input.timestamps[static_cast<std::size_t>(f)] - first > options.calibrationSeconds && !frames.empty()) break;
+    for (std::int64_t f = 0; f < frameCount && static_cast<std::int64_t>(frames.size()) < limit;
+         ++f) {
+      if (input.timestamps[static_cast<std::size_t>(f)] - first > options.calibrationSeconds &&
+          !frames.empty())
+        break;
       if (static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >= options.minimumPoints)
         frames.push_back(f);
     }
     // Nobody in the first seconds: calibrate on the first frames that show someone.
     for (std::int64_t f = 0; frames.empty() && f < frameCount; ++f) {
-      if (static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >= options.minimumPoints) {
-        for (std::int64_t g = f; g < frameCount && static_cast<std::int64_t>(frames.size()) < limit; ++g)
-          if (static_cast<int>(input.clouds[static_cast<std::size_t>(g)].size) >= options.minimumPoints)
+      if (static_cast<int>(input.clouds[static_cast<std::size_t>(f)].size) >=
+          options.minimumPoints) {
+        for (std::int64_t g = f; g < frameCount && static_cast<std::int64_t>(frames.size()) < limit;
+             ++g)
+          if (static_cast<int>(input.clouds[static_cast<std::size_t>(g)].size) >=
+              options.minimumPoints)
             frames.push_back(g);
       }
     }
@@ -228,9 +247,9 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
                       std::to_string(options.minimumPoints) + " points: nothing to fit");
   }
   auto silhouetteFor = [&](std::int64_t f) {
-    return input.intrinsics ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)],
-                                           *input.intrinsics, options)
-                            : PersonSilhouette();
+    return input.intrinsics
+               ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)], *input.intrinsics, options)
+               : PersonSilhouette();
   };
 
   // Step 1: the person's build. Bones from the sensor skeleton where there is one (a median over
@@ -257,7 +276,8 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     }
   }
   std::vector<PersonSilhouette> calibrationSilhouettes;
-  for (std::int64_t f : calibration) calibrationSilhouettes.push_back(silhouetteFor(f));
+  for (std::int64_t f : calibration)
+    calibrationSilhouettes.push_back(silhouetteFor(f));
   // The first body tried searches every start on every calibration frame; later candidates
   // (another height or girth) start from the poses it found, which is most of the search's cost.
   std::vector<LocalPose> calibrationPoses;
@@ -270,7 +290,8 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
       const FitFrameData data{points, &calibrationSilhouettes[i], {}};
       if (search) {
         std::vector<LocalPose> starts = freshStartPoses(candidate, points);
-        if (auto pose = sensorPose(candidate, input.sensor, calibration[i])) starts.push_back(*pose);
+        if (auto pose = sensorPose(candidate, input.sensor, calibration[i]))
+          starts.push_back(*pose);
         Candidate best = bestOf(fitter, starts, data);
         total += best.score;
         calibrationPoses.push_back(std::move(best.fit.pose));
@@ -282,8 +303,8 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
   };
   // A few values, then the vertex of the parabola through the best and its neighbours.
   auto bestFactor = [](const std::vector<double>& factors, const std::vector<double>& costs) {
-    const auto best = static_cast<std::size_t>(
-        std::min_element(costs.begin(), costs.end()) - costs.begin());
+    const auto best =
+        static_cast<std::size_t>(std::min_element(costs.begin(), costs.end()) - costs.begin());
     if (best == 0 || best + 1 == factors.size()) return factors[best];
     const double a = costs[best - 1], b = costs[best], c = costs[best + 1];
     const double denominator = a - 2.0 * b + c;
@@ -292,12 +313,12 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     return factors[best] + 0.5 * step * (a - c) / denominator;
   };
   if (!body) {
-    const double spanned = heightFromPoints(
-        [&] {
-          std::vector<PointSetView> views;
-          for (std::int64_t f : calibration) views.push_back(input.clouds[static_cast<std::size_t>(f)]);
-          return views;
-        }());
+    const double spanned = heightFromPoints([&] {
+      std::vector<PointSetView> views;
+      for (std::int64_t f : calibration)
+        views.push_back(input.clouds[static_cast<std::size_t>(f)]);
+      return views;
+    }());
     // A person cut off by the image's bottom edge (a close-up of the upper body) spans less
     // than their height: then the heights of adults are searched instead.
     bool cutOff = false;
@@ -313,11 +334,11 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     }
     const double guess = cutOff ? 1.7 : std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
     const std::vector<double> factors =
-        cutOff ? std::vector<double>{0.85, 0.91, 0.97, 1.03, 1.09, 1.15}
-               : std::vector<double>{1.0};
+        cutOff ? std::vector<double>{0.85, 0.91, 0.97, 1.03, 1.09, 1.15} : std::vector<double>{1.0};
     std::vector<double> costs(factors.size());
     std::vector<std::size_t> order(factors.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    for (std::size_t k = 0; k < order.size(); ++k)
+      order[k] = k;
     // The middle first: the first body tried searches the starts for the others.
     std::swap(order[0], order[order.size() / 2]);
     for (std::size_t k : order) {
@@ -328,9 +349,10 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     body = CapsuleBody::fromHeight(height).value();
   }
   {
-    const std::vector<double> girths{0.6, 0.75, 0.9, 1.05, 1.2};
+    const std::vector<double> girths{0.6, 0.8, 1.0, 1.2, 1.4};
     std::vector<double> costs(girths.size());
-    for (std::size_t k : {2, 0, 1, 3, 4}) costs[k] = calibrationCost(body->withGirth(girths[k]));
+    for (std::size_t k : {2, 0, 1, 3, 4})
+      costs[k] = calibrationCost(body->withGirth(girths[k]));
     body = body->withGirth(std::clamp(bestFactor(girths, costs), 0.6, 1.8));
   }
 
@@ -350,34 +372,39 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
   auto calibrated = calibrateBody(input, options);
   if (!calibrated) return calibrated.status();
   auto silhouetteFor = [&](std::int64_t f) {
-    return input.intrinsics ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)],
-                                           *input.intrinsics, options)
-                            : PersonSilhouette();
+    return input.intrinsics
+               ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)], *input.intrinsics, options)
+               : PersonSilhouette();
   };
   const bool bonesFromSensor = calibrated->bonesFromSensor;
   std::optional<CapsuleBody> body = std::move(calibrated->body);
   const std::vector<std::int64_t> calibration{calibrated->firstFrame};
 
   // Step 2: every frame, from the previous fit; a fresh start where tracking is lost.
-  SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted,
-                                sharedJointSet(JointSet::kinectV1())),
-                  {}, {}, body};
+  SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted, sharedJointSet(JointSet::kinectV1())),
+                  {},
+                  {},
+                  body};
   out.frames.resize(static_cast<std::size_t>(frameCount));
   out.track.reserve(frameCount);
   const ArticulatedFitter fitter(*out.body, options.fit);
   const int jointCount = out.body->rig().jointCount();
   std::vector<Eigen::Vector3f> lastJoints = out.body->rig().toPositions(
-      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(calibration.front())]).front());
+      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(calibration.front())])
+          .front());
   std::optional<LocalPose> previous;
   std::vector<TrackingState> tracked(static_cast<std::size_t>(jointCount), TrackingState::Tracked);
-  std::vector<TrackingState> notTracked(static_cast<std::size_t>(jointCount), TrackingState::NotTracked);
-  std::vector<float> ones(static_cast<std::size_t>(jointCount), 1.0F), zeros(static_cast<std::size_t>(jointCount), 0.0F);
+  std::vector<TrackingState> notTracked(static_cast<std::size_t>(jointCount),
+                                        TrackingState::NotTracked);
+  std::vector<float> ones(static_cast<std::size_t>(jointCount), 1.0F),
+      zeros(static_cast<std::size_t>(jointCount), 0.0F);
   double surfaceSum = 0.0;
   for (std::int64_t f = 0; f < frameCount; ++f) {
     if (progress.cancelled()) return Status(StatusCode::Cancelled, "fitting cancelled");
     if (f % 30 == 0) {
-      progress.report(static_cast<double>(f) / static_cast<double>(std::max<std::int64_t>(frameCount, 1)),
-                      "fitting " + input.captureName);
+      progress.report(
+          static_cast<double>(f) / static_cast<double>(std::max<std::int64_t>(frameCount, 1)),
+          "fitting " + input.captureName);
     }
     FittedFrame& frame = out.frames[static_cast<std::size_t>(f)];
     const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
@@ -398,7 +425,9 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
       continue;
     }
     const PersonSilhouette silhouette = silhouetteFor(f);
-    const FitFrameData data{points, &silhouette, previous ? std::span<const Eigen::Vector3f>(lastJoints) : std::span<const Eigen::Vector3f>()};
+    const FitFrameData data{points, &silhouette,
+                            previous ? std::span<const Eigen::Vector3f>(lastJoints)
+                                     : std::span<const Eigen::Vector3f>()};
     std::optional<PoseFit> chosen;
     bool fresh = false;
     if (previous) {
@@ -412,11 +441,13 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
         // The last pose, moved onto this frame's points (a person who stepped aside), and the
         // last pose with the arms reset to each start's (an arm caught in a wrong fold).
         LocalPose moved = *previous;
-        moved.rootTranslation += centroidOf(points) - centroidOf(input.clouds[static_cast<std::size_t>(f - 1)]);
+        moved.rootTranslation +=
+            pointCentroid(points) - pointCentroid(input.clouds[static_cast<std::size_t>(f - 1)]);
         const std::size_t standing = starts.size();
         for (std::size_t s = 0; s < std::min<std::size_t>(standing, 4); ++s) {
           LocalPose armsReset = moved;
-          for (int shoulder : {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ShoulderRight)}) {
+          for (int shoulder :
+               {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ShoulderRight)}) {
             for (int j = shoulder; j < shoulder + 4; ++j)
               armsReset.localRotations[static_cast<std::size_t>(j)] =
                   starts[s].localRotations[static_cast<std::size_t>(j)];

@@ -145,16 +145,16 @@ TEST(PersonSegmenter, TheClustersASkeletonSpansAreOnePerson) {
   std::vector<Eigen::Vector3f> points;
   auto slab = [&](float x0, float x1, float y0, float y1, float z) {
     for (float x = x0; x <= x1; x += 0.02F)
-      for (float y = y0; y <= y1; y += 0.02F) points.emplace_back(x, y, z);
+      for (float y = y0; y <= y1; y += 0.02F)
+        points.emplace_back(x, y, z);
   };
   slab(-0.2F, 0.2F, -0.9F, 0.0F, 2.5F);   // upper body
   slab(-0.15F, 0.15F, 0.1F, 0.9F, 2.6F);  // legs, 10 cm below and behind
   slab(0.6F, 0.9F, 0.5F, 0.9F, 2.5F);     // a chair
-  const Eigen::Vector3f seeds[] = {{0, -0.8F, 2.55F}, {0, -0.5F, 2.55F}, {0, -0.2F, 2.55F},
-                                   {-0.15F, -0.4F, 2.55F}, {0.15F, -0.4F, 2.55F},
-                                   {0.5F, 0.6F, 2.5F},  // a hand reaching towards the chair
-                                   {-0.1F, 0.3F, 2.65F}, {0.1F, 0.3F, 2.65F},
-                                   {-0.1F, 0.8F, 2.65F}, {0.1F, 0.8F, 2.65F}};
+  const Eigen::Vector3f seeds[] = {
+      {0, -0.8F, 2.55F},     {0, -0.5F, 2.55F},   {0, -0.2F, 2.55F},    {-0.15F, -0.4F, 2.55F},
+      {0.15F, -0.4F, 2.55F}, {0.5F, 0.6F, 2.5F},  // a hand reaching towards the chair
+      {-0.1F, 0.3F, 2.65F},  {0.1F, 0.3F, 2.65F}, {-0.1F, 0.8F, 2.65F}, {0.1F, 0.8F, 2.65F}};
   PersonSegmenterOptions options;
   options.removeFloor = options.removeWall = false;
   options.voxelLeafMetres = 0.0;

@@ -16,7 +16,8 @@ namespace {
 
 using J = SynthJoint;
 
-const Intrinsics kCamera{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
+const Intrinsics kCamera{
+    .width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
 
 // A pose away from the rest: root 2.5 m in front of the camera, every articulated joint turned
 // by a few degrees about a random axis, the left elbow bent far.
@@ -35,7 +36,8 @@ LocalPose posed(const CapsuleBody& body, unsigned seed, double degrees) {
 }
 
 // Points on the camera-facing half of every capsule of the body at `pose`.
-PointSet surfacePoints(const CapsuleBody& body, const LocalPose& pose, int perCapsule, unsigned seed) {
+PointSet surfacePoints(const CapsuleBody& body, const LocalPose& pose, int perCapsule,
+                       unsigned seed) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<float> unit(0.0F, 1.0F);
   const std::vector<Eigen::Vector3f> joints = body.rig().toPositions(pose);
@@ -52,7 +54,7 @@ PointSet surfacePoints(const CapsuleBody& body, const LocalPose& pose, int perCa
       const Eigen::Vector3f normal = std::cos(angle) * u + std::sin(angle) * v;
       const Eigen::Vector3f p = a + s * (b - a) + capsule.radius * normal;
       if (normal.dot(p) >= 0.0F) continue;  // faces away from the camera at the origin
-      bool buried = false;  // inside another capsule: no camera would see it
+      bool buried = false;                  // inside another capsule: no camera would see it
       for (const BodyCapsule& other : body.capsules()) {
         const AxisProjection q = projectOntoAxis(p, other.a.at(joints), other.b.at(joints));
         if (&other != &capsule && q.axisDistance < other.radius - 0.005F) buried = true;
@@ -65,9 +67,11 @@ PointSet surfacePoints(const CapsuleBody& body, const LocalPose& pose, int perCa
   return PointSet::fromPoints(points);
 }
 
-double meanJointError(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {
+double meanJointError(const std::vector<Eigen::Vector3f>& a,
+                      const std::vector<Eigen::Vector3f>& b) {
   double sum = 0.0;
-  for (std::size_t j = 0; j < a.size(); ++j) sum += static_cast<double>((a[j] - b[j]).norm());
+  for (std::size_t j = 0; j < a.size(); ++j)
+    sum += static_cast<double>((a[j] - b[j]).norm());
   return sum / static_cast<double>(a.size());
 }
 
@@ -124,7 +128,8 @@ TEST(ArticulatedFitTest, RecoversAPoseFromPointsOnItsSurface) {
   // About what a person moves between two frames at 30 frames/s in a brisk movement. (From
   // much farther, nearest-capsule correspondences can fold a limb: tracking then restarts.)
   start.rootTranslation += Eigen::Vector3f(0.03F, -0.02F, 0.03F);
-  for (int j : {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ElbowRight), static_cast<int>(J::HipLeft)}) {
+  for (int j : {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ElbowRight),
+                static_cast<int>(J::HipLeft)}) {
     start.localRotations[static_cast<std::size_t>(j)] =
         Eigen::Quaternionf(Eigen::AngleAxisf(0.15F, Eigen::Vector3f(0.0F, 0.0F, 1.0F))) *
         start.localRotations[static_cast<std::size_t>(j)];
@@ -147,7 +152,8 @@ TEST(ArticulatedFitTest, TheSameInputGivesTheSamePose) {
   const PoseFit first = fitter.fit(start, {points.view(), &silhouette, {}});
   const PoseFit second = fitter.fit(start, {points.view(), &silhouette, {}});
   ASSERT_EQ(first.joints.size(), second.joints.size());
-  for (std::size_t j = 0; j < first.joints.size(); ++j) EXPECT_EQ(first.joints[j], second.joints[j]);
+  for (std::size_t j = 0; j < first.joints.size(); ++j)
+    EXPECT_EQ(first.joints[j], second.joints[j]);
   EXPECT_EQ(first.iterations, second.iterations);
 }
 
@@ -161,7 +167,8 @@ TEST(ArticulatedFitTest, JointLimitsHoldTheElbowBack) {
   const LocalPose truth = body.standingPose(Eigen::Vector3f(0.0F, 0.0F, 2.5F));
   const PointSet points = surfacePoints(body, truth, 60, 31);
   LocalPose start = truth;
-  start.localRotations[J::ElbowLeft] = Eigen::Quaternionf(Eigen::AngleAxisf(2.8F, Eigen::Vector3f::UnitX()));
+  start.localRotations[J::ElbowLeft] =
+      Eigen::Quaternionf(Eigen::AngleAxisf(2.8F, Eigen::Vector3f::UnitX()));
   const PoseFit fit = fitter.fit(start, {points.view(), nullptr, {}});
   const double angle = Eigen::AngleAxisf(fit.pose.localRotations[J::ElbowLeft]).angle();
   EXPECT_LT(angle, 90.0 * M_PI / 180.0 + 0.05);

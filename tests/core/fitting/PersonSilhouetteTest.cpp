@@ -8,13 +8,15 @@
 namespace segue {
 namespace {
 
-const Intrinsics kCamera{.width = 160, .height = 120, .fx = 131.25, .fy = 131.25, .cx = 79.5, .cy = 59.5};
+const Intrinsics kCamera{
+    .width = 160, .height = 120, .fx = 131.25, .fy = 131.25, .cx = 79.5, .cy = 59.5};
 
 // A flat 0.4 x 0.8 m person 2 m in front of the camera, a point every centimetre.
 PointSet board() {
   std::vector<Eigen::Vector3f> points;
   for (float x = -0.2F; x <= 0.2F; x += 0.01F)
-    for (float y = -0.4F; y <= 0.4F; y += 0.01F) points.emplace_back(x, y, 2.0F);
+    for (float y = -0.4F; y <= 0.4F; y += 0.01F)
+      points.emplace_back(x, y, 2.0F);
   return PointSet::fromPoints(points);
 }
 

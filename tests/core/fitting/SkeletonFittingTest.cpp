@@ -37,8 +37,8 @@ const Scene& scene(const std::string& motion) {
     spec.motion = motion;
     spec.durationSeconds = 3.0;
     spec.seed = 77;
-    spec.camera.intrinsics = Intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5,
-                                        .cx = 159.5, .cy = 119.5};
+    spec.camera.intrinsics =
+        Intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
     entry = std::make_unique<Scene>(Scene{makeSyntheticCapture(spec).value(), {}, {}});
     entry->clouds =
         segmentCapture(entry->made.capture, entry->sensor(), PersonSegmenterOptions{}).value();
@@ -97,7 +97,8 @@ TEST(SkeletonFittingTest, RecoversWithinTenFramesAfterThePersonVanishes) {
   const Scene& s = scene("swinging_arms");
   std::vector<PointSetView> views = s.views;
   // Frames 30-34 show nobody; frame 35 shows the person 0.6 m to the side (a wrong cloud).
-  for (std::size_t f = 30; f < 35; ++f) views[f] = PointSetView{};
+  for (std::size_t f = 30; f < 35; ++f)
+    views[f] = PointSetView{};
   const SkeletonFit fit = depthOnlyFit(s, views);
   for (std::size_t f = 30; f < 35; ++f) {
     EXPECT_EQ(fit.frames[f].status, FittedFrameStatus::NotTracked);
@@ -168,7 +169,8 @@ TEST(SkeletonFittingTest, ThePaperAcceptanceRejectsCorrectSkeletons) {
   const Scene& s = scene("stretching_arms");
   const auto truthFits = fitTrack(s.truth(), s.views, FitOptions{});
   ASSERT_TRUE(truthFits);
-  for (const FrameFit& fit : *truthFits) EXPECT_FALSE(fit.passes(0.1));
+  for (const FrameFit& fit : *truthFits)
+    EXPECT_FALSE(fit.passes(0.1));
   const ReestimationInput input{"scene", &s.sensor(), s.views, &s.truth()};
   ReestimationResult result = ExemplarReestimator({}).run(std::span(&input, 1)).value();
   const std::optional<Intrinsics> intrinsics = s.intrinsics();
@@ -195,7 +197,8 @@ TEST(SkeletonFittingTest, TheFittedTrackRoundTripsThroughTheNativeFormat) {
   for (std::int64_t f = 0; f < back->frameCount(); f += 7) {
     for (int j = 0; j < back->jointCount(); ++j) {
       EXPECT_NEAR((back->position(f, j) - fit.track.position(f, j)).norm(), 0.0F, 1e-4F);
-      EXPECT_EQ(back->states(f)[static_cast<std::size_t>(j)], fit.track.states(f)[static_cast<std::size_t>(j)]);
+      EXPECT_EQ(back->states(f)[static_cast<std::size_t>(j)],
+                fit.track.states(f)[static_cast<std::size_t>(j)]);
     }
   }
 }

@@ -41,7 +41,8 @@ Result<Eigen::Vector3f> parsePoint(const std::string& text) {
   Eigen::Vector3f p;
   char a = 0, b = 0;
   if (!(in >> p.x() >> a >> p.y() >> b >> p.z()) || a != ',' || b != ',' || !p.allFinite()) {
-    return Status(StatusCode::InvalidArgument, "--seed must be x,y,z in metres, got '" + text + "'");
+    return Status(StatusCode::InvalidArgument,
+                  "--seed must be x,y,z in metres, got '" + text + "'");
   }
   return p;
 }
@@ -55,7 +56,8 @@ Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
   std::optional<SkeletonTrack> followed;
   const SkeletonTrack* seeds = capture.track(TrackRole::Sensor);
   if (seeds == nullptr || !options.seed.empty()) {
-    Result<Eigen::Vector3f> first = options.seed.empty() ? centreSeed(capture) : parsePoint(options.seed);
+    Result<Eigen::Vector3f> first =
+        options.seed.empty() ? centreSeed(capture) : parsePoint(options.seed);
     if (!first) return first.status();
     auto track = followPerson(capture, *first, options.segmentation, progress);
     if (!track) return track.status();
@@ -72,8 +74,8 @@ Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
                              ? std::filesystem::path()
                              : personCloudCachePath(entry.folder, key);
   bool fromCache = false;
-  auto clouds = loadOrSegmentCapture(capture, *seeds, options.segmentation, cacheFile, progress,
-                                     &fromCache);
+  auto clouds =
+      loadOrSegmentCapture(capture, *seeds, options.segmentation, cacheFile, progress, &fromCache);
   if (clouds && fromCache && !options.quiet) {
     std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
                  cacheFile.string().c_str());
@@ -88,7 +90,8 @@ double meanJointError(const SkeletonTrack& track, const SkeletonTrack& truth) {
   for (std::int64_t f = 0; f < std::min(track.frameCount(), truth.frameCount()); ++f) {
     for (int j = 0; j < track.jointCount(); ++j) {
       const int t = mapping.fromToTarget[static_cast<std::size_t>(j)];
-      if (t < 0 || track.states(f)[static_cast<std::size_t>(j)] == TrackingState::NotTracked) continue;
+      if (t < 0 || track.states(f)[static_cast<std::size_t>(j)] == TrackingState::NotTracked)
+        continue;
       sum += static_cast<double>((track.position(f, j) - truth.position(f, t)).norm());
       ++samples;
     }
@@ -96,7 +99,8 @@ double meanJointError(const SkeletonTrack& track, const SkeletonTrack& truth) {
   return samples > 0 ? sum / static_cast<double>(samples) : std::nan("");
 }
 
-nlohmann::json reportEntry(const std::string& name, const SkeletonFit& fit, const Capture& capture) {
+nlohmann::json reportEntry(const std::string& name, const SkeletonFit& fit,
+                           const Capture& capture) {
   const SkeletonFitSummary& s = fit.summary;
   nlohmann::json entry = {{"name", name},
                           {"frames", s.frames},
@@ -114,13 +118,22 @@ nlohmann::json reportEntry(const std::string& name, const SkeletonFit& fit, cons
       entry["sensor_mean_joint_error_m"] = meanJointError(*sensor, *truth);
   }
   nlohmann::json status = nlohmann::json::array(), reason = nlohmann::json::array(),
-                 surface = nlohmann::json::array();
+                 surface = nlohmann::json::array(), outside = nlohmann::json::array(),
+                 unexplained = nlohmann::json::array(), points = nlohmann::json::array();
   for (const FittedFrame& frame : fit.frames) {
     status.push_back(toString(frame.status));
     reason.push_back(toString(frame.reason));
     surface.push_back(frame.meanSurfaceMetres);
+    outside.push_back(frame.outsideFraction);
+    unexplained.push_back(frame.unexplainedFraction);
+    points.push_back(frame.points);
   }
-  entry["frames_detail"] = {{"status", status}, {"reason", reason}, {"surface_distance_m", surface}};
+  entry["frames_detail"] = {{"status", status},
+                            {"reason", reason},
+                            {"points", points},
+                            {"surface_distance_m", surface},
+                            {"outside_silhouette", outside},
+                            {"unexplained_points", unexplained}};
   return entry;
 }
 
@@ -145,9 +158,10 @@ int runFit(const FitCommandOptions& options) {
   for (LoadedCapture& entry : *loaded) {
     Capture& capture = *entry.capture;
     if (!capture.hasDepth()) {
-      return reportFailure(kCommand, Status(StatusCode::InvalidArgument,
-                                            "capture has no depth frames: there is nothing to fit to",
-                                            Location{.file = entry.name}));
+      return reportFailure(kCommand,
+                           Status(StatusCode::InvalidArgument,
+                                  "capture has no depth frames: there is nothing to fit to",
+                                  Location{.file = entry.name}));
     }
     auto clouds = personClouds(entry, options, progress);
     if (!clouds) {
@@ -169,20 +183,21 @@ int runFit(const FitCommandOptions& options) {
       return reportFailure(kCommand, status.within(Location{.file = entry.name}));
     }
     const SkeletonFitSummary& s = fit->summary;
-    std::printf("%s: %lld frames, %lld tracked, %lld re-initialised, %lld not tracked; mean point "
-                "to body %.4f m; body %.2f m tall, girth %.2f (bones from %s); %.0f frames/s\n",
-                entry.name.c_str(), static_cast<long long>(s.frames),
-                static_cast<long long>(s.tracked), static_cast<long long>(s.reinitialised),
-                static_cast<long long>(s.notTracked), s.meanSurfaceMetres, s.heightMetres, s.girth,
-                s.bonesFromSensor ? "the sensor skeleton" : "the person's height",
-                s.framesPerSecond());
+    std::printf(
+        "%s: %lld frames, %lld tracked, %lld re-initialised, %lld not tracked; mean point "
+        "to body %.4f m; body %.2f m tall, girth %.2f (bones from %s); %.0f frames/s\n",
+        entry.name.c_str(), static_cast<long long>(s.frames), static_cast<long long>(s.tracked),
+        static_cast<long long>(s.reinitialised), static_cast<long long>(s.notTracked),
+        s.meanSurfaceMetres, s.heightMetres, s.girth,
+        s.bonesFromSensor ? "the sensor skeleton" : "the person's height", s.framesPerSecond());
     std::map<std::string, std::int64_t> reasons;
     for (const FittedFrame& frame : fit->frames)
       if (frame.status == FittedFrameStatus::NotTracked) ++reasons[toString(frame.reason)];
     for (const auto& [reason, count] : reasons)
       std::printf("  %lld frames not tracked: %s\n", static_cast<long long>(count), reason.c_str());
     if (const SkeletonTrack* truth = capture.track(TrackRole::GroundTruth)) {
-      std::printf("  mean joint error vs ground truth: fitted %.4f m", meanJointError(fit->track, *truth));
+      std::printf("  mean joint error vs ground truth: fitted %.4f m",
+                  meanJointError(fit->track, *truth));
       if (sensor != nullptr) std::printf(", sensor %.4f m", meanJointError(*sensor, *truth));
       std::printf("\n");
     }
@@ -224,14 +239,20 @@ Command makeFitCommand(CLI::App& parent) {
   app->add_option("--lost-distance", options->fitting.lostSurfaceMetres,
                   "Mean point-to-body distance, metres, above which tracking is lost and restarted")
       ->capture_default_str();
+  app->add_option(
+         "--lost-unexplained", options->fitting.lostUnexplainedFraction,
+         "Share of the points farther than 5 cm from the body above which tracking is lost")
+      ->capture_default_str();
   app->add_option("--min-points", options->fitting.minimumPoints,
                   "Frames with fewer person points are not tracked")
       ->capture_default_str();
   app->add_flag("--no-cache", options->noCache, "Segment again and do not write the cache");
   addSegmentationFlags(app, options->segmentation);
-  app->add_option("--out", options->out, "Write the capture, with the fitted track, to this folder");
+  app->add_option("--out", options->out,
+                  "Write the capture, with the fitted track, to this folder");
   app->add_flag("--force", options->force, "Replace an existing --out folder");
-  app->add_option("--report", options->report, "Write a JSON report (summaries and per-frame status)");
+  app->add_option("--report", options->report,
+                  "Write a JSON report (summaries and per-frame status)");
   app->add_flag("-q,--quiet", options->quiet, "No progress on stderr");
   return {app, [options] { return runFit(*options); }};
 }

@@ -217,11 +217,11 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
   }
   printSummary(*result);
   if (refinement) {
-    std::printf("refinement: %lld of %lld failing or re-estimated frames refined (%lld of them "
-                "rejected by the exemplars), %.2f s\n",
-                static_cast<long long>(refinement->refined),
-                static_cast<long long>(refinement->attempted),
-                static_cast<long long>(refinement->rescued), refinement->seconds);
+    std::printf(
+        "refinement: %lld of %lld failing or re-estimated frames refined (%lld of them "
+        "rejected by the exemplars), %.2f s\n",
+        static_cast<long long>(refinement->refined), static_cast<long long>(refinement->attempted),
+        static_cast<long long>(refinement->rescued), refinement->seconds);
   }
 
   if (!options.report.empty()) {

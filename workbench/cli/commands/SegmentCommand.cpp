@@ -2,9 +2,9 @@
 // cluster nearest the sensor skeleton kept, voxel-downsampled), written as PLY or PCD; with
 // --all, every frame into the person-cloud cache that reestimate reads.
 
-#include <limits>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "CaptureInputs.h"
@@ -122,7 +122,8 @@ int runSegment(const SegmentCommandOptions& options) {
     high = high.cwiseMax(p);
     sum += p.cast<double>();
   }
-  const Eigen::Vector3d centroid = sum / static_cast<double>(std::max<std::size_t>(person->points.size(), 1));
+  const Eigen::Vector3d centroid =
+      sum / static_cast<double>(std::max<std::size_t>(person->points.size(), 1));
   std::printf("person extent %.2f x %.2f x %.2f m, centroid %.2f %.2f %.2f\n",
               static_cast<double>(high.x() - low.x()), static_cast<double>(high.y() - low.y()),
               static_cast<double>(high.z() - low.z()), centroid.x(), centroid.y(), centroid.z());

@@ -1,6 +1,5 @@
 #include "segue/render/CaptureScene.h"
 
-#include <cassert>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkNew.h>
@@ -9,6 +8,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <cassert>
 
 #include <algorithm>
 

@@ -28,8 +28,8 @@ namespace segue {
 
 struct ArticulatedFitOptions {
   int maxIterations = 25;
-  double huberMetres = 0.015;    // the data term is quadratic up to this distance, then linear
-  double outlierMetres = 0.5;    // points farther than this from every capsule do not count
+  double huberMetres = 0.015;  // the data term is quadratic up to this distance, then linear
+  double outlierMetres = 0.5;  // points farther than this from every capsule do not count
   // A point farther than this from the surface is not explained by the pose (FitCost).
   double unexplainedMetres = 0.05;
   double freeSpaceWeight = 1.0;  // per axis sample, against the mean over points
@@ -47,10 +47,10 @@ struct ArticulatedFitOptions {
 struct FitCost {
   double data = 0.0, freeSpace = 0.0, temporal = 0.0, jointLimits = 0.0;
   double total() const { return data + freeSpace + temporal + jointLimits; }
-  std::int64_t inliers = 0;            // points within outlierMetres of the body
-  double meanSurfaceMetres = 0.0;      // mean |distance to the surface| over the inliers
-  double outsideFraction = 0.0;        // share of axis samples outside the silhouette by > 2 cm
-  double unexplainedFraction = 0.0;    // share of points farther than unexplainedMetres
+  std::int64_t inliers = 0;          // points within outlierMetres of the body
+  double meanSurfaceMetres = 0.0;    // mean |distance to the surface| over the inliers
+  double outsideFraction = 0.0;      // share of axis samples outside the silhouette by > 2 cm
+  double unexplainedFraction = 0.0;  // share of points farther than unexplainedMetres
 };
 
 struct PoseFit {
@@ -98,10 +98,10 @@ class ArticulatedFitter {
 
   const CapsuleBody* body_;
   ArticulatedFitOptions options_;
-  std::vector<int> articulated_;      // joints with children, in joint order
-  std::vector<int> parameterOf_;      // joint -> index of its rotation among articulated_, or -1
-  std::vector<int> limitedJoints_;    // joints with a rotation limit
-  std::vector<float> limitRadians_;   // per limited joint
+  std::vector<int> articulated_;     // joints with children, in joint order
+  std::vector<int> parameterOf_;     // joint -> index of its rotation among articulated_, or -1
+  std::vector<int> limitedJoints_;   // joints with a rotation limit
+  std::vector<float> limitRadians_;  // per limited joint
 };
 
 }  // namespace segue

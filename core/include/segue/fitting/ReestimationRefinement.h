@@ -35,9 +35,9 @@ struct RefinementOptions {
 };
 
 struct RefinementStatistics {
-  std::int64_t attempted = 0;      // re-estimated and rejected frames with points
-  std::int64_t refined = 0;        // of those, now Refined
-  std::int64_t rescued = 0;        // of those, rejected by the exemplar method
+  std::int64_t attempted = 0;  // re-estimated and rejected frames with points
+  std::int64_t refined = 0;    // of those, now Refined
+  std::int64_t rescued = 0;    // of those, rejected by the exemplar method
   double seconds = 0.0;
 };
 
@@ -47,10 +47,9 @@ struct RefinementStatistics {
 // comparisons are recomputed. `intrinsics` holds one entry per input (nullopt: no
 // depth camera, no free-space term). Frames are fitted in parallel and independently, so the
 // result does not depend on the thread count.
-Result<RefinementStatistics> refineReestimation(std::span<const ReestimationInput> inputs,
-                                                std::span<const std::optional<Intrinsics>> intrinsics,
-                                                const RefinementOptions& options,
-                                                ReestimationResult& result,
-                                                const ProgressReporter& progress = {});
+Result<RefinementStatistics> refineReestimation(
+    std::span<const ReestimationInput> inputs,
+    std::span<const std::optional<Intrinsics>> intrinsics, const RefinementOptions& options,
+    ReestimationResult& result, const ProgressReporter& progress = {});
 
 }  // namespace segue

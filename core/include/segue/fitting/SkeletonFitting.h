@@ -63,8 +63,8 @@ const char* toString(NotTrackedReason reason);
 struct FittedFrame {
   FittedFrameStatus status = FittedFrameStatus::NotTracked;
   NotTrackedReason reason = NotTrackedReason::None;
-  double meanSurfaceMetres = 0.0;  // mean |point to body surface|; 0 when not fitted
-  double outsideFraction = 0.0;    // share of the body outside the silhouette
+  double meanSurfaceMetres = 0.0;    // mean |point to body surface|; 0 when not fitted
+  double outsideFraction = 0.0;      // share of the body outside the silhouette
   double unexplainedFraction = 0.0;  // share of the points far from the body
   int iterations = 0;
   std::int64_t points = 0;
@@ -82,7 +82,8 @@ struct SkeletonFitSummary {
 };
 
 struct SkeletonFit {
-  SkeletonTrack track;  // role Fitted; frames not tracked hold the last fitted positions, NotTracked
+  SkeletonTrack
+      track;  // role Fitted; frames not tracked hold the last fitted positions, NotTracked
   std::vector<FittedFrame> frames;
   SkeletonFitSummary summary;
   std::optional<CapsuleBody> body;
@@ -90,9 +91,9 @@ struct SkeletonFit {
 
 struct SkeletonFitInput {
   std::string captureName;
-  std::span<const PointSetView> clouds;  // one per frame
-  std::span<const double> timestamps;    // one per frame, seconds
-  std::optional<Intrinsics> intrinsics;  // the depth camera's: enables the free-space term
+  std::span<const PointSetView> clouds;   // one per frame
+  std::span<const double> timestamps;     // one per frame, seconds
+  std::optional<Intrinsics> intrinsics;   // the depth camera's: enables the free-space term
   const SkeletonTrack* sensor = nullptr;  // optional: bone lengths and fresh starts
 };
 
@@ -115,9 +116,12 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
                                      const ProgressReporter& progress = {});
 
 // The poses a fit may start from when nothing is known: the body standing at the points'
-// centroid with the arms at four heights (hanging, half raised, horizontal, overhead), and with
-// the hands together in front of the belly.
+// centroid with the arms at four heights (hanging, half raised, horizontal, overhead), one arm
+// raised and the other hanging, and the hands together in front of the belly.
 std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView points);
+
+// The mean of a frame's points (the origin when there are none).
+Eigen::Vector3f pointCentroid(PointSetView points);
 
 // The silhouette of a frame's points with a cell size matching their voxel leaf.
 PersonSilhouette silhouetteOf(PointSetView points, const Intrinsics& intrinsics,

@@ -14,6 +14,7 @@
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 #include <QAction>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
@@ -406,6 +407,16 @@ TEST_F(WorkbenchTest, SaveWritesEveryParameterAndTheyReopen) {
         << "round " << round;
   }
 
+  // Refinement is a flag of the session too.
+  auto* refine =
+      window_->parametersPanel().findChild<QCheckBox*>(QStringLiteral("fit.refine.check"));
+  ASSERT_NE(refine, nullptr);
+  refine->click();
+  saveAction->trigger();
+  const Result<Session> withRefine = readSession(file);
+  ASSERT_TRUE(withRefine.isOk()) << withRefine.status().describe();
+  EXPECT_TRUE(withRefine->parameters().getBool(parameter_keys::kFitRefine, false));
+
   // Reopened, the panel shows what was saved.
   const double saved = parameters.value(QStringLiteral("selfloop.threshold"));
   window_->session().openSession(file);
@@ -413,6 +424,10 @@ TEST_F(WorkbenchTest, SaveWritesEveryParameterAndTheyReopen) {
   EXPECT_NEAR(window_->parameters().value(QStringLiteral("selfloop.threshold")), saved, 1e-9);
   EXPECT_NEAR(window_->parametersPanel().spinBox(QStringLiteral("selfloop.threshold"))->value(),
               saved, 1e-9);
+  EXPECT_TRUE(window_->parameters().refine());
+  EXPECT_TRUE(refine->isChecked());
+  refine->click();  // the fixture's window goes on without refinement
+  ASSERT_TRUE(waitUntil([this] { return window_->settled(); }, 180000));
 }
 
 // A skeleton-only capture whose first frames carry no skeleton (MSRC-12: about 20) opens on its

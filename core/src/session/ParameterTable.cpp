@@ -17,6 +17,9 @@ constexpr std::array kTable = {
                   "reestimate, analyze, workbench",
                   "a frame's skeleton fits its person points when their mean distance to the "
                   "nearest joint is at most this"},
+    ParameterInfo{keys::kFitRefine, ParameterType::Flag, "false", 0.0, "", "reestimate, workbench",
+                  "after exemplar re-estimation, fit an articulated body to every frame it "
+                  "re-estimated or rejected (docs/fitting.md)"},
     ParameterInfo{keys::kSimilarityWindow, ParameterType::Integer, "5", defaults::kSimilarityWindow,
                   "frames", "smoothness, graph, analyze, workbench",
                   "N of DistMotion: 2N pose distances are averaged"},

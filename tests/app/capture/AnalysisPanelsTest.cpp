@@ -3,9 +3,12 @@
 // moves, and exported like any figure.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
 #include <QImage>
 #include <QSlider>
+#include <QUndoStack>
 
+#include <algorithm>
 #include <cmath>
 
 #include "AppTestSupport.h"
@@ -78,6 +81,46 @@ TEST_F(AnalysisPanelsTest, ReestimationReachesTheTimelineAndTheViews) {
   EXPECT_EQ(window_->mainView().scene().skeletonJointCount(TrackRole::Reestimated), present);
   const QString note = reestimation.frameNote({.capture = 0, .frame = 20});
   EXPECT_TRUE(note.contains(QString::fromUtf8(toString(frame.status)))) << note.toStdString();
+}
+
+// The Parameters panel's "Refine by a body fit": re-estimation runs again on the same clouds and
+// keeps frames the exemplars rejected (teal in the timeline); undo takes it back.
+TEST_F(AnalysisPanelsTest, TheRefineBoxFitsABodyToFailingFramesAndUndoTakesItBack) {
+  ReestimationController& reestimation = window_->reestimation();
+  const auto before = reestimation.outcome();
+  ASSERT_FALSE(before->refined);
+  auto* box = window_->parametersPanel().findChild<QCheckBox*>(QStringLiteral("fit.refine.check"));
+  ASSERT_NE(box, nullptr);
+  EXPECT_FALSE(box->isChecked());
+  box->click();
+  EXPECT_TRUE(window_->parameters().refine());
+  // The session holds it, so Save writes it (and `segue reestimate` on the file refines too).
+  EXPECT_TRUE(window_->session().parameters().getBool("fit.refine", false));
+  ASSERT_TRUE(
+      waitUntil([&] { return window_->settled() && reestimation.outcome() != before; }, 180000));
+  const auto refined = reestimation.outcome();
+  ASSERT_TRUE(refined->status.isOk()) << refined->status.describe();
+  EXPECT_TRUE(refined->refined);
+  EXPECT_EQ(refined->clouds, before->clouds);  // not segmented again
+  std::int64_t frames = 0;
+  for (std::size_t k = 0; k < refined->captures.size(); ++k) {
+    const auto& summary = refined->captures[k]->summary;
+    frames += summary.refined;
+    EXPECT_GE(summary.fractionValidAfter(), before->captures[k]->summary.fractionValidAfter());
+  }
+  EXPECT_GT(frames, 0);
+  const StripData& strip = window_->timeline().strips().strip(0);
+  EXPECT_NE(std::find(strip.statuses.begin(), strip.statuses.end(),
+                      static_cast<std::uint8_t>(FrameStatus::Refined)),
+            strip.statuses.end());
+
+  window_->undoStack().undo();
+  EXPECT_FALSE(box->isChecked());
+  EXPECT_FALSE(window_->parameters().refine());
+  ASSERT_TRUE(
+      waitUntil([&] { return window_->settled() && reestimation.outcome() != refined; }, 180000));
+  EXPECT_FALSE(reestimation.outcome()->refined);
+  EXPECT_EQ(reestimation.outcome()->captures[0]->summary.refined, 0);
 }
 
 TEST_F(AnalysisPanelsTest, AThresholdChangeRerunsReestimationOnTheSameClouds) {

@@ -54,20 +54,21 @@ void ReestimationController::run() {
   ExemplarReestimatorOptions options;
   options.thresholdMetres = threshold();
   const std::shared_ptr<const PersonClouds> clouds = clouds_;
-  job_.start(
-      [this, captures, clouds, options](const ProgressReporter& progress) -> std::function<void()> {
-        auto outcome = std::make_shared<const ReestimationOutcome>(
-            runReestimation(captures, clouds, options, progress));
-        return [this, outcome, captures] {
-          // A session opened meanwhile cancels this job; the captures are checked all the same.
-          for (std::size_t k = 0; k < captures.size(); ++k) {
-            if (session_.capture(static_cast<int>(k)) != captures[k]) return;
-          }
-          if (outcome->clouds) clouds_ = outcome->clouds;
-          outcome_ = outcome;
-          emit updated();
-        };
-      });
+  const bool refine = parameters_.refine();
+  job_.start([this, captures, clouds, options,
+              refine](const ProgressReporter& progress) -> std::function<void()> {
+    auto outcome = std::make_shared<const ReestimationOutcome>(
+        runReestimation(captures, clouds, options, refine, progress));
+    return [this, outcome, captures] {
+      // A session opened meanwhile cancels this job; the captures are checked all the same.
+      for (std::size_t k = 0; k < captures.size(); ++k) {
+        if (session_.capture(static_cast<int>(k)) != captures[k]) return;
+      }
+      if (outcome->clouds) clouds_ = outcome->clouds;
+      outcome_ = outcome;
+      emit updated();
+    };
+  });
 }
 
 std::shared_ptr<const CaptureReestimation> ReestimationController::capture(int index) const {

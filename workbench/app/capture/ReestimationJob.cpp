@@ -3,6 +3,7 @@
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/cloud/CaptureSegmentation.h"
 #include "segue/cloud/PersonSegmenter.h"
+#include "segue/fitting/ReestimationRefinement.h"
 
 namespace segue::app {
 
@@ -44,10 +45,11 @@ std::shared_ptr<const PersonClouds> segmentAll(
 
 ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capture>>& captures,
                                     std::shared_ptr<const PersonClouds> clouds,
-                                    const ExemplarReestimatorOptions& options,
+                                    const ExemplarReestimatorOptions& options, bool refine,
                                     const ProgressReporter& progress) {
   ReestimationOutcome outcome;
   outcome.options = options;
+  outcome.refined = refine;
   outcome.captures.resize(captures.size());
   const bool segment = clouds == nullptr || clouds->size() != captures.size();
   if (segment) {
@@ -75,11 +77,23 @@ ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capt
                             "no capture has both depth frames and a sensor skeleton");
     return outcome;
   }
+  const double searched = refine ? (segment ? 0.85 : 0.2) : 1.0;
   Result<ReestimationResult> result =
-      ExemplarReestimator(options).run(inputs, progress.stage(segment ? 0.8 : 0.0, 1.0));
+      ExemplarReestimator(options).run(inputs, progress.stage(segment ? 0.8 : 0.0, searched));
   if (!result) {
     outcome.status = result.status();
     return outcome;
+  }
+  if (refine) {
+    std::vector<std::optional<Intrinsics>> intrinsics;
+    for (std::size_t c : inputCapture)
+      intrinsics.push_back(captures[c]->intrinsics());
+    auto refined =
+        refineReestimation(inputs, intrinsics, {}, *result, progress.stage(searched, 1.0));
+    if (!refined) {
+      outcome.status = refined.status();
+      return outcome;
+    }
   }
   for (std::size_t k = 0; k < result->captures.size(); ++k) {
     outcome.captures[inputCapture[k]] =

@@ -25,13 +25,15 @@ struct ReestimationOutcome {
   // Per capture of the session (null where it was left out).
   std::vector<std::shared_ptr<const CaptureReestimation>> captures;
   ExemplarReestimatorOptions options;
+  bool refined = false;  // refined by a body fit after the exemplars
 };
 
 // `clouds` from an earlier run of the same captures, or null to segment. The capture folders
-// (for the person-cloud cache) come from each capture's sourcePath().
+// (for the person-cloud cache) come from each capture's sourcePath(). `refine`: then fit a body
+// to the frames the exemplars re-estimated or rejected (segue/fitting/ReestimationRefinement.h).
 ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capture>>& captures,
                                     std::shared_ptr<const PersonClouds> clouds,
-                                    const ExemplarReestimatorOptions& options,
+                                    const ExemplarReestimatorOptions& options, bool refine = false,
                                     const ProgressReporter& progress = {});
 
 }  // namespace segue::app

@@ -184,8 +184,12 @@ void TimelineStrips::paintLegend(QPainter& painter) {
   int x = kNameWidth;
   painter.setPen(palette().text().color());
   const QFontMetrics metrics = painter.fontMetrics();
-  const char* names[] = {"valid", "exemplar", "re-estimated", "rejected"};
-  for (std::uint8_t k = 0; k < 4; ++k) {
+  // "refined" only where refinement ran: FrameStatus::Refined is 4.
+  const bool anyRefined = std::any_of(strips_.begin(), strips_.end(), [](const StripData& strip) {
+    return std::find(strip.statuses.begin(), strip.statuses.end(), 4) != strip.statuses.end();
+  });
+  const char* names[] = {"valid", "exemplar", "re-estimated", "rejected", "refined"};
+  for (std::uint8_t k = 0; k < (anyRefined ? 5 : 4); ++k) {
     painter.fillRect(QRect(x, y + 3, 10, 10), statusColour(k));
     const QString label = tr(names[k]);
     painter.drawText(QPoint(x + 14, y + 12), label);

@@ -1,6 +1,7 @@
 #include "session/ParametersPanel.h"
 
 #include <QActionGroup>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -46,6 +47,22 @@ class ParameterChange : public QUndoCommand {
   QString key_;
   double before_;
   double after_;
+};
+
+// Refinement switched on or off.
+class RefineChange : public QUndoCommand {
+ public:
+  RefineChange(PipelineParameters& parameters, bool after)
+      : parameters_(parameters), after_(after) {
+    setText(after ? QObject::tr("refine by a body fit")
+                  : QObject::tr("stop refining by a body fit"));
+  }
+  void undo() override { parameters_.setRefine(!after_); }
+  void redo() override { parameters_.setRefine(after_); }
+
+ private:
+  PipelineParameters& parameters_;
+  bool after_;
 };
 
 // One change of the feature points.
@@ -110,6 +127,18 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
     showValue(key, parameters_.value(key));
   }
   buildFeatureRow(*grid, line);
+  ++line;
+  refineBox_ = new QCheckBox(tr("Refine by a body fit"), this);
+  refineBox_->setObjectName(QStringLiteral("fit.refine.check"));
+  refineBox_->setToolTip(
+      tr("After exemplar re-estimation, fit an articulated body to every frame it re-estimated "
+         "or rejected, and keep the fits that explain the points (docs/fitting.md). Off: the "
+         "paper's method alone."));
+  refineBox_->setChecked(parameters_.refine());
+  grid->addWidget(refineBox_, line, 0, 1, 3);
+  connect(refineBox_, &QCheckBox::toggled, this, [this](bool on) {
+    if (on != parameters_.refine()) undo_.push(new RefineChange(parameters_, on));
+  });
   grid->setColumnStretch(1, 1);
   layout->addLayout(grid);
 
@@ -132,6 +161,10 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   connect(&parameters_, &PipelineParameters::changed, this, &ParametersPanel::showValue);
   connect(&parameters_, &PipelineParameters::changed, this, [this](const QString& key) {
     if (key == PipelineParameters::kFeaturesKey) showFeatures();
+    if (key == PipelineParameters::kRefineKey) {
+      const QSignalBlocker quiet(refineBox_);
+      refineBox_->setChecked(parameters_.refine());
+    }
   });
 }
 
@@ -276,6 +309,8 @@ void ParametersPanel::refresh() {
   for (const ParameterSpec& spec : parameters_.specs())
     showValue(spec.key, parameters_.value(spec.key));
   showFeatures();
+  const QSignalBlocker quiet(refineBox_);
+  refineBox_->setChecked(parameters_.refine());
 }
 
 void ParametersPanel::watch(JobSlot& job) {

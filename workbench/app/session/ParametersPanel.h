@@ -4,6 +4,7 @@
 // computation still running), can be undone, and the running computation shows its progress
 // here with a cancel button.
 
+#include <QCheckBox>
 #include <QWidget>
 
 #include <map>
@@ -59,6 +60,7 @@ class ParametersPanel : public QWidget {
   QUndoStack& undo_;
   std::map<QString, Row> rows_;
   QToolButton* featureButton_ = nullptr;
+  QCheckBox* refineBox_ = nullptr;
   std::map<QString, QAction*> featureActions_;
   ProgressIndicator* progress_ = nullptr;
   QLabel* jobLabel_ = nullptr;

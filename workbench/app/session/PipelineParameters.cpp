@@ -133,7 +133,14 @@ void PipelineParameters::setFeatures(const FeatureSpec& features) {
   emit changed(kFeaturesKey, 0.0);
 }
 
+void PipelineParameters::setRefine(bool refine) {
+  if (refine == refine_) return;
+  refine_ = refine;
+  emit changed(kRefineKey, refine ? 1.0 : 0.0);
+}
+
 void PipelineParameters::load(const ParameterSet& parameters) {
+  setRefine(parameters.getBool(parameter_keys::kFitRefine, false));
   for (std::size_t k = 0; k < specs_.size(); ++k) {
     const std::string key = specs_[k].key.toStdString();
     setValue(specs_[k].key, parameters.getDouble(key, specs_[k].defaultValue));
@@ -180,6 +187,9 @@ void PipelineParameters::store(ParameterSet& parameters) const {
       parameters.set(key, values_[k]);
     }
   }
+  // Written when on (or already there), so that sessions saved without it stay as they were.
+  if (refine_ || parameters.contains(parameter_keys::kFitRefine))
+    parameters.set(parameter_keys::kFitRefine, refine_);
   parameters.set(parameter_keys::kSimilarityFeatures, features_.landmarkNames());
   parameters.set(parameter_keys::kSimilarityFeatureFrame, std::string(toString(features_.frame)));
   parameters.set(parameter_keys::kSelfLoopRule, std::string(toString(selfLoopRule_)));

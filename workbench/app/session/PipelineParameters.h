@@ -48,6 +48,12 @@ class PipelineParameters : public QObject {
   const FeatureSpec& features() const { return features_; }
   void setFeatures(const FeatureSpec& features);
 
+  // Re-estimation refined by a body fit (segue/fitting/ReestimationRefinement.h). A change emits
+  // changed(kRefineKey, 0 or 1).
+  static inline const QString kRefineKey = QStringLiteral("fit.refine");
+  bool refine() const { return refine_; }
+  void setRefine(bool refine);
+
   // Kept from the session without a control of their own, so that the workbench builds the
   // graph `segue graph` builds from the same session file.
   SelfLoopRule selfLoopRule() const { return selfLoopRule_; }
@@ -64,6 +70,7 @@ class PipelineParameters : public QObject {
 
  private:
   std::vector<ParameterSpec> specs_;
+  bool refine_ = false;
   std::vector<double> values_;
   FeatureSpec features_;
   SelfLoopRule selfLoopRule_ = SelfLoopOptions{}.rule;

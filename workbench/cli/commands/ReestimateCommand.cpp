@@ -181,6 +181,8 @@ int runReestimate(ReestimateCommandOptions options, const CLI::App& app) {
   std::optional<ParameterSet> sessionParameters;
   auto loaded = loadCaptureInputs(options.inputs, progress, &sessionParameters);
   if (!loaded) return reportFailure(kCommand, loaded.status());
+  if (sessionParameters && app.count("--refine") == 0)
+    options.refine = sessionParameters->getBool(parameter_keys::kFitRefine, false);
   if (sessionParameters && app.count("--threshold") == 0) {
     options.reestimation.thresholdMetres = sessionParameters->getDouble(
         parameter_keys::kFitThreshold, options.reestimation.thresholdMetres);

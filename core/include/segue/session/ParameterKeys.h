@@ -7,7 +7,8 @@
 
 namespace segue::parameter_keys {
 
-inline constexpr const char* kFitThreshold = "fit.threshold";          // metres
+inline constexpr const char* kFitThreshold = "fit.threshold";  // metres
+inline constexpr const char* kFitRefine = "fit.refine";  // flag: refine re-estimation by a body fit
 inline constexpr const char* kSimilarityWindow = "similarity.window";  // frames (N)
 // DistPose's feature points: landmark names (toString(Anatomy)) and "root" or "camera".
 inline constexpr const char* kSimilarityFeatures = "similarity.features";

@@ -57,7 +57,7 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
     return 1;
   }
   PersonSegmenterOptions segmentation;
-  const std::string key = personCloudCacheKey(segmentation, *sensor, *capture);
+  const std::string key = segmentationKey(segmentation, sensor->name());
   auto clouds =
       loadOrSegmentCapture(*capture, *sensor, segmentation, personCloudCachePath(folder, key), {});
   if (!clouds) {
@@ -161,13 +161,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (std::getenv("SEGUE_FIT_REFINE") != nullptr) {
-    std::printf("| capture | valid before | after exemplars | after refinement | sensor MPJPE m | "
-                "exemplar MPJPE m (accepted) | refined MPJPE m (same frames) | refined MPJPE m "
-                "(all) | refinement s |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| capture | valid before | after exemplars | after refinement | sensor MPJPE m | "
+        "exemplar MPJPE m (accepted) | refined MPJPE m (same frames) | refined MPJPE m "
+        "(all) | refinement s |\n|---|---|---|---|---|---|---|---|---|\n");
   } else if (std::getenv("SEGUE_FIT_TRUTH_PASS") == nullptr) {
-    std::printf("| capture | frames | sensor MPJPE m | depth-only MPJPE m | tracked | build | "
-                "frames/s | sensor-bones MPJPE m | tracked | build | frames/s |\n"
-                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| capture | frames | sensor MPJPE m | depth-only MPJPE m | tracked | build | "
+        "frames/s | sensor-bones MPJPE m | tracked | build | frames/s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   int failures = 0;
   for (int a = 1; a < argc; ++a) {

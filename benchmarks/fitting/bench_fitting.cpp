@@ -32,11 +32,10 @@ const Data& data() {
     d.capture = openCapture(folder).value();
     const SkeletonTrack& sensor = *d.capture->track(TrackRole::Sensor);
     PersonSegmenterOptions options;
-    d.clouds =
-        loadOrSegmentCapture(
-            *d.capture, sensor, options,
-            personCloudCachePath(folder, personCloudCacheKey(options, sensor, *d.capture)), {})
-            .value();
+    d.clouds = loadOrSegmentCapture(
+                   *d.capture, sensor, options,
+                   personCloudCachePath(folder, segmentationKey(options, sensor.name())), {})
+                   .value();
     d.views = pointSetViews(d.clouds);
     d.intrinsics = d.capture->depthSource()->intrinsics();
     d.fit =

@@ -35,8 +35,7 @@ const char* toString(TrackRole role) {
 }
 
 std::optional<TrackRole> trackRoleFromString(std::string_view text) {
-  for (TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
-                         TrackRole::Derived, TrackRole::Fitted}) {
+  for (TrackRole role : kTrackRoles) {
     if (text == toString(role)) return role;
   }
   return std::nullopt;

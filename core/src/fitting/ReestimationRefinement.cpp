@@ -7,12 +7,6 @@
 namespace segue {
 namespace {
 
-bool complete(std::span<const TrackingState> states) {
-  for (TrackingState state : states)
-    if (state == TrackingState::NotTracked) return false;
-  return true;
-}
-
 // The sensor samples of the frames that passed on their own: the bones of the person as the
 // paper trusts them (tracked joints preferred, inferred as a fallback).
 std::vector<std::uint8_t> validSamples(const SkeletonTrack& sensor,
@@ -121,8 +115,7 @@ Result<RefinementStatistics> refineReestimation(
           p += shift;
         starts.push_back(body.rig().toLocalPose(positions));
       }
-      if (complete(input.sensor->states(f)))
-        starts.push_back(body.rig().toLocalPose(input.sensor->positions(f)));
+      if (auto pose = sensorPose(body, input.sensor, f)) starts.push_back(*pose);
       const PersonSilhouette silhouette =
           intrinsics[c] ? silhouetteOf(points, *intrinsics[c], options) : PersonSilhouette();
       const FitFrameData data{points, &silhouette, {}};

@@ -97,15 +97,6 @@ bool lost(const FitCost& cost, const SkeletonFittingOptions& options) {
          cost.unexplainedFraction > options.lostUnexplainedFraction;
 }
 
-// The sensor skeleton of a frame as a pose on the body's rig, when every joint has a position.
-std::optional<LocalPose> sensorPose(const CapsuleBody& body, const SkeletonTrack* sensor,
-                                    std::int64_t frame) {
-  if (sensor == nullptr || frame >= sensor->frameCount()) return std::nullopt;
-  for (TrackingState state : sensor->states(frame))
-    if (state == TrackingState::NotTracked) return std::nullopt;
-  return body.rig().toLocalPose(sensor->positions(frame));
-}
-
 }  // namespace
 
 Status SkeletonFittingOptions::validate() const {
@@ -182,6 +173,14 @@ std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView poi
   setForearms(body, inFront);
   starts.push_back(std::move(inFront));
   return starts;
+}
+
+std::optional<LocalPose> sensorPose(const CapsuleBody& body, const SkeletonTrack* sensor,
+                                    std::int64_t frame) {
+  if (sensor == nullptr || frame >= sensor->frameCount()) return std::nullopt;
+  for (TrackingState state : sensor->states(frame))
+    if (state == TrackingState::NotTracked) return std::nullopt;
+  return body.rig().toLocalPose(sensor->positions(frame));
 }
 
 Eigen::Vector3f pointCentroid(PointSetView points) {
@@ -362,23 +361,19 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
 Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
                                      const SkeletonFittingOptions& options,
                                      const ProgressReporter& progress) {
-  SEGUE_RETURN_IF_ERROR(options.validate());
-  const auto frameCount = static_cast<std::int64_t>(input.clouds.size());
-  if (static_cast<std::int64_t>(input.timestamps.size()) != frameCount) {
-    return Status(StatusCode::InvalidArgument,
-                  input.captureName + ": one timestamp per person cloud is needed");
-  }
   const auto start = std::chrono::steady_clock::now();
+  // Step 1 (checks the options and the input too).
   auto calibrated = calibrateBody(input, options);
   if (!calibrated) return calibrated.status();
+  const auto frameCount = static_cast<std::int64_t>(input.clouds.size());
   auto silhouetteFor = [&](std::int64_t f) {
     return input.intrinsics
                ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)], *input.intrinsics, options)
                : PersonSilhouette();
   };
   const bool bonesFromSensor = calibrated->bonesFromSensor;
+  const std::int64_t firstFrame = calibrated->firstFrame;
   std::optional<CapsuleBody> body = std::move(calibrated->body);
-  const std::vector<std::int64_t> calibration{calibrated->firstFrame};
 
   // Step 2: every frame, from the previous fit; a fresh start where tracking is lost.
   SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted, sharedJointSet(JointSet::kinectV1())),
@@ -390,8 +385,7 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
   const ArticulatedFitter fitter(*out.body, options.fit);
   const int jointCount = out.body->rig().jointCount();
   std::vector<Eigen::Vector3f> lastJoints = out.body->rig().toPositions(
-      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(calibration.front())])
-          .front());
+      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(firstFrame)]).front());
   std::optional<LocalPose> previous;
   std::vector<TrackingState> tracked(static_cast<std::size_t>(jointCount), TrackingState::Tracked);
   std::vector<TrackingState> notTracked(static_cast<std::size_t>(jointCount),

@@ -291,8 +291,7 @@ void CaptureView::resizeEvent(QResizeEvent* event) {
 void CaptureView::updateEmptyNote() {
   const SkeletonTrack* track = nullptr;
   bool skeletonShown = false;
-  for (const TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
-                               TrackRole::Derived, TrackRole::Fitted}) {
+  for (const TrackRole role : kTrackRoles) {
     const SkeletonTrack* candidate = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
     if (candidate == nullptr || shownFrame_ < 0 || shownFrame_ >= candidate->frameCount()) continue;
     if (track == nullptr) track = candidate;
@@ -341,8 +340,7 @@ void CaptureView::requestCloud() {
   if (!capture_ || requestedFrame_ < 0) {
     pending_ = false;
     scene_->clearCloud();
-    for (const TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
-                                 TrackRole::Derived, TrackRole::Fitted}) {
+    for (const TrackRole role : kTrackRoles) {
       scene_->clearSkeleton(role);
     }
     shownFrame_ = -1;
@@ -446,8 +444,7 @@ void CaptureView::requestCloud() {
 }
 
 void CaptureView::updateSkeletons() {
-  for (const TrackRole role : {TrackRole::Sensor, TrackRole::Reestimated, TrackRole::GroundTruth,
-                               TrackRole::Derived, TrackRole::Fitted}) {
+  for (const TrackRole role : kTrackRoles) {
     const SkeletonTrack* track = capture_ ? trackFor(*capture_, role, reestimated_) : nullptr;
     if (track == nullptr || shownFrame_ < 0 || shownFrame_ >= track->frameCount()) {
       scene_->clearSkeleton(role);

@@ -107,7 +107,7 @@ class CaptureView : public QWidget {
   QLabel* colourInset_ = nullptr;
   QLabel* emptyNote_ = nullptr;
   QImage colourImage_;  // the last colour frame, unscaled, so a resize rescales it
-  std::array<QToolButton*, 5> trackButtons_{};  // by TrackRole
+  std::array<QToolButton*, kTrackRoles.size()> trackButtons_{};  // by TrackRole
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   vtkNew<vtkRenderer> renderer_;

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include "CaptureInputs.h"
 #include "CliSupport.h"
+#include "PersonClouds.h"
 #include "SegmentationFlags.h"
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/capture/NativeFormat.h"
@@ -36,17 +36,6 @@ struct FitCommandOptions {
   bool quiet = false;
 };
 
-Result<Eigen::Vector3f> parsePoint(const std::string& text) {
-  std::istringstream in(text);
-  Eigen::Vector3f p;
-  char a = 0, b = 0;
-  if (!(in >> p.x() >> a >> p.y() >> b >> p.z()) || a != ',' || b != ',' || !p.allFinite()) {
-    return Status(StatusCode::InvalidArgument,
-                  "--seed must be x,y,z in metres, got '" + text + "'");
-  }
-  return p;
-}
-
 // The person's points of every frame: seeded by the sensor skeleton where there is one, else by
 // following the person from a seed point.
 Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
@@ -57,10 +46,13 @@ Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
   const SkeletonTrack* seeds = capture.track(TrackRole::Sensor);
   if (seeds == nullptr || !options.seed.empty()) {
     Result<Eigen::Vector3f> first =
-        options.seed.empty() ? centreSeed(capture) : parsePoint(options.seed);
-    if (!first) return first.status();
-    auto track = followPerson(capture, *first, options.segmentation, progress);
-    if (!track) return track.status();
+        options.seed.empty() ? centreSeed(capture) : parseSeedPoint(options.seed);
+    auto track = first ? followPerson(capture, *first, options.segmentation, progress)
+                       : Result<SkeletonTrack>(first.status());
+    if (!track) {
+      Status status = track.status();
+      return status.within(Location{.file = capture.name()});
+    }
     followed = std::move(track).value();
     seeds = &*followed;
     if (!options.quiet) {
@@ -69,18 +61,8 @@ Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
                    static_cast<double>(first->y()), static_cast<double>(first->z()));
     }
   }
-  const std::string key = personCloudCacheKey(options.segmentation, *seeds, capture);
-  const auto cacheFile = entry.folder.empty() || options.noCache
-                             ? std::filesystem::path()
-                             : personCloudCachePath(entry.folder, key);
-  bool fromCache = false;
-  auto clouds =
-      loadOrSegmentCapture(capture, *seeds, options.segmentation, cacheFile, progress, &fromCache);
-  if (clouds && fromCache && !options.quiet) {
-    std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
-                 cacheFile.string().c_str());
-  }
-  return clouds;
+  return loadPersonCloudSequence(entry, *seeds, options.segmentation, !options.noCache,
+                                 options.quiet, progress);
 }
 
 double meanJointError(const SkeletonTrack& track, const SkeletonTrack& truth) {
@@ -164,10 +146,7 @@ int runFit(const FitCommandOptions& options) {
                                   Location{.file = entry.name}));
     }
     auto clouds = personClouds(entry, options, progress);
-    if (!clouds) {
-      Status status = clouds.status();
-      return reportFailure(kCommand, status.within(Location{.file = entry.name}));
-    }
+    if (!clouds) return reportFailure(kCommand, clouds.status());
     const std::vector<PointSetView> views = pointSetViews(*clouds);
     std::vector<double> timestamps(views.size());
     const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);

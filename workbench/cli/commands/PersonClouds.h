@@ -1,7 +1,7 @@
 #pragma once
 // The person clouds of loaded captures, from the segmentation cache beside each capture
 // (segmented and cached on first use), and the re-estimation inputs over them. Shared by
-// reestimate and analyze.
+// reestimate, analyze and fit.
 
 #include <chrono>
 #include <cstdio>
@@ -23,6 +23,49 @@ struct PersonClouds {
   PersonClouds(PersonClouds&&) = default;
 };
 
+// One capture's person clouds, seeded by `seeds`: from the cache file its parameters name (the
+// file also holds the capture's content, so changed frames are segmented again), else segmented
+// and cached. Says on stderr which happened, unless `quiet`.
+inline Result<PersonCloudSequence> loadPersonCloudSequence(
+    const LoadedCapture& entry, const SkeletonTrack& seeds,
+    const PersonSegmenterOptions& segmentation, bool useCache, bool quiet,
+    const ProgressReporter& progress) {
+  const Capture& capture = *entry.capture;
+  const std::string key = segmentationKey(segmentation, seeds.name());
+  const auto cacheFile = entry.folder.empty() || !useCache
+                             ? std::filesystem::path()
+                             : personCloudCachePath(entry.folder, key);
+  bool fromCache = false;
+  CaptureSegmentationStatistics stats;
+  auto sequence =
+      loadOrSegmentCapture(capture, seeds, segmentation, cacheFile, progress, &fromCache, &stats);
+  if (!sequence) {
+    Status status = sequence.status();
+    return status.within(Location{.file = capture.name()});
+  }
+  if (!quiet) {
+    if (fromCache) {
+      std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
+                   cacheFile.string().c_str());
+    } else {
+      std::fprintf(stderr,
+                   "%s: segmented %lld frames at %.1f ms/frame (%lld without a person, %lld of "
+                   "them implausible; floor %s, wall %s)\n",
+                   capture.name().c_str(), static_cast<long long>(stats.frames),
+                   stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames),
+                   static_cast<long long>(stats.implausibleFrames),
+                   stats.captureFloor ? "one for the capture" : "per frame",
+                   stats.captureWall ? "one for the capture" : "per frame");
+      if (stats.unreadableFrames > 0) {
+        std::fprintf(stderr, "%s: %lld depth frames could not be read and were skipped\n",
+                     capture.name().c_str(), static_cast<long long>(stats.unreadableFrames));
+      }
+    }
+  }
+  return sequence;
+}
+
+// Every capture's person clouds, seeded by its sensor skeleton.
 inline Result<PersonClouds> loadPersonClouds(const std::vector<LoadedCapture>& loaded,
                                              const PersonSegmenterOptions& segmentation,
                                              bool useCache, bool quiet,
@@ -30,43 +73,14 @@ inline Result<PersonClouds> loadPersonClouds(const std::vector<LoadedCapture>& l
   PersonClouds clouds;
   const auto start = std::chrono::steady_clock::now();
   for (const LoadedCapture& entry : loaded) {
-    const Capture& capture = *entry.capture;
-    const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
+    const SkeletonTrack* sensor = entry.capture->track(TrackRole::Sensor);
     if (sensor == nullptr) {
       return Status(StatusCode::InvalidArgument,
-                    "capture '" + capture.name() + "' has no sensor skeleton track");
+                    "capture '" + entry.capture->name() + "' has no sensor skeleton track");
     }
-    const std::string key = segmentationKey(segmentation, sensor->name());
-    const auto cacheFile = entry.folder.empty() || !useCache
-                               ? std::filesystem::path()
-                               : personCloudCachePath(entry.folder, key);
-    bool fromCache = false;
-    CaptureSegmentationStatistics stats;
-    auto sequence = loadOrSegmentCapture(capture, *sensor, segmentation, cacheFile, progress,
-                                         &fromCache, &stats);
-    if (!sequence) {
-      Status status = sequence.status();
-      return status.within(Location{.file = capture.name()});
-    }
-    if (!quiet) {
-      if (fromCache) {
-        std::fprintf(stderr, "%s: person clouds from %s\n", capture.name().c_str(),
-                     cacheFile.string().c_str());
-      } else {
-        std::fprintf(stderr,
-                     "%s: segmented %lld frames at %.1f ms/frame (%lld without a person, %lld of "
-                     "them implausible; floor %s, wall %s)\n",
-                     capture.name().c_str(), static_cast<long long>(stats.frames),
-                     stats.millisecondsPerFrame, static_cast<long long>(stats.failedFrames),
-                     static_cast<long long>(stats.implausibleFrames),
-                     stats.captureFloor ? "one for the capture" : "per frame",
-                     stats.captureWall ? "one for the capture" : "per frame");
-        if (stats.unreadableFrames > 0) {
-          std::fprintf(stderr, "%s: %lld depth frames could not be read and were skipped\n",
-                       capture.name().c_str(), static_cast<long long>(stats.unreadableFrames));
-        }
-      }
-    }
+    auto sequence =
+        loadPersonCloudSequence(entry, *sensor, segmentation, useCache, quiet, progress);
+    if (!sequence) return sequence.status();
     clouds.sequences.push_back(std::move(sequence).value());
   }
   clouds.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

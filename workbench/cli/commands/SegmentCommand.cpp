@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 #include "CaptureInputs.h"
 #include "CliSupport.h"
@@ -27,18 +26,6 @@ struct SegmentCommandOptions {
   PersonSegmenterOptions segmentation;
   bool quiet = false;
 };
-
-Result<Eigen::Vector3f> parseSeed(const std::string& text) {
-  std::istringstream in(text);
-  Eigen::Vector3f seed;
-  char comma1 = 0, comma2 = 0;
-  if (!(in >> seed.x() >> comma1 >> seed.y() >> comma2 >> seed.z()) || comma1 != ',' ||
-      comma2 != ',') {
-    return Status(StatusCode::InvalidArgument,
-                  "--seed must be x,y,z in metres, got '" + text + "'");
-  }
-  return seed;
-}
 
 int runSegment(const SegmentCommandOptions& options) {
   const ProgressReporter progress = stderrProgress(options.quiet);
@@ -79,7 +66,7 @@ int runSegment(const SegmentCommandOptions& options) {
   }
   std::vector<Eigen::Vector3f> seeds;
   if (!options.seed.empty()) {
-    auto seed = parseSeed(options.seed);
+    auto seed = parseSeedPoint(options.seed);
     if (!seed) return reportFailure(kCommand, seed.status());
     seeds.push_back(*seed);
   } else if (sensor != nullptr && options.frame >= 0 && options.frame < sensor->frameCount()) {

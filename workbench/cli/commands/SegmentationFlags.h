@@ -1,11 +1,29 @@
 #pragma once
-// Command-line flags of person segmentation, shared by segment and reestimate.
+// Command-line flags of person segmentation, shared by segment, reestimate and fit.
 
 #include <CLI/CLI.hpp>
 
+#include <Eigen/Core>
+#include <sstream>
+#include <string>
+
 #include "segue/cloud/PersonSegmenter.h"
+#include "segue/util/Status.h"
 
 namespace segue::cli {
+
+// A --seed point: "x,y,z" in metres, camera frame.
+inline Result<Eigen::Vector3f> parseSeedPoint(const std::string& text) {
+  std::istringstream in(text);
+  Eigen::Vector3f seed;
+  char comma1 = 0, comma2 = 0;
+  if (!(in >> seed.x() >> comma1 >> seed.y() >> comma2 >> seed.z()) || comma1 != ',' ||
+      comma2 != ',' || !seed.allFinite()) {
+    return Status(StatusCode::InvalidArgument,
+                  "--seed must be x,y,z in metres, got '" + text + "'");
+  }
+  return seed;
+}
 
 inline void addSegmentationFlags(CLI::App* app, PersonSegmenterOptions& options) {
   app->add_option("--leaf", options.voxelLeafMetres,

@@ -2,6 +2,7 @@
 // One skeleton stream of a capture: frames x joints positions with per-joint tracking state.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -25,6 +26,10 @@ enum class TrackRole : std::uint8_t {
   Derived,      // anything else computed (filtered, stitched)
   Fitted,       // an articulated body fitted to the person's points (segue/fitting)
 };
+// Every role, in enum order: code that keeps something per role sizes and walks it by these.
+inline constexpr std::array<TrackRole, 5> kTrackRoles = {TrackRole::Sensor, TrackRole::Reestimated,
+                                                         TrackRole::GroundTruth, TrackRole::Derived,
+                                                         TrackRole::Fitted};
 const char* toString(TrackRole role);
 std::optional<TrackRole> trackRoleFromString(std::string_view text);
 

@@ -120,6 +120,11 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
 // raised and the other hanging, and the hands together in front of the belly.
 std::vector<LocalPose> freshStartPoses(const CapsuleBody& body, PointSetView points);
 
+// A frame of a skeleton track (the sensor's) as a pose on the body's rig, when every joint of
+// the frame has a position; nullopt otherwise, or when `track` is null or too short.
+std::optional<LocalPose> sensorPose(const CapsuleBody& body, const SkeletonTrack* track,
+                                    std::int64_t frame);
+
 // The mean of a frame's points (the origin when there are none).
 Eigen::Vector3f pointCentroid(PointSetView points);
 

@@ -58,7 +58,7 @@ class CaptureScene {
   // Looks along the optical axis (+z) with +y down, framing everything shown.
   void resetCamera();
 
-  static constexpr std::size_t kRoles = 5;  // one skeleton per TrackRole
+  static constexpr std::size_t kRoles = kTrackRoles.size();  // one skeleton per TrackRole
 
  private:
   vtkSmartPointer<vtkRenderer> renderer_;
@@ -76,7 +76,7 @@ struct FrameRenderOptions {
   int stride = 1;                        // keep every stride-th depth pixel
   bool showCloud = true;
   bool skeletonsOnTop = true;  // drawn over the cloud (see CaptureScene)
-  std::array<bool, 5> showTrack = {true, true, true, true, true};  // by TrackRole
+  std::array<bool, kTrackRoles.size()> showTrack = {true, true, true, true, true};  // by TrackRole
   Status validate() const;
 };
 

@@ -1,0 +1,192 @@
+// Walks of a synthetic capture's person clouds through its motion graph, against the true body
+// surface at the walk's smoothed pose: posing and blending beat the naive cut, and a seam's
+// jump falls inside the clip's own frame-to-frame motion.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "segue/analysis/MotionGraphBuilder.h"
+#include "segue/cloud/CaptureSegmentation.h"
+#include "segue/skinning/WalkCloudMetrics.h"
+#include "segue/synth/SyntheticCapture.h"
+
+namespace segue {
+namespace {
+
+struct SceneClip {
+  SyntheticCapture made;
+  PersonCloudSequence clouds;
+  CloudBinding binding;
+  const SkeletonTrack& truth() const { return *made.capture.track(TrackRole::GroundTruth); }
+  const SkeletonTrack& sensor() const { return *made.capture.track(TrackRole::Sensor); }
+};
+
+struct WalkScene {
+  std::vector<std::unique_ptr<SceneClip>> clips;
+  MotionGraph graph;
+  GraphWalk walk;
+  std::optional<StitchedWalk> stitched;
+  const SkeletonTrack& truth() const { return clips.front()->truth(); }
+  std::vector<WalkCloudClip> cloudClips() const {
+    std::vector<WalkCloudClip> out;
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+      out.push_back({"clip" + std::to_string(c), &clips[c]->clouds, &clips[c]->binding,
+                     &clips[c]->truth()});
+    }
+    return out;
+  }
+};
+
+// Two takes of arm swinging (six seconds each at 320 x 240, without sensor noise so that the
+// truth distance measures the method rather than the sensor), segmented with the sensor
+// skeleton as seeds and bound to the true skeleton; a random walk of eight segments through
+// their motion graph.
+const WalkScene& scene() {
+  static std::unique_ptr<WalkScene> made;
+  if (made) return *made;
+  auto s = std::make_unique<WalkScene>();
+  std::vector<MotionGraphClipInput> inputs;
+  for (const char* motion : {"ready", "handshake", "hurray"}) {
+    SynthSpec spec;
+    spec.motion = motion;
+    spec.durationSeconds = 8.0;
+    spec.seed = 77;
+    spec.depthNoise.enabled = false;
+    spec.camera.intrinsics = Intrinsics{
+        .width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
+    auto clip = std::make_unique<SceneClip>(SceneClip{makeSyntheticCapture(spec).value(), {}, {}});
+    clip->clouds =
+        segmentCapture(clip->made.capture, clip->sensor(), PersonSegmenterOptions{}).value();
+    clip->binding = bindCloudSequence(clip->clouds, clip->truth(), {}).value();
+    s->clips.push_back(std::move(clip));
+  }
+  std::vector<const SkeletonTrack*> tracks;
+  for (std::size_t c = 0; c < s->clips.size(); ++c) {
+    inputs.push_back({"clip" + std::to_string(c), &s->clips[c]->truth(), 30.0});
+    tracks.push_back(&s->clips[c]->truth());
+  }
+  MotionGraphBuildOptions build;
+  build.targetCoverage = 0.9;
+  build.transitions.threshold = 0.35;
+  auto graph = buildMotionGraph(inputs, build).value();
+  s->graph = graph.graph.largestStronglyConnectedComponent();
+  s->walk = randomGraphWalk(s->graph, {.segments = 8, .seed = 3}).value();
+  StitchOptions stitch;
+  stitch.smoothing.replacedFrames = 3;
+  s->stitched = stitchGraphWalk(s->walk, s->graph, tracks, stitch).value();
+  made = std::move(s);
+  return *made;
+}
+
+WalkCloudAnimation animate(const WalkCloudOptions& options) {
+  const WalkScene& s = scene();
+  return WalkCloudAnimation::create(s.walk, *s.stitched, s.cloudClips(), options).value();
+}
+
+WalkCloudMeasures measure(const WalkCloudAnimation& animation) {
+  const WalkScene& s = scene();
+  const SyntheticBodyClouds body(s.clips.front()->made.scene->body(),
+                                 *s.clips.front()->made.capture.intrinsics(), 0.02);
+  const TruthSource truth = [&](std::int64_t t) {
+    return body.truthAt(s.stitched->smoothed.positions(t));
+  };
+  return measureWalkClouds(animation, truth).value();
+}
+
+TEST(WalkCloudsTest, PosedSeamsLieOnTheTrueBodyAndJumpNoMoreThanTheClipsOwnMotion) {
+  const WalkScene& s = scene();
+  const WalkCloudMeasures naive = measure(animate({.warp = false}));
+  int smoothedSeams = 0;
+  for (const SeamBlend blend : {SeamBlend::None, SeamBlend::Dissolve, SeamBlend::Morph}) {
+    const WalkCloudMeasures posed = measure(animate({.blend = blend}));
+    ASSERT_EQ(posed.seams.size(), naive.seams.size());
+    for (std::size_t i = 0; i < posed.seams.size(); ++i) {
+      const SeamCloudMeasure& seam = posed.seams[i];
+      const SeamCloudMeasure& cut = naive.seams[i];
+      if (s.stitched->seams[i].replacedEachSide == 0) {
+        // Nothing was smoothed there (a one-frame segment): the cut is shown as it is.
+        EXPECT_DOUBLE_EQ(seam.surfaceMean, cut.surfaceMean);
+        continue;
+      }
+      ++smoothedSeams;
+      // Posed onto the smoothed skeleton the points lie on the body at that pose; the cut's
+      // points lie where the body was before smoothing moved it (by a millimetre or more at
+      // the seams with a real jump, where posing must halve the error at least).
+      EXPECT_LT(seam.surfaceMean, cut.surfaceMean > 0.001 ? 0.5 * cut.surfaceMean : cut.surfaceMean)
+          << toString(blend) << ", seam after walk frame " << seam.frame;
+      EXPECT_LT(seam.surfaceMean, 0.001) << toString(blend);
+      EXPECT_LE(seam.jump, naive.withinClipP95)
+          << toString(blend) << ", seam after walk frame " << seam.frame;
+    }
+  }
+  EXPECT_GE(smoothedSeams, 6);
+  EXPECT_EQ(naive.heldFrames, 0);
+  // Captured frames are the truth itself here (no sensor noise): the floor of the measures.
+  EXPECT_LT(naive.capturedSurfaceMean, 0.0005);
+}
+
+TEST(WalkCloudsTest, AwayFromSeamsTheCapturedCloudIsShownUntouched) {
+  const WalkCloudAnimation animation = animate({});
+  const WalkScene& s = scene();
+  int checked = 0;
+  for (std::int64_t t = 0; t < animation.frameCount(); ++t) {
+    const WalkFramePlan& plan = animation.plan(t);
+    if (plan.seam >= 0) continue;
+    WalkCloudFrame frame;
+    animation.render(t, frame);
+    ASSERT_EQ(frame.kind, WalkFrameKind::Captured);
+    const SceneClip& clip = *s.clips[static_cast<std::size_t>(plan.clip)];
+    const auto xs = clip.clouds.xs(plan.frame);
+    ASSERT_EQ(frame.points.size(),
+              xs.size() - static_cast<std::size_t>(clip.binding.droppedPoints(plan.frame)));
+    if (!frame.points.empty()) {
+      EXPECT_EQ(frame.points.front().x(), xs.front());
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(WalkCloudsTest, AFrameWithoutAPersonIsHeldAndSaysWhichCaptureAndFrame) {
+  const WalkScene& s = scene();
+  const WalkCloudAnimation original = animate({});
+  // The same clouds with the person missing from one frame the walk shows outside a seam.
+  std::int64_t walkFrame = 6;
+  while (original.plan(walkFrame).seam >= 0)
+    ++walkFrame;
+  const int clipIndex = original.plan(walkFrame).clip;
+  const std::int64_t missing = original.plan(walkFrame).frame;
+  const SceneClip& clip = *s.clips[static_cast<std::size_t>(clipIndex)];
+  PersonCloudSequence clouds;
+  for (std::int64_t f = 0; f < clip.clouds.frameCount(); ++f) {
+    if (f == missing) {
+      clouds.append({}, FrameSegmentation::NoPerson);
+    } else {
+      clouds.append(clip.clouds.points(f), clip.clouds.outcome(f));
+    }
+  }
+  const CloudBinding binding = bindCloudSequence(clouds, clip.truth(), {}).value();
+  std::vector<WalkCloudClip> clips = s.cloudClips();
+  clips[static_cast<std::size_t>(clipIndex)].clouds = &clouds;
+  clips[static_cast<std::size_t>(clipIndex)].binding = &binding;
+  const WalkCloudAnimation animation =
+      WalkCloudAnimation::create(s.walk, *s.stitched, clips, {}).value();
+  WalkCloudFrame frame;
+  animation.render(walkFrame, frame);
+  EXPECT_EQ(frame.kind, WalkFrameKind::Held);
+  EXPECT_NE(frame.note.find("capture 'clip" + std::to_string(clipIndex) + "', frame " +
+                            std::to_string(missing)),
+            std::string::npos)
+      << frame.note;
+  EXPECT_NE(frame.note.find("no person"), std::string::npos) << frame.note;
+  WalkCloudFrame previous;
+  animation.render(walkFrame - 1, previous);
+  EXPECT_EQ(frame.points.size(), previous.points.size());
+}
+
+}  // namespace
+}  // namespace segue

@@ -59,3 +59,7 @@ segue_add_test(test_cli_fit SOURCES FitCommandTest.cpp
                LIBS segue_synth segue_capture nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_fit PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_fit segue)
+segue_add_test(test_cli_animate SOURCES AnimateCommandTest.cpp
+               LIBS segue_synth segue_session segue_cloud nlohmann_json::nlohmann_json LABELS io)
+target_compile_definitions(test_cli_animate PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_animate segue)

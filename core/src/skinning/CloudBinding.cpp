@@ -61,8 +61,9 @@ PointInfluence influenceFrom(std::span<const float> distances, const CloudBindin
   // The `influences` nearest bones, nearest first (insertion into a short sorted list).
   for (int b = 0; b < bones; ++b) {
     int slot = kept;
-    while (slot > 0 && distances[static_cast<std::size_t>(nearest[static_cast<std::size_t>(slot - 1)])] >
-                           distances[static_cast<std::size_t>(b)]) {
+    while (slot > 0 &&
+           distances[static_cast<std::size_t>(nearest[static_cast<std::size_t>(slot - 1)])] >
+               distances[static_cast<std::size_t>(b)]) {
       if (slot < options.influences) {
         nearest[static_cast<std::size_t>(slot)] = nearest[static_cast<std::size_t>(slot - 1)];
       }
@@ -90,9 +91,8 @@ PointInfluence influenceFrom(std::span<const float> distances, const CloudBindin
   for (int i = 0; i < kMaxBoneInfluences; ++i) {
     const auto s = static_cast<std::size_t>(i);
     out.bones[s] = i < kept ? static_cast<std::uint8_t>(nearest[s]) : 0;
-    out.weights[s] = i < kept ? static_cast<std::uint16_t>(
-                                    std::lround(65535.0F * weights[s] / sum))
-                              : 0;
+    out.weights[s] =
+        i < kept ? static_cast<std::uint16_t>(std::lround(65535.0F * weights[s] / sum)) : 0;
     total += out.weights[s];
   }
   // Rounding leftovers go to the nearest bone, so the weights sum to exactly 1.
@@ -194,16 +194,16 @@ Result<CloudBinding> bindCloudSequence(const PersonCloudSequence& clouds,
                                        const ProgressReporter& progress) {
   SEGUE_RETURN_IF_ERROR(options.validate());
   if (clouds.frameCount() != skeleton.frameCount()) {
-    return Status(StatusCode::InvalidArgument,
-                  "the person clouds have " + std::to_string(clouds.frameCount()) +
-                      " frames, the skeleton '" + skeleton.name() + "' " +
-                      std::to_string(skeleton.frameCount()));
+    return Status(StatusCode::InvalidArgument, "the person clouds have " +
+                                                   std::to_string(clouds.frameCount()) +
+                                                   " frames, the skeleton '" + skeleton.name() +
+                                                   "' " + std::to_string(skeleton.frameCount()));
   }
   const auto bones = skeleton.jointSet().bones();
   if (bones.empty() || bones.size() >= PointInfluence::kDroppedPoint) {
-    return Status(StatusCode::InvalidArgument,
-                  "joint set '" + skeleton.jointSet().name() + "' has " +
-                      std::to_string(bones.size()) + " bones; skinning needs 1 to 254");
+    return Status(StatusCode::InvalidArgument, "joint set '" + skeleton.jointSet().name() +
+                                                   "' has " + std::to_string(bones.size()) +
+                                                   " bones; skinning needs 1 to 254");
   }
   CloudBinding binding;
   const std::int64_t frames = clouds.frameCount();
@@ -278,8 +278,8 @@ std::string cloudBindingKey(const PersonCloudSequence& clouds, const SkeletonTra
                hash);
   for (std::int64_t f = 0; f < skeleton.frameCount(); ++f) {
     const auto states = skeleton.states(f);
-    hash = fnv1a(std::string_view(reinterpret_cast<const char*>(states.data()), states.size()),
-                 hash);
+    hash =
+        fnv1a(std::string_view(reinterpret_cast<const char*>(states.data()), states.size()), hash);
   }
   char text[40];
   std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
@@ -432,10 +432,9 @@ Result<CloudBinding> loadOrBindCloudSequence(const PersonCloudSequence& clouds,
 
 void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
                  std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out) {
-  static constexpr Anatomy kTrunk[] = {Anatomy::Pelvis,       Anatomy::SpineMid,
-                                       Anatomy::SpineShoulder, Anatomy::Neck,
-                                       Anatomy::ShoulderLeft,  Anatomy::ShoulderRight,
-                                       Anatomy::HipLeft,       Anatomy::HipRight};
+  static constexpr Anatomy kTrunk[] = {
+      Anatomy::Pelvis,       Anatomy::SpineMid,      Anatomy::SpineShoulder, Anatomy::Neck,
+      Anatomy::ShoulderLeft, Anatomy::ShoulderRight, Anatomy::HipLeft,       Anatomy::HipRight};
   // The trunk's best-fit rotation (Kabsch) over whichever of its joints the set has.
   Eigen::Vector3f fromMean = Eigen::Vector3f::Zero(), toMean = Eigen::Vector3f::Zero();
   std::array<int, std::size(kTrunk)> trunk{};
@@ -463,17 +462,27 @@ void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
     trunkRotation = svd.matrixV() * flip * svd.matrixU().transpose();
   }
   const Eigen::Quaternionf trunkQuaternion(trunkRotation);
+  const auto inTrunk = [&](int joint) {
+    return std::find(trunk.begin(), trunk.begin() + trunkCount, joint) !=
+           trunk.begin() + trunkCount;
+  };
   const auto bones = joints.bones();
   out.resize(bones.size());
   for (std::size_t b = 0; b < bones.size(); ++b) {
     const auto child = static_cast<std::size_t>(bones[b].first);
     const auto parent = static_cast<std::size_t>(bones[b].second);
+    if (trunkCount >= 3 && inTrunk(bones[b].first) && inTrunk(bones[b].second)) {
+      // A bone inside the trunk moves with the trunk as a whole: its own direction, over a
+      // short bone, would turn the sensor's joint jitter into a swing of the whole chest.
+      out[b] = {trunkQuaternion, toMean - trunkQuaternion * fromMean};
+      continue;
+    }
     const Eigen::Vector3f fromAxis = trunkQuaternion * (from[child] - from[parent]);
     const Eigen::Vector3f toAxis = to[child] - to[parent];
     Eigen::Quaternionf rotation = trunkQuaternion;
     if (fromAxis.squaredNorm() > 1e-12F && toAxis.squaredNorm() > 1e-12F) {
-      rotation = (Eigen::Quaternionf::FromTwoVectors(fromAxis, toAxis) * trunkQuaternion)
-                     .normalized();
+      rotation =
+          (Eigen::Quaternionf::FromTwoVectors(fromAxis, toAxis) * trunkQuaternion).normalized();
     }
     const Eigen::Vector3f fromMid = 0.5F * (from[child] + from[parent]);
     const Eigen::Vector3f toMid = 0.5F * (to[child] + to[parent]);

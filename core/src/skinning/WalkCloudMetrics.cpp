@@ -17,9 +17,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return kNaN;
-  const auto k = static_cast<std::size_t>(
-      std::clamp(q * static_cast<double>(values.size() - 1), 0.0,
-                 static_cast<double>(values.size() - 1)));
+  const auto k = static_cast<std::size_t>(std::clamp(q * static_cast<double>(values.size() - 1),
+                                                     0.0, static_cast<double>(values.size() - 1)));
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   return values[k];
 }

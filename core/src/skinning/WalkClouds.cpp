@@ -23,21 +23,25 @@ void appendKept(const PersonCloudSequence& clouds, std::span<const PointInfluenc
 }
 
 // `before` and `after` posed onto one skeleton, blended with `after` weighing `share`.
-void blendSides(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after,
-                float share, SeamBlend blend, std::vector<Eigen::Vector3f>& out) {
+void blendSides(const std::vector<Eigen::Vector3f>& before,
+                const std::vector<Eigen::Vector3f>& after, float share, SeamBlend blend,
+                std::vector<Eigen::Vector3f>& out) {
   using skinning_detail::NearestPoints;
   std::optional<NearestPoints> nearBefore, nearAfter;
   if (blend == SeamBlend::Morph) {
     nearBefore.emplace(before);
     nearAfter.emplace(after);
   }
-  out.reserve(out.size() + static_cast<std::size_t>((1.0F - share) * static_cast<float>(before.size()) +
-                                                    share * static_cast<float>(after.size())) + 2);
+  out.reserve(out.size() +
+              static_cast<std::size_t>((1.0F - share) * static_cast<float>(before.size()) +
+                                       share * static_cast<float>(after.size())) +
+              2);
   float squared = 0.0F;
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (pointRank(i) < share) continue;
     Eigen::Vector3f p = before[i];
-    if (nearAfter && !nearAfter->empty()) p += share * (nearAfter->point(nearAfter->nearest(p, squared)) - p);
+    if (nearAfter && !nearAfter->empty())
+      p += share * (nearAfter->point(nearAfter->nearest(p, squared)) - p);
     out.push_back(p);
   }
   for (std::size_t i = 0; i < after.size(); ++i) {
@@ -95,9 +99,9 @@ Result<WalkCloudAnimation> WalkCloudAnimation::create(const GraphWalk& walk,
   animation.options_ = options;
   for (const WalkSegment& segment : walk.segments) {
     if (segment.clip < 0 || segment.clip >= static_cast<int>(clips.size())) {
-      return Status(StatusCode::InvalidArgument,
-                    "the walk names clip " + std::to_string(segment.clip) + "; there are " +
-                        std::to_string(clips.size()));
+      return Status(StatusCode::InvalidArgument, "the walk names clip " +
+                                                     std::to_string(segment.clip) + "; there are " +
+                                                     std::to_string(clips.size()));
     }
     const WalkCloudClip& clip = clips[static_cast<std::size_t>(segment.clip)];
     if (clip.clouds == nullptr || clip.binding == nullptr || clip.skeleton == nullptr) {

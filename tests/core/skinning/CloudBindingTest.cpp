@@ -47,8 +47,8 @@ PersonCloudSequence sequenceOf(const std::vector<std::vector<Eigen::Vector3f>>& 
 
 struct BodyFixture {
   BodyModel body = BodyModel::create({}).value();
-  Intrinsics intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5,
-                        .cy = 119.5};
+  Intrinsics intrinsics{
+      .width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
   SyntheticBodyClouds clouds{body, intrinsics, 0.02};
 };
 
@@ -57,7 +57,8 @@ TEST(CloudBindingTest, ARigidMotionOfTheWholeBodyMovesEveryPointExactly) {
   const auto joints = standingJoints(fixture.body, restPose(fixture.body));
   const auto cloud = fixture.clouds.truthAt(joints).value().cloud;
   ASSERT_GT(cloud.size(), 500U);
-  const Eigen::Quaternionf turn(Eigen::AngleAxisf(0.7F, Eigen::Vector3f(0.2F, 1.0F, 0.1F).normalized()));
+  const Eigen::Quaternionf turn(
+      Eigen::AngleAxisf(0.7F, Eigen::Vector3f(0.2F, 1.0F, 0.1F).normalized()));
   const Eigen::Vector3f shift(0.3F, -0.1F, 0.4F);
   std::vector<Eigen::Vector3f> moved;
   for (const auto& j : joints)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,8 +35,8 @@ struct WalkScene {
   std::vector<WalkCloudClip> cloudClips() const {
     std::vector<WalkCloudClip> out;
     for (std::size_t c = 0; c < clips.size(); ++c) {
-      out.push_back({"clip" + std::to_string(c), &clips[c]->clouds, &clips[c]->binding,
-                     &clips[c]->truth()});
+      out.push_back(
+          {"clip" + std::to_string(c), &clips[c]->clouds, &clips[c]->binding, &clips[c]->truth()});
     }
     return out;
   }
@@ -56,8 +57,8 @@ const WalkScene& scene() {
     spec.durationSeconds = 8.0;
     spec.seed = 77;
     spec.depthNoise.enabled = false;
-    spec.camera.intrinsics = Intrinsics{
-        .width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
+    spec.camera.intrinsics =
+        Intrinsics{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
     auto clip = std::make_unique<SceneClip>(SceneClip{makeSyntheticCapture(spec).value(), {}, {}});
     clip->clouds =
         segmentCapture(clip->made.capture, clip->sensor(), PersonSegmenterOptions{}).value();
@@ -113,6 +114,11 @@ TEST(WalkCloudsTest, PosedSeamsLieOnTheTrueBodyAndJumpNoMoreThanTheClipsOwnMotio
         continue;
       }
       ++smoothedSeams;
+      // The table of docs/cloud-animation.md.
+      std::cout << toString(blend) << " seam " << seam.frame << ": surface " << seam.surfaceMean
+                << " (cut " << cut.surfaceMean << "), Chamfer " << seam.truthMean << " (cut "
+                << cut.truthMean << "), jump " << seam.jump << " (cut " << cut.jump
+                << "), within-clip p95 " << naive.withinClipP95 << "\n";
       // Posed onto the smoothed skeleton the points lie on the body at that pose; the cut's
       // points lie where the body was before smoothing moved it (by a millimetre or more at
       // the seams with a real jump, where posing must halve the error at least).

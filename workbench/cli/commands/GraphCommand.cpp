@@ -12,6 +12,7 @@
 #include "CaptureInputs.h"
 #include "CliSupport.h"
 #include "TrackSelection.h"
+#include "WalkAnimation.h"
 #include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
@@ -58,6 +59,7 @@ struct GraphOptions {
   int smoothFrames = kDefaultSmoothedFrames;
   std::string walkReport;
   std::string bvh;
+  WalkAnimationOptions animation;  // its folder empty: no animation
   bool quiet = false;
 };
 
@@ -65,6 +67,7 @@ struct Clip {
   std::string name;
   std::shared_ptr<const Capture> capture;
   const SkeletonTrack* track = nullptr;
+  LoadedCapture entry;
 };
 
 // Session parameters fill in what the command line did not say.
@@ -116,7 +119,7 @@ Result<std::vector<Clip>> loadClips(GraphOptions& options, const CLI::App& app,
   if (sessionParameters) applySessionParameters(*sessionParameters, app, options);
   std::vector<Clip> clips;
   for (const LoadedCapture& entry : *loaded)
-    clips.push_back({entry.name, entry.capture, nullptr});
+    clips.push_back({entry.name, entry.capture, nullptr, entry});
   for (std::size_t c = 0; c < clips.size(); ++c) {
     for (std::size_t earlier = 0; earlier < c; ++earlier) {
       if (clips[earlier].name == clips[c].name) clips[c].name += "#" + std::to_string(c);
@@ -235,6 +238,16 @@ int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::ve
       return reportFailure(kCommand, s);
     }
   }
+  if (!options.animation.folder.empty()) {
+    std::vector<WalkAnimationClip> animationClips;
+    for (const Clip& clip : clips)
+      animationClips.push_back({clip.name, clip.entry, clip.track});
+    if (const int code = runWalkAnimation(options.animation, options.inputs, *walk, graph,
+                                          *stitched, stitch, animationClips);
+        code != kExitOk) {
+      return code;
+    }
+  }
   if (!options.bvh.empty()) {
     const CaptureExporter* exporter = processPluginRegistry().exporterFor(options.bvh);
     if (exporter == nullptr) {
@@ -285,9 +298,12 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   }
   if (valid && !spec) valid = spec.status();
   if (valid) valid = ConnectionSmoothingOptions{options.smoothFrames}.validate();
+  if (valid && !options.animation.folder.empty()) valid = validate(options.animation);
   if (valid && options.walk.empty() &&
-      !(options.stitched.empty() && options.walkReport.empty() && options.bvh.empty())) {
-    valid = Status(StatusCode::InvalidArgument, "--stitched, --walk-report and --bvh need --walk");
+      !(options.stitched.empty() && options.walkReport.empty() && options.bvh.empty() &&
+        options.animation.folder.empty())) {
+    valid = Status(StatusCode::InvalidArgument,
+                   "--stitched, --walk-report, --bvh and an animation need --walk");
   }
   if (!valid) {
     std::cerr << "segue graph: " << valid.describe() << "\n";
@@ -350,8 +366,10 @@ int runGraph(GraphOptions options, const CLI::App& app) {
               << report.prunedNodes.size() << " nodes (" << report.prunedFrames << " frames), "
               << report.prunedEdges << " edges\n";
   }
-  if (Status s = writeMotionGraphJson(graph, options.out, pruning, &connectivity); !s) {
-    return reportFailure(kCommand, s);
+  if (!options.out.empty()) {
+    if (Status s = writeMotionGraphJson(graph, options.out, pruning, &connectivity); !s) {
+      return reportFailure(kCommand, s);
+    }
   }
   if (!options.graphml.empty()) {
     if (Status s = writeMotionGraphGraphML(graph, options.graphml); !s) {
@@ -371,13 +389,8 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   return runWalk(options, graph, *clips, *spec);
 }
 
-Command makeGraphCommand(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "graph",
-      "Build the motion graph of captures: self-loops, transition edges (DistMotion below a "
-      "threshold), pruned to its largest strongly connected component; optionally stitch a "
-      "walk through it");
-  auto o = std::make_shared<GraphOptions>();
+// The flags that build the graph, shared by graph and animate.
+void addGraphBuildFlags(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
   app->add_option("inputs", o->inputs, "A session (file or folder) or captures")->required();
   app->add_option("--track", o->track,
                   "Skeleton track: a role (sensor, reestimated, truth) or a track name "
@@ -413,11 +426,9 @@ Command makeGraphCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_flag("--no-prune", o->noPrune,
                 "Keep every node (no strongly connected component pruning)");
-  app->add_option("--out", o->out, "Motion graph JSON (docs/motion-graph.md)")->required();
-  app->add_option("--graphml", o->graphml, "Also write GraphML");
-  app->add_option("--dot", o->dot, "Also write Graphviz DOT");
-  app->add_option("--walk", o->walk,
-                  "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...");
+}
+
+void addWalkFlags(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
   app->add_option("--seed", o->seed, "Random walk seed")->capture_default_str();
   app->add_option("--start-node", o->startNode, "Random walk start node")->capture_default_str();
   app->add_option("--stitched", o->stitched,
@@ -428,14 +439,62 @@ Command makeGraphCommand(CLI::App& parent) {
   app->add_option("--walk-report", o->walkReport,
                   "Write the walk's seam and smoothness metrics (JSON)");
   app->add_option("--bvh", o->bvh, "Write the stitched walk as BVH (needs a BVH exporter)");
+}
+
+Command makeGraphCommand(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "graph",
+      "Build the motion graph of captures: self-loops, transition edges (DistMotion below a "
+      "threshold), pruned to its largest strongly connected component; optionally stitch a "
+      "walk through it");
+  auto o = std::make_shared<GraphOptions>();
+  addGraphBuildFlags(app, o);
+  app->add_option("--out", o->out, "Motion graph JSON (docs/motion-graph.md)")->required();
+  app->add_option("--graphml", o->graphml, "Also write GraphML");
+  app->add_option("--dot", o->dot, "Also write Graphviz DOT");
+  app->add_option("--walk", o->walk,
+                  "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...");
+  addWalkFlags(app, o);
+  addWalkAnimationFlags(app, o->animation, true);
   app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
   app->footer(std::string(kSessionParametersFooter) +
               "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
               "line, 130 interrupted.");
-  return {app, [o, app] { return runGraph(*o, *app); }};
+  return {app, [o, app] {
+            o->animation.quiet = o->quiet;
+            return runGraph(*o, *app);
+          }};
+}
+
+Command makeAnimateCommand(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "animate",
+      "Play the captured person's point clouds along a walk through the motion graph: posed "
+      "onto the smoothed skeleton at every seam, written as a PLY per frame with a report of "
+      "seam jumps (and, for synthetic captures, the distance to the true body)");
+  auto o = std::make_shared<GraphOptions>();
+  addGraphBuildFlags(app, o);
+  app->add_option("--walk", o->walk,
+                  "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...")
+      ->required();
+  app->add_option("--out", o->animation.folder,
+                  "Folder for the animation: frame_NNNNNN.ply and report.json")
+      ->required();
+  app->add_option("--graph-out", o->out, "Also write the motion graph JSON");
+  addWalkFlags(app, o);
+  addWalkAnimationFlags(app, o->animation, false);
+  app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
+  app->footer(std::string(kSessionParametersFooter) +
+              "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
+              "line, 130 interrupted.");
+  return {app, [o, app] {
+            o->animation.quiet = o->quiet;
+            return runGraph(*o, *app);
+          }};
 }
 
 SEGUE_REGISTER_COMMAND(makeGraphCommand);
+SEGUE_REGISTER_COMMAND(makeAnimateCommand);
 
 }  // namespace
 }  // namespace segue::cli

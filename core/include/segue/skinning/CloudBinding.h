@@ -49,9 +49,9 @@ struct CloudBindingOptions {
 // What became of a frame: only Bound frames can be posed.
 enum class FrameBinding : std::uint8_t {
   Bound = 0,
-  NoPoints = 1,     // segmentation left no person points (the segmentation outcome says why)
-  NoSkeleton = 2,   // a joint of some bone has no position in this frame
-  Unbindable = 3,   // no point lies near the skeleton: cloud and skeleton disagree
+  NoPoints = 1,    // segmentation left no person points (the segmentation outcome says why)
+  NoSkeleton = 2,  // a joint of some bone has no position in this frame
+  Unbindable = 3,  // no point lies near the skeleton: cloud and skeleton disagree
 };
 const char* toString(FrameBinding status);
 
@@ -62,7 +62,9 @@ struct PointInfluence {
   std::array<std::uint8_t, kMaxBoneInfluences> bones{kDroppedPoint, 0, 0, 0};
   std::array<std::uint16_t, kMaxBoneInfluences> weights{};  // weight * 65535
   bool dropped() const { return bones[0] == kDroppedPoint; }
-  float weight(int i) const { return static_cast<float>(weights[static_cast<std::size_t>(i)]) / 65535.0F; }
+  float weight(int i) const {
+    return static_cast<float>(weights[static_cast<std::size_t>(i)]) / 65535.0F;
+  }
 };
 
 // The influences of every point of every frame of a person-cloud sequence, as computed against
@@ -70,7 +72,9 @@ struct PointInfluence {
 class CloudBinding {
  public:
   std::int64_t frameCount() const { return static_cast<std::int64_t>(statuses_.size()); }
-  FrameBinding status(std::int64_t frame) const { return statuses_[static_cast<std::size_t>(frame)]; }
+  FrameBinding status(std::int64_t frame) const {
+    return statuses_[static_cast<std::size_t>(frame)];
+  }
   // One entry per point of the sequence's frame, in the same order.
   std::span<const PointInfluence> influences(std::int64_t frame) const;
   std::int64_t droppedPoints(std::int64_t frame) const {
@@ -128,9 +132,10 @@ struct BoneMotion {
 
 // The motion of every bone of `joints` (JointSet::bones() order) taking the pose `from` onto
 // the pose `to` (positions of every joint). The trunk's rotation comes from its joints together
-// (pelvis, spine, shoulders, hips: a best-fit rotation); each bone then swings from there onto
-// its own direction, so a limb keeps the trunk's twist, which joint positions cannot tell. A
-// bone's midpoint goes to its midpoint, sharing any difference in length between its ends.
+// (pelvis, spine, shoulders, hips: a best-fit rotation and translation), and bones between two
+// trunk joints move with it rigidly; every other bone swings from the trunk's rotation onto its
+// own direction, so a limb keeps the trunk's twist, which joint positions cannot tell, and its
+// midpoint goes to its midpoint, sharing any difference in length between its ends.
 void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
                  std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out);
 

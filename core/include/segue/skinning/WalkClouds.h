@@ -47,12 +47,12 @@ struct WalkCloudClip {
 
 // What walk frame t is made of.
 struct WalkFramePlan {
-  int clip = 0;                 // its own side: the segment the frame belongs to
-  std::int64_t frame = 0;       // its frame of that clip
-  int seam = -1;                // the seam whose smoothed frames it lies in, -1 outside
-  int otherClip = -1;           // the other side of that seam, -1 when that clip has no frame
+  int clip = 0;                  // its own side: the segment the frame belongs to
+  std::int64_t frame = 0;        // its frame of that clip
+  int seam = -1;                 // the seam whose smoothed frames it lies in, -1 outside
+  int otherClip = -1;            // the other side of that seam, -1 when that clip has no frame
   std::int64_t otherFrame = -1;  // there (past the clip's end or before its start)
-  float after = 0.0F;  // share of the side after the seam, (0, 1) inside a seam, 0 outside
+  float after = 0.0F;         // share of the side after the seam, (0, 1) inside a seam, 0 outside
   bool ownSideAfter = false;  // whether its own side is the one after the seam
 };
 

@@ -1,0 +1,1 @@
+segue_add_benchmark(bench_skinning SOURCES bench_skinning.cpp LIBS segue_skinning segue_synth)

@@ -1,0 +1,110 @@
+// Binding a person's cloud to its skeleton and posing it (docs/cloud-animation.md): one frame of
+// the synthetic body at 640 x 480, down-sampled to the 2 cm voxel grid (~2,000 points) or at
+// full resolution (~20,000 points).
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "segue/skinning/CloudBinding.h"
+#include "segue/skinning/WalkCloudMetrics.h"
+#include "segue/synth/BodyKinematics.h"
+
+namespace segue {
+namespace {
+
+struct Frame {
+  PersonCloudSequence clouds;
+  SkeletonTrack skeleton{"bench", TrackRole::GroundTruth, sharedJointSet(JointSet::kinectV1())};
+  std::vector<Eigen::Vector3f> from, to;
+};
+
+std::vector<Eigen::Vector3f> cameraJoints(const BodyModel& body, const PoseAngles& angles) {
+  BodyPose pose;
+  poseBody(body, angles, pose);
+  std::vector<Eigen::Vector3f> joints;
+  for (const Eigen::Vector3d& j : pose.joints) {
+    joints.emplace_back(static_cast<float>(-j.x()), static_cast<float>(1.0 - j.y()),
+                        static_cast<float>(2.2 - j.z()));
+  }
+  return joints;
+}
+
+const Frame& frame(double leaf) {
+  static std::map<double, std::unique_ptr<Frame>> frames;
+  auto& entry = frames[leaf];
+  if (entry) return *entry;
+  entry = std::make_unique<Frame>();
+  const BodyModel body = BodyModel::create({}).value();
+  const Intrinsics intrinsics{
+      .width = 640, .height = 480, .fx = 525, .fy = 525, .cx = 319.5, .cy = 239.5};
+  PoseAngles a = restPose(body), b = a;
+  b.left.flexion = 0.4;
+  b.right.abduction = 0.6;
+  b.spineTwist = 0.1;
+  entry->from = cameraJoints(body, a);
+  entry->to = cameraJoints(body, b);
+  const SyntheticBodyClouds render(body, intrinsics, leaf);
+  entry->clouds.append(render.truthAt(entry->from).value().cloud, FrameSegmentation::Ok);
+  const std::vector<TrackingState> states(20, TrackingState::Tracked);
+  const std::vector<float> confidences(20, 1.0F);
+  entry->skeleton.appendFrame(0.0, entry->from, states, confidences);
+  return *entry;
+}
+
+double leafOf(const benchmark::State& state) {
+  return state.range(0) == 0 ? 0.0 : 0.02;
+}
+
+void BM_BindFrame(benchmark::State& state) {
+  const Frame& f = frame(leafOf(state));
+  for (auto _ : state) {
+    auto binding = bindCloudSequence(f.clouds, f.skeleton, {});
+    benchmark::DoNotOptimize(binding);
+  }
+  state.counters["points"] = static_cast<double>(f.clouds.pointCount());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(f.clouds.pointCount()));
+}
+BENCHMARK(BM_BindFrame)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+void poseFrame(benchmark::State& state, SkinningMethod method) {
+  const Frame& f = frame(leafOf(state));
+  const CloudBinding binding = bindCloudSequence(f.clouds, f.skeleton, {}).value();
+  std::vector<BoneMotion> motions;
+  std::vector<Eigen::Vector3f> out;
+  for (auto _ : state) {
+    boneMotions(JointSet::kinectV1(), f.from, f.to, motions);
+    out.clear();
+    skinPoints(f.clouds.xs(0), f.clouds.ys(0), f.clouds.zs(0), binding.influences(0), motions,
+               method, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["points"] = static_cast<double>(f.clouds.pointCount());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(f.clouds.pointCount()));
+}
+void BM_PoseFrameDualQuaternion(benchmark::State& state) {
+  poseFrame(state, SkinningMethod::DualQuaternion);
+}
+void BM_PoseFrameLinear(benchmark::State& state) {
+  poseFrame(state, SkinningMethod::Linear);
+}
+BENCHMARK(BM_PoseFrameDualQuaternion)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_PoseFrameLinear)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_SeamJump(benchmark::State& state) {
+  const Frame& f = frame(leafOf(state));
+  const auto a = f.clouds.points(0);
+  auto b = a;
+  for (auto& p : b)
+    p.x() += 0.005F;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(chamferDistance(a, b));
+  state.counters["points"] = static_cast<double>(a.size());
+}
+BENCHMARK(BM_SeamJump)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace segue
+
+BENCHMARK_MAIN();

@@ -1,0 +1,106 @@
+// `segue animate` on a small synthetic session: the person's clouds along a walk as a PLY
+// sequence PCL reads back, a report of every seam's jump against the clip's own motion and, with
+// the session's recipe, against the true body; bad inputs are refused by name.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "CliRun.h"
+#include "ReadText.h"
+#include "SyntheticSession.h"
+#include "TestPaths.h"
+#include "segue/cloud/PointCloudFile.h"
+
+namespace segue {
+namespace {
+
+class AnimateCommandTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch_ = std::make_unique<test::ScratchDir>("cli-animate");
+    session_ = test::writeSyntheticSession(
+                   scratch_->path() / "session",
+                   {{.motion = "swinging_arms", .seconds = 5.0, .seed = 3, .width = 160}})
+                   .value();
+    // The recipe that makes the same capture: truth errors become available.
+    std::ofstream(scratch_->path() / "session" / "recipe.json")
+        << R"({"format": "segue-synth-recipe", "version": 1, "captures": [)"
+        << R"({"name": "swinging_arms", "motion": "swinging_arms", "seed": 3, "duration": 5,)"
+        << R"( "width": 160, "height": 120}]})";
+  }
+  static void TearDownTestSuite() { scratch_.reset(); }
+  static std::unique_ptr<test::ScratchDir> scratch_;
+  static std::filesystem::path session_;
+};
+std::unique_ptr<test::ScratchDir> AnimateCommandTest::scratch_;
+std::filesystem::path AnimateCommandTest::session_;
+
+TEST_F(AnimateCommandTest, AWalkBecomesAPlySequenceWithSeamAndTruthMeasures) {
+  const auto out = *scratch_ / "animation";
+  const auto result = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                         " --walk 4 --out " + test::shellQuoted(out) + " -q",
+                                     scratch_->path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const auto report = nlohmann::json::parse(test::readText(out / "report.json"));
+  const auto frames = report["frames"].get<std::int64_t>();
+  ASSERT_GT(frames, 100);
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out))
+    files += entry.path().extension() == ".ply" ? 1 : 0;
+  EXPECT_EQ(files, frames);
+  for (const std::int64_t f : {std::int64_t{0}, frames / 2, frames - 1}) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06lld.ply", static_cast<long long>(f));
+    const auto cloud = readPointCloudFile(out / name);
+    ASSERT_TRUE(cloud) << cloud.status().describe();
+    EXPECT_GT(cloud->points.size(), 100U) << name;
+  }
+  EXPECT_EQ(report["held_frames"].get<int>(), 0);
+  EXPECT_EQ(report["bindings"][0]["bound_frames"].get<int>(), 150);
+  ASSERT_FALSE(report["seams"].empty());
+  EXPECT_EQ(report["truth"], "synthetic body") << report["truth_note"];
+  const double withinP95 = report["naive"]["within_clip_jump_p95_m"].get<double>();
+  for (const auto& seam : report["seams"]) {
+    EXPECT_GT(seam["jump_m"].get<double>(), 0.0);
+    // The clouds of a motion graph's seam move no more than the clip itself does.
+    EXPECT_LE(seam["jump_naive_m"].get<double>(), 1.5 * withinP95);
+    EXPECT_LT(seam["truth_surface_m"].get<double>(), 0.03);
+  }
+  EXPECT_NE(result.out.find("within-clip jump"), std::string::npos) << result.out;
+}
+
+TEST_F(AnimateCommandTest, TheCachedBindingIsReused) {
+  const auto first =
+      test::runSegue("animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --out " +
+                         test::shellQuoted(*scratch_ / "again-1"),
+                     scratch_->path());
+  ASSERT_EQ(first.exitCode, 0) << first.err;
+  const auto second =
+      test::runSegue("animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --out " +
+                         test::shellQuoted(*scratch_ / "again-2"),
+                     scratch_->path());
+  ASSERT_EQ(second.exitCode, 0) << second.err;
+  EXPECT_NE(second.err.find("(cached)"), std::string::npos) << second.err;
+}
+
+TEST_F(AnimateCommandTest, BadInputsAreRefusedByName) {
+  const auto blend = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                        " --walk 2 --blend sideways --out " +
+                                        test::shellQuoted(*scratch_ / "bad") + " -q",
+                                    scratch_->path());
+  EXPECT_EQ(blend.exitCode, 2);
+  EXPECT_NE(blend.err.find("--blend must be none, dissolve or morph"), std::string::npos)
+      << blend.err;
+  const auto walk = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                       " --walk nowhere:1-2 --out " +
+                                       test::shellQuoted(*scratch_ / "bad") + " -q",
+                                   scratch_->path());
+  EXPECT_NE(walk.exitCode, 0);
+  EXPECT_NE(walk.err.find("--walk"), std::string::npos) << walk.err;
+  EXPECT_FALSE(std::filesystem::exists(*scratch_ / "bad" / "report.json"));
+}
+
+}  // namespace
+}  // namespace segue

@@ -1,0 +1,301 @@
+#include "WalkAnimation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "CliSupport.h"
+#include "PersonClouds.h"
+#include "SegmentationFlags.h"
+#include "segue/cloud/PointCloudFile.h"
+#include "segue/skinning/WalkCloudMetrics.h"
+#include "segue/synth/SynthRecipe.h"
+#include "segue/util/AtomicFile.h"
+
+namespace segue::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr int kMaxReportedHolds = 50;
+
+Json number(double value) {
+  return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+
+// The recipe that made a session's synthetic captures: --truth-recipe, else recipe.json beside
+// the first input (a session folder or file).
+std::optional<SynthRecipe> findRecipe(const WalkAnimationOptions& options,
+                                      const std::vector<std::string>& inputs) {
+  std::filesystem::path file = options.recipe;
+  if (file.empty() && !inputs.empty()) {
+    const std::filesystem::path first = inputs.front();
+    const std::filesystem::path folder =
+        std::filesystem::is_directory(first) ? first : first.parent_path();
+    file = folder / "recipe.json";
+    if (!std::filesystem::exists(file)) return std::nullopt;
+  }
+  if (file.empty()) return std::nullopt;
+  auto recipe = readSynthRecipe(file);
+  if (!recipe) {
+    std::cerr << "segue: --truth-recipe: " << recipe.status().describe() << "\n";
+    return std::nullopt;
+  }
+  return std::move(*recipe);
+}
+
+Json measuresJson(const WalkCloudMeasures& m) {
+  return {{"within_clip_jump_median_m", number(m.withinClipMedian)},
+          {"within_clip_jump_p95_m", number(m.withinClipP95)},
+          {"within_clip_pairs", m.withinClipJumps.size()},
+          {"captured_truth_chamfer_m", number(m.capturedTruthMean)},
+          {"captured_truth_surface_m", number(m.capturedSurfaceMean)}};
+}
+
+}  // namespace
+
+void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool withFolder) {
+  if (withFolder) {
+    app->add_option("--animate", options.folder,
+                    "Play the person's clouds along the walk into this folder: a PLY per frame "
+                    "and report.json");
+  }
+  app->add_flag("!--no-pose", options.pose,
+                "Naive cut: show every frame's captured cloud, no posing at seams");
+  app->add_option("--blend", options.blend,
+                  "How the two sides of a seam mix once posed: none (each frame its own side), "
+                  "dissolve or morph")
+      ->capture_default_str();
+  app->add_option("--skinning", options.skinning, "dqs (dual quaternion) or linear")
+      ->capture_default_str();
+  app->add_option("--truth-recipe", options.recipe,
+                  "Synthetic recipe of the captures, for truth errors [default: recipe.json "
+                  "beside the session]");
+  app->add_flag("--no-cache", options.noCache, "Neither read nor write the person-cloud cache");
+  addSegmentationFlags(app, options.segmentation);
+}
+
+Status validate(const WalkAnimationOptions& options) {
+  if (!seamBlendFromString(options.blend)) {
+    return Status(StatusCode::InvalidArgument,
+                  "--blend must be none, dissolve or morph, got '" + options.blend + "'");
+  }
+  if (!skinningMethodFromString(options.skinning)) {
+    return Status(StatusCode::InvalidArgument,
+                  "--skinning must be dqs or linear, got '" + options.skinning + "'");
+  }
+  return options.segmentation.validate();
+}
+
+int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std::string>& inputs,
+                     const GraphWalk& walk, const MotionGraph& graph, const StitchedWalk& stitched,
+                     const StitchOptions& stitch, const std::vector<WalkAnimationClip>& clips) {
+  constexpr const char* kCommand = "animate";
+  const ProgressReporter progress = stderrProgress(options.quiet);
+  // Clouds and bindings of the clips the walk visits.
+  std::vector<std::unique_ptr<PersonCloudSequence>> clouds(clips.size());
+  std::vector<std::unique_ptr<CloudBinding>> bindings(clips.size());
+  std::vector<WalkCloudClip> cloudClips(clips.size());
+  std::vector<char> visited(clips.size(), 0);
+  for (const WalkSegment& s : walk.segments)
+    visited[static_cast<std::size_t>(s.clip)] = 1;
+  Json bindingReport = Json::array();
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    cloudClips[c].name = clips[c].name;
+    if (!visited[c]) continue;
+    const WalkAnimationClip& clip = clips[c];
+    const Capture& capture = *clip.entry.capture;
+    if (!capture.hasDepth()) {
+      return reportFailure(kCommand, Status(StatusCode::InvalidArgument,
+                                            "capture '" + clip.name +
+                                                "' has no depth frames: there is no cloud to "
+                                                "animate"));
+    }
+    // Seeded by the sensor's skeleton where there is one: the cache reestimate uses.
+    const SkeletonTrack* seeds = capture.track(TrackRole::Sensor);
+    if (seeds == nullptr) seeds = clip.track;
+    auto sequence = loadPersonCloudSequence(clip.entry, *seeds, options.segmentation,
+                                            !options.noCache, options.quiet, progress);
+    if (!sequence) return reportFailure(kCommand, sequence.status());
+    clouds[c] = std::make_unique<PersonCloudSequence>(std::move(*sequence));
+    const CloudBindingOptions bindingOptions;
+    const std::filesystem::path cacheFile =
+        options.noCache || clip.entry.folder.empty()
+            ? std::filesystem::path()
+            : cloudBindingCachePath(clip.entry.folder,
+                                    cloudBindingKey(*clouds[c], *clip.track, bindingOptions));
+    bool fromCache = false;
+    auto bound = loadOrBindCloudSequence(*clouds[c], *clip.track, bindingOptions, cacheFile,
+                                         progress, &fromCache);
+    if (!bound) {
+      Status status = bound.status();
+      return reportFailure(kCommand, status.within(Location{.file = clip.name}));
+    }
+    bindings[c] = std::make_unique<CloudBinding>(std::move(*bound));
+    cloudClips[c] = {clip.name, clouds[c].get(), bindings[c].get(), clip.track};
+    const std::int64_t frames = bindings[c]->frameCount();
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: %lld of %lld frames bound to '%s'%s, %lld points dropped\n",
+                   clip.name.c_str(), static_cast<long long>(bindings[c]->boundFrames()),
+                   static_cast<long long>(frames), clip.track->name().c_str(),
+                   fromCache ? " (cached)" : "",
+                   static_cast<long long>(bindings[c]->droppedPoints()));
+    }
+    bindingReport.push_back({{"clip", clip.name},
+                             {"track", clip.track->name()},
+                             {"frames", frames},
+                             {"bound_frames", bindings[c]->boundFrames()},
+                             {"points", clouds[c]->pointCount()},
+                             {"dropped_points", bindings[c]->droppedPoints()}});
+  }
+  WalkCloudOptions animation;
+  animation.warp = options.pose;
+  animation.blend = *seamBlendFromString(options.blend);
+  animation.skinning = *skinningMethodFromString(options.skinning);
+  auto animated = WalkCloudAnimation::create(walk, stitched, cloudClips, animation);
+  if (!animated) return reportFailure(kCommand, animated.status());
+  auto naive = WalkCloudAnimation::create(walk, stitched, cloudClips, {.warp = false});
+  if (!naive) return reportFailure(kCommand, naive.status());
+
+  // The truth, for synthetic captures: the body of the recipe's entry, posed by the walk stitched
+  // from the captures' true skeletons.
+  TruthSource truth;
+  std::optional<StitchedWalk> truthWalk;
+  std::vector<std::unique_ptr<SyntheticBodyClouds>> bodies(clips.size());
+  std::string truthNote = "no synthetic recipe found";
+  if (auto recipe = findRecipe(options, inputs)) {
+    std::vector<const SkeletonTrack*> truthTracks(clips.size(), nullptr);
+    bool complete = true;
+    for (std::size_t c = 0; c < clips.size() && complete; ++c) {
+      const Capture& capture = *clips[c].entry.capture;
+      truthTracks[c] = capture.track(TrackRole::GroundTruth);
+      const SynthSpec* spec = nullptr;
+      for (const SynthSpec& s : recipe->captures) {
+        if (s.captureName() == capture.name()) spec = &s;
+      }
+      if (truthTracks[c] == nullptr || spec == nullptr) {
+        complete = false;
+        truthNote = "capture '" + clips[c].name + "' has no truth track or recipe entry";
+        break;
+      }
+      auto body = BodyModel::create(spec->body);
+      if (!body || !capture.intrinsics()) {
+        complete = false;
+        truthNote = "capture '" + clips[c].name + "': no body model or intrinsics";
+        break;
+      }
+      bodies[c] = std::make_unique<SyntheticBodyClouds>(*body, *capture.intrinsics(),
+                                                        options.segmentation.voxelLeafMetres);
+    }
+    if (complete) {
+      auto stitchedTruth = stitchGraphWalk(walk, graph, truthTracks, stitch);
+      if (stitchedTruth) {
+        truthWalk = std::move(*stitchedTruth);
+        truth = [&](std::int64_t t) {
+          const int clip = animated->plan(t).clip;
+          return bodies[static_cast<std::size_t>(clip)]->truthAt(truthWalk->smoothed.positions(t));
+        };
+        truthNote.clear();
+      } else {
+        truthNote = stitchedTruth.status().describe();
+      }
+    }
+  }
+
+  std::error_code error;
+  std::filesystem::create_directories(options.folder, error);
+  if (error) {
+    return reportFailure(kCommand,
+                         Status(StatusCode::IoError, "cannot create the folder: " + error.message(),
+                                Location{.file = options.folder}));
+  }
+  // The frames, then the measures.
+  Json holds = Json::array();
+  std::int64_t heldFrames = 0;
+  WalkCloudFrame frame;
+  const std::int64_t frames = animated->frameCount();
+  for (std::int64_t t = 0; t < frames; ++t) {
+    if (progress.cancelled())
+      return reportFailure(kCommand, Status(StatusCode::Cancelled, "interrupted"));
+    animated->render(t, frame);
+    if (frame.kind == WalkFrameKind::Held || frame.kind == WalkFrameKind::Empty) {
+      ++heldFrames;
+      if (holds.size() < kMaxReportedHolds) holds.push_back({{"frame", t}, {"note", frame.note}});
+      if (frame.kind == WalkFrameKind::Empty) frame.points.clear();
+    }
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06lld.ply", static_cast<long long>(t));
+    if (Status s = writePointCloudFile(std::filesystem::path(options.folder) / name, frame.points);
+        !s) {
+      return reportFailure(kCommand, s);
+    }
+    if (t % 16 == 0 || t + 1 == frames) {
+      progress.report(0.5 * static_cast<double>(t + 1) / static_cast<double>(frames),
+                      "writing the walk's clouds");
+    }
+  }
+  auto measured = measureWalkClouds(*animated, truth, {}, progress.stage(0.5, 0.8));
+  if (!measured) return reportFailure(kCommand, measured.status());
+  auto cut = measureWalkClouds(*naive, truth, {}, progress.stage(0.8, 1.0));
+  if (!cut) return reportFailure(kCommand, cut.status());
+
+  Json seams = Json::array();
+  std::printf("animation: %lld frames (%lld held), posing %s, blend %s, skinning %s\n",
+              static_cast<long long>(frames), static_cast<long long>(heldFrames),
+              options.pose ? "on" : "off", options.blend.c_str(), options.skinning.c_str());
+  std::printf("  within-clip jump: median %.4f m, 95th percentile %.4f m\n",
+              measured->withinClipMedian, measured->withinClipP95);
+  for (std::size_t s = 0; s < measured->seams.size(); ++s) {
+    const SeamCloudMeasure& m = measured->seams[s];
+    const SeamCloudMeasure& c = cut->seams[s];
+    const StitchedSeam& seam = stitched.seams[s];
+    const WalkConnection& connection = walk.connections[static_cast<std::size_t>(seam.connection)];
+    seams.push_back({{"frame", m.frame},
+                     {"kind", toString(connection.kind)},
+                     {"smoothed_each_side", seam.replacedEachSide},
+                     {"jump_m", number(m.jump)},
+                     {"jump_naive_m", number(c.jump)},
+                     {"within_clip_p95", m.jump <= measured->withinClipP95},
+                     {"truth_chamfer_m", number(m.truthMean)},
+                     {"truth_chamfer_naive_m", number(c.truthMean)},
+                     {"truth_chamfer_p95_m", number(m.truthP95)},
+                     {"truth_surface_m", number(m.surfaceMean)},
+                     {"truth_surface_naive_m", number(c.surfaceMean)}});
+    std::printf("  seam after frame %lld (%s, %d smoothed each side): jump %.4f m (naive %.4f)",
+                static_cast<long long>(m.frame), toString(connection.kind), seam.replacedEachSide,
+                m.jump, c.jump);
+    if (truth) {
+      std::printf("; from the true body %.4f m (naive %.4f), Chamfer %.4f m (naive %.4f)",
+                  m.surfaceMean, c.surfaceMean, m.truthMean, c.truthMean);
+    }
+    std::printf("\n");
+  }
+  if (!truth && !options.quiet)
+    std::fprintf(stderr, "segue animate: no truth errors: %s\n", truthNote.c_str());
+  const Json report = {{"format", "segue-walk-animation"},
+                       {"version", 1},
+                       {"walk", walk.describe(graph)},
+                       {"frames", frames},
+                       {"files", "frame_%06d.ply"},
+                       {"pose", options.pose},
+                       {"blend", options.blend},
+                       {"skinning", options.skinning},
+                       {"bindings", bindingReport},
+                       {"held_frames", heldFrames},
+                       {"holds", holds},
+                       {"animation", measuresJson(*measured)},
+                       {"naive", measuresJson(*cut)},
+                       {"truth", truth ? Json("synthetic body") : Json(nullptr)},
+                       {"truth_note", truthNote},
+                       {"seams", seams}};
+  if (Status s = writeFileAtomically(std::filesystem::path(options.folder) / "report.json",
+                                     report.dump(2) + "\n");
+      !s) {
+    return reportFailure(kCommand, s);
+  }
+  return kExitOk;
+}
+
+}  // namespace segue::cli

@@ -85,7 +85,26 @@ TEST_F(AnimateCommandTest, TheCachedBindingIsReused) {
   EXPECT_NE(second.err.find("(cached)"), std::string::npos) << second.err;
 }
 
+TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {
+  const auto video = *scratch_ / "walk.ogv";
+  const auto result = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                         " --walk 2 --video " + test::shellQuoted(video) +
+                                         " --orbit 180 --out " +
+                                         test::shellQuoted(*scratch_ / "video") + " -q",
+                                     scratch_->path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  ASSERT_TRUE(std::filesystem::exists(video));
+  EXPECT_GT(std::filesystem::file_size(video), 10000U);
+  EXPECT_EQ(test::readText(video).substr(0, 4), "OggS");
+}
+
 TEST_F(AnimateCommandTest, BadInputsAreRefusedByName) {
+  const auto mp4 = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                      " --walk 2 --video walk.mp4 --out " +
+                                      test::shellQuoted(*scratch_ / "bad") + " -q",
+                                  scratch_->path());
+  EXPECT_EQ(mp4.exitCode, 2);
+  EXPECT_NE(mp4.err.find("must end in .ogv"), std::string::npos) << mp4.err;
   const auto blend = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
                                         " --walk 2 --blend sideways --out " +
                                         test::shellQuoted(*scratch_ / "bad") + " -q",

@@ -10,7 +10,10 @@
 #include "CliSupport.h"
 #include "PersonClouds.h"
 #include "SegmentationFlags.h"
+#include "segue/analysis/TemporalSmoothing.h"
 #include "segue/cloud/PointCloudFile.h"
+#include "segue/render/AnimationExport.h"
+#include "segue/render/CharacterScene.h"
 #include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/synth/SynthRecipe.h"
 #include "segue/util/AtomicFile.h"
@@ -70,6 +73,19 @@ void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool wi
       ->capture_default_str();
   app->add_option("--skinning", options.skinning, "dqs (dual quaternion) or linear")
       ->capture_default_str();
+  app->add_option("--pose-smoothing", options.poseSmoothingFrames,
+                  "Sigma, frames, of the Gaussian that smooths the skeletons posing reads (0: "
+                  "the skeletons as they are)")
+      ->capture_default_str();
+  app->add_option("--video", options.video,
+                  "Also an Ogg Theora video (.ogv) of the clouds, coloured by depth, from a "
+                  "camera orbiting the person (needs a display; Xvfb will do)");
+  app->add_option("--png", options.pngFolder,
+                  "Also a PNG per frame (frame_NNNNN.png) into this folder, from the video's "
+                  "camera (needs a display)");
+  app->add_option("--orbit", options.orbitDegrees,
+                  "Degrees the video's camera turns about the person over the walk")
+      ->capture_default_str();
   app->add_option("--truth-recipe", options.recipe,
                   "Synthetic recipe of the captures, for truth errors [default: recipe.json "
                   "beside the session]");
@@ -86,6 +102,17 @@ Status validate(const WalkAnimationOptions& options) {
     return Status(StatusCode::InvalidArgument,
                   "--skinning must be dqs or linear, got '" + options.skinning + "'");
   }
+  if (!options.video.empty() && std::filesystem::path(options.video).extension() != ".ogv") {
+    return Status(
+        StatusCode::InvalidArgument,
+        "--video writes Ogg Theora: the file must end in .ogv, got '" + options.video + "'");
+  }
+  if (!(std::isfinite(options.orbitDegrees) && std::abs(options.orbitDegrees) <= 3600.0)) {
+    return Status(StatusCode::InvalidArgument, "--orbit must be within +-3600 degrees");
+  }
+  if (!(options.poseSmoothingFrames >= 0.0 && options.poseSmoothingFrames <= 100.0)) {
+    return Status(StatusCode::InvalidArgument, "--pose-smoothing must be 0 to 100 frames");
+  }
   return options.segmentation.validate();
 }
 
@@ -97,6 +124,8 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
   // Clouds and bindings of the clips the walk visits.
   std::vector<std::unique_ptr<PersonCloudSequence>> clouds(clips.size());
   std::vector<std::unique_ptr<CloudBinding>> bindings(clips.size());
+  // The skeletons posing reads: the graph's tracks smoothed over time.
+  std::vector<std::unique_ptr<SkeletonTrack>> poseTracks(clips.size());
   std::vector<WalkCloudClip> cloudClips(clips.size());
   std::vector<char> visited(clips.size(), 0);
   for (const WalkSegment& s : walk.segments)
@@ -120,21 +149,25 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
                                             !options.noCache, options.quiet, progress);
     if (!sequence) return reportFailure(kCommand, sequence.status());
     clouds[c] = std::make_unique<PersonCloudSequence>(std::move(*sequence));
+    auto smoothed = smoothTrackOverTime(*clip.track, options.poseSmoothingFrames);
+    if (!smoothed) return reportFailure(kCommand, smoothed.status());
+    poseTracks[c] = std::make_unique<SkeletonTrack>(std::move(*smoothed));
+    const SkeletonTrack& poseTrack = *poseTracks[c];
     const CloudBindingOptions bindingOptions;
     const std::filesystem::path cacheFile =
         options.noCache || clip.entry.folder.empty()
             ? std::filesystem::path()
             : cloudBindingCachePath(clip.entry.folder,
-                                    cloudBindingKey(*clouds[c], *clip.track, bindingOptions));
+                                    cloudBindingKey(*clouds[c], poseTrack, bindingOptions));
     bool fromCache = false;
-    auto bound = loadOrBindCloudSequence(*clouds[c], *clip.track, bindingOptions, cacheFile,
-                                         progress, &fromCache);
+    auto bound = loadOrBindCloudSequence(*clouds[c], poseTrack, bindingOptions, cacheFile, progress,
+                                         &fromCache);
     if (!bound) {
       Status status = bound.status();
       return reportFailure(kCommand, status.within(Location{.file = clip.name}));
     }
     bindings[c] = std::make_unique<CloudBinding>(std::move(*bound));
-    cloudClips[c] = {clip.name, clouds[c].get(), bindings[c].get(), clip.track};
+    cloudClips[c] = {clip.name, clouds[c].get(), bindings[c].get(), &poseTrack};
     const std::int64_t frames = bindings[c]->frameCount();
     if (!options.quiet) {
       std::fprintf(stderr, "%s: %lld of %lld frames bound to '%s'%s, %lld points dropped\n",
@@ -145,18 +178,25 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
     }
     bindingReport.push_back({{"clip", clip.name},
                              {"track", clip.track->name()},
+                             {"pose_smoothing_frames", options.poseSmoothingFrames},
                              {"frames", frames},
                              {"bound_frames", bindings[c]->boundFrames()},
                              {"points", clouds[c]->pointCount()},
                              {"dropped_points", bindings[c]->droppedPoints()}});
   }
+  // The walk posing aims at: the same walk stitched from the smoothed skeletons.
+  std::vector<const SkeletonTrack*> poseTrackPointers(clips.size(), nullptr);
+  for (std::size_t c = 0; c < clips.size(); ++c)
+    poseTrackPointers[c] = poseTracks[c] ? poseTracks[c].get() : clips[c].track;
+  auto poseWalk = stitchGraphWalk(walk, graph, poseTrackPointers, stitch);
+  if (!poseWalk) return reportFailure(kCommand, poseWalk.status());
   WalkCloudOptions animation;
   animation.warp = options.pose;
   animation.blend = *seamBlendFromString(options.blend);
   animation.skinning = *skinningMethodFromString(options.skinning);
-  auto animated = WalkCloudAnimation::create(walk, stitched, cloudClips, animation);
+  auto animated = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, animation);
   if (!animated) return reportFailure(kCommand, animated.status());
-  auto naive = WalkCloudAnimation::create(walk, stitched, cloudClips, {.warp = false});
+  auto naive = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, {.warp = false});
   if (!naive) return reportFailure(kCommand, naive.status());
 
   // The truth, for synthetic captures: the body of the recipe's entry, posed by the walk stitched
@@ -232,11 +272,68 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
       return reportFailure(kCommand, s);
     }
     if (t % 16 == 0 || t + 1 == frames) {
-      progress.report(0.5 * static_cast<double>(t + 1) / static_cast<double>(frames),
+      progress.report(0.4 * static_cast<double>(t + 1) / static_cast<double>(frames),
                       "writing the walk's clouds");
     }
   }
-  auto measured = measureWalkClouds(*animated, truth, {}, progress.stage(0.5, 0.8));
+  if (!options.video.empty() || !options.pngFolder.empty()) {
+    // Framed on the clouds themselves (the skeleton lies inside the flesh the camera saw).
+    std::vector<Eigen::Vector3f> sample;
+    WalkCloudFrame sampled;
+    for (std::int64_t t = 0; t < frames; t += std::max<std::int64_t>(1, frames / 30)) {
+      animated->render(t, sampled);
+      sample.insert(sample.end(), sampled.points.begin(), sampled.points.end());
+    }
+    Eigen::Vector3f low, high;
+    render::animationBounds(sample, 0.05F, low, high);
+    auto frameSource = render::CloudAnimationRenderer::create(
+        frames,
+        [&](std::int64_t t, std::vector<Eigen::Vector3f>& points) {
+          WalkCloudFrame shown;
+          animated->render(t, shown);
+          points = std::move(shown.points);
+        },
+        low, high, render::AnimationRenderOptions{}, options.orbitDegrees);
+    if (!frameSource) return reportFailure(kCommand, frameSource.status());
+    const double fps = graph.clips()[static_cast<std::size_t>(walk.segments.front().clip)].fps;
+    std::unique_ptr<render::AnimationVideoWriter> video;
+    if (!options.video.empty()) {
+      auto opened = render::AnimationVideoWriter::open(**frameSource, options.video, fps);
+      if (!opened) return reportFailure(kCommand, opened.status());
+      video = std::move(*opened);
+    }
+    if (!options.pngFolder.empty()) {
+      std::filesystem::create_directories(options.pngFolder, error);
+      if (error) {
+        return reportFailure(
+            kCommand, Status(StatusCode::IoError, "cannot create the folder: " + error.message(),
+                             Location{.file = options.pngFolder}));
+      }
+    }
+    for (std::int64_t t = 0; t < frames; ++t) {
+      if (progress.cancelled()) {
+        return reportFailure(kCommand, Status(StatusCode::Cancelled, "interrupted"));
+      }
+      if (video) {
+        if (Status s = video->writeFrame(t); !s) return reportFailure(kCommand, s);
+      }
+      if (!options.pngFolder.empty()) {
+        if (Status s = render::writeAnimationFramePng(
+                **frameSource, t, render::sequenceFramePath(options.pngFolder, "frame", t));
+            !s) {
+          return reportFailure(kCommand, s);
+        }
+      }
+      if (t % 16 == 0) {
+        progress.report(0.4 + 0.2 * static_cast<double>(t + 1) / static_cast<double>(frames),
+                        "drawing the walk");
+      }
+    }
+    if (video) {
+      if (Status s = video->finish(); !s) return reportFailure(kCommand, s);
+    }
+  }
+  auto measured = measureWalkClouds(*animated, truth, {}, progress.stage(0.6, 0.8));
   if (!measured) return reportFailure(kCommand, measured.status());
   auto cut = measureWalkClouds(*naive, truth, {}, progress.stage(0.8, 1.0));
   if (!cut) return reportFailure(kCommand, cut.status());
@@ -282,6 +379,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
                        {"pose", options.pose},
                        {"blend", options.blend},
                        {"skinning", options.skinning},
+                       {"pose_smoothing_frames", options.poseSmoothingFrames},
                        {"bindings", bindingReport},
                        {"held_frames", heldFrames},
                        {"holds", holds},

@@ -14,6 +14,7 @@
 #include "CaptureInputs.h"
 #include "segue/analysis/GraphWalk.h"
 #include "segue/cloud/PersonSegmenter.h"
+#include "segue/skinning/WalkClouds.h"
 
 namespace segue::cli {
 
@@ -22,6 +23,10 @@ struct WalkAnimationOptions {
   bool pose = true;    // false: the naive cut
   std::string blend = "none";
   std::string skinning = "dqs";
+  double poseSmoothingFrames = kDefaultPoseSmoothingFrames;
+  std::string video;           // an .ogv of the clouds from an orbiting camera; empty: none
+  std::string pngFolder;       // a PNG per frame from the same camera; empty: none
+  double orbitDegrees = 90.0;  // the camera's turn over the video
   std::string recipe;  // synthetic recipe for the truth; empty: recipe.json beside the session
   PersonSegmenterOptions segmentation;
   bool noCache = false;

@@ -1,8 +1,12 @@
 #include "segue/render/AnimationExport.h"
 #include "segue/util/AtomicFile.h"
 
+#include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkOggTheoraWriter.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
@@ -15,6 +19,7 @@
 #include "segue/render/CaptureScene.h"
 #include "segue/render/CharacterScene.h"
 #include "segue/render/Figure.h"
+#include "segue/render/ScenePolyData.h"
 
 namespace segue::render {
 
@@ -84,14 +89,19 @@ Result<std::unique_ptr<AnimationRenderer>> AnimationRenderer::create(
 AnimationRenderer::~AnimationRenderer() = default;
 
 Status AnimationRenderer::writeFramePng(std::int64_t frame, const std::filesystem::path& file) {
-  if (frame < 0 || frame >= frames_) {
-    return Status(
-        StatusCode::InvalidArgument,
-        "frame " + std::to_string(frame) + " is outside 0.." + std::to_string(frames_ - 1),
-        {.file = file.string(), .frame = frame});
+  return writeAnimationFramePng(*this, frame, file);
+}
+
+Status writeAnimationFramePng(AnimationFrames& frames, std::int64_t frame,
+                              const std::filesystem::path& file) {
+  if (frame < 0 || frame >= frames.frameCount()) {
+    return Status(StatusCode::InvalidArgument,
+                  "frame " + std::to_string(frame) + " is outside 0.." +
+                      std::to_string(frames.frameCount() - 1),
+                  {.file = file.string(), .frame = frame});
   }
-  impl_->draw(frame);
-  return detail::writeWindowPng(*impl_->window, file);
+  frames.draw(frame);
+  return detail::writeWindowPng(*frames.renderWindow(), file);
 }
 
 void AnimationRenderer::draw(std::int64_t frame) {
@@ -130,8 +140,79 @@ Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3
   return Status::ok();
 }
 
+struct CloudAnimationRenderer::Impl {
+  PointsOf pointsOf;
+  Eigen::Vector3f low, high;
+  ValueRange depth;
+  double azimuth = 0.0;
+  double orbit = 0.0;
+  std::int64_t frames = 0;
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkPolyDataMapper> mapper;
+  vtkNew<vtkActor> actor;
+  std::vector<Eigen::Vector3f> points;
+
+  void draw(std::int64_t frame) {
+    points.clear();
+    pointsOf(frame, points);
+    const std::vector<Rgb> colours = colourByDepth(points, depth);
+    mapper->SetInputData(makeCloudPolyData(points, colours));
+    const double share =
+        frames > 1 ? static_cast<double>(frame) / static_cast<double>(frames - 1) : 0.0;
+    frameCamera(*renderer, low, high, azimuth + orbit * share);
+    window->Render();
+  }
+};
+
+Result<std::unique_ptr<CloudAnimationRenderer>> CloudAnimationRenderer::create(
+    std::int64_t frames, PointsOf pointsOf, const Eigen::Vector3f& low, const Eigen::Vector3f& high,
+    const AnimationRenderOptions& options, double orbitDegrees) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  if (frames <= 0 || !pointsOf) {
+    return Status(StatusCode::InvalidArgument, "a cloud animation needs frames");
+  }
+  if (!std::isfinite(orbitDegrees) || std::abs(orbitDegrees) > 3600.0) {
+    return Status(StatusCode::InvalidArgument, "camera orbit must be within +-3600 degrees");
+  }
+  SEGUE_RETURN_IF_ERROR(checkDisplayAvailable());
+  std::unique_ptr<CloudAnimationRenderer> renderer(new CloudAnimationRenderer());
+  renderer->frames_ = frames;
+  renderer->impl_ = std::make_unique<Impl>();
+  Impl& impl = *renderer->impl_;
+  impl.pointsOf = std::move(pointsOf);
+  impl.low = low;
+  impl.high = high;
+  impl.azimuth = options.azimuthDegrees;
+  impl.orbit = orbitDegrees;
+  impl.frames = frames;
+  const std::vector<Eigen::Vector3f> corners = {low, high};
+  impl.depth = depthRange(corners);
+  impl.window->SetOffScreenRendering(1);
+  impl.window->SetSize(options.width, options.height);
+  impl.window->AddRenderer(impl.renderer);
+  applySceneBackground(*impl.renderer);
+  impl.mapper->SetColorModeToDirectScalars();
+  impl.mapper->ScalarVisibilityOn();
+  impl.actor->SetMapper(impl.mapper);
+  impl.actor->GetProperty()->SetPointSize(
+      std::max(2.0F, static_cast<float>(options.height) / 240.0F));
+  impl.renderer->AddActor(impl.actor);
+  return renderer;
+}
+
+CloudAnimationRenderer::~CloudAnimationRenderer() = default;
+
+void CloudAnimationRenderer::draw(std::int64_t frame) {
+  impl_->draw(frame);
+}
+
+vtkRenderWindow* CloudAnimationRenderer::renderWindow() const {
+  return impl_->window;
+}
+
 struct AnimationVideoWriter::Impl {
-  AnimationRenderer* frames = nullptr;
+  AnimationFrames* frames = nullptr;
   std::filesystem::path file;
   std::unique_ptr<AtomicFileWriter> out;  // the video's temporary file and its commit
   vtkNew<vtkWindowToImageFilter> grab;
@@ -140,7 +221,7 @@ struct AnimationVideoWriter::Impl {
 };
 
 Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
-    AnimationRenderer& frames, const std::filesystem::path& file, double fps) {
+    AnimationFrames& frames, const std::filesystem::path& file, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 240.0) {
     return Status(StatusCode::InvalidArgument,
                   "video frame rate must be in (0, 240], got " + std::to_string(fps));

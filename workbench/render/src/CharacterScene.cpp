@@ -279,7 +279,12 @@ vtkPolyData* CharacterScene::skeletonData() const {
 
 void CharacterScene::frame(const Eigen::Vector3f& low, const Eigen::Vector3f& high,
                            double azimuthDegrees) {
-  vtkCamera* camera = renderer_->GetActiveCamera();
+  frameCamera(*renderer_, low, high, azimuthDegrees);
+}
+
+void frameCamera(vtkRenderer& renderer, const Eigen::Vector3f& low, const Eigen::Vector3f& high,
+                 double azimuthDegrees) {
+  vtkCamera* camera = renderer.GetActiveCamera();
   const Eigen::Vector3f centre = 0.5F * (low + high);
   // From the sensor's side, +y down, turned about the box's vertical axis.
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
@@ -289,13 +294,13 @@ void CharacterScene::frame(const Eigen::Vector3f& low, const Eigen::Vector3f& hi
   camera->Elevation(10.0);  // a little from above (the view up, -y, is up)
   camera->OrthogonalizeViewUp();
   const double bounds[6] = {low.x(), high.x(), low.y(), high.y(), low.z(), high.z()};
-  renderer_->ResetCamera(bounds);
+  renderer.ResetCamera(bounds);
   // ResetCamera fits the box's bounding sphere; a standing person is much taller than wide,
   // so zoom until the box's height (not the sphere's diameter) fills most of the view.
   const double height = std::max(0.1, static_cast<double>(high.y() - low.y()));
   const double diameter = static_cast<double>((high - low).norm());
   camera->Zoom(std::clamp(0.9 * diameter / height, 1.0, 2.0));
-  renderer_->ResetCameraClippingRange(bounds);
+  renderer.ResetCameraClippingRange(bounds);
 }
 
 void animationBounds(std::span<const Eigen::Vector3f> positions, float margin, Eigen::Vector3f& low,

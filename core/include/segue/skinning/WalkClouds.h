@@ -19,6 +19,12 @@
 
 namespace segue {
 
+// Posing reads skeletons smoothed over time by a Gaussian of this sigma, in frames
+// (smoothTrackOverTime): the sensor's frame-to-frame jitter, carried from a frame's skeleton
+// into its posed flesh, would otherwise be larger than the seam it smooths
+// (docs/cloud-animation.md, section 5).
+inline constexpr double kDefaultPoseSmoothingFrames = 1.5;
+
 // How the two sides of a seam are blended, once both are posed onto the smoothed skeleton.
 enum class SeamBlend : std::uint8_t {
   None,      // each frame shows its own side only

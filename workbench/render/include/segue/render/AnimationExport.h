@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -32,24 +33,33 @@ struct AnimationRenderOptions {
   Status validate() const;  // 16..8192 pixels; even sizes (video codecs need them)
 };
 
+// Frames drawn one at a time into an offscreen window: what a video is written from.
+class AnimationFrames {
+ public:
+  virtual ~AnimationFrames() = default;
+  virtual std::int64_t frameCount() const = 0;
+  // Draws `frame` (in range) into the offscreen window.
+  virtual void draw(std::int64_t frame) = 0;
+  virtual vtkRenderWindow* renderWindow() const = 0;
+};
+
 // Renders frames of an animation one at a time (a GUI can spread an export over its event
 // loop; the functions below loop over every frame).
-class AnimationRenderer {
+class AnimationRenderer final : public AnimationFrames {
  public:
   // `positions` holds frames x joints of `set`, in the optical frame (metres).
   static Result<std::unique_ptr<AnimationRenderer>> create(const JointSet& set,
                                                            std::vector<Eigen::Vector3f> positions,
                                                            const AnimationRenderOptions& options);
-  ~AnimationRenderer();
+  ~AnimationRenderer() override;
   AnimationRenderer(const AnimationRenderer&) = delete;
   AnimationRenderer& operator=(const AnimationRenderer&) = delete;
 
-  std::int64_t frameCount() const { return frames_; }
+  std::int64_t frameCount() const override { return frames_; }
   // Draws `frame` and writes it as a PNG (atomically).
   Status writeFramePng(std::int64_t frame, const std::filesystem::path& file);
-  // Draws `frame` (in range) into the offscreen window.
-  void draw(std::int64_t frame);
-  vtkRenderWindow* renderWindow() const;
+  void draw(std::int64_t frame) override;
+  vtkRenderWindow* renderWindow() const override;
 
  private:
   struct Impl;
@@ -58,12 +68,37 @@ class AnimationRenderer {
   std::int64_t frames_ = 0;
 };
 
-// An Ogg Theora video (.ogv) written frame by frame from an AnimationRenderer (which must
-// outlive it). Written beside `file` and renamed over it by finish(); abandoned (destroyed
+// A point-cloud animation (a person's clouds along a walk): each frame's points, from
+// `pointsOf`, coloured by depth over `depth` (the z range of the whole animation, so colours
+// keep their meaning), seen by a camera framing `low`-`high` that turns `orbitDegrees` about the
+// vertical over the animation, starting at the options' azimuth.
+class CloudAnimationRenderer final : public AnimationFrames {
+ public:
+  using PointsOf = std::function<void(std::int64_t frame, std::vector<Eigen::Vector3f>& points)>;
+  static Result<std::unique_ptr<CloudAnimationRenderer>> create(
+      std::int64_t frames, PointsOf pointsOf, const Eigen::Vector3f& low,
+      const Eigen::Vector3f& high, const AnimationRenderOptions& options, double orbitDegrees);
+  ~CloudAnimationRenderer() override;
+  CloudAnimationRenderer(const CloudAnimationRenderer&) = delete;
+  CloudAnimationRenderer& operator=(const CloudAnimationRenderer&) = delete;
+
+  std::int64_t frameCount() const override { return frames_; }
+  void draw(std::int64_t frame) override;
+  vtkRenderWindow* renderWindow() const override;
+
+ private:
+  struct Impl;
+  CloudAnimationRenderer() = default;
+  std::unique_ptr<Impl> impl_;
+  std::int64_t frames_ = 0;
+};
+
+// An Ogg Theora video (.ogv) written frame by frame from animation frames (which must outlive
+// it). Written beside `file` and renamed over it by finish(); abandoned (destroyed
 // before finish()) it leaves nothing.
 class AnimationVideoWriter {
  public:
-  static Result<std::unique_ptr<AnimationVideoWriter>> open(AnimationRenderer& frames,
+  static Result<std::unique_ptr<AnimationVideoWriter>> open(AnimationFrames& frames,
                                                             const std::filesystem::path& file,
                                                             double fps);
   ~AnimationVideoWriter();
@@ -78,6 +113,10 @@ class AnimationVideoWriter {
   AnimationVideoWriter() = default;
   std::unique_ptr<Impl> impl_;
 };
+
+// Draws `frame` of `frames` and writes the window as a PNG (atomically).
+Status writeAnimationFramePng(AnimationFrames& frames, std::int64_t frame,
+                              const std::filesystem::path& file);
 
 // folder / "<prefix>_00042.png": the name of frame 42 of a sequence.
 std::filesystem::path sequenceFramePath(const std::filesystem::path& folder,

@@ -76,6 +76,10 @@ class CharacterScene {
   bool bodyVisibleWanted_ = true;
 };
 
+// Points `renderer`'s camera as CharacterScene::frame does.
+void frameCamera(vtkRenderer& renderer, const Eigen::Vector3f& low, const Eigen::Vector3f& high,
+                 double azimuthDegrees);
+
 // Low and high corners of the joints of `positions` (frames x joints; per axis the 0.5th and
 // 99.5th percentiles, so stray sensor joints do not count), widened by the body's flesh
 // (`margin` metres): the box to frame an animation with, so the camera stays put.

@@ -40,6 +40,7 @@ add_library(segue_workbench_app STATIC
   graph/MotionGraphJob.cpp
   graph/MotionGraphPanel.cpp
   graph/MotionGraphView.cpp
+  graph/PlayerClouds.cpp
   # The transition preview.
   transition/PreviewExport.cpp
   transition/PreviewJobs.cpp
@@ -55,7 +56,8 @@ add_library(segue_workbench_app STATIC
   plots/SkeletonPlots.cpp)
 target_include_directories(segue_workbench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue_workbench_app PUBLIC
-  segue_render segue_session segue_plugin segue_analysis segue_cloud segue_fitting segue_animation
+  segue_render segue_session segue_plugin segue_analysis segue_cloud segue_fitting segue_skinning
+  segue_animation
   Qt5::Widgets Qt5::Concurrent VTK::GUISupportQt VTK::RenderingOpenGL2 VTK::InteractionStyle
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
 segue_target_warnings(segue_workbench_app)

@@ -363,6 +363,44 @@ TEST_F(MotionGraphPanelTest, WithoutAPickThePlayerKeepsToTheSelfLoop) {
                 .node = edge.target, .clip = edge.sourceClip, .frame = edge.targetFrame + 1}));
 }
 
+TEST_F(MotionGraphPanelTest, ThePlayerShowsThePersonsCloudPosedOntoTheSmoothedPoseAtSeams) {
+  GraphPlayerView& view = panel().playerView();
+  panel().setPlayerShows(PlayerShows::CloudDepth);
+  ASSERT_TRUE(waitUntil([&] { return !panel().cloudJob().running() && view.cloudPointCount() > 0; },
+                        120000));
+  EXPECT_GT(view.cloudPointCount(), 100);
+  const int e = firstEdge(EdgeKind::SelfLoop);
+  ASSERT_GE(e, 0);
+  const GraphEdge edge = shownGraph().edges()[static_cast<std::size_t>(e)];
+  const int n = window_->parameters().intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+  ASSERT_GT(n, 0);
+  GraphPlayer& player = panel().player();
+  ASSERT_TRUE(player.seek(edge.sourceClip, edge.sourceFrame - n - 3));
+  focusPanel();
+  // Frames before the smoothed run are shown as captured; inside it, posed.
+  std::vector<bool> posed;
+  for (int k = 0; k < 2 * n + 6; ++k) {
+    posed.push_back(view.cloudPosed());
+    EXPECT_GT(view.cloudPointCount(), 100) << "step " << k;
+    QTest::keyClick(&panel(), Qt::Key_Right);
+  }
+  // Step k shows frame sourceFrame - n - 3 + k: steps 0-3 lie before the run (its first frame
+  // is sourceFrame - n + 1), steps 4 .. 2n + 3 in it (n before the seam, n after).
+  for (int k = 0; k < 2 * n + 6; ++k) {
+    const bool inRun = k >= 4 && k < 4 + 2 * n;
+    EXPECT_EQ(posed[static_cast<std::size_t>(k)], inRun) << "step " << k;
+  }
+  EXPECT_EQ(player.walk().connections.size(), 1U);
+  if (const char* folder = std::getenv("SEGUE_TEST_GRABS")) {
+    panel().grab().save(QString::fromLocal8Bit(folder) + QStringLiteral("/player-cloud.png"));
+  }
+  // Bone colours show the binding; the skeleton view hides the cloud.
+  panel().setPlayerShows(PlayerShows::CloudBones);
+  EXPECT_GT(view.cloudPointCount(), 100);
+  panel().setPlayerShows(PlayerShows::Skeleton);
+  EXPECT_EQ(view.cloudPointCount(), 0);
+}
+
 TEST_F(MotionGraphPanelTest, SpaceAndTheNumberKeysBelongToThePlayerWhileThePanelHasFocus) {
   focusPanel();
   QTest::keyClick(&panel(), Qt::Key_Space);

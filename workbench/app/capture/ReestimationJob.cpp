@@ -7,9 +7,7 @@
 
 namespace segue::app {
 
-namespace {
-
-std::shared_ptr<const PersonClouds> segmentAll(
+std::shared_ptr<const PersonClouds> segmentCaptures(
     const std::vector<std::shared_ptr<const Capture>>& captures, const ProgressReporter& progress,
     Status& status) {
   auto clouds = std::make_shared<PersonClouds>(captures.size());
@@ -41,8 +39,6 @@ std::shared_ptr<const PersonClouds> segmentAll(
   return clouds;
 }
 
-}  // namespace
-
 ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capture>>& captures,
                                     std::shared_ptr<const PersonClouds> clouds,
                                     const ExemplarReestimatorOptions& options, bool refine,
@@ -53,7 +49,7 @@ ReestimationOutcome runReestimation(const std::vector<std::shared_ptr<const Capt
   outcome.captures.resize(captures.size());
   const bool segment = clouds == nullptr || clouds->size() != captures.size();
   if (segment) {
-    clouds = segmentAll(captures, progress.stage(0.0, 0.8), outcome.status);
+    clouds = segmentCaptures(captures, progress.stage(0.0, 0.8), outcome.status);
     if (!clouds) return outcome;
   }
   outcome.clouds = clouds;

@@ -19,6 +19,13 @@ namespace segue::app {
 // no sensor track: it is left out of re-estimation).
 using PersonClouds = std::vector<std::shared_ptr<const PersonCloudSequence>>;
 
+// Every capture's person clouds, seeded by its sensor skeleton with the default segmentation,
+// from the cache file the command line uses where it matches (else segmented and cached). Null
+// with `status` set when one fails or the work is cancelled.
+std::shared_ptr<const PersonClouds> segmentCaptures(
+    const std::vector<std::shared_ptr<const Capture>>& captures, const ProgressReporter& progress,
+    Status& status);
+
 struct ReestimationOutcome {
   Status status;
   std::shared_ptr<const PersonClouds> clouds;  // reusable by the next run

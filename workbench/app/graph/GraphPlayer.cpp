@@ -75,6 +75,10 @@ int GraphPlayer::defaultEdge(int node) const {
   return best;
 }
 
+int GraphPlayer::edgeTakenAfter(int node) const {
+  return pick_ && pick_->node == node ? pick_->edge : defaultEdge(node);
+}
+
 std::int64_t GraphPlayer::lookAheadFrames() const {
   if (!graph_ || position_.clip < 0) return 30;
   return std::max<std::int64_t>(
@@ -148,7 +152,7 @@ bool GraphPlayer::step() {
     return true;
   }
   const bool picked = pick_ && pick_->node == position_.node;
-  const int e = picked ? pick_->edge : defaultEdge(position_.node);
+  const int e = edgeTakenAfter(position_.node);
   if (e < 0) {
     emit deadEnd(position_.node);
     return false;

@@ -51,6 +51,8 @@ class GraphPlayer : public QObject {
 
   // The edge taken after `node` without a pick; -1 for a dead end.
   int defaultEdge(int node) const;
+  // The edge playback will take at the end of `node`: the pick made for it, else the default.
+  int edgeTakenAfter(int node) const;
   // The first branch point within `horizonFrames` along the default path, if any.
   std::optional<UpcomingBranch> upcomingBranch(std::int64_t horizonFrames) const;
   std::int64_t lookAheadFrames() const;  // one second at the current clip's rate

@@ -13,7 +13,10 @@
 #include "graph/MotionGraphColours.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
+#include "segue/render/ColorMap.h"
 #include "segue/render/ScenePolyData.h"
+
+#include <cmath>
 
 namespace segue::app {
 
@@ -52,6 +55,10 @@ GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 70));
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
+  cloud_ = makeSkeletonActor(3.0, 1.0);
+  cloud_->GetProperty()->SetRenderPointsAsSpheres(false);
+  cloud_->VisibilityOff();
+  renderer_->AddActor(cloud_);
   pose_ = makeSkeletonActor(10.0, 4.0);
   renderer_->AddActor(pose_);
   for (std::size_t k = 0; k < kMaxGhosts; ++k) {
@@ -73,9 +80,58 @@ void GraphPlayerView::setTracks(std::vector<std::shared_ptr<const SkeletonTrack>
 }
 
 void GraphPlayerView::showPose(int clip, std::int64_t frame) {
+  showPose(clip, frame, {});
+}
+
+void GraphPlayerView::showPose(int clip, std::int64_t frame,
+                               std::vector<Eigen::Vector3f> smoothedPose) {
   clip_ = clip;
   frame_ = frame;
+  smoothedPose_ = std::move(smoothedPose);
   updateActors();
+}
+
+void GraphPlayerView::setClouds(std::vector<PlayerCloudClip> clouds) {
+  clouds_ = std::move(clouds);
+  updateActors();
+}
+
+void GraphPlayerView::setShows(PlayerShows shows) {
+  shows_ = shows;
+  updateActors();
+}
+
+std::int64_t GraphPlayerView::cloudPointCount() const {
+  if (!cloud_->GetVisibility()) return 0;
+  vtkPolyData* polyData = vtkPolyData::SafeDownCast(cloud_->GetMapper()->GetInputDataObject(0, 0));
+  return polyData != nullptr ? polyData->GetNumberOfPoints() : 0;
+}
+
+bool GraphPlayerView::gatherCloud() {
+  cloudPoints_.clear();
+  cloudPosed_ = false;
+  if (shows_ == PlayerShows::Skeleton || clip_ < 0 || clip_ >= static_cast<int>(clouds_.size())) {
+    return false;
+  }
+  const PlayerCloudClip& clip = clouds_[static_cast<std::size_t>(clip_)];
+  if (!clip.usable() || frame_ < 0 || frame_ >= clip.binding->frameCount() ||
+      clip.binding->status(frame_) != FrameBinding::Bound) {
+    return false;
+  }
+  const auto xs = clip.clouds->xs(frame_), ys = clip.clouds->ys(frame_),
+             zs = clip.clouds->zs(frame_);
+  const auto influences = clip.binding->influences(frame_);
+  if (smoothedPose_.size() == static_cast<std::size_t>(clip.poseTrack->jointCount())) {
+    boneMotions(clip.poseTrack->jointSet(), clip.poseTrack->positions(frame_), smoothedPose_,
+                motions_);
+    skinPoints(xs, ys, zs, influences, motions_, SkinningMethod::DualQuaternion, cloudPoints_);
+    cloudPosed_ = true;
+  } else {
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (!influences[i].dropped()) cloudPoints_.emplace_back(xs[i], ys[i], zs[i]);
+    }
+  }
+  return !cloudPoints_.empty();
 }
 
 void GraphPlayerView::setGhosts(std::vector<GhostPose> ghosts) {
@@ -98,11 +154,42 @@ void GraphPlayerView::updateActors() {
           ? tracks_[static_cast<std::size_t>(clip_)]
           : nullptr;
   const bool hasPose = validFrame(track, frame_);
+  const bool smoothed =
+      hasPose && smoothedPose_.size() == static_cast<std::size_t>(track->jointCount());
   if (hasPose) {
-    input(pose_, render::makeSkeletonPolyData(track->positions(frame_), track->states(frame_),
-                                              track->jointSet(), rgbOf(graphColours::current())));
+    input(pose_,
+          render::makeSkeletonPolyData(
+              smoothed ? std::span<const Eigen::Vector3f>(smoothedPose_) : track->positions(frame_),
+              track->states(frame_), track->jointSet(), rgbOf(graphColours::current())));
   } else {
     input(pose_, vtkNew<vtkPolyData>());
+  }
+  if (hasPose && gatherCloud()) {
+    std::vector<render::Rgb> colours;
+    if (shows_ == PlayerShows::CloudBones) {
+      const auto influences = clouds_[static_cast<std::size_t>(clip_)].binding->influences(frame_);
+      colours.reserve(cloudPoints_.size());
+      for (const PointInfluence& influence : influences) {
+        if (influence.dropped()) continue;
+        const render::Rgb a = render::categoricalColour(influence.bones[0]);
+        const render::Rgb b = render::categoricalColour(influence.bones[1]);
+        const float w = influence.weight(1);
+        const auto mix = [w](std::uint8_t x, std::uint8_t y) {
+          return static_cast<std::uint8_t>(std::lround((1.0F - w) * x + w * y));
+        };
+        colours.push_back({mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)});
+      }
+    } else {
+      colours = render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_));
+    }
+    input(cloud_, render::makeCloudPolyData(cloudPoints_, colours));
+    cloud_->VisibilityOn();
+    pose_->GetProperty()->SetPointSize(6.0F);
+    pose_->GetProperty()->SetLineWidth(2.0F);
+  } else {
+    cloud_->VisibilityOff();
+    pose_->GetProperty()->SetPointSize(10.0F);
+    pose_->GetProperty()->SetLineWidth(4.0F);
   }
   for (std::size_t k = 0; k < ghostActors_.size(); ++k) {
     vtkActor* actor = ghostActors_[k];

@@ -132,6 +132,9 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
   });
   connect(&session_, &SessionController::sessionChanged, this, [this] {
     job_.cancel();  // a graph of the previous captures must not arrive after the new session
+    cloudJob_.cancel();
+    clouds_.clear();
+    playerView_->setClouds({});
     result_.reset();
     view_->clear();
     player_.setGraph(nullptr);
@@ -185,6 +188,8 @@ QWidget* MotionGraphPanel::buildPlayerColumn() {
   layout->setSpacing(2);
   playerView_ = new GraphPlayerView(column);
   playerView_->setObjectName(QStringLiteral("graphPlayerView"));
+  showsBox_ = new QComboBox(column);
+  layout->addWidget(showsBox_);
   layout->addWidget(playerView_, 1);
   playButton_ = new QToolButton(column);
   playButton_->setObjectName(QStringLiteral("graphPlayButton"));
@@ -197,6 +202,22 @@ QWidget* MotionGraphPanel::buildPlayerColumn() {
   followBox_ = new QCheckBox(tr("Follow"), column);
   followBox_->setChecked(true);
   followBox_->setToolTip(tr("The main capture view follows the player"));
+  showsBox_->setObjectName(QStringLiteral("playerShowsBox"));
+  showsBox_->addItem(tr("Skeleton"), static_cast<int>(PlayerShows::Skeleton));
+  showsBox_->addItem(tr("Cloud"), static_cast<int>(PlayerShows::CloudDepth));
+  showsBox_->addItem(tr("Cloud by bone"), static_cast<int>(PlayerShows::CloudBones));
+  showsBox_->setToolTip(
+      tr("What the player shows: the skeleton, or the captured person's cloud (coloured by "
+         "depth, or by the bone each point is bound to), posed onto the smoothed skeleton "
+         "around each seam"));
+  showsBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  showsBox_->setMinimumContentsLength(5);
+  connect(showsBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+    const auto shows = static_cast<PlayerShows>(showsBox_->currentData().toInt());
+    playerView_->setShows(shows);
+    if (shows != PlayerShows::Skeleton && clouds_.empty()) loadClouds();
+    playerMoved();
+  });
   playerStatus_ = new QLabel(column);
   playerStatus_->setObjectName(QStringLiteral("playerStatus"));
   playerStatus_->setWordWrap(true);
@@ -239,6 +260,79 @@ void MotionGraphPanel::setMode(TransitionMode mode) {
 
 void MotionGraphPanel::setFollowMainView(bool follow) {
   followBox_->setChecked(follow);
+}
+
+void MotionGraphPanel::setPlayerShows(PlayerShows shows) {
+  showsBox_->setCurrentIndex(showsBox_->findData(static_cast<int>(shows)));
+}
+
+void MotionGraphPanel::loadClouds() {
+  if (!result_ || !result_->status) return;
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    auto capture = session_.capture(k);
+    if (!capture) return;
+    captures.push_back(std::move(capture));
+  }
+  const auto tracks = result_->tracks;
+  playerStatus_->setText(tr("loading the person's clouds..."));
+  cloudJob_.start([this, captures = std::move(captures),
+                   tracks](const ProgressReporter& progress) -> std::function<void()> {
+    auto loaded = std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, progress));
+    return [this, loaded] {
+      if (!loaded->status) {
+        playerStatus_->setText(
+            tr("no person clouds: %1").arg(QString::fromStdString(loaded->status.describe())));
+        return;
+      }
+      clouds_ = loaded->clips;
+      playerView_->setClouds(clouds_);
+      int usable = 0;
+      for (const PlayerCloudClip& clip : clouds_)
+        usable += clip.usable() ? 1 : 0;
+      playerStatus_->setText(tr("person clouds of %1 of %2 captures; %3 background points "
+                                "dropped")
+                                 .arg(usable)
+                                 .arg(clouds_.size())
+                                 .arg(loaded->droppedPoints));
+      playerMoved();
+    };
+  });
+}
+
+std::vector<Eigen::Vector3f> MotionGraphPanel::seamPoseNow() const {
+  const MotionGraph* graph = player_.graph().get();
+  const PlayerPosition& at = player_.position();
+  const int n = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+  if (graph == nullptr || at.node < 0 || clouds_.empty() || n <= 0) return {};
+  // About to cross: the edge the player will take at this node's end.
+  const GraphNode& node = graph->nodes()[static_cast<std::size_t>(at.node)];
+  const std::int64_t toEnd = node.lastFrame - at.frame;
+  if (toEnd < n) {
+    const int e = player_.edgeTakenAfter(at.node);
+    if (e >= 0) {
+      const GraphEdge& edge = graph->edges()[static_cast<std::size_t>(e)];
+      if (edge.kind != EdgeKind::Continuation) {
+        return seamPose(clouds_,
+                        {edge.sourceClip, edge.sourceFrame, edge.targetClip, edge.targetFrame},
+                        -(toEnd + 1), n)
+            .value_or(std::vector<Eigen::Vector3f>{});
+      }
+    }
+  }
+  // Just crossed: the walk's last two segments meet at a jump.
+  const GraphWalk& walk = player_.walk();
+  if (walk.segments.size() >= 2 && !walk.connections.empty()) {
+    const WalkSegment& now = walk.segments.back();
+    const WalkSegment& before = walk.segments[walk.segments.size() - 2];
+    const std::int64_t since = at.frame - now.firstFrame;
+    if (now.clip == at.clip && since >= 0 && since < n) {
+      return seamPose(clouds_, {before.clip, before.lastFrame, now.clip, now.firstFrame - 1}, since,
+                      n)
+          .value_or(std::vector<Eigen::Vector3f>{});
+    }
+  }
+  return {};
 }
 
 void MotionGraphPanel::setTrackSource(
@@ -305,6 +399,10 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
 
   result_ = std::move(result);
   view_->setResult(result_);
+  // The clouds are bound to the graph's tracks: a new graph may have others.
+  cloudJob_.cancel();
+  clouds_.clear();
+  playerView_->setClouds({});
   if (!result_->status) {
     player_.setGraph(nullptr);
     playerView_->setTracks({});
@@ -314,6 +412,7 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
   }
   const MotionGraph& graph = result_->graph;
   playerView_->setTracks(result_->tracks);
+  if (playerView_->shows() != PlayerShows::Skeleton) loadClouds();
   player_.setGraph(std::shared_ptr<const MotionGraph>(result_, &result_->graph));
   if (position.node >= 0) player_.seek(position.clip, position.frame);
   if (wasPlaying) player_.play();
@@ -448,7 +547,10 @@ void MotionGraphPanel::selectEdge(int e) {
 void MotionGraphPanel::playerMoved() {
   const PlayerPosition& at = player_.position();
   view_->setPlayhead(at.clip, at.frame);
-  playerView_->showPose(at.clip, at.frame);
+  playerView_->showPose(at.clip, at.frame,
+                        playerView_->shows() == PlayerShows::Skeleton
+                            ? std::vector<Eigen::Vector3f>{}
+                            : seamPoseNow());
   updateCandidates();
   if (at.node >= 0 && player_.playing() && followBox_->isChecked()) {
     session_.setPrimary({.capture = at.clip, .frame = at.frame});

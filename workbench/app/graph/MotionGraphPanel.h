@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "graph/GraphPlayer.h"
+#include "graph/GraphPlayerView.h"
 #include "graph/MotionGraphJob.h"
 #include "runtime/JobSlot.h"
 #include "session/PipelineParameters.h"
@@ -60,6 +61,9 @@ class MotionGraphPanel : public QWidget {
   const QString& readout() const { return readoutText_; }
   // While playing, the main capture view follows the player (on by default).
   void setFollowMainView(bool follow);
+  // What the player shows; a cloud loads the clips' person clouds in the background first.
+  void setPlayerShows(PlayerShows shows);
+  JobSlot& cloudJob() { return cloudJob_; }
 
   // .json (docs/motion-graph.md), .graphml or .dot; .bvh or .csv: the walk the player has
   // played, stitched and smoothed with the "Smoothing frames" parameter. False with a message.
@@ -89,6 +93,9 @@ class MotionGraphPanel : public QWidget {
   void showHover(int edge);
   QString describeEdge(int edge) const;
   void playerMoved();
+  void loadClouds();
+  // The walk's smoothed pose at the player's frame when it lies in a seam's smoothed run.
+  std::vector<Eigen::Vector3f> seamPoseNow() const;
   void updateCandidates();
 
   SessionController& session_;
@@ -101,6 +108,8 @@ class MotionGraphPanel : public QWidget {
   QToolButton* playButton_ = nullptr;
   QToolButton* stepButton_ = nullptr;
   QCheckBox* followBox_ = nullptr;
+  QComboBox* showsBox_ = nullptr;
+  std::vector<PlayerCloudClip> clouds_;  // of result_'s clips; empty until loaded
   QLabel* playerStatus_ = nullptr;
   QVBoxLayout* candidateLayout_ = nullptr;
   std::vector<QToolButton*> candidateButtons_;
@@ -113,6 +122,7 @@ class MotionGraphPanel : public QWidget {
   GraphPlayer player_;
   QTimer debounce_;
   JobSlot job_{QStringLiteral("motion graph")};
+  JobSlot cloudJob_{QStringLiteral("person clouds")};
 };
 
 }  // namespace segue::app

@@ -20,10 +20,11 @@ class AnimateCommandTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch_ = std::make_unique<test::ScratchDir>("cli-animate");
-    session_ = test::writeSyntheticSession(
-                   scratch_->path() / "session",
-                   {{.motion = "swinging_arms", .seconds = 5.0, .seed = 3, .width = 160}})
-                   .value();
+    session_ =
+        test::writeSyntheticSession(
+            scratch_->path() / "session",
+            {{.motion = "swinging_arms", .seconds = 5.0, .seed = 3, .width = 160, .colour = true}})
+            .value();
     // The recipe that makes the same capture: truth errors become available.
     std::ofstream(scratch_->path() / "session" / "recipe.json")
         << R"({"format": "segue-synth-recipe", "version": 1, "captures": [)"
@@ -58,6 +59,8 @@ TEST_F(AnimateCommandTest, AWalkBecomesAPlySequenceWithSeamAndTruthMeasures) {
     EXPECT_GT(cloud->points.size(), 100U) << name;
   }
   EXPECT_EQ(report["held_frames"].get<int>(), 0);
+  // The capture's colour is registered to its depth: every frame keeps the camera's colours.
+  EXPECT_EQ(report["coloured_frames"].get<std::int64_t>(), frames);
   EXPECT_EQ(report["bindings"][0]["bound_frames"].get<int>(), 150);
   ASSERT_FALSE(report["seams"].empty());
   EXPECT_EQ(report["truth"], "synthetic body") << report["truth_note"];
@@ -87,11 +90,11 @@ TEST_F(AnimateCommandTest, TheCachedBindingIsReused) {
 
 TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {
   const auto video = *scratch_ / "walk.ogv";
-  const auto result = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
-                                         " --walk 2 --video " + test::shellQuoted(video) +
-                                         " --orbit 180 --out " +
-                                         test::shellQuoted(*scratch_ / "video") + " -q",
-                                     scratch_->path());
+  const auto result =
+      test::runSegue("animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --video " +
+                         test::shellQuoted(video) + " --orbit 180 --out " +
+                         test::shellQuoted(*scratch_ / "video") + " -q",
+                     scratch_->path());
   ASSERT_EQ(result.exitCode, 0) << result.err;
   ASSERT_TRUE(std::filesystem::exists(video));
   EXPECT_GT(std::filesystem::file_size(video), 10000U);

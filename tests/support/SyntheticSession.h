@@ -21,7 +21,8 @@ struct SyntheticClip {
   std::string motion;
   double seconds = 3.0;
   std::uint64_t seed = 1;
-  int width = 160;  // depth image size (4:3); small keeps rendering fast in debug builds
+  int width = 160;      // depth image size (4:3); small keeps rendering fast in debug builds
+  bool colour = false;  // also a colour stream registered to the depth
 };
 
 // Writes each clip as a native capture folder beside `folder`/session.segue.json and returns
@@ -34,6 +35,7 @@ inline Result<std::filesystem::path> writeSyntheticSession(
     spec.motion = clip.motion;
     spec.durationSeconds = clip.seconds;
     spec.seed = clip.seed;
+    spec.colour = clip.colour;
     const double scale = clip.width / 640.0;
     spec.camera.intrinsics = Intrinsics{.width = clip.width,
                                         .height = clip.width * 3 / 4,

@@ -124,27 +124,64 @@ Result<PointCloudData> readPointCloudFile(const std::filesystem::path& file) {
   return data;
 }
 
-Status writePointCloudFile(const std::filesystem::path& file,
-                           const std::vector<Eigen::Vector3f>& points) {
+namespace {
+
+template <typename Cloud>
+Status saveCloud(const std::filesystem::path& file, Cloud& cloud) {
+  const Location where{.file = file.string()};
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  const int rc = lowerExtension(file) == ".pcd" ? pcl::io::savePCDFileBinary(file.string(), cloud)
+                                                : pcl::io::savePLYFileBinary(file.string(), cloud);
+  if (rc < 0) return Status(StatusCode::IoError, "could not write the point cloud", where);
+  return Status::ok();
+}
+
+Status checkWritable(const std::filesystem::path& file, std::size_t points) {
   const Location where{.file = file.string()};
   const std::string ext = lowerExtension(file);
   if (ext != ".pcd" && ext != ".ply") {
     return Status(StatusCode::Unsupported, "expected a .pcd or .ply file name", where);
   }
-  if (points.empty()) {
+  if (points == 0) {
     return Status(StatusCode::InvalidArgument, "no points to write (the cloud is empty)", where);
   }
+  return Status::ok();
+}
+
+}  // namespace
+
+Status writePointCloudFile(const std::filesystem::path& file,
+                           const std::vector<Eigen::Vector3f>& points) {
+  SEGUE_RETURN_IF_ERROR(checkWritable(file, points.size()));
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.reserve(points.size());
   for (const auto& p : points)
     cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  cloud.width = static_cast<std::uint32_t>(cloud.size());
-  cloud.height = 1;
-  cloud.is_dense = true;
-  const int rc = ext == ".pcd" ? pcl::io::savePCDFileBinary(file.string(), cloud)
-                               : pcl::io::savePLYFileBinary(file.string(), cloud);
-  if (rc < 0) return Status(StatusCode::IoError, "could not write the point cloud", where);
-  return Status::ok();
+  return saveCloud(file, cloud);
+}
+
+Status writePointCloudFile(const std::filesystem::path& file,
+                           const std::vector<Eigen::Vector3f>& points,
+                           std::span<const std::array<std::uint8_t, 3>> colours) {
+  SEGUE_RETURN_IF_ERROR(checkWritable(file, points.size()));
+  if (colours.size() != points.size()) {
+    return Status(StatusCode::InvalidArgument,
+                  std::to_string(colours.size()) + " colours for " + std::to_string(points.size()) +
+                      " points",
+                  Location{.file = file.string()});
+  }
+  pcl::PointCloud<pcl::PointXYZRGB> cloud;
+  cloud.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    pcl::PointXYZRGB p(colours[i][0], colours[i][1], colours[i][2]);
+    p.x = points[i].x();
+    p.y = points[i].y();
+    p.z = points[i].z();
+    cloud.push_back(p);
+  }
+  return saveCloud(file, cloud);
 }
 
 }  // namespace segue

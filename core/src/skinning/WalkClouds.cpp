@@ -15,42 +15,55 @@ float pointRank(std::size_t index) {
 }
 
 void appendKept(const PersonCloudSequence& clouds, std::span<const PointInfluence> influences,
-                std::int64_t frame, std::vector<Eigen::Vector3f>& out) {
+                std::int64_t frame, std::vector<Eigen::Vector3f>& out,
+                std::vector<std::uint32_t>& origins) {
   const auto xs = clouds.xs(frame), ys = clouds.ys(frame), zs = clouds.zs(frame);
   for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (!influences[i].dropped()) out.emplace_back(xs[i], ys[i], zs[i]);
+    if (influences[i].dropped()) continue;
+    out.emplace_back(xs[i], ys[i], zs[i]);
+    origins.push_back(static_cast<std::uint32_t>(i));
   }
 }
 
+void appendKeptOrigins(std::span<const PointInfluence> influences,
+                       std::vector<std::uint32_t>& origins) {
+  for (std::size_t i = 0; i < influences.size(); ++i) {
+    if (!influences[i].dropped()) origins.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+struct Side {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::uint32_t> origins;  // already marked with the side
+};
+
 // `before` and `after` posed onto one skeleton, blended with `after` weighing `share`.
-void blendSides(const std::vector<Eigen::Vector3f>& before,
-                const std::vector<Eigen::Vector3f>& after, float share, SeamBlend blend,
-                std::vector<Eigen::Vector3f>& out) {
+void blendSides(const Side& before, const Side& after, float share, SeamBlend blend,
+                WalkCloudFrame& out) {
   using skinning_detail::NearestPoints;
   std::optional<NearestPoints> nearBefore, nearAfter;
   if (blend == SeamBlend::Morph) {
-    nearBefore.emplace(before);
-    nearAfter.emplace(after);
+    nearBefore.emplace(before.points);
+    nearAfter.emplace(after.points);
   }
-  out.reserve(out.size() +
-              static_cast<std::size_t>((1.0F - share) * static_cast<float>(before.size()) +
-                                       share * static_cast<float>(after.size())) +
-              2);
   float squared = 0.0F;
-  for (std::size_t i = 0; i < before.size(); ++i) {
+  for (std::size_t i = 0; i < before.points.size(); ++i) {
     if (pointRank(i) < share) continue;
-    Eigen::Vector3f p = before[i];
-    if (nearAfter && !nearAfter->empty())
+    Eigen::Vector3f p = before.points[i];
+    if (nearAfter && !nearAfter->empty()) {
       p += share * (nearAfter->point(nearAfter->nearest(p, squared)) - p);
-    out.push_back(p);
+    }
+    out.points.push_back(p);
+    out.origins.push_back(before.origins[i]);
   }
-  for (std::size_t i = 0; i < after.size(); ++i) {
+  for (std::size_t i = 0; i < after.points.size(); ++i) {
     if (pointRank(i) >= share) continue;
-    Eigen::Vector3f p = after[i];
+    Eigen::Vector3f p = after.points[i];
     if (nearBefore && !nearBefore->empty()) {
       p += (1.0F - share) * (nearBefore->point(nearBefore->nearest(p, squared)) - p);
     }
-    out.push_back(p);
+    out.points.push_back(p);
+    out.origins.push_back(after.origins[i]);
   }
 }
 
@@ -195,7 +208,8 @@ bool WalkCloudAnimation::canShow(std::int64_t frame) const {
 }
 
 void WalkCloudAnimation::pose(int clip, std::int64_t clipFrame, std::int64_t walkFrame,
-                              std::vector<Eigen::Vector3f>& out) const {
+                              std::vector<Eigen::Vector3f>& out,
+                              std::vector<std::uint32_t>& origins) const {
   const WalkCloudClip& c = clips_[static_cast<std::size_t>(clip)];
   std::vector<BoneMotion> motions;
   const std::span<const Eigen::Vector3f> target(
@@ -204,11 +218,14 @@ void WalkCloudAnimation::pose(int clip, std::int64_t clipFrame, std::int64_t wal
   boneMotions(c.skeleton->jointSet(), c.skeleton->positions(clipFrame), target, motions);
   skinPoints(c.clouds->xs(clipFrame), c.clouds->ys(clipFrame), c.clouds->zs(clipFrame),
              c.binding->influences(clipFrame), motions, options_.skinning, out);
+  appendKeptOrigins(c.binding->influences(clipFrame), origins);
 }
 
 void WalkCloudAnimation::render(std::int64_t frame, WalkCloudFrame& out) const {
   out.points.clear();
+  out.origins.clear();
   out.note.clear();
+  out.sources = {};
   if (!canShow(frame)) {
     const WalkFramePlan& p = plan(frame);
     const std::string why = whyNot(p.clip, p.frame);
@@ -226,27 +243,32 @@ void WalkCloudAnimation::render(std::int64_t frame, WalkCloudFrame& out) const {
   const WalkFramePlan& p = plan(frame);
   const WalkCloudClip& own = clips_[static_cast<std::size_t>(p.clip)];
   const bool ownUsable = sideUsable(p.clip, p.frame);
+  out.sources[0] = {p.clip, p.frame};
   if (!options_.warp || p.seam < 0) {
-    appendKept(*own.clouds, own.binding->influences(p.frame), p.frame, out.points);
+    appendKept(*own.clouds, own.binding->influences(p.frame), p.frame, out.points, out.origins);
     out.kind = WalkFrameKind::Captured;
     return;
   }
   const bool otherUsable = sideUsable(p.otherClip, p.otherFrame);
   if (options_.blend == SeamBlend::None || !otherUsable || !ownUsable) {
     if (ownUsable) {
-      pose(p.clip, p.frame, frame, out.points);
+      pose(p.clip, p.frame, frame, out.points, out.origins);
     } else {
-      pose(p.otherClip, p.otherFrame, frame, out.points);
+      out.sources[0] = {p.otherClip, p.otherFrame};
+      pose(p.otherClip, p.otherFrame, frame, out.points, out.origins);
     }
     out.kind = WalkFrameKind::Posed;
     return;
   }
-  std::vector<Eigen::Vector3f> ownSide, otherSide;
-  pose(p.clip, p.frame, frame, ownSide);
-  pose(p.otherClip, p.otherFrame, frame, otherSide);
-  const auto& before = p.ownSideAfter ? otherSide : ownSide;
-  const auto& after = p.ownSideAfter ? ownSide : otherSide;
-  blendSides(before, after, p.after, options_.blend, out.points);
+  out.sources[1] = {p.otherClip, p.otherFrame};
+  Side ownSide, otherSide;
+  pose(p.clip, p.frame, frame, ownSide.points, ownSide.origins);
+  pose(p.otherClip, p.otherFrame, frame, otherSide.points, otherSide.origins);
+  for (std::uint32_t& origin : otherSide.origins)
+    origin |= WalkCloudFrame::kOtherSide;
+  const Side& before = p.ownSideAfter ? otherSide : ownSide;
+  const Side& after = p.ownSideAfter ? ownSide : otherSide;
+  blendSides(before, after, p.after, options_.blend, out);
   out.kind = WalkFrameKind::Blended;
 }
 

@@ -149,12 +149,39 @@ TEST(WalkCloudsTest, AwayFromSeamsTheCapturedCloudIsShownUntouched) {
     const auto xs = clip.clouds.xs(plan.frame);
     ASSERT_EQ(frame.points.size(),
               xs.size() - static_cast<std::size_t>(clip.binding.droppedPoints(plan.frame)));
-    if (!frame.points.empty()) {
-      EXPECT_EQ(frame.points.front().x(), xs.front());
+    ASSERT_EQ(frame.origins.size(), frame.points.size());
+    for (std::size_t i = 0; i < frame.points.size(); i += 97) {
+      // Each point names its place in the source cloud (for its colour there).
+      EXPECT_EQ(frame.points[i].x(), xs[frame.origins[i]]);
     }
+    EXPECT_EQ(frame.sources[0].clip, plan.clip);
+    EXPECT_EQ(frame.sources[0].frame, plan.frame);
     ++checked;
   }
   EXPECT_GT(checked, 100);
+}
+
+TEST(WalkCloudsTest, ABlendedFrameTakesPointsFromBothSidesAndSaysWhichIsWhich) {
+  const WalkCloudAnimation animation = animate({.blend = SeamBlend::Dissolve});
+  int blended = 0;
+  for (std::int64_t t = 0; t < animation.frameCount(); ++t) {
+    WalkCloudFrame frame;
+    animation.render(t, frame);
+    if (frame.kind != WalkFrameKind::Blended) continue;
+    ++blended;
+    ASSERT_EQ(frame.origins.size(), frame.points.size());
+    std::size_t other = 0;
+    for (const std::uint32_t origin : frame.origins)
+      other += (origin & WalkCloudFrame::kOtherSide) != 0 ? 1 : 0;
+    const WalkFramePlan& plan = animation.plan(t);
+    // The side after the seam contributes its share `after` of the points.
+    const double share = static_cast<double>(other) / static_cast<double>(frame.points.size());
+    const double expected = plan.ownSideAfter ? 1.0 - plan.after : plan.after;
+    EXPECT_NEAR(share, expected, 0.08) << "walk frame " << t;
+    EXPECT_EQ(frame.sources[1].clip, plan.otherClip);
+    EXPECT_EQ(frame.sources[1].frame, plan.otherFrame);
+  }
+  EXPECT_GE(blended, 12);
 }
 
 TEST(WalkCloudsTest, AFrameWithoutAPersonIsHeldAndSaysWhichCaptureAndFrame) {

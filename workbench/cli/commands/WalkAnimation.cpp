@@ -14,6 +14,7 @@
 #include "segue/cloud/PointCloudFile.h"
 #include "segue/render/AnimationExport.h"
 #include "segue/render/CharacterScene.h"
+#include "segue/render/ScenePolyData.h"
 #include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/synth/SynthRecipe.h"
 #include "segue/util/AtomicFile.h"
@@ -26,6 +27,73 @@ constexpr int kMaxReportedHolds = 50;
 
 Json number(double value) {
   return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+
+// The camera's colour of every point of a source frame's cloud, for captures whose colour is
+// registered to the depth: the last few frames asked for are kept (a seam asks for two).
+class SourceColours {
+ public:
+  SourceColours(const std::vector<WalkAnimationClip>& clips,
+                const std::vector<std::unique_ptr<PersonCloudSequence>>& clouds)
+      : clips_(clips), clouds_(clouds) {}
+
+  bool hasColour(int clip) const {
+    const Capture& capture = *clips_[static_cast<std::size_t>(clip)].entry.capture;
+    return capture.hasColour() && capture.colourRegisteredToDepth() &&
+           capture.intrinsics().has_value() && clouds_[static_cast<std::size_t>(clip)] != nullptr;
+  }
+
+  // Null when the frame has no colour (the capture has none, or its image cannot be read).
+  const std::vector<render::Rgb>* of(int clip, std::int64_t frame) {
+    for (const Entry& entry : kept_) {
+      if (entry.clip == clip && entry.frame == frame) return entry.ok ? &entry.colours : nullptr;
+    }
+    Entry entry{clip, frame, {}, false};
+    if (clip >= 0 && hasColour(clip)) {
+      const Capture& capture = *clips_[static_cast<std::size_t>(clip)].entry.capture;
+      auto image = capture.colourSource()->read(frame);
+      if (image) {
+        const auto points = clouds_[static_cast<std::size_t>(clip)]->points(frame);
+        entry.colours = render::colourByImage(points, *capture.intrinsics(), *image);
+        entry.ok = true;
+      }
+    }
+    if (kept_.size() >= 4) kept_.erase(kept_.begin());
+    kept_.push_back(std::move(entry));
+    return kept_.back().ok ? &kept_.back().colours : nullptr;
+  }
+
+ private:
+  struct Entry {
+    int clip;
+    std::int64_t frame;
+    std::vector<render::Rgb> colours;
+    bool ok;
+  };
+  const std::vector<WalkAnimationClip>& clips_;
+  const std::vector<std::unique_ptr<PersonCloudSequence>>& clouds_;
+  std::vector<Entry> kept_;
+};
+
+// The colours of a shown frame's points from their sources; false when a source has none.
+bool colourFrame(const WalkCloudFrame& frame, SourceColours& sources,
+                 std::vector<std::array<std::uint8_t, 3>>& out) {
+  out.clear();
+  std::array<const std::vector<render::Rgb>*, 2> colours{};
+  for (std::size_t side = 0; side < 2; ++side) {
+    const auto& source = frame.sources[side];
+    if (source.clip >= 0) colours[side] = sources.of(source.clip, source.frame);
+  }
+  out.reserve(frame.points.size());
+  for (const std::uint32_t origin : frame.origins) {
+    const std::size_t side = (origin & WalkCloudFrame::kOtherSide) != 0 ? 1 : 0;
+    const std::uint32_t index = origin & ~WalkCloudFrame::kOtherSide;
+    const std::vector<render::Rgb>* c = colours[side];
+    if (c == nullptr || index >= c->size()) return false;
+    const render::Rgb& rgb = (*c)[index];
+    out.push_back({rgb.r, rgb.g, rgb.b});
+  }
+  return !out.empty() && out.size() == frame.points.size();
 }
 
 // The recipe that made a session's synthetic captures: --truth-recipe, else recipe.json beside
@@ -252,6 +320,9 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
                                 Location{.file = options.folder}));
   }
   // The frames, then the measures.
+  SourceColours sourceColours(clips, clouds);
+  std::vector<std::array<std::uint8_t, 3>> colours;
+  std::int64_t colouredFrames = 0;
   Json holds = Json::array();
   std::int64_t heldFrames = 0;
   WalkCloudFrame frame;
@@ -267,10 +338,21 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
     }
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%06lld.ply", static_cast<long long>(t));
-    if (Status s = writePointCloudFile(std::filesystem::path(options.folder) / name, frame.points);
-        !s) {
-      return reportFailure(kCommand, s);
+    const std::filesystem::path file = std::filesystem::path(options.folder) / name;
+    Status written;
+    if (frame.points.empty()) {
+      // Nothing to show and nothing earlier to hold: an empty cloud, said in the report.
+      written = writeFileAtomically(file,
+                                    "ply\nformat binary_little_endian 1.0\nelement vertex 0\n"
+                                    "property float x\nproperty float y\nproperty float z\n"
+                                    "end_header\n");
+    } else if (colourFrame(frame, sourceColours, colours)) {
+      ++colouredFrames;
+      written = writePointCloudFile(file, frame.points, colours);
+    } else {
+      written = writePointCloudFile(file, frame.points);
     }
+    if (!written) return reportFailure(kCommand, written);
     if (t % 16 == 0 || t + 1 == frames) {
       progress.report(0.4 * static_cast<double>(t + 1) / static_cast<double>(frames),
                       "writing the walk's clouds");
@@ -382,6 +464,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
                        {"pose_smoothing_frames", options.poseSmoothingFrames},
                        {"bindings", bindingReport},
                        {"held_frames", heldFrames},
+                       {"coloured_frames", colouredFrames},
                        {"holds", holds},
                        {"animation", measuresJson(*measured)},
                        {"naive", measuresJson(*cut)},

@@ -3,7 +3,10 @@
 // with PCL's own I/O. Only x, y, z are kept; points without a reading (NaN) are dropped.
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 #include "segue/util/Status.h"
@@ -22,5 +25,9 @@ Result<PointCloudData> readPointCloudFile(const std::filesystem::path& file);
 // Binary PCD or binary little-endian PLY, by extension.
 Status writePointCloudFile(const std::filesystem::path& file,
                            const std::vector<Eigen::Vector3f>& points);
+// The same with a colour per point (r, g, b; as many as points), stored as PCL's rgb field.
+Status writePointCloudFile(const std::filesystem::path& file,
+                           const std::vector<Eigen::Vector3f>& points,
+                           std::span<const std::array<std::uint8_t, 3>> colours);
 
 }  // namespace segue

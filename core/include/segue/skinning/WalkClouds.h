@@ -7,6 +7,7 @@
 // Away from seams the captured cloud is shown untouched.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -73,6 +74,15 @@ const char* toString(WalkFrameKind kind);
 
 struct WalkCloudFrame {
   std::vector<Eigen::Vector3f> points;
+  // Where each point came from, so that it can keep its source's colour: its index in the
+  // cloud of sources[0] (its own side), or, with kOtherSide set, of sources[1].
+  std::vector<std::uint32_t> origins;
+  static constexpr std::uint32_t kOtherSide = 0x80000000U;
+  struct Source {
+    int clip = -1;
+    std::int64_t frame = -1;
+  };
+  std::array<Source, 2> sources{};
   WalkFrameKind kind = WalkFrameKind::Captured;
   std::string note;  // for Held and Empty: which capture and frame, and why
 };
@@ -100,9 +110,10 @@ class WalkCloudAnimation {
   void render(std::int64_t frame, WalkCloudFrame& out) const;
 
  private:
-  // One side's cloud posed onto the walk's smoothed skeleton at `walkFrame`, appended to `out`.
+  // One side's cloud posed onto the walk's smoothed skeleton at `walkFrame`, appended to `out`,
+  // and the index of each point in its cloud to `origins`.
   void pose(int clip, std::int64_t clipFrame, std::int64_t walkFrame,
-            std::vector<Eigen::Vector3f>& out) const;
+            std::vector<Eigen::Vector3f>& out, std::vector<std::uint32_t>& origins) const;
   bool sideUsable(int clip, std::int64_t clipFrame) const;
   std::string whyNot(int clip, std::int64_t clipFrame) const;
 

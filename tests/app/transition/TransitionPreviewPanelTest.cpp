@@ -131,6 +131,35 @@ TEST_F(TransitionPreviewPanelTest, PlaysTheAnimatorsPoseForTheSameCommands) {
             0.01F);
 }
 
+TEST_F(TransitionPreviewPanelTest, TheCloudIsThePersonPosedOntoThePoseShown) {
+  panel().setClips(0, 2);
+  waitForPreview();
+  panel().setShowCloud(true);
+  ASSERT_TRUE(waitUntil([this] { return !panel().cloudJob().running(); }, 120000));
+  const double trigger = panel().preview()->request.triggers.front().time;
+  for (const double t : {0.1, trigger + 0.3, panel().preview()->duration() - 0.1}) {
+    panel().seek(t);
+    const auto& cloud = panel().cloudPoints();
+    ASSERT_GT(cloud.size(), 100U) << t;
+    // The cloud stands where the pose does (its flesh around the skeleton), whichever clip
+    // it came from, and replaces the synthetic body.
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    for (const Eigen::Vector3f& p : cloud)
+      centre += p;
+    centre /= static_cast<float>(cloud.size());
+    const Eigen::Vector3f spine = panel().shownPose()[1];
+    EXPECT_LT((centre - spine).head<2>().norm(), 0.25F) << t;
+    EXPECT_FALSE(panel().scene().bodyVisible()) << t;
+    if (const char* folder = std::getenv("SEGUE_TEST_GRABS")) {
+      panel().grab().save(QString::fromLocal8Bit(folder) +
+                          QStringLiteral("/preview-cloud-%1.png").arg(t, 0, 'f', 1));
+    }
+  }
+  panel().setShowCloud(false);
+  EXPECT_TRUE(panel().cloudPoints().empty());
+  EXPECT_TRUE(panel().scene().bodyVisible());
+}
+
 TEST_F(TransitionPreviewPanelTest, TriggerAndMethodChangeTheMetricsToTheEngines) {
   panel().setClips(0, 1);
   waitForPreview();

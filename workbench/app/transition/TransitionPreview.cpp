@@ -25,6 +25,7 @@ PreviewLibrary buildPreviewLibrary(const std::vector<PreviewCaptureInput>& captu
     // Rejected frames of a re-estimated track are untracked: a track mostly rejected has too
     // little to play, and the sensor's is shown instead.
     const SkeletonTrack* track = input.reestimated.get();
+    std::shared_ptr<const SkeletonTrack> shared = input.reestimated;
     if (track != nullptr) {
       const TrackingStatistics counts = track->statistics();
       const std::int64_t samples = counts.tracked + counts.inferred + counts.notTracked;
@@ -39,6 +40,10 @@ PreviewLibrary buildPreviewLibrary(const std::vector<PreviewCaptureInput>& captu
     if (track == nullptr && !capture.tracks().empty()) {
       track = &capture.tracks().front();
       role = track->name();
+    }
+    if (track != input.reestimated.get()) {
+      // A track of the capture: shared for as long as the capture is.
+      shared = std::shared_ptr<const SkeletonTrack>(input.capture, track);
     }
     if (track == nullptr || track->frameCount() < 2) continue;
     // Clip names are unique in a library; captures of one name get their number.
@@ -62,6 +67,7 @@ PreviewLibrary buildPreviewLibrary(const std::vector<PreviewCaptureInput>& captu
     out.captureOfClip.push_back(static_cast<int>(k));
     out.firstFrame.push_back(source.firstFrame);
     out.trackOfClip.push_back(role);
+    out.trackPtrOfClip.push_back(std::move(shared));
   }
   if (progress.cancelled()) {
     out.status = Status(StatusCode::Cancelled, "cancelled");

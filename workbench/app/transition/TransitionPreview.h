@@ -38,7 +38,9 @@ struct PreviewLibrary {
   std::vector<int> captureOfClip;        // session capture index per clip
   std::vector<std::int64_t> firstFrame;  // capture frame of the clip's frame 0
   std::vector<std::string> trackOfClip;  // "re-estimated", "sensor", ...
-  Status status;                         // why there is no library
+  // The track each clip was made from (for the person's clouds, bound to it).
+  std::vector<std::shared_ptr<const SkeletonTrack>> trackPtrOfClip;
+  Status status;  // why there is no library
   // The clip of a capture, if it has one.
   std::optional<int> clipOfCapture(int capture) const;
 };

@@ -1,8 +1,13 @@
 #include "transition/TransitionPreviewPanel.h"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -23,6 +28,7 @@
 #include "capture/ReestimationController.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
+#include "segue/render/ScenePolyData.h"
 #include "transition/PreviewExport.h"
 #include "transition/PreviewJobs.h"
 #include "transition/TransitionCurves.h"
@@ -175,7 +181,17 @@ QHBoxLayout* TransitionPreviewPanel::buildTransport() {
   transport->addWidget(playButton_);
   transport->addWidget(triggerSlider_, 1);
   transport->addWidget(triggerLabel_);
+  cloudBox_ = new QCheckBox(tr("Cloud"), this);
+  cloudBox_->setObjectName(QStringLiteral("previewCloudBox"));
+  cloudBox_->setToolTip(
+      tr("Show the captured person's cloud instead of the synthetic body: the frame the "
+         "dominant clip plays, posed onto the pose shown"));
+  connect(cloudBox_, &QCheckBox::toggled, this, [this](bool on) {
+    if (on && clouds_.empty()) loadClouds();
+    showAt(time_);
+  });
   transport->addWidget(thresholdBox_);
+  transport->addWidget(cloudBox_);
   transport->addWidget(exportButton_);
 
   return transport;
@@ -187,6 +203,15 @@ QSplitter* TransitionPreviewPanel::buildView() {
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
   scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
+  cloud_ = vtkSmartPointer<vtkActor>::New();
+  vtkNew<vtkPolyDataMapper> cloudMapper;
+  cloudMapper->SetColorModeToDirectScalars();
+  cloudMapper->ScalarVisibilityOn();
+  cloudMapper->SetInputData(vtkNew<vtkPolyData>());
+  cloud_->SetMapper(cloudMapper);
+  cloud_->GetProperty()->SetPointSize(3.0F);
+  cloud_->VisibilityOff();
+  renderer_->AddActor(cloud_);
   auto* splitter = new QSplitter(Qt::Horizontal, this);
   splitter->setChildrenCollapsible(false);
   splitter->addWidget(vtkWidget_);
@@ -258,6 +283,10 @@ void TransitionPreviewPanel::scheduleLibrary() {
 void TransitionPreviewPanel::adoptLibrary() {
   // The old preview played the old clips: nothing may index the new ones with it.
   preview_.reset();
+  // The clouds are bound to the clips' tracks, which may have changed.
+  cloudJob_.cancel();
+  clouds_.clear();
+  if (cloudBox_->isChecked()) loadClouds();
   requestedTriggers_.clear();
   shownTransition_ = -1;
   const int source = sourceClip();
@@ -517,6 +546,7 @@ void TransitionPreviewPanel::showAt(double time) {
   if (!preview_) return;
   preview_->animator->samplePositions(time, shownPose_, scratch_);
   scene_->setPose(shownPose_, preview_->animator->rig().jointSet());
+  showCloud(time);
   window_->Render();
   vtkWidget_->update();
   curves_->setPlayhead(time);
@@ -604,7 +634,86 @@ std::vector<double> TransitionPreviewPanel::sweepValues() const {
 }
 
 bool TransitionPreviewPanel::settled() const {
-  return jobs_.settled() && !exporting();
+  return jobs_.settled() && !exporting() && !cloudJob_.running();
+}
+
+void TransitionPreviewPanel::setShowCloud(bool show) {
+  cloudBox_->setChecked(show);
+}
+
+void TransitionPreviewPanel::loadClouds() {
+  const PreviewLibrary* clips = library();
+  if (clips == nullptr || !clips->library) return;
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    auto capture = session_.capture(k);
+    if (!capture) return;
+    captures.push_back(std::move(capture));
+  }
+  // Each capture's clouds are bound to the track its clip plays.
+  std::vector<std::shared_ptr<const SkeletonTrack>> tracks(captures.size());
+  for (std::size_t c = 0; c < clips->captureOfClip.size() && c < clips->trackPtrOfClip.size();
+       ++c) {
+    const auto capture = static_cast<std::size_t>(clips->captureOfClip[c]);
+    if (capture < tracks.size()) tracks[capture] = clips->trackPtrOfClip[c];
+  }
+  caption_->setText(tr("loading the person's clouds..."));
+  cloudJob_.start([this, captures = std::move(captures), tracks = std::move(tracks)](
+                      const ProgressReporter& progress) -> std::function<void()> {
+    auto loaded = std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, progress));
+    return [this, loaded] {
+      if (!loaded->status) {
+        caption_->setText(tr("no person clouds: %1")
+                              .arg(QString::fromStdString(loaded->status.describe()))
+                              .toHtmlEscaped());
+        return;
+      }
+      clouds_ = loaded->clips;
+      updateReadout();
+      showAt(time_);
+    };
+  });
+}
+
+void TransitionPreviewPanel::showCloud(double time) {
+  cloudPoints_.clear();
+  const PreviewLibrary* clips = library();
+  std::optional<LayerState> layer;
+  if (cloudBox_->isChecked() && preview_ && clips != nullptr) {
+    layer = preview_->animator->dominantLayer(time);
+  }
+  const PlayerCloudClip* source = nullptr;
+  std::int64_t frame = -1;
+  if (layer && layer->clip >= 0 && layer->clip < static_cast<int>(clips->captureOfClip.size())) {
+    const auto clip = static_cast<std::size_t>(layer->clip);
+    const auto capture = static_cast<std::size_t>(clips->captureOfClip[clip]);
+    const double fps = clips->library->clip(layer->clip).fps();
+    frame = clips->firstFrame[clip] + std::llround(layer->clipTime * fps);
+    if (capture < clouds_.size() && clouds_[capture].usable() && frame >= 0 &&
+        frame < clouds_[capture].binding->frameCount() &&
+        clouds_[capture].binding->status(frame) == FrameBinding::Bound) {
+      source = &clouds_[capture];
+    }
+  }
+  if (source != nullptr) {
+    const auto xs = source->clouds->xs(frame), ys = source->clouds->ys(frame),
+               zs = source->clouds->zs(frame);
+    if (shownPose_.size() == static_cast<std::size_t>(source->poseTrack->jointCount())) {
+      boneMotions(source->poseTrack->jointSet(), source->poseTrack->positions(frame), shownPose_,
+                  motions_);
+      skinPoints(xs, ys, zs, source->binding->influences(frame), motions_,
+                 SkinningMethod::DualQuaternion, cloudPoints_);
+    }
+  }
+  const bool shown = !cloudPoints_.empty();
+  if (shown) {
+    vtkPolyDataMapper::SafeDownCast(cloud_->GetMapper())
+        ->SetInputData(render::makeCloudPolyData(
+            cloudPoints_, render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_))));
+  }
+  cloud_->SetVisibility(shown);
+  // The cloud is the person: the synthetic body would hide it.
+  scene_->setBodyVisible(!shown);
 }
 
 // --- keyboard

@@ -18,9 +18,11 @@
 #include <vector>
 
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
 #include <QElapsedTimer>
 #include <QTimer>
 
+#include "graph/PlayerClouds.h"
 #include "runtime/JobSlot.h"
 #include "segue/render/CharacterScene.h"
 #include "session/SessionController.h"
@@ -28,6 +30,7 @@
 #include "transition/PreviewJobs.h"
 #include "transition/TransitionPreview.h"
 
+class QCheckBox;
 class QComboBox;
 class QHBoxLayout;
 class QSplitter;
@@ -36,6 +39,7 @@ class QLabel;
 class QSlider;
 class QToolButton;
 class QVTKOpenGLNativeWidget;
+class vtkActor;
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
 
@@ -92,6 +96,12 @@ class TransitionPreviewPanel : public QWidget {
   JobSlot& previewJob() { return jobs_.previewJob(); }
   const std::vector<ArtifactMetrics>& sweep() const { return jobs_.sweep(); }
   bool settled() const;
+  // Shows the person's cloud instead of the synthetic body: the cloud of the frame the dominant
+  // clip plays, posed onto the pose shown (docs/cloud-animation.md). The clouds load first.
+  void setShowCloud(bool show);
+  JobSlot& cloudJob() { return cloudJob_; }
+  // The cloud drawn now (empty when none).
+  const std::vector<Eigen::Vector3f>& cloudPoints() const { return cloudPoints_; }
   // Whether an export spread over the event loop is still writing.
   bool exporting() const { return export_.running(); }
 
@@ -132,6 +142,8 @@ class TransitionPreviewPanel : public QWidget {
   void adoptPreview(Result<PlayedPreview> played, int targetClip);
   void rebuildFromControls();
   void showAt(double time);
+  void loadClouds();
+  void showCloud(double time);
   void updateCurves();
   void updateReadout();
   void scheduleSweep();
@@ -152,6 +164,7 @@ class TransitionPreviewPanel : public QWidget {
   QLabel* triggerLabel_ = nullptr;
   QToolButton* playButton_ = nullptr;
   QToolButton* exportButton_ = nullptr;
+  QCheckBox* cloudBox_ = nullptr;
   QLabel* caption_ = nullptr;
   QLabel* readout_ = nullptr;
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
@@ -184,6 +197,13 @@ class TransitionPreviewPanel : public QWidget {
   std::pair<int, int> entryPair_{-1, -1};
   double entryClipTime_ = 0.0;
   PreviewExport export_;
+
+  // The person's clouds, by session capture (unusable where none), and the one drawn.
+  JobSlot cloudJob_{QStringLiteral("person clouds")};
+  std::vector<PlayerCloudClip> clouds_;
+  vtkSmartPointer<vtkActor> cloud_;
+  std::vector<Eigen::Vector3f> cloudPoints_;
+  std::vector<BoneMotion> motions_;
 };
 
 }  // namespace segue::app

@@ -242,8 +242,8 @@ int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::ve
     std::vector<WalkAnimationClip> animationClips;
     for (const Clip& clip : clips)
       animationClips.push_back({clip.name, clip.entry, clip.track});
-    if (const int code = runWalkAnimation(options.animation, options.inputs, *walk, graph,
-                                          *stitched, stitch, animationClips);
+    if (const int code = runWalkAnimation(options.animation, options.inputs, *walk, graph, stitch,
+                                          animationClips);
         code != kExitOk) {
       return code;
     }

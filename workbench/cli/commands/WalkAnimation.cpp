@@ -185,8 +185,8 @@ Status validate(const WalkAnimationOptions& options) {
 }
 
 int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std::string>& inputs,
-                     const GraphWalk& walk, const MotionGraph& graph, const StitchedWalk& stitched,
-                     const StitchOptions& stitch, const std::vector<WalkAnimationClip>& clips) {
+                     const GraphWalk& walk, const MotionGraph& graph, const StitchOptions& stitch,
+                     const std::vector<WalkAnimationClip>& clips) {
   constexpr const char* kCommand = "animate";
   const ProgressReporter progress = stderrProgress(options.quiet);
   // Clouds and bindings of the clips the walk visits.
@@ -429,7 +429,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
   for (std::size_t s = 0; s < measured->seams.size(); ++s) {
     const SeamCloudMeasure& m = measured->seams[s];
     const SeamCloudMeasure& c = cut->seams[s];
-    const StitchedSeam& seam = stitched.seams[s];
+    const StitchedSeam& seam = animated->seams()[s];
     const WalkConnection& connection = walk.connections[static_cast<std::size_t>(seam.connection)];
     seams.push_back({{"frame", m.frame},
                      {"kind", toString(connection.kind)},

@@ -42,9 +42,10 @@ struct WalkAnimationClip {
   const SkeletonTrack* track = nullptr;  // the track the graph was built on
 };
 
+// The walk is stitched again from the clips' tracks smoothed over time, with `stitch`'s smoothing;
 // `inputs` are the command's inputs (to find a session's recipe). Returns an exit code.
 int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std::string>& inputs,
-                     const GraphWalk& walk, const MotionGraph& graph, const StitchedWalk& stitched,
-                     const StitchOptions& stitch, const std::vector<WalkAnimationClip>& clips);
+                     const GraphWalk& walk, const MotionGraph& graph, const StitchOptions& stitch,
+                     const std::vector<WalkAnimationClip>& clips);
 
 }  // namespace segue::cli

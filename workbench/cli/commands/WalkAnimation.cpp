@@ -157,7 +157,8 @@ void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool wi
   app->add_option("--truth-recipe", options.recipe,
                   "Synthetic recipe of the captures, for truth errors [default: recipe.json "
                   "beside the session]");
-  app->add_flag("--no-cache", options.noCache, "Neither read nor write the person-cloud cache");
+  app->add_flag("--no-cache", options.noCache,
+                "Neither read nor write the person-cloud and binding caches");
   addSegmentationFlags(app, options.segmentation);
 }
 

@@ -114,6 +114,8 @@ void MainWindow::buildGraphAndTransitionPanels() {
       addPanel(QStringLiteral("graph"), tr("Motion graph"), graph_, Qt::BottomDockWidgetArea);
   settledChecks_.push_back([this] { return graph_->settled(); });
   watchJobs(graph_->job());
+  watchJobs(graph_->cloudJob());
+  watchJobs(graph_->cloudExportJob());
   parametersPanel_->watch(graph_->job());
   graph_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
   connect(reestimation_, &ReestimationController::updated, graph_,
@@ -143,6 +145,7 @@ void MainWindow::buildGraphAndTransitionPanels() {
   watchJobs(transition_->libraryJob());
   watchJobs(transition_->sweepJob());
   watchJobs(transition_->previewJob());
+  watchJobs(transition_->cloudJob());
   parametersPanel_->watch(similarity_->job());
   parametersPanel_->watch(reestimation_->job());
   settledChecks_.push_back([this] { return similarity_->settled(); });

@@ -29,6 +29,7 @@
 #include "graph/MotionGraphView.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/PoseFeatures.h"
+#include "segue/cloud/PointCloudFile.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
 #include "session/ParametersPanel.h"
@@ -442,6 +443,34 @@ TEST_F(MotionGraphPanelTest, ClickingANodeBarPlaysFromThatFrame) {
   EXPECT_EQ(panel().playerView().poseJointCount(),
             std::count_if(states.begin(), states.end(),
                           [](TrackingState s) { return s != TrackingState::NotTracked; }));
+}
+
+TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {
+  test::ScratchDir dir("walk-clouds");
+  QString error;
+  EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "none.ply").string()), &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("no walk played"))) << error.toStdString();
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  focusPanel();
+  playThrough(e, true);
+  for (int k = 0; k < 6; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);
+  const std::int64_t frames = panel().player().walk().frameCount();
+  QSignalSpy done(&panel(), &MotionGraphPanel::walkCloudsExported);
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "walk.ply").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return done.count() > 0; }, 120000));
+  ASSERT_TRUE(done.front().at(0).toBool()) << done.front().at(1).toString().toStdString();
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    files += entry.path().extension() == ".ply" ? 1 : 0;
+  EXPECT_EQ(files, frames);
+  const auto last =
+      readPointCloudFile(dir / ("walk_" + std::string(6 - std::to_string(frames - 1).size(), '0') +
+                                std::to_string(frames - 1) + ".ply"));
+  ASSERT_TRUE(last) << last.status().describe();
+  EXPECT_GT(last->points.size(), 100U);
 }
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {

@@ -670,6 +670,8 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
   if (file.endsWith(QStringLiteral(".bvh"), Qt::CaseInsensitive) ||
       file.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) {
     written = exportWalk(path);
+  } else if (file.endsWith(QStringLiteral(".ply"), Qt::CaseInsensitive)) {
+    written = exportWalkClouds(path);
   } else if (file.endsWith(QStringLiteral(".graphml"), Qt::CaseInsensitive)) {
     written = writeMotionGraphGraphML(*graph, path);
   } else if (file.endsWith(QStringLiteral(".dot"), Qt::CaseInsensitive) ||
@@ -681,11 +683,55 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
     written =
         Status(StatusCode::Unsupported,
                "motion graphs are written as .json, .graphml or .dot, the played walk as .bvh "
-               "or .csv",
+               "or .csv, its person clouds as .ply",
                {.file = path.string()});
   }
   if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
   return written.isOk();
+}
+
+Status MotionGraphPanel::exportWalkClouds(const std::filesystem::path& file) {
+  const Location here{.file = file.string()};
+  const GraphWalk walk = player_.walk();
+  if (!result_ || walk.segments.empty() || walk.frameCount() < 2) {
+    return Status(StatusCode::InvalidArgument,
+                  "no walk played yet: play through the graph (Space) before exporting it", here);
+  }
+  std::vector<std::shared_ptr<const Capture>> captures;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    auto capture = session_.capture(k);
+    if (!capture) return Status(StatusCode::InvalidArgument, "the session is still opening", here);
+    captures.push_back(std::move(capture));
+  }
+  const int smoothFrames = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+  std::vector<std::string> names;
+  for (const MotionGraphClip& clip : result_->graph.clips())
+    names.push_back(clip.name);
+  cloudExportJob_.start([this, result = result_, clouds = clouds_, captures = std::move(captures),
+                         walk, smoothFrames, names,
+                         file](const ProgressReporter& progress) -> std::function<void()> {
+    std::vector<PlayerCloudClip> clips = clouds;
+    if (clips.empty()) {
+      PlayerClouds loaded = loadPlayerClouds(captures, result->tracks, progress.stage(0.0, 0.3));
+      if (!loaded.status) {
+        const QString message = QString::fromStdString(loaded.status.describe());
+        return [this, message] { emit walkCloudsExported(false, message); };
+      }
+      clips = std::move(loaded.clips);
+    }
+    const Status written = writeWalkClouds(walk, result->graph, clips, names, smoothFrames, file,
+                                           progress.stage(clouds.empty() ? 0.3 : 0.0, 1.0));
+    const QString message = written ? tr("wrote %1 frames of the walk's clouds beside %2")
+                                          .arg(walk.frameCount())
+                                          .arg(QString::fromStdString(file.string()))
+                                    : QString::fromStdString(written.describe());
+    const bool ok = written.isOk();
+    return [this, ok, message] {
+      playerStatus_->setText(message);
+      emit walkCloudsExported(ok, message);
+    };
+  });
+  return Status::ok();
 }
 
 Status MotionGraphPanel::exportWalk(const std::filesystem::path& path) const {
@@ -715,7 +761,8 @@ void MotionGraphPanel::chooseExport() {
   const QString file = QFileDialog::getSaveFileName(
       this, tr("Export motion graph or the played walk"), QStringLiteral("motion-graph.json"),
       tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot);;"
-         "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv)"));
+         "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv);;"
+         "Played walk as the person's clouds, a PLY per frame (*.ply)"));
   if (file.isEmpty()) return;
   QString error;
   if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);

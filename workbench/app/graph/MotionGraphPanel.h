@@ -67,8 +67,12 @@ class MotionGraphPanel : public QWidget {
 
   // .json (docs/motion-graph.md), .graphml or .dot; .bvh or .csv: the walk the player has
   // played, stitched and smoothed with the "Smoothing frames" parameter. False with a message.
+  // .ply: the played walk's person clouds, posed at its seams, a file per frame
+  // (<name>_NNNNNN.ply beside `file`), written in the background (progress and cancel in the
+  // status bar); walkCloudsExported() says how it went.
   bool exportTo(const QString& file, QString* error);
   Status exportWalk(const std::filesystem::path& path) const;
+  JobSlot& cloudExportJob() { return cloudExportJob_; }
 
   void scheduleRecompute();
   // Where the re-estimated tracks come from (see SimilarityPanel::setTrackSource).
@@ -81,6 +85,7 @@ class MotionGraphPanel : public QWidget {
   // on as if at targetFrame of targetCapture (the next frame shown is targetFrame + 1).
   void connectionSelected(int sourceCapture, qint64 sourceFrame, int targetCapture,
                           qint64 targetFrame);
+  void walkCloudsExported(bool ok, const QString& message);
 
  protected:
   bool event(QEvent* event) override;
@@ -94,6 +99,7 @@ class MotionGraphPanel : public QWidget {
   QString describeEdge(int edge) const;
   void playerMoved();
   void loadClouds();
+  Status exportWalkClouds(const std::filesystem::path& file);
   // The walk's smoothed pose at the player's frame when it lies in a seam's smoothed run.
   std::vector<Eigen::Vector3f> seamPoseNow() const;
   void updateCandidates();
@@ -123,6 +129,7 @@ class MotionGraphPanel : public QWidget {
   QTimer debounce_;
   JobSlot job_{QStringLiteral("motion graph")};
   JobSlot cloudJob_{QStringLiteral("person clouds")};
+  JobSlot cloudExportJob_{QStringLiteral("walk clouds export")};
 };
 
 }  // namespace segue::app

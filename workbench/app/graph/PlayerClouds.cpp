@@ -3,6 +3,7 @@
 #include "capture/ReestimationJob.h"
 #include "segue/analysis/ConnectionSmoothing.h"
 #include "segue/analysis/TemporalSmoothing.h"
+#include "segue/cloud/PointCloudFile.h"
 #include "segue/skinning/WalkClouds.h"
 
 namespace segue::app {
@@ -86,6 +87,55 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
   if (!smoothed || smoothed->empty() || smoothed->front().replacedEachSide < n) return std::nullopt;
   const auto pose = local.positions(seamIndex + 1 + framesAfterSeam);
   return std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
+}
+
+Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,
+                       const std::vector<PlayerCloudClip>& clips,
+                       const std::vector<std::string>& clipNames, int smoothFrames,
+                       const std::filesystem::path& file, const ProgressReporter& progress) {
+  std::vector<const SkeletonTrack*> tracks;
+  std::vector<WalkCloudClip> cloudClips;
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    tracks.push_back(clips[c].poseTrack.get());
+    const std::string name = c < clipNames.size() ? clipNames[c] : std::to_string(c);
+    cloudClips.push_back(
+        {name, clips[c].clouds.get(), clips[c].binding.get(), clips[c].poseTrack.get()});
+  }
+  for (const WalkSegment& segment : walk.segments) {
+    if (segment.clip < 0 || segment.clip >= static_cast<int>(clips.size()) ||
+        !clips[static_cast<std::size_t>(segment.clip)].usable()) {
+      const std::string name =
+          segment.clip >= 0 && segment.clip < static_cast<int>(clipNames.size())
+              ? clipNames[static_cast<std::size_t>(segment.clip)]
+              : std::to_string(segment.clip);
+      return Status(StatusCode::InvalidArgument,
+                    "capture '" + name + "' has no person clouds (no depth or no sensor skeleton)",
+                    Location{.file = file.string()});
+    }
+  }
+  auto stitched = stitchGraphWalk(walk, graph, tracks,
+                                  StitchOptions{.smoothing = {.replacedFrames = smoothFrames}});
+  if (!stitched) return stitched.status();
+  auto animation = WalkCloudAnimation::create(walk, *stitched, std::move(cloudClips), {});
+  if (!animation) return animation.status();
+  const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
+  const std::string stem = file.stem().string();
+  WalkCloudFrame frame;
+  for (std::int64_t t = 0; t < animation->frameCount(); ++t) {
+    if (progress.cancelled()) return Status(StatusCode::Cancelled, "export cancelled");
+    animation->render(t, frame);
+    char suffix[32];
+    std::snprintf(suffix, sizeof(suffix), "_%06lld.ply", static_cast<long long>(t));
+    const std::filesystem::path out = folder / (stem + suffix);
+    if (frame.points.empty()) {
+      return Status(StatusCode::InvalidArgument, "nothing to show: " + frame.note,
+                    Location{.file = out.string(), .frame = t});
+    }
+    SEGUE_RETURN_IF_ERROR(writePointCloudFile(out, frame.points));
+    progress.report(static_cast<double>(t + 1) / static_cast<double>(animation->frameCount()),
+                    "writing the walk's clouds");
+  }
+  return Status::ok();
 }
 
 }  // namespace segue::app

@@ -12,6 +12,10 @@
 #include <optional>
 #include <vector>
 
+#include <filesystem>
+#include <string>
+
+#include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/MotionGraph.h"
 #include "segue/capture/Capture.h"
 #include "segue/skinning/CloudBinding.h"
@@ -55,5 +59,12 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
                                                      const PlayerSeam& seam,
                                                      std::int64_t framesAfterSeam,
                                                      int smoothFrames);
+
+// Writes `walk`'s person clouds, posed at its seams as `segue animate` does, a binary PLY per
+// frame: <stem>_NNNNNN.ply beside `file`. `clipNames` name the graph's clips in messages.
+Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,
+                       const std::vector<PlayerCloudClip>& clips,
+                       const std::vector<std::string>& clipNames, int smoothFrames,
+                       const std::filesystem::path& file, const ProgressReporter& progress);
 
 }  // namespace segue::app

@@ -11,7 +11,9 @@
 #include "ReadText.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
+#include "segue/capture/NativeFormat.h"
 #include "segue/cloud/PointCloudFile.h"
+#include "segue/synth/SyntheticCapture.h"
 
 namespace segue {
 namespace {
@@ -121,6 +123,24 @@ TEST_F(AnimateCommandTest, BadInputsAreRefusedByName) {
                                    scratch_->path());
   EXPECT_NE(walk.exitCode, 0);
   EXPECT_NE(walk.err.find("--walk"), std::string::npos) << walk.err;
+  EXPECT_FALSE(std::filesystem::exists(*scratch_ / "bad" / "report.json"));
+
+  // A capture of skeletons alone has no cloud to animate.
+  SynthSpec spec;
+  spec.motion = "swinging_arms";
+  spec.durationSeconds = 5.0;
+  spec.seed = 3;
+  SyntheticCapture made = makeSyntheticCapture(spec).value();
+  made.capture.setDepthSource(nullptr);
+  const auto skeletons = *scratch_ / "skeletons-only";
+  ASSERT_TRUE(writeNativeCapture(made.capture, skeletons).isOk());
+  const auto noDepth =
+      test::runSegue("animate " + test::shellQuoted(skeletons) + " --walk 2 --out " +
+                         test::shellQuoted(*scratch_ / "bad") + " -q",
+                     scratch_->path());
+  EXPECT_EQ(noDepth.exitCode, 1);
+  EXPECT_NE(noDepth.err.find("capture 'swinging_arms' has no depth frames"), std::string::npos)
+      << noDepth.err;
   EXPECT_FALSE(std::filesystem::exists(*scratch_ / "bad" / "report.json"));
 }
 

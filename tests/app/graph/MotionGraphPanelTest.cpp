@@ -8,6 +8,7 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -443,6 +444,32 @@ TEST_F(MotionGraphPanelTest, ClickingANodeBarPlaysFromThatFrame) {
   EXPECT_EQ(panel().playerView().poseJointCount(),
             std::count_if(states.begin(), states.end(),
                           [](TrackingState s) { return s != TrackingState::NotTracked; }));
+}
+
+TEST_F(MotionGraphPanelTest, HoveringASeamReadsOutHowFarTheCloudJumpsThere) {
+  panel().setPlayerShows(PlayerShows::CloudDepth);
+  ASSERT_TRUE(waitUntil(
+      [&] { return !panel().cloudJob().running() && panel().playerView().cloudPointCount() > 0; },
+      120000));
+  const int e = firstEdge(EdgeKind::SelfLoop);
+  ASSERT_GE(e, 0);
+  MotionGraphView& view = panel().view();
+  const QPoint at = view.edgeAnchor(e).toPoint();
+  ASSERT_EQ(view.edgeAt(at), std::optional<int>(e));
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(&view, &move);
+  const QString readout = panel().findChild<QLabel*>(QStringLiteral("readout"))->text();
+  // "...; the cloud jumps 7.5 mm at the seam as cut, 6.1 mm posed": centimetres at most, the
+  // clouds of a self-loop's two frames being the same motion.
+  const QRegularExpression jump(
+      QStringLiteral("the cloud jumps ([0-9.]+) mm at the seam as cut, "
+                     "([0-9.]+) mm posed"));
+  const QRegularExpressionMatch match = jump.match(readout);
+  ASSERT_TRUE(match.hasMatch()) << readout.toStdString();
+  EXPECT_GT(match.captured(1).toDouble(), 0.5);
+  EXPECT_LT(match.captured(1).toDouble(), 50.0);
+  EXPECT_GT(match.captured(2).toDouble(), 0.5);
+  EXPECT_LT(match.captured(2).toDouble(), 50.0);
 }
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {

@@ -512,7 +512,28 @@ QString MotionGraphPanel::describeEdge(int e) const {
 }
 
 void MotionGraphPanel::showHover(int edge) {
-  readout_->setText(edge >= 0 ? describeEdge(edge) : readoutText_);
+  if (edge < 0) {
+    readout_->setText(readoutText_);
+    return;
+  }
+  QString text = describeEdge(edge);
+  const MotionGraph* graph = view_->graph();
+  if (graph != nullptr && !clouds_.empty() && edge < graph->edgeCount()) {
+    // With the person's clouds loaded: how far the cloud jumps across this seam.
+    const GraphEdge& e = graph->edges()[static_cast<std::size_t>(edge)];
+    if (e.kind != EdgeKind::Continuation) {
+      const int n = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
+      const auto jump =
+          seamCloudJump(clouds_, {e.sourceClip, e.sourceFrame, e.targetClip, e.targetFrame}, n);
+      if (jump) {
+        text += tr("; the cloud jumps %1 mm at the seam as cut").arg(1000.0 * jump->cut, 0, 'f', 1);
+        if (std::isfinite(jump->posed)) {
+          text += tr(", %1 mm posed").arg(1000.0 * jump->posed, 0, 'f', 1);
+        }
+      }
+    }
+  }
+  readout_->setText(text);
 }
 
 int MotionGraphPanel::selectedEdge() const {

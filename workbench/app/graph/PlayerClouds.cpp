@@ -4,7 +4,11 @@
 #include "segue/analysis/ConnectionSmoothing.h"
 #include "segue/analysis/TemporalSmoothing.h"
 #include "segue/cloud/PointCloudFile.h"
+#include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/skinning/WalkClouds.h"
+
+#include <cmath>
+#include <limits>
 
 namespace segue::app {
 
@@ -87,6 +91,60 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
   if (!smoothed || smoothed->empty() || smoothed->front().replacedEachSide < n) return std::nullopt;
   const auto pose = local.positions(seamIndex + 1 + framesAfterSeam);
   return std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
+}
+
+namespace {
+
+// A bound frame's kept points, posed onto `pose` when it is given.
+bool framePoints(const PlayerCloudClip& clip, std::int64_t frame,
+                 const std::optional<std::vector<Eigen::Vector3f>>& pose,
+                 std::vector<Eigen::Vector3f>& out) {
+  out.clear();
+  if (!clip.usable() || frame < 0 || frame >= clip.binding->frameCount() ||
+      clip.binding->status(frame) != FrameBinding::Bound) {
+    return false;
+  }
+  const auto xs = clip.clouds->xs(frame), ys = clip.clouds->ys(frame), zs = clip.clouds->zs(frame);
+  const auto influences = clip.binding->influences(frame);
+  if (pose) {
+    std::vector<BoneMotion> motions;
+    boneMotions(clip.poseTrack->jointSet(), clip.poseTrack->positions(frame), *pose, motions);
+    skinPoints(xs, ys, zs, influences, motions, SkinningMethod::DualQuaternion, out);
+  } else {
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (!influences[i].dropped()) out.emplace_back(xs[i], ys[i], zs[i]);
+    }
+  }
+  return !out.empty();
+}
+
+}  // namespace
+
+std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& clips,
+                                           const PlayerSeam& seam, int smoothFrames) {
+  const auto clipAt = [&](int clip) -> const PlayerCloudClip* {
+    return clip >= 0 && clip < static_cast<int>(clips.size())
+               ? &clips[static_cast<std::size_t>(clip)]
+               : nullptr;
+  };
+  const PlayerCloudClip* before = clipAt(seam.sourceClip);
+  const PlayerCloudClip* after = clipAt(seam.targetClip);
+  if (before == nullptr || after == nullptr) return std::nullopt;
+  std::vector<Eigen::Vector3f> a, b;
+  if (!framePoints(*before, seam.sourceFrame, std::nullopt, a) ||
+      !framePoints(*after, seam.targetFrame + 1, std::nullopt, b)) {
+    return std::nullopt;
+  }
+  SeamCloudJump jump;
+  jump.cut = chamferDistance(a, b)->mean;
+  jump.posed = std::numeric_limits<double>::quiet_NaN();
+  const auto poseBefore = seamPose(clips, seam, -1, smoothFrames);
+  const auto poseAfter = seamPose(clips, seam, 0, smoothFrames);
+  if (poseBefore && poseAfter && framePoints(*before, seam.sourceFrame, poseBefore, a) &&
+      framePoints(*after, seam.targetFrame + 1, poseAfter, b)) {
+    jump.posed = chamferDistance(a, b)->mean;
+  }
+  return jump;
 }
 
 Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,

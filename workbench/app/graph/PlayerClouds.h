@@ -60,6 +60,16 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
                                                      std::int64_t framesAfterSeam,
                                                      int smoothFrames);
 
+// The clouds' jump across a seam: the mean nearest-neighbour distance (metres) between the last
+// frame before it and the first after it, as cut and as posed onto the walk's smoothed pose
+// (NaN where that pose cannot be worked out). None when a side has no bound cloud.
+struct SeamCloudJump {
+  double cut = 0.0;
+  double posed = 0.0;
+};
+std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& clips,
+                                           const PlayerSeam& seam, int smoothFrames);
+
 // Writes `walk`'s person clouds, posed at its seams as `segue animate` does, a binary PLY per
 // frame: <stem>_NNNNNN.ply beside `file`. `clipNames` name the graph's clips in messages.
 Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,

@@ -1,7 +1,8 @@
-// Frames per second of the graph player's 3D view showing the person's cloud (docs/cloud-animation.md):
-// one frame posed onto another skeleton (as at a seam) or shown as captured, then rendered, for
-// the synthetic body at 640 x 480 at full resolution (~20,000-30,000 points) and on the 2 cm
-// voxel grid. Needs an X display (xvfb-run): under Xvfb the rendering is Mesa's software OpenGL.
+// Frames per second of the graph player's 3D view showing the person's cloud
+// (docs/cloud-animation.md): one frame posed onto another skeleton (as at a seam) or shown as
+// captured, then rendered, for the synthetic body at 640 x 480 at full resolution (~20,000-30,000
+// points) and on the 2 cm voxel grid. Needs an X display (xvfb-run): under Xvfb the rendering is
+// Mesa's software OpenGL.
 
 #include <benchmark/benchmark.h>
 
@@ -43,7 +44,8 @@ const Frames& frames(double leaf) {
   for (std::int64_t f = 0; f < truth.frameCount(); ++f)
     clouds->append(body.truthAt(truth.positions(f)).value().cloud, FrameSegmentation::Ok);
   auto track = std::make_shared<const SkeletonTrack>(truth);
-  auto binding = std::make_shared<const CloudBinding>(bindCloudSequence(*clouds, *track, {}).value());
+  auto binding =
+      std::make_shared<const CloudBinding>(bindCloudSequence(*clouds, *track, {}).value());
   entry = std::make_unique<Frames>();
   entry->track = track;
   entry->clip = {clouds, track, binding};
@@ -78,8 +80,12 @@ void playCloud(benchmark::State& state, bool posed) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_PlayerCloudCaptured(benchmark::State& state) { playCloud(state, false); }
-void BM_PlayerCloudPosed(benchmark::State& state) { playCloud(state, true); }
+void BM_PlayerCloudCaptured(benchmark::State& state) {
+  playCloud(state, false);
+}
+void BM_PlayerCloudPosed(benchmark::State& state) {
+  playCloud(state, true);
+}
 BENCHMARK(BM_PlayerCloudCaptured)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlayerCloudPosed)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -27,16 +27,6 @@ std::vector<Eigen::Vector3f> trackedJoints(const SkeletonTrack& track, std::int6
   return joints;
 }
 
-// FNV-1a: a stable short name for a key (std::hash may differ between libraries).
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 }  // namespace
 
 std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& seedTrack) {
@@ -350,17 +340,7 @@ std::string personCloudCacheKey(const PersonSegmenterOptions& options,
 
 std::filesystem::path personCloudCachePath(const std::filesystem::path& captureFolder,
                                            const std::string& key) {
-  const std::filesystem::path cache = userCacheFolder();
-  if (cache.empty() || captureFolder.empty()) return {};
-  // One file per capture (by its absolute path) and parameter set.
-  std::error_code error;
-  std::filesystem::path capture = std::filesystem::absolute(captureFolder, error);
-  if (error) capture = captureFolder;
-  char name[80];
-  std::snprintf(name, sizeof(name), "%016llx-%016llx.bin",
-                static_cast<unsigned long long>(fnv1a(capture.lexically_normal().string())),
-                static_cast<unsigned long long>(fnv1a(key)));
-  return cache / "person-clouds" / name;
+  return captureCacheFile("person-clouds", captureFolder, key);
 }
 
 Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,

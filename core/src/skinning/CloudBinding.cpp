@@ -22,14 +22,6 @@ constexpr std::uint64_t kBytesPerFrame = 1 + 4 + 8;  // status, point count, dro
 constexpr std::uint64_t kBytesPerPoint = sizeof(PointInfluence);
 static_assert(sizeof(PointInfluence) == 12);
 
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t hash = 0xcbf29ce484222325ULL) {
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 template <typename T>
 void put(std::ostream& out, const T& value) {
   out.write(reinterpret_cast<const char*>(&value), sizeof(T));
@@ -271,15 +263,15 @@ std::string cloudBindingKey(const PersonCloudSequence& clouds, const SkeletonTra
                             const CloudBindingOptions& options) {
   // The skeleton's content: every position and state (a re-estimated track that changed makes
   // another binding).
-  std::uint64_t hash = fnv1a(skeleton.jointSet().name());
+  std::uint64_t hash = stableHash(skeleton.jointSet().name());
   const auto& positions = skeleton.allPositions();
-  hash = fnv1a(std::string_view(reinterpret_cast<const char*>(positions.data()),
-                                positions.size() * sizeof(Eigen::Vector3f)),
-               hash);
+  hash = stableHash(std::string_view(reinterpret_cast<const char*>(positions.data()),
+                                     positions.size() * sizeof(Eigen::Vector3f)),
+                    hash);
   for (std::int64_t f = 0; f < skeleton.frameCount(); ++f) {
     const auto states = skeleton.states(f);
-    hash =
-        fnv1a(std::string_view(reinterpret_cast<const char*>(states.data()), states.size()), hash);
+    hash = stableHash(std::string_view(reinterpret_cast<const char*>(states.data()), states.size()),
+                      hash);
   }
   char text[40];
   std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
@@ -288,16 +280,7 @@ std::string cloudBindingKey(const PersonCloudSequence& clouds, const SkeletonTra
 
 std::filesystem::path cloudBindingCachePath(const std::filesystem::path& captureFolder,
                                             const std::string& key) {
-  const std::filesystem::path cache = userCacheFolder();
-  if (cache.empty() || captureFolder.empty()) return {};
-  std::error_code error;
-  std::filesystem::path capture = std::filesystem::absolute(captureFolder, error);
-  if (error) capture = captureFolder;
-  char name[80];
-  std::snprintf(name, sizeof(name), "%016llx-%016llx.bin",
-                static_cast<unsigned long long>(fnv1a(capture.lexically_normal().string())),
-                static_cast<unsigned long long>(fnv1a(key)));
-  return cache / "cloud-bindings" / name;
+  return captureCacheFile("cloud-bindings", captureFolder, key);
 }
 
 Status writeCloudBinding(const CloudBinding& binding, const std::filesystem::path& file) {

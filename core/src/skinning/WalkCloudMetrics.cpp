@@ -33,6 +33,14 @@ void nearestDistances(std::span<const Eigen::Vector3f> from, std::span<const Eig
   }
 }
 
+// Shown frames against their truth: means over the frames with points, NaN without any.
+struct AgainstTruth {
+  double chamferMean = kNaN;
+  double worstP95 = kNaN;
+  double surfaceMean = kNaN;
+  int frames = 0;
+};
+
 }  // namespace
 
 Result<CloudDistance> chamferDistance(std::span<const Eigen::Vector3f> a,
@@ -64,6 +72,34 @@ double meanSurfaceDistance(std::span<const Eigen::Vector3f> points,
   }
   return sum / static_cast<double>(points.size());
 }
+
+namespace {
+
+Result<AgainstTruth> againstTruth(std::span<const std::int64_t> frames,
+                                  const std::vector<WalkCloudFrame>& shown,
+                                  const TruthSource& truth) {
+  double chamfer = 0.0, worst = 0.0, surface = 0.0;
+  AgainstTruth out;
+  for (const std::int64_t t : frames) {
+    auto at = truth(t);
+    if (!at) return at.status();
+    const auto& points = shown[static_cast<std::size_t>(t)].points;
+    auto d = chamferDistance(points, at->cloud);
+    if (!d) continue;
+    chamfer += d->mean;
+    worst = std::max(worst, d->p95);
+    surface += meanSurfaceDistance(points, at->body);
+    ++out.frames;
+  }
+  if (out.frames > 0) {
+    out.chamferMean = chamfer / out.frames;
+    out.worstP95 = worst;
+    out.surfaceMean = surface / out.frames;
+  }
+  return out;
+}
+
+}  // namespace
 
 Result<WalkCloudMeasures> measureWalkClouds(const WalkCloudAnimation& animation,
                                             const TruthSource& truth,
@@ -171,47 +207,27 @@ Result<WalkCloudMeasures> measureWalkClouds(const WalkCloudAnimation& animation,
     }
     m.truthMean = kNaN;
     m.truthP95 = kNaN;
-    if (!truth) continue;
     m.surfaceMean = kNaN;
-    double sum = 0.0, worst = 0.0, surface = 0.0;
-    for (std::int64_t t = runs[s].first; t <= runs[s].last; ++t) {
-      auto at = truth(t);
-      if (!at) return at.status();
-      const auto& points = shown[static_cast<std::size_t>(t)].points;
-      auto d = chamferDistance(points, at->cloud);
-      if (!d) continue;
-      sum += d->mean;
-      worst = std::max(worst, d->p95);
-      surface += meanSurfaceDistance(points, at->body);
-      ++m.framesMeasured;
-    }
-    if (m.framesMeasured > 0) {
-      m.truthMean = sum / m.framesMeasured;
-      m.truthP95 = worst;
-      m.surfaceMean = surface / m.framesMeasured;
-    }
+    if (!truth) continue;
+    std::vector<std::int64_t> run;
+    for (std::int64_t t = runs[s].first; t <= runs[s].last; ++t)
+      run.push_back(t);
+    auto against = againstTruth(run, shown, truth);
+    if (!against) return against.status();
+    m.truthMean = against->chamferMean;
+    m.truthP95 = against->worstP95;
+    m.surfaceMean = against->surfaceMean;
+    m.framesMeasured = against->frames;
     progress.report(0.75 + 0.2 * static_cast<double>(s + 1) / static_cast<double>(runs.size()),
                     "measuring seams against the truth");
   }
   measures.capturedTruthMean = kNaN;
   measures.capturedSurfaceMean = kNaN;
   if (truth && !truthFrames.empty()) {
-    double sum = 0.0, surface = 0.0;
-    int counted = 0;
-    for (const std::int64_t t : truthFrames) {
-      auto at = truth(t);
-      if (!at) return at.status();
-      const auto& points = shown[static_cast<std::size_t>(t)].points;
-      auto d = chamferDistance(points, at->cloud);
-      if (!d) continue;
-      sum += d->mean;
-      surface += meanSurfaceDistance(points, at->body);
-      ++counted;
-    }
-    if (counted > 0) {
-      measures.capturedTruthMean = sum / counted;
-      measures.capturedSurfaceMean = surface / counted;
-    }
+    auto against = againstTruth(truthFrames, shown, truth);
+    if (!against) return against.status();
+    measures.capturedTruthMean = against->chamferMean;
+    measures.capturedSurfaceMean = against->surfaceMean;
   }
   progress.report(1.0, "measured");
   return measures;

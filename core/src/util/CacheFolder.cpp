@@ -1,10 +1,34 @@
 #include "segue/util/CacheFolder.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
 namespace segue {
+
+std::uint64_t stableHash(std::string_view bytes, std::uint64_t hash) {
+  for (const unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::filesystem::path captureCacheFile(const std::string& kind,
+                                       const std::filesystem::path& captureFolder,
+                                       const std::string& key) {
+  const std::filesystem::path cache = userCacheFolder();
+  if (cache.empty() || captureFolder.empty()) return {};
+  std::error_code error;
+  std::filesystem::path capture = std::filesystem::absolute(captureFolder, error);
+  if (error) capture = captureFolder;
+  char name[80];
+  std::snprintf(name, sizeof(name), "%016llx-%016llx.bin",
+                static_cast<unsigned long long>(stableHash(capture.lexically_normal().string())),
+                static_cast<unsigned long long>(stableHash(key)));
+  return cache / kind / name;
+}
 
 std::filesystem::path userCacheFolder() {
   if (const char* own = std::getenv("SEGUE_CACHE_DIR"); own != nullptr && *own != '\0') return own;

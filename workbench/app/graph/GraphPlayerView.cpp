@@ -113,25 +113,8 @@ bool GraphPlayerView::gatherCloud() {
   if (shows_ == PlayerShows::Skeleton || clip_ < 0 || clip_ >= static_cast<int>(clouds_.size())) {
     return false;
   }
-  const PlayerCloudClip& clip = clouds_[static_cast<std::size_t>(clip_)];
-  if (!clip.usable() || frame_ < 0 || frame_ >= clip.binding->frameCount() ||
-      clip.binding->status(frame_) != FrameBinding::Bound) {
-    return false;
-  }
-  const auto xs = clip.clouds->xs(frame_), ys = clip.clouds->ys(frame_),
-             zs = clip.clouds->zs(frame_);
-  const auto influences = clip.binding->influences(frame_);
-  if (smoothedPose_.size() == static_cast<std::size_t>(clip.poseTrack->jointCount())) {
-    boneMotions(clip.poseTrack->jointSet(), clip.poseTrack->positions(frame_), smoothedPose_,
-                motions_);
-    skinPoints(xs, ys, zs, influences, motions_, SkinningMethod::DualQuaternion, cloudPoints_);
-    cloudPosed_ = true;
-  } else {
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      if (!influences[i].dropped()) cloudPoints_.emplace_back(xs[i], ys[i], zs[i]);
-    }
-  }
-  return !cloudPoints_.empty();
+  return frameCloud(clouds_[static_cast<std::size_t>(clip_)], frame_, smoothedPose_, cloudPoints_,
+                    &cloudPosed_);
 }
 
 void GraphPlayerView::setGhosts(std::vector<GhostPose> ghosts) {

@@ -86,7 +86,6 @@ class GraphPlayerView : public QWidget {
   std::vector<PlayerCloudClip> clouds_;
   std::vector<Eigen::Vector3f> cloudPoints_;
   std::vector<Eigen::Vector3f> smoothedPose_;
-  std::vector<BoneMotion> motions_;
   PlayerShows shows_ = PlayerShows::Skeleton;
   bool cloudPosed_ = false;
   std::vector<vtkSmartPointer<vtkActor>> ghostActors_;

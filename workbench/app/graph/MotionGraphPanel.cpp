@@ -133,8 +133,7 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
   connect(&session_, &SessionController::sessionChanged, this, [this] {
     job_.cancel();  // a graph of the previous captures must not arrive after the new session
     cloudJob_.cancel();
-    clouds_.clear();
-    playerView_->setClouds({});
+    setClouds({});
     result_.reset();
     view_->clear();
     player_.setGraph(nullptr);
@@ -262,6 +261,12 @@ void MotionGraphPanel::setFollowMainView(bool follow) {
   followBox_->setChecked(follow);
 }
 
+void MotionGraphPanel::setClouds(std::vector<PlayerCloudClip> clouds) {
+  clouds_ = std::move(clouds);
+  hoveredJumps_.clear();
+  playerView_->setClouds(clouds_);
+}
+
 void MotionGraphPanel::setPlayerShows(PlayerShows shows) {
   showsBox_->setCurrentIndex(showsBox_->findData(static_cast<int>(shows)));
 }
@@ -285,8 +290,7 @@ void MotionGraphPanel::loadClouds() {
             tr("no person clouds: %1").arg(QString::fromStdString(loaded->status.describe())));
         return;
       }
-      clouds_ = loaded->clips;
-      playerView_->setClouds(clouds_);
+      setClouds(loaded->clips);
       int usable = 0;
       for (const PlayerCloudClip& clip : clouds_)
         usable += clip.usable() ? 1 : 0;
@@ -401,8 +405,7 @@ void MotionGraphPanel::showResult(std::shared_ptr<const MotionGraphResult> resul
   view_->setResult(result_);
   // The clouds are bound to the graph's tracks: a new graph may have others.
   cloudJob_.cancel();
-  clouds_.clear();
-  playerView_->setClouds({});
+  setClouds({});
   if (!result_->status) {
     player_.setGraph(nullptr);
     playerView_->setTracks({});
@@ -523,8 +526,14 @@ void MotionGraphPanel::showHover(int edge) {
     const GraphEdge& e = graph->edges()[static_cast<std::size_t>(edge)];
     if (e.kind != EdgeKind::Continuation) {
       const int n = parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames));
-      const auto jump =
-          seamCloudJump(clouds_, {e.sourceClip, e.sourceFrame, e.targetClip, e.targetFrame}, n);
+      auto cached = hoveredJumps_.find(edge);
+      if (cached == hoveredJumps_.end() || cached->second.smoothFrames != n) {
+        const PlayerSeam seam{e.sourceClip, e.sourceFrame, e.targetClip, e.targetFrame};
+        cached =
+            hoveredJumps_.insert_or_assign(edge, HoveredJump{n, seamCloudJump(clouds_, seam, n)})
+                .first;
+      }
+      const std::optional<SeamCloudJump>& jump = cached->second.jump;
       if (jump) {
         text += tr("; the cloud jumps %1 mm at the seam as cut").arg(1000.0 * jump->cut, 0, 'f', 1);
         if (std::isfinite(jump->posed)) {

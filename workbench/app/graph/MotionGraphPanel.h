@@ -15,7 +15,9 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "graph/GraphPlayer.h"
@@ -99,6 +101,7 @@ class MotionGraphPanel : public QWidget {
   QString describeEdge(int edge) const;
   void playerMoved();
   void loadClouds();
+  void setClouds(std::vector<PlayerCloudClip> clouds);
   Status exportWalkClouds(const std::filesystem::path& file);
   // The walk's smoothed pose at the player's frame when it lies in a seam's smoothed run.
   std::vector<Eigen::Vector3f> seamPoseNow() const;
@@ -116,6 +119,13 @@ class MotionGraphPanel : public QWidget {
   QCheckBox* followBox_ = nullptr;
   QComboBox* showsBox_ = nullptr;
   std::vector<PlayerCloudClip> clouds_;  // of result_'s clips; empty until loaded
+  // Cloud jumps of the edges hovered so far (two nearest-neighbour searches each), for the
+  // smoothing frames they were worked out with; cleared with the clouds.
+  struct HoveredJump {
+    int smoothFrames = 0;
+    std::optional<SeamCloudJump> jump;
+  };
+  std::map<int, HoveredJump> hoveredJumps_;
   QLabel* playerStatus_ = nullptr;
   QVBoxLayout* candidateLayout_ = nullptr;
   std::vector<QToolButton*> candidateButtons_;

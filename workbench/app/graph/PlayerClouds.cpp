@@ -93,23 +93,22 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
   return std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
 }
 
-namespace {
-
-// A bound frame's kept points, posed onto `pose` when it is given.
-bool framePoints(const PlayerCloudClip& clip, std::int64_t frame,
-                 const std::optional<std::vector<Eigen::Vector3f>>& pose,
-                 std::vector<Eigen::Vector3f>& out) {
+bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
+                std::span<const Eigen::Vector3f> pose, std::vector<Eigen::Vector3f>& out,
+                bool* posed) {
   out.clear();
+  if (posed != nullptr) *posed = false;
   if (!clip.usable() || frame < 0 || frame >= clip.binding->frameCount() ||
       clip.binding->status(frame) != FrameBinding::Bound) {
     return false;
   }
   const auto xs = clip.clouds->xs(frame), ys = clip.clouds->ys(frame), zs = clip.clouds->zs(frame);
   const auto influences = clip.binding->influences(frame);
-  if (pose) {
+  if (pose.size() == static_cast<std::size_t>(clip.poseTrack->jointCount())) {
     std::vector<BoneMotion> motions;
-    boneMotions(clip.poseTrack->jointSet(), clip.poseTrack->positions(frame), *pose, motions);
+    boneMotions(clip.poseTrack->jointSet(), clip.poseTrack->positions(frame), pose, motions);
     skinPoints(xs, ys, zs, influences, motions, SkinningMethod::DualQuaternion, out);
+    if (posed != nullptr) *posed = true;
   } else {
     for (std::size_t i = 0; i < xs.size(); ++i) {
       if (!influences[i].dropped()) out.emplace_back(xs[i], ys[i], zs[i]);
@@ -117,8 +116,6 @@ bool framePoints(const PlayerCloudClip& clip, std::int64_t frame,
   }
   return !out.empty();
 }
-
-}  // namespace
 
 std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& clips,
                                            const PlayerSeam& seam, int smoothFrames) {
@@ -131,8 +128,8 @@ std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& c
   const PlayerCloudClip* after = clipAt(seam.targetClip);
   if (before == nullptr || after == nullptr) return std::nullopt;
   std::vector<Eigen::Vector3f> a, b;
-  if (!framePoints(*before, seam.sourceFrame, std::nullopt, a) ||
-      !framePoints(*after, seam.targetFrame + 1, std::nullopt, b)) {
+  if (!frameCloud(*before, seam.sourceFrame, {}, a) ||
+      !frameCloud(*after, seam.targetFrame + 1, {}, b)) {
     return std::nullopt;
   }
   SeamCloudJump jump;
@@ -140,8 +137,8 @@ std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& c
   jump.posed = std::numeric_limits<double>::quiet_NaN();
   const auto poseBefore = seamPose(clips, seam, -1, smoothFrames);
   const auto poseAfter = seamPose(clips, seam, 0, smoothFrames);
-  if (poseBefore && poseAfter && framePoints(*before, seam.sourceFrame, poseBefore, a) &&
-      framePoints(*after, seam.targetFrame + 1, poseAfter, b)) {
+  if (poseBefore && poseAfter && frameCloud(*before, seam.sourceFrame, *poseBefore, a) &&
+      frameCloud(*after, seam.targetFrame + 1, *poseAfter, b)) {
     jump.posed = chamferDistance(a, b)->mean;
   }
   return jump;

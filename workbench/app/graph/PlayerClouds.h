@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <filesystem>
@@ -41,6 +42,13 @@ struct PlayerClouds {
 PlayerClouds loadPlayerClouds(const std::vector<std::shared_ptr<const Capture>>& captures,
                               const std::vector<std::shared_ptr<const SkeletonTrack>>& tracks,
                               const ProgressReporter& progress);
+
+// A clip's frame as a view shows it: its kept points (background dropped), posed onto `pose`
+// when that holds a position for every joint of the clip's pose track (`posed` then says so).
+// False when the frame has no bound cloud.
+bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
+                std::span<const Eigen::Vector3f> pose, std::vector<Eigen::Vector3f>& out,
+                bool* posed = nullptr);
 
 // A seam the player is about to cross or has just crossed: after frame `sourceFrame` of
 // `sourceClip` playback goes on at `targetFrame` + 1 of `targetClip`.

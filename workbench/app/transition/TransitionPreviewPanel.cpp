@@ -689,21 +689,12 @@ void TransitionPreviewPanel::showCloud(double time) {
     const auto capture = static_cast<std::size_t>(clips->captureOfClip[clip]);
     const double fps = clips->library->clip(layer->clip).fps();
     frame = clips->firstFrame[clip] + std::llround(layer->clipTime * fps);
-    if (capture < clouds_.size() && clouds_[capture].usable() && frame >= 0 &&
-        frame < clouds_[capture].binding->frameCount() &&
-        clouds_[capture].binding->status(frame) == FrameBinding::Bound) {
-      source = &clouds_[capture];
-    }
+    if (capture < clouds_.size()) source = &clouds_[capture];
   }
-  if (source != nullptr) {
-    const auto xs = source->clouds->xs(frame), ys = source->clouds->ys(frame),
-               zs = source->clouds->zs(frame);
-    if (shownPose_.size() == static_cast<std::size_t>(source->poseTrack->jointCount())) {
-      boneMotions(source->poseTrack->jointSet(), source->poseTrack->positions(frame), shownPose_,
-                  motions_);
-      skinPoints(xs, ys, zs, source->binding->influences(frame), motions_,
-                 SkinningMethod::DualQuaternion, cloudPoints_);
-    }
+  // Only posed: a cloud left where its clip was captured would stand apart from the figure.
+  if (source != nullptr &&
+      shownPose_.size() == static_cast<std::size_t>(source->poseTrack->jointCount())) {
+    frameCloud(*source, frame, shownPose_, cloudPoints_);
   }
   const bool shown = !cloudPoints_.empty();
   if (shown) {

@@ -203,7 +203,6 @@ class TransitionPreviewPanel : public QWidget {
   std::vector<PlayerCloudClip> clouds_;
   vtkSmartPointer<vtkActor> cloud_;
   std::vector<Eigen::Vector3f> cloudPoints_;
-  std::vector<BoneMotion> motions_;
 };
 
 }  // namespace segue::app

@@ -441,6 +441,18 @@ void addWalkFlags(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
   app->add_option("--bvh", o->bvh, "Write the stitched walk as BVH (needs a BVH exporter)");
 }
 
+// What graph and animate end with: --quiet, the footer, and the run.
+Command finishGraphCommand(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
+  app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
+  app->footer(std::string(kSessionParametersFooter) +
+              "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
+              "line, 130 interrupted.");
+  return {app, [o, app] {
+            o->animation.quiet = o->quiet;
+            return runGraph(*o, *app);
+          }};
+}
+
 Command makeGraphCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "graph",
@@ -456,14 +468,7 @@ Command makeGraphCommand(CLI::App& parent) {
                   "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...");
   addWalkFlags(app, o);
   addWalkAnimationFlags(app, o->animation, true);
-  app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
-  app->footer(std::string(kSessionParametersFooter) +
-              "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
-              "line, 130 interrupted.");
-  return {app, [o, app] {
-            o->animation.quiet = o->quiet;
-            return runGraph(*o, *app);
-          }};
+  return finishGraphCommand(app, o);
 }
 
 Command makeAnimateCommand(CLI::App& parent) {
@@ -483,14 +488,7 @@ Command makeAnimateCommand(CLI::App& parent) {
   app->add_option("--graph-out", o->out, "Also write the motion graph JSON");
   addWalkFlags(app, o);
   addWalkAnimationFlags(app, o->animation, false);
-  app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
-  app->footer(std::string(kSessionParametersFooter) +
-              "\nExit codes: 0 success, 1 unreadable data or an empty graph, 2 bad command "
-              "line, 130 interrupted.");
-  return {app, [o, app] {
-            o->animation.quiet = o->quiet;
-            return runGraph(*o, *app);
-          }};
+  return finishGraphCommand(app, o);
 }
 
 SEGUE_REGISTER_COMMAND(makeGraphCommand);

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace segue {
 
@@ -17,5 +19,17 @@ std::filesystem::path userCacheFolder();
 int pruneCacheFolder(const std::filesystem::path& folder, std::uintmax_t maxBytes);
 
 inline constexpr std::uintmax_t kDefaultCacheBytes = std::uintmax_t{4} << 30U;  // 4 GiB
+
+// FNV-1a of `bytes`, continuing from `hash`: a stable short name for a key (std::hash may differ
+// between libraries).
+inline constexpr std::uint64_t kStableHashStart = 0xcbf29ce484222325ULL;
+std::uint64_t stableHash(std::string_view bytes, std::uint64_t hash = kStableHashStart);
+
+// <user cache folder>/<kind>/<hash of the capture's absolute path>-<hash of key>.bin: one file
+// per capture and parameter set. Empty (no caching) when there is no user cache folder or the
+// capture has no folder.
+std::filesystem::path captureCacheFile(const std::string& kind,
+                                       const std::filesystem::path& captureFolder,
+                                       const std::string& key);
 
 }  // namespace segue

@@ -18,7 +18,7 @@ function(segue_add_module area)
 endfunction()
 
 # Areas in dependency order.
-foreach(area util skeleton capture session synth cloud analysis fitting skinning animation plugin)
+foreach(area util skeleton capture session synth cloud analysis corpus fitting skinning animation plugin)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     add_subdirectory(src/${area})
   endif()

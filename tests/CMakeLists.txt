@@ -23,7 +23,7 @@ target_compile_definitions(segue_test_support INTERFACE
   SEGUE_SAMPLE_SESSIONS_DIR="${PROJECT_SOURCE_DIR}/sample_sessions"
   SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(area util skeleton capture session synth cloud analysis fitting skinning animation plugin)
+foreach(area util skeleton capture session synth cloud analysis corpus fitting skinning animation plugin)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${area}/CMakeLists.txt)
     add_subdirectory(core/${area})
   endif()

@@ -20,7 +20,7 @@ bool sameClipPair(const TransitionEdge& a, const TransitionEdge& b) {
 // builds about log2(candidates) graphs.
 Result<std::vector<TransitionEdge>> chooseForCoverage(const std::vector<MotionGraphClip>& clips,
                                                       const std::vector<GraphConnection>& loops,
-                                                      const std::vector<TransitionEdge>& edges,
+                                                      std::span<const TransitionEdge> edges,
                                                       double target, MotionGraphBuild& build,
                                                       const ProgressReporter& progress) {
   std::vector<TransitionEdge> chosen;
@@ -102,7 +102,6 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
   }
 
   MotionGraphBuild build;
-  std::vector<GraphConnection> connections;
   SelfLoopOptions loopOptions = options.loops;
   loopOptions.window = options.transitions.window;
   const double loopShare = 0.5 / static_cast<double>(features.size());
@@ -117,8 +116,6 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
                                progress.stage(from, from + loopShare));
     if (progress.cancelled()) return cancelled();
     if (loop) {
-      connections.push_back(
-          selfLoopConnection(static_cast<int>(c), loop->to, loop->from, loop->cost));
       build.loops.emplace_back(*loop);
       build.loopStatus.push_back(Status::ok());
     } else if (loop.status().code() == StatusCode::NotFound ||
@@ -130,29 +127,61 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
                     "self-loop of '" + clips[c].name + "': " + loop.status().message());
     }
   }
+  std::vector<TransitionEdge> edges;
   if (features.size() > 1) {
     TransitionOptions search = options.transitions;
     if (options.targetCoverage > 0.0) search.mode = TransitionMode::AllLocalMinima;
-    auto edges = findTransitionEdges(features, search, progress.stage(0.5, 0.9));
+    auto found = findTransitionEdges(features, search, progress.stage(0.5, 0.9));
     if (progress.cancelled()) return cancelled();
-    if (!edges) return edges.status();
-    if (options.targetCoverage > 0.0) {
-      progress.report(0.9, "adding transitions for coverage");
-      auto chosen = chooseForCoverage(graphClips, connections, *edges, options.targetCoverage,
-                                      build, progress);
-      if (!chosen) return chosen.status();
-      edges = std::move(chosen);
-    }
-    for (const TransitionEdge& edge : *edges)
-      connections.push_back(transitionConnection(edge));
-    build.transitionCount = static_cast<std::int64_t>(edges->size());
+    if (!found) return found.status();
+    edges = std::move(found).value();
   }
+  return assembleMotionGraph(std::move(graphClips), std::move(build), edges, options,
+                             progress.stage(0.9, 1.0));
+}
 
-  auto graph = MotionGraph::build(std::move(graphClips), connections);
+Result<MotionGraphBuild> assembleMotionGraph(std::vector<MotionGraphClip> clips,
+                                             MotionGraphBuild parts,
+                                             std::span<const TransitionEdge> edges,
+                                             const MotionGraphBuildOptions& options,
+                                             const ProgressReporter& progress) {
+  SEGUE_RETURN_IF_ERROR(options.validate());
+  if (parts.loops.size() != clips.size() || parts.loopStatus.size() != clips.size()) {
+    return Status(StatusCode::InvalidArgument, "a self-loop entry is needed for every clip");
+  }
+  MotionGraphBuild build = std::move(parts);
+  std::vector<GraphConnection> connections;
+  for (std::size_t c = 0; c < build.loops.size(); ++c) {
+    if (!build.loops[c]) continue;
+    const SelfLoop& loop = *build.loops[c];
+    connections.push_back(selfLoopConnection(static_cast<int>(c), loop.to, loop.from, loop.cost));
+  }
+  std::vector<TransitionEdge> chosen;
+  if (options.targetCoverage > 0.0) {
+    progress.report(0.0, "adding transitions for coverage");
+    auto covered =
+        chooseForCoverage(clips, connections, edges, options.targetCoverage, build, progress);
+    if (!covered) return covered.status();
+    chosen = std::move(covered).value();
+  } else if (options.transitions.mode == TransitionMode::BestPair) {
+    // Edges found as every local minimum (a corpus keeps them all) reduce to the paper's rule:
+    // the cheapest of each clip pair, which the search sorted first.
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      if (i == 0 || !sameClipPair(edges[i], edges[i - 1])) chosen.push_back(edges[i]);
+    }
+  } else {
+    chosen.assign(edges.begin(), edges.end());
+  }
+  for (const TransitionEdge& edge : chosen)
+    connections.push_back(transitionConnection(edge));
+  build.transitionCount = static_cast<std::int64_t>(chosen.size());
+
+  auto graph = MotionGraph::build(std::move(clips), connections);
   if (!graph) return graph.status();
   build.graph = std::move(graph).value();
   auto& parameters = build.graph.parameters();
   const TransitionOptions& t = options.transitions;
+  const SelfLoopOptions& loopOptions = options.loops;
   parameters["window"] = std::int64_t{t.window};
   parameters["threshold"] = t.threshold;
   parameters["transition_mode"] =

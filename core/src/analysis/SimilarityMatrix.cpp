@@ -176,13 +176,14 @@ Status visitSimilarityTiles(const PoseFeatures& a, const PoseFeatures& b,
       selfSimilarity ? rowDefined : definedWindowCentres(b, options.window);
   const std::vector<TileTask> tasks =
       planTiles(a.frameCount(), b.frameCount(), tile, selfSimilarity, options.maxLag);
-  // One tile buffer per thread, allocated on its first tile and reused.
-  std::vector<std::vector<float>> buffers(static_cast<std::size_t>(omp_get_max_threads()));
   return runTiles(a, tasks, options.window, tile, progress, "similarity tiles",
                   [&](detail::DistMotionTileKernel& kernel, const TileTask& task) {
-                    std::vector<float>& buffer =
-                        buffers[static_cast<std::size_t>(omp_get_thread_num())];
-                    buffer.resize(static_cast<std::size_t>(tile * tile));
+                    // One buffer per thread, kept from call to call: a visit may run inside
+                    // another parallel loop (a corpus computes many small clip pairs at once, each
+                    // on one thread), where every thread is thread 0 of its own team.
+                    thread_local std::vector<float> buffer;
+                    const auto cells = static_cast<std::size_t>(task.rowCount * task.colCount);
+                    if (buffer.size() < cells) buffer.resize(cells);
                     kernel.run(a, task.rowBegin, task.rowCount, rowDefined.data(), b, task.colBegin,
                                task.colCount, colDefined.data(), buffer.data(),
                                static_cast<std::size_t>(task.colCount));

@@ -58,4 +58,15 @@ Result<MotionGraphBuild> buildMotionGraph(std::span<const MotionGraphClipInput> 
                                           const MotionGraphBuildOptions& options,
                                           const ProgressReporter& progress = {});
 
+// What buildMotionGraph does once its searches are done, for callers that search themselves (a
+// corpus, block by block): the graph of `clips` from `parts` (loops and loopStatus by clip; the
+// rest is filled in) and `edges`, sorted as findTransitionEdges sorts them. Edges may hold every
+// local minimum of each clip pair: coverage mode chooses among them, the paper's rule keeps the
+// cheapest of each pair, AllLocalMinima keeps them all.
+Result<MotionGraphBuild> assembleMotionGraph(std::vector<MotionGraphClip> clips,
+                                             MotionGraphBuild parts,
+                                             std::span<const TransitionEdge> edges,
+                                             const MotionGraphBuildOptions& options,
+                                             const ProgressReporter& progress = {});
+
 }  // namespace segue

@@ -11,5 +11,7 @@ target_link_libraries(segue PRIVATE segue_cloud segue_fitting)  # segue segment,
 target_link_libraries(segue PRIVATE segue_animation)  # segue transition, transition-lab
 target_link_libraries(segue PRIVATE segue_synth segue_session)  # segue synth
 segue_target_warnings(segue)
-file(GLOB SEGUE_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+target_link_libraries(segue PRIVATE segue_corpus OpenMP::OpenMP_CXX)  # segue corpus
+file(GLOB SEGUE_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.cpp)
 target_sources(segue PRIVATE ${SEGUE_CLI_COMMANDS})

@@ -109,6 +109,27 @@ void drawMarks(FigureCanvas& canvas, const HeatmapLayout& layout, const HeatmapS
   }
 }
 
+// Lines across the cells at the given cell positions on both axes (the boundaries between the
+// clips of a corpus), light with a dark edge so they read on every colour.
+void drawBoundaries(FigureCanvas& canvas, const HeatmapLayout& layout, const HeatmapStyle& style) {
+  if (style.boundaries.empty()) return;
+  canvas.beginGroup("boundaries");
+  const Stroke line{.colour = {255, 255, 255}, .width = 0.6};
+  for (const double at : style.boundaries) {
+    if (at > 0.0 && at < static_cast<double>(layout.cols)) {
+      const double x =
+          layout.left + at / static_cast<double>(layout.cols) * (layout.right - layout.left);
+      canvas.segment({x, layout.top}, {x, layout.bottom}, line);
+    }
+    if (at > 0.0 && at < static_cast<double>(layout.rows)) {
+      const double y =
+          layout.bottom - at / static_cast<double>(layout.rows) * (layout.bottom - layout.top);
+      canvas.segment({layout.left, y}, {layout.right, y}, line);
+    }
+  }
+  canvas.endGroup();
+}
+
 }  // namespace
 
 void drawHeatmap(FigureCanvas& canvas, std::span<const float> shown, HeatmapLayout& layout,
@@ -135,6 +156,7 @@ void drawHeatmap(FigureCanvas& canvas, std::span<const float> shown, HeatmapLayo
   drawBackground(canvas, width, height);
   drawTitle(canvas, width, style.title);
   drawCells(canvas, shown, layout, style, map);
+  drawBoundaries(canvas, layout, style);
   drawBottomAxis(canvas, area, x, colTicks, style.colAxisTitle);
   drawLeftAxis(canvas, area, y, rowTicks, style.rowAxisTitle);
   drawColourBar(canvas, layout, style, map, barTicks);

@@ -56,6 +56,9 @@ struct HeatmapStyle {
   std::optional<ValueRange> range;
   Rgb missingColour{150, 150, 150};  // NaN cells: pairs that are not candidates
   std::vector<HeatmapMark> marks;
+  // Cell positions (fractions allowed) where a line crosses the cells on both axes: where one
+  // clip of a corpus ends and the next begins.
+  std::vector<double> boundaries;
   int maxDisplayCells = 2048;
 
   Status validate() const;

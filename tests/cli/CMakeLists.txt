@@ -63,3 +63,11 @@ segue_add_test(test_cli_animate SOURCES AnimateCommandTest.cpp
                LIBS segue_synth segue_session segue_cloud nlohmann_json::nlohmann_json LABELS io)
 target_compile_definitions(test_cli_animate PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 add_dependencies(test_cli_animate segue)
+segue_add_test(test_cli_corpus SOURCES CorpusCommandTest.cpp
+               LIBS segue_analysis segue_capture nlohmann_json::nlohmann_json LABELS io)
+target_include_directories(test_cli_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
+target_compile_definitions(test_cli_corpus PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+if(SEGUE_WITH_MPI)
+  target_compile_definitions(test_cli_corpus PRIVATE SEGUE_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_cli_corpus segue segue_all_plugins)

@@ -14,4 +14,10 @@ segue_target_warnings(segue)
 target_link_libraries(segue PRIVATE segue_corpus OpenMP::OpenMP_CXX)  # segue corpus
 file(GLOB SEGUE_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.cpp)
+list(FILTER SEGUE_CLI_COMMANDS EXCLUDE REGEX "/CorpusMpi\\.cpp$")
 target_sources(segue PRIVATE ${SEGUE_CLI_COMMANDS})
+if(SEGUE_WITH_MPI)
+  target_sources(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/corpus/CorpusMpi.cpp)
+  target_link_libraries(segue PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(segue PRIVATE SEGUE_WITH_MPI)
+endif()

@@ -96,10 +96,17 @@ bool minimalWithinTile(const SimilarityTile& tile, const TransitionCandidate& ce
   return true;
 }
 
+// The cheapest maxCount (all when 0) in beats() order; beats() is a total order, so the first
+// maxCount are the same however they are found. Capacity goes with the rest: a corpus holds the
+// kept candidates of every clip pair at once.
 void sortAndTruncate(std::vector<TransitionCandidate>& candidates, int maxCount) {
-  std::sort(candidates.begin(), candidates.end(), beats);
   if (maxCount > 0 && candidates.size() > static_cast<std::size_t>(maxCount)) {
+    const auto kept = static_cast<std::ptrdiff_t>(maxCount);
+    std::partial_sort(candidates.begin(), candidates.begin() + kept, candidates.end(), beats);
     candidates.resize(static_cast<std::size_t>(maxCount));
+    candidates.shrink_to_fit();
+  } else {
+    std::sort(candidates.begin(), candidates.end(), beats);
   }
 }
 

@@ -57,6 +57,18 @@ CorpusCheckpointScan CorpusCheckpoint::scan(const CorpusPlan& plan) const {
   return scan;
 }
 
+void CorpusCheckpoint::removeLeftovers() const {
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder_, error);
+       !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(".block-", 0) == 0 && name.find(".tmp-") != std::string::npos) {
+      std::error_code ignored;
+      std::filesystem::remove(it->path(), ignored);
+    }
+  }
+}
+
 Status CorpusCheckpoint::saveEncoded(std::int64_t block, std::string_view bytes) const {
   std::error_code error;
   std::filesystem::create_directories(folder_, error);
@@ -80,6 +92,7 @@ Result<std::vector<CorpusBlockResult>> runCorpusBlocks(const CorpusPlan& plan,
   CorpusRunStats& s = stats != nullptr ? *stats : local;
   const auto blockCount = static_cast<std::int64_t>(plan.blocks().size());
   s.blocks = blockCount;
+  checkpoint.removeLeftovers();
   CorpusCheckpointScan scan = checkpoint.scan(plan);
   s.damaged = scan.damaged;
   s.otherRun = scan.otherRun;

@@ -20,9 +20,9 @@ Status CorpusOptions::validate() const {
     return Status(StatusCode::InvalidArgument,
                   "overview cells must be in 16 .. 8192, got " + std::to_string(overviewCells));
   }
-  if (!(blockPairs >= 1e5 && blockPairs <= 1e12)) {
+  if (!(blockPairs >= 1e3 && blockPairs <= 1e12)) {
     return Status(StatusCode::InvalidArgument,
-                  "frame pairs per block must be in 1e5 .. 1e12, got " + shortestText(blockPairs));
+                  "frame pairs per block must be in 1e3 .. 1e12, got " + shortestText(blockPairs));
   }
   return Status::ok();
 }

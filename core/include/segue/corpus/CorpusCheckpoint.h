@@ -31,6 +31,8 @@ class CorpusCheckpoint {
 
   // Every block file of the folder that belongs to `plan` (none when the folder is missing).
   CorpusCheckpointScan scan(const CorpusPlan& plan) const;
+  // Removes what a killed writer left: its temporary files (the blocks it finished stay).
+  void removeLeftovers() const;
   // Writes a block atomically (the folder is made when missing).
   Status save(const CorpusBlockResult& result, std::uint64_t runKey) const;
   // The same for bytes already encoded (what a rank sent).

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "CliRun.h"
@@ -142,6 +143,49 @@ TEST_F(CorpusCommand, ListFilesPatternsAndMissingInputs) {
   EXPECT_NE(onlyBroken.err.find("no usable clip among 4 files"), std::string::npos)
       << onlyBroken.err;
   EXPECT_EQ(run("--out " + shellQuoted(scratch_ / "z")).exitCode, 2);
+}
+
+TEST_F(CorpusCommand, SearchFindsWhereTheCorpusPlaysTheQuery) {
+  const fs::path out = scratch_ / "out";
+  ASSERT_EQ(run(shellQuoted(corpus()) + " --out " + shellQuoted(out) + " -q").exitCode, 0);
+  ASSERT_TRUE(fs::exists(out / "search-index.bin"));
+  // Frames 20..79 of take 2 play motion frames 82..141 (take k starts at 31 k): take 3 (from
+  // 93) plays them from its frame -11, so not whole; take 4 (from 124) neither; take 1 (from
+  // 31) from frame 51, take 0 from frame 82.
+  const fs::path json = scratch_ / "matches.json";
+  const auto found = test::runSegue("search " + shellQuoted(out) + " --query " +
+                                        shellQuoted(corpus() / "first" / "take2") +
+                                        " --frames 20:79 -k 3 --json " + shellQuoted(json),
+                                    scratch_.path());
+  ASSERT_EQ(found.exitCode, 0) << found.err;
+  EXPECT_NE(found.out.find("searched in"), std::string::npos) << found.out;
+  const auto matches = nlohmann::json::parse(readText(json))["matches"];
+  ASSERT_EQ(matches.size(), 3U) << matches.dump(1);
+  EXPECT_EQ(matches[0]["clip"], "first/take2");
+  EXPECT_EQ(matches[0]["first_frame"], 20);
+  EXPECT_EQ(matches[0]["last_frame"], 79);
+  EXPECT_LT(matches[0]["distmotion"].get<double>(), 1e-6);
+  std::set<std::pair<std::string, int>> others;
+  for (int i = 1; i < 3; ++i)
+    others.insert({matches[i]["clip"].get<std::string>(), matches[i]["first_frame"].get<int>()});
+  EXPECT_TRUE(others.count({"first/take1", 51}) == 1 && others.count({"first/take0", 82}) == 1)
+      << matches.dump(1);
+
+  const auto badFrames =
+      test::runSegue("search " + shellQuoted(out) + " --query " +
+                         shellQuoted(corpus() / "first" / "take2") + " --frames 50:20",
+                     scratch_.path());
+  EXPECT_EQ(badFrames.exitCode, 2);
+  {
+    std::fstream damaged(out / "search-index.bin", std::ios::in | std::ios::out | std::ios::binary);
+    damaged.seekp(100);
+    damaged.put('\x5a');
+  }
+  const auto badIndex = test::runSegue(
+      "search " + shellQuoted(out) + " --query " + shellQuoted(corpus() / "first" / "take2"),
+      scratch_.path());
+  EXPECT_EQ(badIndex.exitCode, 1);
+  EXPECT_NE(badIndex.err.find("search-index.bin"), std::string::npos) << badIndex.err;
 }
 
 // The outputs that must not depend on how the blocks were computed.

@@ -92,6 +92,34 @@ Result<FeatureSpec> FeatureSpec::fromNames(const std::vector<std::string>& landm
   return spec;
 }
 
+Result<PoseFeatures> PoseFeatures::fromCoordinates(std::string name, const FeatureSpec& spec,
+                                                   std::int64_t frames,
+                                                   std::vector<float> coordinates,
+                                                   std::vector<std::uint8_t> valid) {
+  const auto count = static_cast<std::size_t>(std::max<std::int64_t>(frames, 0));
+  if (frames <= 0 || spec.joints.empty() || valid.size() != count ||
+      coordinates.size() != count * spec.joints.size() * 3) {
+    return Status(StatusCode::InvalidArgument,
+                  "stored features of '" + name + "' do not match " + std::to_string(frames) +
+                      " frames of " + std::to_string(spec.joints.size()) + " feature points");
+  }
+  PoseFeatures features;
+  features.name_ = std::move(name);
+  features.frames_ = frames;
+  features.features_ = static_cast<int>(spec.joints.size());
+  features.spec_ = spec;
+  features.data_ = std::move(coordinates);
+  features.valid_ = std::move(valid);
+  for (std::size_t f = 0; f < count; ++f) {
+    features.valid_[f] = features.valid_[f] != 0 ? 1 : 0;
+    features.validCount_ += features.valid_[f];
+    if (features.valid_[f] != 0) continue;
+    for (std::size_t c = 0; c < static_cast<std::size_t>(features.features_) * 3; ++c)
+      features.data_[c * count + f] = std::numeric_limits<float>::quiet_NaN();
+  }
+  return features;
+}
+
 Result<PoseFeatures> PoseFeatures::extract(const SkeletonTrack& track, const FeatureSpec& spec) {
   SEGUE_RETURN_IF_ERROR(spec.validate(track.jointSet()));
   const Location where{.field = "track " + track.name()};

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "segue/analysis/MotionGraphExport.h"
+#include "segue/corpus/MotionSearch.h"
 #include "segue/render/Heatmap.h"
 #include "segue/util/AtomicFile.h"
 #include "segue/util/NpyWriter.h"
@@ -138,6 +139,11 @@ Status writeCorpusOutputs(const std::filesystem::path& folder, const CorpusPlan&
   SEGUE_RETURN_IF_ERROR(writeTransitions(folder / "transitions.csv", plan, result));
   SEGUE_RETURN_IF_ERROR(writeLoops(folder / "loops.csv", plan, result));
   SEGUE_RETURN_IF_ERROR(writeOverview(folder, plan, result));
+  std::vector<double> fps;
+  for (const CorpusClip& clip : plan.clips())
+    fps.push_back(clip.fps);
+  SEGUE_RETURN_IF_ERROR(
+      writeMotionSearchIndex(folder / kMotionSearchIndexFile, clips.features, fps));
 
   Json clipList = Json::array();
   for (std::size_t c = 0; c < plan.clips().size(); ++c) {

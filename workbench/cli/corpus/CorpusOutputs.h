@@ -1,8 +1,8 @@
 #pragma once
 // The output folder of `segue corpus`: corpus.json (the report), graph.json/.graphml/.dot,
 // transitions.csv (every candidate), loops.csv (each clip's self-loop or why it has none), and
-// overview.png/.npy (the min-pooled all-pairs field, clip boundaries marked). Each file is
-// written atomically.
+// overview.png/.npy (the min-pooled all-pairs field, clip boundaries marked), search-index.bin
+// (every clip's pose features, for `segue search`). Each file is written atomically.
 
 #include <filesystem>
 #include <string>

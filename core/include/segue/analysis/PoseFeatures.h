@@ -53,6 +53,12 @@ class PoseFeatures {
   // Fails when the spec does not fit the track's joint set, the track is empty, or no frame
   // has every feature joint tracked.
   static Result<PoseFeatures> extract(const SkeletonTrack& track, const FeatureSpec& spec);
+  // Features stored before (a search index read back, a slice): `coordinates` laid out as
+  // coordinate() reads them (features x 3 x frames), `valid` a 0/1 flag per frame. Sizes must
+  // agree with the spec; invalid frames' coordinates become NaN.
+  static Result<PoseFeatures> fromCoordinates(std::string name, const FeatureSpec& spec,
+                                              std::int64_t frames, std::vector<float> coordinates,
+                                              std::vector<std::uint8_t> valid);
 
   // The track's name, for messages (callers may name the clip better, e.g. by its capture).
   const std::string& name() const { return name_; }

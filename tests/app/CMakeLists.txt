@@ -49,3 +49,12 @@ segue_add_test(test_app_response
   SOURCES main.cpp response/ResponsePanelTest.cpp
   LIBS segue_workbench_app Qt5::Test nlohmann_json::nlohmann_json
   LABELS gui)
+
+# The Corpus panel on a `segue corpus` output of its session's captures.
+segue_add_test(test_app_corpus
+  SOURCES main.cpp corpus/CorpusPanelTest.cpp
+  LIBS segue_workbench_app segue_synth Qt5::Test
+  LABELS gui)
+target_include_directories(test_app_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+target_compile_definitions(test_app_corpus PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_app_corpus segue segue_all_plugins)

@@ -51,13 +51,15 @@ add_library(segue_workbench_app STATIC
   response/ResponsePanel.cpp
   response/ResponseSession.cpp
   response/ResponseStrip.cpp
+  # A `segue corpus` output: its overview, clips and motion search.
+  corpus/CorpusPanel.cpp
   # The Plots panel.
   plots/PlotsPanel.cpp
   plots/SkeletonPlots.cpp)
 target_include_directories(segue_workbench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segue_workbench_app PUBLIC
   segue_render segue_session segue_plugin segue_analysis segue_cloud segue_fitting segue_skinning
-  segue_animation
+  segue_animation segue_corpus
   Qt5::Widgets Qt5::Concurrent VTK::GUISupportQt VTK::RenderingOpenGL2 VTK::InteractionStyle
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
 segue_target_warnings(segue_workbench_app)

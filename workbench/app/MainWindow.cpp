@@ -28,6 +28,7 @@
 #include "capture/CaptureView.h"
 #include "capture/ReestimationController.h"
 #include "capture/TimelinePanel.h"
+#include "corpus/CorpusPanel.h"
 #include "graph/MotionGraphPanel.h"
 #include "plots/PlotsPanel.h"
 #include "response/ResponsePanel.h"
@@ -152,6 +153,16 @@ void MainWindow::buildGraphAndTransitionPanels() {
   settledChecks_.push_back([this] { return reestimation_->settled(); });
   similarity_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
   connect(reestimation_, &ReestimationController::updated, this, &MainWindow::showReestimation);
+  // A corpus output, tabbed with the similarity heatmap it extends to a whole database.
+  corpus_ = new CorpusPanel(session_, this);
+  QDockWidget* corpusDock =
+      addPanel(QStringLiteral("corpus"), tr("Corpus"), corpus_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(findChild<QDockWidget*>(QStringLiteral("similarityDock")), corpusDock);
+  findChild<QDockWidget*>(QStringLiteral("similarityDock"))->raise();
+  settledChecks_.push_back([this] { return corpus_->settled(); });
+  watchJobs(corpus_->job());
+  connect(corpus_, &CorpusPanel::failed, this,
+          [this](const QString& message) { statusText_->setText(message); });
 }
 
 void MainWindow::buildStatusBar() {
@@ -334,6 +345,10 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Import capture file..."), this, &MainWindow::importCaptureDialog,
                   QKeySequence(tr("Ctrl+I")));
   file->addAction(tr("Record from &device..."), this, &MainWindow::recordDialog);
+  file->addAction(tr("Open co&rpus output..."), this, [this] {
+    if (QDockWidget* dock = findChild<QDockWidget*>(QStringLiteral("corpusDock"))) dock->raise();
+    corpus_->chooseCorpus();
+  });
   recentMenu_ = file->addMenu(tr("Open &recent"));
   file->addSeparator();
   file->addAction(tr("&Save"), this, &MainWindow::save, QKeySequence::Save);

@@ -23,6 +23,7 @@ class QToolButton;
 namespace segue::app {
 
 class CaptureView;
+class CorpusPanel;
 class MotionGraphPanel;
 class ParametersPanel;
 class PlotsPanel;
@@ -53,6 +54,7 @@ class MainWindow : public QMainWindow {
   CaptureView& secondView() { return *secondView_; }
   TimelinePanel& timeline() { return *timeline_; }
   SimilarityPanel& similarity() { return *similarity_; }
+  CorpusPanel& corpus() { return *corpus_; }
   ParametersPanel& parametersPanel() { return *parametersPanel_; }
   PipelineParameters& parameters() { return parameters_; }
   ReestimationController& reestimation() { return *reestimation_; }
@@ -131,6 +133,7 @@ class MainWindow : public QMainWindow {
   TimelinePanel* timeline_ = nullptr;
   SessionPanel* sessionPanel_ = nullptr;
   SimilarityPanel* similarity_ = nullptr;
+  CorpusPanel* corpus_ = nullptr;
   ParametersPanel* parametersPanel_ = nullptr;
   ReestimationController* reestimation_ = nullptr;
   PlotsPanel* plots_ = nullptr;

@@ -145,6 +145,11 @@ Status writeCorpusOutputs(const std::filesystem::path& folder, const CorpusPlan&
   SEGUE_RETURN_IF_ERROR(
       writeMotionSearchIndex(folder / kMotionSearchIndexFile, clips.features, fps));
 
+  // Frames of each clip in the largest strongly connected component (pruned nodes keep their
+  // clip index).
+  std::vector<std::int64_t> sccFrames(plan.clips().size(), 0);
+  for (const GraphNode& node : largest.nodes())
+    sccFrames[static_cast<std::size_t>(node.clip)] += node.frameCount();
   Json clipList = Json::array();
   for (std::size_t c = 0; c < plan.clips().size(); ++c) {
     const CorpusClip& clip = plan.clips()[c];
@@ -152,7 +157,8 @@ Status writeCorpusOutputs(const std::filesystem::path& folder, const CorpusPlan&
                   {"file", clips.files[c]},
                   {"frames", clip.frames},
                   {"fps", clip.fps},
-                  {"first_corpus_frame", plan.frameOffset(static_cast<int>(c))}};
+                  {"first_corpus_frame", plan.frameOffset(static_cast<int>(c))},
+                  {"scc_frames", sccFrames[c]}};
     if (const auto& loop = result.build.loops[c]) {
       entry["self_loop"] = {{"from", loop->from},
                             {"to", loop->to},

@@ -10,6 +10,7 @@
 #include "CorpusInputs.h"
 #include "segue/corpus/CorpusAssembly.h"
 #include "segue/corpus/CorpusCheckpoint.h"
+#include "segue/corpus/CorpusOutput.h"
 
 namespace segue::cli {
 
@@ -23,9 +24,6 @@ struct CorpusRunReport {
   std::string track;
   int ranks = 1;
 };
-
-inline constexpr const char* kCorpusFormatName = "segue.corpus";
-inline constexpr int kCorpusFormatVersion = 1;
 
 Status writeCorpusOutputs(const std::filesystem::path& folder, const CorpusPlan& plan,
                           const CorpusClips& clips, const CorpusResult& result,

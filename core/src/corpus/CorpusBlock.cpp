@@ -9,6 +9,7 @@
 #include <limits>
 #include <mutex>
 
+#include "ByteIo.h"
 #include "segue/analysis/SimilarityMatrix.h"
 #include "segue/util/CacheFolder.h"
 
@@ -146,49 +147,6 @@ Status computePair(const CorpusPlan& plan, std::span<const PoseFeatures> feature
   return Status::ok();
 }
 
-// Little-endian plain numbers and length-prefixed strings.
-class Writer {
- public:
-  template <typename T>
-  void put(T value) {
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    text_.append(bytes, sizeof(T));
-  }
-  void putString(const std::string& value) {
-    put(static_cast<std::uint32_t>(value.size()));
-    text_ += value;
-  }
-  std::string& text() { return text_; }
-
- private:
-  std::string text_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  bool get(T& value) {
-    if (bytes_.size() - offset_ < sizeof(T)) return false;
-    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
-    offset_ += sizeof(T);
-    return true;
-  }
-  bool getString(std::string& value) {
-    std::uint32_t size = 0;
-    if (!get(size) || bytes_.size() - offset_ < size) return false;
-    value.assign(bytes_.data() + offset_, size);
-    offset_ += size;
-    return true;
-  }
-  std::size_t remaining() const { return bytes_.size() - offset_; }
-
- private:
-  std::string_view bytes_;
-  std::size_t offset_ = 0;
-};
-
 }  // namespace
 
 bool CorpusPairResult::operator==(const CorpusPairResult& other) const {
@@ -265,7 +223,7 @@ Result<CorpusBlockResult> computeCorpusBlock(const CorpusPlan& plan,
 }
 
 std::string encodeCorpusBlock(const CorpusBlockResult& result, std::uint64_t runKey) {
-  Writer payload;
+  detail::ByteWriter payload;
   payload.put(result.seconds);
   payload.put(static_cast<std::uint32_t>(result.pairs.size()));
   for (const CorpusPairResult& pair : result.pairs) {
@@ -297,7 +255,7 @@ std::string encodeCorpusBlock(const CorpusBlockResult& result, std::uint64_t run
     payload.put(cell.index);
     payload.put(cell.value);
   }
-  Writer file;
+  detail::ByteWriter file;
   file.text().append(kMagic, sizeof(kMagic));
   file.put(runKey);
   file.put(result.block);
@@ -322,7 +280,7 @@ Result<CorpusBlockResult> decodeCorpusBlock(std::string_view bytes, const Corpus
   if (stableHash(bytes.substr(0, bytes.size() - sizeof(checksum))) != checksum) {
     return damaged("file: checksum mismatch (damaged or cut short)");
   }
-  Reader header(bytes.substr(sizeof(kMagic)));
+  detail::ByteReader header(bytes.substr(sizeof(kMagic)));
   std::uint64_t key = 0;
   std::int64_t block = 0;
   std::uint64_t size = 0;
@@ -338,7 +296,7 @@ Result<CorpusBlockResult> decodeCorpusBlock(std::string_view bytes, const Corpus
     return damaged("file: inconsistent header");
   }
   const CorpusBlock& range = plan.blocks()[static_cast<std::size_t>(block)];
-  Reader in(bytes.substr(kHeader, size));
+  detail::ByteReader in(bytes.substr(kHeader, size));
   CorpusBlockResult result;
   result.block = block;
   std::uint32_t pairs = 0;

@@ -2,25 +2,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
+#include "ByteIo.h"
 #include "segue/util/AtomicFile.h"
 
 namespace segue {
-namespace {
-
-Result<std::string> readWhole(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return Status(StatusCode::IoError, "cannot open", Location{.file = file.string()});
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) return Status(StatusCode::IoError, "read failed", Location{.file = file.string()});
-  return std::move(bytes).str();
-}
-
-}  // namespace
 
 std::string durationText(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0.0) return "?";
@@ -41,7 +28,7 @@ CorpusCheckpointScan CorpusCheckpoint::scan(const CorpusPlan& plan) const {
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(plan.blocks().size()); ++b) {
     const std::filesystem::path file = fileOf(b);
     if (!std::filesystem::exists(file, error)) continue;
-    auto bytes = readWhole(file);
+    auto bytes = detail::readFileBytes(file, "the corpus block");
     Result<CorpusBlockResult> block = bytes ? decodeCorpusBlock(*bytes, plan, file.string())
                                             : Result<CorpusBlockResult>(bytes.status());
     if (block && block->block == b) {

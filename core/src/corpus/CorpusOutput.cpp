@@ -1,31 +1,16 @@
 #include "segue/corpus/CorpusOutput.h"
 
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "ByteIo.h"
 #include "segue/util/NpyWriter.h"
 
 namespace segue {
-namespace {
-
-Result<std::string> readWhole(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    return Status(StatusCode::NotFound, "cannot open (not a segue corpus output?)",
-                  Location{.file = file.string()});
-  }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return std::move(bytes).str();
-}
-
-}  // namespace
 
 Result<CorpusOutput> readCorpusOutput(const std::filesystem::path& folder) {
   const std::filesystem::path reportFile = folder / "corpus.json";
-  auto text = readWhole(reportFile);
+  auto text = detail::readFileBytes(reportFile, "the corpus report (not a segue corpus output?)");
   if (!text) return text.status();
   const Location where{.file = reportFile.string()};
   CorpusOutput output;
@@ -76,7 +61,7 @@ Result<CorpusOutput> readCorpusOutput(const std::filesystem::path& folder) {
 
   // The overview is Segue's own .npy: exactly the header it writes for its size, then floats.
   const std::filesystem::path overviewFile = folder / "overview.npy";
-  auto npy = readWhole(overviewFile);
+  auto npy = detail::readFileBytes(overviewFile, "the corpus overview");
   if (!npy) return npy.status();
   const std::string header = npyFloat32Header(output.overviewCells, output.overviewCells);
   const auto cells = static_cast<std::size_t>(output.overviewCells * output.overviewCells);

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <sstream>
 #include <tuple>
 
+#include "ByteIo.h"
 #include "segue/analysis/SimilarityMatrix.h"
 #include "segue/util/AtomicFile.h"
 #include "segue/util/CacheFolder.h"
@@ -42,33 +42,6 @@ class HashedWriter {
  private:
   AtomicFileWriter& out_;
   std::uint64_t hash_ = kStableHashStart;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  bool bytes(void* out, std::size_t size) {
-    if (bytes_.size() - offset_ < size) return false;
-    std::memcpy(out, bytes_.data() + offset_, size);
-    offset_ += size;
-    return true;
-  }
-  template <typename T>
-  bool value(T& v) {
-    return bytes(&v, sizeof(T));
-  }
-  bool text(std::string& s) {
-    std::uint32_t size = 0;
-    if (!value(size) || bytes_.size() - offset_ < size) return false;
-    s.assign(bytes_.data() + offset_, size);
-    offset_ += size;
-    return true;
-  }
-  std::size_t remaining() const { return bytes_.size() - offset_; }
-
- private:
-  std::string_view bytes_;
-  std::size_t offset_ = 0;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -168,14 +141,9 @@ Status writeMotionSearchIndex(const std::filesystem::path& file,
 
 Result<MotionSearchIndex> readMotionSearchIndex(const std::filesystem::path& file) {
   const Location where{.file = file.string()};
-  std::ifstream in(file, std::ios::binary);
-  std::error_code sizeError;
-  const auto size = std::filesystem::file_size(file, sizeError);
-  if (!in || sizeError) return Status(StatusCode::NotFound, "cannot open the search index", where);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) {
-    return Status(StatusCode::IoError, "cannot read the search index", where);
-  }
+  auto read = detail::readFileBytes(file, "the search index");
+  if (!read) return read.status();
+  const std::string bytes = std::move(read).value();
   const auto damaged = [&where](const std::string& what) {
     return Status(StatusCode::Malformed, "search index " + what, where);
   };
@@ -187,11 +155,11 @@ Result<MotionSearchIndex> readMotionSearchIndex(const std::filesystem::path& fil
   std::memcpy(&checksum, bytes.data() + bytes.size() - sizeof(checksum), sizeof(checksum));
   const std::string_view body(bytes.data(), bytes.size() - sizeof(checksum));
   if (stableHash(body) != checksum) return damaged("checksum mismatch (damaged or cut short)");
-  Reader r(body.substr(sizeof(kMagic)));
+  detail::ByteReader r(body.substr(sizeof(kMagic)));
   std::string landmarks;
   std::string frame;
   std::uint32_t clipCount = 0;
-  if (!r.text(landmarks) || !r.text(frame) || !r.value(clipCount))
+  if (!r.getString(landmarks) || !r.getString(frame) || !r.get(clipCount))
     return damaged("header cut short");
   auto spec = FeatureSpec::fromNames(split(landmarks), frame);
   if (!spec) return damaged("feature points: " + spec.status().message());
@@ -202,7 +170,7 @@ Result<MotionSearchIndex> readMotionSearchIndex(const std::filesystem::path& fil
     std::string name;
     double fps = 0.0;
     std::int64_t frames = 0;
-    if (!r.text(name) || !r.value(fps) || !r.value(frames) || frames <= 0 ||
+    if (!r.getString(name) || !r.get(fps) || !r.get(frames) || frames <= 0 ||
         static_cast<std::uint64_t>(frames) > r.remaining() / perFrame) {
       return damaged("clip " + std::to_string(c) + " cut short");
     }

@@ -73,7 +73,7 @@ TEST_F(CorpusPanelTest, ListsTheClipsWithTheirLoopsAndShowsTheOverview) {
     const auto& clip =
         corpus.clips[static_cast<std::size_t>(clips.item(row, 0)->data(Qt::UserRole).toInt())];
     EXPECT_EQ(clips.item(row, 0)->text().toStdString(), clip.name);
-    EXPECT_EQ(clips.item(row, 1)->data(Qt::DisplayRole).toLongLong(), clip.frames);
+    EXPECT_EQ(clips.item(row, 1)->text().toLongLong(), clip.frames);
     // Repeated motions: each has a self-loop, listed from -> to.
     ASSERT_TRUE(clip.loop.has_value()) << clip.noLoopReason;
     EXPECT_EQ(clips.item(row, 3)->text(),

@@ -19,12 +19,25 @@
 namespace segue::app {
 namespace {
 
-QTableWidgetItem* numberItem(double value, int decimals) {
-  auto* item = new QTableWidgetItem;
-  item->setData(Qt::DisplayRole, decimals == 0 ? QVariant(static_cast<qlonglong>(value))
-                                               : QVariant(QString::number(value, 'f', decimals)));
-  item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
-  return item;
+// A number shown with a fixed number of decimals that sorts as a number, not as text.
+class NumberItem : public QTableWidgetItem {
+ public:
+  NumberItem(double value, int decimals, const QString& suffix = {})
+      : QTableWidgetItem(QString::number(value, 'f', decimals) + suffix), value_(value) {
+    setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  }
+  bool operator<(const QTableWidgetItem& other) const override {
+    if (const auto* number = dynamic_cast<const NumberItem*>(&other))
+      return value_ < number->value_;
+    return QTableWidgetItem::operator<(other);
+  }
+
+ private:
+  double value_;
+};
+
+QTableWidgetItem* numberItem(double value, int decimals, const QString& suffix = {}) {
+  return new NumberItem(value, decimals, suffix);
 }
 
 QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
@@ -57,6 +70,7 @@ CorpusPanel::CorpusPanel(SessionController& session, QWidget* parent)
   clips_->setSortingEnabled(true);
   overview_ = new HeatmapWidget(this);
   overview_->setObjectName(QStringLiteral("corpusOverview"));
+  overview_->setPlaceholder(tr("no corpus open"));
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(clips_);
   split->addWidget(overview_);
@@ -178,10 +192,10 @@ void CorpusPanel::showCorpus(std::shared_ptr<const CorpusOutput> corpus,
       clips_->setItem(row, 4, new QTableWidgetItem);
       clips_->setItem(row, 5, new QTableWidgetItem);
     }
-    auto* share = numberItem(
-        100.0 * static_cast<double>(clip.sccFrames) / static_cast<double>(clip.frames), 0);
-    share->setText(share->text() + QStringLiteral(" %"));
-    clips_->setItem(row, 6, share);
+    clips_->setItem(
+        row, 6,
+        numberItem(100.0 * static_cast<double>(clip.sccFrames) / static_cast<double>(clip.frames),
+                   0, QStringLiteral(" %")));
   }
   clips_->setSortingEnabled(true);
   clips_->resizeColumnsToContents();

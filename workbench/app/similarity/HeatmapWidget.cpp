@@ -76,6 +76,11 @@ void HeatmapWidget::clear() {
   update();
 }
 
+void HeatmapWidget::setPlaceholder(QString text) {
+  placeholder_ = std::move(text);
+  update();
+}
+
 void HeatmapWidget::setMarks(std::vector<render::HeatmapMark> marks) {
   marks_ = std::move(marks);
   update();
@@ -147,7 +152,8 @@ void HeatmapWidget::paintEvent(QPaintEvent*) {
   painter.fillRect(area, QColor(40, 40, 44));
   if (!hasMatrix()) {
     painter.setPen(palette().text().color());
-    painter.drawText(area, Qt::AlignCenter, tr("no similarity computed"));
+    painter.drawText(area, Qt::AlignCenter,
+                     placeholder_.isEmpty() ? tr("no similarity computed") : placeholder_);
     return;
   }
   painter.save();

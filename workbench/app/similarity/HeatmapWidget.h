@@ -27,6 +27,8 @@ class HeatmapWidget : public QWidget {
   void setMatrix(std::vector<float> values, std::int64_t rows, std::int64_t cols,
                  std::int64_t blockRows = 1, std::int64_t blockCols = 1);
   void clear();
+  // What the empty heatmap says (by default that no similarity was computed).
+  void setPlaceholder(QString text);
   void setMarks(std::vector<render::HeatmapMark> marks);  // in frame coordinates
   void setSelection(std::optional<std::pair<std::int64_t, std::int64_t>> cell);
   const std::optional<std::pair<std::int64_t, std::int64_t>>& selection() const {
@@ -67,6 +69,7 @@ class HeatmapWidget : public QWidget {
   QPointF toCell(QPointF position) const;
   void clampPan();
 
+  QString placeholder_;
   std::vector<float> values_;
   std::int64_t rows_ = 0;
   std::int64_t cols_ = 0;

@@ -13,10 +13,9 @@
 #include "../corpus/CorpusInputs.h"
 #include "../corpus/CorpusOutputs.h"
 #include "CliSupport.h"
-#include "TrackSelection.h"
+#include "GraphSearchFlags.h"
 #include "segue/corpus/CorpusAssembly.h"
 #include "segue/corpus/CorpusCheckpoint.h"
-#include "segue/session/ParameterKeys.h"
 #ifdef SEGUE_WITH_MPI
 #include "../corpus/CorpusMpi.h"
 #endif
@@ -26,22 +25,11 @@ namespace {
 
 constexpr const char* kCommand = "corpus";
 
-struct CorpusCommandOptions {
+struct CorpusCommandOptions : GraphSearchFlags {
+  CorpusCommandOptions() { maxPerPair = kDefaultCorpusEdgesPerPair; }
   std::vector<std::string> inputs;
   std::vector<std::string> lists;
   std::string out;
-  std::string track;
-  int window = parameter_defaults::kSimilarityWindow;
-  double threshold = kDefaultTransitionThreshold;
-  int radius = 1;
-  int maxPerPair = kDefaultCorpusEdgesPerPair;
-  std::vector<std::string> features;
-  std::string featureFrame = parameter_defaults::kSimilarityFeatureFrame;
-  bool noLoops = false;
-  std::string loopRule = parameter_defaults::kSelfLoopRule;
-  double loopThreshold = SelfLoopOptions{}.threshold;
-  double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
-  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   bool allMinima = false;
   double coverage = 0.0;
   bool noPrune = false;
@@ -54,21 +42,14 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-Result<CorpusOptions> corpusOptionsFrom(const CorpusCommandOptions& o, FeatureSpec spec) {
+Result<CorpusOptions> corpusOptionsFrom(const CorpusCommandOptions& o) {
+  auto settings = graphSearchSettings(o);
+  if (!settings) return settings.status();
   CorpusOptions options;
-  options.features = std::move(spec);
-  options.transitions.window = o.window;
-  options.transitions.threshold = o.threshold;
-  options.transitions.neighbourhoodRadius = o.radius;
-  options.transitions.maxEdgesPerPair = o.maxPerPair;
+  options.features = settings->features;
+  options.transitions = settings->transitions;
   options.selfLoops = !o.noLoops;
-  const auto rule = selfLoopRuleFromString(o.loopRule);
-  if (!rule) return Status(StatusCode::InvalidArgument, "--loop-rule must be paper or repetition");
-  options.loops.rule = *rule;
-  options.loops.threshold = o.loopThreshold;
-  options.loops.minLoopSeconds = o.minLoopSeconds;
-  options.loops.maxPeriodSeconds = o.maxPeriodSeconds;
-  options.loops.window = o.window;
+  options.loops = settings->loops;
   options.overviewCells = o.overviewCells;
   options.blockPairs = o.blockPairs;
   SEGUE_RETURN_IF_ERROR(options.validate());
@@ -80,8 +61,7 @@ Result<CorpusOptions> corpusOptionsFrom(const CorpusCommandOptions& o, FeatureSp
 
 int runCorpus(const CorpusCommandOptions& o) {
   const auto started = std::chrono::steady_clock::now();
-  auto spec = featureSpecFrom(o.features, o.featureFrame, "--feature-frame");
-  auto options = spec ? corpusOptionsFrom(o, *spec) : Result<CorpusOptions>(spec.status());
+  auto options = corpusOptionsFrom(o);
   if (!options) {
     std::cerr << "segue corpus: " << options.status().describe() << "\n";
     return kExitUsageError;
@@ -193,31 +173,8 @@ Command makeCorpusCommand(CLI::App& parent) {
                   "Output folder: corpus.json, graph.json/.graphml/.dot, transitions.csv, "
                   "loops.csv, overview.png/.npy, checkpoints/")
       ->required();
-  app->add_option("--track", o->track,
-                  "Skeleton track: a role (sensor, reestimated, truth) or a track name "
-                  "[default: reestimated, else sensor]");
-  app->add_option("--window", o->window, "DistMotion window N (eq. 3)")->capture_default_str();
-  app->add_option("--threshold", o->threshold, "Transition threshold: DistMotion in metres")
-      ->capture_default_str();
-  app->add_option("--radius", o->radius, "Local-minimum neighbourhood radius, frames")
-      ->capture_default_str();
-  app->add_option("--max-per-pair", o->maxPerPair,
-                  "Transition candidates kept per clip pair: the cheapest local minima (0: all)")
-      ->capture_default_str();
-  app->add_option("--features", o->features,
-                  "Feature landmarks [default: Head HandLeft HandRight FootLeft FootRight]");
-  app->add_option("--feature-frame", o->featureFrame, "root (hip-relative) or camera")
-      ->capture_default_str();
-  app->add_flag("--no-loops", o->noLoops, "Do not detect self-loops");
-  app->add_option("--loop-rule", o->loopRule, "Self-loop rule: repetition or paper")
-      ->capture_default_str();
-  app->add_option("--loop-threshold", o->loopThreshold, "Self-loop DistMotion threshold, metres")
-      ->capture_default_str();
-  app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
-      ->capture_default_str();
-  app->add_option("--max-period", o->maxPeriodSeconds,
-                  "Repetition rule: longest repetition looked for, seconds")
-      ->capture_default_str();
+  addGraphSearchFlags(
+      app, *o, "Transition candidates kept per clip pair: the cheapest local minima (0: all)");
   app->add_flag("--all-minima", o->allMinima,
                 "Graph edges: every candidate, not only the best pair per clip pair");
   app->add_option("--coverage", o->coverage,

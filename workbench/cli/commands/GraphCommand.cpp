@@ -11,6 +11,7 @@
 
 #include "CaptureInputs.h"
 #include "CliSupport.h"
+#include "GraphSearchFlags.h"
 #include "TrackSelection.h"
 #include "WalkAnimation.h"
 #include "segue/analysis/GraphWalk.h"
@@ -32,21 +33,9 @@ namespace {
 using Json = nlohmann::ordered_json;
 constexpr const char* kCommand = "graph";
 
-struct GraphOptions {
+struct GraphOptions : GraphSearchFlags {
   std::vector<std::string> inputs;
-  std::string track;  // role or track name; empty: re-estimated, else sensor, else the first
-  int window = parameter_defaults::kSimilarityWindow;
-  double threshold = kDefaultTransitionThreshold;
   bool allMinima = false;
-  int radius = 1;
-  int maxPerPair = 0;
-  std::vector<std::string> features;  // landmark names; empty: the default five
-  std::string featureFrame = parameter_defaults::kSimilarityFeatureFrame;
-  bool noLoops = false;
-  std::string loopRule = parameter_defaults::kSelfLoopRule;
-  double loopThreshold = SelfLoopOptions{}.threshold;
-  double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
-  double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
   double coverage = 0.0;
   bool noPrune = false;
   std::string out;
@@ -275,28 +264,8 @@ int runGraph(GraphOptions options, const CLI::App& app) {
     return reportFailure(kCommand, Status(StatusCode::InvalidArgument, "no captures given"));
   }
 
-  TransitionOptions transitions;
-  transitions.threshold = options.threshold;
-  transitions.window = options.window;
-  transitions.mode = options.allMinima ? TransitionMode::AllLocalMinima : TransitionMode::BestPair;
-  transitions.neighbourhoodRadius = options.radius;
-  transitions.maxEdgesPerPair = options.maxPerPair;
-  SelfLoopOptions loops;
-  loops.window = options.window;
-  loops.threshold = options.loopThreshold;
-  loops.minLoopSeconds = options.minLoopSeconds;
-  loops.maxPeriodSeconds = options.maxPeriodSeconds;
-  const auto rule = selfLoopRuleFromString(options.loopRule);
-  auto spec = featureSpecFrom(options.features, options.featureFrame, "--feature-frame");
-  Status valid = transitions.validate();
-  if (valid && !rule) {
-    valid = Status(StatusCode::InvalidArgument, "--loop-rule must be paper or repetition");
-  }
-  if (valid && rule) {
-    loops.rule = *rule;
-    valid = loops.validate();
-  }
-  if (valid && !spec) valid = spec.status();
+  auto settings = graphSearchSettings(options);
+  Status valid = settings.status();
   if (valid) valid = ConnectionSmoothingOptions{options.smoothFrames}.validate();
   if (valid && !options.animation.folder.empty()) valid = validate(options.animation);
   if (valid && options.walk.empty() &&
@@ -314,10 +283,12 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   for (const Clip& clip : *clips)
     inputs.push_back({clip.name, clip.track, clip.capture->fps()});
   MotionGraphBuildOptions build;
-  build.features = *spec;
-  build.transitions = transitions;
+  build.features = settings->features;
+  build.transitions = settings->transitions;
+  build.transitions.mode =
+      options.allMinima ? TransitionMode::AllLocalMinima : TransitionMode::BestPair;
   build.selfLoops = !options.noLoops;
-  build.loops = loops;
+  build.loops = settings->loops;
   build.targetCoverage = options.coverage;
   auto made = buildMotionGraph(inputs, build, progress.stage(0.1, 1.0));
   if (!made) return reportFailure(kCommand, made.status());
@@ -386,39 +357,15 @@ int runGraph(GraphOptions options, const CLI::App& app) {
                                 "is left after pruning (raise --threshold or use --all-minima)"));
   }
   if (options.walk.empty()) return kExitOk;
-  return runWalk(options, graph, *clips, *spec);
+  return runWalk(options, graph, *clips, settings->features);
 }
 
 // The flags that build the graph, shared by graph and animate.
 void addGraphBuildFlags(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
   app->add_option("inputs", o->inputs, "A session (file or folder) or captures")->required();
-  app->add_option("--track", o->track,
-                  "Skeleton track: a role (sensor, reestimated, truth) or a track name "
-                  "[default: reestimated, else sensor]");
-  app->add_option("--window", o->window, "DistMotion window N (eq. 3)")->capture_default_str();
-  app->add_option("--threshold", o->threshold, "Transition threshold: DistMotion in metres")
-      ->capture_default_str();
+  addGraphSearchFlags(app, *o, "Keep the cheapest K edges per clip pair (0: all)");
   app->add_flag("--all-minima", o->allMinima,
                 "Every local minimum below the threshold, not only the best pair per clip pair");
-  app->add_option("--radius", o->radius, "Local-minimum neighbourhood radius, frames")
-      ->capture_default_str();
-  app->add_option("--max-per-pair", o->maxPerPair,
-                  "Keep the cheapest K edges per clip pair (0: all)")
-      ->capture_default_str();
-  app->add_option("--features", o->features,
-                  "Feature landmarks [default: Head HandLeft HandRight FootLeft FootRight]");
-  app->add_option("--feature-frame", o->featureFrame, "root (hip-relative) or camera")
-      ->capture_default_str();
-  app->add_flag("--no-loops", o->noLoops, "Do not detect self-loops");
-  app->add_option("--loop-rule", o->loopRule, "Self-loop rule: repetition or paper")
-      ->capture_default_str();
-  app->add_option("--loop-threshold", o->loopThreshold, "Self-loop DistMotion threshold, metres")
-      ->capture_default_str();
-  app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
-      ->capture_default_str();
-  app->add_option("--max-period", o->maxPeriodSeconds,
-                  "Repetition rule: longest repetition looked for, seconds")
-      ->capture_default_str();
   app->add_option("--coverage", o->coverage,
                   "Coverage mode: the paper's best pair per clip pair, then the cheapest further "
                   "local minima until the largest strongly connected component holds this share "

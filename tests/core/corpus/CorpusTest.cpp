@@ -237,11 +237,16 @@ TEST(CorpusCheckpoint, ResumedRunsGiveTheSameResultAndRecomputeDamage) {
   for (std::size_t b = 0; b < reference.size(); ++b)
     EXPECT_TRUE((*resumed)[b].sameResult(reference[b])) << "block " << b;
 
+  // What a writer killed mid-write leaves (its temporary file) is removed by the next run.
+  const std::filesystem::path leftover = checkpoint.folder() / ".block-2.tmp-99999-0.bin";
+  std::ofstream(leftover) << "half a block";
+
   // Everything is checkpointed now: a rerun computes nothing.
   CorpusRunStats again;
   ASSERT_TRUE(runCorpusBlocks(plan, corpus.features, checkpoint, {}, &again).isOk());
   EXPECT_EQ(again.computed, 0);
   EXPECT_EQ(again.resumed, static_cast<std::int64_t>(plan.blocks().size()));
+  EXPECT_FALSE(std::filesystem::exists(leftover));
 }
 
 TEST(CorpusBlock, EncodingRoundTripsAndRefusesDamage) {

@@ -32,6 +32,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
+# Debian's libzip CMake package requires its command-line tools (libzip-tools); pkg-config
+# needs only the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 if(SEGUE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)

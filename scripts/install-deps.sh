@@ -12,6 +12,7 @@ packages=(
   xvfb xauth mesa-utils
   python3 python3-numpy python3-scipy
   libexpat1-dev
+  libzip-dev  # .npz archives (segue export, similarity and graph write NumPy's format)
   libopenmpi-dev openmpi-bin  # segue corpus across ranks (SEGUE_WITH_MPI, on in the ci preset)
   graphviz  # checks that exported DOT files parse
   poppler-utils  # pdftoppm, pdftotext: the figure tests read written PDFs back

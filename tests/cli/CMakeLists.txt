@@ -71,3 +71,10 @@ if(SEGUE_WITH_MPI)
   target_compile_definitions(test_cli_corpus PRIVATE SEGUE_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 add_dependencies(test_cli_corpus segue segue_all_plugins)
+segue_add_test(test_cli_numpy SOURCES NumpyArchivesTest.cpp
+               LIBS segue_analysis segue_capture segue_session segue_plugin
+                    nlohmann_json::nlohmann_json
+               LABELS io)
+target_include_directories(test_cli_numpy PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/analysis)
+target_compile_definitions(test_cli_numpy PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
+add_dependencies(test_cli_numpy segue segue_all_plugins)

@@ -21,7 +21,7 @@ TEST(InstalledPlugins, EveryPluginLoads) {
   for (const auto& plugin : registry.plugins())
     names.push_back(plugin.name);
   for (const char* expected :
-       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "openni2"}) {
+       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "numpy", "openni2"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
   for (const char* importer :
@@ -29,6 +29,8 @@ TEST(InstalledPlugins, EveryPluginLoads) {
         "png_depth", "point_cloud", "bvh", "oni", "openni2_live"}) {
     EXPECT_NE(registry.importer(importer), nullptr) << importer;
   }
+  for (const char* exporter : {"bvh_writer", "npz"})
+    EXPECT_NE(registry.exporter(exporter), nullptr) << exporter;
 }
 
 // Opening a skeleton CSV loads the plugins up to the one that reads it, never the point-cloud
@@ -45,10 +47,11 @@ TEST(InstalledPlugins, ASkeletonFileLoadsOnlyThePluginsBeforeItsImporter) {
   const CaptureImporter* importer = registry.importerFor(csv);
   ASSERT_NE(importer, nullptr);
   EXPECT_EQ(importer->name(), "kinect_csv");
-  // segue_openni2.so and segue_point_clouds.so sort after segue_kinect_skeletons.so.
-  EXPECT_EQ(registry.pendingLibraries(), 2U);
+  // segue_numpy.so, segue_openni2.so and segue_point_clouds.so sort after
+  // segue_kinect_skeletons.so.
+  EXPECT_EQ(registry.pendingLibraries(), 3U);
   ASSERT_NE(registry.importerFor(msrc12), nullptr);
-  EXPECT_EQ(registry.pendingLibraries(), 2U);
+  EXPECT_EQ(registry.pendingLibraries(), 3U);
   EXPECT_EQ(registry.plugins().size(), found);  // listing loads the rest
 }
 

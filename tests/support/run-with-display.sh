@@ -1,10 +1,13 @@
 #!/bin/bash
-# Runs a command with an X display for OpenGL rendering (VTK and Qt widgets): the caller's
-# display when DISPLAY is set, otherwise a private Xvfb server. The server picks its own
-# display number (-displayfd), so tests running in parallel never race for one; -noreset keeps
-# it from resetting (and refusing connections) each time its last client disconnects.
-if [ -n "$DISPLAY" ]; then exec "$@"; fi
+# Runs a command with an X display for OpenGL rendering (VTK and Qt widgets): a private Xvfb
+# server, even when DISPLAY is set, because two GUI tests sharing one display (ctest -j2 under
+# xvfb-run) take each other's window focus and keyboard. The server picks its own display number
+# (-displayfd), so tests running in parallel never race for one; -noreset keeps it from
+# resetting (and refusing connections) each time its last client disconnects.
+# SEGUE_TEST_USE_DISPLAY=1 runs on the caller's DISPLAY instead, to watch a test.
+if [ -n "$DISPLAY" ] && [ "${SEGUE_TEST_USE_DISPLAY:-0}" = 1 ]; then exec "$@"; fi
 if ! command -v Xvfb > /dev/null; then
+  if [ -n "$DISPLAY" ]; then exec "$@"; fi
   echo "run-with-display: no DISPLAY and no Xvfb (install xvfb)" >&2
   exit 1
 fi

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "segue/util/AtomicFile.h"
+#include "segue/util/NpzWriter.h"
 #include "segue/util/NumberText.h"
 #include "segue/util/XmlText.h"
 
@@ -269,6 +270,49 @@ Status writeMotionGraphGraphML(const MotionGraph& graph, const std::filesystem::
 
 Status writeMotionGraphDot(const MotionGraph& graph, const std::filesystem::path& file) {
   return writeFileAtomically(file, motionGraphToDot(graph));
+}
+
+Status writeMotionGraphArchive(const MotionGraph& graph, const std::filesystem::path& file) {
+  std::vector<std::string> clipNames;
+  std::vector<std::int64_t> clipFrames;
+  std::vector<double> clipFps;
+  for (const MotionGraphClip& clip : graph.clips()) {
+    clipNames.push_back(clip.name);
+    clipFrames.push_back(clip.frameCount);
+    clipFps.push_back(clip.fps);
+  }
+  std::vector<std::int64_t> nodes;
+  for (const GraphNode& node : graph.nodes())
+    nodes.insert(nodes.end(), {node.clip, node.firstFrame, node.lastFrame});
+  std::vector<std::int32_t> edges;
+  std::vector<std::uint8_t> kinds;
+  std::vector<std::int64_t> frames;
+  std::vector<float> costs;
+  for (const GraphEdge& edge : graph.edges()) {
+    edges.insert(edges.end(), {edge.source, edge.target});
+    kinds.push_back(static_cast<std::uint8_t>(edge.kind));
+    frames.insert(frames.end(),
+                  {edge.sourceClip, edge.sourceFrame, edge.targetClip, edge.targetFrame});
+    costs.push_back(edge.cost);
+  }
+  const auto clipCount = static_cast<std::int64_t>(graph.clips().size());
+  const std::int64_t nodeCount = graph.nodeCount();
+  const std::int64_t edgeCount = graph.edgeCount();
+  std::vector<std::string> kindNames;
+  for (const EdgeKind kind : {EdgeKind::Continuation, EdgeKind::SelfLoop, EdgeKind::Transition})
+    kindNames.emplace_back(toString(kind));
+
+  NpzWriter archive;
+  archive.addStrings("clip_names", clipNames);
+  archive.addInt64("clip_frames", clipFrames, {clipCount});
+  archive.addFloat64("clip_fps", clipFps, {clipCount});
+  archive.addInt64("nodes", nodes, {nodeCount, 3});
+  archive.addInt32("edges", edges, {edgeCount, 2});
+  archive.addUint8("edge_kinds", kinds, {edgeCount});
+  archive.addStrings("edge_kind_names", kindNames);
+  archive.addInt64("edge_frames", frames, {edgeCount, 4});
+  archive.addFloat32("edge_costs", costs, {edgeCount});
+  return archive.write(file);
 }
 
 }  // namespace segue

@@ -8,9 +8,19 @@
 
 namespace segue {
 
-std::string npyFloat32Header(std::int64_t rows, std::int64_t cols) {
-  std::string dictionary = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
-                           std::to_string(rows) + ", " + std::to_string(cols) + "), }";
+std::string npyShapeText(std::span<const std::int64_t> shape) {
+  if (shape.empty()) return "()";
+  std::string text = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(shape[i]);
+  }
+  return text + (shape.size() == 1 ? ",)" : ")");
+}
+
+std::string npyHeader(std::string_view descriptor, std::span<const std::int64_t> shape) {
+  std::string dictionary = "{'descr': '" + std::string(descriptor) +
+                           "', 'fortran_order': False, 'shape': " + npyShapeText(shape) + ", }";
   // Magic (6) + version (2) + length (2) + dictionary + padding + '\n' is a multiple of 64, so
   // the data that follows is aligned for memory mapping.
   const std::size_t unpadded = 10 + dictionary.size() + 1;
@@ -21,6 +31,11 @@ std::string npyFloat32Header(std::int64_t rows, std::int64_t cols) {
   header += static_cast<char>(length & 0xFFU);
   header += static_cast<char>(length >> 8U);
   return header + dictionary;
+}
+
+std::string npyFloat32Header(std::int64_t rows, std::int64_t cols) {
+  const std::int64_t shape[2] = {rows, cols};
+  return npyHeader("<f4", shape);
 }
 
 Status writeNpyFloat32(const std::filesystem::path& file, std::span<const float> values,

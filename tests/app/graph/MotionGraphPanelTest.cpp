@@ -21,6 +21,7 @@
 #include "AppTestSupport.h"
 #include "CliRun.h"
 #include "MainWindow.h"
+#include "PythonNumpy.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "WorkbenchWindow.h"
@@ -555,10 +556,10 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {
   EXPECT_NE(bvh.find("Frames: " + std::to_string(walk.frameCount())), std::string::npos);
 }
 
-TEST_F(MotionGraphPanelTest, ExportsJsonGraphMLAndDot) {
+TEST_F(MotionGraphPanelTest, ExportsJsonGraphMLDotAndNumpyArrays) {
   test::ScratchDir dir("motion-graph-export");
   QString error;
-  for (const char* name : {"g.json", "g.graphml", "g.dot"}) {
+  for (const char* name : {"g.json", "g.graphml", "g.dot", "g.npz"}) {
     ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / name).string()), &error))
         << name << ": " << error.toStdString();
   }
@@ -578,6 +579,18 @@ TEST_F(MotionGraphPanelTest, ExportsJsonGraphMLAndDot) {
   const std::string dot = test::readText(dir / "g.dot");
   EXPECT_EQ(dot.rfind("// Segue motion graph", 0), 0U);
   EXPECT_EQ(occurrences(dot, " -> n"), shownGraph().edgeCount());
+  const std::string python = test::pythonWithNumpy();
+  ASSERT_FALSE(python.empty()) << "no python3 with numpy";
+  const test::PythonRun loaded = test::runPython(
+      python,
+      "import sys, numpy as np\n"
+      "g = np.load(sys.argv[1])\n"
+      "print(len(g['nodes']), len(g['edges']), int((g['edge_kinds'] == 2).sum()))\n",
+      "'" + (dir / "g.npz").string() + "'", dir.path());
+  EXPECT_EQ(loaded.exitCode, 0) << loaded.err;
+  EXPECT_EQ(loaded.out, std::to_string(shownGraph().nodeCount()) + " " +
+                            std::to_string(shownGraph().edgeCount()) + " " +
+                            std::to_string(shownGraph().edgeCount(EdgeKind::Transition)) + "\n");
   EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "g.txt").string()), &error));
   EXPECT_FALSE(error.isEmpty());
 }

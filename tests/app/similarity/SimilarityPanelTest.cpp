@@ -15,6 +15,7 @@
 
 #include "AppTestSupport.h"
 #include "MainWindow.h"
+#include "PythonNumpy.h"
 #include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "WorkbenchWindow.h"
@@ -238,7 +239,7 @@ TEST_F(SimilarityPanelTest, ExportsFiguresAndMatrices) {
   SimilarityPanel& panel = window_->similarity();
   test::ScratchDir dir("similarity-export");
   QString error;
-  for (const char* name : {"s.png", "s.svg", "s.pdf", "s.npy", "s.csv"}) {
+  for (const char* name : {"s.png", "s.svg", "s.pdf", "s.npy", "s.npz", "s.csv"}) {
     ASSERT_TRUE(panel.exportTo(QString::fromStdString((dir / name).string()), &error))
         << name << ": " << error.toStdString();
   }
@@ -255,6 +256,23 @@ TEST_F(SimilarityPanelTest, ExportsFiguresAndMatrices) {
       "(" + std::to_string(result.rows) + ", " + std::to_string(result.cols) + ")";
   EXPECT_NE(npy.find(shape), std::string::npos) << shape;
   EXPECT_EQ(npy.size(), npy.find('\n') + 1 + 4 * result.values.size());
+  // The archive holds the same matrix, with the frames of each row and column and N.
+  const std::string python = test::pythonWithNumpy();
+  ASSERT_FALSE(python.empty()) << "no python3 with numpy";
+  const test::PythonRun loaded = test::runPython(
+      python,
+      "import sys, numpy as np\n"
+      "a = np.load(sys.argv[1]); z = np.load(sys.argv[2])\n"
+      "assert np.array_equal(a, z['distances'], equal_nan=True)\n"
+      "assert z['row_frame_counts'].sum() == int(sys.argv[3]), z['row_frame_counts']\n"
+      "assert str(z['row_capture']) == 'stretching_arms'\n"
+      "print(int(z['window']))\n",
+      "'" + (dir / "s.npy").string() + "' '" + (dir / "s.npz").string() + "' " +
+          std::to_string(result.frameRows),
+      dir.path());
+  EXPECT_EQ(loaded.exitCode, 0) << loaded.err;
+  EXPECT_GT(result.window, 0);
+  EXPECT_EQ(loaded.out, std::to_string(result.window) + "\n");
   std::ifstream csv(dir / "s.csv");
   std::string line;
   std::int64_t lines = 0;

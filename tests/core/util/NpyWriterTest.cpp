@@ -9,20 +9,12 @@
 #include <sstream>
 #include <vector>
 
+#include "PythonNumpy.h"
 #include "TestPaths.h"
 #include "segue/util/NpyWriter.h"
 
 namespace segue {
 namespace {
-
-// A Python that can import numpy, or empty (the PATH's python3 may lack it).
-std::string pythonWithNumpy() {
-  for (const char* candidate : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = std::string(candidate) + " -c 'import numpy' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) return candidate;
-  }
-  return {};
-}
 
 std::string readBytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -58,7 +50,7 @@ TEST(NpyWriter, NumpyReadsBackTheValues) {
     EXPECT_EQ(entry.path().filename(), "matrix.npy") << "temporary file left behind";
   }
 
-  const std::string python = pythonWithNumpy();
+  const std::string python = test::pythonWithNumpy();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy";
   const std::filesystem::path script = scratch / "check.py";
   std::ofstream(script) << "import sys, numpy as np\n"

@@ -87,7 +87,7 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
   }
   exportButton_ = new QToolButton(this);
   exportButton_->setText(tr("Export..."));
-  exportButton_->setToolTip(tr("Write the graph as JSON, GraphML or Graphviz DOT"));
+  exportButton_->setToolTip(tr("Write the graph as JSON, GraphML, Graphviz DOT or NumPy arrays"));
   layout->addLayout(controls);
 
   auto* splitter = new QSplitter(Qt::Horizontal, this);
@@ -709,12 +709,14 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
     written = writeMotionGraphDot(*graph, path);
   } else if (file.endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
     written = writeMotionGraphJson(*graph, path);
+  } else if (file.endsWith(QStringLiteral(".npz"), Qt::CaseInsensitive)) {
+    written = writeMotionGraphArchive(*graph, path);
   } else {
-    written =
-        Status(StatusCode::Unsupported,
-               "motion graphs are written as .json, .graphml or .dot, the played walk as .bvh "
-               "or .csv, its person clouds as .ply",
-               {.file = path.string()});
+    written = Status(
+        StatusCode::Unsupported,
+        "motion graphs are written as .json, .graphml, .dot or .npz, the played walk as .bvh "
+        "or .csv, its person clouds as .ply",
+        {.file = path.string()});
   }
   if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
   return written.isOk();
@@ -791,6 +793,7 @@ void MotionGraphPanel::chooseExport() {
   const QString file = QFileDialog::getSaveFileName(
       this, tr("Export motion graph or the played walk"), QStringLiteral("motion-graph.json"),
       tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot);;"
+         "NumPy arrays (*.npz);;"
          "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv);;"
          "Played walk as the person's clouds, a PLY per frame (*.ply)"));
   if (file.isEmpty()) return;

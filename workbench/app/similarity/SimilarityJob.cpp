@@ -54,6 +54,8 @@ SimilarityResult computeSimilarity(const Capture& a, const Capture& b, bool same
   const PoseFeatures& fb = same ? fa : featuresB->value();  // one object: self-similarity
   result.frameRows = fa.frameCount();
   result.frameCols = fb.frameCount();
+  result.window = request.window;
+  result.fps = a.fps();
 
   SimilarityOptions options;
   options.window = request.window;

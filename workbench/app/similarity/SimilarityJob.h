@@ -38,6 +38,8 @@ struct SimilarityResult {
   Status status;               // not Ok: nothing else is set
   std::int64_t frameRows = 0;  // frames of clip A
   std::int64_t frameCols = 0;  // frames of clip B
+  int window = 0;              // DistMotion's N
+  double fps = 0.0;            // clip A's rate
   // Display grid: rows x cols cells of blockRows x blockCols frames (1 x 1: the full matrix).
   std::vector<float> values;
   std::int64_t rows = 0;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "segue/analysis/SimilarityArchive.h"
 #include "segue/render/Heatmap.h"
 #include "segue/util/AtomicFile.h"
 #include "segue/util/NpyWriter.h"
@@ -309,6 +310,20 @@ bool SimilarityPanel::exportTo(const QString& file, QString* error) {
   Status written;
   if (file.endsWith(QStringLiteral(".npy"), Qt::CaseInsensitive)) {
     written = writeNpyFloat32(path, result_->values, result_->rows, result_->cols);
+  } else if (file.endsWith(QStringLiteral(".npz"), Qt::CaseInsensitive)) {
+    SimilarityArchive archive;
+    archive.distances = result_->values;
+    archive.rows = result_->rows;
+    archive.cols = result_->cols;
+    archive.rowFrames = result_->frameRows;
+    archive.colFrames = result_->frameCols;
+    archive.blockRows = result_->blockRows;
+    archive.blockCols = result_->blockCols;
+    archive.window = result_->window;
+    archive.fps = result_->fps;
+    archive.rowCapture = session_.captureName(resultA_).toStdString();
+    archive.colCapture = session_.captureName(resultB_).toStdString();
+    written = writeSimilarityArchive(archive, path);
   } else if (file.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) {
     written = writeCsv(path, *result_);
   } else {
@@ -328,7 +343,8 @@ bool SimilarityPanel::exportTo(const QString& file, QString* error) {
 void SimilarityPanel::chooseExport() {
   const QString file = QFileDialog::getSaveFileName(
       this, tr("Export similarity"), QStringLiteral("similarity.png"),
-      tr("Figures (*.png *.svg *.pdf);;NumPy matrix (*.npy);;CSV matrix (*.csv)"));
+      tr("Figures (*.png *.svg *.pdf);;NumPy matrix (*.npy);;"
+         "NumPy arrays, the matrix with its frames (*.npz);;CSV matrix (*.csv)"));
   if (file.isEmpty()) return;
   QString error;
   if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);

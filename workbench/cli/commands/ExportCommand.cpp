@@ -1,6 +1,7 @@
 // segue export <capture> --out <file>: writes a capture through an exporter plugin chosen by
-// the file's extension (or --exporter): a skeleton track as BVH, a depth frame as a PCD or PLY
-// cloud, ... Exporter options (segue plugins --options) are given as --option key=value.
+// the file's extension (or --exporter): a skeleton track as BVH or NumPy arrays, a depth frame
+// as a PCD or PLY cloud, ... Exporter options (segue plugins --options) are given as --option
+// key=value.
 
 #include <cstdio>
 #include <filesystem>
@@ -57,16 +58,17 @@ Command makeExportCommand(CLI::App& parent) {
   auto options = std::make_shared<ExportOptions>();
   command.app = parent.add_subcommand(
       kCommand,
-      "Write a capture through an exporter plugin: a skeleton track as BVH, a depth frame as a "
-      "PCD or PLY cloud (segue plugins lists the exporters)");
+      "Write a capture through an exporter plugin: a skeleton track as BVH or NumPy .npz, a depth "
+      "frame as a PCD or PLY cloud (segue plugins lists the exporters)");
   command.app->add_option("capture", options->source, "Capture file or folder in any plugin format")
       ->required();
   command.app
       ->add_option("--out", options->out,
-                   "File to write; its extension chooses the exporter (.bvh, .pcd, .ply)")
+                   "File to write; its extension chooses the exporter (.bvh, .npz, .pcd, .ply)")
       ->required();
-  command.app->add_option("--exporter", options->exporter,
-                          "Use this exporter instead of the one the extension chooses");
+  command.app->add_option("--exporter,--format", options->exporter,
+                          "Use this exporter (by name: bvh_writer, npz, ...) instead of the one "
+                          "the extension chooses");
   command.app->add_option("--track", options->track,
                           "Skeleton track for exporters that write one: a role (sensor, "
                           "reestimated, truth) or a track name");

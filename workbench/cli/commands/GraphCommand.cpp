@@ -41,6 +41,7 @@ struct GraphOptions : GraphSearchFlags {
   std::string out;
   std::string graphml;
   std::string dot;
+  std::string npz;
   std::string walk;  // a segment count or a walk spec
   std::uint64_t seed = 1;
   int startNode = 0;
@@ -350,6 +351,11 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   if (!options.dot.empty()) {
     if (Status s = writeMotionGraphDot(graph, options.dot); !s) return reportFailure(kCommand, s);
   }
+  if (!options.npz.empty()) {
+    if (Status s = writeMotionGraphArchive(graph, options.npz); !s) {
+      return reportFailure(kCommand, s);
+    }
+  }
   if (graph.empty()) {
     return reportFailure(kCommand,
                          Status(StatusCode::InvalidArgument,
@@ -411,6 +417,7 @@ Command makeGraphCommand(CLI::App& parent) {
   app->add_option("--out", o->out, "Motion graph JSON (docs/motion-graph.md)")->required();
   app->add_option("--graphml", o->graphml, "Also write GraphML");
   app->add_option("--dot", o->dot, "Also write Graphviz DOT");
+  app->add_option("--npz", o->npz, "Also write the graph as NumPy arrays (docs/python.md)");
   app->add_option("--walk", o->walk,
                   "A walk: a segment count (random walk) or clip:first-last,clip:first-last,...");
   addWalkFlags(app, o);

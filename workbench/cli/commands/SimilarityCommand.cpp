@@ -3,15 +3,19 @@
 // and the self-loops both rules find. Clips too large to hold N x N are computed in tiles into
 // a min-pooled overview (--overview K) in constant memory.
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "CliSupport.h"
 #include "TrackSelection.h"
 #include "segue/analysis/SelfLoop.h"
+#include "segue/analysis/SimilarityArchive.h"
 #include "segue/analysis/SimilarityOverview.h"
 #include "segue/render/Heatmap.h"
 #include "segue/session/Session.h"
@@ -96,6 +100,32 @@ void printSummary(const Picture& picture, std::int64_t frameRows, std::int64_t f
   }
 }
 
+// --out by its extension: NumPy arrays with the frames each row and column stands for (.npz),
+// or the bare matrix (.npy).
+Status writeMatrix(const SimilarityCommandOptions& options, const Picture& picture,
+                   const Clip& first, const Clip* second) {
+  std::string extension = std::filesystem::path(options.out).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".npz") {
+    return writeNpyFloat32(options.out, picture.values, picture.rows, picture.cols);
+  }
+  const Clip& columns = second != nullptr ? *second : first;
+  SimilarityArchive archive;
+  archive.distances = picture.values;
+  archive.rows = picture.rows;
+  archive.cols = picture.cols;
+  archive.rowFrames = first.features.frameCount();
+  archive.colFrames = columns.features.frameCount();
+  archive.blockRows = picture.blockRows;
+  archive.blockCols = picture.blockCols;
+  archive.window = options.window;
+  archive.fps = first.capture.fps();
+  archive.rowCapture = first.capture.name();
+  archive.colCapture = columns.capture.name();
+  return writeSimilarityArchive(archive, options.out);
+}
+
 int runSimilarity(const SimilarityCommandOptions& options) {
   const ProgressReporter progress = stderrProgress(options.quiet);
   if (options.inputs.size() > 2) {
@@ -150,8 +180,7 @@ int runSimilarity(const SimilarityCommandOptions& options) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (Status written = writeNpyFloat32(options.out, picture.values, picture.rows, picture.cols);
-      !written) {
+  if (Status written = writeMatrix(options, picture, *first, second.get()); !written) {
     return reportFailure(kCommand, written);
   }
   printSummary(picture, a.frameCount(), b.frameCount(), !second, seconds);
@@ -229,7 +258,10 @@ Command makeSimilarityCommand(CLI::App& parent) {
       ->delimiter(',');
   app->add_option("--frame", o->frame, "Feature frame: root (hip-relative) or camera")
       ->capture_default_str();
-  app->add_option("--out", o->out, "Output .npy (float32, rows = first capture's frames)")
+  app->add_option(
+         "--out", o->out,
+         "Output .npy (float32, rows = first capture's frames) or .npz (the matrix with the "
+         "frames of each row and column, docs/python.md)")
       ->required();
   app->add_option("--png", o->png, "Also write a heatmap figure (.png, .svg or .pdf)");
   app->add_option("--overview", o->overview,

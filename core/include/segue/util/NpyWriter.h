@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "segue/util/Status.h"
 
@@ -18,5 +19,11 @@ Status writeNpyFloat32(const std::filesystem::path& file, std::span<const float>
 
 // The header alone (magic, version, length, dictionary padded to a multiple of 64 bytes).
 std::string npyFloat32Header(std::int64_t rows, std::int64_t cols);
+
+// The .npy header: magic, version 1.0, length and the dictionary, padded so the data starts on
+// a multiple of 64 bytes. `descriptor` is numpy's dtype text ("<f4", "|u1", "<U12").
+std::string npyHeader(std::string_view descriptor, std::span<const std::int64_t> shape);
+// numpy's text of a shape: "()", "(5,)", "(2, 3)".
+std::string npyShapeText(std::span<const std::int64_t> shape);
 
 }  // namespace segue

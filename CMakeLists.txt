@@ -22,6 +22,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+# Before any install() rule: Debian's multiarch library folder under /usr.
+include(GNUInstallDirs)
 include(SegueWarnings)
 include(SegueOptimisation)
 
@@ -56,6 +58,9 @@ if(NOT SEGUE_CORE_ONLY)
   add_subdirectory(workbench)
   add_subdirectory(plugins)
   add_subdirectory(sample_sessions)
+endif()
+if(NOT SEGUE_CORE_ONLY)
+  include(SegueInstall)
 endif()
 if(SEGUE_BUILD_TESTS)
   add_subdirectory(tests)

@@ -29,7 +29,7 @@ function(segue_add_plugin name)
   target_link_options(${module} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
   segue_target_warnings(${module})
   segue_target_optimised(${module})
-  install(TARGETS ${module} LIBRARY DESTINATION lib/segue/plugins)
+  install(TARGETS ${module} LIBRARY DESTINATION lib/segue/plugins COMPONENT runtime)
   add_dependencies(segue_all_plugins ${module})
 endfunction()
 

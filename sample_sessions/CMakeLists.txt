@@ -14,3 +14,11 @@ if(SEGUE_GENERATE_SAMPLES)
                     COMMENT "Sample sessions: generating frames from their recipes (fast when current)"
                     USES_TERMINAL VERBATIM)
 endif()
+
+# Installed as recipes: `segue synth --recipe <share>/segue/sample_sessions/<name>/recipe.json
+# --out <folder>/captures` makes the frames beside a copy of session.segue.json.
+foreach(session ${SEGUE_SAMPLE_SESSIONS})
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/${session}/recipe.json
+                ${CMAKE_CURRENT_SOURCE_DIR}/${session}/session.segue.json
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/segue/sample_sessions/${session} COMPONENT runtime)
+endforeach()

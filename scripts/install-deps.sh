@@ -17,6 +17,7 @@ packages=(
   graphviz  # checks that exported DOT files parse
   poppler-utils  # pdftoppm, pdftotext: the figure tests read written PDFs back
   strace  # the replacement test kills the writer between its system calls
+  file  # cpack reads the binaries' types when it makes the Debian package (tests/install)
   clang libclang-rt-14-dev libomp-dev  # libFuzzer targets of the plugin parsers (preset fuzz)
 )
 

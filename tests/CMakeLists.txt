@@ -29,7 +29,7 @@ foreach(area util skeleton capture session synth cloud analysis corpus fitting s
   endif()
 endforeach()
 if(NOT SEGUE_CORE_ONLY)
-  foreach(part cli render app plugins samples)
+  foreach(part cli render app plugins samples install)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
       add_subdirectory(${part})
     endif()

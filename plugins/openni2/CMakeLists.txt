@@ -40,3 +40,9 @@ target_link_options(segue_virtual_camera PRIVATE -Wl,--exclude-libs,ALL -Wl,--no
 segue_target_warnings(segue_virtual_camera)
 segue_target_optimised(segue_virtual_camera)
 add_dependencies(segue_all_plugins segue_virtual_camera)
+# Installed where the system's OpenNI2 loads drivers when the prefix is /usr (the Debian
+# package): every OpenNI2 program then lists the virtual camera when SEGUE_VIRTUAL_CAMERA names a
+# capture, and none otherwise.
+file(RELATIVE_PATH openni2LibraryUnderUsr /usr ${openni2LibraryFolder})
+install(TARGETS segue_virtual_camera
+        LIBRARY DESTINATION ${openni2LibraryUnderUsr}/OpenNI2/Drivers COMPONENT runtime)

@@ -40,6 +40,7 @@
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
+#include "segue/util/BuildInfo.h"
 #include "session/ParametersPanel.h"
 #include "session/PipelineParameters.h"
 
@@ -101,6 +102,23 @@ TEST_F(WorkbenchTest, OpensASessionAndShowsItsFirstFrame) {
   EXPECT_GT(view.scene().skeletonJointCount(TrackRole::Sensor), 0);
   EXPECT_EQ(window_->secondView().scene().cloudPointCount(),
             expectedCloudPoints(*session.capture(1), 0));
+}
+
+// Help > About names the version and the build a bug report needs, and where plugins come from.
+TEST_F(WorkbenchTest, HelpAboutNamesTheVersionBuildAndPluginFolders) {
+  QAction* about = nullptr;
+  for (QAction* action : window_->findChildren<QAction*>()) {
+    if (action->text() == QStringLiteral("&About Segue")) about = action;
+  }
+  ASSERT_NE(about, nullptr) << "no Help > About Segue";
+  const QString text = window_->aboutText();
+  EXPECT_TRUE(text.contains(QStringLiteral("Segue ") + QString::fromUtf8(segueVersion())))
+      << text.toStdString();
+  const QString build = QString::fromUtf8(segueBuildId());
+  EXPECT_FALSE(build.isEmpty());
+  EXPECT_TRUE(text.contains(QStringLiteral("Build ") + build)) << text.toStdString();
+  EXPECT_TRUE(text.contains(QStringLiteral("VTK 9"))) << text.toStdString();
+  EXPECT_TRUE(text.contains(QStringLiteral("plugins"))) << text.toStdString();
 }
 
 TEST_F(WorkbenchTest, CameraColouringIsOfferedOnlyForARegisteredColourStream) {

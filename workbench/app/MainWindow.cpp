@@ -21,6 +21,8 @@
 #include <QStatusBar>
 #include <QToolButton>
 
+#include <vtkVersion.h>
+
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +37,7 @@
 #include "runtime/ProgressIndicator.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
+#include "segue/util/BuildInfo.h"
 #include "session/CaptureFileFilters.h"
 #include "session/ParametersPanel.h"
 #include "session/RecordDialog.h"
@@ -445,6 +448,24 @@ void MainWindow::buildMenus() {
     }
     applyDefaultLayout();
   });
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About Segue"), this,
+                  [this] { QMessageBox::about(this, tr("About Segue"), aboutText()); });
+}
+
+QString MainWindow::aboutText() const {
+  QStringList folders;
+  for (const std::filesystem::path& folder : defaultPluginSearchPath())
+    folders << QString::fromStdString(folder.string()).toHtmlEscaped();
+  return tr("<h3>Segue %1</h3>"
+            "<p>Depth-camera human motion: skeleton repair, motion similarity, motion graphs and "
+            "transitions.</p>"
+            "<p>Build %2<br>Qt %3, VTK %4</p>"
+            "<p>Plugins are looked for in:<br>%5</p>")
+      .arg(QString::fromUtf8(segueVersion()), QString::fromUtf8(segueBuildId()),
+           QString::fromUtf8(qVersion()), QString::fromUtf8(vtkVersion::GetVTKVersion()),
+           folders.join(QStringLiteral("<br>")));
 }
 
 void MainWindow::rebuildRecentMenu() {

@@ -89,6 +89,9 @@ class MainWindow : public QMainWindow {
   // True when nothing is loading or computing and every view shows what was asked for.
   bool settled() const;
 
+  // What Help > About says: version, build, the libraries it runs on, where plugins come from.
+  QString aboutText() const;
+
   // The last message shown for a failure (for tests and the screenshot mode).
   const QString& lastError() const { return lastError_; }
 

@@ -9,6 +9,7 @@
 
 #include "CliSupport.h"
 #include "segue/plugin/PluginRegistry.h"
+#include "segue/util/BuildInfo.h"
 
 int main(int argc, char** argv) {
   using namespace segue::cli;
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log what is done to stderr");
+  app.set_version_flag("--version", segue::segueVersionText(),
+                       "Print the version and build (git describe) and exit");
 
   std::vector<Command> commands;
   for (CommandFactory factory : commandFactories())
@@ -30,6 +33,8 @@ int main(int argc, char** argv) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {
     return app.exit(help);
+  } catch (const CLI::CallForVersion& version) {
+    return app.exit(version);
   } catch (const CLI::ParseError& error) {
     app.exit(error);
     return kExitUsageError;

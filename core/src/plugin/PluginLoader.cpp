@@ -111,7 +111,18 @@ std::vector<std::filesystem::path> defaultPluginSearchPath() {
         (executable.parent_path() / ".." / "lib" / "segue" / "plugins").lexically_normal());
   }
 #ifdef SEGUE_BUILD_PLUGIN_DIR
-  folders.emplace_back(SEGUE_BUILD_PLUGIN_DIR);
+  // Only for programs run from the build tree: an installed program on the machine that built
+  // it must see its own plugins, not the build's as well.
+  if (!error) {
+    const std::filesystem::path buildTree =
+        std::filesystem::weakly_canonical(SEGUE_BUILD_TREE_DIR, error);
+    const std::filesystem::path program = std::filesystem::weakly_canonical(executable, error);
+    const bool inBuildTree =
+        std::mismatch(buildTree.begin(), buildTree.end(), program.begin(), program.end()).first ==
+        buildTree.end();
+    if (!error && inBuildTree) folders.emplace_back(SEGUE_BUILD_PLUGIN_DIR);
+    error.clear();
+  }
 #endif
   // The same folder reached two ways is searched once.
   std::vector<std::filesystem::path> unique;

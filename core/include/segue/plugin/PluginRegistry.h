@@ -108,7 +108,8 @@ class PluginRegistry {
 };
 
 // Where plugins are looked for, in order: the folders of SEGUE_PLUGIN_PATH (colon-separated),
-// <executable folder>/../lib/segue/plugins, and the build tree's plugin folder.
+// <executable folder>/../lib/segue/plugins, and, for programs in the build tree, its plugin
+// folder.
 std::vector<std::filesystem::path> defaultPluginSearchPath();
 
 // The program's registry (the CLI's and the GUI's): the libraries of defaultPluginSearchPath(),

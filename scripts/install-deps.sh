@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libpng-dev libjpeg-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
   libpcl-dev libvtk9-dev libvtk9-qt-dev qtbase5-dev libopenni2-dev
   libcairo2-dev  # figures (plots, bar charts, heatmaps) as PNG and PDF without OpenGL
+  libavcodec-dev libavformat-dev libswscale-dev  # MP4 (H.264) videos
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth mesa-utils
   python3 python3-numpy python3-scipy

@@ -91,7 +91,7 @@ TEST_F(AnimateCommandTest, TheCachedBindingIsReused) {
 }
 
 TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {
-  const auto video = *scratch_ / "walk.ogv";
+  const auto video = *scratch_ / "walk.mp4";
   const auto result =
       test::runSegue("animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --video " +
                          test::shellQuoted(video) + " --orbit 180 --out " +
@@ -100,16 +100,17 @@ TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {
   ASSERT_EQ(result.exitCode, 0) << result.err;
   ASSERT_TRUE(std::filesystem::exists(video));
   EXPECT_GT(std::filesystem::file_size(video), 10000U);
-  EXPECT_EQ(test::readText(video).substr(0, 4), "OggS");
+  // An MP4 file begins with its 'ftyp' box (frame count and codec: AnimationExport tests).
+  EXPECT_EQ(test::readText(video).substr(4, 4), "ftyp");
 }
 
 TEST_F(AnimateCommandTest, BadInputsAreRefusedByName) {
-  const auto mp4 = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
-                                      " --walk 2 --video walk.mp4 --out " +
+  const auto avi = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                      " --walk 2 --video walk.avi --out " +
                                       test::shellQuoted(*scratch_ / "bad") + " -q",
                                   scratch_->path());
-  EXPECT_EQ(mp4.exitCode, 2);
-  EXPECT_NE(mp4.err.find("must end in .ogv"), std::string::npos) << mp4.err;
+  EXPECT_EQ(avi.exitCode, 2);
+  EXPECT_NE(avi.err.find("H.264 (.mp4) or Theora (.ogv)"), std::string::npos) << avi.err;
   const auto blend = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
                                         " --walk 2 --blend sideways --out " +
                                         test::shellQuoted(*scratch_ / "bad") + " -q",

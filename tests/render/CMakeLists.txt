@@ -10,5 +10,6 @@ segue_add_test(test_render_figures SOURCES FigureFormatsTest.cpp HeatmapTest.cpp
 set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/run-with-display.sh)
 segue_add_test(test_render_scene SOURCES SceneTest.cpp
                LIBS segue_render VTK::IOImage VTK::FiltersCore LABELS render)
+# Videos are decoded with FFmpeg's libraries, as a player would.
 segue_add_test(test_render_character SOURCES CharacterSceneTest.cpp
-               LIBS segue_render VTK::IOImage LABELS render)
+               LIBS segue_render VTK::IOImage PkgConfig::FFMPEG LABELS render)

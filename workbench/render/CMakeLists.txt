@@ -18,6 +18,8 @@ find_package(VTK REQUIRED COMPONENTS
 # Figures: PNG through an image surface, PDF with text kept as text; neither needs a display.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+# MP4 videos: H.264 through FFmpeg's libraries (libavcodec-dev, libavformat-dev, libswscale-dev).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libavutil libswscale)
 
 add_library(segue_render STATIC
   src/AnimationExport.cpp
@@ -30,6 +32,7 @@ add_library(segue_render STATIC
   src/FigureFile.cpp
   src/Heatmap.cpp
   src/HeatmapFigure.cpp
+  src/Mp4Encoder.cpp
   src/Plot.cpp
   src/PlotFigure.cpp
   src/ScenePolyData.cpp
@@ -37,7 +40,7 @@ add_library(segue_render STATIC
   src/WindowPng.cpp)
 target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(segue_render PUBLIC segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
-                      PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO OpenMP::OpenMP_CXX)
+                      PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO PkgConfig::FFMPEG OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
 segue_target_optimised(segue_render)
 # Registers the OpenGL and font back ends (VTK's object factories) in whatever links this.

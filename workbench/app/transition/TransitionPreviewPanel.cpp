@@ -175,7 +175,8 @@ QHBoxLayout* TransitionPreviewPanel::buildTransport() {
   auto* exportMenu = new QMenu(exportButton_);
   exportMenu->addAction(tr("PNG sequence..."), this,
                         [this] { chooseExport(ExportKind::PngSequence); });
-  exportMenu->addAction(tr("Video (.ogv)..."), this, [this] { chooseExport(ExportKind::Video); });
+  exportMenu->addAction(tr("Video (.mp4, .ogv)..."), this,
+                        [this] { chooseExport(ExportKind::Video); });
   exportMenu->addAction(tr("BVH animation..."), this, [this] { chooseExport(ExportKind::Bvh); });
   exportButton_->setMenu(exportMenu);
   transport->addWidget(playButton_);
@@ -761,8 +762,9 @@ void TransitionPreviewPanel::chooseExport(ExportKind kind) {
     started =
         exportPngSequence(folder, std::max(16, size.width()), std::max(16, size.height()), &error);
   } else if (kind == ExportKind::Video) {
-    const QString file = QFileDialog::getSaveFileName(this, tr("Export video"), QString(),
-                                                      tr("Ogg Theora video (*.ogv)"));
+    const QString file =
+        QFileDialog::getSaveFileName(this, tr("Export video"), QStringLiteral("transition.mp4"),
+                                     tr("H.264 video (*.mp4);;Ogg Theora video (*.ogv)"));
     if (file.isEmpty()) return;
     started = exportVideo(file, std::max(16, size.width()), std::max(16, size.height()), &error);
   } else {

@@ -146,8 +146,8 @@ void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool wi
                   "the skeletons as they are)")
       ->capture_default_str();
   app->add_option("--video", options.video,
-                  "Also an Ogg Theora video (.ogv) of the clouds, coloured by depth, from a "
-                  "camera orbiting the person (needs a display; Xvfb will do)");
+                  "Also a video of the clouds, coloured by depth, from a camera orbiting the "
+                  "person: .mp4 (H.264) or .ogv (Theora) (needs a display; Xvfb will do)");
   app->add_option("--png", options.pngFolder,
                   "Also a PNG per frame (frame_NNNNN.png) into this folder, from the video's "
                   "camera (needs a display)");
@@ -171,10 +171,12 @@ Status validate(const WalkAnimationOptions& options) {
     return Status(StatusCode::InvalidArgument,
                   "--skinning must be dqs or linear, got '" + options.skinning + "'");
   }
-  if (!options.video.empty() && std::filesystem::path(options.video).extension() != ".ogv") {
-    return Status(
-        StatusCode::InvalidArgument,
-        "--video writes Ogg Theora: the file must end in .ogv, got '" + options.video + "'");
+  if (const std::string extension = std::filesystem::path(options.video).extension().string();
+      !options.video.empty() && extension != ".mp4" && extension != ".ogv") {
+    return Status(StatusCode::InvalidArgument,
+                  "--video writes H.264 (.mp4) or Theora (.ogv): the file must end in one of "
+                  "them, got '" +
+                      options.video + "'");
   }
   if (!(std::isfinite(options.orbitDegrees) && std::abs(options.orbitDegrees) <= 3600.0)) {
     return Status(StatusCode::InvalidArgument, "--orbit must be within +-3600 degrees");

@@ -2,6 +2,7 @@
 #include "segue/util/AtomicFile.h"
 
 #include <vtkActor.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkOggTheoraWriter.h>
 #include <vtkPolyData.h>
@@ -11,10 +12,13 @@
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <system_error>
 
+#include "Mp4Encoder.h"
 #include "WindowPng.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/CharacterScene.h"
@@ -211,13 +215,47 @@ vtkRenderWindow* CloudAnimationRenderer::renderWindow() const {
   return impl_->window;
 }
 
+// The container by the file's extension: .mp4 (H.264, FFmpeg's libraries) or .ogv (Theora,
+// VTK's writer).
+bool isMp4(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".mp4";
+}
+
 struct AnimationVideoWriter::Impl {
   AnimationFrames* frames = nullptr;
   std::filesystem::path file;
   std::unique_ptr<AtomicFileWriter> out;  // the video's temporary file and its commit
   vtkNew<vtkWindowToImageFilter> grab;
-  vtkNew<vtkOggTheoraWriter> writer;
+  vtkNew<vtkOggTheoraWriter> theora;
+  std::unique_ptr<Mp4Encoder> mp4;
   bool open = false;
+
+  // Draws `frame` and hands the window's pixels to the encoder.
+  Status encode(std::int64_t frame) {
+    frames->draw(frame);
+    grab->Modified();
+    if (!mp4) {
+      theora->Write();
+      if (theora->GetError() != 0) {
+        return Status(StatusCode::IoError, "cannot write the video",
+                      {.file = file.string(), .frame = frame});
+      }
+      return Status::ok();
+    }
+    grab->Update();
+    vtkImageData* image = grab->GetOutput();
+    int size[3] = {0, 0, 0};
+    image->GetDimensions(size);
+    const auto* pixels = static_cast<const std::uint8_t*>(image->GetScalarPointer());
+    // VTK's rows run bottom-up; the video's top-down: start at the last row, step backwards.
+    const std::ptrdiff_t rowBytes = static_cast<std::ptrdiff_t>(size[0]) * 3;
+    Status encoded = mp4->encode(pixels + rowBytes * (size[1] - 1), -rowBytes);
+    if (!encoded) encoded.within({.frame = frame});
+    return encoded;
+  }
 };
 
 Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
@@ -235,23 +273,30 @@ Result<std::unique_ptr<AnimationVideoWriter>> AnimationVideoWriter::open(
   impl.grab->SetInput(frames.renderWindow());
   impl.grab->SetInputBufferTypeToRGB();
   impl.grab->ReadFrontBufferOff();
-  impl.writer->SetInputConnection(impl.grab->GetOutputPort());
-  impl.writer->SetFileName(impl.out->temporary().c_str());
-  impl.writer->SetRate(static_cast<int>(std::lround(fps)));
-  impl.writer->SetQuality(2);  // the best of 0..2
   frames.draw(0);
   impl.grab->Update();
-  impl.writer->Start();
-  if (impl.writer->GetError() != 0) {
-    return Status(StatusCode::IoError, "cannot start the video", {.file = file.string()});
+  if (isMp4(file)) {
+    int* size = frames.renderWindow()->GetSize();
+    auto encoder = Mp4Encoder::open(impl.out->temporary(), size[0], size[1], fps, file.string());
+    if (!encoder) return encoder.status();
+    impl.mp4 = std::move(encoder).value();
+  } else {
+    impl.theora->SetInputConnection(impl.grab->GetOutputPort());
+    impl.theora->SetFileName(impl.out->temporary().c_str());
+    impl.theora->SetRate(static_cast<int>(std::lround(fps)));
+    impl.theora->SetQuality(2);  // the best of 0..2
+    impl.theora->Start();
+    if (impl.theora->GetError() != 0) {
+      return Status(StatusCode::IoError, "cannot start the video", {.file = file.string()});
+    }
   }
   impl.open = true;
   return video;
 }
 
 AnimationVideoWriter::~AnimationVideoWriter() {
-  if (impl_ && impl_->open) {
-    impl_->writer->End();  // the writer's temporary goes with impl_->out
+  if (impl_ && impl_->open && !impl_->mp4) {
+    impl_->theora->End();  // the writer's temporary goes with impl_->out
   }
 }
 
@@ -262,22 +307,21 @@ Status AnimationVideoWriter::writeFrame(std::int64_t frame) {
                   "frame " + std::to_string(frame) + " is outside the animation",
                   {.file = impl_->file.string(), .frame = frame});
   }
-  impl_->frames->draw(frame);
-  impl_->grab->Modified();
-  impl_->writer->Write();
-  if (impl_->writer->GetError() != 0) {
-    return Status(StatusCode::IoError, "cannot write the video",
-                  {.file = impl_->file.string(), .frame = frame});
-  }
-  return Status::ok();
+  return impl_->encode(frame);
 }
 
 Status AnimationVideoWriter::finish() {
   if (!impl_->open) return Status(StatusCode::InvalidArgument, "the video is finished");
-  impl_->writer->End();
   impl_->open = false;
-  if (impl_->writer->GetError() != 0) {
-    return Status(StatusCode::IoError, "cannot write the video", {.file = impl_->file.string()});
+  if (impl_->mp4) {
+    const Status finished = impl_->mp4->finish();
+    impl_->mp4.reset();  // closes the file before it is renamed
+    if (!finished) return finished;
+  } else {
+    impl_->theora->End();
+    if (impl_->theora->GetError() != 0) {
+      return Status(StatusCode::IoError, "cannot write the video", {.file = impl_->file.string()});
+    }
   }
   return impl_->out->commit(false);
 }

@@ -1,10 +1,11 @@
 #pragma once
 // Offscreen export of a skeleton animation (the transition preview, a played trigger script):
-// a PNG per frame, or an Ogg Theora video. The character is drawn by CharacterScene with the
-// camera fixed on the whole animation's bounds. Needs an X display (checkDisplayAvailable()).
+// a PNG per frame, or a video. The character is drawn by CharacterScene with the camera fixed
+// on the whole animation's bounds. Needs an X display (checkDisplayAvailable()).
 //
-// Video: Debian 12's VTK has no FFMPEG writer (vtkFFMPEGWriter is not built); it has
-// vtkOggTheoraWriter, so videos are .ogv (Theora in Ogg), which common players read.
+// Video, by the file's extension: .mp4 is H.264 through FFmpeg's libraries (Debian 12's VTK has
+// no FFMPEG writer, so Segue drives libavcodec itself); .ogv is Theora in Ogg through VTK's
+// vtkOggTheoraWriter.
 // BVH of an animation is core's writeBvh (animation/Bvh.h).
 
 #include <Eigen/Core>
@@ -93,8 +94,8 @@ class CloudAnimationRenderer final : public AnimationFrames {
   std::int64_t frames_ = 0;
 };
 
-// An Ogg Theora video (.ogv) written frame by frame from animation frames (which must outlive
-// it). Written beside `file` and renamed over it by finish(); abandoned (destroyed
+// A video (.mp4: H.264, .ogv: Theora) written frame by frame from animation frames (which must
+// outlive it). Written beside `file` and renamed over it by finish(); abandoned (destroyed
 // before finish()) it leaves nothing.
 class AnimationVideoWriter {
  public:
@@ -130,7 +131,7 @@ Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3
                                  const std::string& prefix = "frame",
                                  const ProgressReporter& progress = {});
 
-// Writes the animation as an Ogg Theora video (.ogv) at `fps`.
+// Writes the animation as a video (.mp4 or .ogv, by the extension) at `fps`.
 Status writeAnimationVideo(const JointSet& set, std::vector<Eigen::Vector3f> positions, double fps,
                            const AnimationRenderOptions& options, const std::filesystem::path& file,
                            const ProgressReporter& progress = {});

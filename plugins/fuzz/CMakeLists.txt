@@ -39,6 +39,7 @@ segue_add_fuzzer(Bvh CORPUS bvh
                  SOURCES ${plugins}/bvh/BvhReader.cpp
                          ${PROJECT_SOURCE_DIR}/core/src/animation/BvhReader.cpp
                  LIBS segue_animation)
+segue_add_fuzzer(C3d CORPUS c3d SOURCES ${plugins}/c3d/C3dReader.cpp)
 segue_add_fuzzer(UtKinect CORPUS utkinect SOURCES ${plugins}/kinect_skeletons/UtKinectReader.cpp)
 segue_add_fuzzer(MsrAction3d CORPUS msr_action3d
                  SOURCES ${plugins}/kinect_skeletons/MsrAction3dReader.cpp)
@@ -61,6 +62,7 @@ if(PCL_FOUND)
                                                             ${plugins}/point_clouds)
 endif()
 target_include_directories(fuzz_Bvh PRIVATE ${plugins}/bvh)
+target_include_directories(fuzz_C3d PRIVATE ${plugins}/c3d)
 target_include_directories(fuzz_UtKinect PRIVATE ${plugins}/kinect_skeletons)
 target_include_directories(fuzz_MsrAction3d PRIVATE ${plugins}/kinect_skeletons)
 target_include_directories(fuzz_NtuSkeleton PRIVATE ${plugins}/kinect_skeletons)

@@ -53,10 +53,10 @@ TEST(BadInput, EveryMalformedFileIsDiagnosedByItsImporter) {
     }
   }
   std::sort(covered.begin(), covered.end());
-  EXPECT_EQ(covered, (std::vector<std::string>{"bvh", "column_csv", "kinect_csv", "msr_action3d",
-                                               "msrc12", "ntu_skeleton", "oni", "point_cloud",
-                                               "raw_depth", "utkinect"}));
-  EXPECT_GE(checked, 73U);
+  EXPECT_EQ(covered, (std::vector<std::string>{"bvh", "c3d", "column_csv", "kinect_csv",
+                                               "msr_action3d", "msrc12", "ntu_skeleton", "oni",
+                                               "point_cloud", "raw_depth", "utkinect"}));
+  EXPECT_GE(checked, 87U);
 }
 
 }  // namespace

@@ -19,3 +19,4 @@ segue_add_test(bad_input_test SOURCES BadInputTest.cpp LIBS segue_plugin LABELS 
 target_compile_definitions(bad_input_test PRIVATE
   SEGUE_BUILD_PLUGIN_FOLDER="${PROJECT_BINARY_DIR}/plugins")
 add_dependencies(bad_input_test segue_all_plugins)
+segue_add_test(c3d_test SOURCES C3dTest.cpp LIBS segue_c3d_formats LABELS io)

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "TestPaths.h"
+#include "segue/capture/DepthFrame.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
 
@@ -348,6 +349,55 @@ TEST(InstalledPlugins, BvhExportReimportKeepsTheLandmarks) {
   }
   std::cout << "BVH round trip: largest landmark error " << worst * 1000.0 << " mm\n";
   EXPECT_LT(worst, 0.001);  // measured: well under a millimetre
+}
+
+// A folder of 16-bit PNGs with nothing about its camera (URFD and most depth data sets) opens
+// with a Kinect v1 camera scaled to the images, and the capture says what was assumed; an
+// option the user gives is used and no longer listed as assumed. 8-bit PNGs are not depth.
+TEST(InstalledPlugins, ABareFolderOfDepthPngsOpensWithAKinectCameraAndSaysSo) {
+  test::ScratchDir scratch("bare_depth_pngs");
+  const Intrinsics quarter{.width = 320, .height = 240};
+  DepthFrame frame(quarter);
+  for (int v = 0; v < 240; ++v) {
+    for (int u = 0; u < 320; ++u) frame.at(u, v) = static_cast<std::uint16_t>(1500 + u);
+  }
+  const auto folder = scratch / "urfd-like";
+  std::filesystem::create_directories(folder);
+  for (int f = 0; f < 3; ++f)
+    ASSERT_TRUE(writeDepthPng(frame, folder / ("depth-" + std::to_string(f) + ".png")).isOk());
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  const CaptureImporter* importer = registry.importerFor(folder);
+  ASSERT_NE(importer, nullptr) << "no importer recognises a bare folder of depth PNGs";
+  EXPECT_EQ(importer->name(), "png_depth");
+  auto capture = registry.open(folder);
+  ASSERT_TRUE(capture) << capture.status().describe();
+  EXPECT_EQ(capture->frameCount(), 3);
+  ASSERT_TRUE(capture->intrinsics().has_value());
+  EXPECT_EQ(capture->intrinsics()->width, 320);
+  EXPECT_DOUBLE_EQ(capture->intrinsics()->fx, 262.5);  // 525 px at 640 wide, halved
+  EXPECT_DOUBLE_EQ(capture->intrinsics()->cx, 159.5);
+  ASSERT_EQ(capture->notes().size(), 1U);
+  EXPECT_NE(capture->notes()[0].find("assumed a Kinect v1"), std::string::npos)
+      << capture->notes()[0];
+  auto depth = capture->depthFrame(0);
+  ASSERT_TRUE(depth) << depth.status().describe();
+  EXPECT_EQ((*depth)->at(10, 10), 1510);  // millimetres as stored
+
+  PluginOptions focal;
+  focal.set("fx", "300");
+  focal.set("fy", "300");
+  auto given = registry.open(folder, focal);
+  ASSERT_TRUE(given) << given.status().describe();
+  EXPECT_DOUBLE_EQ(given->intrinsics()->fx, 300.0);
+  ASSERT_EQ(given->notes().size(), 1U);
+  EXPECT_EQ(given->notes()[0].find("fx,"), std::string::npos) << given->notes()[0];
+
+  // 8-bit greyscale PNGs (photographs, masks) are not claimed as depth.
+  const auto photos = scratch / "photos";
+  std::filesystem::create_directories(photos);
+  std::filesystem::copy_file(test::testDataDir() / "bad" / "grey8_4x3.png", photos / "a.png");
+  EXPECT_EQ(registry.importerFor(photos), nullptr);
 }
 
 }  // namespace

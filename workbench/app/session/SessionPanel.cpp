@@ -16,11 +16,12 @@ QString describe(const Capture& capture) {
     tracks << QString::fromStdString(track.name());
   }
   return QObject::tr("%1 frames · %2 fps · %3 s\ntracks: %4%5")
-      .arg(capture.frameCount())
-      .arg(capture.fps(), 0, 'g', 3)
-      .arg(capture.durationSeconds(), 0, 'f', 1)
-      .arg(tracks.isEmpty() ? QObject::tr("none") : tracks.join(QStringLiteral(", ")))
-      .arg(capture.hasDepth() ? QObject::tr(" · depth") : QString());
+             .arg(capture.frameCount())
+             .arg(capture.fps(), 0, 'g', 3)
+             .arg(capture.durationSeconds(), 0, 'f', 1)
+             .arg(tracks.isEmpty() ? QObject::tr("none") : tracks.join(QStringLiteral(", ")))
+             .arg(capture.hasDepth() ? QObject::tr(" · depth") : QString()) +
+         (capture.notes().empty() ? QString() : QObject::tr("\nnote: assumptions, see tooltip"));
 }
 
 }  // namespace
@@ -73,8 +74,14 @@ void SessionPanel::rebuild() {
     auto* item = new QListWidgetItem(session_.captureName(k) + QStringLiteral("\n") +
                                          (capture ? describe(*capture) : tr("not loaded")),
                                      list_);
-    item->setToolTip(QString::fromStdString(
-        session.resolve(session.captures()[static_cast<std::size_t>(k)].path).string()));
+    // The path, and what the reader had to assume (a default camera, ...).
+    QString tip = QString::fromStdString(
+        session.resolve(session.captures()[static_cast<std::size_t>(k)].path).string());
+    if (capture) {
+      for (const std::string& note : capture->notes())
+        tip += QStringLiteral("\n") + QString::fromStdString(note);
+    }
+    item->setToolTip(tip);
   }
   showSelection(session_.primary());
 }

@@ -61,6 +61,9 @@ int runImport(const ImportOptions& options) {
     std::printf(", colour %dx%d", colour->width(), colour->height());
   }
   std::printf(", %zu skeleton track(s)\n", capture->tracks().size());
+  // What the importer had to assume goes with the import, as a warning.
+  for (const std::string& note : capture->notes())
+    std::fprintf(stderr, "segue import: note: %s\n", note.c_str());
   return kExitOk;
 }
 

@@ -78,6 +78,7 @@ Json describeCapture(const Capture& capture, const std::filesystem::path& path) 
   json["tracks"] = std::move(tracks);
   json["markers"] = capture.markers().size();
   json["segments"] = capture.segments().size();
+  json["notes"] = capture.notes();
   return json;
 }
 
@@ -168,6 +169,8 @@ void printCapture(std::ostream& out, const Json& capture) {
   }
   printRow(out, "markers", std::to_string(capture["markers"].get<std::size_t>()));
   printRow(out, "segments", std::to_string(capture["segments"].get<std::size_t>()));
+  for (const Json& note : capture["notes"])
+    printRow(out, "note", note.get<std::string>());
 }
 
 std::string parameterText(const Json& value) {

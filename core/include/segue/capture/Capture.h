@@ -133,6 +133,11 @@ class Capture {
   std::vector<FrameSegment>& segments() { return segments_; }
   const std::vector<FrameSegment>& segments() const { return segments_; }
 
+  // --- what the reader assumed where the file did not say (a default camera, frames it left
+  // out), shown by `segue info` and said when a capture is imported; not written to files.
+  const std::vector<std::string>& notes() const { return notes_; }
+  void addNote(std::string note) { notes_.push_back(std::move(note)); }
+
   // Streams agree in frame count, tracks valid, fps plausible (plausibleFrameRate).
   Status validate() const;
 
@@ -147,6 +152,7 @@ class Capture {
   bool colourRegistered_ = false;
   std::vector<FrameMarker> markers_;
   std::vector<FrameSegment> segments_;
+  std::vector<std::string> notes_;
 };
 
 // Depth frames held in memory (small captures, tests, freshly synthesised data).

@@ -27,7 +27,7 @@ add_dependencies(test_cli_reestimate segue)
 if(SEGUE_OPENNI2_ROOT)
   set(importEnvironment ENVIRONMENT "LD_LIBRARY_PATH=${SEGUE_OPENNI2_ROOT}")
 endif()
-segue_add_test(test_cli_import SOURCES ImportCommandTest.cpp LIBS segue_capture LABELS io
+segue_add_test(test_cli_import SOURCES ImportCommandTest.cpp LIBS segue_capture segue_session LABELS io
                ${importEnvironment})
 target_compile_definitions(test_cli_import PRIVATE SEGUE_CLI_BINARY="$<TARGET_FILE:segue>")
 if(SEGUE_OPENNI2_ROOT)

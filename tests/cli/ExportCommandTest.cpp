@@ -122,6 +122,45 @@ TEST(ExportCommand, AFrameCloudReadsBackAsTheSameDepthAndColour) {
   EXPECT_EQ((*projected->depthFrame(0))->validPixelCount(), kWidth * kHeight - 6);
 }
 
+// --frames with a cloud exporter writes one file per frame, numbered as in the capture; each
+// reads back as its frame.
+TEST(ExportCommand, AFrameRangeBecomesACloudSequenceNumberedAsTheCapture) {
+  test::ScratchDir scratch("cli-export-sequence");
+  const auto source = writeColouredCapture(scratch / "coloured");
+  auto original = readNativeCapture(source);
+  ASSERT_TRUE(original) << original.status().describe();
+  std::filesystem::create_directories(scratch / "clouds");
+  const auto result = test::runSegue("export " + shellQuoted(source) + " --frames 0:1 --out " +
+                                         shellQuoted(scratch / "clouds" / "take.ply"),
+                                     scratch.path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.out.find("frames 0..1"), std::string::npos) << result.out;
+  PluginRegistry registry;
+  registry.loadFrom({SEGUE_BUILD_PLUGIN_FOLDER});
+  for (int f = 0; f < 2; ++f) {
+    const auto file = scratch / "clouds" / ("take_00000" + std::to_string(f) + ".ply");
+    auto back = registry.open(file);
+    ASSERT_TRUE(back) << file << ": " << back.status().describe();
+    auto depth = back->depthFrame(0);
+    auto expected = original->depthFrame(f);
+    ASSERT_TRUE(depth && expected);
+    EXPECT_EQ((*depth)->at(0, 0), (*expected)->at(0, 0)) << "frame " << f;
+  }
+  EXPECT_FALSE(std::filesystem::exists(scratch / "clouds" / "take.ply"));
+  // One frame, and a range past the end refused with the capture's frames named.
+  ASSERT_EQ(test::runSegue("export " + shellQuoted(source) + " --frames 1 --out " +
+                               shellQuoted(scratch / "one.pcd"),
+                           scratch.path())
+                .exitCode,
+            0);
+  EXPECT_TRUE(std::filesystem::exists(scratch / "one_000001.pcd"));
+  const auto past = test::runSegue(
+      "export " + shellQuoted(source) + " --frames 1:5 --out " + shellQuoted(scratch / "x.ply"),
+      scratch.path());
+  EXPECT_EQ(past.exitCode, 1);
+  EXPECT_NE(past.err.find("frames 0..1"), std::string::npos) << past.err;
+}
+
 TEST(ExportCommand, ALargerColourImageColoursEachPointByItsPixelsCentre) {
   test::ScratchDir scratch("cli-export-scaled");
   const auto source = writeColouredCapture(scratch / "coloured", 2);

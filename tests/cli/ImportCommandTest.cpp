@@ -8,6 +8,7 @@
 #include "FlatDepthCapture.h"
 #include "TestPaths.h"
 #include "segue/capture/NativeFormat.h"
+#include "segue/session/Session.h"
 
 namespace segue {
 namespace {
@@ -34,6 +35,38 @@ TEST(ImportCommand, WritesAPluginFormatAsANativeCapture) {
   EXPECT_EQ(again.exitCode, 1);
   EXPECT_NE(again.err.find("exists and is not empty"), std::string::npos) << again.err;
   EXPECT_TRUE(readNativeCapture(out));
+}
+
+TEST(ImportCommand, AFrameRangeImportsOnlyThoseFrames) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev/P1_1_10_p06.csv", msrc12);
+  test::ScratchDir scratch("cli-import-range");
+  const auto out = scratch / "part";
+  const auto result = test::runSegue(
+      "import " + shellQuoted(msrc12) + " --frames 100:399 --out " + shellQuoted(out) + " -q",
+      scratch.path());
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.err.find("note: frames 100..399 of 3538"), std::string::npos) << result.err;
+  auto whole = openCapture(msrc12);
+  auto part = readNativeCapture(out);
+  ASSERT_TRUE(whole && part) << part.status().describe();
+  ASSERT_EQ(part->frameCount(), 300);
+  const SkeletonTrack& a = whole->tracks().front();
+  const SkeletonTrack& b = part->tracks().front();
+  for (std::int64_t f : {0, 150, 299}) {
+    for (int j = 0; j < a.jointCount(); ++j) {
+      ASSERT_EQ(b.states(f)[static_cast<std::size_t>(j)],
+                a.states(f + 100)[static_cast<std::size_t>(j)]);
+      if (b.states(f)[static_cast<std::size_t>(j)] != TrackingState::NotTracked) {
+        EXPECT_TRUE(b.position(f, j).isApprox(a.position(f + 100, j), 1e-5F)) << f;
+      }
+    }
+  }
+  EXPECT_NEAR(b.timestamp(0), 0.0, 1e-9);
+  // Markers (MSRC-12 tags) inside the range keep their frames relative to it.
+  for (const FrameMarker& marker : part->markers()) {
+    EXPECT_GE(marker.frame, 0);
+    EXPECT_LT(marker.frame, 300);
+  }
 }
 
 TEST(ImportCommand, BadOptionsAndSourcesAreRefusedWithAMessage) {

@@ -199,6 +199,41 @@ TEST_F(NumpyArchives, ASimilarityArchiveHoldsTheMatrixOfTheNpyAndTheFramesOfItsR
   EXPECT_LE(firstFrames.size(), 16U);
 }
 
+// --frames: the archive holds those frames only; a similarity's rows keep the capture's frame
+// numbers.
+TEST_F(NumpyArchives, AFrameRangeKeepsItsFramesAndTheirNumbers) {
+  writeTakes();
+  const test::CliRunResult track =
+      test::runSegue("export " + shellQuoted(scratch_ / "first") + " --frames 10:19 --out " +
+                         shellQuoted(scratch_ / "part.npz"),
+                     scratch_.path());
+  ASSERT_EQ(track.exitCode, 0) << track.err;
+  const Json part = load(scratch_ / "part.npz");
+  ASSERT_TRUE(part.contains("positions"));
+  EXPECT_EQ(part["positions"]["shape"], Json::array({10, 20, 3}));
+  EXPECT_EQ(part["timestamps"]["values"][0].get<double>(), 0.0);
+  // Frames 10..19 are the ones whose left hand was lost: every one of them.
+  EXPECT_TRUE(part["positions"]["values"][static_cast<std::size_t>(7 * 3)].is_null());
+
+  const test::CliRunResult matrix = test::runSegue(
+      "similarity " + shellQuoted(scratch_ / "first") + " " + shellQuoted(scratch_ / "second") +
+          " -q --frames 40:139 --frames-b 100: --out " + shellQuoted(scratch_ / "part-m.npz"),
+      scratch_.path());
+  ASSERT_EQ(matrix.exitCode, 0) << matrix.err;
+  const Json m = load(scratch_ / "part-m.npz");
+  ASSERT_TRUE(m.contains("distances"));
+  EXPECT_EQ(m["distances"]["shape"], Json::array({100, 140}));
+  EXPECT_EQ(m["row_frames"]["values"][0].get<int>(), 40);
+  EXPECT_EQ(m["row_frames"]["values"][99].get<int>(), 139);
+  EXPECT_EQ(m["col_frames"]["values"][0].get<int>(), 100);
+  const test::CliRunResult wrong =
+      test::runSegue("similarity " + shellQuoted(scratch_ / "first") +
+                         " -q --frames 200:300 --out " + shellQuoted(scratch_ / "x.npz"),
+                     scratch_.path());
+  EXPECT_EQ(wrong.exitCode, 1);
+  EXPECT_NE(wrong.err.find("--frames 200:300"), std::string::npos) << wrong.err;
+}
+
 TEST_F(NumpyArchives, AGraphArchiveHoldsTheNodesEdgesAndCostsOfTheGraphsJson) {
   writeTakes();
   const test::CliRunResult run = test::runSegue(

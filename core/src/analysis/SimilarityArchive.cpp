@@ -10,10 +10,11 @@ namespace {
 
 // The first frame and the frame count of each of `cells` blocks of `block` frames.
 void blockFrames(std::int64_t cells, std::int64_t block, std::int64_t frames,
-                 std::vector<std::int64_t>& first, std::vector<std::int64_t>& count) {
+                 std::int64_t firstFrame, std::vector<std::int64_t>& first,
+                 std::vector<std::int64_t>& count) {
   for (std::int64_t cell = 0; cell < cells; ++cell) {
     const std::int64_t begin = cell * block;
-    first.push_back(begin);
+    first.push_back(firstFrame + begin);
     count.push_back(std::max<std::int64_t>(0, std::min(block, frames - begin)));
   }
 }
@@ -25,8 +26,10 @@ Status writeSimilarityArchive(const SimilarityArchive& archive, const std::files
   std::vector<std::int64_t> rowCount;
   std::vector<std::int64_t> colFirst;
   std::vector<std::int64_t> colCount;
-  blockFrames(archive.rows, archive.blockRows, archive.rowFrames, rowFirst, rowCount);
-  blockFrames(archive.cols, archive.blockCols, archive.colFrames, colFirst, colCount);
+  blockFrames(archive.rows, archive.blockRows, archive.rowFrames, archive.rowFirstFrame, rowFirst,
+              rowCount);
+  blockFrames(archive.cols, archive.blockCols, archive.colFrames, archive.colFirstFrame, colFirst,
+              colCount);
   const std::int64_t window = archive.window;
 
   NpzWriter npz;

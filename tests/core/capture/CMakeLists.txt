@@ -1,4 +1,5 @@
 segue_add_test(test_capture_model SOURCES SkeletonTrackTest.cpp DepthFrameTest.cpp CaptureTest.cpp
+               FrameRangeTest.cpp
                LIBS segue_capture)
 segue_add_test(test_native_format
                SOURCES DepthPngTest.cpp NativeFormatRoundTripTest.cpp NativeCaptureWriterTest.cpp

@@ -3,6 +3,7 @@
 // as a PCD or PLY cloud, ... Exporter options (segue plugins --options) are given as --option
 // key=value.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "CliSupport.h"
+#include "FrameRangeFlag.h"
 #include "PluginOptionFlags.h"
 #include "TrackSelection.h"
 #include "segue/plugin/PluginRegistry.h"
@@ -25,8 +27,25 @@ struct ExportOptions {
   std::filesystem::path out;
   std::string exporter;
   std::string track;
+  std::string frames;
   std::vector<std::string> options;
 };
+
+// "clouds/frame.ply", frame 42 -> "clouds/frame_000042.ply": one file per frame of a range,
+// numbered as in the source capture.
+std::filesystem::path sequenceFile(const std::filesystem::path& out, std::int64_t frame) {
+  char number[32];
+  std::snprintf(number, sizeof number, "_%06lld", static_cast<long long>(frame));
+  return out.parent_path() / (out.stem().string() + number + out.extension().string());
+}
+
+// An exporter that writes one frame (it takes a `frame` option: PCD, PLY) writes a range as a
+// sequence of files.
+bool writesOneFrame(const CaptureExporter& exporter) {
+  const auto options = exporter.options();
+  return std::any_of(options.begin(), options.end(),
+                     [](const PluginOptionInfo& option) { return option.name == "frame"; });
+}
 
 int runExport(const ExportOptions& options) {
   auto pluginOptions = parsePluginOptions(options.options);
@@ -43,8 +62,34 @@ int runExport(const ExportOptions& options) {
   const PluginRegistry& registry = processPluginRegistry();
   const CaptureExporter* exporter = options.exporter.empty() ? registry.exporterFor(options.out)
                                                              : registry.exporter(options.exporter);
-  if (Status written =
-          registry.write(*capture, track, options.out, *pluginOptions, options.exporter);
+  if (!options.frames.empty() && exporter != nullptr && writesOneFrame(*exporter)) {
+    if (pluginOptions->contains("frame")) {
+      return reportFailure(kCommand, Status(StatusCode::InvalidArgument,
+                                            "give --frames or --option frame, not both"));
+    }
+    auto range = parseFrameRange(options.frames, capture->frameCount());
+    if (!range) return reportFailure(kCommand, range.status());
+    for (std::int64_t f = range->first; f <= range->last; ++f) {
+      PluginOptions one = *pluginOptions;
+      one.set("frame", std::to_string(f));
+      const std::filesystem::path file = sequenceFile(options.out, f);
+      if (Status written = registry.write(*capture, track, file, one, options.exporter);
+          !written.isOk()) {
+        return reportFailure(kCommand, written);
+      }
+    }
+    std::printf("exported frames %lld..%lld of %s -> %s .. %s (%s)\n",
+                static_cast<long long>(range->first), static_cast<long long>(range->last),
+                options.source.c_str(), sequenceFile(options.out, range->first).string().c_str(),
+                sequenceFile(options.out, range->last).string().c_str(), exporter->name().c_str());
+    return kExitOk;
+  }
+  // Whole-capture exporters (BVH, NumPy) write the range as one file.
+  const std::string trackName = track != nullptr ? track->name() : std::string();
+  auto cut = withFrames(std::move(capture).value(), options.frames);
+  if (!cut) return reportFailure(kCommand, cut.status());
+  if (!trackName.empty()) track = cut->track(std::string_view(trackName));
+  if (Status written = registry.write(*cut, track, options.out, *pluginOptions, options.exporter);
       !written.isOk()) {
     return reportFailure(kCommand, written);
   }
@@ -75,6 +120,10 @@ Command makeExportCommand(CLI::App& parent) {
   command.app->add_option("--option", options->options,
                           "Exporter option key=value, repeatable (segue plugins --options), "
                           "e.g. --option frame=120 --option organised=0");
+  command.app->add_option("--frames", options->frames,
+                          "Only frames first:last, inclusive: a skeleton exporter writes them as "
+                          "one file, a cloud exporter one file per frame (out_NNNNNN.ply, "
+                          "numbered as in the capture)");
   command.run = [options] { return runExport(*options); };
   return command;
 }

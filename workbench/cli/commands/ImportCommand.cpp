@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "CliSupport.h"
+#include "FrameRangeFlag.h"
 #include "PluginOptionFlags.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
@@ -24,6 +25,7 @@ struct ImportOptions {
   std::filesystem::path out;
   std::vector<std::string> options;
   std::string importer;
+  std::string frames;
   bool quiet = false;
 };
 
@@ -45,6 +47,8 @@ int runImport(const ImportOptions& options) {
   const bool direct = !options.importer.empty() || !options.options.empty();
   auto capture = direct ? processPluginRegistry().open(source, *pluginOptions, options.importer)
                         : openCapture(source);
+  if (!capture) return reportFailure(kCommand, capture.status());
+  capture = withFrames(std::move(capture).value(), options.frames);
   if (!capture) return reportFailure(kCommand, capture.status());
 
   const ProgressReporter progress = stderrProgress(options.quiet);
@@ -79,6 +83,7 @@ Command makeImportCommand(CLI::App& parent) {
                    "as openni2://Dummy (segue plugins --devices lists them)")
       ->required();
   command.app->add_option("--out", options->out, "Native capture folder to create")->required();
+  command.app->add_option("--frames", options->frames, kFramesHelp);
   command.app->add_option("--option", options->options,
                           "Importer option key=value, repeatable (segue plugins --options), "
                           "e.g. --option frames=300 --option record_oni=take.oni");

@@ -17,6 +17,7 @@
 #include "segue/analysis/SelfLoop.h"
 #include "segue/analysis/SimilarityArchive.h"
 #include "segue/analysis/SimilarityOverview.h"
+#include "segue/capture/FrameRange.h"
 #include "segue/render/Heatmap.h"
 #include "segue/session/Session.h"
 #include "segue/util/NpyWriter.h"
@@ -40,17 +41,29 @@ struct SimilarityCommandOptions {
   double loopThreshold = SelfLoopOptions{}.threshold;
   double minLoopSeconds = SelfLoopOptions{}.minLoopSeconds;
   double maxPeriodSeconds = SelfLoopOptions{}.maxPeriodSeconds;
+  std::string frames;        // of the first capture
+  std::string secondFrames;  // of the second
   bool quiet = false;
 };
 
 struct Clip {
   Capture capture;
   PoseFeatures features;
+  std::int64_t firstFrame = 0;  // of the source capture: where --frames starts
 };
 
-Result<Clip> loadClip(const std::string& input, const std::string& track, const FeatureSpec& spec) {
+Result<Clip> loadClip(const std::string& input, const std::string& track, const FeatureSpec& spec,
+                      const std::string& frames, const std::string& flag) {
   Result<Capture> capture = openCapture(input);
   if (!capture) return capture.status();
+  std::int64_t firstFrame = 0;
+  if (!frames.empty()) {
+    auto range = parseFrameRange(frames, capture->frameCount(), flag);
+    if (!range) return Status(range.status()).within(Location{.file = input});
+    firstFrame = range->first;
+    capture = captureFrames(*capture, *range);
+    if (!capture) return capture.status();
+  }
   Result<const SkeletonTrack*> chosen = chooseTrack(*capture, track);
   if (!chosen) return chosen.status();
   Result<PoseFeatures> features = PoseFeatures::extract(**chosen, spec);
@@ -59,7 +72,7 @@ Result<Clip> loadClip(const std::string& input, const std::string& track, const 
     return status.within(Location{.file = input});
   }
   features->setName(capture->name());
-  return Clip{std::move(capture).value(), std::move(features).value()};
+  return Clip{std::move(capture).value(), std::move(features).value(), firstFrame};
 }
 
 // A matrix to write: the full DistMotion or its overview.
@@ -123,6 +136,8 @@ Status writeMatrix(const SimilarityCommandOptions& options, const Picture& pictu
   archive.fps = first.capture.fps();
   archive.rowCapture = first.capture.name();
   archive.colCapture = columns.capture.name();
+  archive.rowFirstFrame = first.firstFrame;
+  archive.colFirstFrame = columns.firstFrame;
   return writeSimilarityArchive(archive, options.out);
 }
 
@@ -147,11 +162,17 @@ int runSimilarity(const SimilarityCommandOptions& options) {
     std::cerr << "segue similarity: " << valid.describe() << "\n";
     return kExitUsageError;
   }
-  Result<Clip> first = loadClip(options.inputs[0], options.track, *spec);
+  if (!options.secondFrames.empty() && options.inputs.size() != 2) {
+    std::cerr << "segue similarity: --frames-b is for the second capture; give two\n";
+    return kExitUsageError;
+  }
+  Result<Clip> first =
+      loadClip(options.inputs[0], options.track, *spec, options.frames, "--frames");
   if (!first) return reportFailure(kCommand, first.status());
   std::unique_ptr<Clip> second;
   if (options.inputs.size() == 2) {
-    Result<Clip> loaded = loadClip(options.inputs[1], options.track, *spec);
+    Result<Clip> loaded =
+        loadClip(options.inputs[1], options.track, *spec, options.secondFrames, "--frames-b");
     if (!loaded) return reportFailure(kCommand, loaded.status());
     second = std::make_unique<Clip>(std::move(loaded).value());
   }
@@ -211,7 +232,8 @@ int runSimilarity(const SimilarityCommandOptions& options) {
       std::printf(
           "self-loop (%s rule): frame %lld -> %lld, %lld frames (%.3f s), DistMotion %.4f, "
           "W*DistMotion %.3g%s\n",
-          toString(rule), static_cast<long long>(loop->from), static_cast<long long>(loop->to),
+          toString(rule), static_cast<long long>(loop->from + first->firstFrame),
+          static_cast<long long>(loop->to + first->firstFrame),
           static_cast<long long>(loop->length), loop->lengthSeconds,
           static_cast<double>(loop->cost), loop->weightedCost, period.c_str());
       if (!loop->note.empty()) std::printf("  note: %s\n", loop->note.c_str());
@@ -278,6 +300,10 @@ Command makeSimilarityCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--min-loop", o->minLoopSeconds, "Shortest self-loop, seconds")
       ->capture_default_str();
+  app->add_option("--frames", o->frames,
+                  "Only frames first:last of the first capture, inclusive (also first: and "
+                  ":last); the .npz's row_frames keep the capture's numbering");
+  app->add_option("--frames-b", o->secondFrames, "Only frames first:last of the second capture");
   app->add_flag("-q,--quiet", o->quiet, "No progress on stderr");
   app->footer(
       "Exit codes: 0 success, 1 unreadable or unusable data, 2 bad command line, "

@@ -27,6 +27,8 @@ struct SimilarityArchive {
   std::int64_t colFrames = 0;
   std::int64_t blockRows = 1;  // frames per row (overview cell height)
   std::int64_t blockCols = 1;
+  std::int64_t rowFirstFrame = 0;  // the first row's frame in its capture (a --frames range)
+  std::int64_t colFirstFrame = 0;
   std::int64_t window = 0;
   double fps = 0.0;
   std::string rowCapture;

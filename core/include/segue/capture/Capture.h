@@ -105,6 +105,7 @@ class Capture {
   // --- depth stream
   bool hasDepth() const { return depth_ != nullptr; }
   const DepthSource* depthSource() const { return depth_.get(); }
+  const std::shared_ptr<const DepthSource>& sharedDepthSource() const { return depth_; }
   void setDepthSource(std::shared_ptr<const DepthSource> source,
                       std::size_t cacheBytes = kDefaultCacheBytes);
   std::optional<Intrinsics> intrinsics() const;
@@ -115,6 +116,7 @@ class Capture {
   // --- colour stream (optional; one image per frame, its own size)
   bool hasColour() const { return colour_ != nullptr; }
   const ColourSource* colourSource() const { return colour_.get(); }
+  const std::shared_ptr<const ColourSource>& sharedColourSource() const { return colour_; }
   // `registeredToDepth`: colour pixel ColourFrame::pixelRegisteredTo(u, v, ...) sees what depth
   // pixel (u, v) sees, because the device registered the streams while recording or the
   // capture was rendered so. Only then can

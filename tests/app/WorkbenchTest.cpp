@@ -37,6 +37,7 @@
 #include "capture/ReestimationController.h"
 #include "capture/TimelinePanel.h"
 #include "segue/capture/DepthFrame.h"
+#include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/session/Session.h"
@@ -205,6 +206,75 @@ TEST_F(WorkbenchTest, KeyboardStepsAndJumps) {
   EXPECT_TRUE(window_->timeline().playing());
   pressKey(*window_, Qt::Key_Space);
   EXPECT_FALSE(window_->timeline().playing());
+}
+
+// Kinect Studio's "save range as": I and O set the range at the main view's frame, shown on
+// the timeline; it is saved as a native capture that reopens with those frames, and as a PLY
+// file per frame numbered as in the capture.
+TEST_F(WorkbenchTest, TheTimelinesRangeIsSavedAsANativeCaptureAndAsAPlySequence) {
+  openSession();
+  SessionController& session = window_->session();
+  TimelinePanel& timeline = window_->timeline();
+  window_->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_.get()));
+  EXPECT_FALSE(timeline.selection().has_value());
+  session.setPrimaryFrame(5);
+  pressKey(*window_, Qt::Key_I);
+  session.setPrimaryFrame(14);
+  pressKey(*window_, Qt::Key_O);
+  ASSERT_TRUE(timeline.selection().has_value());
+  EXPECT_EQ(timeline.selection()->capture, 0);
+  EXPECT_EQ(timeline.selection()->frames, (FrameRange{5, 14}));
+  // An out point before the in point keeps a range: it starts at the capture's first frame.
+  session.setPrimaryFrame(3);
+  timeline.setOutPoint();
+  EXPECT_EQ(timeline.selection()->frames, (FrameRange{0, 3}));
+  session.setPrimaryFrame(5);
+  timeline.setInPoint();
+  session.setPrimaryFrame(14);
+  timeline.setOutPoint();
+  EXPECT_EQ(timeline.selection()->frames, (FrameRange{5, 14}));
+
+  test::ScratchDir scratch("timeline-range");
+  bool done = false;
+  bool succeeded = false;
+  QString message;
+  QObject::connect(&timeline, &TimelinePanel::selectionExported, [&](bool ok, const QString& text) {
+    done = true;
+    succeeded = ok;
+    message = text;
+  });
+  QString error;
+  const auto folder = scratch / "range";
+  ASSERT_TRUE(timeline.exportSelection(QString::fromStdString(folder.string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return done; }, 60000));
+  ASSERT_TRUE(succeeded) << message.toStdString();
+  auto saved = readNativeCapture(folder);
+  ASSERT_TRUE(saved) << saved.status().describe();
+  EXPECT_EQ(saved->frameCount(), 10);
+  const auto original = primaryCapture();
+  auto first = saved->depthFrame(0);
+  auto expected = original->depthFrame(5);
+  ASSERT_TRUE(first && expected);
+  EXPECT_EQ((*first)->millimetres()[1000], (*expected)->millimetres()[1000]);
+  EXPECT_EQ(saved->tracks().size(), original->tracks().size());
+
+  done = false;
+  std::filesystem::create_directories(scratch / "clouds");
+  ASSERT_TRUE(timeline.exportSelection(
+      QString::fromStdString((scratch / "clouds" / "take.ply").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return done; }, 120000));
+  ASSERT_TRUE(succeeded) << message.toStdString();
+  EXPECT_NE(message.indexOf(QStringLiteral("10 files like take_000005.ply")), -1)
+      << message.toStdString();
+  EXPECT_TRUE(std::filesystem::exists(scratch / "clouds" / "take_000005.ply"));
+  EXPECT_TRUE(std::filesystem::exists(scratch / "clouds" / "take_000014.ply"));
+  EXPECT_FALSE(std::filesystem::exists(scratch / "clouds" / "take_000015.ply"));
+  // A folder that holds something is never written into.
+  EXPECT_FALSE(timeline.exportSelection(QString::fromStdString(folder.string()), &error));
+  EXPECT_NE(error.indexOf(QStringLiteral("not empty")), -1) << error.toStdString();
 }
 
 // The frames a researcher looks for are a key away: Ctrl+Right / Ctrl+Left go to the next and

@@ -108,6 +108,14 @@ void MainWindow::buildAnalysisPanels() {
                   Qt::Horizontal);
   settledChecks_.push_back([this] { return plots_->settled(); });
   watchJobs(plots_->job());
+  watchJobs(timeline_->job());
+  connect(timeline_, &TimelinePanel::selectionExported, this,
+          [this](bool ok, const QString& message) {
+            if (ok)
+              statusText_->setText(message);
+            else
+              showFailure(tr("Saving the range failed"), message);
+          });
 }
 
 // The motion graph and the transition preview, tabbed and split with the plots along the bottom.
@@ -403,6 +411,10 @@ void MainWindow::buildMenus() {
   shortcut(tr("Previous frame"), QKeySequence(Qt::Key_Left), &TimelinePanel::stepBack);
   shortcut(tr("First frame"), QKeySequence(Qt::Key_Home), &TimelinePanel::goToStart);
   shortcut(tr("Last frame"), QKeySequence(Qt::Key_End), &TimelinePanel::goToEnd);
+  playback->addSeparator();
+  shortcut(tr("Range starts here (in)"), QKeySequence(Qt::Key_I), &TimelinePanel::setInPoint);
+  shortcut(tr("Range ends here (out)"), QKeySequence(Qt::Key_O), &TimelinePanel::setOutPoint);
+  playback->addAction(tr("Save range as..."), timeline_, &TimelinePanel::chooseExportSelection);
   playback->addSeparator();
   auto jump = [this, playback](const QString& text, const QKeySequence& keys, auto go) {
     QAction* action = playback->addAction(text, this, go);

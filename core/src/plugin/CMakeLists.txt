@@ -1,7 +1,7 @@
 # The plugin host: registry, loader, and openCapture's hook into the importers.
 
 segue_add_module(plugin
-  SOURCES PluginRegistry.cpp PluginLoader.cpp
+  SOURCES PluginRegistry.cpp PluginLoader.cpp FrameExport.cpp
   DEPENDS capture session
   PRIVATE_LIBS ${CMAKE_DL_LIBS})
 # The build tree's plugin folder, so that programs run from the build tree find the plugins.

@@ -11,7 +11,13 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <QFileDialog>
+#include <QMessageBox>
+
 #include <cmath>
+
+#include "segue/capture/NativeFormat.h"
+#include "segue/plugin/FrameExport.h"
 
 namespace segue::app {
 
@@ -62,6 +68,27 @@ TimelinePanel::TimelinePanel(SessionController& session, QWidget* parent)
   timeLabel_->setMinimumWidth(70);
   controls->addWidget(timeLabel_);
   layout->addLayout(controls);
+  // The range to save: in and out points at the main view's frame, then Save range as.
+  auto* range = new QHBoxLayout;
+  auto rangeButton = [this, range](const QString& text, const QString& tip) {
+    auto* b = new QToolButton(this);
+    b->setText(text);
+    b->setToolTip(tip);
+    range->addWidget(b);
+    return b;
+  };
+  connect(rangeButton(tr("[ In"), tr("The range to save starts at this frame (I)")),
+          &QToolButton::clicked, this, &TimelinePanel::setInPoint);
+  connect(rangeButton(tr("Out ]"), tr("The range to save ends at this frame (O)")),
+          &QToolButton::clicked, this, &TimelinePanel::setOutPoint);
+  saveRangeButton_ = rangeButton(tr("Save range as..."),
+                                 tr("Write the range as a native capture folder, a PLY or PCD "
+                                    "file per frame, or one BVH or NumPy file"));
+  saveRangeButton_->setObjectName(QStringLiteral("saveRangeButton"));
+  connect(saveRangeButton_, &QToolButton::clicked, this, &TimelinePanel::chooseExportSelection);
+  selectionLabel_ = new QLabel(this);
+  range->addWidget(selectionLabel_, 1);
+  layout->addLayout(range);
   strips_ = new TimelineStrips(this);
   layout->addWidget(strips_, 1);
 
@@ -72,12 +99,133 @@ TimelinePanel::TimelinePanel(SessionController& session, QWidget* parent)
   connect(strips_, &TimelineStrips::frameClicked, this, [this](int strip, std::int64_t frame) {
     session_.setPrimary({.capture = strip, .frame = frame});
   });
-  connect(&session_, &SessionController::sessionChanged, this, &TimelinePanel::rebuildStrips);
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    clearSelection();
+    rebuildStrips();
+  });
   connect(&session_, &SessionController::primaryChanged, this, &TimelinePanel::showPrimary);
   timer_.setTimerType(Qt::PreciseTimer);
   connect(&timer_, &QTimer::timeout, this, &TimelinePanel::advance);
+  const auto jobEnded = [this](const QString&, const QString& message) {
+    showSelection();
+    emit selectionExported(false, message);
+  };
+  connect(&rangeJob_, &JobSlot::failed, this, jobEnded);
+  connect(&rangeJob_, &JobSlot::cancelled, this, [jobEnded](const QString& name) {
+    jobEnded(name, tr("saving the range was cancelled"));
+  });
   rebuildStrips();
   showPrimary(session_.primary());
+  showSelection();
+}
+
+void TimelinePanel::setInPoint() {
+  const FrameRef at = session_.primary();
+  const auto capture = session_.capture(at.capture);
+  if (!capture || capture->frameCount() == 0) return;
+  FrameRange frames{at.frame, capture->frameCount() - 1};
+  if (selection_ && selection_->capture == at.capture && selection_->frames.last >= at.frame)
+    frames.last = selection_->frames.last;
+  selection_ = Selection{at.capture, frames};
+  showSelection();
+}
+
+void TimelinePanel::setOutPoint() {
+  const FrameRef at = session_.primary();
+  const auto capture = session_.capture(at.capture);
+  if (!capture || capture->frameCount() == 0) return;
+  FrameRange frames{0, at.frame};
+  if (selection_ && selection_->capture == at.capture && selection_->frames.first <= at.frame)
+    frames.first = selection_->frames.first;
+  selection_ = Selection{at.capture, frames};
+  showSelection();
+}
+
+void TimelinePanel::clearSelection() {
+  selection_.reset();
+  showSelection();
+}
+
+void TimelinePanel::showSelection() {
+  if (!selection_) {
+    strips_->setSelection(-1, 0, 0);
+    selectionLabel_->setText(tr("range: none (set In and Out, keys I and O)"));
+    saveRangeButton_->setEnabled(false);
+    return;
+  }
+  const auto capture = session_.capture(selection_->capture);
+  const double fps = capture ? capture->fps() : 30.0;
+  strips_->setSelection(selection_->capture, selection_->frames.first, selection_->frames.last);
+  selectionLabel_->setText(
+      tr("range: %1, frames %2..%3 (%4 frames, %5 s)")
+          .arg(session_.captureName(selection_->capture))
+          .arg(selection_->frames.first)
+          .arg(selection_->frames.last)
+          .arg(selection_->frames.count())
+          .arg(static_cast<double>(selection_->frames.count()) / fps, 0, 'f', 2));
+  saveRangeButton_->setEnabled(!rangeJob_.running());
+}
+
+bool TimelinePanel::exportSelection(const QString& target, QString* error) {
+  const auto fail = [error](const QString& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (!selection_) return fail(tr("no range selected: set In and Out first"));
+  const auto capture = session_.capture(selection_->capture);
+  if (!capture) return fail(tr("the range's capture is not loaded"));
+  const std::filesystem::path out = target.toStdString();
+  const FrameRange frames = selection_->frames;
+  const bool folder = out.extension().empty();
+  std::error_code ignored;
+  if (folder && std::filesystem::exists(out, ignored) &&
+      !(std::filesystem::is_directory(out, ignored) && std::filesystem::is_empty(out, ignored))) {
+    return fail(tr("%1 exists and is not empty: choose a new folder").arg(target));
+  }
+  saveRangeButton_->setEnabled(false);
+  rangeJob_.start([this, capture, frames, out, folder](const ProgressReporter& progress) {
+    Status status;
+    QString written;
+    if (folder) {
+      auto cut = captureFrames(*capture, frames);
+      status = cut ? writeNativeCapture(*cut, out, {}, progress) : cut.status();
+      written = tr("a native capture in %1").arg(QString::fromStdString(out.string()));
+    } else {
+      auto exported =
+          exportFrames(processPluginRegistry(), *capture, nullptr, frames, out, {}, {}, progress);
+      status = exported ? Status::ok() : exported.status();
+      if (exported) {
+        written = exported->filesWritten > 1
+                      ? tr("%1 files like %2 (%3)")
+                            .arg(exported->filesWritten)
+                            .arg(QString::fromStdString(
+                                frameSequenceFile(out, frames.first).filename().string()))
+                            .arg(QString::fromStdString(exported->exporter))
+                      : tr("%1 (%2)").arg(QString::fromStdString(out.string()),
+                                          QString::fromStdString(exported->exporter));
+      }
+    }
+    return std::function<void()>([this, status, written, frames] {
+      showSelection();
+      emit selectionExported(
+          status.isOk(),
+          status.isOk()
+              ? tr("frames %1..%2 saved as %3").arg(frames.first).arg(frames.last).arg(written)
+              : QString::fromStdString(status.describe()));
+    });
+  });
+  return true;
+}
+
+void TimelinePanel::chooseExportSelection() {
+  if (!selection_) return;
+  const QString target = QFileDialog::getSaveFileName(
+      this, tr("Save range as"), session_.captureName(selection_->capture) + tr("-range"),
+      tr("Native capture folder (*);;PLY cloud per frame (*.ply);;PCD cloud per frame (*.pcd);;"
+         "Skeleton as BVH (*.bvh);;Skeleton as NumPy arrays (*.npz)"));
+  if (target.isEmpty()) return;
+  QString error;
+  if (!exportSelection(target, &error)) QMessageBox::warning(this, tr("Save range"), error);
 }
 
 bool TimelinePanel::looping() const {

@@ -68,6 +68,13 @@ void TimelineStrips::setPlayhead(int strip, std::int64_t frame) {
   update();
 }
 
+void TimelineStrips::setSelection(int strip, std::int64_t first, std::int64_t last) {
+  selectionStrip_ = strip;
+  selectionFirst_ = first;
+  selectionLast_ = last;
+  update();
+}
+
 QRect TimelineStrips::stripRect(int index) const {
   return {kNameWidth, kGap + index * (kStripHeight + kGap), std::max(10, width() - kNameWidth - 8),
           kStripHeight};
@@ -165,6 +172,15 @@ void TimelineStrips::paintEvent(QPaintEvent*) {
       painter.setPen(QPen(QColor(250, 120, 120), 1, Qt::DashLine));
       painter.drawLine(QPointF(area.left(), yOf(entry.fitThreshold)),
                        QPointF(area.right(), yOf(entry.fitThreshold)));
+    }
+    if (k == selectionStrip_) {  // the range to save: shaded, with its ends drawn
+      const double x0 = cellLeft(rect, selectionFirst_, entry.frames);
+      const double x1 = cellLeft(rect, selectionLast_ + 1, entry.frames);
+      painter.fillRect(QRectF(x0, rect.top(), std::max(2.0, x1 - x0), rect.height()),
+                       QColor(90, 160, 255, 90));
+      painter.setPen(QPen(QColor(120, 190, 255), 2));
+      painter.drawLine(QPointF(x0, rect.top() - 2), QPointF(x0, rect.bottom() + 2));
+      painter.drawLine(QPointF(x1, rect.top() - 2), QPointF(x1, rect.bottom() + 2));
     }
     if (k == playheadStrip_) {  // drawn last: above the bands
       const double x = cellCentre(rect, playheadFrame_, entry.frames);

@@ -43,6 +43,8 @@ class TimelineStrips : public QWidget {
   void setStatuses(int strip, std::vector<std::uint8_t> statuses, std::vector<double> fit,
                    double threshold);
   void setPlayhead(int strip, std::int64_t frame);
+  // The frames first..last of one strip shaded as the selected range (strip -1: none).
+  void setSelection(int strip, std::int64_t first, std::int64_t last);
   int stripCount() const { return static_cast<int>(strips_.size()); }
   const StripData& strip(int index) const { return strips_[static_cast<std::size_t>(index)]; }
 
@@ -72,6 +74,9 @@ class TimelineStrips : public QWidget {
   int playheadStrip_ = -1;
   std::int64_t playheadFrame_ = 0;
   int dragStrip_ = -1;
+  int selectionStrip_ = -1;
+  std::int64_t selectionFirst_ = 0;
+  std::int64_t selectionLast_ = 0;
 };
 
 }  // namespace segue::app

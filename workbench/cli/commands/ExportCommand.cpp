@@ -3,7 +3,6 @@
 // as a PCD or PLY cloud, ... Exporter options (segue plugins --options) are given as --option
 // key=value.
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,9 +10,9 @@
 #include <vector>
 
 #include "CliSupport.h"
-#include "FrameRangeFlag.h"
 #include "PluginOptionFlags.h"
 #include "TrackSelection.h"
+#include "segue/plugin/FrameExport.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/Session.h"
 
@@ -31,22 +30,6 @@ struct ExportOptions {
   std::vector<std::string> options;
 };
 
-// "clouds/frame.ply", frame 42 -> "clouds/frame_000042.ply": one file per frame of a range,
-// numbered as in the source capture.
-std::filesystem::path sequenceFile(const std::filesystem::path& out, std::int64_t frame) {
-  char number[32];
-  std::snprintf(number, sizeof number, "_%06lld", static_cast<long long>(frame));
-  return out.parent_path() / (out.stem().string() + number + out.extension().string());
-}
-
-// An exporter that writes one frame (it takes a `frame` option: PCD, PLY) writes a range as a
-// sequence of files.
-bool writesOneFrame(const CaptureExporter& exporter) {
-  const auto options = exporter.options();
-  return std::any_of(options.begin(), options.end(),
-                     [](const PluginOptionInfo& option) { return option.name == "frame"; });
-}
-
 int runExport(const ExportOptions& options) {
   auto pluginOptions = parsePluginOptions(options.options);
   if (!pluginOptions) return reportFailure(kCommand, pluginOptions.status());
@@ -62,34 +45,27 @@ int runExport(const ExportOptions& options) {
   const PluginRegistry& registry = processPluginRegistry();
   const CaptureExporter* exporter = options.exporter.empty() ? registry.exporterFor(options.out)
                                                              : registry.exporter(options.exporter);
-  if (!options.frames.empty() && exporter != nullptr && writesOneFrame(*exporter)) {
-    if (pluginOptions->contains("frame")) {
-      return reportFailure(kCommand, Status(StatusCode::InvalidArgument,
-                                            "give --frames or --option frame, not both"));
-    }
+  if (!options.frames.empty()) {
     auto range = parseFrameRange(options.frames, capture->frameCount());
     if (!range) return reportFailure(kCommand, range.status());
-    for (std::int64_t f = range->first; f <= range->last; ++f) {
-      PluginOptions one = *pluginOptions;
-      one.set("frame", std::to_string(f));
-      const std::filesystem::path file = sequenceFile(options.out, f);
-      if (Status written = registry.write(*capture, track, file, one, options.exporter);
-          !written.isOk()) {
-        return reportFailure(kCommand, written);
-      }
+    auto written = exportFrames(registry, *capture, track, *range, options.out, *pluginOptions,
+                                options.exporter);
+    if (!written) return reportFailure(kCommand, written.status());
+    if (exporter != nullptr && exportsOneFrame(*exporter)) {  // a file per frame
+      std::printf(
+          "exported frames %lld..%lld of %s -> %s .. %s (%s)\n",
+          static_cast<long long>(range->first), static_cast<long long>(range->last),
+          options.source.c_str(), frameSequenceFile(options.out, range->first).string().c_str(),
+          frameSequenceFile(options.out, range->last).string().c_str(), written->exporter.c_str());
+    } else {
+      std::printf("exported frames %lld..%lld of %s -> %s (%s)\n",
+                  static_cast<long long>(range->first), static_cast<long long>(range->last),
+                  options.source.c_str(), options.out.string().c_str(), written->exporter.c_str());
     }
-    std::printf("exported frames %lld..%lld of %s -> %s .. %s (%s)\n",
-                static_cast<long long>(range->first), static_cast<long long>(range->last),
-                options.source.c_str(), sequenceFile(options.out, range->first).string().c_str(),
-                sequenceFile(options.out, range->last).string().c_str(), exporter->name().c_str());
     return kExitOk;
   }
-  // Whole-capture exporters (BVH, NumPy) write the range as one file.
-  const std::string trackName = track != nullptr ? track->name() : std::string();
-  auto cut = withFrames(std::move(capture).value(), options.frames);
-  if (!cut) return reportFailure(kCommand, cut.status());
-  if (!trackName.empty()) track = cut->track(std::string_view(trackName));
-  if (Status written = registry.write(*cut, track, options.out, *pluginOptions, options.exporter);
+  if (Status written =
+          registry.write(*capture, track, options.out, *pluginOptions, options.exporter);
       !written.isOk()) {
     return reportFailure(kCommand, written);
   }

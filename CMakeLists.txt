@@ -39,6 +39,8 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# glTF files through Debian's libtinygltf-dev (a shared library there).
+find_package(TinyGLTF REQUIRED)
 if(SEGUE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

@@ -54,6 +54,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Building plugins against the SDK needs these headers and the tools; running Segue does not.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "cmake, g++, pkg-config, libeigen3-dev, libpng-dev, nlohmann-json3-dev, libzip-dev")
+    "cmake, g++, pkg-config, libeigen3-dev, libpng-dev, nlohmann-json3-dev, libzip-dev, "
+    "libtinygltf-dev")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

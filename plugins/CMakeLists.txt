@@ -41,7 +41,7 @@ set_target_properties(segue_plugin_common PROPERTIES CXX_VISIBILITY_PRESET hidde
 segue_target_warnings(segue_plugin_common)
 segue_target_optimised(segue_plugin_common)
 
-foreach(plugin kinect_skeletons depth_images point_clouds bvh c3d numpy openni2)
+foreach(plugin kinect_skeletons depth_images point_clouds bvh c3d gltf numpy openni2)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
     add_subdirectory(${plugin})
   endif()

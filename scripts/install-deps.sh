@@ -13,6 +13,7 @@ packages=(
   xvfb xauth mesa-utils
   python3 python3-numpy python3-scipy
   libexpat1-dev
+  libtinygltf-dev  # glTF 2.0 (.glb) skeleton animations
   libzip-dev  # .npz archives (segue export, similarity and graph write NumPy's format)
   libopenmpi-dev openmpi-bin  # segue corpus across ranks (SEGUE_WITH_MPI, on in the ci preset)
   graphviz  # checks that exported DOT files parse

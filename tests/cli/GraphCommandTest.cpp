@@ -62,7 +62,8 @@ TEST_F(GraphCommand, WritesTheGraphInEveryFormatAndAStitchedWalk) {
       captures() + " --all-minima --radius 10 --threshold 0.15 --no-loops -q --out " +
       shellQuoted(graphFile) + " --graphml " + shellQuoted(scratch_ / "graph.graphml") + " --dot " +
       shellQuoted(scratch_ / "graph.dot") + " --walk 4 --seed 2 --smooth-frames 3 --stitched " +
-      shellQuoted(scratch_ / "walk") + " --walk-report " + shellQuoted(scratch_ / "walk.json"));
+      shellQuoted(scratch_ / "walk") + " --walk-report " + shellQuoted(scratch_ / "walk.json") +
+      " --glb " + shellQuoted(scratch_ / "walk.glb"));
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_NE(result.out.find("2 clips; 0 self-loops"), std::string::npos) << result.out;
 
@@ -75,6 +76,12 @@ TEST_F(GraphCommand, WritesTheGraphInEveryFormatAndAStitchedWalk) {
   EXPECT_EQ(std::get<std::string>(graph->parameters().at("transition_mode")), "all_local_minima");
   EXPECT_NE(readText(scratch_ / "graph.graphml").find("<graphml"), std::string::npos);
   EXPECT_NE(readText(scratch_ / "graph.dot").find("digraph motion_graph"), std::string::npos);
+  // The smoothed walk as glTF: a binary glTF with the walk's animation (core's tests check its
+  // structure and replay it).
+  const std::string glb = readText(scratch_ / "walk.glb");
+  ASSERT_GT(glb.size(), 1000U);
+  EXPECT_EQ(glb.substr(0, 4), "glTF");
+  EXPECT_NE(glb.find("\"animations\""), std::string::npos);
 
   const auto report = nlohmann::json::parse(readText(scratch_ / "walk.json"));
   EXPECT_EQ(report["segments"].size(), 4U);

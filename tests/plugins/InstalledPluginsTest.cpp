@@ -22,7 +22,7 @@ TEST(InstalledPlugins, EveryPluginLoads) {
   for (const auto& plugin : registry.plugins())
     names.push_back(plugin.name);
   for (const char* expected :
-       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "c3d", "numpy", "openni2"}) {
+       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "c3d", "gltf", "numpy", "openni2"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
   for (const char* importer :
@@ -30,7 +30,7 @@ TEST(InstalledPlugins, EveryPluginLoads) {
         "png_depth", "point_cloud", "bvh", "c3d", "oni", "openni2_live"}) {
     EXPECT_NE(registry.importer(importer), nullptr) << importer;
   }
-  for (const char* exporter : {"bvh_writer", "npz"})
+  for (const char* exporter : {"bvh_writer", "npz", "gltf"})
     EXPECT_NE(registry.exporter(exporter), nullptr) << exporter;
 }
 

@@ -403,6 +403,14 @@ TEST_F(TransitionPreviewPanelTest, ExportsPngSequenceVideoAndBvh) {
   EXPECT_EQ(document->frameCount, frames);
   EXPECT_EQ(static_cast<int>(document->joints.size()), clips().rig().jointCount());
   EXPECT_NEAR(document->frameTime, 1.0 / result.sampleRate, 1e-6);
+  // glTF: a file whose animation has a key per frame of the preview.
+  const std::filesystem::path glb = scratch.path() / "preview.glb";
+  ASSERT_TRUE(panel().exportGltf(QString::fromStdString(glb.string()), &error))
+      << error.toStdString();
+  const std::string glbBytes = test::readText(glb);
+  ASSERT_GT(glbBytes.size(), 1000U);
+  EXPECT_EQ(glbBytes.substr(0, 4), "glTF");
+  EXPECT_NE(glbBytes.find("\"name\":\"transition\""), std::string::npos);
   // A bad size is refused, nothing started.
   EXPECT_FALSE(
       panel().exportPngSequence(QString::fromStdString(folder.string()), 161, 120, &error));

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "segue/animation/Bvh.h"
+#include "segue/animation/Gltf.h"
 #include "segue/render/AnimationExport.h"
 #include "transition/TransitionPreview.h"
 
@@ -83,6 +84,18 @@ bool PreviewExport::writeBvh(const PlayedPreview* preview, const QString& file, 
   }
   const Status written = segue::writeBvh(file.toStdString(), preview->animator->rig(),
                                          preview->result.poses, preview->result.sampleRate);
+  if (!written.isOk() && error != nullptr) *error = QString::fromStdString(written.describe());
+  return written.isOk();
+}
+
+bool PreviewExport::writeGltf(const PlayedPreview* preview, const QString& file, QString* error) {
+  if (preview == nullptr) {
+    if (error != nullptr) *error = tr("nothing to export: no preview");
+    return false;
+  }
+  const Status written =
+      segue::writeGltf(file.toStdString(), preview->animator->rig(), preview->result.poses,
+                       preview->result.sampleRate, {.animationName = "transition"});
   if (!written.isOk() && error != nullptr) *error = QString::fromStdString(written.describe());
   return written.isOk();
 }

@@ -34,6 +34,8 @@ class PreviewExport : public QObject {
   bool startVideo(const PlayedPreview* preview, const QString& file, int width, int height,
                   QString* error);
   static bool writeBvh(const PlayedPreview* preview, const QString& file, QString* error);
+  // The preview as a glTF 2.0 skinned skeleton animation (.glb).
+  static bool writeGltf(const PlayedPreview* preview, const QString& file, QString* error);
   bool running() const { return renderer_ != nullptr; }
 
  signals:

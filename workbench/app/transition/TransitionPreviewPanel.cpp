@@ -178,6 +178,8 @@ QHBoxLayout* TransitionPreviewPanel::buildTransport() {
   exportMenu->addAction(tr("Video (.mp4, .ogv)..."), this,
                         [this] { chooseExport(ExportKind::Video); });
   exportMenu->addAction(tr("BVH animation..."), this, [this] { chooseExport(ExportKind::Bvh); });
+  exportMenu->addAction(tr("glTF animation (.glb)..."), this,
+                        [this] { chooseExport(ExportKind::Gltf); });
   exportButton_->setMenu(exportMenu);
   transport->addWidget(playButton_);
   transport->addWidget(triggerSlider_, 1);
@@ -752,6 +754,10 @@ bool TransitionPreviewPanel::exportBvh(const QString& file, QString* error) cons
   return PreviewExport::writeBvh(preview(), file, error);
 }
 
+bool TransitionPreviewPanel::exportGltf(const QString& file, QString* error) const {
+  return PreviewExport::writeGltf(preview(), file, error);
+}
+
 void TransitionPreviewPanel::chooseExport(ExportKind kind) {
   QString error;
   bool started = false;
@@ -767,6 +773,14 @@ void TransitionPreviewPanel::chooseExport(ExportKind kind) {
                                      tr("H.264 video (*.mp4);;Ogg Theora video (*.ogv)"));
     if (file.isEmpty()) return;
     started = exportVideo(file, std::max(16, size.width()), std::max(16, size.height()), &error);
+  } else if (kind == ExportKind::Gltf) {
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Export glTF"), QStringLiteral("transition.glb"), tr("glTF 2.0 binary (*.glb)"));
+    if (file.isEmpty()) return;
+    if (exportGltf(file, &error)) {
+      caption_->setText(tr("glTF written to %1").arg(file.toHtmlEscaped()));
+      return;
+    }
   } else {
     const QString file = QFileDialog::getSaveFileName(this, tr("Export BVH"), QString(),
                                                       tr("BVH animation (*.bvh)"));

@@ -57,7 +57,7 @@ class TransitionPreviewPanel : public QWidget {
 
   ~TransitionPreviewPanel() override;
 
-  enum class ExportKind { PngSequence, Video, Bvh };
+  enum class ExportKind { PngSequence, Video, Bvh, Gltf };
   // Asks where, then exports the preview: PNG frames, an Ogg Theora video, or BVH.
   void chooseExport(ExportKind kind);
 
@@ -111,6 +111,7 @@ class TransitionPreviewPanel : public QWidget {
   bool exportPngSequence(const QString& folder, int width, int height, QString* error);
   bool exportVideo(const QString& file, int width, int height, QString* error);
   bool exportBvh(const QString& file, QString* error) const;
+  bool exportGltf(const QString& file, QString* error) const;
 
  public slots:
   // A motion-graph edge: the source clip of `sourceCapture` triggered at its frame

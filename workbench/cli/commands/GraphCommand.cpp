@@ -49,6 +49,7 @@ struct GraphOptions : GraphSearchFlags {
   int smoothFrames = kDefaultSmoothedFrames;
   std::string walkReport;
   std::string bvh;
+  std::string glb;
   WalkAnimationOptions animation;  // its folder empty: no animation
   bool quiet = false;
 };
@@ -238,18 +239,19 @@ int runWalk(const GraphOptions& options, const MotionGraph& graph, const std::ve
       return code;
     }
   }
-  if (!options.bvh.empty()) {
-    const CaptureExporter* exporter = processPluginRegistry().exporterFor(options.bvh);
+  // The smoothed walk as BVH and as glTF, through their exporter plugins.
+  for (const std::string& file : {options.bvh, options.glb}) {
+    if (file.empty()) continue;
+    const CaptureExporter* exporter = processPluginRegistry().exporterFor(file);
     if (exporter == nullptr) {
-      return reportFailure(kCommand,
-                           Status(StatusCode::Unsupported,
-                                  "no installed exporter writes BVH; the walk was not written "
-                                  "as BVH (use --stitched for CSV)",
-                                  Location{.file = options.bvh}));
+      return reportFailure(kCommand, Status(StatusCode::Unsupported,
+                                            "no installed exporter writes this file; the walk was "
+                                            "not written to it (use --stitched for CSV)",
+                                            Location{.file = file}));
     }
     Capture capture("walk", fps);
     capture.addTrack(stitched->smoothed);
-    if (Status s = exporter->write(capture, &capture.tracks().front(), options.bvh, {}); !s) {
+    if (Status s = exporter->write(capture, &capture.tracks().front(), file, {}); !s) {
       return reportFailure(kCommand, s);
     }
   }
@@ -271,9 +273,9 @@ int runGraph(GraphOptions options, const CLI::App& app) {
   if (valid && !options.animation.folder.empty()) valid = validate(options.animation);
   if (valid && options.walk.empty() &&
       !(options.stitched.empty() && options.walkReport.empty() && options.bvh.empty() &&
-        options.animation.folder.empty())) {
+        options.glb.empty() && options.animation.folder.empty())) {
     valid = Status(StatusCode::InvalidArgument,
-                   "--stitched, --walk-report, --bvh and an animation need --walk");
+                   "--stitched, --walk-report, --bvh, --glb and an animation need --walk");
   }
   if (!valid) {
     std::cerr << "segue graph: " << valid.describe() << "\n";
@@ -392,6 +394,8 @@ void addWalkFlags(CLI::App* app, const std::shared_ptr<GraphOptions>& o) {
   app->add_option("--walk-report", o->walkReport,
                   "Write the walk's seam and smoothness metrics (JSON)");
   app->add_option("--bvh", o->bvh, "Write the stitched walk as BVH (needs a BVH exporter)");
+  app->add_option("--glb", o->glb,
+                  "Write the stitched walk as a glTF 2.0 skinned skeleton animation (.glb)");
 }
 
 // What graph and animate end with: --quiet, the footer, and the run.

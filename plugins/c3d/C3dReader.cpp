@@ -258,12 +258,15 @@ Result<C3dTrial> parseC3d(std::span<const std::uint8_t> bytes, const std::string
   double scale = numbers.f32(12);
   std::int64_t dataStart = numbers.u16(16);
   double rate = numbers.f32(20);
-  const std::int64_t points =
-      static_cast<std::int64_t>(parameters.number(numbers, "POINT:USED").value_or(headerPoints));
+  // Counts read from the parameters (a float parameter may hold anything) must be whole words.
+  const auto count = [](std::optional<double> value, std::int64_t fallback) {
+    return value && *value >= 0.0 && *value <= 65535.0 ? static_cast<std::int64_t>(*value)
+                                                       : fallback;
+  };
+  const std::int64_t points = count(parameters.number(numbers, "POINT:USED"), headerPoints);
   scale = parameters.number(numbers, "POINT:SCALE").value_or(scale);
   rate = parameters.number(numbers, "POINT:RATE").value_or(rate);
-  dataStart = static_cast<std::int64_t>(
-      parameters.number(numbers, "POINT:DATA_START").value_or(static_cast<double>(dataStart)));
+  dataStart = count(parameters.number(numbers, "POINT:DATA_START"), dataStart);
   if (last < first) {
     return Status(StatusCode::Malformed,
                   "the header's last frame " + std::to_string(last) + " is before its first " +
@@ -369,8 +372,9 @@ Result<C3dTrial> parseC3d(std::span<const std::uint8_t> bytes, const std::string
       trial.points[sample] = seen ? position : Eigen::Vector3f::Zero();
       trial.measured[sample] = seen ? 1 : 0;
       trial.residuals[sample] =
-          seen ? static_cast<float>((static_cast<std::int64_t>(residualWord) & 0xFF) *
-                                    std::abs(scale))
+          seen ? static_cast<float>(
+                     (static_cast<std::int64_t>(std::min(residualWord, 65535.0)) & 0xFF) *
+                     std::abs(scale))
                : -1.0F;
     }
   }

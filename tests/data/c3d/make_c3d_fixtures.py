@@ -6,7 +6,11 @@ The fixtures are one trial written three ways (Intel float, DEC float, MIPS inte
 the 24 markers of a Plug-in Gait upper and lower body plus one unlabelled marker, 10 frames at
 50 Hz, in millimetres with Z up. Marker m of frame f sits at
     x = 100 m + 10 f,  y = 20 m,  z = 1000 + 5 m
-except that LFIN is not seen in frame 3 (a negative residual word)."""
+except that LFIN is not seen in frame 3 (a negative residual word).
+
+../bad/c3d/huge_residual.c3d is not made here: the C3D fuzzer found it (a file cut short whose
+residual words, read with truncated=keep, are far beyond an integer's range) and it is kept as
+it was found."""
 import os
 import struct
 

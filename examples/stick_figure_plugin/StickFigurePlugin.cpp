@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -118,8 +119,16 @@ class StickFigureImporter final : public segue::CaptureImporter {
                            "expected x y z for each of the " + std::to_string(joints.size()) +
                                " joints; joint '" + joints[j].name + "' is short");
           }
-          const Eigen::Vector3f p(std::strtof(x.c_str(), nullptr), std::strtof(y.c_str(), nullptr),
-                                  std::strtof(z.c_str(), nullptr));
+          Eigen::Vector3f p;
+          for (int axis = 0; axis < 3; ++axis) {
+            const std::string& word = axis == 0 ? x : axis == 1 ? y : z;
+            char* end = nullptr;
+            p[axis] = std::strtof(word.c_str(), &end);
+            if (end != word.c_str() + word.size()) {
+              return problem(path, lineNumber,
+                             "joint '" + joints[j].name + "': '" + word + "' is not a number");
+            }
+          }
           if (p.array().isNaN().any()) {
             states[j] = segue::TrackingState::NotTracked;
             confidences[j] = 0.0F;

@@ -63,6 +63,11 @@ if "$segue" info "$scratch/short.stick" 2> "$scratch/short.txt"; then
   fail "a frame with too few coordinates was accepted"
 fi
 grep -q "short.stick.*4" "$scratch/short.txt" || { cat "$scratch/short.txt"; fail "no file and line"; }
+printf 'stick-figure 1\nfps 30\njoint pelvis - Pelvis\nframe 0.0 1 two 3\n' > "$scratch/word.stick"
+if "$segue" info "$scratch/word.stick" 2> "$scratch/word.txt"; then
+  fail "a word where a coordinate belongs was accepted"
+fi
+grep -q "'two' is not a number" "$scratch/word.txt" || { cat "$scratch/word.txt"; fail "no reason"; }
 
 # Installed into the prefix's plugin folder, it loads without SEGUE_PLUGIN_PATH.
 cmake --install "$scratch/example" > /dev/null

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "BvhReader.h"
+#include "ExportedTrack.h"
 #include "segue/animation/Bvh.h"
 #include "segue/plugin/PluginApi.h"
 
@@ -67,23 +68,16 @@ class BvhExporter final : public CaptureExporter {
   }
   Status write(const Capture& capture, const SkeletonTrack* track,
                const std::filesystem::path& path, const PluginOptions& options) const override {
-    if (track == nullptr) {
-      for (TrackRole role : {TrackRole::Reestimated, TrackRole::Derived, TrackRole::Sensor}) {
-        if ((track = capture.track(role)) != nullptr) break;
-      }
-    }
-    if (track == nullptr && !capture.tracks().empty()) track = &capture.tracks().front();
-    if (track == nullptr) {
-      return Status(StatusCode::InvalidArgument, "capture has no skeleton track to export",
-                    Location{.file = path.string()});
-    }
+    auto exported = exportedTrack(
+        capture, track, {TrackRole::Reestimated, TrackRole::Derived, TrackRole::Sensor}, path);
+    if (!exported) return exported.status();
     auto fps = options.number("fps", capture.fps());
     if (!fps) return fps.status();
     auto units = options.number("units_per_metre", 100.0);
     if (!units) return units.status();
     segue::BvhWriteOptions write;
     write.unitsPerMetre = *units;
-    return writeTrackBvh(path, *track, *fps, nullptr, write);
+    return writeTrackBvh(path, **exported, *fps, nullptr, write);
   }
 };
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace segue::plugins {
@@ -306,15 +307,12 @@ Result<C3dTrial> parseC3d(std::span<const std::uint8_t> bytes, const std::string
   for (std::size_t i = 0; i < trial.labels.size(); ++i) {
     if (trial.labels[i].empty()) trial.labels[i] = "marker_" + std::to_string(i + 1);
   }
-  // Duplicate labels get a suffix: joint names must be unique.
-  for (std::size_t i = 0; i < trial.labels.size(); ++i) {
-    int copy = 1;
-    for (std::size_t j = 0; j < i; ++j) {
-      if (trial.labels[j] == trial.labels[i]) {
-        trial.labels[i] += "_" + std::to_string(++copy);
-        j = static_cast<std::size_t>(-1);  // compare the new name from the start
-      }
-    }
+  // Duplicate labels get a suffix (_2, _3, ...): joint names must be unique.
+  std::set<std::string> taken;
+  for (std::string& label : trial.labels) {
+    const std::string base = label;
+    for (int copy = 2; !taken.insert(label).second; ++copy)
+      label = base + "_" + std::to_string(copy);
   }
 
   const std::size_t word = trial.floatStorage ? 4 : 2;

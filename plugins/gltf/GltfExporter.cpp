@@ -1,5 +1,7 @@
 #include "GltfExporter.h"
 
+#include "ExportedTrack.h"
+#include "FlagOption.h"
 #include "segue/animation/Gltf.h"
 
 namespace segue::plugins {
@@ -7,24 +9,17 @@ namespace segue::plugins {
 Status GltfTrackExporter::write(const Capture& capture, const SkeletonTrack* track,
                                 const std::filesystem::path& path,
                                 const PluginOptions& options) const {
-  if (track == nullptr) {
-    for (TrackRole role : {TrackRole::Reestimated, TrackRole::Derived, TrackRole::Sensor}) {
-      if ((track = capture.track(role)) != nullptr) break;
-    }
-  }
-  if (track == nullptr && !capture.tracks().empty()) track = &capture.tracks().front();
-  if (track == nullptr) {
-    return Status(StatusCode::InvalidArgument, "capture has no skeleton track to export",
-                  Location{.file = path.string()});
-  }
+  auto exported = exportedTrack(
+      capture, track, {TrackRole::Reestimated, TrackRole::Derived, TrackRole::Sensor}, path);
+  if (!exported) return exported.status();
   auto fps = options.number("fps", capture.fps());
   if (!fps) return fps.status();
-  auto bones = options.number("bones", 1.0);
+  auto bones = flagOption(options, "bones", true);
   if (!bones) return bones.status();
   GltfWriteOptions write;
   write.animationName = capture.name();
-  write.boneMesh = *bones != 0.0;
-  return writeTrackGltf(path, *track, *fps, nullptr, write);
+  write.boneMesh = *bones;
+  return writeTrackGltf(path, **exported, *fps, nullptr, write);
 }
 
 }  // namespace segue::plugins

@@ -1,5 +1,6 @@
 #include "NumpyExporter.h"
 
+#include "ExportedTrack.h"
 #include "segue/capture/TrackArchive.h"
 
 namespace segue::plugins {
@@ -8,14 +9,9 @@ Status NumpyTrackExporter::write(const Capture& capture, const SkeletonTrack* tr
                                  const std::filesystem::path& path,
                                  const PluginOptions& options) const {
   (void)options;
-  if (track == nullptr) track = capture.track(TrackRole::Sensor);
-  if (track == nullptr && !capture.tracks().empty()) track = &capture.tracks().front();
-  if (track == nullptr) {
-    return Status(StatusCode::InvalidArgument,
-                  "capture " + capture.name() + " has no skeleton track to export",
-                  Location{.file = path.string()});
-  }
-  return writeTrackArchive(capture, *track, path);
+  auto exported = exportedTrack(capture, track, {TrackRole::Sensor}, path);
+  if (!exported) return exported.status();
+  return writeTrackArchive(capture, **exported, path);
 }
 
 }  // namespace segue::plugins

@@ -25,17 +25,7 @@ class GraphCommand : public ::testing::Test {
   // Two takes of one motion with sensor jitter: "first" plays motion time 0..8 s, "second"
   // plays 4..8 s then 0..4 s, so transitions exist both ways and form cycles.
   void SetUp() override {
-    const test::ArticulatedMotion motion(7);
-    const SkeletonTrack first = test::sampleMotion(motion, "sensor", 240, 0.0, 30.0, 0.002, 1);
-    const SkeletonTrack late = test::sampleMotion(motion, "late", 120, 120.0, 30.0, 0.002, 2);
-    const SkeletonTrack early = test::sampleMotion(motion, "early", 120, 0.0, 30.0, 0.002, 3);
-    SkeletonTrack second("sensor", TrackRole::Sensor, first.jointSetPtr());
-    for (const SkeletonTrack* half : {&late, &early}) {
-      for (std::int64_t f = 0; f < half->frameCount(); ++f) {
-        second.appendFrame(static_cast<double>(second.frameCount()) / 30.0, half->positions(f),
-                           half->states(f), half->confidences(f));
-      }
-    }
+    const auto [first, second] = test::twoTakesOfOneMotion();
     for (const auto& [name, track] :
          {std::pair{"first", &first},
           std::pair{"second", static_cast<const SkeletonTrack*>(&second)}}) {

@@ -37,21 +37,11 @@ class NumpyArchives : public ::testing::Test {
   // 0..4 s, so the motion graph has transitions both ways. In "first", the left hand is lost in
   // frames 10..19.
   void writeTakes() {
-    const test::ArticulatedMotion motion(7);
-    SkeletonTrack first = test::sampleMotion(motion, "sensor", 240, 0.0, 30.0, 0.002, 1);
+    auto [first, second] = test::twoTakesOfOneMotion();
     const int hand = *first.jointSet().indexOf(Anatomy::HandLeft);
     for (std::int64_t f = 10; f < 20; ++f) {
       first.states(f)[static_cast<std::size_t>(hand)] = TrackingState::NotTracked;
       first.positions(f)[static_cast<std::size_t>(hand)] = Eigen::Vector3f::Zero();
-    }
-    const SkeletonTrack late = test::sampleMotion(motion, "late", 120, 120.0, 30.0, 0.002, 2);
-    const SkeletonTrack early = test::sampleMotion(motion, "early", 120, 0.0, 30.0, 0.002, 3);
-    SkeletonTrack second("sensor", TrackRole::Sensor, first.jointSetPtr());
-    for (const SkeletonTrack* half : {&late, &early}) {
-      for (std::int64_t f = 0; f < half->frameCount(); ++f) {
-        second.appendFrame(static_cast<double>(second.frameCount()) / 30.0, half->positions(f),
-                           half->states(f), half->confidences(f));
-      }
     }
     for (const auto& [name, track] :
          {std::pair{"first", static_cast<const SkeletonTrack*>(&first)},

@@ -21,8 +21,8 @@ TEST(InstalledPlugins, EveryPluginLoads) {
   std::vector<std::string> names;
   for (const auto& plugin : registry.plugins())
     names.push_back(plugin.name);
-  for (const char* expected :
-       {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "c3d", "gltf", "numpy", "openni2"}) {
+  for (const char* expected : {"kinect_skeletons", "depth_images", "point_clouds", "bvh", "c3d",
+                               "gltf", "numpy", "openni2"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
   for (const char* importer :
@@ -359,7 +359,8 @@ TEST(InstalledPlugins, ABareFolderOfDepthPngsOpensWithAKinectCameraAndSaysSo) {
   const Intrinsics quarter{.width = 320, .height = 240};
   DepthFrame frame(quarter);
   for (int v = 0; v < 240; ++v) {
-    for (int u = 0; u < 320; ++u) frame.at(u, v) = static_cast<std::uint16_t>(1500 + u);
+    for (int u = 0; u < 320; ++u)
+      frame.at(u, v) = static_cast<std::uint16_t>(1500 + u);
   }
   const auto folder = scratch / "urfd-like";
   std::filesystem::create_directories(folder);

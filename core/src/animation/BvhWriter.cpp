@@ -252,25 +252,9 @@ Status writeBvh(const std::filesystem::path& file, const Rig& rig,
 
 Status writeTrackBvh(const std::filesystem::path& file, const SkeletonTrack& track, double fps,
                      const Rig* rig, const BvhWriteOptions& options) {
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<std::uint8_t> states;
-  const JointSet& set = rig != nullptr ? rig->jointSet() : track.jointSet();
-  SEGUE_RETURN_IF_ERROR(resampleTrack(track, set, fps, 0, -1, positions, states));
-  std::optional<Rig> estimated;
-  if (rig == nullptr) {
-    // Tracked samples set the bone lengths; inferred ones only where a bone has too few.
-    auto result = Rig::estimate(track.jointSetPtr(), positions, states);
-    estimated.emplace(std::move(result).value());
-    rig = &*estimated;
-  }
-  const auto n = static_cast<std::size_t>(rig->jointCount());
-  std::vector<LocalPose> poses(positions.size() / n);
-  std::vector<Eigen::Quaternionf> globals(n);
-  for (std::size_t f = 0; f < poses.size(); ++f) {
-    rig->toLocalPose(std::span<const Eigen::Vector3f>(positions.data() + f * n, n), poses[f],
-                     globals);
-  }
-  return writeBvh(file, *rig, poses, fps, options);
+  auto solved = solveTrackPoses(track, fps, rig);
+  if (!solved) return Status(solved.status()).within(Location{.file = file.string()});
+  return writeBvh(file, solved->rig, solved->poses, fps, options);
 }
 
 }  // namespace segue

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_set>
 
 namespace segue {
@@ -344,6 +345,28 @@ Result<ClipLibrary> ClipLibrary::build(std::span<const ClipSource> sources,
     clips.push_back(std::make_shared<const Clip>(std::move(clip).value()));
   }
   return fromClips(std::move(rig), std::move(clips));
+}
+
+Result<TrackPoses> solveTrackPoses(const SkeletonTrack& track, double fps, const Rig* rig) {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<std::uint8_t> states;
+  const JointSet& set = rig != nullptr ? rig->jointSet() : track.jointSet();
+  SEGUE_RETURN_IF_ERROR(resampleTrack(track, set, fps, 0, -1, positions, states));
+  std::optional<Rig> estimated;
+  if (rig == nullptr) {
+    auto result = Rig::estimate(track.jointSetPtr(), positions, states);
+    if (!result) return result.status();
+    estimated.emplace(std::move(result).value());
+  }
+  TrackPoses solved{estimated ? std::move(*estimated) : *rig, {}};
+  const auto n = static_cast<std::size_t>(solved.rig.jointCount());
+  solved.poses.resize(positions.size() / n);
+  std::vector<Eigen::Quaternionf> globals(n);
+  for (std::size_t f = 0; f < solved.poses.size(); ++f) {
+    solved.rig.toLocalPose(std::span<const Eigen::Vector3f>(positions.data() + f * n, n),
+                           solved.poses[f], globals);
+  }
+  return solved;
 }
 
 }  // namespace segue

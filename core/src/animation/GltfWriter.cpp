@@ -5,7 +5,6 @@
 #include <cstring>
 #include <optional>
 
-#include "segue/animation/Bvh.h"
 #include "segue/animation/Clip.h"
 #include "segue/util/AtomicFile.h"
 
@@ -244,25 +243,9 @@ Status writeGltf(const std::filesystem::path& file, const Rig& rig,
 
 Status writeTrackGltf(const std::filesystem::path& file, const SkeletonTrack& track, double fps,
                       const Rig* rig, const GltfWriteOptions& options) {
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<std::uint8_t> states;
-  const JointSet& set = rig != nullptr ? rig->jointSet() : track.jointSet();
-  SEGUE_RETURN_IF_ERROR(resampleTrack(track, set, fps, 0, -1, positions, states));
-  std::optional<Rig> estimated;
-  if (rig == nullptr) {
-    auto result = Rig::estimate(track.jointSetPtr(), positions, states);
-    if (!result) return Status(result.status()).within(Location{.file = file.string()});
-    estimated.emplace(std::move(result).value());
-    rig = &*estimated;
-  }
-  const auto n = static_cast<std::size_t>(rig->jointCount());
-  std::vector<LocalPose> poses(positions.size() / n);
-  std::vector<Eigen::Quaternionf> globals(n);
-  for (std::size_t f = 0; f < poses.size(); ++f) {
-    rig->toLocalPose(std::span<const Eigen::Vector3f>(positions.data() + f * n, n), poses[f],
-                     globals);
-  }
-  return writeGltf(file, *rig, poses, fps, options);
+  auto solved = solveTrackPoses(track, fps, rig);
+  if (!solved) return Status(solved.status()).within(Location{.file = file.string()});
+  return writeGltf(file, solved->rig, solved->poses, fps, options);
 }
 
 }  // namespace segue

@@ -6,14 +6,22 @@
 namespace segue {
 namespace {
 
-// The frames [first, first + count) of another source.
-class DepthRange final : public DepthSource {
+// The frames [first, first + count) of another source (a DepthSource or a ColourSource and the
+// frames it reads).
+template <typename Source, typename Frame>
+class SourceRange : public Source {
  public:
-  DepthRange(std::shared_ptr<const DepthSource> base, std::int64_t first, std::int64_t count)
+  SourceRange(std::shared_ptr<const Source> base, std::int64_t first, std::int64_t count)
       : base_(std::move(base)), first_(first), count_(count) {}
   std::int64_t frameCount() const override { return count_; }
-  Intrinsics intrinsics() const override { return base_->intrinsics(); }
-  Result<DepthFrame> read(std::int64_t frame) const override {
+  std::string describe() const override {
+    return "frames " + std::to_string(first_) + ".." + std::to_string(first_ + count_ - 1) +
+           " of " + base_->describe();
+  }
+
+ protected:
+  // The base's frame, or why there is none.
+  Result<Frame> readFrame(std::int64_t frame) const {
     if (frame < 0 || frame >= count_) {
       return Status(StatusCode::InvalidArgument, "frame " + std::to_string(frame) +
                                                      " is outside the range's " +
@@ -21,41 +29,25 @@ class DepthRange final : public DepthSource {
     }
     return base_->read(first_ + frame);
   }
-  std::string describe() const override {
-    return "frames " + std::to_string(first_) + ".." + std::to_string(first_ + count_ - 1) +
-           " of " + base_->describe();
-  }
 
- private:
-  std::shared_ptr<const DepthSource> base_;
+  std::shared_ptr<const Source> base_;
   std::int64_t first_;
   std::int64_t count_;
 };
 
-class ColourRange final : public ColourSource {
+class DepthRange final : public SourceRange<DepthSource, DepthFrame> {
  public:
-  ColourRange(std::shared_ptr<const ColourSource> base, std::int64_t first, std::int64_t count)
-      : base_(std::move(base)), first_(first), count_(count) {}
-  std::int64_t frameCount() const override { return count_; }
+  using SourceRange::SourceRange;
+  Intrinsics intrinsics() const override { return base_->intrinsics(); }
+  Result<DepthFrame> read(std::int64_t frame) const override { return readFrame(frame); }
+};
+
+class ColourRange final : public SourceRange<ColourSource, ColourFrame> {
+ public:
+  using SourceRange::SourceRange;
   int width() const override { return base_->width(); }
   int height() const override { return base_->height(); }
-  Result<ColourFrame> read(std::int64_t frame) const override {
-    if (frame < 0 || frame >= count_) {
-      return Status(StatusCode::InvalidArgument, "frame " + std::to_string(frame) +
-                                                     " is outside the range's " +
-                                                     std::to_string(count_) + " frames");
-    }
-    return base_->read(first_ + frame);
-  }
-  std::string describe() const override {
-    return "frames " + std::to_string(first_) + ".." + std::to_string(first_ + count_ - 1) +
-           " of " + base_->describe();
-  }
-
- private:
-  std::shared_ptr<const ColourSource> base_;
-  std::int64_t first_;
-  std::int64_t count_;
+  Result<ColourFrame> read(std::int64_t frame) const override { return readFrame(frame); }
 };
 
 bool parseIndex(std::string_view text, std::int64_t& value) {

@@ -119,6 +119,23 @@ inline SkeletonTrack sampleMotion(const ArticulatedMotion& motion, const std::st
   return track;
 }
 
+// Two takes of one motion with sensor jitter, 240 frames each at 30 Hz: the first plays motion
+// time 0..8 s, the second 4..8 s then 0..4 s, so transitions exist both ways and form cycles.
+inline std::pair<SkeletonTrack, SkeletonTrack> twoTakesOfOneMotion() {
+  const ArticulatedMotion motion(7);
+  SkeletonTrack first = sampleMotion(motion, "sensor", 240, 0.0, 30.0, 0.002, 1);
+  const SkeletonTrack late = sampleMotion(motion, "late", 120, 120.0, 30.0, 0.002, 2);
+  const SkeletonTrack early = sampleMotion(motion, "early", 120, 0.0, 30.0, 0.002, 3);
+  SkeletonTrack second("sensor", TrackRole::Sensor, first.jointSetPtr());
+  for (const SkeletonTrack* half : {&late, &early}) {
+    for (std::int64_t f = 0; f < half->frameCount(); ++f) {
+      second.appendFrame(static_cast<double>(second.frameCount()) / 30.0, half->positions(f),
+                         half->states(f), half->confidences(f));
+    }
+  }
+  return {std::move(first), std::move(second)};
+}
+
 // Frames [first, first + count) of `source` as a new track with timestamps from 0.
 inline SkeletonTrack sliceTrack(const SkeletonTrack& source, const std::string& name,
                                 std::int64_t first, std::int64_t count, double fps = 30.0) {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "CliSupport.h"
-#include "FrameRangeFlag.h"
 #include "PluginOptionFlags.h"
+#include "segue/capture/FrameRange.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/plugin/PluginRegistry.h"
 #include "segue/session/Session.h"
@@ -48,8 +48,12 @@ int runImport(const ImportOptions& options) {
   auto capture = direct ? processPluginRegistry().open(source, *pluginOptions, options.importer)
                         : openCapture(source);
   if (!capture) return reportFailure(kCommand, capture.status());
-  capture = withFrames(std::move(capture).value(), options.frames);
-  if (!capture) return reportFailure(kCommand, capture.status());
+  if (!options.frames.empty()) {
+    auto range = parseFrameRange(options.frames, capture->frameCount());
+    if (!range) return reportFailure(kCommand, range.status());
+    capture = captureFrames(*capture, *range);
+    if (!capture) return reportFailure(kCommand, capture.status());
+  }
 
   const ProgressReporter progress = stderrProgress(options.quiet);
   if (Status written = writeNativeCapture(*capture, options.out, {}, progress); !written.isOk()) {
@@ -83,7 +87,9 @@ Command makeImportCommand(CLI::App& parent) {
                    "as openni2://Dummy (segue plugins --devices lists them)")
       ->required();
   command.app->add_option("--out", options->out, "Native capture folder to create")->required();
-  command.app->add_option("--frames", options->frames, kFramesHelp);
+  command.app->add_option(
+      "--frames", options->frames,
+      "Only frames first:last of the capture, inclusive (also first: and :last) [default: all]");
   command.app->add_option("--option", options->options,
                           "Importer option key=value, repeatable (segue plugins --options), "
                           "e.g. --option frames=300 --option record_oni=take.oni");

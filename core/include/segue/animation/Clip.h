@@ -132,4 +132,14 @@ Status resampleTrack(const SkeletonTrack& track, const JointSet& target, double 
                      std::int64_t first, std::int64_t last, std::vector<Eigen::Vector3f>& positions,
                      std::vector<std::uint8_t>& usable);
 
+// A positional track as poses of a rig at `fps`: `rig` when given (its joint order is used),
+// otherwise one estimated from the track (tracked samples set the bone lengths, inferred ones
+// only where a bone has too few). What the BVH and glTF writers export.
+struct TrackPoses {
+  Rig rig;
+  std::vector<LocalPose> poses;
+};
+Result<TrackPoses> solveTrackPoses(const SkeletonTrack& track, double fps,
+                                   const Rig* rig = nullptr);
+
 }  // namespace segue

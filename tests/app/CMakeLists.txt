@@ -6,7 +6,8 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/run-with-display.sh)
 segue_add_test(test_app_workbench
   SOURCES main.cpp WorkbenchTest.cpp runtime/JobSlotTest.cpp similarity/SimilarityPanelTest.cpp
-          ScreenshotTest.cpp capture/AnalysisPanelsTest.cpp plots/SkeletonPlotsTest.cpp
+          ScreenshotTest.cpp capture/AnalysisPanelsTest.cpp capture/PersonViewTest.cpp
+          plots/SkeletonPlotsTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)
 target_compile_definitions(test_app_workbench PRIVATE

@@ -4,6 +4,7 @@
 #include "segue/render/CaptureScene.h"
 
 #include <gtest/gtest.h>
+#include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
@@ -145,6 +146,76 @@ TEST(ScenePolyData, DistanceToBonesIsTheNearestSegment) {
   EXPECT_NEAR(distanceToBones(above, joints, states, *set)[0], 2.0F, 1e-6F);
   std::vector<TrackingState> none(3, TrackingState::NotTracked);
   EXPECT_TRUE(std::isinf(distanceToBones(above, joints, none, *set)[0]));
+}
+
+TEST(ScenePolyData, PersonMaskTakesThePointsInAndBesideThePersonsVoxels) {
+  // The person: a 2 cm grid over a 0.4 m square at 2 m; the cloud: a finer grid over 1 m.
+  std::vector<Eigen::Vector3f> person;
+  for (float x = -0.19F; x < 0.2F; x += 0.02F) {
+    for (float y = -0.19F; y < 0.2F; y += 0.02F)
+      person.emplace_back(x, y, 2.0F);
+  }
+  std::vector<Eigen::Vector3f> cloud;
+  for (float x = -0.5F; x < 0.5F; x += 0.005F)
+    cloud.emplace_back(x, 0.0F, 2.0F);
+  cloud.emplace_back(0.0F, 0.0F, 2.5F);  // behind the person: not one of them
+  cloud.emplace_back(std::nanf(""), 0.0F, 2.0F);
+  const std::vector<std::uint8_t> mask = personMask(cloud, person, 0.02F);
+  ASSERT_EQ(mask.size(), cloud.size());
+  for (std::size_t k = 0; k + 2 < cloud.size(); ++k) {
+    const float x = std::abs(cloud[k].x());
+    if (x < 0.2F) {
+      EXPECT_EQ(mask[k], 1) << "x " << cloud[k].x();
+    } else if (x > 0.25F) {
+      EXPECT_EQ(mask[k], 0) << "x " << cloud[k].x();  // beyond one voxel's margin
+    }
+  }
+  EXPECT_EQ(mask[cloud.size() - 2], 0);
+  EXPECT_EQ(mask[cloud.size() - 1], 0);
+  EXPECT_EQ(personMask(cloud, {}, 0.02F), std::vector<std::uint8_t>(cloud.size(), 0));
+}
+
+TEST(ScenePolyData, PersonColoursAreLightAndShadedByDepthTheRestDim) {
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 2.0F}, {0, 0, 2.4F}, {0, 0, 2.2F}, {0, 0, 4}};
+  const std::vector<std::uint8_t> mask = {1, 1, 1, 0};
+  const ValueRange range{.low = 2.0, .high = 2.4, .hasValues = true};
+  const std::vector<Rgb> colours = colourByPerson(points, mask, range);
+  EXPECT_EQ(colours[0], kPersonNear);
+  EXPECT_EQ(colours[1], kPersonFar);
+  EXPECT_GT(colours[2].g, kPersonFar.g);
+  EXPECT_LT(colours[2].g, kPersonNear.g);
+  EXPECT_EQ(colours[3], kBackgroundPoint);
+  // Every point of the person is brighter than any background point.
+  const auto brightness = [](Rgb c) { return c.r + c.g + c.b; };
+  EXPECT_GT(brightness(kPersonFar), brightness(kBackgroundPoint) + 100);
+}
+
+TEST(CaptureScene, FramingOnThePersonBringsTheCameraCloserThanFramingEverything) {
+  vtkNew<vtkRenderer> renderer;
+  CaptureScene scene(renderer);
+  std::vector<Eigen::Vector3f> wall;
+  for (float x = -2.0F; x <= 2.0F; x += 0.1F) {
+    for (float y = -1.5F; y <= 1.5F; y += 0.1F)
+      wall.emplace_back(x, y, 4.0F);
+  }
+  scene.setCloud(wall, {});
+  scene.resetCamera();
+  const double wholeDistance = renderer->GetActiveCamera()->GetDistance();
+  const Eigen::AlignedBox3f person(Eigen::Vector3f(0.8F, -0.9F, 2.3F),
+                                   Eigen::Vector3f(1.3F, 0.9F, 2.7F));
+  scene.resetCameraOn(person);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  EXPECT_LT(camera->GetDistance(), 0.75 * wholeDistance);
+  double focal[3];
+  camera->GetFocalPoint(focal);
+  EXPECT_NEAR(focal[0], 1.05, 1e-3);  // looking at the person's centre
+  EXPECT_NEAR(focal[1], 0.0, 1e-3);
+  // The wall behind stays inside the clipping range.
+  double clipping[2];
+  camera->GetClippingRange(clipping);
+  double position[3];
+  camera->GetPosition(position);
+  EXPECT_GT(clipping[1], 4.0 - position[2]);
 }
 
 TEST(CaptureScene, CountsAndVisibilityFollowTheLayers) {

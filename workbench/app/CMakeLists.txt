@@ -26,6 +26,7 @@ add_library(segue_workbench_app STATIC
   session/SessionPanel.cpp
   # One capture: its 3D views, timeline and re-estimation.
   capture/CaptureView.cpp
+  capture/ColourLegend.cpp
   capture/ReestimationController.cpp
   capture/ReestimationJob.cpp
   capture/TimelinePanel.cpp

@@ -245,6 +245,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::showInView(CaptureView& view, FrameRef ref) {
   view.showFrame(session_.capture(ref.capture), ref.frame);
   view.setReestimatedTrack(reestimation_->track(ref.capture));
+  view.setPersonClouds(reestimation_->personClouds(ref.capture));
   view.setFrameNote(reestimation_->frameNote(ref), reestimation_->frameDetail(ref));
 }
 
@@ -451,6 +452,24 @@ void MainWindow::buildMenus() {
     action->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(cameraKey++)));
     action->setObjectName(QStringLiteral("camera%1").arg(static_cast<int>(camera)));
   }
+  // The person in both capture views: the background dimmed or hidden, the camera following.
+  QAction* hideBackground = viewMenu_->addAction(tr("Hide the background points"));
+  hideBackground->setObjectName(QStringLiteral("hideBackground"));
+  hideBackground->setCheckable(true);
+  hideBackground->setShortcut(QKeySequence(Qt::Key_B));
+  connect(hideBackground, &QAction::toggled, this, [this](bool hidden) {
+    mainView_->setBackgroundHidden(hidden);
+    secondView_->setBackgroundHidden(hidden);
+  });
+  QAction* follow = viewMenu_->addAction(tr("Frame and follow the person"));
+  follow->setObjectName(QStringLiteral("followPerson"));
+  follow->setCheckable(true);
+  follow->setChecked(true);
+  follow->setShortcut(QKeySequence(Qt::Key_F));
+  connect(follow, &QAction::toggled, this, [this](bool on) {
+    mainView_->setFollowPerson(on);
+    secondView_->setFollowPerson(on);
+  });
   viewMenu_->addSeparator();
   viewMenu_->addAction(tr("Reset layout"), this, [this] {
     QSettings().remove(QStringLiteral("window/state"));

@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
       QStringLiteral("seconds"), QStringLiteral("600"));
   const QCommandLineOption colouringOption(
       QStringLiteral("colouring"),
-      QStringLiteral("Colour the capture views' clouds by depth (the default), distance, "
-                     "uniform or camera (the registered colour image)."),
+      QStringLiteral("Colour the capture views' clouds: person (the default: the segmented "
+                     "person over a dim background), depth, distance, uniform or camera (the "
+                     "registered colour image)."),
       QStringLiteral("name"));
   parser.addOption(sessionOption);
   parser.addOption(colouringOption);
@@ -73,10 +74,11 @@ int main(int argc, char** argv) {
     colouring =
         segue::render::cloudColouringFromString(parser.value(colouringOption).toStdString());
     if (!colouring || *colouring == segue::render::CloudColouring::SegmentLabel) {
-      std::fprintf(stderr,
-                   "segue-workbench: --colouring expects depth, distance, uniform or camera, "
-                   "got '%s'\n",
-                   qPrintable(parser.value(colouringOption)));
+      std::fprintf(
+          stderr,
+          "segue-workbench: --colouring expects person, depth, distance, uniform or camera, "
+          "got '%s'\n",
+          qPrintable(parser.value(colouringOption)));
       return 2;
     }
   }

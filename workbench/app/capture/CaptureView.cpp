@@ -17,13 +17,43 @@
 #include <utility>
 
 #include "ScreenshotRunner.h"
+#include "capture/ColourLegend.h"
 #include "runtime/GuiTaskQueue.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/capture/DepthFrame.h"
+#include "segue/cloud/PersonSegmenter.h"
 
 namespace segue::app {
 
+// The person of one frame, as the cloud's colouring and the camera need them.
+struct FramePerson {
+  std::vector<Eigen::Vector3f> points;  // segmented, downsampled; empty when none was found
+  QString problem;                      // why there are none
+  bool fromCapture = false;             // the capture's segmentation, which fit accuracy used
+};
+
+// What a worker hands back for one frame: plain data, no VTK.
+struct CloudContent {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<render::Rgb> colours;
+  render::ValueRange range;
+  Status status;
+  QImage colourImage;  // null when the capture has none or it could not be read
+  Status colourStatus;
+  bool personSought = false;
+  FramePerson person;
+  std::int64_t personPointsShown = 0;
+  Eigen::AlignedBox3f personBox;  // of the person's points; empty when none
+  std::optional<Eigen::Vector3f> personCentre;
+  render::ValueRange personRange;
+  TrackRole distanceTrack = TrackRole::Sensor;  // whose bones DistanceToSkeleton measured
+  bool distanceMeasured = false;
+};
+
 namespace {
+
+// Distances drawn with the colour map, 0 to this (metres); beyond it, the top colour.
+constexpr float kLegendMaxDistance = 0.2F;
 
 QIcon swatch(render::Rgb colour) {
   QPixmap pixmap(12, 12);
@@ -37,15 +67,121 @@ const SkeletonTrack* trackFor(const Capture& capture, TrackRole role,
   return capture.track(role);
 }
 
-// What a worker hands back for one frame: plain data, no VTK.
-struct CloudContent {
-  std::vector<Eigen::Vector3f> points;
-  std::vector<render::Rgb> colours;
-  render::ValueRange range;
-  Status status;
-  QImage colourImage;  // null when the capture has none or it could not be read
-  Status colourStatus;
-};
+// The first of `roles` with a skeleton at `frame`.
+const SkeletonTrack* skeletonAt(const Capture& capture, std::int64_t frame,
+                                const std::shared_ptr<const SkeletonTrack>& reestimated,
+                                std::initializer_list<TrackRole> roles) {
+  for (const TrackRole role : roles) {
+    const SkeletonTrack* track = trackFor(capture, role, reestimated);
+    if (track != nullptr && frame < track->frameCount() && track->hasSkeleton(frame)) return track;
+  }
+  return nullptr;
+}
+
+QString segmentationProblem(FrameSegmentation outcome) {
+  switch (outcome) {
+    case FrameSegmentation::Ok:
+      return {};
+    case FrameSegmentation::NoSeed:
+      return QObject::tr("no skeleton yet to find the person by");
+    case FrameSegmentation::NoPerson:
+      return QObject::tr("no cluster of points near the skeleton");
+    case FrameSegmentation::NoDepth:
+      return QObject::tr("the depth frame could not be read");
+    case FrameSegmentation::Implausible:
+      return QObject::tr("implausible segment (its size jumps from the frames around it), dropped");
+  }
+  return {};
+}
+
+// The frame's person: from the capture's segmentation where it has been done (so that the
+// colours show the points fit accuracy measured), else segmented here, seeded as the capture's
+// segmentation seeds (the sensor skeleton first).
+FramePerson findPerson(const Capture& capture, std::int64_t frame, const DepthFrame& depth,
+                       const PersonCloudSequence* clouds,
+                       const std::shared_ptr<const SkeletonTrack>& reestimated) {
+  FramePerson person;
+  if (clouds != nullptr && frame < clouds->frameCount()) {
+    person.fromCapture = true;
+    if (clouds->outcome(frame) == FrameSegmentation::Ok) {
+      person.points = clouds->points(frame);
+    } else {
+      person.problem = segmentationProblem(clouds->outcome(frame));
+    }
+    return person;
+  }
+  const SkeletonTrack* seedTrack = skeletonAt(
+      capture, frame, reestimated,
+      {TrackRole::Sensor, TrackRole::GroundTruth, TrackRole::Fitted, TrackRole::Reestimated});
+  if (seedTrack == nullptr) {
+    person.problem = QObject::tr("no skeleton in this frame to find the person by");
+    return person;
+  }
+  std::vector<Eigen::Vector3f> seeds;
+  const auto positions = seedTrack->positions(frame);
+  const auto states = seedTrack->states(frame);
+  for (std::size_t j = 0; j < positions.size(); ++j) {
+    if (states[j] == TrackingState::Tracked) seeds.push_back(positions[j]);
+  }
+  if (seeds.empty()) seeds.assign(positions.begin(), positions.end());
+  // Every second pixel: half the time, the same points at the 2 cm leaf (docs/benchmarks.md).
+  PersonSegmenterOptions options;
+  options.pixelStride = 2;
+  auto segmented = PersonSegmenter(options).run(depth, seeds);
+  if (!segmented) {
+    person.problem = QString::fromStdString(segmented.status().message());
+  } else if (segmented->points.empty()) {
+    person.problem = segmentationProblem(FrameSegmentation::NoPerson);
+  } else {
+    person.points = std::move(segmented->points);
+  }
+  return person;
+}
+
+float median(std::vector<float> values) {
+  if (values.empty()) return 0.0F;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// Marks the cloud's person points and measures the person: bounds, centre (medians, which arms
+// barely move) and depth range.
+void measurePerson(CloudContent& content) {
+  const std::vector<Eigen::Vector3f>& person = content.person.points;
+  if (person.empty()) return;
+  std::vector<float> xs, ys, zs;
+  xs.reserve(person.size());
+  ys.reserve(person.size());
+  zs.reserve(person.size());
+  for (const Eigen::Vector3f& p : person) {
+    content.personBox.extend(p);
+    xs.push_back(p.x());
+    ys.push_back(p.y());
+    zs.push_back(p.z());
+  }
+  content.personRange = render::depthRange(person);
+  content.personCentre =
+      Eigen::Vector3f(median(std::move(xs)), median(std::move(ys)), median(std::move(zs)));
+}
+
+std::vector<QColor> rampOf(render::ColorMapKind kind) {
+  const render::ColorMap map = render::ColorMap::of(kind);
+  std::vector<QColor> ramp;
+  for (int k = 0; k <= 8; ++k) {
+    const render::Rgb c = map.at(k / 8.0);
+    ramp.emplace_back(c.r, c.g, c.b);
+  }
+  return ramp;
+}
+
+QColor qColour(render::Rgb c) {
+  return {c.r, c.g, c.b};
+}
+
+QString metresText(double value) {
+  return QStringLiteral("%1 m").arg(value, 0, 'f', 2);
+}
 
 // The frame's colour image (empty with the reason when it cannot be read).
 ColourFrame readColourFrame(const Capture& capture, std::int64_t frame, Status& status) {
@@ -137,14 +273,16 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   }
   colouringBox_ = new QComboBox(this);
   colouringBox_->setObjectName(QStringLiteral("cloudColouring"));
+  colouringBox_->addItem(tr("Person"), static_cast<int>(render::CloudColouring::Person));
   colouringBox_->addItem(tr("Depth"), static_cast<int>(render::CloudColouring::Depth));
   colouringBox_->addItem(tr("Distance"),
                          static_cast<int>(render::CloudColouring::DistanceToSkeleton));
   colouringBox_->addItem(tr("Uniform"), static_cast<int>(render::CloudColouring::Uniform));
   colouringBox_->addItem(tr("Camera"), static_cast<int>(render::CloudColouring::CameraImage));
   colouringBox_->setToolTip(
-      tr("Colour of the cloud's points: by depth, by distance to the skeleton (0 to 0.2 m), "
-         "uniform, or the colour camera's (captures whose colour is registered to the depth)"));
+      tr("Colour of the cloud's points: the segmented person light and shaded by depth over a "
+         "dim background, by depth, by distance to the skeleton (0 to 0.2 m), uniform, or the "
+         "colour camera's (captures whose colour is registered to the depth)"));
   header->addWidget(colouringBox_);
   connect(colouringBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
     setColouring(static_cast<render::CloudColouring>(colouringBox_->currentData().toInt()));
@@ -171,6 +309,9 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   emptyNote_->hide();
   connect(emptyNote_, &QLabel::linkActivated, this,
           [this](const QString& link) { emit frameRequested(link.toLongLong()); });
+  legend_ = new ColourLegend(this);
+  legend_->setObjectName(QStringLiteral("colourLegend"));
+  legend_->setProperty(kOverOpenGlProperty, true);
 
   connect(&cloudJob_, &JobSlot::finished, this, [this] {
     if (pending_) requestCloud();
@@ -188,8 +329,12 @@ void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t
   if (capture != capture_) {
     capture_ = std::move(capture);
     reestimated_.reset();
+    personClouds_.reset();
     depthRange_.reset();
     cameraPlaced_ = false;
+    personBox_.setEmpty();
+    personCentre_.reset();
+    followedCentre_.reset();
     shownFrame_ = -1;
     colourButton_->setVisible(capture_ && capture_->hasColour());
     if (!capture_ || !capture_->hasColour()) showColour({});
@@ -208,6 +353,30 @@ void CaptureView::setReestimatedTrack(std::shared_ptr<const SkeletonTrack> track
     updateSkeletons();
     render();
   }
+}
+
+void CaptureView::setPersonClouds(std::shared_ptr<const PersonCloudSequence> clouds) {
+  if (clouds == personClouds_) return;
+  personClouds_ = std::move(clouds);
+  if (colouring_ == render::CloudColouring::Person || backgroundHidden_) {
+    shownFrame_ = -1;  // the same frame, with the capture's own segmentation
+    requestCloud();
+  }
+}
+
+void CaptureView::setBackgroundHidden(bool hidden) {
+  if (hidden == backgroundHidden_) return;
+  backgroundHidden_ = hidden;
+  shownFrame_ = -1;
+  requestCloud();
+}
+
+void CaptureView::setFollowPerson(bool follow) {
+  if (follow == followPerson_) return;
+  followPerson_ = follow;
+  followedCentre_.reset();
+  cameraPlaced_ = false;  // framed again: on the person, or on everything
+  render();
 }
 
 void CaptureView::setFrameNote(const QString& note, const QString& detail) {
@@ -286,6 +455,17 @@ void CaptureView::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
   placeColourInset();
   placeEmptyNote();
+  placeLegend();
+}
+
+void CaptureView::placeLegend() {
+  const QRect view = vtkWidget_->geometry();
+  // A small view keeps its space for the person: the key shows once there is room for both.
+  const bool room =
+      view.height() * 2 >= 5 * legend_->height() && view.width() * 5 >= 8 * legend_->width();
+  legend_->setVisible(!legend_->key().ramp.empty() && room);
+  legend_->move(view.left() + 4, view.bottom() - legend_->height() - 4);
+  legend_->raise();
 }
 
 void CaptureView::updateEmptyNote() {
@@ -373,14 +553,17 @@ void CaptureView::requestCloud() {
   const std::int64_t frame = requestedFrame_;
   std::shared_ptr<const Capture> capture = capture_;
   std::shared_ptr<const SkeletonTrack> reestimated = reestimated_;
+  std::shared_ptr<const PersonCloudSequence> clouds = personClouds_;
   const render::CloudColouring colouring = colouring_;
   const int stride = stride_;
   const std::optional<render::ValueRange> fixedRange = depthRange_;
   const bool withColour = colourVisible_ && capture->hasColour();
   const bool fromCamera =
       colouring == render::CloudColouring::CameraImage && capture->colourRegisteredToDepth();
-  cloudJob_.start([this, frame, capture, reestimated, colouring, stride, fixedRange, withColour,
-                   fromCamera](const ProgressReporter&) -> std::function<void()> {
+  const bool hideBackground = backgroundHidden_;
+  cloudJob_.start([this, frame, capture, reestimated, clouds, colouring, stride, fixedRange,
+                   withColour, fromCamera,
+                   hideBackground](const ProgressReporter&) -> std::function<void()> {
     auto content = std::make_shared<CloudContent>();
     ColourFrame colour;
     if (withColour || fromCamera) colour = readColourFrame(*capture, frame, content->colourStatus);
@@ -391,16 +574,32 @@ void CaptureView::requestCloud() {
     } else {
       depthToCloud(**depth, content->points, CloudOptions{.stride = stride});
       content->range = fixedRange.value_or(render::depthRange(content->points));
+      std::vector<std::uint8_t> mask;
+      if (colouring == render::CloudColouring::Person || hideBackground) {
+        content->personSought = true;
+        content->person = findPerson(*capture, frame, **depth, clouds.get(), reestimated);
+        measurePerson(*content);
+        mask = render::personMask(content->points, content->person.points,
+                                  static_cast<float>(PersonSegmenterOptions{}.voxelLeafMetres));
+      }
       switch (colouring) {
+        case render::CloudColouring::Person:
+          if (!content->person.points.empty()) {
+            content->colours = render::colourByPerson(content->points, mask, content->personRange);
+            break;
+          }
+          [[fallthrough]];  // no person found: depth colours, and the legend says why
         case render::CloudColouring::DistanceToSkeleton: {
-          const SkeletonTrack* skeleton = trackFor(*capture, TrackRole::Reestimated, reestimated);
-          if (skeleton == nullptr) skeleton = capture->track(TrackRole::Sensor);
-          if (skeleton == nullptr) skeleton = capture->track(TrackRole::GroundTruth);
-          if (skeleton != nullptr && frame < skeleton->frameCount()) {
+          const SkeletonTrack* skeleton =
+              skeletonAt(*capture, frame, reestimated,
+                         {TrackRole::Reestimated, TrackRole::Sensor, TrackRole::GroundTruth});
+          if (colouring == render::CloudColouring::DistanceToSkeleton && skeleton != nullptr) {
             content->colours = render::colourByDistance(
                 render::distanceToBones(content->points, skeleton->positions(frame),
                                         skeleton->states(frame), skeleton->jointSet()),
-                0.2F);
+                kLegendMaxDistance);
+            content->distanceTrack = skeleton->role();
+            content->distanceMeasured = true;
             break;
           }
           [[fallthrough]];  // no skeleton at this frame: depth colours say at least where
@@ -420,6 +619,18 @@ void CaptureView::requestCloud() {
           content->colours.assign(content->points.size(), render::Rgb{205, 205, 205});
           break;
       }
+      content->personPointsShown = std::count(mask.begin(), mask.end(), std::uint8_t{1});
+      if (hideBackground && content->personPointsShown > 0) {
+        std::size_t kept = 0;
+        for (std::size_t k = 0; k < mask.size(); ++k) {
+          if (mask[k] == 0) continue;
+          content->points[kept] = content->points[k];
+          content->colours[kept] = content->colours[k];
+          ++kept;
+        }
+        content->points.resize(kept);
+        content->colours.resize(kept);
+      }
     }
     return [this, content, frame, capture, withColour] {
       if (capture != capture_) return;
@@ -437,10 +648,101 @@ void CaptureView::requestCloud() {
       }
       shownFrame_ = frame;
       updateSkeletons();
+      updatePerson(*content);
+      updateLegend(*content);
       announcedFrame_ = frame;
       render();
     };
   });
+}
+
+void CaptureView::updatePerson(const CloudContent& content) {
+  personPointsShown_ = content.personPointsShown;
+  if (!content.personBox.isEmpty()) {
+    personBox_ = content.personBox;
+    personCentre_ = content.personCentre;
+    return;
+  }
+  // No segmented person (not asked for, or not found): the skeleton says where they are.
+  personBox_.setEmpty();
+  personCentre_.reset();
+  const SkeletonTrack* skeleton = capture_ ? skeletonAt(*capture_, shownFrame_, reestimated_,
+                                                        {TrackRole::Sensor, TrackRole::GroundTruth,
+                                                         TrackRole::Fitted, TrackRole::Reestimated})
+                                           : nullptr;
+  if (skeleton == nullptr) return;
+  const auto positions = skeleton->positions(shownFrame_);
+  const auto states = skeleton->states(shownFrame_);
+  std::vector<float> xs, ys, zs;
+  for (std::size_t j = 0; j < positions.size(); ++j) {
+    if (states[j] == TrackingState::NotTracked || !positions[j].allFinite()) continue;
+    personBox_.extend(positions[j]);
+    xs.push_back(positions[j].x());
+    ys.push_back(positions[j].y());
+    zs.push_back(positions[j].z());
+  }
+  if (personBox_.isEmpty()) return;
+  // Joints lie inside the body: the body reaches about a hand's width beyond them.
+  personBox_.min() -= Eigen::Vector3f::Constant(0.12F);
+  personBox_.max() += Eigen::Vector3f::Constant(0.12F);
+  personCentre_ =
+      Eigen::Vector3f(median(std::move(xs)), median(std::move(ys)), median(std::move(zs)));
+}
+
+void CaptureView::updateLegend(const CloudContent& content) {
+  ColourKey key;
+  switch (colouring_) {
+    case render::CloudColouring::Person:
+      if (!content.person.points.empty()) {
+        key.title = content.person.fromCapture ? tr("person (segmented), by depth")
+                                               : tr("person (this frame's segment), by depth");
+        key.ramp = {qColour(render::kPersonNear), qColour(render::kPersonFar)};
+        key.low = metresText(content.personRange.low);
+        key.high = metresText(content.personRange.high);
+        if (!backgroundHidden_) {
+          key.swatch = qColour(render::kBackgroundPoint);
+          key.swatchLabel = tr("background");
+        }
+        const Eigen::Vector3f size = content.personBox.sizes();
+        key.footer = tr("%1 points · %2 × %3 m")
+                         .arg(content.person.points.size())
+                         .arg(size.x(), 0, 'f', 2)
+                         .arg(size.y(), 0, 'f', 2);
+        break;
+      }
+      [[fallthrough]];  // no person: the depth colours are shown, with the reason
+    case render::CloudColouring::Depth:
+    case render::CloudColouring::SegmentLabel:
+      if (!content.range.valid()) break;
+      key.title = tr("depth");
+      key.ramp = rampOf(render::ColorMapKind::Viridis);
+      key.low = metresText(content.range.low);
+      key.high = metresText(content.range.high);
+      break;
+    case render::CloudColouring::DistanceToSkeleton:
+      if (!content.distanceMeasured) {
+        if (!content.range.valid()) break;
+        key.title = tr("depth (no skeleton in this frame)");
+        key.ramp = rampOf(render::ColorMapKind::Viridis);
+        key.low = metresText(content.range.low);
+        key.high = metresText(content.range.high);
+        break;
+      }
+      key.title =
+          tr("distance to the %1 skeleton").arg(QString::fromUtf8(toString(content.distanceTrack)));
+      key.ramp = rampOf(render::ColorMapKind::Viridis);
+      key.low = metresText(0.0);
+      key.high = tr("%1 or more").arg(metresText(kLegendMaxDistance));
+      break;
+    case render::CloudColouring::Uniform:
+    case render::CloudColouring::CameraImage:
+      break;
+  }
+  if (content.personSought && content.person.points.empty() && !key.ramp.empty()) {
+    key.footer = tr("no person: %1").arg(content.person.problem);
+  }
+  legend_->setKey(std::move(key));
+  placeLegend();
 }
 
 void CaptureView::updateSkeletons() {
@@ -496,7 +798,15 @@ void CaptureView::renderNow() {
   if (!cameraPlaced_ &&
       (scene_->cloudPointCount() > 0 || scene_->skeletonJointCount(TrackRole::Sensor) > 0 ||
        scene_->skeletonJointCount(TrackRole::GroundTruth) > 0)) {
-    scene_->resetCamera();  // at the sensor, looking down +z, +y down
+    // At the sensor, looking down +z, +y down, framing the person (or everything).
+    if (followPerson_ && !personBox_.isEmpty()) {
+      Eigen::AlignedBox3f framed = personBox_;
+      framed.min() -= Eigen::Vector3f::Constant(0.1F);
+      framed.max() += Eigen::Vector3f::Constant(0.1F);
+      scene_->resetCameraOn(framed);
+    } else {
+      scene_->resetCamera();
+    }
     vtkCamera* camera = renderer_->GetActiveCamera();
     switch (cameraView_) {
       case CameraView::Default:
@@ -517,6 +827,30 @@ void CaptureView::renderNow() {
     camera->OrthogonalizeViewUp();
     renderer_->ResetCameraClippingRange();
     cameraPlaced_ = true;
+    followedCentre_ = personCentre_;
+  } else if (cameraPlaced_ && followPerson_ && personCentre_) {
+    // Moves with the person across the floor, keeping the user's turn and zoom; not up and
+    // down, so a jump does not bob the view.
+    if (followedCentre_) {
+      Eigen::Vector3f step = *personCentre_ - *followedCentre_;
+      step.y() = 0.0F;
+      if (step.norm() > 0.005F) {
+        vtkCamera* camera = renderer_->GetActiveCamera();
+        double position[3], focal[3];
+        camera->GetPosition(position);
+        camera->GetFocalPoint(focal);
+        for (int k = 0; k < 3; ++k) {
+          position[k] += step[k];
+          focal[k] += step[k];
+        }
+        camera->SetPosition(position);
+        camera->SetFocalPoint(focal);
+        renderer_->ResetCameraClippingRange();
+        followedCentre_ = personCentre_;
+      }
+    } else {
+      followedCentre_ = personCentre_;
+    }
   }
   window_->Render();
 }

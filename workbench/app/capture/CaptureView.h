@@ -1,9 +1,11 @@
 #pragma once
-// A 3D view of one capture frame: the point cloud (coloured by depth or by distance to the
-// skeleton) and each skeleton track (sensor, re-estimated, ground truth), toggled and coloured
-// distinctly; a capture with a colour stream shows the frame's colour image as an inset. Depth
-// frames are read and turned into points on a worker; the view keeps showing the last frame until
-// the new one arrives, and while scrubbing only the newest request runs.
+// A 3D view of one capture frame: the point cloud and each skeleton track (sensor,
+// re-estimated, ground truth), toggled and coloured distinctly; a capture with a colour stream
+// shows the frame's colour image as an inset. By default the segmented person is drawn light and
+// shaded by depth over a dim background (which can be hidden), the camera frames the person and
+// follows them while the capture plays, and a legend says what the colours measure, in units.
+// Depth frames are read, segmented and turned into points on a worker; the view keeps showing
+// the last frame until the new one arrives, and while scrubbing only the newest request runs.
 
 #include <QImage>
 #include <QWidget>
@@ -14,9 +16,12 @@
 #include <optional>
 
 #include <vtkNew.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "runtime/JobSlot.h"
 #include "segue/capture/Capture.h"
+#include "segue/cloud/PersonCloudSequence.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/ColorMap.h"
 
@@ -28,6 +33,9 @@ class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
 
 namespace segue::app {
+
+class ColourLegend;
+struct CloudContent;
 
 class CaptureView : public QWidget {
   Q_OBJECT
@@ -43,9 +51,20 @@ class CaptureView : public QWidget {
   // Short text under the title: the frame's status ("valid", "rejected"...), empty for none.
   void setFrameNote(const QString& note, const QString& detail = {});
 
+  // The capture's segmented person clouds, as fit accuracy measured them (null: each shown frame
+  // is segmented here, seeded by its skeleton).
+  void setPersonClouds(std::shared_ptr<const PersonCloudSequence> clouds);
+
   void setColouring(render::CloudColouring colouring);
   render::CloudColouring colouring() const { return colouring_; }
   void setCloudVisible(bool visible);
+  // Only the person's points are drawn (where the frame has a person).
+  void setBackgroundHidden(bool hidden);
+  bool backgroundHidden() const { return backgroundHidden_; }
+  // The camera frames the person and moves with them (keeping its turn and zoom) as frames
+  // change; off, it frames everything and stays put.
+  void setFollowPerson(bool follow);
+  bool followsPerson() const { return followPerson_; }
   // The colour image inset (only for captures with a colour stream).
   void setColourVisible(bool visible);
   bool colourVisible() const { return colourVisible_; }
@@ -69,6 +88,11 @@ class CaptureView : public QWidget {
     return !cloudJob_.running() && !pending_ && shownFrame_ == requestedFrame_ && !renderQueued_;
   }
   const render::CaptureScene& scene() const { return *scene_; }
+  const ColourLegend& legend() const { return *legend_; }
+  // The shown frame's person: their points' bounds (empty when none was found) and how many of
+  // the drawn points are theirs.
+  const Eigen::AlignedBox3f& personBounds() const { return personBox_; }
+  std::int64_t personPointCount() const { return personPointsShown_; }
   QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
 
  signals:
@@ -88,6 +112,9 @@ class CaptureView : public QWidget {
   // to the nearest frame that has a skeleton.
   void updateEmptyNote();
   void placeEmptyNote();
+  void placeLegend();
+  void updatePerson(const CloudContent& content);
+  void updateLegend(const CloudContent& content);
   void updateCameraColouringItem();
   void requestCloud();
   void updateSkeletons();
@@ -106,6 +133,7 @@ class CaptureView : public QWidget {
   QToolButton* colourButton_ = nullptr;
   QLabel* colourInset_ = nullptr;
   QLabel* emptyNote_ = nullptr;
+  ColourLegend* legend_ = nullptr;
   QImage colourImage_;  // the last colour frame, unscaled, so a resize rescales it
   std::array<QToolButton*, kTrackRoles.size()> trackButtons_{};  // by TrackRole
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
@@ -116,15 +144,22 @@ class CaptureView : public QWidget {
 
   std::shared_ptr<const Capture> capture_;
   std::shared_ptr<const SkeletonTrack> reestimated_;
+  std::shared_ptr<const PersonCloudSequence> personClouds_;
   std::int64_t requestedFrame_ = -1;
   std::int64_t shownFrame_ = -1;
   bool pending_ = false;  // a newer frame waits for the running cloud job
   bool cameraPlaced_ = false;
   CameraView cameraView_ = CameraView::Default;  // applied when the camera is next placed
   bool colourVisible_ = true;
+  bool backgroundHidden_ = false;
+  bool followPerson_ = true;
+  Eigen::AlignedBox3f personBox_;  // what the camera frames (the person, else the skeleton)
+  std::int64_t personPointsShown_ = 0;
+  std::optional<Eigen::Vector3f> personCentre_;    // of the shown frame
+  std::optional<Eigen::Vector3f> followedCentre_;  // where the camera last followed to
   bool renderQueued_ = false;
   std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered
-  render::CloudColouring colouring_ = render::CloudColouring::Depth;
+  render::CloudColouring colouring_ = render::CloudColouring::Person;
   int stride_ = 2;
   std::optional<render::ValueRange> depthRange_;  // fixed per capture so colours do not flicker
   JobSlot cloudJob_{QStringLiteral("cloud")};

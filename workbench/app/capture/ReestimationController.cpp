@@ -84,6 +84,11 @@ std::shared_ptr<const SkeletonTrack> ReestimationController::track(int index) co
   return {result, &result->track};  // aliasing: lives as long as the result
 }
 
+std::shared_ptr<const PersonCloudSequence> ReestimationController::personClouds(int index) const {
+  if (!clouds_ || index < 0 || index >= static_cast<int>(clouds_->size())) return nullptr;
+  return (*clouds_)[static_cast<std::size_t>(index)];
+}
+
 namespace {
 
 QString metres(double value) {

@@ -31,6 +31,8 @@ class ReestimationController : public QObject {
   std::shared_ptr<const CaptureReestimation> capture(int index) const;
   // The re-estimated track of a capture, sharing the result's lifetime.
   std::shared_ptr<const SkeletonTrack> track(int index) const;
+  // A capture's segmented person clouds once segmentation has run (null before, or without depth).
+  std::shared_ptr<const PersonCloudSequence> personClouds(int index) const;
   // Short rich text for a view's caption ("valid · 0.062 m", "re-estimated · 0.140 → 0.071 m")
   // and the long form for its tooltip (the exemplar frame, the reason for a rejection).
   QString frameNote(FrameRef ref) const;

@@ -128,6 +128,14 @@ vtkPolyData* CaptureScene::skeletonData(TrackRole role) const {
 }
 
 void CaptureScene::resetCamera() {
+  placeCamera(nullptr);
+}
+
+void CaptureScene::resetCameraOn(const Eigen::AlignedBox3f& focus) {
+  placeCamera(&focus);
+}
+
+void CaptureScene::placeCamera(const Eigen::AlignedBox3f* focus) {
   // The optical frame: the camera sits at the sensor looking down +z with +y pointing down.
   vtkCamera* camera = renderer_->GetActiveCamera();
   camera->SetPosition(0.0, 0.0, 0.0);
@@ -147,8 +155,17 @@ void CaptureScene::resetCamera() {
       }
     }
   }
-  if (bounds[0] <= bounds[1]) renderer_->ResetCamera(bounds);
-  renderer_->ResetCameraClippingRange(bounds);
+  if (focus != nullptr && !focus->isEmpty()) {
+    double framed[6];
+    for (int k = 0; k < 3; ++k) {
+      framed[2 * k] = focus->min()[k];
+      framed[2 * k + 1] = focus->max()[k];
+    }
+    renderer_->ResetCamera(framed);
+  } else if (bounds[0] <= bounds[1]) {
+    renderer_->ResetCamera(bounds);
+  }
+  renderer_->ResetCameraClippingRange(bounds);  // whatever is framed, nothing shown is clipped
 }
 
 void attachOverlay(vtkRenderer& renderer, vtkRenderer& overlay) {
@@ -232,9 +249,11 @@ Status writeCaptureFramePng(const Capture& capture, std::int64_t frame,
         break;
       }
       case CloudColouring::SegmentLabel:
+      case CloudColouring::Person:
         // Per-point labels come from segmentation, which a capture does not store.
         return Status(StatusCode::Unsupported,
-                      "colouring by segment needs per-point labels: use CaptureScene directly");
+                      std::string("colouring by ") + toString(options.colouring) +
+                          " needs per-point labels from segmentation: use CaptureScene directly");
       case CloudColouring::Uniform:
         colours.assign(points.size(), Rgb{200, 200, 200});
         break;

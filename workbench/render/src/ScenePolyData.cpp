@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 namespace segue::render {
 
@@ -25,6 +26,8 @@ const char* toString(CloudColouring colouring) {
       return "uniform";
     case CloudColouring::CameraImage:
       return "camera";
+    case CloudColouring::Person:
+      return "person";
   }
   return "?";
 }
@@ -32,7 +35,7 @@ const char* toString(CloudColouring colouring) {
 std::optional<CloudColouring> cloudColouringFromString(std::string_view name) {
   for (const CloudColouring colouring :
        {CloudColouring::Depth, CloudColouring::SegmentLabel, CloudColouring::DistanceToSkeleton,
-        CloudColouring::Uniform, CloudColouring::CameraImage}) {
+        CloudColouring::Uniform, CloudColouring::CameraImage, CloudColouring::Person}) {
     if (name == toString(colouring)) return colouring;
   }
   return std::nullopt;
@@ -93,6 +96,64 @@ std::vector<Rgb> colourByImage(std::span<const Eigen::Vector3f> points, const In
     const std::uint8_t* rgb = image.pixelRegisteredTo(static_cast<int>(u), static_cast<int>(v),
                                                       depth.width, depth.height);
     out[k] = Rgb{rgb[0], rgb[1], rgb[2]};
+  }
+  return out;
+}
+
+namespace {
+
+// A voxel's integer coordinates packed in 63 bits (21 each, offset so that the 42 km around the
+// sensor stay positive at a 2 cm leaf).
+std::uint64_t voxelKey(std::int64_t i, std::int64_t j, std::int64_t k) {
+  constexpr std::int64_t kOffset = std::int64_t{1} << 20;
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
+  return ((static_cast<std::uint64_t>(i + kOffset) & kMask) << 42) |
+         ((static_cast<std::uint64_t>(j + kOffset) & kMask) << 21) |
+         (static_cast<std::uint64_t>(k + kOffset) & kMask);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> personMask(std::span<const Eigen::Vector3f> cloud,
+                                     std::span<const Eigen::Vector3f> person, float leafMetres) {
+  std::vector<std::uint8_t> mask(cloud.size(), 0);
+  if (person.empty() || !(leafMetres > 0.0F)) return mask;
+  const float inverse = 1.0F / leafMetres;
+  const auto cell = [inverse](float value) {
+    return static_cast<std::int64_t>(std::floor(value * inverse));
+  };
+  // The person's voxels grown by one: a lookup per cloud point instead of 27.
+  std::unordered_set<std::uint64_t> voxels;
+  voxels.reserve(person.size() * 27);
+  for (const Eigen::Vector3f& p : person) {
+    if (!p.allFinite()) continue;
+    const std::int64_t i = cell(p.x()), j = cell(p.y()), k = cell(p.z());
+    for (std::int64_t di = -1; di <= 1; ++di) {
+      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+        for (std::int64_t dk = -1; dk <= 1; ++dk)
+          voxels.insert(voxelKey(i + di, j + dj, k + dk));
+      }
+    }
+  }
+  for (std::size_t n = 0; n < cloud.size(); ++n) {
+    const Eigen::Vector3f& p = cloud[n];
+    if (!p.allFinite()) continue;
+    mask[n] = voxels.contains(voxelKey(cell(p.x()), cell(p.y()), cell(p.z()))) ? 1 : 0;
+  }
+  return mask;
+}
+
+std::vector<Rgb> colourByPerson(std::span<const Eigen::Vector3f> points,
+                                std::span<const std::uint8_t> mask, const ValueRange& personRange) {
+  std::vector<Rgb> out(points.size(), kBackgroundPoint);
+  const auto mix = [](std::uint8_t near, std::uint8_t far, double t) {
+    return static_cast<std::uint8_t>(std::lround(near + (far - near) * t));
+  };
+  for (std::size_t k = 0; k < points.size() && k < mask.size(); ++k) {
+    if (mask[k] == 0) continue;
+    const double t = std::clamp(personRange.normalise(points[k].z()), 0.0, 1.0);
+    out[k] = Rgb{mix(kPersonNear.r, kPersonFar.r, t), mix(kPersonNear.g, kPersonFar.g, t),
+                 mix(kPersonNear.b, kPersonFar.b, t)};
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // coloured distinctly. The GUI's capture views and the offscreen frame export share it.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <optional>
@@ -57,10 +58,14 @@ class CaptureScene {
 
   // Looks along the optical axis (+z) with +y down, framing everything shown.
   void resetCamera();
+  // The same direction, framing `focus` (the person) instead; nothing shown is clipped.
+  void resetCameraOn(const Eigen::AlignedBox3f& focus);
 
   static constexpr std::size_t kRoles = kTrackRoles.size();  // one skeleton per TrackRole
 
  private:
+  void placeCamera(const Eigen::AlignedBox3f* focus);
+
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkRenderer> overlay_;  // == renderer_ without an overlay
   vtkSmartPointer<vtkActor> cloud_;

@@ -29,6 +29,7 @@ enum class CloudColouring : std::uint8_t {
   DistanceToSkeleton,  // 0 m (low colour) to maxDistance (high colour)
   Uniform,
   CameraImage,  // the colour camera's pixel (captures whose colour is registered to the depth)
+  Person,       // the segmented person light and shaded by depth, everything else dim
 };
 const char* toString(CloudColouring colouring);
 // The colouring named as toString() names it; nullopt for any other name.
@@ -48,6 +49,21 @@ std::vector<Rgb> colourByDistance(std::span<const float> distances, float maxDis
 // behind the camera or outside the image are black.
 std::vector<Rgb> colourByImage(std::span<const Eigen::Vector3f> points, const Intrinsics& depth,
                                const ColourFrame& image);
+
+// Which points of `cloud` belong to the person (1) and which do not (0): a point belongs when
+// its voxel of side `leafMetres`, or one touching it, holds a point of `person` (the segmented
+// person, downsampled on a grid of that leaf).
+std::vector<std::uint8_t> personMask(std::span<const Eigen::Vector3f> cloud,
+                                     std::span<const Eigen::Vector3f> person, float leafMetres);
+
+// The person's points light, shaded darker with depth over `personRange` so that the body reads
+// in 3D and every skeleton colour stands out on it; the rest in a dim grey that recedes.
+std::vector<Rgb> colourByPerson(std::span<const Eigen::Vector3f> points,
+                                std::span<const std::uint8_t> mask, const ValueRange& personRange);
+// The ends of the person's shading ramp (near, far) and the background's colour, for legends.
+inline constexpr Rgb kPersonNear{238, 236, 230};
+inline constexpr Rgb kPersonFar{120, 118, 128};
+inline constexpr Rgb kBackgroundPoint{72, 74, 84};
 
 // Distance of each point to the nearest bone segment of the skeleton (joints that are not
 // tracked are left out, and bones touching them). Display only: the fit-accuracy measure of

@@ -102,6 +102,15 @@ void MainWindow::buildAnalysisPanels() {
   addPanel(QStringLiteral("timeline"), tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
   reestimation_ = new ReestimationController(session_, parameters_, this);
   plots_ = new PlotsPanel(session_, *reestimation_, parameters_, this);
+  connect(plots_, &PlotsPanel::fitThresholdChosen, this, [this](double metres) {
+    if (QDoubleSpinBox* box =
+            parametersPanel_->spinBox(QString::fromLatin1(parameter_keys::kFitThreshold)))
+      box->setValue(metres);  // an undoable edit, as if typed
+  });
+  connect(parametersPanel_, &ParametersPanel::noticeLinkActivated, this, [this] {
+    plots_->setPlot(PlotsPanel::Plot::FitDistribution);
+    showPanel(QStringLiteral("plots"));
+  });
   QDockWidget* plotsDock =
       addPanel(QStringLiteral("plots"), tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   splitDockWidget(findChild<QDockWidget*>(QStringLiteral("timelineDock")), plotsDock,
@@ -271,6 +280,28 @@ void MainWindow::showReestimation() {
     statusText_->setText(
         tr("re-estimation: %1").arg(QString::fromStdString(outcome->status.describe())));
   }
+  warnOfMostlyRejected();
+}
+
+void MainWindow::warnOfMostlyRejected() {
+  // At the paper's 0.1 m a capture whose skeleton sits a few centimetres off everywhere is
+  // rejected whole, which looks like a failure of the tool rather than of the threshold.
+  QStringList captures;
+  for (int k = 0; k < session_.captureCount(); ++k) {
+    const auto result = reestimation_->capture(k);
+    if (result && result->summary.frames > 0 && result->summary.fractionRejected() > 0.5) {
+      captures << tr("%1 (%2 %)")
+                      .arg(session_.captureName(k))
+                      .arg(100.0 * result->summary.fractionRejected(), 0, 'f', 0);
+    }
+  }
+  parametersPanel_->setNotice(
+      captures.isEmpty()
+          ? QString()
+          : tr("Most frames are rejected at %1 m: %2. <a href=\"distribution\">See the fits and "
+               "a suggested threshold</a>.")
+                .arg(reestimation_->threshold(), 0, 'f', 3)
+                .arg(captures.join(QStringLiteral(", "))));
 }
 
 QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWidget* widget,

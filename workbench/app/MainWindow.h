@@ -112,6 +112,8 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void showInView(CaptureView& view, FrameRef ref);
   void showReestimation();
+  // The Parameters panel warns when most of a capture's frames are rejected.
+  void warnOfMostlyRejected();
   QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
                         Qt::DockWidgetArea area);
   void watchJobs(JobSlot& slot);

@@ -243,4 +243,42 @@ Result<std::vector<FrameFit>> fitTrack(const SkeletonTrack& track,
   return fits;
 }
 
+double FitDistribution::shareAbove(double threshold) const {
+  if (sortedFits.empty()) return 0.0;
+  const auto above =
+      sortedFits.end() - std::upper_bound(sortedFits.begin(), sortedFits.end(), threshold);
+  return static_cast<double>(above) / static_cast<double>(sortedFits.size());
+}
+
+namespace {
+
+// The median of sorted values.
+double sortedMedian(const std::vector<double>& sorted) {
+  const std::size_t n = sorted.size();
+  return n % 2 == 1 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
+
+}  // namespace
+
+FitDistribution describeFits(std::span<const double> fits) {
+  FitDistribution distribution;
+  for (const double fit : fits) {
+    if (std::isfinite(fit)) distribution.sortedFits.push_back(fit);
+  }
+  std::vector<double>& sorted = distribution.sortedFits;
+  if (sorted.empty()) return distribution;
+  std::sort(sorted.begin(), sorted.end());
+  distribution.median = sortedMedian(sorted);
+  std::vector<double> deviations;
+  deviations.reserve(sorted.size());
+  for (const double fit : sorted)
+    deviations.push_back(std::abs(fit - distribution.median));
+  std::sort(deviations.begin(), deviations.end());
+  constexpr double kMadToSigma = 1.4826;  // for normally distributed fits
+  constexpr double kRobustSigmas = 3.0;
+  distribution.robustSpread = kMadToSigma * sortedMedian(deviations);
+  distribution.suggestedThreshold = distribution.median + kRobustSigmas * distribution.robustSpread;
+  return distribution;
+}
+
 }  // namespace segue

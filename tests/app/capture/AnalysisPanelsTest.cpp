@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QImage>
 #include <QSlider>
+#include <QToolButton>
 #include <QUndoStack>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include "capture/ReestimationController.h"
 #include "capture/TimelinePanel.h"
 #include "plots/PlotsPanel.h"
+#include "segue/analysis/FitAccuracy.h"
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/Smoothness.h"
 #include "session/ParametersPanel.h"
@@ -139,6 +141,51 @@ TEST_F(AnalysisPanelsTest, AThresholdChangeRerunsReestimationOnTheSameClouds) {
   EXPECT_DOUBLE_EQ(after->options.thresholdMetres, 0.5);
   EXPECT_GE(after->captures[0]->summary.fractionValidBefore(), validBefore);
   EXPECT_DOUBLE_EQ(window_->timeline().strips().strip(0).fitThreshold, 0.5);
+}
+
+// The fit distribution shows every frame's fit with the threshold and a suggestion from the
+// capture's own fits; taking it reruns re-estimation, is undoable, and the Parameters panel's
+// warning about a mostly rejected capture follows the result.
+TEST_F(AnalysisPanelsTest, TheFitDistributionSuggestsAThresholdTheUserCanTake) {
+  PlotsPanel& plots = window_->plots();
+  ReestimationController& reestimation = window_->reestimation();
+  const auto result = reestimation.capture(0);
+  plots.setPlot(PlotsPanel::Plot::FitDistribution);
+  ASSERT_EQ(plots.lineSeries().size(), 3U);
+  std::vector<double> fits;
+  for (const FrameReestimation& frame : result->frames)
+    fits.push_back(frame.fitBefore);
+  const FitDistribution distribution = describeFits(fits);
+  EXPECT_DOUBLE_EQ(plots.suggestedThreshold(), distribution.suggestedThreshold);
+  // The step outline holds each bin's count four times (its edges): every fit is counted once.
+  const render::PlotSeries& histogram = plots.lineSeries()[0];
+  double counted = 0.0;
+  for (std::size_t k = 1; k < histogram.y.size(); k += 4)
+    counted += histogram.y[k];
+  EXPECT_DOUBLE_EQ(counted, static_cast<double>(distribution.frames()));
+  EXPECT_DOUBLE_EQ(plots.lineSeries()[1].x[0], reestimation.threshold());
+  EXPECT_DOUBLE_EQ(plots.lineSeries()[2].x[0], distribution.suggestedThreshold);
+
+  const bool mostlyRejected = result->summary.fractionRejected() > 0.5;
+  EXPECT_EQ(window_->parametersPanel().notice().contains(QStringLiteral("stretching_arms")),
+            mostlyRejected);
+  auto* use = plots.findChild<QToolButton*>(QStringLiteral("useSuggestedThreshold"));
+  ASSERT_NE(use, nullptr);
+  ASSERT_TRUE(use->isVisible());
+  const auto before = reestimation.outcome();
+  use->click();
+  EXPECT_NEAR(window_->parameters().value(QStringLiteral("fit.threshold")),
+              distribution.suggestedThreshold, 0.0005);  // the box's step
+  ASSERT_TRUE(
+      waitUntil([&] { return window_->settled() && reestimation.outcome() != before; }, 180000));
+  const auto after = reestimation.capture(0);
+  EXPECT_NEAR(after->summary.fractionRejected(),
+              distribution.shareAbove(window_->parameters().value(QStringLiteral("fit.threshold"))),
+              0.3);  // re-estimation rescues some failing frames
+  EXPECT_LE(after->summary.fractionRejected(), 0.5);
+  EXPECT_FALSE(window_->parametersPanel().notice().contains(QStringLiteral("stretching_arms")));
+  window_->undoStack().undo();
+  EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("fit.threshold")), 0.1);
 }
 
 TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace segue {
 namespace {
@@ -100,6 +103,42 @@ TEST(FitAccuracy, FitTrackReportsWhyAFrameHasNoFit) {
   ASSERT_FALSE(mismatch.isOk());
   EXPECT_NE(mismatch.status().message().find("3 frames but 1 point sets"), std::string::npos);
   EXPECT_FALSE(fitTrack(track, clouds, FitOptions{.thresholdMetres = -1}).isOk());
+}
+
+}  // namespace
+}  // namespace segue
+
+namespace segue {
+namespace {
+
+// A capture whose good frames all sit a few centimetres off (fits near 0.104 m) and whose bad
+// frames stand out: the suggestion passes the first and fails the second, where the paper's
+// 0.1 m would fail nearly everything.
+TEST(FitDistribution, TheSuggestedThresholdSeparatesOutstandingFitsFromTheTypicalOnes) {
+  std::vector<double> fits;
+  for (int k = 0; k < 90; ++k)
+    fits.push_back(0.104 + 0.004 * std::sin(0.7 * k));
+  for (int k = 0; k < 10; ++k)
+    fits.push_back(0.2 + 0.01 * k);
+  fits.push_back(std::numeric_limits<double>::quiet_NaN());  // a frame without points
+  fits.push_back(std::numeric_limits<double>::infinity());
+  const FitDistribution distribution = describeFits(fits);
+  EXPECT_EQ(distribution.frames(), 100);
+  EXPECT_NEAR(distribution.median, 0.104, 0.003);
+  EXPECT_GT(distribution.suggestedThreshold, 0.108);  // above every good frame
+  EXPECT_LT(distribution.suggestedThreshold, 0.2);    // below every bad one
+  EXPECT_NEAR(distribution.shareAbove(distribution.suggestedThreshold), 0.10, 1e-12);
+  EXPECT_GT(distribution.shareAbove(0.1), 0.5);
+  EXPECT_DOUBLE_EQ(distribution.shareAbove(1.0), 0.0);
+  EXPECT_TRUE(std::is_sorted(distribution.sortedFits.begin(), distribution.sortedFits.end()));
+}
+
+TEST(FitDistribution, NoFitsSuggestNothing) {
+  const std::vector<double> none = {std::numeric_limits<double>::quiet_NaN()};
+  const FitDistribution distribution = describeFits(none);
+  EXPECT_EQ(distribution.frames(), 0);
+  EXPECT_TRUE(std::isnan(distribution.suggestedThreshold));
+  EXPECT_DOUBLE_EQ(distribution.shareAbove(0.1), 0.0);
 }
 
 }  // namespace

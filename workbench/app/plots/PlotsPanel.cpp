@@ -23,6 +23,7 @@
 
 #include "capture/ReestimationController.h"
 #include "plots/SkeletonPlots.h"
+#include "segue/analysis/FitAccuracy.h"
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/Smoothness.h"
 #include "segue/render/PlotChart.h"
@@ -48,7 +49,22 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   plotBox_->addItem(tr("Tracking state over time"));
   plotBox_->addItem(tr("Repetition profile (self-loop period)"));
   plotBox_->addItem(tr("DistMotion to the current frame"));
+  plotBox_->addItem(tr("Fit accuracy distribution (threshold)"));
+  // Long plot names must not widen the window: the box gives way.
+  plotBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  plotBox_->setMinimumContentsLength(14);
   controls->addWidget(plotBox_, 1);
+  useSuggestion_ = new QToolButton(this);
+  useSuggestion_->setObjectName(QStringLiteral("useSuggestedThreshold"));
+  useSuggestion_->setText(tr("Use suggested"));
+  useSuggestion_->setToolTip(
+      tr("Set the fit accuracy threshold to the one suggested by this "
+         "capture's fits (Edit > Undo takes it back)"));
+  useSuggestion_->hide();
+  controls->addWidget(useSuggestion_);
+  connect(useSuggestion_, &QToolButton::clicked, this, [this] {
+    if (std::isfinite(suggested_)) emit fitThresholdChosen(suggested_);
+  });
   exportButton_ = new QToolButton(this);
   exportButton_->setText(tr("Export..."));
   controls->addWidget(exportButton_);
@@ -73,8 +89,8 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   connect(&session_, &SessionController::primaryChanged, this, [this](FrameRef ref) {
     // A capture without depth has no fit to plot: show what applies to its skeleton instead.
     const auto capture = session_.capture(ref.capture);
-    const bool depthPlot =
-        plot() == Plot::FitAccuracy || plot() == Plot::Validity || plot() == Plot::Smoothness;
+    const bool depthPlot = plot() == Plot::FitAccuracy || plot() == Plot::Validity ||
+                           plot() == Plot::Smoothness || plot() == Plot::FitDistribution;
     if (capture && !capture->hasDepth() && depthPlot) {
       setPlot(Plot::TrackingState);
       return;
@@ -114,6 +130,7 @@ void PlotsPanel::redraw() {
   barData_ = {};
   style_ = {};
   note_->clear();
+  suggested_ = kNaN;
   switch (plot()) {
     case Plot::FitAccuracy:
       buildFitAccuracy();
@@ -133,9 +150,13 @@ void PlotsPanel::redraw() {
     case Plot::DistMotionToFrame:
       buildDistMotionToFrame();
       break;
+    case Plot::FitDistribution:
+      buildFitDistribution();
+      break;
   }
+  useSuggestion_->setVisible(plot() == Plot::FitDistribution && std::isfinite(suggested_));
   // The capture's markers stand on every time axis (the repetition profile's is lag).
-  if (!bars_ && plot() != Plot::Repetition) {
+  if (!bars_ && plot() != Plot::Repetition && plot() != Plot::FitDistribution) {
     if (const auto capture = session_.capture(session_.primary().capture)) {
       const std::vector<double> markers = markerTimes(*capture);
       style_.markersX.insert(style_.markersX.end(), markers.begin(), markers.end());
@@ -191,6 +212,79 @@ void PlotsPanel::buildFitAccuracy() {
                      .arg(100.0 * s.fractionValidBefore(), 0, 'f', 1)
                      .arg(100.0 * s.fractionValidAfter(), 0, 'f', 1)
                      .arg(100.0 * s.fractionRejected(), 0, 'f', 1));
+}
+
+void PlotsPanel::buildFitDistribution() {
+  bars_ = false;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  const auto result = reestimation_.capture(ref.capture);
+  style_.title =
+      tr("Fit accuracy distribution, %1").arg(session_.captureName(ref.capture)).toStdString();
+  style_.xAxisTitle = tr("sensor skeleton's fit: mean distance to nearest joint (m)").toStdString();
+  style_.yAxisTitle = tr("frames").toStdString();
+  if (!capture || !result) {
+    note_->setText(tr("The distribution appears once re-estimation has run on this capture."));
+    return;
+  }
+  std::vector<double> fits;
+  fits.reserve(result->frames.size());
+  for (const FrameReestimation& frame : result->frames)
+    fits.push_back(frame.fitBefore);
+  const FitDistribution distribution = describeFits(fits);
+  if (distribution.frames() == 0) {
+    note_->setText(tr("No frame of this capture has a fit (no person points or no skeleton)."));
+    return;
+  }
+  const double threshold = reestimation_.threshold();
+  suggested_ = distribution.suggestedThreshold;
+  // About 60 bins over the span of nearly every fit, the threshold and the suggestion.
+  const std::vector<double>& sorted = distribution.sortedFits;
+  const auto quantile = [&sorted](double share) {
+    return sorted[static_cast<std::size_t>(share * static_cast<double>(sorted.size() - 1))];
+  };
+  const double high = std::max({quantile(0.99), threshold, suggested_});
+  const double low = std::min({quantile(0.01), threshold, suggested_});
+  const double margin = 0.1 * std::max(high - low, 0.01);
+  const double start = std::max(0.0, low - margin);
+  const double width = std::max(0.0005, (high + margin - start) / 60.0);
+  const auto bins = static_cast<std::size_t>(std::ceil((high + margin - start) / width));
+  std::vector<double> counts(bins, 0.0);
+  for (const double fit : sorted) {
+    const double bin = std::clamp((fit - start) / width, 0.0, static_cast<double>(bins - 1));
+    counts[static_cast<std::size_t>(bin)] += 1.0;  // the few beyond either end join the last
+  }
+  render::PlotSeries histogram{
+      .name = tr("frames per %1 mm").arg(1000.0 * width, 0, 'g', 2).toStdString(),
+      .colour = render::Rgb{242, 142, 43}};
+  for (std::size_t b = 0; b < bins; ++b) {  // a step outline: each bin's count across its width
+    const double left = start + static_cast<double>(b) * width;
+    histogram.x.insert(histogram.x.end(), {left, left, left + width, left + width});
+    histogram.y.insert(histogram.y.end(),
+                       {b == 0 ? 0.0 : counts[b - 1], counts[b], counts[b], counts[b]});
+  }
+  const double most = *std::max_element(counts.begin(), counts.end());
+  render::PlotSeries chosen{.name = tr("threshold %1 m").arg(threshold, 0, 'f', 3).toStdString(),
+                            .x = {threshold, threshold},
+                            .y = {0.0, most},
+                            .colour = render::Rgb{200, 60, 60}};
+  render::PlotSeries suggestion{
+      .name = tr("suggested %1 m").arg(suggested_, 0, 'f', 3).toStdString(),
+      .x = {suggested_, suggested_},
+      .y = {0.0, most},
+      .colour = render::Rgb{118, 84, 168},
+      .lineWidth = 1.5F};
+  series_ = {histogram, chosen, suggestion};
+  style_.xRange = render::PlotRange{start, start + static_cast<double>(bins) * width};
+  note_->setText(
+      tr("At %1 m, %2 % of the frames fail. Suggested from this capture's fits: %3 m (median "
+         "%4 m + 3 robust sd of %5 m), where %6 % fail. It assumes most frames are good.")
+          .arg(threshold, 0, 'f', 3)
+          .arg(100.0 * distribution.shareAbove(threshold), 0, 'f', 1)
+          .arg(suggested_, 0, 'f', 3)
+          .arg(distribution.median, 0, 'f', 3)
+          .arg(distribution.robustSpread, 0, 'f', 3)
+          .arg(100.0 * distribution.shareAbove(suggested_), 0, 'f', 1));
 }
 
 void PlotsPanel::buildValidity() {

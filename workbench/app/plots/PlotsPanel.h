@@ -5,11 +5,13 @@
 // comparison of the motion-graph paper Fig. 4 (sensor, Holt filter, re-estimated, ground truth);
 // and, for any skeleton track with or without depth, its tracking state over time, its repetition
 // profile (the lag profile the self-loop rule reads, the period marked) and the DistMotion of every
-// frame to the current one. The capture's markers (MSRC-12 action points) stand on every time axis.
-// Each can be exported as PNG, SVG or PDF.
+// frame to the current one; and the distribution of the fits with the threshold and one suggested
+// from the capture's own fits (which the user can take). The capture's markers (MSRC-12 action
+// points) stand on every time axis. Each can be exported as PNG, SVG or PDF.
 
 #include <QWidget>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -46,7 +48,8 @@ class PlotsPanel : public QWidget {
     Smoothness = 2,
     TrackingState = 3,
     Repetition = 4,
-    DistMotionToFrame = 5
+    DistMotionToFrame = 5,
+    FitDistribution = 6
   };
 
   PlotsPanel(SessionController& session, ReestimationController& reestimation,
@@ -70,6 +73,13 @@ class PlotsPanel : public QWidget {
   // The line under the plot choice: what the plot shows, or why it shows nothing.
   QString note() const;
   bool exportTo(const QString& file, QString* error) const;
+  // The threshold the fit distribution suggests for the main view's capture (NaN before
+  // re-estimation has run or without fits).
+  double suggestedThreshold() const { return suggested_; }
+
+ signals:
+  // The user took the suggested fit threshold.
+  void fitThresholdChosen(double metres);
 
  private:
   void redraw();
@@ -80,6 +90,7 @@ class PlotsPanel : public QWidget {
   void buildTrackingState();
   void buildRepetition();
   void buildDistMotionToFrame();
+  void buildFitDistribution();
   // The primary capture's skeleton track for the skeleton plots (the sensor's, else the first).
   const SkeletonTrack* primaryTrack() const;
   // Its DistPose features with the session's feature points, kept until capture or features
@@ -91,6 +102,8 @@ class PlotsPanel : public QWidget {
   const PipelineParameters& parameters_;
   QComboBox* plotBox_ = nullptr;
   QToolButton* exportButton_ = nullptr;
+  QToolButton* useSuggestion_ = nullptr;
+  double suggested_ = std::numeric_limits<double>::quiet_NaN();
   QLabel* note_ = nullptr;
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;

@@ -142,6 +142,15 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   grid->setColumnStretch(1, 1);
   layout->addLayout(grid);
 
+  notice_ = new QLabel(this);
+  notice_->setObjectName(QStringLiteral("parametersNotice"));
+  notice_->setWordWrap(true);
+  notice_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  notice_->setStyleSheet(QStringLiteral("color: #a35200;"));
+  notice_->setTextInteractionFlags(Qt::LinksAccessibleByMouse | Qt::LinksAccessibleByKeyboard);
+  notice_->hide();
+  layout->addWidget(notice_);
+  connect(notice_, &QLabel::linkActivated, this, &ParametersPanel::noticeLinkActivated);
   // What is being recomputed, on its own line: long messages must not widen the panel.
   jobLabel_ = new QLabel(this);
   jobLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
@@ -166,6 +175,15 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
       refineBox_->setChecked(parameters_.refine());
     }
   });
+}
+
+void ParametersPanel::setNotice(const QString& text) {
+  notice_->setText(text);
+  notice_->setVisible(!text.isEmpty());
+}
+
+QString ParametersPanel::notice() const {
+  return notice_->text();
 }
 
 void ParametersPanel::buildFeatureRow(QGridLayout& grid, int line) {

@@ -36,12 +36,19 @@ class ParametersPanel : public QWidget {
   void commitTypedValues();
   // Shows the progress of `job` and lets the user cancel it.
   void watch(JobSlot& job);
+  // A warning about the parameters' effect (rich text, links allowed), shown until replaced;
+  // empty hides it.
+  void setNotice(const QString& text);
+  QString notice() const;
 
   QSlider* slider(const QString& key) const;
   QDoubleSpinBox* spinBox(const QString& key) const;
   // The feature-point menu's action for a landmark (e.g. "HandLeft") or frame ("root",
   // "camera"); null when there is none.
   QAction* featureAction(const QString& name) const;
+
+ signals:
+  void noticeLinkActivated(const QString& link);
 
  private:
   struct Row {
@@ -64,6 +71,7 @@ class ParametersPanel : public QWidget {
   std::map<QString, QAction*> featureActions_;
   ProgressIndicator* progress_ = nullptr;
   QLabel* jobLabel_ = nullptr;
+  QLabel* notice_ = nullptr;
   QToolButton* cancel_ = nullptr;
 };
 

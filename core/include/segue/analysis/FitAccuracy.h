@@ -110,4 +110,23 @@ Result<std::vector<FrameFit>> fitTrack(const SkeletonTrack& track,
                                        std::span<const PointSetView> clouds,
                                        const FitOptions& options);
 
+// A capture's fits seen together, for choosing its threshold: how many pass a threshold, and a
+// threshold suggested from the fits themselves. The suggestion is the median plus three robust
+// standard deviations (1.4826 x the median absolute deviation): it passes the capture's typical
+// fit, however far that is from the paper's 0.1 m (a body model or sensor that sits a few
+// centimetres off everywhere), and fails the frames whose fit stands out from it. It assumes
+// most frames are good; where most are not, no rule on the fits alone can tell.
+struct FitDistribution {
+  std::vector<double> sortedFits;  // the finite fits, ascending
+  double median = std::numeric_limits<double>::quiet_NaN();
+  double robustSpread = std::numeric_limits<double>::quiet_NaN();        // 1.4826 x MAD
+  double suggestedThreshold = std::numeric_limits<double>::quiet_NaN();  // NaN: no fits
+
+  std::int64_t frames() const { return static_cast<std::int64_t>(sortedFits.size()); }
+  // The share of the fits above `threshold` (0 without fits).
+  double shareAbove(double threshold) const;
+};
+// NaN and infinite fits (frames without points or joints) are left out.
+FitDistribution describeFits(std::span<const double> fits);
+
 }  // namespace segue

@@ -14,12 +14,14 @@
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 #include <QAction>
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QMenu>
+#include <QMouseEvent>
 #include <QSlider>
 #include <QStandardItemModel>
 #include <QTest>
@@ -206,6 +208,53 @@ TEST_F(WorkbenchTest, KeyboardStepsAndJumps) {
   EXPECT_TRUE(window_->timeline().playing());
   pressKey(*window_, Qt::Key_Space);
   EXPECT_FALSE(window_->timeline().playing());
+}
+
+// Enter in a parameter box takes the value and gives the keyboard back: Left and Right step
+// frames again instead of moving the box's cursor.
+TEST_F(WorkbenchTest, EnterInAParameterBoxReturnsTheArrowKeysToTheFrames) {
+  openSession();
+  window_->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_.get()));
+  QDoubleSpinBox* box = window_->parametersPanel().spinBox(QStringLiteral("fit.threshold"));
+  ASSERT_NE(box, nullptr);
+  box->setFocus();
+  ASSERT_TRUE(waitUntil([box] { return box->hasFocus(); }, 5000));
+  box->selectAll();
+  QTest::keyClicks(box, QStringLiteral("0.12"));
+  QTest::keyClick(box, Qt::Key_Return);
+  EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("fit.threshold")), 0.12);
+  EXPECT_FALSE(box->hasFocus());
+  const std::int64_t before = window_->session().primary().frame;
+  pressKey(*window_, Qt::Key_Right);
+  pressKey(*window_, Qt::Key_Right);
+  EXPECT_EQ(window_->session().primary().frame, before + 2);
+}
+
+// Sliders: a threshold spanning decades moves on a log scale (0.05 m is not squeezed into the
+// slider's first pixels), and a drag with Shift held moves one step per 8 pixels.
+TEST_F(WorkbenchTest, SlidersMoveFinelyWithShiftAndOnALogScaleAcrossDecades) {
+  ParametersPanel& panel = window_->parametersPanel();
+  QSlider* loop = panel.slider(QStringLiteral("selfloop.threshold"));  // 0.01 to 3 m
+  ASSERT_NE(loop, nullptr);
+  loop->setValue(loop->maximum() / 2);
+  const double middle = window_->parameters().value(QStringLiteral("selfloop.threshold"));
+  EXPECT_NEAR(middle, std::sqrt(0.01 * 3.0), 0.01);  // the geometric middle, 0.17 m
+  window_->undoStack().undo();
+
+  QSlider* fit = panel.slider(QStringLiteral("fit.threshold"));  // 0.02 to 0.5 m by 5 mm
+  ASSERT_NE(fit, nullptr);
+  EXPECT_GE(fit->width(), 100);
+  const double start = window_->parameters().value(QStringLiteral("fit.threshold"));
+  const QPoint handle(fit->width() / 4, fit->height() / 2);
+  const auto send = [fit](QEvent::Type type, QPoint at, Qt::MouseButtons buttons) {
+    QMouseEvent event(type, at, fit->mapToGlobal(at), Qt::LeftButton, buttons, Qt::ShiftModifier);
+    QApplication::sendEvent(fit, &event);
+  };
+  send(QEvent::MouseButtonPress, handle, Qt::LeftButton);
+  send(QEvent::MouseMove, handle + QPoint(16, 0), Qt::LeftButton);
+  send(QEvent::MouseButtonRelease, handle + QPoint(16, 0), Qt::NoButton);
+  EXPECT_NEAR(window_->parameters().value(QStringLiteral("fit.threshold")), start + 0.01, 1e-9);
 }
 
 // Kinect Studio's "save range as": I and O set the range at the main view's frame, shown on

@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QImage>
 #include <QSlider>
+#include <QTest>
 #include <QToolButton>
 #include <QUndoStack>
 
@@ -186,6 +187,37 @@ TEST_F(AnalysisPanelsTest, TheFitDistributionSuggestsAThresholdTheUserCanTake) {
   EXPECT_FALSE(window_->parametersPanel().notice().contains(QStringLiteral("stretching_arms")));
   window_->undoStack().undo();
   EXPECT_DOUBLE_EQ(window_->parameters().value(QStringLiteral("fit.threshold")), 0.1);
+}
+
+// A click on a time plot shows that frame; a click on the fit distribution (no time axis) does not.
+TEST_F(AnalysisPanelsTest, ClickingATimePlotSeeksToThatFrame) {
+  PlotsPanel& plots = window_->plots();
+  plots.setPlot(PlotsPanel::Plot::FitAccuracy);
+  QWidget* chart = plots.chartWidget();
+  test::settleFor(200);  // the chart lays its axes out when it renders
+  const auto capture = window_->session().capture(0);
+  // The widget column nearest 1.0 s on the time axis.
+  int column = -1;
+  double best = 1e9;
+  for (int x = 0; x < chart->width(); ++x) {
+    if (const auto time = plots.timeAt(QPoint(x, chart->height() / 2));
+        time && std::abs(*time - 1.0) < best) {
+      best = std::abs(*time - 1.0);
+      column = x;
+    }
+  }
+  ASSERT_GE(column, 0) << "no time axis on the fit plot";
+  ASSERT_LT(best, 0.05);
+  const double time = *plots.timeAt(QPoint(column, chart->height() / 2));
+  QTest::mouseClick(chart, Qt::LeftButton, {}, QPoint(column, chart->height() / 2));
+  EXPECT_EQ(window_->session().primary().frame, std::lround(time * capture->fps()));
+  EXPECT_NE(window_->session().primary().frame, 0);
+
+  plots.setPlot(PlotsPanel::Plot::FitDistribution);
+  EXPECT_FALSE(plots.timeAt(QPoint(column, chart->height() / 2)).has_value());
+  window_->session().setPrimaryFrame(0);
+  QTest::mouseClick(chart, Qt::LeftButton, {}, QPoint(column, chart->height() / 2));
+  EXPECT_EQ(window_->session().primary().frame, 0);
 }
 
 TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {

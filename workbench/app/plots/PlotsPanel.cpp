@@ -1,6 +1,7 @@
 #include "plots/PlotsPanel.h"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkAxis.h>
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
@@ -11,6 +12,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
+#include <QMouseEvent>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -78,6 +80,8 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   view_->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
   view_->GetScene()->AddItem(chart_);
   layout->addWidget(vtkWidget_, 1);
+  vtkWidget_->installEventFilter(this);  // a click on a time axis seeks there
+  vtkWidget_->setToolTip(tr("Click a time plot to show that frame"));
 
   connect(plotBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PlotsPanel::redraw);
   connect(exportButton_, &QToolButton::clicked, this, &PlotsPanel::chooseExport);
@@ -117,6 +121,46 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
 }
 
 PlotsPanel::~PlotsPanel() = default;
+
+QWidget* PlotsPanel::chartWidget() const {
+  return vtkWidget_;
+}
+
+bool PlotsPanel::hasTimeAxis() const {
+  return !bars_ && (plot() == Plot::FitAccuracy || plot() == Plot::TrackingState ||
+                    plot() == Plot::DistMotionToFrame);
+}
+
+std::optional<double> PlotsPanel::timeAt(QPoint widgetPoint) const {
+  if (!hasTimeAxis() || series_.empty()) return std::nullopt;
+  vtkAxis* axis = chart_->GetAxis(vtkAxis::BOTTOM);
+  const float* from = axis->GetPoint1();  // scene pixels, x as the widget's times its ratio
+  const float* to = axis->GetPoint2();
+  const double x = widgetPoint.x() * vtkWidget_->devicePixelRatioF();
+  if (!(to[0] > from[0]) || x < from[0] || x > to[0]) return std::nullopt;
+  return axis->GetMinimum() +
+         (x - from[0]) / (to[0] - from[0]) * (axis->GetMaximum() - axis->GetMinimum());
+}
+
+bool PlotsPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == vtkWidget_) {
+    if (event->type() == QEvent::MouseButtonPress) {
+      const auto* mouse = static_cast<QMouseEvent*>(event);
+      if (mouse->button() == Qt::LeftButton) pressedAt_ = mouse->pos();
+    } else if (event->type() == QEvent::MouseButtonRelease && pressedAt_) {
+      const auto* mouse = static_cast<QMouseEvent*>(event);
+      const bool click = (mouse->pos() - *pressedAt_).manhattanLength() <= 4;  // not a pan
+      pressedAt_.reset();
+      const auto capture = session_.capture(session_.primary().capture);
+      if (const std::optional<double> time = click ? timeAt(mouse->pos()) : std::nullopt;
+          time && capture) {
+        const auto frame = static_cast<std::int64_t>(std::lround(*time * capture->fps()));
+        session_.setPrimaryFrame(std::clamp<std::int64_t>(frame, 0, capture->frameCount() - 1));
+      }
+    }
+  }
+  return QWidget::eventFilter(watched, event);
+}
 
 void PlotsPanel::setPlot(Plot plot) {
   plotBox_->setCurrentIndex(static_cast<int>(plot));

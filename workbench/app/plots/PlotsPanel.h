@@ -73,6 +73,11 @@ class PlotsPanel : public QWidget {
   // The line under the plot choice: what the plot shows, or why it shows nothing.
   QString note() const;
   bool exportTo(const QString& file, QString* error) const;
+  // The time a point of the plot's widget stands for on a time axis (fit accuracy, tracking
+  // state, DistMotion to the frame); nullopt off the axis or on another plot.
+  std::optional<double> timeAt(QPoint widgetPoint) const;
+  QWidget* chartWidget() const;
+
   // The threshold the fit distribution suggests for the main view's capture (NaN before
   // re-estimation has run or without fits).
   double suggestedThreshold() const { return suggested_; }
@@ -81,7 +86,11 @@ class PlotsPanel : public QWidget {
   // The user took the suggested fit threshold.
   void fitThresholdChosen(double metres);
 
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
+  bool hasTimeAxis() const;
   void redraw();
   void buildFitAccuracy();
   void buildValidity();
@@ -103,6 +112,7 @@ class PlotsPanel : public QWidget {
   QComboBox* plotBox_ = nullptr;
   QToolButton* exportButton_ = nullptr;
   QToolButton* useSuggestion_ = nullptr;
+  std::optional<QPoint> pressedAt_;  // a press that may become a click on the chart
   double suggested_ = std::numeric_limits<double>::quiet_NaN();
   QLabel* note_ = nullptr;
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;

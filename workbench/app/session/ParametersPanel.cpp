@@ -5,8 +5,10 @@
 #include <QDoubleSpinBox>
 #include <QGridLayout>
 #include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenu>
+#include <QMouseEvent>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QToolButton>
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "runtime/JobSlot.h"
 #include "runtime/ProgressIndicator.h"
@@ -23,6 +26,75 @@
 namespace segue::app {
 
 namespace {
+
+// A slider whose drag with Shift held moves one step per kFinePixels, from where the drag
+// began, so that a threshold can be set finely without typing.
+class FineSlider : public QSlider {
+ public:
+  static constexpr int kFinePixels = 8;
+  using QSlider::QSlider;
+
+ protected:
+  void mousePressEvent(QMouseEvent* event) override {
+    if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier)) {
+      fineFrom_ = event->pos().x();
+      fineValue_ = value();
+      setSliderDown(true);
+      event->accept();
+      return;
+    }
+    QSlider::mousePressEvent(event);
+  }
+  void mouseMoveEvent(QMouseEvent* event) override {
+    if (fineFrom_) {
+      setValue(fineValue_ + (event->pos().x() - *fineFrom_) / kFinePixels * singleStep());
+      event->accept();
+      return;
+    }
+    QSlider::mouseMoveEvent(event);
+  }
+  void mouseReleaseEvent(QMouseEvent* event) override {
+    if (fineFrom_) {
+      fineFrom_.reset();
+      setSliderDown(false);
+      event->accept();
+      return;
+    }
+    QSlider::mouseReleaseEvent(event);
+  }
+
+ private:
+  std::optional<int> fineFrom_;
+  int fineValue_ = 0;
+};
+
+// Ranges that span decades (a threshold of 0.01 to 3 m) move on a log scale, so that the small
+// values the papers use get as much of the slider as the large ones.
+bool logScaled(const ParameterSpec& spec) {
+  return spec.minimum > 0.0 && spec.maximum / spec.minimum >= 50.0;
+}
+constexpr int kLogPositions = 1000;
+
+// Return in a parameter box confirms the value and gives the keyboard back to the window, so
+// that Left and Right step frames again.
+class ReturnGivesBackFocus : public QObject {
+ public:
+  using QObject::QObject;
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override {
+    if (event->type() == QEvent::KeyPress) {
+      const int key = static_cast<QKeyEvent*>(event)->key();
+      auto* spin = qobject_cast<QAbstractSpinBox*>(watched);
+      if (spin != nullptr && (key == Qt::Key_Return || key == Qt::Key_Enter)) {
+        spin->interpretText();
+        spin->clearFocus();
+        return true;
+      }
+    }
+    return QObject::eventFilter(watched, event);
+  }
+};
 
 // One parameter edit; consecutive edits of the same parameter (a slider drag) merge into one.
 class ParameterChange : public QUndoCommand {
@@ -97,14 +169,18 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   layout->setContentsMargins(6, 6, 6, 6);
   auto* grid = new QGridLayout;
   int line = 0;
+  auto* returnFilter = new ReturnGivesBackFocus(this);
   for (const ParameterSpec& spec : parameters_.specs()) {
     auto* label = new QLabel(spec.label, this);
     label->setToolTip(spec.tooltip);
-    auto* slider = new QSlider(Qt::Horizontal, this);
-    slider->setMinimumWidth(60);
+    auto* slider = new FineSlider(Qt::Horizontal, this);
+    slider->setMinimumWidth(100);
     slider->setObjectName(spec.key + QStringLiteral(".slider"));
     slider->setRange(0, sliderPosition(spec, spec.maximum));
-    slider->setToolTip(spec.tooltip);
+    slider->setPageStep(std::max(1, slider->maximum() / 10));
+    if (logScaled(spec)) slider->setSingleStep(kLogPositions / 200);  // 0.5 % of the range
+    slider->setToolTip(spec.tooltip + tr("<br>Shift+drag: fine steps; arrow keys: one step%1.")
+                                          .arg(logScaled(spec) ? tr("; log scale") : QString()));
     auto* spin = new QDoubleSpinBox(this);
     spin->setObjectName(spec.key + QStringLiteral(".spin"));
     spin->setRange(spec.minimum, spec.maximum);
@@ -113,6 +189,7 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
     spin->setSuffix(QStringLiteral(" ") + spec.unit);
     spin->setKeyboardTracking(false);
     spin->setToolTip(spec.tooltip);
+    spin->installEventFilter(returnFilter);
     grid->addWidget(label, line, 0);
     grid->addWidget(slider, line, 1);
     grid->addWidget(spin, line, 2);
@@ -285,10 +362,22 @@ void ParametersPanel::editFeatures() {
 }
 
 int ParametersPanel::sliderPosition(const ParameterSpec& spec, double value) const {
+  if (logScaled(spec)) {
+    const double share = std::log(std::max(value, spec.minimum) / spec.minimum) /
+                         std::log(spec.maximum / spec.minimum);
+    return static_cast<int>(std::lround(std::clamp(share, 0.0, 1.0) * kLogPositions));
+  }
   return static_cast<int>(std::lround((value - spec.minimum) / spec.step));
 }
 
 double ParametersPanel::sliderValue(const ParameterSpec& spec, int position) const {
+  if (logScaled(spec)) {
+    const double value =
+        spec.minimum * std::pow(spec.maximum / spec.minimum, position / double{kLogPositions});
+    // On the parameter's own step, as the box shows it.
+    return std::clamp(spec.minimum + std::round((value - spec.minimum) / spec.step) * spec.step,
+                      spec.minimum, spec.maximum);
+  }
   return spec.minimum + position * spec.step;
 }
 

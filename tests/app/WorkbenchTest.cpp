@@ -244,7 +244,7 @@ TEST_F(WorkbenchTest, SlidersMoveFinelyWithShiftAndOnALogScaleAcrossDecades) {
 
   QSlider* fit = panel.slider(QStringLiteral("fit.threshold"));  // 0.02 to 0.5 m by 5 mm
   ASSERT_NE(fit, nullptr);
-  EXPECT_GE(fit->width(), 100);
+  EXPECT_GE(fit->width(), 70);
   const double start = window_->parameters().value(QStringLiteral("fit.threshold"));
   const QPoint handle(fit->width() / 4, fit->height() / 2);
   const auto send = [fit](QEvent::Type type, QPoint at, Qt::MouseButtons buttons) {

@@ -174,7 +174,7 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
     auto* label = new QLabel(spec.label, this);
     label->setToolTip(spec.tooltip);
     auto* slider = new FineSlider(Qt::Horizontal, this);
-    slider->setMinimumWidth(100);
+    slider->setMinimumWidth(70);
     slider->setObjectName(spec.key + QStringLiteral(".slider"));
     slider->setRange(0, sliderPosition(spec, spec.maximum));
     slider->setPageStep(std::max(1, slider->maximum() / 10));

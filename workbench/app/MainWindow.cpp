@@ -7,6 +7,7 @@
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
@@ -19,6 +20,7 @@
 #include <QShowEvent>
 #include <QSignalBlocker>
 #include <QStatusBar>
+#include <QTimer>
 #include <QToolButton>
 
 #include <vtkVersion.h>
@@ -197,6 +199,7 @@ void MainWindow::buildStatusBar() {
   cancelButton_->setText(tr("Cancel"));
   cancelButton_->hide();
   statusText_ = new QLabel(this);
+  statusText_->setObjectName(QStringLiteral("statusText"));
   statusBar()->addWidget(statusText_, 1);
   statusBar()->addPermanentWidget(progress_);
   statusBar()->addPermanentWidget(cancelButton_);
@@ -333,11 +336,12 @@ QWidget* MainWindow::panel(const QString& name) const {
 
 void MainWindow::watchJobs(JobSlot& slot) {
   jobs_.push_back(&slot);
+  connect(&slot, &JobSlot::started, this, [this, &slot] { jobClocks_[&slot].start(); });
   connect(&slot, &JobSlot::progress, this, [this, &slot](double fraction, const QString& message) {
     progress_->show();
     cancelButton_->show();
     progress_->setValue(static_cast<int>(fraction * 1000.0));
-    statusText_->setText(message);
+    statusText_->setText(message + timeLeftText(jobClocks_[&slot], fraction));
     cancelButton_->disconnect();
     connect(cancelButton_, &QToolButton::clicked, &slot, &JobSlot::cancel);
   });
@@ -350,7 +354,7 @@ void MainWindow::watchJobs(JobSlot& slot) {
     return true;
   };
   connect(&slot, &JobSlot::finished, this, [this, hideWhenIdle] {
-    if (hideWhenIdle()) statusText_->setText(tr("up to date"));
+    if (hideWhenIdle()) showIdleStatus();
   });
   connect(&slot, &JobSlot::cancelled, this, [this, hideWhenIdle](const QString& name) {
     statusText_->setText(tr("%1: cancelled").arg(name));
@@ -361,6 +365,29 @@ void MainWindow::watchJobs(JobSlot& slot) {
             hideWhenIdle();
             showFailure(tr("%1 failed").arg(name), message);
           });
+}
+
+QString MainWindow::timeLeftText(const QElapsedTimer& clock, double fraction) {
+  // Only once the rate can be told: a few seconds in and a few per cent done.
+  if (!clock.isValid() || fraction < 0.02 || fraction >= 1.0 || clock.elapsed() < 3000) return {};
+  const double left = clock.elapsed() / 1000.0 * (1.0 - fraction) / fraction;
+  const auto seconds = static_cast<long long>(std::ceil(left));
+  return seconds < 60 ? tr(" · about %1 s left").arg(seconds)
+                      : tr(" · about %1 min %2 s left").arg(seconds / 60).arg(seconds % 60);
+}
+
+void MainWindow::showIdleStatus() {
+  for (const JobSlot* job : jobs_) {
+    if (job->running()) return;  // it reports itself, and calls this when it ends
+  }
+  // A computation waiting out its short pause (a slider still moving, a session just opened) is
+  // not done: say so until it has started and ended.
+  if (session_.busy() || !reestimation_->settled() || !similarity_->settled()) {
+    statusText_->setText(tr("queued: the next computation starts in a moment"));
+    QTimer::singleShot(300, this, &MainWindow::showIdleStatus);
+    return;
+  }
+  statusText_->setText(tr("up to date"));
 }
 
 bool MainWindow::settled() const {

@@ -3,6 +3,7 @@
 // (moved, stacked, floated; the layout is kept between runs), the File menu with open / save /
 // save as / recent files, and drag and drop of sessions and captures.
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
 
@@ -54,6 +55,9 @@ class MainWindow : public QMainWindow {
   CaptureView& secondView() { return *secondView_; }
   TimelinePanel& timeline() { return *timeline_; }
   SimilarityPanel& similarity() { return *similarity_; }
+  SessionPanel& sessionPanel() { return *sessionPanel_; }
+  // " · about 1 min 20 s left" from a job's clock and done share (empty while unknown).
+  static QString timeLeftText(const QElapsedTimer& clock, double fraction);
   CorpusPanel& corpus() { return *corpus_; }
   ParametersPanel& parametersPanel() { return *parametersPanel_; }
   PipelineParameters& parameters() { return parameters_; }
@@ -114,6 +118,9 @@ class MainWindow : public QMainWindow {
   void showReestimation();
   // The Parameters panel warns when most of a capture's frames are rejected.
   void warnOfMostlyRejected();
+  // "up to date" once nothing runs or waits to run; "queued" while something waits.
+  void showIdleStatus();
+
   QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
                         Qt::DockWidgetArea area);
   void watchJobs(JobSlot& slot);
@@ -153,6 +160,7 @@ class MainWindow : public QMainWindow {
   QLabel* statusText_ = nullptr;
   std::vector<std::pair<QString, QWidget*>> panels_;
   std::vector<JobSlot*> jobs_;
+  std::map<const JobSlot*, QElapsedTimer> jobClocks_;  // since each job's last start
   QString lastError_;
   bool layoutRestored_ = false;
   bool layoutApplied_ = false;

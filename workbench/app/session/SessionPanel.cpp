@@ -54,13 +54,12 @@ SessionPanel::SessionPanel(SessionController& session, QWidget* parent)
     menu.exec(list_->viewport()->mapToGlobal(at));
   });
   connect(&session_, &SessionController::sessionChanged, this, &SessionPanel::rebuild);
+  connect(&session_, &SessionController::saved, this, &SessionPanel::showTitle);  // Save as
   connect(&session_, &SessionController::primaryChanged, this, &SessionPanel::showSelection);
   rebuild();
 }
 
-void SessionPanel::rebuild() {
-  const QSignalBlocker block(list_);
-  list_->clear();
+void SessionPanel::showTitle() {
   const Session& session = session_.session();
   // The file name only (the folder is in the tooltip): long paths would widen the dock.
   title_->setText(tr("<b>%1</b><br>%2")
@@ -69,6 +68,13 @@ void SessionPanel::rebuild() {
                                ? tr("not saved")
                                : QString::fromStdString(session.filePath().filename().string())));
   title_->setToolTip(QString::fromStdString(session.filePath().string()));
+}
+
+void SessionPanel::rebuild() {
+  const QSignalBlocker block(list_);
+  list_->clear();
+  const Session& session = session_.session();
+  showTitle();
   for (int k = 0; k < session_.captureCount(); ++k) {
     const auto capture = session_.capture(k);
     auto* item = new QListWidgetItem(session_.captureName(k) + QStringLiteral("\n") +

@@ -17,9 +17,12 @@ class SessionPanel : public QWidget {
  public:
   explicit SessionPanel(SessionController& session, QWidget* parent = nullptr);
   QListWidget& list() { return *list_; }
+  // The session's name and file name, as shown above the list.
+  const QLabel& title() const { return *title_; }
 
  private:
   void rebuild();
+  void showTitle();
   void showSelection(FrameRef ref);
 
   SessionController& session_;

@@ -104,6 +104,11 @@ SimilarityPanel::SimilarityPanel(SessionController& session, PipelineParameters&
     connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this,
             &SimilarityPanel::scheduleRecompute);
   }
+  for (QComboBox* box : {clipABox_, clipBBox_}) {
+    connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+      if (clipA() != resultA_ || clipB() != resultB_) heatmap_->setSelection(std::nullopt);
+    });
+  }
   connect(&parameters_, &PipelineParameters::changed, this, [this](const QString& key) {
     if (key.startsWith(QStringLiteral("similarity.")) ||
         key.startsWith(QStringLiteral("transition.")) ||
@@ -191,6 +196,8 @@ void SimilarityPanel::rebuildClipLists() {
   }
   result_.reset();
   heatmap_->clear();
+  heatmap_->setSelection(std::nullopt);
+  resultA_ = resultB_ = -1;
   readoutText_.clear();
   readout_->clear();
   summary_->clear();
@@ -229,6 +236,8 @@ void SimilarityPanel::recompute() {
     auto result = std::make_shared<const SimilarityResult>(
         computeSimilarity(*a, *b, same, request, progress));
     return [this, result, indexA, indexB] {
+      // A cell chosen on another pair of clips means nothing on this one.
+      if (indexA != resultA_ || indexB != resultB_) heatmap_->setSelection(std::nullopt);
       resultA_ = indexA;
       resultB_ = indexB;
       showResult(result);

@@ -40,6 +40,15 @@ void PreviewJobs::scheduleLibrary(ClipFrames frames) {
   debounce_.start();
 }
 
+void PreviewJobs::dropLibrary() {
+  libraryJob_.cancel();
+  previewJob_.cancel();
+  sweepJob_.cancel();
+  library_.reset();
+  sweepKey_.reset();
+  sweep_.clear();
+}
+
 void PreviewJobs::requestPreview(PreviewRequest request, int targetClip) {
   if (!library_ || !library_->library) return;
   // A few hundred poses and their metrics: tens of milliseconds optimised, more in a debug

@@ -32,6 +32,8 @@ class PreviewJobs : public QObject {
 
   // The clips: rebuilt 150 ms after the last call (re-estimation updates come in bursts).
   void scheduleLibrary(ClipFrames frames);
+  // Forgets the clips, and stops what works on them (another session was opened).
+  void dropLibrary();
   const std::shared_ptr<const PreviewLibrary>& library() const { return library_; }
   bool libraryPending() const { return debounce_.isActive() || libraryJob_.running(); }
 

@@ -269,8 +269,10 @@ void TransitionPreviewPanel::connectControls() {
     curves_->setSweep(sweepTitle(), jobs_.sweepFractions(), sweepValues(), triggerFraction(),
                       threshold(), false);
   });
-  connect(&session_, &SessionController::sessionChanged, this,
-          &TransitionPreviewPanel::scheduleLibrary);
+  connect(&session_, &SessionController::sessionChanged, this, [this] {
+    forgetClips();  // nothing of the previous session's clips stays on show meanwhile
+    scheduleLibrary();
+  });
   connect(&reestimation_, &ReestimationController::updated, this,
           &TransitionPreviewPanel::scheduleLibrary);
 }
@@ -278,6 +280,22 @@ void TransitionPreviewPanel::connectControls() {
 TransitionPreviewPanel::~TransitionPreviewPanel() = default;
 
 // --- the clips
+
+void TransitionPreviewPanel::forgetClips() {
+  // The pair chosen is taken up again by the new clips where it exists (a capture was added).
+  if (sourceClip() >= 0) keptPair_ = {sourceClip(), targetClip()};
+  jobs_.dropLibrary();
+  cloudJob_.cancel();
+  clouds_.clear();
+  preview_.reset();
+  requestedTriggers_.clear();
+  shownTransition_ = -1;
+  fillClipBoxes();  // empty without clips
+  scene_->clear();
+  curves_->setAnimation({}, {}, {}, {});
+  updateReadout();
+  window_->Render();
+}
 
 void TransitionPreviewPanel::scheduleLibrary() {
   jobs_.scheduleLibrary(static_cast<ClipFrames>(framesBox_->currentData().toInt()));
@@ -292,8 +310,8 @@ void TransitionPreviewPanel::adoptLibrary() {
   if (cloudBox_->isChecked()) loadClouds();
   requestedTriggers_.clear();
   shownTransition_ = -1;
-  const int source = sourceClip();
-  const int target = targetClip();
+  const int source = sourceClip() >= 0 ? sourceClip() : keptPair_.first;
+  const int target = targetClip() >= 0 ? targetClip() : keptPair_.second;
   fillClipBoxes();
   const int count = library()->library ? library()->library->size() : 0;
   {

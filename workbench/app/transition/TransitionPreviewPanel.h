@@ -136,6 +136,7 @@ class TransitionPreviewPanel : public QWidget {
   QHBoxLayout* buildTransport();
   QSplitter* buildView();
   void connectControls();
+  void forgetClips();
   void scheduleLibrary();
   void adoptLibrary();
   void fillClipBoxes();
@@ -193,6 +194,7 @@ class TransitionPreviewPanel : public QWidget {
   };
   std::optional<Connection> pendingConnection_;
   std::vector<TriggerEvent> requestedTriggers_;  // of the newest preview asked for
+  std::pair<int, int> keptPair_{-1, -1};         // the clips chosen before the clips were rebuilt
   std::pair<int, int> framedPair_{-1, -1};       // the clip pair the camera was framed on
   // Where the target is entered (a motion-graph edge's frame), for that clip pair.
   std::pair<int, int> entryPair_{-1, -1};

@@ -7,7 +7,7 @@ set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/run-with-d
 segue_add_test(test_app_workbench
   SOURCES main.cpp WorkbenchTest.cpp runtime/JobSlotTest.cpp similarity/SimilarityPanelTest.cpp
           ScreenshotTest.cpp capture/AnalysisPanelsTest.cpp capture/PersonViewTest.cpp
-          session/SessionResetTest.cpp
+          session/SessionResetTest.cpp LayoutTest.cpp
           plots/SkeletonPlotsTest.cpp
   LIBS segue_workbench_app segue_synth Qt5::Test
   LABELS gui)

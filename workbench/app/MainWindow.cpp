@@ -10,12 +10,16 @@
 #include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QKeySequence>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QRegularExpression>
+#include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QShowEvent>
 #include <QSignalBlocker>
@@ -61,7 +65,14 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   connectParameters();
   connectSession();
   buildMenus();
-  resize(1280, 900);
+  // Most of the screen, never more than it: a 1280x800 laptop gets all of it.
+  if (const QScreen* screen = QGuiApplication::primaryScreen()) {
+    const QRect free = screen->availableGeometry();
+    resize(std::min(free.width(), std::max(1280, free.width() * 85 / 100)),
+           std::min(free.height(), std::max(800, free.height() * 85 / 100)));
+  } else {
+    resize(1280, 800);
+  }
 
   mainView_->setFocus();  // not the capture list: arrows step frames
   if (options_.restoreLayout) {
@@ -98,8 +109,8 @@ void MainWindow::buildAnalysisPanels() {
   sessionPanel_ = new SessionPanel(session_, this);
   addPanel(QStringLiteral("session"), tr("Session"), sessionPanel_, Qt::LeftDockWidgetArea);
   parametersPanel_ = new ParametersPanel(parameters_, undo_, this);
-  addPanel(QStringLiteral("parameters"), tr("Parameters"), parametersPanel_,
-           Qt::LeftDockWidgetArea);
+  addPanel(QStringLiteral("parameters"), tr("Parameters"), parametersPanel_, Qt::LeftDockWidgetArea,
+           PanelFit::Scrolls);
   timeline_ = new TimelinePanel(session_, this);
   addPanel(QStringLiteral("timeline"), tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
   reestimation_ = new ReestimationController(session_, parameters_, this);
@@ -159,8 +170,8 @@ void MainWindow::buildGraphAndTransitionPanels() {
   settledChecks_.push_back([this] { return transition_->settled(); });
   // The live loop shares the transition preview's corner, as a tab beside it.
   response_ = new ResponsePanel(session_, *reestimation_, this);
-  QDockWidget* responseDock =
-      addPanel(QStringLiteral("response"), tr("Response"), response_, Qt::BottomDockWidgetArea);
+  QDockWidget* responseDock = addPanel(QStringLiteral("response"), tr("Response"), response_,
+                                       Qt::BottomDockWidgetArea, PanelFit::Scrolls);
   tabifyDockWidget(transitionDock, responseDock);
   transitionDock->raise();
   settledChecks_.push_back([this] { return response_->settled(); });
@@ -177,8 +188,8 @@ void MainWindow::buildGraphAndTransitionPanels() {
   connect(reestimation_, &ReestimationController::updated, this, &MainWindow::showReestimation);
   // A corpus output, tabbed with the similarity heatmap it extends to a whole database.
   corpus_ = new CorpusPanel(session_, this);
-  QDockWidget* corpusDock =
-      addPanel(QStringLiteral("corpus"), tr("Corpus"), corpus_, Qt::RightDockWidgetArea);
+  QDockWidget* corpusDock = addPanel(QStringLiteral("corpus"), tr("Corpus"), corpus_,
+                                     Qt::RightDockWidgetArea, PanelFit::Scrolls);
   tabifyDockWidget(findChild<QDockWidget*>(QStringLiteral("similarityDock")), corpusDock);
   findChild<QDockWidget*>(QStringLiteral("similarityDock"))->raise();
   settledChecks_.push_back([this] { return corpus_->settled(); });
@@ -308,10 +319,24 @@ void MainWindow::warnOfMostlyRejected() {
 }
 
 QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWidget* widget,
-                                  Qt::DockWidgetArea area) {
+                                  Qt::DockWidgetArea area, PanelFit fit) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(name + QStringLiteral("Dock"));  // the key restoreState() finds it by
-  dock->setWidget(widget);
+  if (fit == PanelFit::Scrolls) {
+    // Rows of controls scroll in a low or narrow dock instead of making the window larger
+    // than a laptop's screen; the views beside them keep the space.
+    auto* scroll = new QScrollArea(dock);
+    scroll->setObjectName(name + QStringLiteral("Scroll"));
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);  // rows scroll, never sideways
+    scroll->setWidget(widget);
+    scroll->setMinimumWidth(widget->minimumSizeHint().width() +
+                            scroll->verticalScrollBar()->sizeHint().width());
+    dock->setWidget(scroll);
+  } else {
+    dock->setWidget(widget);
+  }
   addDockWidget(area, dock);
   panels_.emplace_back(name, widget);
   return dock;
@@ -320,7 +345,7 @@ QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWi
 void MainWindow::showPanel(const QString& name) {
   QWidget* widget = panel(name);
   for (QDockWidget* dock : findChildren<QDockWidget*>()) {
-    if (dock->widget() == widget) {
+    if (dock->widget() == widget || dock->widget()->isAncestorOf(widget)) {
       dock->show();
       dock->raise();  // the front tab when it shares its place with others
     }
@@ -744,7 +769,8 @@ void MainWindow::applyDefaultLayout() {
   resizeDocks({dock("session"), dock("capture2")}, {240, 520}, Qt::Horizontal);
   resizeDocks({dock("capture2"), dock("similarity")}, {330, 420}, Qt::Vertical);
   resizeDocks({dock("session"), dock("parameters")}, {300, 360}, Qt::Vertical);
-  resizeDocks({dock("timeline")}, {360}, Qt::Vertical);
+  // The bottom row a third of the height: the views and the parameters above need the rest.
+  resizeDocks({dock("timeline")}, {std::max(280, height() * 34 / 100)}, Qt::Vertical);
   resizeDocks({dock("timeline"), dock("plots"), dock("transition")}, {330, 500, 450},
               Qt::Horizontal);
 }

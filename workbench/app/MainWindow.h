@@ -121,8 +121,10 @@ class MainWindow : public QMainWindow {
   // "up to date" once nothing runs or waits to run; "queued" while something waits.
   void showIdleStatus();
 
+  // Panels of controls scroll when their dock is smaller than they are; views fill theirs.
+  enum class PanelFit { Fills, Scrolls };
   QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
-                        Qt::DockWidgetArea area);
+                        Qt::DockWidgetArea area, PanelFit fit = PanelFit::Fills);
   void watchJobs(JobSlot& slot);
   void rebuildRecentMenu();
   void updateTitle();

@@ -290,7 +290,7 @@ CaptureView::CaptureView(QString title, QWidget* parent)
   layout->addLayout(captionRow);
   layout->addLayout(header);
 
-  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(160, 120));
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(160, 100));
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CaptureScene>(renderer_, overlay_);
   layout->addWidget(vtkWidget_, 1);

@@ -46,26 +46,25 @@ TimelinePanel::TimelinePanel(SessionController& session, QWidget* parent)
           &TimelinePanel::goToEnd);
   loopBox_ = new QCheckBox(tr("Loop"), this);
   loopBox_->setChecked(true);
-  controls->addWidget(loopBox_);
   speedBox_ = new QComboBox(this);
   for (const double factor : {0.25, 0.5, 1.0, 2.0, 4.0}) {
     speedBox_->addItem(QStringLiteral("%1x").arg(factor), factor);
   }
   speedBox_->setCurrentIndex(2);
   speedBox_->setToolTip(tr("Playback speed"));
-  controls->addWidget(speedBox_);
   connect(speedBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
     if (playing()) play();  // restart the clock at the new speed
   });
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setObjectName(QStringLiteral("frameSlider"));
   slider_->setFocusPolicy(Qt::NoFocus);  // arrows belong to the window's shortcuts
+  slider_->setMinimumWidth(60);          // the scrub bar never collapses in a narrow dock
   controls->addWidget(slider_, 1);
   frameBox_ = new QSpinBox(this);
   frameBox_->setKeyboardTracking(false);
   controls->addWidget(frameBox_);
   timeLabel_ = new QLabel(this);
-  timeLabel_->setMinimumWidth(70);
+  timeLabel_->setMinimumWidth(45);
   controls->addWidget(timeLabel_);
   layout->addLayout(controls);
   // The range to save: in and out points at the main view's frame, then Save range as.
@@ -87,7 +86,13 @@ TimelinePanel::TimelinePanel(SessionController& session, QWidget* parent)
   saveRangeButton_->setObjectName(QStringLiteral("saveRangeButton"));
   connect(saveRangeButton_, &QToolButton::clicked, this, &TimelinePanel::chooseExportSelection);
   selectionLabel_ = new QLabel(this);
+  // The range's text gives way in a narrow dock (it is repeated as the tooltip).
+  selectionLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  selectionLabel_->setMinimumWidth(40);
   range->addWidget(selectionLabel_, 1);
+  // How it plays, on the second row: the first keeps its room for the scrub bar.
+  range->addWidget(loopBox_);
+  range->addWidget(speedBox_);
   layout->addLayout(range);
   strips_ = new TimelineStrips(this);
   layout->addWidget(strips_, 1);
@@ -150,6 +155,7 @@ void TimelinePanel::showSelection() {
   if (!selection_) {
     strips_->setSelection(-1, 0, 0);
     selectionLabel_->setText(tr("range: none (set In and Out, keys I and O)"));
+    selectionLabel_->setToolTip(selectionLabel_->text());
     saveRangeButton_->setEnabled(false);
     return;
   }
@@ -163,6 +169,7 @@ void TimelinePanel::showSelection() {
           .arg(selection_->frames.last)
           .arg(selection_->frames.count())
           .arg(static_cast<double>(selection_->frames.count()) / fps, 0, 'f', 2));
+  selectionLabel_->setToolTip(selectionLabel_->text());
   saveRangeButton_->setEnabled(!rangeJob_.running());
 }
 

@@ -82,20 +82,31 @@ CorpusPanel::CorpusPanel(SessionController& session, QWidget* parent)
   for (QSpinBox* box : {firstFrame_, lastFrame_}) {
     box->setRange(0, 99999999);
     box->setKeyboardTracking(false);
+    box->setMinimumWidth(70);
+    box->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
   }
   auto* around = new QPushButton(tr("Around current frame"), this);
   around->setToolTip(tr("A second either side of the main view's frame"));
   searchButton_ = new QPushButton(tr("Find in corpus"), this);
   searchButton_->setEnabled(false);
   searchStatus_ = new QLabel(this);
-  auto* query = new QHBoxLayout;
-  query->addWidget(new QLabel(tr("Query: main view's capture, frames"), this));
-  query->addWidget(firstFrame_);
-  query->addWidget(new QLabel(tr("to"), this));
-  query->addWidget(lastFrame_);
-  query->addWidget(around);
-  query->addWidget(searchButton_);
-  query->addWidget(searchStatus_, 1);
+  // Two short rows rather than one long one: the panel shares its column with the heatmap.
+  auto* query = new QVBoxLayout;
+  auto* range = new QHBoxLayout;
+  auto* queryLabel = new QLabel(tr("Query frames"), this);
+  queryLabel->setToolTip(tr("Frames of the main view's capture to search the corpus for"));
+  range->addWidget(queryLabel);
+  range->addWidget(firstFrame_);
+  range->addWidget(new QLabel(tr("to"), this));
+  range->addWidget(lastFrame_);
+  range->addStretch(1);
+  auto* actions = new QHBoxLayout;
+  actions->addWidget(around);
+  actions->addWidget(searchButton_);
+  actions->addWidget(searchStatus_, 1);
+  searchStatus_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  query->addLayout(range);
+  query->addLayout(actions);
   matchTable_ =
       makeTable({tr("Rank"), tr("Clip"), tr("Frames"), tr("Start s"), tr("DistMotion")}, this);
   matchTable_->setObjectName(QStringLiteral("corpusMatches"));

@@ -110,23 +110,39 @@ ResponsePanel::ResponsePanel(SessionController& session, ReestimationController&
 ResponsePanel::~ResponsePanel() = default;
 
 QWidget* ResponsePanel::buildControls() {
+  // Two short rows (the person and the transport; the vocabulary) keep the panel narrow enough
+  // to share the bottom of a laptop's screen.
   auto* row = new QWidget(this);
-  auto* layout = new QHBoxLayout(row);
-  layout->setContentsMargins(0, 0, 0, 0);
+  auto* rows = new QVBoxLayout(row);
+  rows->setContentsMargins(0, 0, 0, 0);
+  rows->setSpacing(2);
+  auto* layout = new QHBoxLayout;
+  auto* vocabularyRow = new QHBoxLayout;
+  rows->addLayout(layout);
+  rows->addLayout(vocabularyRow);
   layout->addWidget(new QLabel(tr("Person:"), row));
   personBox_ = new QComboBox(row);
   personBox_->setObjectName(QStringLiteral("responsePerson"));
   personBox_->setToolTip(tr("The capture played as the person the character answers"));
-  personBox_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  // Long capture names must not widen the window: the box gives way (the name is its tooltip).
+  personBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  personBox_->setMinimumContentsLength(8);
   layout->addWidget(personBox_, 1);
+  vocabularyRow->addWidget(new QLabel(tr("Vocabulary:"), row));
   auto* open = new QToolButton(row);
-  open->setText(tr("Open vocabulary..."));
+  open->setText(tr("Open..."));
   open->setToolTip(tr("A gesture vocabulary written by `segue recognize --build`"));
-  layout->addWidget(open);
+  vocabularyRow->addWidget(open);
   auto* learn = new QToolButton(row);
   learn->setText(tr("Learn from session"));
   learn->setToolTip(tr("Gestures from the markers of every other capture of the session"));
-  layout->addWidget(learn);
+  vocabularyRow->addWidget(learn);
+  saveVocabulary_ = new QToolButton(row);
+  saveVocabulary_->setText(tr("Save..."));
+  saveVocabulary_->setToolTip(
+      tr("Write the vocabulary in use, for `segue recognize --vocabulary`"));
+  vocabularyRow->addWidget(saveVocabulary_);
+  vocabularyRow->addStretch(1);
   playButton_ = new QToolButton(row);
   playButton_->setObjectName(QStringLiteral("responsePlay"));
   playButton_->setText(tr("Play"));
@@ -168,15 +184,12 @@ QWidget* ResponsePanel::buildExampleControls() {
   gestureName_->setMinimumWidth(90);
   layout->addWidget(gestureName_, 1);
   auto* add = new QToolButton(row);
-  add->setText(tr("Add example at main view frame"));
+  add->setText(tr("Add example at frame"));
   add->setToolTip(
       tr("The main view's capture and frame (move there with the timeline) is an action point of "
          "the gesture; 'Learn from session' uses it"));
   layout->addWidget(add);
-  auto* save = new QToolButton(row);
-  save->setText(tr("Save vocabulary..."));
-  save->setToolTip(tr("Write the vocabulary in use, for `segue recognize --vocabulary`"));
-  layout->addWidget(save);
+  QToolButton* save = saveVocabulary_;
   connect(add, &QToolButton::clicked, this, [this] {
     QString error;
     if (!addExample(gestureName_->currentText(), &error)) setStatus(error);

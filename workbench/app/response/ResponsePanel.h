@@ -114,6 +114,7 @@ class ResponsePanel : public QWidget {
 
   QComboBox* personBox_ = nullptr;
   QComboBox* gestureName_ = nullptr;
+  QToolButton* saveVocabulary_ = nullptr;
   QToolButton* playButton_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* mapping_ = nullptr;

@@ -39,7 +39,7 @@ std::vector<double> ticksFor(double low, double high, int count) {
 
 HeatmapWidget::HeatmapWidget(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
-  setMinimumSize(200, 150);
+  setMinimumSize(200, 90);
   setFocusPolicy(Qt::ClickFocus);
 }
 

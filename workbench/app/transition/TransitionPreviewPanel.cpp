@@ -91,7 +91,7 @@ TransitionPreviewPanel::TransitionPreviewPanel(SessionController& session,
       jobs_(session, reestimation) {
   setFocusPolicy(Qt::StrongFocus);
   // Below this the curves and the character stop being readable.
-  setMinimumWidth(460);
+  setMinimumWidth(430);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);

@@ -281,4 +281,32 @@ FitDistribution describeFits(std::span<const double> fits) {
   return distribution;
 }
 
+std::vector<JointFitShare> fitByJoint(PointSetView points, const JointSet& joints,
+                                      std::span<const Eigen::Vector3f> positions,
+                                      std::span<const TrackingState> states) {
+  std::vector<JointFitShare> shares;
+  for (int j = 0; j < joints.size() && j < static_cast<int>(positions.size()); ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    if (states[index] != TrackingState::NotTracked && positions[index].allFinite()) {
+      shares.push_back({.joint = j});
+    }
+  }
+  if (shares.empty()) return shares;
+  for (std::size_t p = 0; p < points.size; ++p) {
+    const Eigen::Vector3f point(points.x[p], points.y[p], points.z[p]);
+    std::size_t nearest = 0;
+    float best = std::numeric_limits<float>::infinity();
+    for (std::size_t k = 0; k < shares.size(); ++k) {
+      const float d = (positions[static_cast<std::size_t>(shares[k].joint)] - point).squaredNorm();
+      if (d < best) {
+        best = d;
+        nearest = k;
+      }
+    }
+    shares[nearest].points += 1;
+    shares[nearest].distanceSum += std::sqrt(static_cast<double>(best));
+  }
+  return shares;
+}
+
 }  // namespace segue

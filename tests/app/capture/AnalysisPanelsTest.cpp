@@ -220,6 +220,28 @@ TEST_F(AnalysisPanelsTest, ClickingATimePlotSeeksToThatFrame) {
   EXPECT_EQ(window_->session().primary().frame, 0);
 }
 
+// What the frame's fit is made of: one bar per usable joint of the sensor skeleton, adding up to
+// the fit the timeline and the view show; it follows the main view's frame.
+TEST_F(AnalysisPanelsTest, TheFitByJointAddsUpToTheFramesFit) {
+  PlotsPanel& plots = window_->plots();
+  plots.setPlot(PlotsPanel::Plot::FitByJoint);
+  const auto result = window_->reestimation().capture(0);
+  for (const std::int64_t frame : {std::int64_t{0}, std::int64_t{17}}) {
+    window_->session().setPrimaryFrame(frame);
+    ASSERT_TRUE(waitUntil([this] { return window_->settled(); }));
+    ASSERT_TRUE(plots.isBarChart());
+    const render::BarChartData& bars = plots.barData();
+    ASSERT_EQ(bars.series.size(), 1U);
+    ASSERT_FALSE(bars.categories.empty()) << plots.note().toStdString();
+    double sum = 0.0;
+    for (const double share : bars.series[0].values)
+      sum += share;
+    EXPECT_NEAR(sum, result->frames[static_cast<std::size_t>(frame)].fitBefore, 1e-6) << frame;
+    EXPECT_TRUE(plots.note().contains(QStringLiteral("person points")))
+        << plots.note().toStdString();
+  }
+}
+
 TEST_F(AnalysisPanelsTest, PlotsShowTheFitAndTheComparisons) {
   PlotsPanel& plots = window_->plots();
   const auto result = window_->reestimation().capture(0);

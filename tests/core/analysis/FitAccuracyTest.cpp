@@ -143,3 +143,49 @@ TEST(FitDistribution, NoFitsSuggestNothing) {
 
 }  // namespace
 }  // namespace segue
+
+namespace segue {
+namespace {
+
+// The per-joint shares add up to the frame's fit, and a joint placed away from its points shows:
+// its points go to the joints beside it, which then carry the error.
+TEST(FitByJoint, TheSharesAddUpToTheFitAndTheMisplacedJointStandsOut) {
+  const JointSet& set = JointSet::kinectV1();
+  std::vector<Eigen::Vector3f> joints(static_cast<std::size_t>(set.size()));
+  for (int j = 0; j < set.size(); ++j)
+    joints[static_cast<std::size_t>(j)] = {0.1F * j, 0, 2};
+  std::vector<TrackingState> states(joints.size(), TrackingState::Tracked);
+  std::vector<Eigen::Vector3f> cloud;
+  for (int j = 0; j < set.size(); ++j) {  // a few points 1 cm from every joint
+    for (int k = 0; k < 5; ++k)
+      cloud.push_back(joints[static_cast<std::size_t>(j)] + Eigen::Vector3f(0, 0.01F, 0));
+  }
+  const int moved = 7;
+  joints[moved] += Eigen::Vector3f(0, 0.3F, 0);  // this joint's points are now 0.29 m away
+  const PointSet points = PointSet::fromPoints(cloud);
+  const std::vector<JointFitShare> shares = fitByJoint(points.view(), set, joints, states);
+  ASSERT_EQ(shares.size(), static_cast<std::size_t>(set.size()));
+  double sum = 0.0;
+  std::int64_t counted = 0;
+  const JointFitShare* largest = &shares.front();
+  for (const JointFitShare& share : shares) {
+    sum += share.distanceSum;
+    counted += share.points;
+    if (share.distanceSum > largest->distanceSum) largest = &share;
+  }
+  EXPECT_EQ(counted, static_cast<std::int64_t>(cloud.size()));
+  const SkeletonGeometry geometry = SkeletonGeometry::fromFrame(set, joints, states);
+  EXPECT_NEAR(sum / static_cast<double>(cloud.size()),
+              fitDistance(points.view(), geometry, FitMeasure::NearestJoint), 1e-6);
+  EXPECT_TRUE(largest->joint == moved - 1 || largest->joint == moved + 1) << largest->joint;
+  EXPECT_GT(largest->distanceSum, 5 * 0.05);  // its own five points and the moved joint's
+  EXPECT_TRUE(fitByJoint(PointSet{}.view(), set, joints, states).front().points == 0);
+  states[3] = TrackingState::NotTracked;  // a joint the fit cannot use has no share
+  const std::vector<JointFitShare> without = fitByJoint(points.view(), set, joints, states);
+  ASSERT_EQ(without.size(), static_cast<std::size_t>(set.size() - 1));
+  for (const JointFitShare& share : without)
+    EXPECT_NE(share.joint, 3);
+}
+
+}  // namespace
+}  // namespace segue

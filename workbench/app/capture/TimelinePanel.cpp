@@ -154,8 +154,8 @@ void TimelinePanel::clearSelection() {
 void TimelinePanel::showSelection() {
   if (!selection_) {
     strips_->setSelection(-1, 0, 0);
-    selectionLabel_->setText(tr("range: none (set In and Out, keys I and O)"));
-    selectionLabel_->setToolTip(selectionLabel_->text());
+    selectionLabel_->setText(tr("no range"));
+    selectionLabel_->setToolTip(tr("No range to save: set In and Out (keys I and O)"));
     saveRangeButton_->setEnabled(false);
     return;
   }

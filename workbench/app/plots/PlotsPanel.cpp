@@ -7,6 +7,7 @@
 #include <vtkContextView.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
+#include <Eigen/Geometry>
 #include <QComboBox>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -52,6 +53,7 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
   plotBox_->addItem(tr("Repetition profile (self-loop period)"));
   plotBox_->addItem(tr("DistMotion to the current frame"));
   plotBox_->addItem(tr("Fit accuracy distribution (threshold)"));
+  plotBox_->addItem(tr("Fit of the current frame by joint"));
   // Long plot names must not widen the window: the box gives way.
   plotBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   plotBox_->setMinimumContentsLength(14);
@@ -94,7 +96,8 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
     // A capture without depth has no fit to plot: show what applies to its skeleton instead.
     const auto capture = session_.capture(ref.capture);
     const bool depthPlot = plot() == Plot::FitAccuracy || plot() == Plot::Validity ||
-                           plot() == Plot::Smoothness || plot() == Plot::FitDistribution;
+                           plot() == Plot::Smoothness || plot() == Plot::FitDistribution ||
+                           plot() == Plot::FitByJoint;
     if (capture && !capture->hasDepth() && depthPlot) {
       setPlot(Plot::TrackingState);
       return;
@@ -196,6 +199,9 @@ void PlotsPanel::redraw() {
       break;
     case Plot::FitDistribution:
       buildFitDistribution();
+      break;
+    case Plot::FitByJoint:
+      buildFitByJoint();
       break;
   }
   useSuggestion_->setVisible(plot() == Plot::FitDistribution && std::isfinite(suggested_));
@@ -329,6 +335,66 @@ void PlotsPanel::buildFitDistribution() {
           .arg(distribution.median, 0, 'f', 3)
           .arg(distribution.robustSpread, 0, 'f', 3)
           .arg(100.0 * distribution.shareAbove(suggested_), 0, 'f', 1));
+}
+
+void PlotsPanel::buildFitByJoint() {
+  bars_ = true;
+  const FrameRef ref = session_.primary();
+  const auto capture = session_.capture(ref.capture);
+  const auto result = reestimation_.capture(ref.capture);
+  const auto clouds = reestimation_.personClouds(ref.capture);
+  style_.title = tr("Fit of frame %1 by joint, %2")
+                     .arg(ref.frame)
+                     .arg(session_.captureName(ref.capture))
+                     .toStdString();
+  style_.yAxisTitle = tr("share of the fit (m)").toStdString();
+  const SkeletonTrack* sensor = capture ? capture->track(TrackRole::Sensor) : nullptr;
+  if (!capture || !result || !clouds || !sensor || ref.frame < 0 ||
+      ref.frame >= clouds->frameCount() || ref.frame >= sensor->frameCount() ||
+      ref.frame >= static_cast<std::int64_t>(result->frames.size())) {
+    note_->setText(tr("The breakdown appears once re-estimation has run on this capture."));
+    return;
+  }
+  const FrameReestimation& frame = result->frames[static_cast<std::size_t>(ref.frame)];
+  const QString state = reestimation_.frameDetail(ref);
+  if (clouds->pointCount(ref.frame) == 0) {
+    note_->setText(tr("No person points in this frame (segmentation: %1). %2")
+                       .arg(QString::fromUtf8(toString(clouds->outcome(ref.frame))), state));
+    return;
+  }
+  const PointSetView points{clouds->xs(ref.frame).data(), clouds->ys(ref.frame).data(),
+                            clouds->zs(ref.frame).data(), clouds->pointCount(ref.frame)};
+  const std::vector<JointFitShare> shares = fitByJoint(
+      points, sensor->jointSet(), sensor->positions(ref.frame), sensor->states(ref.frame));
+  if (shares.empty()) {
+    note_->setText(tr("The sensor skeleton has no usable joint in this frame. %1").arg(state));
+    return;
+  }
+  const auto total = static_cast<double>(points.size);
+  render::BarSeries share{.name = tr("its nearest points' distances / all points").toStdString(),
+                          .colour = render::Rgb{242, 142, 43}};
+  const JointFitShare* largest = &shares.front();
+  for (const JointFitShare& joint : shares) {
+    barData_.categories.push_back(sensor->jointSet().joint(joint.joint).name);
+    share.values.push_back(joint.distanceSum / total);
+    if (joint.distanceSum > largest->distanceSum) largest = &joint;
+  }
+  barData_.series = {share};
+  // The person's size says whether the points are the person (floor left in the cluster makes
+  // it metres wide).
+  Eigen::AlignedBox3f extent;
+  for (std::size_t p = 0; p < points.size; ++p) {
+    extent.extend(Eigen::Vector3f(points.x[p], points.y[p], points.z[p]));
+  }
+  const Eigen::Vector3f size = extent.sizes();
+  note_->setText(
+      tr("Fit %1 m: the sum of the bars (sensor skeleton, nearest joint, %2 person points, "
+         "%3 x %4 m). Largest share: %5. %6")
+          .arg(frame.fitBefore, 0, 'f', 3)
+          .arg(points.size)
+          .arg(size.x(), 0, 'f', 2)
+          .arg(size.y(), 0, 'f', 2)
+          .arg(QString::fromStdString(sensor->jointSet().joint(largest->joint).name), state));
 }
 
 void PlotsPanel::buildValidity() {

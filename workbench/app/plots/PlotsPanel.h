@@ -6,7 +6,8 @@
 // and, for any skeleton track with or without depth, its tracking state over time, its repetition
 // profile (the lag profile the self-loop rule reads, the period marked) and the DistMotion of every
 // frame to the current one; and the distribution of the fits with the threshold and one suggested
-// from the capture's own fits (which the user can take). The capture's markers (MSRC-12 action
+// from the capture's own fits (which the user can take), and what the current frame's fit is made
+// of, joint by joint. The capture's markers (MSRC-12 action
 // points) stand on every time axis. Each can be exported as PNG, SVG or PDF.
 
 #include <QWidget>
@@ -49,7 +50,8 @@ class PlotsPanel : public QWidget {
     TrackingState = 3,
     Repetition = 4,
     DistMotionToFrame = 5,
-    FitDistribution = 6
+    FitDistribution = 6,
+    FitByJoint = 7
   };
 
   PlotsPanel(SessionController& session, ReestimationController& reestimation,
@@ -100,6 +102,7 @@ class PlotsPanel : public QWidget {
   void buildRepetition();
   void buildDistMotionToFrame();
   void buildFitDistribution();
+  void buildFitByJoint();
   // The primary capture's skeleton track for the skeleton plots (the sensor's, else the first).
   const SkeletonTrack* primaryTrack() const;
   // Its DistPose features with the session's feature points, kept until capture or features

@@ -167,6 +167,16 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
     : QWidget(parent), parameters_(parameters), undo_(undo) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(6, 6, 6, 6);
+  // A warning stands above the rows, where a panel that scrolls still shows it.
+  notice_ = new QLabel(this);
+  notice_->setObjectName(QStringLiteral("parametersNotice"));
+  notice_->setWordWrap(true);
+  notice_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  notice_->setStyleSheet(QStringLiteral("color: #a35200;"));
+  notice_->setTextInteractionFlags(Qt::LinksAccessibleByMouse | Qt::LinksAccessibleByKeyboard);
+  notice_->hide();
+  layout->addWidget(notice_);
+  connect(notice_, &QLabel::linkActivated, this, &ParametersPanel::noticeLinkActivated);
   auto* grid = new QGridLayout;
   int line = 0;
   auto* returnFilter = new ReturnGivesBackFocus(this);
@@ -219,15 +229,6 @@ ParametersPanel::ParametersPanel(PipelineParameters& parameters, QUndoStack& und
   grid->setColumnStretch(1, 1);
   layout->addLayout(grid);
 
-  notice_ = new QLabel(this);
-  notice_->setObjectName(QStringLiteral("parametersNotice"));
-  notice_->setWordWrap(true);
-  notice_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  notice_->setStyleSheet(QStringLiteral("color: #a35200;"));
-  notice_->setTextInteractionFlags(Qt::LinksAccessibleByMouse | Qt::LinksAccessibleByKeyboard);
-  notice_->hide();
-  layout->addWidget(notice_);
-  connect(notice_, &QLabel::linkActivated, this, &ParametersPanel::noticeLinkActivated);
   // What is being recomputed, on its own line: long messages must not widen the panel.
   jobLabel_ = new QLabel(this);
   jobLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);

@@ -22,6 +22,11 @@
 
 namespace segue::render {
 
+namespace {
+// Up to this many category names are written upright under their bars.
+constexpr std::size_t kUprightCategories = 8;
+}  // namespace
+
 Status PlotStyle::validate() const {
   if (width < 64 || height < 64 || width > 16384 || height > 16384) {
     return Status(StatusCode::InvalidArgument, "plot size " + std::to_string(width) + "x" +
@@ -186,6 +191,12 @@ void populateBarChart(vtkChartXY& chart, const BarChartData& data, const PlotSty
     labels->InsertNextValue(data.categories[c]);
   }
   x->SetCustomTickPositions(ticks, labels);
+  if (data.categories.size() > kUprightCategories) {
+    // Many names (the joints of a skeleton) overlap side by side: they stand on end instead.
+    x->GetLabelProperties()->SetOrientation(90.0);
+    x->GetLabelProperties()->SetJustificationToRight();
+    x->GetLabelProperties()->SetVerticalJustificationToCentered();
+  }
   x->SetBehavior(vtkAxis::FIXED);
   x->SetRange(-0.6, static_cast<double>(data.categories.size()) - 0.4);
   if (!style.yRange) {

@@ -129,4 +129,18 @@ struct FitDistribution {
 // NaN and infinite fits (frames without points or joints) are left out.
 FitDistribution describeFits(std::span<const double> fits);
 
+// What a frame's fit (the paper's nearest-joint measure) is made of: for each joint, the points
+// nearest to it and the sum of their distances. The fit is the sum of the sums over the number
+// of points, so a joint far from its points, or one drawing points of another limb, stands out.
+struct JointFitShare {
+  int joint = -1;  // index in the joint set
+  std::int64_t points = 0;
+  double distanceSum = 0.0;  // metres
+};
+// One entry per joint a fit may use (tracked or inferred, finite), in joint order; empty
+// without points or usable joints.
+std::vector<JointFitShare> fitByJoint(PointSetView points, const JointSet& joints,
+                                      std::span<const Eigen::Vector3f> positions,
+                                      std::span<const TrackingState> states);
+
 }  // namespace segue

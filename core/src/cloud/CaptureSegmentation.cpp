@@ -13,9 +13,8 @@
 #include "segue/util/CacheFolder.h"
 
 namespace segue {
-namespace {
 
-std::vector<Eigen::Vector3f> trackedJoints(const SkeletonTrack& track, std::int64_t frame) {
+std::vector<Eigen::Vector3f> segmentationSeeds(const SkeletonTrack& track, std::int64_t frame) {
   std::vector<Eigen::Vector3f> joints;
   const auto positions = track.positions(frame);
   const auto states = track.states(frame);
@@ -26,8 +25,6 @@ std::vector<Eigen::Vector3f> trackedJoints(const SkeletonTrack& track, std::int6
   }
   return joints;
 }
-
-}  // namespace
 
 std::string segmentationKey(const PersonSegmenterOptions& o, const std::string& seedTrack) {
   std::ostringstream key;
@@ -74,7 +71,7 @@ std::vector<FrameResult> segmentFrames(const Capture& capture, const SkeletonTra
       result.depthError = Status(depth.status()).within(Location{.frame = f});
       continue;
     }
-    auto person = segmenter.run(**depth, trackedJoints(seedTrack, seedFrom));
+    auto person = segmenter.run(**depth, segmentationSeeds(seedTrack, seedFrom));
     if (!person) {
       result.outcome = FrameSegmentation::NoPerson;
       continue;
@@ -203,7 +200,7 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
   std::vector<std::int64_t> seeded;
   std::int64_t last = -1;
   for (std::int64_t f = 0; f < frames; ++f) {
-    if (!trackedJoints(seedTrack, f).empty()) last = f;
+    if (!segmentationSeeds(seedTrack, f).empty()) last = f;
     seedFrame[static_cast<std::size_t>(f)] = last;
     if (last >= 0) seeded.push_back(f);
   }

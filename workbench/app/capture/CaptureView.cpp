@@ -14,6 +14,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <cstring>
+#include <span>
 #include <utility>
 
 #include "ScreenshotRunner.h"
@@ -21,6 +22,7 @@
 #include "runtime/GuiTaskQueue.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/capture/DepthFrame.h"
+#include "segue/cloud/CaptureSegmentation.h"
 #include "segue/cloud/PersonSegmenter.h"
 
 namespace segue::app {
@@ -117,13 +119,7 @@ FramePerson findPerson(const Capture& capture, std::int64_t frame, const DepthFr
     person.problem = QObject::tr("no skeleton in this frame to find the person by");
     return person;
   }
-  std::vector<Eigen::Vector3f> seeds;
-  const auto positions = seedTrack->positions(frame);
-  const auto states = seedTrack->states(frame);
-  for (std::size_t j = 0; j < positions.size(); ++j) {
-    if (states[j] == TrackingState::Tracked) seeds.push_back(positions[j]);
-  }
-  if (seeds.empty()) seeds.assign(positions.begin(), positions.end());
+  const std::vector<Eigen::Vector3f> seeds = segmentationSeeds(*seedTrack, frame);
   // Every second pixel: half the time, the same points at the 2 cm leaf (docs/benchmarks.md).
   PersonSegmenterOptions options;
   options.pixelStride = 2;
@@ -145,24 +141,39 @@ float median(std::vector<float> values) {
   return *middle;
 }
 
-// Marks the cloud's person points and measures the person: bounds, centre (medians, which arms
-// barely move) and depth range.
-void measurePerson(CloudContent& content) {
-  const std::vector<Eigen::Vector3f>& person = content.person.points;
-  if (person.empty()) return;
+// Where a person's points (or joints) are: their bounds and centre (per-axis medians, which
+// moving arms barely shift). Empty bounds and no centre for no points.
+struct PointsPlace {
+  Eigen::AlignedBox3f box;
+  std::optional<Eigen::Vector3f> centre;
+};
+
+PointsPlace placeOf(std::span<const Eigen::Vector3f> points) {
+  PointsPlace place;
+  if (points.empty()) return place;
   std::vector<float> xs, ys, zs;
-  xs.reserve(person.size());
-  ys.reserve(person.size());
-  zs.reserve(person.size());
-  for (const Eigen::Vector3f& p : person) {
-    content.personBox.extend(p);
+  xs.reserve(points.size());
+  ys.reserve(points.size());
+  zs.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) {
+    place.box.extend(p);
     xs.push_back(p.x());
     ys.push_back(p.y());
     zs.push_back(p.z());
   }
-  content.personRange = render::depthRange(person);
-  content.personCentre =
+  place.centre =
       Eigen::Vector3f(median(std::move(xs)), median(std::move(ys)), median(std::move(zs)));
+  return place;
+}
+
+// Measures the person: bounds, centre and depth range.
+void measurePerson(CloudContent& content) {
+  const std::vector<Eigen::Vector3f>& person = content.person.points;
+  if (person.empty()) return;
+  const PointsPlace place = placeOf(person);
+  content.personBox = place.box;
+  content.personCentre = place.centre;
+  content.personRange = render::depthRange(person);
 }
 
 std::vector<QColor> rampOf(render::ColorMapKind kind) {
@@ -671,22 +682,13 @@ void CaptureView::updatePerson(const CloudContent& content) {
                                                          TrackRole::Fitted, TrackRole::Reestimated})
                                            : nullptr;
   if (skeleton == nullptr) return;
-  const auto positions = skeleton->positions(shownFrame_);
-  const auto states = skeleton->states(shownFrame_);
-  std::vector<float> xs, ys, zs;
-  for (std::size_t j = 0; j < positions.size(); ++j) {
-    if (states[j] == TrackingState::NotTracked || !positions[j].allFinite()) continue;
-    personBox_.extend(positions[j]);
-    xs.push_back(positions[j].x());
-    ys.push_back(positions[j].y());
-    zs.push_back(positions[j].z());
-  }
-  if (personBox_.isEmpty()) return;
+  const PointsPlace place = placeOf(segmentationSeeds(*skeleton, shownFrame_));
+  if (place.box.isEmpty()) return;
   // Joints lie inside the body: the body reaches about a hand's width beyond them.
+  personBox_ = place.box;
   personBox_.min() -= Eigen::Vector3f::Constant(0.12F);
   personBox_.max() += Eigen::Vector3f::Constant(0.12F);
-  personCentre_ =
-      Eigen::Vector3f(median(std::move(xs)), median(std::move(ys)), median(std::move(zs)));
+  personCentre_ = place.centre;
 }
 
 void CaptureView::updateLegend(const CloudContent& content) {

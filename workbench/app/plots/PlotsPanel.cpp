@@ -28,6 +28,7 @@
 #include "plots/SkeletonPlots.h"
 #include "segue/analysis/FitAccuracy.h"
 #include "segue/analysis/HoltJointFilter.h"
+#include "segue/analysis/PersonCloudViews.h"
 #include "segue/analysis/Smoothness.h"
 #include "segue/render/PlotChart.h"
 #include "segue/session/ParameterKeys.h"
@@ -102,6 +103,8 @@ PlotsPanel::PlotsPanel(SessionController& session, ReestimationController& reest
       setPlot(Plot::TrackingState);
       return;
     }
+    // The session-wide bars, and the distribution of a capture's fits, do not move with the frame.
+    if (plot() == Plot::FitDistribution && ref.capture == drawnCapture_) return;
     if (plot() != Plot::Validity && plot() != Plot::Smoothness) redraw();
   });
   // A profile job cancelled by the user (not one superseded by a newer) may be asked for again.
@@ -178,6 +181,7 @@ void PlotsPanel::redraw() {
   style_ = {};
   note_->clear();
   suggested_ = kNaN;
+  drawnCapture_ = session_.primary().capture;
   switch (plot()) {
     case Plot::FitAccuracy:
       buildFitAccuracy();
@@ -362,8 +366,7 @@ void PlotsPanel::buildFitByJoint() {
                        .arg(QString::fromUtf8(toString(clouds->outcome(ref.frame))), state));
     return;
   }
-  const PointSetView points{clouds->xs(ref.frame).data(), clouds->ys(ref.frame).data(),
-                            clouds->zs(ref.frame).data(), clouds->pointCount(ref.frame)};
+  const PointSetView points = pointSetView(*clouds, ref.frame);
   const std::vector<JointFitShare> shares = fitByJoint(
       points, sensor->jointSet(), sensor->positions(ref.frame), sensor->states(ref.frame));
   if (shares.empty()) {

@@ -117,6 +117,7 @@ class PlotsPanel : public QWidget {
   QToolButton* useSuggestion_ = nullptr;
   std::optional<QPoint> pressedAt_;  // a press that may become a click on the chart
   double suggested_ = std::numeric_limits<double>::quiet_NaN();
+  int drawnCapture_ = -1;  // the main view's capture when the plot was last drawn
   QLabel* note_ = nullptr;
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;

@@ -10,17 +10,19 @@
 
 namespace segue {
 
+inline PointSetView pointSetView(const PersonCloudSequence& sequence, std::int64_t frame) {
+  return {.x = sequence.xs(frame).data(),
+          .y = sequence.ys(frame).data(),
+          .z = sequence.zs(frame).data(),
+          .size = sequence.pointCount(frame),
+          .implausibleSegmentation = sequence.outcome(frame) == FrameSegmentation::Implausible};
+}
+
 inline std::vector<PointSetView> pointSetViews(const PersonCloudSequence& sequence) {
   std::vector<PointSetView> views;
   views.reserve(static_cast<std::size_t>(sequence.frameCount()));
-  for (std::int64_t f = 0; f < sequence.frameCount(); ++f) {
-    views.push_back(
-        {.x = sequence.xs(f).data(),
-         .y = sequence.ys(f).data(),
-         .z = sequence.zs(f).data(),
-         .size = sequence.pointCount(f),
-         .implausibleSegmentation = sequence.outcome(f) == FrameSegmentation::Implausible});
-  }
+  for (std::int64_t f = 0; f < sequence.frameCount(); ++f)
+    views.push_back(pointSetView(sequence, f));
   return views;
 }
 

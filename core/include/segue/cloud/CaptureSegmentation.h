@@ -2,7 +2,10 @@
 // Segments every frame of a capture (in parallel, in batches so memory stays bounded) and
 // caches the result beside the capture, keyed by the parameters.
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "segue/capture/Capture.h"
 #include "segue/cloud/PersonCloudSequence.h"
@@ -10,6 +13,10 @@
 #include "segue/util/Progress.h"
 
 namespace segue {
+
+// The points a frame's segmentation is seeded with: the track's joints there that are tracked or
+// inferred and finite (empty where the frame has none).
+std::vector<Eigen::Vector3f> segmentationSeeds(const SkeletonTrack& track, std::int64_t frame);
 
 // The text that identifies what produced a sequence: every segmentation parameter and the
 // seed track's name. Two runs with the same key produce the same clouds.

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <QDockWidget>
+#include <QScreen>
 #include <QSlider>
 #include <QToolButton>
+#include <QVTKOpenGLNativeWidget.h>
 
 #include "AppTestSupport.h"
 #include "WorkbenchWindow.h"
@@ -40,6 +42,30 @@ TEST(Layout, TheWindowFitsALaptopScreenWithEveryPanelUsable) {
     const QRect inPanel(button->mapTo(&preview, QPoint(0, 0)), button->size());
     EXPECT_TRUE(preview.rect().contains(inPanel)) << button->text().toStdString();
   }
+}
+
+// Floating the transition preview is how one looks closer at the character: the floated dock
+// opens on most of the screen, and the character's view takes its height, not its docked size.
+TEST(Layout, AFloatedViewOpensRoomyAndItsCharacterGrowsWithIt) {
+  auto written = test::workbenchSession();
+  ASSERT_TRUE(written.isOk()) << written.status().describe();
+  auto window = test::makeTestWindow();
+  ASSERT_TRUE(test::openAndSettle(*window, *written, 2));
+  window->resize(1280, 800);
+  test::settleFor(300);
+  auto* dock = window->findChild<QDockWidget*>(QStringLiteral("transitionDock"));
+  ASSERT_NE(dock, nullptr);
+  auto* character = window->transitionPreview().findChild<QVTKOpenGLNativeWidget*>();
+  ASSERT_NE(character, nullptr);
+  const QSize docked = character->size();
+  dock->setFloating(true);
+  test::settleFor(500);
+  const QSize screen = dock->screen()->availableGeometry().size();
+  EXPECT_GE(dock->width(), std::min(1400, screen.width() * 3 / 5));
+  EXPECT_GE(dock->height(), std::min(900, screen.height() * 3 / 5));
+  EXPECT_GE(character->height(), 2 * docked.height()) << "docked " << docked.height() << " px";
+  EXPECT_GE(character->height(), dock->height() / 2);
+  dock->setFloating(false);
 }
 
 }  // namespace

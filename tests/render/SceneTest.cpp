@@ -2,6 +2,7 @@
 // joints, one point per valid depth pixel), colourings follow their inputs, and an offscreen
 // frame render shows each track in its colour only when it is switched on.
 #include "segue/render/CaptureScene.h"
+#include "segue/render/Palette.h"
 
 #include <gtest/gtest.h>
 #include <vtkCamera.h>

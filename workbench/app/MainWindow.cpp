@@ -318,6 +318,10 @@ void MainWindow::warnOfMostlyRejected() {
                 .arg(captures.join(QStringLiteral(", "))));
 }
 
+QSize MainWindow::floatedViewSize(QSize screen) {
+  return QSize(screen.width() * 3 / 5, screen.height() * 3 / 5).boundedTo(QSize(1400, 900));
+}
+
 QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWidget* widget,
                                   Qt::DockWidgetArea area, PanelFit fit) {
   auto* dock = new QDockWidget(title, this);
@@ -336,6 +340,13 @@ QDockWidget* MainWindow::addPanel(const QString& name, const QString& title, QWi
     dock->setWidget(scroll);
   } else {
     dock->setWidget(widget);
+    // A view is floated to look closer: it opens roomy, not at the size it had in its dock.
+    connect(dock, &QDockWidget::topLevelChanged, dock, [dock](bool floating) {
+      if (!floating || dock->screen() == nullptr) return;
+      const QSize roomy = floatedViewSize(dock->screen()->availableGeometry().size());
+      if (dock->width() < roomy.width() || dock->height() < roomy.height())
+        dock->resize(dock->size().expandedTo(roomy));
+    });
   }
   addDockWidget(area, dock);
   panels_.emplace_back(name, widget);

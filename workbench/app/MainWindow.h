@@ -123,6 +123,8 @@ class MainWindow : public QMainWindow {
 
   // Panels of controls scroll when their dock is smaller than they are; views fill theirs.
   enum class PanelFit { Fills, Scrolls };
+  // The size a view's dock takes when floated on a screen of `screen` (available) size.
+  static QSize floatedViewSize(QSize screen);
   QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
                         Qt::DockWidgetArea area, PanelFit fit = PanelFit::Fills);
   void watchJobs(JobSlot& slot);

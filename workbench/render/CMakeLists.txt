@@ -24,6 +24,7 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat 
 add_library(segue_render STATIC
   src/AnimationExport.cpp
   src/CairoCanvas.cpp
+  src/CameraFollow.cpp
   src/CaptureScene.cpp
   src/CharacterScene.cpp
   src/ColorMap.cpp
@@ -33,13 +34,14 @@ add_library(segue_render STATIC
   src/Heatmap.cpp
   src/HeatmapFigure.cpp
   src/Mp4Encoder.cpp
+  src/Palette.cpp
   src/Plot.cpp
   src/PlotFigure.cpp
   src/ScenePolyData.cpp
   src/SvgCanvas.cpp
   src/WindowPng.cpp)
 target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(segue_render PUBLIC segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
+target_link_libraries(segue_render PUBLIC segue_analysis segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
                       PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO PkgConfig::FFMPEG OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
 segue_target_optimised(segue_render)

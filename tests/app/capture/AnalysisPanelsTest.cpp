@@ -87,7 +87,7 @@ TEST_F(AnalysisPanelsTest, ReestimationReachesTheTimelineAndTheViews) {
 }
 
 // The Parameters panel's "Refine by a body fit": re-estimation runs again on the same clouds and
-// keeps frames the exemplars rejected (teal in the timeline); undo takes it back.
+// keeps frames the exemplars rejected (violet in the timeline); undo takes it back.
 TEST_F(AnalysisPanelsTest, TheRefineBoxFitsABodyToFailingFramesAndUndoTakesItBack) {
   ReestimationController& reestimation = window_->reestimation();
   const auto before = reestimation.outcome();

@@ -11,6 +11,7 @@
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTest>
+#include <QWheelEvent>
 
 #include <algorithm>
 #include <cmath>
@@ -352,6 +353,9 @@ TEST_F(MotionGraphPanelTest, PlayerTakesThePickedTransitionAtItsBranchPoint) {
   ASSERT_EQ(walk.segments.size(), 2U);
   EXPECT_EQ(walk.segments[0].lastFrame, edge.sourceFrame);
   EXPECT_EQ(walk.connections[0].kind, EdgeKind::Transition);
+  // The player's camera followed the figure across the jump and kept all of it in view.
+  EXPECT_GT(panel().playerView().figureViewExtent(), 0.1);
+  EXPECT_LE(panel().playerView().figureViewExtent(), 0.9 + 1e-3);
 }
 
 TEST_F(MotionGraphPanelTest, WithoutAPickThePlayerKeepsToTheSelfLoop) {
@@ -445,6 +449,82 @@ TEST_F(MotionGraphPanelTest, ClickingANodeBarPlaysFromThatFrame) {
   EXPECT_EQ(panel().playerView().poseJointCount(),
             std::count_if(states.begin(), states.end(),
                           [](TrackingState s) { return s != TrackingState::NotTracked; }));
+}
+
+// A long capture's loops are a few pixels wide at the fitted scale: the time axis zooms about
+// the pointer, pans by dragging empty space, and 0 fits it again; labels never cover captions.
+TEST_F(MotionGraphPanelTest, TheTimeAxisZoomsAboutThePointerPansByDragAndZeroFitsIt) {
+  MotionGraphView& view = panel().view();
+  // The node drawn nearest the middle of the view: room to zoom about it and pan either way.
+  const auto& nodes = shownGraph().nodes();
+  const GraphNode& node = *std::min_element(
+      nodes.begin(), nodes.end(), [&view](const GraphNode& a, const GraphNode& b) {
+        const auto middleOf = [&view](const GraphNode& n) {
+          return std::abs(view.framePosition(n.clip, (n.firstFrame + n.lastFrame) / 2).x() -
+                          0.5 * view.width());
+        };
+        return middleOf(a) < middleOf(b);
+      });
+  const std::int64_t frame = (node.firstFrame + node.lastFrame) / 2;
+  const QPointF fitted = view.framePosition(node.clip, frame);
+  const double fittedStep = view.framePosition(node.clip, frame + 10).x() - fitted.x();
+  ASSERT_GT(fittedStep, 0.0);
+
+  // Two wheel notches up at that frame: x1.15 each, the frame stays under the pointer.
+  for (int notch = 0; notch < 2; ++notch) {
+    QWheelEvent wheel(fitted, view.mapToGlobal(fitted.toPoint()), QPoint(), QPoint(0, 120),
+                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(&view, &wheel);
+  }
+  EXPECT_NEAR(view.zoom(), std::pow(2.0, 0.5), 1e-6);
+  EXPECT_NEAR(view.framePosition(node.clip, frame).x(), fitted.x(), 0.5);
+  EXPECT_NEAR(
+      view.framePosition(node.clip, frame + 10).x() - view.framePosition(node.clip, frame).x(),
+      fittedStep * std::pow(2.0, 0.5), 0.5);
+
+  // A drag from empty space moves the graph with the pointer.
+  std::optional<QPoint> empty;
+  for (int y = 5; y < view.height() && !empty; y += 3) {
+    for (int x = view.width() / 3; x < view.width() * 2 / 3 && !empty; x += 7) {
+      if (!view.edgeAt(QPointF(x, y)) && !view.nodeAt(QPointF(x, y))) empty = QPoint(x, y);
+    }
+  }
+  ASSERT_TRUE(empty);
+  const double before = view.framePosition(node.clip, frame).x();
+  const double firstBefore = view.firstVisibleFrame();
+  ASSERT_GT(firstBefore, 0.0);  // zoomed about a frame right of the left edge: room to pan back
+  const double dx = std::min(20.0, 0.5 * (before - view.framePosition(node.clip, 0).x()));
+  const PlayerPosition played = panel().player().position();
+  QTest::mousePress(&view, Qt::LeftButton, Qt::NoModifier, *empty);
+  QMouseEvent drag(QEvent::MouseMove, QPointF(*empty) + QPointF(dx, 0.0), Qt::NoButton,
+                   Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(&view, &drag);
+  QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, *empty + QPoint(int(dx), 0));
+  EXPECT_NEAR(view.framePosition(node.clip, frame).x(), before + dx, 0.5);
+  EXPECT_LT(view.firstVisibleFrame(), firstBefore);
+  EXPECT_EQ(panel().player().position(), played) << "a pan is not a click on a node";
+
+  // Cost labels keep clear of the clips' captions and of each other, zoomed or not.
+  auto expectLabelsClear = [&view](const char* when) {
+    const std::vector<QRectF> labels = view.costLabelBoxes();
+    const std::vector<QRectF> captions = view.captionBoxes();
+    for (std::size_t a = 0; a < labels.size(); ++a) {
+      for (const QRectF& caption : captions)
+        EXPECT_FALSE(labels[a].intersects(caption)) << "label " << a << " on a caption, " << when;
+      for (std::size_t b = a + 1; b < labels.size(); ++b)
+        EXPECT_FALSE(labels[a].intersects(labels[b]))
+            << "labels " << a << ", " << b << ", " << when;
+    }
+  };
+  expectLabelsClear("zoomed");
+
+  QTest::keyClick(&view, Qt::Key_0);
+  EXPECT_DOUBLE_EQ(view.zoom(), 1.0);
+  EXPECT_NEAR(view.framePosition(node.clip, frame).x(), fitted.x(), 1e-6);
+  expectLabelsClear("fitted");
+  // Zooming out past the fitted scale does nothing: the whole graph is already in view.
+  QTest::keyClick(&view, Qt::Key_Minus);
+  EXPECT_DOUBLE_EQ(view.zoom(), 1.0);
 }
 
 TEST_F(MotionGraphPanelTest, HoveringASeamReadsOutHowFarTheCloudJumpsThere) {

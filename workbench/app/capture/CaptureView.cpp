@@ -24,6 +24,7 @@
 #include "segue/capture/DepthFrame.h"
 #include "segue/cloud/CaptureSegmentation.h"
 #include "segue/cloud/PersonSegmenter.h"
+#include "segue/render/Palette.h"
 
 namespace segue::app {
 
@@ -345,7 +346,7 @@ void CaptureView::showFrame(std::shared_ptr<const Capture> capture, std::int64_t
     cameraPlaced_ = false;
     personBox_.setEmpty();
     personCentre_.reset();
-    followedCentre_.reset();
+    follow_.reset();
     shownFrame_ = -1;
     colourButton_->setVisible(capture_ && capture_->hasColour());
     if (!capture_ || !capture_->hasColour()) showColour({});
@@ -385,7 +386,7 @@ void CaptureView::setBackgroundHidden(bool hidden) {
 void CaptureView::setFollowPerson(bool follow) {
   if (follow == followPerson_) return;
   followPerson_ = follow;
-  followedCentre_.reset();
+  follow_.reset();
   cameraPlaced_ = false;  // framed again: on the person, or on everything
   render();
 }
@@ -829,30 +830,10 @@ void CaptureView::renderNow() {
     camera->OrthogonalizeViewUp();
     renderer_->ResetCameraClippingRange();
     cameraPlaced_ = true;
-    followedCentre_ = personCentre_;
+    follow_.reset();
+    if (personCentre_) follow_.follow(*renderer_, *personCentre_);
   } else if (cameraPlaced_ && followPerson_ && personCentre_) {
-    // Moves with the person across the floor, keeping the user's turn and zoom; not up and
-    // down, so a jump does not bob the view.
-    if (followedCentre_) {
-      Eigen::Vector3f step = *personCentre_ - *followedCentre_;
-      step.y() = 0.0F;
-      if (step.norm() > 0.005F) {
-        vtkCamera* camera = renderer_->GetActiveCamera();
-        double position[3], focal[3];
-        camera->GetPosition(position);
-        camera->GetFocalPoint(focal);
-        for (int k = 0; k < 3; ++k) {
-          position[k] += step[k];
-          focal[k] += step[k];
-        }
-        camera->SetPosition(position);
-        camera->SetFocalPoint(focal);
-        renderer_->ResetCameraClippingRange();
-        followedCentre_ = personCentre_;
-      }
-    } else {
-      followedCentre_ = personCentre_;
-    }
+    follow_.follow(*renderer_, *personCentre_);
   }
   window_->Render();
 }

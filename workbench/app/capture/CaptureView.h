@@ -22,6 +22,7 @@
 #include "runtime/JobSlot.h"
 #include "segue/capture/Capture.h"
 #include "segue/cloud/PersonCloudSequence.h"
+#include "segue/render/CameraFollow.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/ColorMap.h"
 
@@ -155,8 +156,8 @@ class CaptureView : public QWidget {
   bool followPerson_ = true;
   Eigen::AlignedBox3f personBox_;  // what the camera frames (the person, else the skeleton)
   std::int64_t personPointsShown_ = 0;
-  std::optional<Eigen::Vector3f> personCentre_;    // of the shown frame
-  std::optional<Eigen::Vector3f> followedCentre_;  // where the camera last followed to
+  std::optional<Eigen::Vector3f> personCentre_;  // of the shown frame
+  render::CameraFollow follow_;
   bool renderQueued_ = false;
   std::int64_t announcedFrame_ = -1;  // frameShown is emitted once this frame is rendered
   render::CloudColouring colouring_ = render::CloudColouring::Person;

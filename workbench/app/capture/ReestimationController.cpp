@@ -1,23 +1,23 @@
 #include "capture/ReestimationController.h"
 
+#include <QColor>
+
 #include <cmath>
+
+#include "segue/render/Palette.h"
 
 namespace segue::app {
 
-QString frameStatusColour(FrameStatus status) {
-  switch (status) {
-    case FrameStatus::Valid:
-      return QStringLiteral("#5aaa5a");
-    case FrameStatus::Exemplar:
-      return QStringLiteral("#4682dc");
-    case FrameStatus::Reestimated:
-      return QStringLiteral("#ebaa32");
-    case FrameStatus::Rejected:
-      return QStringLiteral("#d23c3c");
-    case FrameStatus::Refined:
-      return QStringLiteral("#3cb4aa");
-  }
-  return QStringLiteral("#888888");
+QString frameStatusBadge(FrameStatus status) {
+  // The state's colour from the frame-state palette as the badge's ground, with dark or light
+  // text by its lightness (the exemplar's white would vanish as text on a light panel).
+  const render::Rgb c = render::frameStateColour(status);
+  const double luma = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+  return QStringLiteral(
+             "<span style=\"background-color:%1; color:%2\">&nbsp;<b>%3</b>&nbsp;</span>")
+      .arg(QColor(c.r, c.g, c.b).name(),
+           luma > 140.0 ? QStringLiteral("#111111") : QStringLiteral("#ffffff"),
+           QString::fromUtf8(toString(status)));
 }
 
 ReestimationController::ReestimationController(SessionController& session,
@@ -103,9 +103,7 @@ QString ReestimationController::frameNote(FrameRef ref) const {
     return {};
   }
   const FrameReestimation& frame = result->frames[static_cast<std::size_t>(ref.frame)];
-  QString text =
-      QStringLiteral("<span style=\"color:%1\"><b>%2</b></span> · ")
-          .arg(frameStatusColour(frame.status), QString::fromUtf8(toString(frame.status)));
+  QString text = frameStatusBadge(frame.status) + QStringLiteral(" · ");
   if (frame.status == FrameStatus::Reestimated) {
     text += QStringLiteral("%1 → %2").arg(metres(frame.fitBefore), metres(frame.fitAfter));
   } else {

@@ -55,7 +55,7 @@ class ReestimationController : public QObject {
   JobSlot job_{QStringLiteral("re-estimation")};
 };
 
-// Colour of a frame status as the timeline and notes show it (FrameStatus order).
-QString frameStatusColour(FrameStatus status);
+// A frame's status as rich text: its name on its colour of the frame-state palette.
+QString frameStatusBadge(FrameStatus status);
 
 }  // namespace segue::app

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "segue/render/Palette.h"
+
 namespace segue::app {
 
 namespace {
@@ -14,21 +16,10 @@ constexpr int kNameWidth = 130;
 constexpr int kStripHeight = 34;
 constexpr int kGap = 4;
 
-// Colours of FrameStatus: valid green, exemplar blue, re-estimated amber, rejected red, refined
-// teal.
+// A FrameStatus (as its byte) in the frame-state palette.
 QColor statusColour(std::uint8_t status) {
-  switch (status) {
-    case 0:
-      return {90, 170, 90};
-    case 1:
-      return {70, 130, 220};
-    case 2:
-      return {235, 170, 50};
-    case 4:
-      return {60, 180, 170};
-    default:
-      return {210, 60, 60};
-  }
+  const render::Rgb c = render::frameStateColour(static_cast<FrameStatus>(status));
+  return {c.r, c.g, c.b};
 }
 }  // namespace
 
@@ -200,17 +191,23 @@ void TimelineStrips::paintLegend(QPainter& painter) {
   int x = kNameWidth;
   painter.setPen(palette().text().color());
   const QFontMetrics metrics = painter.fontMetrics();
-  // "refined" only where refinement ran: FrameStatus::Refined is 4.
+  // "refined" only where refinement ran.
   const bool anyRefined = std::any_of(strips_.begin(), strips_.end(), [](const StripData& strip) {
-    return std::find(strip.statuses.begin(), strip.statuses.end(), 4) != strip.statuses.end();
+    return std::find(strip.statuses.begin(), strip.statuses.end(),
+                     static_cast<std::uint8_t>(FrameStatus::Refined)) != strip.statuses.end();
   });
   const char* names[] = {"valid", "exemplar", "re-estimated", "rejected", "refined"};
   for (std::uint8_t k = 0; k < (anyRefined ? 5 : 4); ++k) {
-    painter.fillRect(QRect(x, y + 3, 10, 10), statusColour(k));
+    // Outlined: the exemplar's white would vanish on a light window.
+    painter.setPen(QColor(110, 110, 110));
+    painter.setBrush(statusColour(k));
+    painter.drawRect(QRect(x, y + 3, 10, 10));
+    painter.setPen(palette().text().color());
     const QString label = tr(names[k]);
     painter.drawText(QPoint(x + 14, y + 12), label);
     x += 14 + metrics.horizontalAdvance(label) + 16;
   }
+  painter.setBrush(Qt::NoBrush);
   painter.setPen(QPen(QColor(120, 120, 120), 1));
   painter.drawLine(QPoint(x, y + 8), QPoint(x + 16, y + 8));
   painter.setPen(palette().text().color());

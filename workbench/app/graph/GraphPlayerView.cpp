@@ -123,6 +123,10 @@ void GraphPlayerView::setGhosts(std::vector<GhostPose> ghosts) {
   updateActors();
 }
 
+double GraphPlayerView::figureViewExtent() const {
+  return shownBox_.isEmpty() ? 0.0 : render::viewExtent(*renderer_, shownBox_);
+}
+
 std::int64_t GraphPlayerView::poseJointCount() const {
   vtkPolyData* polyData = vtkPolyData::SafeDownCast(pose_->GetMapper()->GetInputDataObject(0, 0));
   return polyData != nullptr ? polyData->GetNumberOfPoints() : 0;
@@ -198,7 +202,29 @@ void GraphPlayerView::updateActors() {
     actor->GetProperty()->SetOpacity(ghost->picked ? 0.8 : 0.5);
     actor->VisibilityOn();
   }
-  if (hasPose && !cameraPlaced_) placeCamera();
+  shownBox_.setEmpty();
+  if (hasPose) {
+    // The figure (and its cloud) as shown: what the camera follows and keeps whole.
+    Eigen::AlignedBox3f& shown = shownBox_;
+    for (const Eigen::Vector3f& joint :
+         smoothed ? std::span<const Eigen::Vector3f>(smoothedPose_) : track->positions(frame_)) {
+      if (joint.allFinite()) shown.extend(joint);
+    }
+    if (cloud_->GetVisibility()) {
+      for (const Eigen::Vector3f& point : cloudPoints_)
+        shown.extend(point);
+    }
+    if (!cameraPlaced_) {
+      placeCamera();
+      follow_.reset();
+    }
+    if (!shown.isEmpty()) {
+      follow_.follow(*renderer_, shown.center());
+      shown.min() -= Eigen::Vector3f::Constant(0.1F);  // a margin round the body
+      shown.max() += Eigen::Vector3f::Constant(0.1F);
+      render::keepInView(*renderer_, shown);
+    }
+  }
   window_->Render();
 }
 

@@ -19,6 +19,7 @@
 
 #include "graph/PlayerClouds.h"
 #include "segue/capture/SkeletonTrack.h"
+#include "segue/render/CameraFollow.h"
 
 class QVTKOpenGLNativeWidget;
 class vtkActor;
@@ -66,6 +67,8 @@ class GraphPlayerView : public QWidget {
   const std::vector<GhostPose>& ghosts() const { return ghosts_; }
   // Joints drawn for the current pose (0 when none).
   std::int64_t poseJointCount() const;
+  // How far the shown figure reaches from the view's centre (1: the view's edge; 0 when none).
+  double figureViewExtent() const;
   QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
 
   QSize sizeHint() const override { return {220, 200}; }
@@ -95,6 +98,8 @@ class GraphPlayerView : public QWidget {
   int clip_ = -1;
   std::int64_t frame_ = 0;
   bool cameraPlaced_ = false;
+  render::CameraFollow follow_;   // moves with the figure, keeping all of it in view
+  Eigen::AlignedBox3f shownBox_;  // the figure (and its cloud) as last shown
 };
 
 }  // namespace segue::app

@@ -6,6 +6,8 @@
 
 #include <array>
 
+#include "segue/render/Palette.h"
+
 namespace segue::app::graphColours {
 
 inline QColor selfLoop() {
@@ -17,8 +19,9 @@ inline QColor transition() {
 inline QColor selected() {
   return {0, 188, 212};  // the heatmap's highlight cyan
 }
-inline QColor current() {
-  return {250, 160, 40};  // the pose being played (the sensor track's orange)
+inline QColor current() {  // the pose being played: the sensor track's colour
+  const render::Rgb c = render::trackColour(TrackRole::Sensor);
+  return {c.r, c.g, c.b};
 }
 // The k-th candidate of a branch point (0-based), distinct from the colours above.
 inline QColor candidate(int k) {

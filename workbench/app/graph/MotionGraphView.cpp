@@ -1,5 +1,6 @@
 #include "graph/MotionGraphView.h"
 
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPathStroker>
@@ -17,7 +18,9 @@ namespace {
 constexpr double kTopMargin = 8.0;
 constexpr double kLegendHeight = 20.0;
 constexpr double kSideMargin = 10.0;
-constexpr double kHitDistance = 6.0;  // pixels from an edge that still count as on it
+constexpr double kHitDistance = 6.0;          // pixels from an edge that still count as on it
+constexpr double kMostPixelsPerFrame = 40.0;  // zooming in stops here
+constexpr double kKeyZoomStep = 1.25;
 
 double distanceToSegment(QPointF p, QPointF a, QPointF b) {
   const QPointF ab = b - a;
@@ -131,8 +134,10 @@ void MotionGraphView::layoutGraph() {
   std::int64_t longest = 1;
   for (const MotionGraphClip& clip : g.clips())
     longest = std::max(longest, clip.frameCount);
-  left_ = kSideMargin;
-  pixelsPerFrame_ = std::max(0.05, (width() - 2.0 * kSideMargin) / static_cast<double>(longest));
+  clampView();
+  const double fit = std::max(0.05, (width() - 2.0 * kSideMargin) / static_cast<double>(longest));
+  pixelsPerFrame_ = fit * zoom_;
+  left_ = kSideMargin - firstFrame_ * pixelsPerFrame_;
   const double rowHeight = std::max(
       captionHeight() + 24.0, (height() - kTopMargin - kLegendHeight) / static_cast<double>(clips));
   for (int c = 0; c <= clips; ++c)
@@ -145,7 +150,7 @@ void MotionGraphView::layoutGraph() {
     const double x1 = frameX(node.lastFrame + 1) - 1.0;
     nodeBoxes_.emplace_back(QPointF(x0, bar.top()), QPointF(std::max(x0 + 1.0, x1), bar.bottom()));
   }
-  std::vector<QRectF> placed;  // cost labels laid out so far
+  std::vector<QRectF> placed = captionBoxes();  // cost labels keep off these and each other
   for (const GraphEdge& edge : g.edges()) {
     QPainterPath path;
     const QRectF source = barRect(edge.sourceClip);
@@ -198,22 +203,98 @@ void MotionGraphView::layoutGraph() {
   }
 }
 
+void MotionGraphView::clampView() {
+  if (graph() == nullptr) return;
+  std::int64_t longest = 1;
+  for (const MotionGraphClip& clip : graph()->clips())
+    longest = std::max(longest, clip.frameCount);
+  const double span = std::max(1.0, width() - 2.0 * kSideMargin);
+  const double fit = std::max(0.05, span / static_cast<double>(longest));
+  zoom_ = std::clamp(zoom_, 1.0, std::max(1.0, kMostPixelsPerFrame / fit));
+  const double visibleFrames = span / (fit * zoom_);
+  firstFrame_ =
+      std::clamp(firstFrame_, 0.0, std::max(0.0, static_cast<double>(longest) - visibleFrames));
+}
+
+void MotionGraphView::zoomBy(double factor, double anchorX) {
+  if (graph() == nullptr || !(factor > 0.0)) return;
+  const double anchorFrame = (anchorX - left_) / pixelsPerFrame_;
+  const double before = pixelsPerFrame_ / zoom_;  // the fitted scale
+  zoom_ *= factor;
+  clampView();
+  firstFrame_ = anchorFrame - (anchorX - kSideMargin) / (before * zoom_);
+  layoutGraph();
+  update();
+}
+
+void MotionGraphView::panBy(double pixels) {
+  if (graph() == nullptr) return;
+  firstFrame_ -= pixels / pixelsPerFrame_;
+  layoutGraph();
+  update();
+}
+
+void MotionGraphView::resetZoom() {
+  zoom_ = 1.0;
+  firstFrame_ = 0.0;
+  layoutGraph();
+  update();
+}
+
+std::vector<QRectF> MotionGraphView::captionBoxes() const {
+  std::vector<QRectF> boxes;
+  if (graph() == nullptr) return boxes;
+  const QFontMetricsF metrics(font());
+  const QFontMetricsF smallMetrics(smallFont());
+  const MotionGraph& g = *graph();
+  for (std::size_t c = 0; c < g.clips().size(); ++c) {
+    const QString name = QString::fromStdString(g.clips()[c].name);
+    const std::int64_t frames = g.clips()[c].frameCount;
+    const QString detail =
+        tr("%1 frames, %2 s").arg(frames).arg(frames / g.clips()[c].fps, 0, 'f', 1);
+    const double detailWidth = metrics.horizontalAdvance(name) + 8.0;
+    boxes.emplace_back(kSideMargin - 3.0, rowTop_[c] + 1.0,
+                       detailWidth + smallMetrics.horizontalAdvance(detail) + 6.0,
+                       metrics.height() + 2.0);
+  }
+  return boxes;
+}
+
+QRectF MotionGraphView::costLabelBox(QPointF centre) const {
+  const QFontMetricsF metrics(smallFont());
+  QRectF box(0.0, 0.0, metrics.horizontalAdvance(QStringLiteral("9: 0.00")) + 6.0,
+             metrics.height() + 1.0);
+  box.moveCenter(centre);
+  return box;
+}
+
+std::vector<QRectF> MotionGraphView::costLabelBoxes() const {
+  std::vector<QRectF> boxes;
+  if (graph() == nullptr) return boxes;
+  for (std::size_t e = 0; e < edgeLabels_.size(); ++e) {
+    if (graph()->edges()[e].kind != EdgeKind::Continuation)
+      boxes.push_back(costLabelBox(edgeLabels_[e]));
+  }
+  return boxes;
+}
+
 QPointF MotionGraphView::freeLabelPosition(const QPainterPath& path, QPointF preferred,
                                            std::vector<QRectF>& placed) const {
   // Cost labels of edges that run close together would cover each other: slide a label along
   // its edge to the first place where it is clear of those already placed.
-  const QFontMetricsF metrics(smallFont());
-  QRectF box(0.0, 0.0, metrics.horizontalAdvance(QStringLiteral("9: 0.00")) + 6.0,
-             metrics.height() + 1.0);
+  QRectF box = costLabelBox(preferred);
   auto clear = [&placed](const QRectF& candidate) {
     return std::none_of(placed.begin(), placed.end(),
                         [&candidate](const QRectF& other) { return other.intersects(candidate); });
   };
-  box.moveCenter(preferred);
-  if (!clear(box)) {
-    for (const double t : {0.5, 0.25, 0.75, 0.15, 0.85, 0.4, 0.6}) {
-      QRectF moved = box;
-      moved.moveCenter(path.pointAtPercent(t));
+  // Along the edge outward from the middle (0.5, 0.525, 0.475, ...), on it, then just under
+  // and just over it.
+  const double offsets[] = {0.0, box.height(), -box.height()};
+  for (const double offset : offsets) {
+    if (clear(box)) break;
+    for (int step = 0; step <= 32; ++step) {
+      const double t = 0.5 + (step % 2 == 0 ? -1.0 : 1.0) * 0.025 * ((step + 1) / 2);
+      const QRectF moved = costLabelBox(path.pointAtPercent(t) + QPointF(0.0, offset));
       if (clear(moved)) {
         box = moved;
         break;
@@ -359,7 +440,9 @@ void MotionGraphView::paintEvent(QPaintEvent*) {
   for (const int e : order)
     drawEdge(painter, e);
 
-  // Clip captions over the edges that pass them, on a light box so they stay legible.
+  // Clip captions over the edges that pass them, on a light box so they stay legible; at the
+  // left edge however the graph is panned.
+  const std::vector<QRectF> captions = captionBoxes();
   for (std::size_t c = 0; c < g.clips().size(); ++c) {
     const QFontMetricsF metrics(font());
     const QString name = QString::fromStdString(g.clips()[c].name);
@@ -367,16 +450,13 @@ void MotionGraphView::paintEvent(QPaintEvent*) {
     const QString detail =
         tr("%1 frames, %2 s").arg(frames).arg(frames / g.clips()[c].fps, 0, 'f', 1);
     const double baseline = rowTop_[c] + 2.0 + metrics.ascent();
-    const double detailX = left_ + metrics.horizontalAdvance(name) + 8.0;
-    const QRectF box(left_ - 3.0, rowTop_[c] + 1.0,
-                     detailX - left_ + smallMetrics.horizontalAdvance(detail) + 6.0,
-                     metrics.height() + 2.0);
+    const double detailX = kSideMargin + metrics.horizontalAdvance(name) + 8.0;
     painter.setPen(Qt::NoPen);
     painter.setBrush(c % 2 == 1 ? QColor(242, 243, 246, 215) : QColor(250, 250, 251, 215));
-    painter.drawRoundedRect(box, 3.0, 3.0);
+    painter.drawRoundedRect(captions[c], 3.0, 3.0);
     painter.setFont(font());
     painter.setPen(QColor(35, 35, 35));
-    painter.drawText(QPointF(left_, baseline), name);
+    painter.drawText(QPointF(kSideMargin, baseline), name);
     painter.setFont(small);
     painter.setPen(QColor(115, 115, 115));
     painter.drawText(QPointF(detailX, baseline), detail);
@@ -422,6 +502,18 @@ void MotionGraphView::paintEvent(QPaintEvent*) {
     painter.drawPolygon(marker);
   }
 
+  if (zoom_ > 1.001) {  // how far in, and the way back
+    const QString text = tr("zoom x%1, 0 fits").arg(zoom_, 0, 'f', 1);
+    QRectF box(0.0, 0.0, smallMetrics.horizontalAdvance(text) + 8.0, smallMetrics.height() + 2.0);
+    box.moveTopRight(QPointF(width() - 4.0, 3.0));
+    painter.setPen(QPen(QColor(170, 170, 170), 1.0));
+    painter.setBrush(QColor(255, 255, 255, 225));
+    painter.drawRoundedRect(box, 3.0, 3.0);
+    painter.setFont(small);
+    painter.setPen(QColor(60, 60, 60));
+    painter.drawText(box, Qt::AlignCenter, text);
+  }
+
   // Legend.
   const double y = height() - 0.5 * kLegendHeight;
   double x = 6.0;
@@ -445,6 +537,11 @@ void MotionGraphView::paintEvent(QPaintEvent*) {
 }
 
 void MotionGraphView::mouseMoveEvent(QMouseEvent* event) {
+  if (dragFrom_) {
+    panBy(event->localPos().x() - dragFrom_->x());
+    dragFrom_ = event->localPos();
+    return;
+  }
   const int edge = edgeAt(event->localPos()).value_or(-1);
   const int node = edge < 0 ? nodeAt(event->localPos()).value_or(-1) : -1;
   if (edge != hovered_) {
@@ -458,7 +555,13 @@ void MotionGraphView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void MotionGraphView::mousePressEvent(QMouseEvent* event) {
-  if (event->button() != Qt::LeftButton || graph() == nullptr) return;
+  if (graph() == nullptr) return;
+  if (event->button() == Qt::MiddleButton) {
+    dragFrom_ = event->localPos();
+    setCursor(Qt::ClosedHandCursor);
+    return;
+  }
+  if (event->button() != Qt::LeftButton) return;
   if (const std::optional<int> edge = edgeAt(event->localPos())) {
     emit edgeClicked(*edge);
     return;
@@ -468,6 +571,46 @@ void MotionGraphView::mousePressEvent(QMouseEvent* event) {
     const auto frame =
         static_cast<std::int64_t>(std::floor((event->localPos().x() - left_) / pixelsPerFrame_));
     emit nodeClicked(*node, std::clamp(frame, n.firstFrame, n.lastFrame));
+    return;
+  }
+  dragFrom_ = event->localPos();  // empty space: a pan
+  setCursor(Qt::ClosedHandCursor);
+}
+
+void MotionGraphView::mouseReleaseEvent(QMouseEvent* event) {
+  if (!dragFrom_) return QWidget::mouseReleaseEvent(event);
+  dragFrom_.reset();
+  setCursor(Qt::ArrowCursor);
+}
+
+void MotionGraphView::wheelEvent(QWheelEvent* event) {
+  if (graph() == nullptr) return QWidget::wheelEvent(event);
+  const QPoint delta = event->angleDelta();
+  if (event->modifiers() & Qt::ShiftModifier) {  // Shift turns a vertical wheel into a pan
+    panBy(delta.x() != 0 ? delta.x() : delta.y());
+  } else if (delta.y() != 0) {
+    zoomBy(std::pow(2.0, delta.y() / 480.0), event->position().x());  // one notch: x1.15
+  } else {
+    panBy(delta.x());
+  }
+  event->accept();
+}
+
+void MotionGraphView::keyPressEvent(QKeyEvent* event) {
+  const double centre = 0.5 * width();
+  switch (event->key()) {
+    case Qt::Key_Plus:
+    case Qt::Key_Equal:
+      zoomBy(kKeyZoomStep, centre);
+      return;
+    case Qt::Key_Minus:
+      zoomBy(1.0 / kKeyZoomStep, centre);
+      return;
+    case Qt::Key_0:
+      resetZoom();
+      return;
+    default:
+      QWidget::keyPressEvent(event);  // the panel's keys: the player's
   }
 }
 

@@ -5,7 +5,9 @@
 // its source frame to its target frame on another bar; continuations are the chevrons between
 // the nodes of a bar. Costs label the jumps. Nodes outside the largest strongly connected
 // component (those pruning removes) are greyed. Hovering names an edge, a click selects it;
-// the graph player's position and its candidate edges are drawn over it.
+// the graph player's position and its candidate edges are drawn over it. The time axis zooms
+// (wheel, +/-, about the pointer) and pans (drag on empty space, Shift+wheel); 0 fits it again.
+// Captions stay at the left edge, and cost labels are placed clear of them and of each other.
 //
 // Rows rather than a node-link layout: a node is a span of frames, and an edge leaves and
 // enters at particular frames. Frame position along a bar keeps both readable, which a
@@ -52,6 +54,18 @@ class MotionGraphView : public QWidget {
   // x of a clip's frame and the vertical middle of its bar.
   QPointF framePosition(int clip, std::int64_t frame) const;
 
+  // Zoom of the time axis: 1 fits the longest clip to the width. `anchorX` (widget x) stays on
+  // the same frame; the view is kept on the clips.
+  void zoomBy(double factor, double anchorX);
+  void panBy(double pixels);  // positive: the graph moves right
+  void resetZoom();
+  double zoom() const { return zoom_; }
+  // The first frame at the left margin.
+  double firstVisibleFrame() const { return firstFrame_; }
+  // Where the jumps' cost labels were placed (continuations have none), and the clips' captions.
+  std::vector<QRectF> costLabelBoxes() const;
+  std::vector<QRectF> captionBoxes() const;
+
   QSize sizeHint() const override { return {560, 260}; }
   QSize minimumSizeHint() const override { return {180, 120}; }
 
@@ -66,10 +80,15 @@ class MotionGraphView : public QWidget {
   void resizeEvent(QResizeEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
   void leaveEvent(QEvent* event) override;
 
  private:
   void layoutGraph();
+  void clampView();
+  QRectF costLabelBox(QPointF centre) const;
   void drawEdge(QPainter& painter, int edge) const;
   QRectF barRect(int clip) const;
   double frameX(std::int64_t frame) const;
@@ -82,6 +101,9 @@ class MotionGraphView : public QWidget {
   // Layout, in widget coordinates, rebuilt when the data or the size change.
   double left_ = 0.0;
   double pixelsPerFrame_ = 1.0;
+  double zoom_ = 1.0;
+  double firstFrame_ = 0.0;
+  std::optional<QPointF> dragFrom_;  // a pan in progress: where the pointer was
   std::vector<double> rowTop_;
   double barHeight_ = 14.0;
   std::vector<QRectF> nodeBoxes_;

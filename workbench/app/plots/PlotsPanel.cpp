@@ -30,6 +30,7 @@
 #include "segue/analysis/HoltJointFilter.h"
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/analysis/Smoothness.h"
+#include "segue/render/Palette.h"
 #include "segue/render/PlotChart.h"
 #include "segue/session/ParameterKeys.h"
 
@@ -242,11 +243,13 @@ void PlotsPanel::buildFitAccuracy() {
     return;
   }
   render::PlotSeries before{.name = tr("sensor skeleton").toStdString(),
-                            .colour = render::Rgb{242, 142, 43}};
+                            .colour = render::trackColour(TrackRole::Sensor)};
   render::PlotSeries after{.name = tr("after re-estimation").toStdString(),
-                           .colour = render::Rgb{89, 161, 79}};
-  render::PlotSeries threshold{
-      .name = tr("threshold").toStdString(), .colour = render::Rgb{200, 60, 60}, .lineWidth = 1.0F};
+                           .colour = render::trackColour(TrackRole::Reestimated)};
+  // The threshold is what rejects a frame: the rejected state's red.
+  render::PlotSeries threshold{.name = tr("threshold").toStdString(),
+                               .colour = render::frameStateColour(FrameStatus::Rejected),
+                               .lineWidth = 1.0F};
   const double fps = capture->fps();
   for (std::size_t f = 0; f < result->frames.size(); ++f) {
     const double t = static_cast<double>(f) / fps;
@@ -310,7 +313,7 @@ void PlotsPanel::buildFitDistribution() {
   }
   render::PlotSeries histogram{
       .name = tr("frames per %1 mm").arg(1000.0 * width, 0, 'g', 2).toStdString(),
-      .colour = render::Rgb{242, 142, 43}};
+      .colour = render::trackColour(TrackRole::Sensor)};
   for (std::size_t b = 0; b < bins; ++b) {  // a step outline: each bin's count across its width
     const double left = start + static_cast<double>(b) * width;
     histogram.x.insert(histogram.x.end(), {left, left, left + width, left + width});
@@ -321,12 +324,12 @@ void PlotsPanel::buildFitDistribution() {
   render::PlotSeries chosen{.name = tr("threshold %1 m").arg(threshold, 0, 'f', 3).toStdString(),
                             .x = {threshold, threshold},
                             .y = {0.0, most},
-                            .colour = render::Rgb{200, 60, 60}};
+                            .colour = render::frameStateColour(FrameStatus::Rejected)};
   render::PlotSeries suggestion{
       .name = tr("suggested %1 m").arg(suggested_, 0, 'f', 3).toStdString(),
       .x = {suggested_, suggested_},
       .y = {0.0, most},
-      .colour = render::Rgb{118, 84, 168},
+      .colour = render::Rgb{90, 90, 90},  // a proposal, not a state: neutral ink
       .lineWidth = 1.5F};
   series_ = {histogram, chosen, suggestion};
   style_.xRange = render::PlotRange{start, start + static_cast<double>(bins) * width};
@@ -375,7 +378,7 @@ void PlotsPanel::buildFitByJoint() {
   }
   const auto total = static_cast<double>(points.size);
   render::BarSeries share{.name = tr("its nearest points' distances / all points").toStdString(),
-                          .colour = render::Rgb{242, 142, 43}};
+                          .colour = render::trackColour(TrackRole::Sensor)};
   const JointFitShare* largest = &shares.front();
   for (const JointFitShare& joint : shares) {
     barData_.categories.push_back(sensor->jointSet().joint(joint.joint).name);

@@ -2,12 +2,17 @@
 
 #include <limits>
 
+#include "segue/render/Palette.h"
+
 namespace segue::app {
 
 std::vector<render::PlotSeries> trackingStateSeries(const SkeletonTrack& track, double fps) {
-  render::PlotSeries tracked{.name = "tracked", .colour = render::Rgb{89, 161, 79}};
-  render::PlotSeries inferred{.name = "inferred", .colour = render::Rgb{242, 142, 43}};
-  render::PlotSeries missing{.name = "not tracked", .colour = render::Rgb{200, 60, 60}};
+  render::PlotSeries tracked{.name = "tracked",
+                             .colour = render::jointStateColour(TrackingState::Tracked)};
+  render::PlotSeries inferred{.name = "inferred",
+                              .colour = render::jointStateColour(TrackingState::Inferred)};
+  render::PlotSeries missing{.name = "not tracked",
+                             .colour = render::jointStateColour(TrackingState::NotTracked)};
   const double joints = static_cast<double>(track.jointCount());
   for (std::int64_t f = 0; f < track.frameCount(); ++f) {
     int counts[3] = {0, 0, 0};

@@ -22,6 +22,7 @@
 #include "response/ResponseStrip.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
+#include "segue/render/Palette.h"
 
 namespace segue::app {
 namespace {

@@ -28,6 +28,7 @@
 #include "capture/ReestimationController.h"
 #include "runtime/OpenGlProbe.h"
 #include "segue/render/CaptureScene.h"
+#include "segue/render/Palette.h"
 #include "segue/render/ScenePolyData.h"
 #include "transition/PreviewExport.h"
 #include "transition/PreviewJobs.h"

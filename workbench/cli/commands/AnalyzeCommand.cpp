@@ -22,6 +22,7 @@
 #include "segue/analysis/MotionGraphBuilder.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/Smoothness.h"
+#include "segue/render/Palette.h"
 #include "segue/render/Plot.h"
 #include "segue/session/ParameterKeys.h"
 #include "segue/util/AtomicFile.h"
@@ -152,9 +153,15 @@ Status writePlots(const std::vector<CaptureAnalysis>& analyses,
 
   render::BarChartData fractions;
   fractions.categories = bars.categories;
-  render::BarSeries before{.name = "valid before", .values = {}, .colour = {}};
-  render::BarSeries after{.name = "valid after", .values = {}, .colour = {}};
-  render::BarSeries rejected{.name = "rejected", .values = {}, .colour = {}};
+  // The frame-state palette: valid with the sensor's skeleton, passing after re-estimation,
+  // rejected.
+  render::BarSeries before{
+      .name = "valid before", .values = {}, .colour = render::frameStateColour(FrameStatus::Valid)};
+  render::BarSeries after{.name = "valid after",
+                          .values = {},
+                          .colour = render::frameStateColour(FrameStatus::Reestimated)};
+  render::BarSeries rejected{
+      .name = "rejected", .values = {}, .colour = render::frameStateColour(FrameStatus::Rejected)};
   bool anyReestimation = false;
   for (const CaptureAnalysis& analysis : analyses) {
     const CaptureReestimation* r = analysis.reestimation;

@@ -15,24 +15,9 @@
 #include "WindowPng.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/render/Figure.h"
+#include "segue/render/Palette.h"
 
 namespace segue::render {
-
-Rgb trackColour(TrackRole role) {
-  switch (role) {
-    case TrackRole::Sensor:
-      return {255, 150, 40};
-    case TrackRole::Reestimated:
-      return {110, 220, 90};
-    case TrackRole::GroundTruth:
-      return {80, 170, 255};
-    case TrackRole::Derived:
-      return {230, 90, 220};
-    case TrackRole::Fitted:
-      return {245, 225, 60};
-  }
-  return {255, 255, 255};
-}
 
 namespace {
 

@@ -23,9 +23,6 @@ class vtkRenderer;
 
 namespace segue::render {
 
-// Colour of a skeleton track by its role (sensor orange, re-estimated green, ground truth blue).
-Rgb trackColour(TrackRole role);
-
 class CaptureScene {
  public:
   // Adds its actors to `renderer` (which it keeps alive); the caller renders. With an

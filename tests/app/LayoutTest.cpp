@@ -3,11 +3,11 @@
 // control row runs off its panel.
 #include <gtest/gtest.h>
 
+#include <QVTKOpenGLNativeWidget.h>
 #include <QDockWidget>
 #include <QScreen>
 #include <QSlider>
 #include <QToolButton>
-#include <QVTKOpenGLNativeWidget.h>
 
 #include "AppTestSupport.h"
 #include "WorkbenchWindow.h"

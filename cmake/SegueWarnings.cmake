@@ -14,4 +14,8 @@ endfunction()
 if(SEGUE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan Eigen switches to its own aligned allocator, while Debian's PCL (built without it)
+  # frees with plain free(): memory one allocates the other frees. glibc's and ASan's malloc
+  # both align to 16 bytes, what Eigen needs here (its Debug assert checks).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()

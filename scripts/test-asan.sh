@@ -14,4 +14,5 @@ cmake --build build/asan -j2 --target $targets segue_all_plugins segue_virtual_c
 # Leaks are reported too; a test fails on the first report of any kind.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS="suppressions=$PWD/tests/support/lsan-suppressions.txt"
 ctest --test-dir build/asan/tests/cli --output-on-failure --timeout 1800 -j2 "$@"

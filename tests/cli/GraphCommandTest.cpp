@@ -144,6 +144,8 @@ TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
 
   // A walk longer than memory can hold is refused before it is stitched (under `ulimit -v`,
   // so that the answer does not depend on the machine's memory), the flag that shortens it named.
+  // AddressSanitizer reserves terabytes of shadow address space, which no such limit allows.
+#ifndef __SANITIZE_ADDRESS__
   const std::string longWalk =
       "bash -c \"ulimit -v 3000000; exec " + shellQuoted(SEGUE_CLI_BINARY) + " graph " +
       captures() + " -q --out " + out + " --walk 2000000 --stitched " +
@@ -153,6 +155,7 @@ TEST_F(GraphCommand, BadArgumentsAndUnusableDataGiveTheirExitCodes) {
   EXPECT_NE(refused.find("GB of memory"), std::string::npos) << refused;
   EXPECT_NE(refused.find("--walk N"), std::string::npos) << refused;
   EXPECT_FALSE(std::filesystem::exists(scratch_ / "long.csv"));
+#endif
 
   // Nothing below a tiny threshold and no loops: the graph files are written (empty) and the
   // command says why it cannot go on.

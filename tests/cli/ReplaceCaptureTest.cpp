@@ -26,6 +26,10 @@ class ReplaceCapture : public ::testing::Test {
   // strace). Returns the exit status as the shell gives it (137: killed).
   int synth(const std::string& motion, const std::string& strace, bool force = false) const {
     std::string command = strace.empty() ? "" : "strace -f -o /dev/null " + strace + " ";
+#ifdef __SANITIZE_ADDRESS__
+    // LeakSanitizer cannot run under ptrace (it stops the process's threads the same way).
+    if (!strace.empty()) command = "ASAN_OPTIONS=detect_leaks=0 " + command;
+#endif
     command += shellQuoted(SEGUE_CLI_BINARY) + " synth --motion " + motion +
                " --duration 0.2 --width 64 --height 48 --out " + shellQuoted(capture_) +
                (force ? " --force" : "") + " >/dev/null 2>&1";

@@ -30,7 +30,7 @@ TimelineStrips::TimelineStrips(QWidget* parent) : QWidget(parent) {
 
 QSize TimelineStrips::sizeHint() const {
   const int n = std::max(1, stripCount());
-  return {600, n * (kStripHeight + kGap) + kGap + 20};
+  return {600, n * (kStripHeight + kGap) + kGap + 40};  // the legend: up to two lines
 }
 QSize TimelineStrips::minimumSizeHint() const {
   return {200, kStripHeight + 2 * kGap};
@@ -187,10 +187,17 @@ void TimelineStrips::paintLegend(QPainter& painter) {
     return !strip.statuses.empty();
   });
   if (!anyStatus) return;
-  const int y = kGap + stripCount() * (kStripHeight + kGap) + 4;
+  int y = kGap + stripCount() * (kStripHeight + kGap) + 4;
   int x = kNameWidth;
   painter.setPen(palette().text().color());
   const QFontMetrics metrics = painter.fontMetrics();
+  // An entry that would run off the right edge starts a new line.
+  const auto place = [&](int entryWidth) {
+    if (x > kNameWidth && x + entryWidth > width() - 4) {
+      x = kNameWidth;
+      y += metrics.height() + 4;
+    }
+  };
   // "refined" only where refinement ran.
   const bool anyRefined = std::any_of(strips_.begin(), strips_.end(), [](const StripData& strip) {
     return std::find(strip.statuses.begin(), strip.statuses.end(),
@@ -198,20 +205,22 @@ void TimelineStrips::paintLegend(QPainter& painter) {
   });
   const char* names[] = {"valid", "exemplar", "re-estimated", "rejected", "refined"};
   for (std::uint8_t k = 0; k < (anyRefined ? 5 : 4); ++k) {
+    const QString label = tr(names[k]);
+    place(14 + metrics.horizontalAdvance(label));
     // Outlined: the exemplar's white would vanish on a light window.
     painter.setPen(QColor(110, 110, 110));
     painter.setBrush(statusColour(k));
     painter.drawRect(QRect(x, y + 3, 10, 10));
     painter.setPen(palette().text().color());
-    const QString label = tr(names[k]);
     painter.drawText(QPoint(x + 14, y + 12), label);
     x += 14 + metrics.horizontalAdvance(label) + 16;
   }
   painter.setBrush(Qt::NoBrush);
+  const QString fit = tr("sensor fit accuracy (threshold dashed)");
+  place(20 + metrics.horizontalAdvance(fit));
   painter.setPen(QPen(QColor(120, 120, 120), 1));
   painter.drawLine(QPoint(x, y + 8), QPoint(x + 16, y + 8));
   painter.setPen(palette().text().color());
-  const QString fit = tr("sensor fit accuracy (threshold dashed)");
   painter.drawText(QPoint(x + 20, y + 12), fit);
 }
 

@@ -451,6 +451,12 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Import capture file..."), this, &MainWindow::importCaptureDialog,
                   QKeySequence(tr("Ctrl+I")));
   file->addAction(tr("Record from &device..."), this, &MainWindow::recordDialog);
+  QAction* fitAs = file->addAction(tr("&Fit a skeleton to the capture as..."), this,
+                                   &MainWindow::fitCaptureDialog);
+  fitAs->setObjectName(QStringLiteral("fitCaptureAs"));
+  fitAs->setToolTip(
+      tr("Fit a body to the person in the main view's capture and save it, with the "
+         "fitted track, as a new capture of the session (for depth-only captures)"));
   file->addAction(tr("Open co&rpus output..."), this, [this] {
     if (QDockWidget* dock = findChild<QDockWidget*>(QStringLiteral("corpusDock"))) dock->raise();
     corpus_->chooseCorpus();
@@ -745,11 +751,25 @@ void MainWindow::importCaptureDialog() {
   if (!file.isEmpty()) session_.openCapture(file.toStdString());
 }
 
+void MainWindow::fitCaptureDialog() {
+  const int index = session_.primary().capture;
+  const auto capture = session_.capture(index);
+  if (!capture || !capture->hasDepth()) {
+    QMessageBox::information(this, tr("Fit a skeleton"),
+                             tr("The main view shows no capture with depth frames to fit to."));
+    return;
+  }
+  const QString folder =
+      QFileDialog::getSaveFileName(this, tr("Save the capture with its fitted skeleton as"),
+                                   QString::fromStdString(capture->name() + "_fitted"));
+  if (!folder.isEmpty()) session_.fitCaptureAs(index, folder.toStdString());
+}
+
 void MainWindow::recordDialog() {
   RecordDialog dialog(this);
   if (dialog.exec() != QDialog::Accepted) return;
   session_.recordCapture(dialog.source(), dialog.frames(), dialog.folder(), dialog.oniFile(),
-                         dialog.registration());
+                         dialog.registration(), dialog.fitSkeleton());
 }
 
 void MainWindow::openCaptureDialog() {

@@ -136,6 +136,7 @@ class MainWindow : public QMainWindow {
   void openCaptureDialog();
   void importCaptureDialog();
   void recordDialog();
+  void fitCaptureDialog();
   bool saveAsDialog();
   void saveLayout();
   void applyDefaultLayout();

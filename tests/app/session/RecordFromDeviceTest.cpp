@@ -25,6 +25,7 @@
 #include "AppTestSupport.h"
 #include "FlatDepthCapture.h"
 #include "MainWindow.h"
+#include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "WorkbenchWindow.h"
 #include "capture/CaptureView.h"
@@ -168,6 +169,83 @@ TEST_F(RecordFromDevice, TheRecordingBecomesACaptureOfTheSession) {
       << failed.back()[1].toString().toStdString();
   EXPECT_FALSE(std::filesystem::exists(*scratch_ / "dummy"));
   EXPECT_EQ(window->session().captureCount(), 1);
+}
+
+// A device gives depth only; with "Fit a skeleton" the recording gets a fitted track, near the
+// truth of the person the virtual camera plays (a synthetic capture, frame for frame).
+TEST_F(RecordFromDevice, ARecordingOfAPersonGetsAFittedSkeletonNearTheTruth) {
+  const auto played = test::writeSyntheticSession(*scratch_ / "person",
+                                                  {{.motion = "swinging_arms", .seconds = 1.0}});
+  ASSERT_TRUE(played.isOk()) << played.status().describe();
+  const auto personFolder = played->parent_path() / "swinging_arms";
+  auto truthCapture = readNativeCapture(personFolder);
+  ASSERT_TRUE(truthCapture.isOk()) << truthCapture.status().describe();
+  const SkeletonTrack* truth = truthCapture->track(TrackRole::GroundTruth);
+  ASSERT_NE(truth, nullptr);
+
+  auto window = test::makeTestWindow();
+  const auto folder = *scratch_ / "fitted-take";
+  window->session().recordCapture(
+      QString::fromStdString("openni2://segue-virtual://" + personFolder.string()), 20, folder, {},
+      false, true);
+  ASSERT_TRUE(
+      waitUntil([&] { return window->session().captureCount() == 1 && window->settled(); }, 120000))
+      << window->lastError().toStdString();
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  const auto capture = window->session().capture(0);
+  EXPECT_EQ(capture->track(TrackRole::Sensor), nullptr) << "the device gives no skeleton";
+  const SkeletonTrack* fitted = capture->track(TrackRole::Fitted);
+  ASSERT_NE(fitted, nullptr);
+  ASSERT_EQ(fitted->frameCount(), 20);
+  // Written into the recording: reopening it finds the track.
+  auto reread = readNativeCapture(folder);
+  ASSERT_TRUE(reread.isOk()) << reread.status().describe();
+  EXPECT_NE(reread->track(TrackRole::Fitted), nullptr);
+  // Each fitted joint near the true one (the same joint set, frame for frame).
+  double sum = 0.0;
+  std::int64_t joints = 0;
+  for (std::int64_t f = 0; f < fitted->frameCount(); ++f) {
+    for (int j = 0; j < fitted->jointCount(); ++j) {
+      if (fitted->states(f)[static_cast<std::size_t>(j)] == TrackingState::NotTracked) continue;
+      sum += static_cast<double>((fitted->position(f, j) - truth->position(f, j)).norm());
+      ++joints;
+    }
+  }
+  ASSERT_GT(joints, 20 * fitted->jointCount() * 9 / 10) << "most frames tracked";
+  EXPECT_LT(sum / static_cast<double>(joints), 0.06) << "mean joint error, m";
+  // The capture view offers the fitted track.
+  EXPECT_TRUE(waitUntil(
+      [&] { return window->mainView().scene().skeletonJointCount(TrackRole::Fitted) > 0; }, 30000));
+}
+
+// File > Fit a skeleton to the capture as...: a capture already open gets a fitted skeleton,
+// written with it as a new capture that joins the session.
+TEST_F(RecordFromDevice, FitAsWritesTheCaptureWithAFittedTrackAndAddsIt) {
+  const auto played =
+      test::writeSyntheticSession(*scratch_ / "fit-as", {{.motion = "ready", .seconds = 0.7}});
+  ASSERT_TRUE(played.isOk()) << played.status().describe();
+  auto window = test::makeTestWindow();
+  window->session().openCapture(played->parent_path() / "ready");
+  ASSERT_TRUE(
+      waitUntil([&] { return window->session().captureCount() == 1 && window->settled(); }, 60000));
+  const auto folder = *scratch_ / "ready-fitted";
+  window->session().fitCaptureAs(0, folder);
+  ASSERT_TRUE(
+      waitUntil([&] { return window->session().captureCount() == 2 && window->settled(); }, 120000))
+      << window->lastError().toStdString();
+  const auto fitted = window->session().capture(1);
+  EXPECT_EQ(fitted->name(), "ready fitted");
+  const SkeletonTrack* track = fitted->track(TrackRole::Fitted);
+  ASSERT_NE(track, nullptr);
+  EXPECT_EQ(track->frameCount(), window->session().capture(0)->frameCount());
+  ASSERT_NE(fitted->track(TrackRole::GroundTruth), nullptr) << "the other tracks come along";
+  EXPECT_TRUE(isNativeCapture(folder));
+  // A second time into the same folder: refused, the session unchanged.
+  QSignalSpy failed(&window->session(), &SessionController::failed);
+  window->session().fitCaptureAs(0, folder);
+  ASSERT_TRUE(waitUntil([&] { return failed.count() == 1 && window->settled(); }, 30000));
+  EXPECT_TRUE(failed.front()[1].toString().contains(QStringLiteral("exists already")));
+  EXPECT_EQ(window->session().captureCount(), 2);
 }
 
 TEST_F(RecordFromDevice, ThePreviewStreamsTheDeviceAsACloudUntilRecording) {

@@ -79,6 +79,14 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
          "registration), so the cloud can take the camera's colours; recording fails with the "
          "reason when the device cannot"));
   form->addRow(QString(), registrationBox_);
+  fitBox_ = new QCheckBox(tr("Fit a skeleton to the person once recorded"), this);
+  fitBox_->setObjectName(QStringLiteral("recordFitSkeleton"));
+  fitBox_->setChecked(true);
+  fitBox_->setToolTip(
+      tr("The device gives depth only: after recording, the person is followed through the "
+         "frames and a body is fitted to their points (as segue fit does), so the recording "
+         "has a skeleton for the analysis. Its track is called \"fitted\"."));
+  form->addRow(QString(), fitBox_);
 
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
   okButton_ = buttons->button(QDialogButtonBox::Ok);
@@ -126,6 +134,10 @@ void RecordDialog::updateOk() {
   okButton_->setEnabled(!source().isEmpty() && !folderEdit_->text().trimmed().isEmpty());
   // Image registration is OpenNI2's; other sources have no such setting.
   registrationBox_->setEnabled(source().startsWith(QStringLiteral("openni2://")));
+}
+
+bool RecordDialog::fitSkeleton() const {
+  return fitBox_->isChecked();
 }
 
 bool RecordDialog::registration() const {

@@ -37,6 +37,8 @@ class RecordDialog final : public QDialog {
   std::filesystem::path oniFile() const;  // empty unless asked for: <folder>.oni
   // Ask an OpenNI2 device to register its depth to its colour camera.
   bool registration() const;
+  // Fit a skeleton to the person in the recording (devices give depth only).
+  bool fitSkeleton() const;
 
   // The sources offered: each importer's connected devices ("<uri>  (<vendor> <name>)"), then
   // OpenNI2's Dummy test device when the OpenNI2 plugin is loaded.
@@ -50,6 +52,7 @@ class RecordDialog final : public QDialog {
   QLineEdit* folderEdit_ = nullptr;
   QCheckBox* oniBox_ = nullptr;
   QCheckBox* registrationBox_ = nullptr;
+  QCheckBox* fitBox_ = nullptr;
   QToolButton* previewButton_ = nullptr;
   DevicePreview* preview_ = nullptr;
   QPushButton* okButton_ = nullptr;

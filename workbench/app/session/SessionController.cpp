@@ -6,6 +6,7 @@
 #include <string>
 
 #include "segue/capture/NativeFormat.h"
+#include "segue/fitting/CaptureFitting.h"
 #include "segue/plugin/PluginRegistry.h"
 
 namespace segue::app {
@@ -112,20 +113,23 @@ void SessionController::readCaptureNow(const std::filesystem::path& path) {
 
 void SessionController::recordCapture(const QString& source, std::int64_t frames,
                                       const std::filesystem::path& folder,
-                                      const std::filesystem::path& oniFile, bool registration) {
-  openQueue_.push_back(
-      {.start = [this, uri = source.toStdString(), frames, folder, oniFile, registration] {
-        recordCaptureNow(uri, frames, folder, oniFile, registration);
-      }});
+                                      const std::filesystem::path& oniFile, bool registration,
+                                      bool fitSkeleton) {
+  openQueue_.push_back({.start = [this, uri = source.toStdString(), frames, folder, oniFile,
+                                  registration, fitSkeleton] {
+    recordCaptureNow(uri, frames, folder, oniFile, registration, fitSkeleton);
+  }});
   startNextOpen();
 }
 
 void SessionController::recordCaptureNow(const std::string& uri, std::int64_t frames,
                                          const std::filesystem::path& folder,
-                                         const std::filesystem::path& oniFile, bool registration) {
-  loader_.start([this, uri, frames, folder, oniFile,
-                 registration](const ProgressReporter& progress) -> std::function<void()> {
+                                         const std::filesystem::path& oniFile, bool registration,
+                                         bool fitSkeleton) {
+  loader_.start([this, uri, frames, folder, oniFile, registration,
+                 fitSkeleton](const ProgressReporter& progress) -> std::function<void()> {
     auto outcome = std::make_shared<Status>();
+    auto fitNote = std::make_shared<std::string>();  // why no skeleton was fitted, if not
     std::error_code error;
     if (std::filesystem::exists(folder, error)) {
       *outcome =
@@ -141,18 +145,87 @@ void SessionController::recordCaptureNow(const std::string& uri, std::int64_t fr
       if (!recorded) {
         *outcome = recorded.status();
       } else {
-        progress.report(0.5, "writing " + folder.filename().string());
-        *outcome = writeNativeCapture(*recorded, folder, {}, progress.stage(0.5, 1.0));
+        Capture& capture = *recorded;
+        if (fitSkeleton && capture.hasDepth() && capture.track(TrackRole::Sensor) == nullptr) {
+          // Depth only: the fitted skeleton is what the analysis will run on.
+          progress.report(0.4, "fitting a skeleton to " + folder.filename().string());
+          auto fit = fitCapture(capture, PersonSegmenterOptions{}, SkeletonFittingOptions{},
+                                progress.stage(0.4, 0.8));
+          if (fit) {
+            capture.tracks().push_back(std::move(fit->track));
+          } else {
+            *fitNote = fit.status().describe();
+          }
+        }
+        progress.report(0.8, "writing " + folder.filename().string());
+        *outcome = writeNativeCapture(capture, folder, {}, progress.stage(0.8, 1.0));
       }
     }
-    return [this, outcome, folder] {
+    return [this, outcome, fitNote, folder] {
       if (!outcome->isOk()) {
         emit failed(tr("Cannot record"), qs(outcome->describe()));
         return;
       }
       openCapture(folder);  // added like any capture folder, after this job
+      if (!fitNote->empty()) {
+        emit failed(tr("Recorded without a skeleton"),
+                    tr("The recording was saved, but no skeleton could be fitted to it: %1")
+                        .arg(qs(*fitNote)));
+      }
     };
   });
+}
+
+void SessionController::fitCaptureAs(int index, const std::filesystem::path& folder) {
+  const std::shared_ptr<const Capture> shown = capture(index);
+  if (!shown) return;
+  const std::filesystem::path source =
+      session_->resolve(session_->captures()[static_cast<std::size_t>(index)].path);
+  openQueue_.push_back({.start = [this, source, folder, name = shown->name()] {
+    loader_.start(
+        [this, source, folder, name](const ProgressReporter& progress) -> std::function<void()> {
+          auto outcome = std::make_shared<Status>();
+          std::error_code error;
+          if (std::filesystem::exists(folder, error)) {
+            *outcome = Status(StatusCode::InvalidArgument,
+                              "the capture folder exists already; choose a new one",
+                              Location{.file = folder.string()});
+          } else if (source.empty()) {
+            *outcome = Status(StatusCode::InvalidArgument,
+                              "the capture has no source on disk to read its frames from",
+                              Location{.file = name});
+          } else {
+            progress.report(0.0, "reading " + source.filename().string());
+            auto read = segue::openCapture(source);
+            if (!read) {
+              *outcome = read.status();
+            } else {
+              Capture& fitted = *read;
+              fitted.setName(name + " fitted");
+              progress.report(0.05, "fitting a skeleton to " + name);
+              auto fit = fitCapture(fitted, PersonSegmenterOptions{}, SkeletonFittingOptions{},
+                                    progress.stage(0.05, 0.8));
+              if (!fit) {
+                *outcome = fit.status();
+              } else {
+                std::erase_if(fitted.tracks(),
+                              [](const SkeletonTrack& t) { return t.role() == TrackRole::Fitted; });
+                fitted.tracks().push_back(std::move(fit->track));
+                progress.report(0.8, "writing " + folder.filename().string());
+                *outcome = writeNativeCapture(fitted, folder, {}, progress.stage(0.8, 1.0));
+              }
+            }
+          }
+          return [this, outcome, folder] {
+            if (!outcome->isOk()) {
+              emit failed(tr("Cannot fit a skeleton"), qs(outcome->describe()));
+              return;
+            }
+            openCapture(folder);
+          };
+        });
+  }});
+  startNextOpen();
 }
 
 void SessionController::open(const std::filesystem::path& path) {

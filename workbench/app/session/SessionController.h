@@ -54,7 +54,11 @@ class SessionController : public QObject {
   // background, like opening; failed() says why nothing was added.
   void recordCapture(const QString& source, std::int64_t frames,
                      const std::filesystem::path& folder, const std::filesystem::path& oniFile = {},
-                     bool registration = false);
+                     bool registration = false, bool fitSkeleton = false);
+  // Fits a skeleton to the person in capture `index` (read again from its source) and writes it
+  // with the fitted track as a new capture `folder`, which is then added to the session: for
+  // depth-only captures opened from a device recording, an .oni file or depth frames.
+  void fitCaptureAs(int index, const std::filesystem::path& folder);
   // Opens a session file, or adds a capture, depending on what `path` is.
   void open(const std::filesystem::path& path);
   // Atomic (Session.h). Returns false and emits failed() when the write fails.
@@ -97,7 +101,7 @@ class SessionController : public QObject {
   void readSessionNow(const std::filesystem::path& file);
   void recordCaptureNow(const std::string& uri, std::int64_t frames,
                         const std::filesystem::path& folder, const std::filesystem::path& oniFile,
-                        bool registration);
+                        bool registration, bool fitSkeleton);
   void readCaptureNow(const std::filesystem::path& path);
   void adoptSession(std::shared_ptr<Session> session);
   FrameRef clamped(FrameRef ref) const;

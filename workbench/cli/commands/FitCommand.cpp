@@ -15,6 +15,7 @@
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/fitting/CaptureFitting.h"
 #include "segue/fitting/SkeletonFitting.h"
 #include "segue/util/AtomicFile.h"
 
@@ -42,26 +43,21 @@ Result<PersonCloudSequence> personClouds(const LoadedCapture& entry,
                                          const FitCommandOptions& options,
                                          const ProgressReporter& progress) {
   const Capture& capture = *entry.capture;
-  std::optional<SkeletonTrack> followed;
-  const SkeletonTrack* seeds = capture.track(TrackRole::Sensor);
-  if (seeds == nullptr || !options.seed.empty()) {
-    Result<Eigen::Vector3f> first =
-        options.seed.empty() ? centreSeed(capture) : parseSeedPoint(options.seed);
-    auto track = first ? followPerson(capture, *first, options.segmentation, progress)
-                       : Result<SkeletonTrack>(first.status());
-    if (!track) {
-      Status status = track.status();
-      return status.within(Location{.file = capture.name()});
-    }
-    followed = std::move(track).value();
-    seeds = &*followed;
-    if (!options.quiet) {
-      std::fprintf(stderr, "%s: followed the person from %.2f, %.2f, %.2f m\n",
-                   capture.name().c_str(), static_cast<double>(first->x()),
-                   static_cast<double>(first->y()), static_cast<double>(first->z()));
-    }
+  std::optional<Eigen::Vector3f> seed;
+  if (!options.seed.empty()) {
+    Result<Eigen::Vector3f> parsed = parseSeedPoint(options.seed);
+    if (!parsed) return parsed.status();
+    seed = *parsed;
   }
-  return loadPersonCloudSequence(entry, *seeds, options.segmentation, !options.noCache,
+  auto seeds = segmentationSeedsFor(capture, seed, options.segmentation, progress);
+  if (!seeds) return seeds.status();
+  if (seeds->followed && !options.quiet) {
+    std::fprintf(stderr, "%s: followed the person from %.2f, %.2f, %.2f m\n",
+                 capture.name().c_str(), static_cast<double>(seeds->firstSeed.x()),
+                 static_cast<double>(seeds->firstSeed.y()),
+                 static_cast<double>(seeds->firstSeed.z()));
+  }
+  return loadPersonCloudSequence(entry, seeds->track(), options.segmentation, !options.noCache,
                                  options.quiet, progress);
 }
 
@@ -139,28 +135,14 @@ int runFit(const FitCommandOptions& options) {
   nlohmann::json report = {{"captures", nlohmann::json::array()}};
   for (LoadedCapture& entry : *loaded) {
     Capture& capture = *entry.capture;
-    if (!capture.hasDepth()) {
-      return reportFailure(kCommand,
-                           Status(StatusCode::InvalidArgument,
-                                  "capture has no depth frames: there is nothing to fit to",
-                                  Location{.file = entry.name}));
-    }
+    if (!capture.hasDepth())
+      return reportFailure(kCommand, fitPersonClouds(capture, {}, fitting).status());
     auto clouds = personClouds(entry, options, progress);
     if (!clouds) return reportFailure(kCommand, clouds.status());
     const std::vector<PointSetView> views = pointSetViews(*clouds);
-    std::vector<double> timestamps(views.size());
+    auto fit = fitPersonClouds(capture, views, fitting, progress);
+    if (!fit) return reportFailure(kCommand, fit.status());
     const SkeletonTrack* sensor = capture.track(TrackRole::Sensor);
-    for (std::size_t f = 0; f < views.size(); ++f) {
-      timestamps[f] = sensor != nullptr && static_cast<std::int64_t>(f) < sensor->frameCount()
-                          ? sensor->timestamp(static_cast<std::int64_t>(f))
-                          : static_cast<double>(f) / capture.fps();
-    }
-    const SkeletonFitInput input{entry.name, views, timestamps, capture.intrinsics(), sensor};
-    auto fit = fitSkeletonTrack(input, fitting, progress);
-    if (!fit) {
-      Status status = fit.status();
-      return reportFailure(kCommand, status.within(Location{.file = entry.name}));
-    }
     const SkeletonFitSummary& s = fit->summary;
     std::printf(
         "%s: %lld frames, %lld tracked, %lld re-initialised, %lld not tracked; mean point "

@@ -18,6 +18,7 @@
 
 #include "AppTestSupport.h"
 #include "MainWindow.h"
+#include "SyntheticSession.h"
 #include "TestPaths.h"
 #include "WorkbenchWindow.h"
 #include "response/ResponsePanel.h"
@@ -130,6 +131,54 @@ TEST_F(ResponsePanelTest, PlaysInRealTimeAndRestartsFromTheBeginning) {
   panel().restart();
   EXPECT_EQ(panel().response()->time(), 0.0);
   EXPECT_EQ(panel().logRows(), 0);
+}
+
+// A person recorded with depth is shown as their cloud beside the skeleton: the depth points
+// around it, the frame the skeleton is at; a skeleton-only recording has none.
+TEST_F(ResponsePanelTest, APersonWithDepthIsShownAsTheirCloudAroundTheSkeleton) {
+  const auto written = test::writeSyntheticSession(scratch_.path() / "depth",
+                                                   {{.motion = "swinging_arms", .seconds = 1.0}});
+  ASSERT_TRUE(written.isOk()) << written.status().describe();
+  window_->session().openCapture(written->parent_path() / "swinging_arms");
+  // The panel's clip library (not every panel's work on the new capture) is what it needs.
+  ASSERT_TRUE(waitUntil(
+      [this] {
+        return window_->session().captureCount() == 12 && panel().settled() &&
+               panel().library() != nullptr && panel().library()->library != nullptr &&
+               panel().library()->library->size() == 12;
+      },
+      120000));
+  panel().setPerson(11);
+  QString error;
+  ASSERT_TRUE(panel().buildVocabularyFromSession(&error)) << error.toStdString();
+  ASSERT_NE(panel().response(), nullptr) << panel().statusText().toStdString();
+  panel().advanceTo(0.5);
+  const std::span<const Eigen::Vector3f> pose = panel().response()->personPose();
+  ASSERT_FALSE(pose.empty());
+  Eigen::AlignedBox3f near;
+  for (const Eigen::Vector3f& joint : pose)
+    if (joint.allFinite()) near.extend(joint);
+  near.min() -= Eigen::Vector3f::Constant(0.26F);
+  near.max() += Eigen::Vector3f::Constant(0.26F);
+  const std::vector<Eigen::Vector3f>& cloud = panel().personCloudPoints();
+  EXPECT_GT(cloud.size(), 200U);
+  for (const Eigen::Vector3f& point : cloud)
+    ASSERT_TRUE(near.contains(point));
+  // Most of them on the body: within 0.15 m of the skeleton's box, not the floor around it.
+  near.min() += Eigen::Vector3f::Constant(0.11F);
+  near.max() -= Eigen::Vector3f::Constant(0.11F);
+  const auto onBody = std::count_if(cloud.begin(), cloud.end(),
+                                    [&near](const Eigen::Vector3f& p) { return near.contains(p); });
+  EXPECT_GT(onBody, static_cast<long>(cloud.size() * 7 / 10));
+  panel().setCloudShown(false);
+  EXPECT_TRUE(panel().personCloudPoints().empty());
+  panel().setCloudShown(true);
+  EXPECT_EQ(panel().personCloudPoints().size(), cloud.size());
+  // A skeleton-only recording (MSRC-12) shows no cloud.
+  panel().setPerson(1);
+  ASSERT_NE(panel().response(), nullptr);
+  panel().advanceTo(0.5);
+  EXPECT_TRUE(panel().personCloudPoints().empty());
 }
 
 TEST_F(ResponsePanelTest, ExamplesMarkedAtTheTimelinesFrameBecomeAGestureAndSaveAsAVocabulary) {

@@ -15,19 +15,27 @@
 #include <algorithm>
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
 
 #include "capture/ReestimationController.h"
 #include "response/ResponseStrip.h"
 #include "runtime/OpenGlProbe.h"
+#include "segue/capture/DepthFrame.h"
 #include "segue/render/CaptureScene.h"
 #include "segue/render/Palette.h"
+#include "segue/render/ScenePolyData.h"
 
 namespace segue::app {
+
 namespace {
 
 constexpr int kFrameIntervalMs = 33;
+constexpr float kCloudReachMetres = 0.25F;  // beyond the skeleton's box: hands, hair, clothes
 
 // Every `step`-th pose of a track, for framing the camera on where the person goes.
 std::vector<Eigen::Vector3f> sampledPositions(const SkeletonTrack& track, std::int64_t step) {
@@ -152,6 +160,16 @@ QWidget* ResponsePanel::buildControls() {
   auto* restartButton = new QToolButton(row);
   restartButton->setText(tr("Restart"));
   layout->addWidget(restartButton);
+  cloudButton_ = new QToolButton(row);
+  cloudButton_->setObjectName(QStringLiteral("responseCloud"));
+  cloudButton_->setText(tr("Cloud"));
+  cloudButton_->setCheckable(true);
+  cloudButton_->setChecked(true);
+  cloudButton_->setToolTip(
+      tr("The person's depth points around their skeleton, coloured by "
+         "depth (captures with depth)"));
+  layout->addWidget(cloudButton_);
+  connect(cloudButton_, &QToolButton::toggled, this, &ResponsePanel::setCloudShown);
 
   connect(personBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int) { rebuildSession(); });
@@ -259,6 +277,15 @@ QWidget* ResponsePanel::buildViews() {
   personScene_ = std::make_unique<render::CharacterScene>(personRenderer_);
   personScene_->setBodyVisible(false);
   personScene_->setSkeletonColour(render::trackColour(TrackRole::Sensor));
+  personCloud_ = vtkSmartPointer<vtkActor>::New();
+  vtkNew<vtkPolyDataMapper> cloudMapper;
+  cloudMapper->SetColorModeToDirectScalars();
+  cloudMapper->ScalarVisibilityOn();
+  cloudMapper->SetInputData(vtkNew<vtkPolyData>());
+  personCloud_->SetMapper(cloudMapper);
+  personCloud_->GetProperty()->SetPointSize(2.0F);
+  personCloud_->VisibilityOff();
+  personRenderer_->AddActor(personCloud_);
   characterWidget_ =
       makeLiveSceneWidget(splitter, *characterWindow_, *characterRenderer_, QSize(110, 80));
   render::attachOverlay(*characterRenderer_, *characterOverlay_);
@@ -400,6 +427,7 @@ void ResponsePanel::rebuildSession() {
   response_.reset();
   log_->clear();
   framed_ = false;
+  cloudFrame_ = -1;  // another person: their own points
   const int capture = person();
   if (!vocabulary_ || capture < 0 || !jobs_.library() || !jobs_.library()->library) {
     strip_->setData(nullptr, nullptr, {}, {}, 0.0);
@@ -537,6 +565,7 @@ void ResponsePanel::showNow() {
   } else {
     personScene_->setPose(pose, track.jointSet());
   }
+  showPersonCloud();
   character_->setPose(response_->characterPose(), response_->characterRig().jointSet());
   personWindow_->Render();
   characterWindow_->Render();
@@ -549,6 +578,48 @@ void ResponsePanel::showNow() {
     tagged.emplace_back(time, 0);
   strip_->setData(&response_->frameTimes(), &response_->leads(), std::move(events),
                   std::move(tagged), response_->time());
+}
+
+void ResponsePanel::setCloudShown(bool shown) {
+  if (cloudButton_->isChecked() != shown) cloudButton_->setChecked(shown);  // comes back here
+  cloudFrame_ = -1;
+  if (response_) showNow();
+}
+
+void ResponsePanel::showPersonCloud() {
+  const std::int64_t frame = response_ ? response_->personFrame() : -1;
+  const bool wanted = cloudButton_->isChecked() && frame >= 0 && response_->person().hasDepth();
+  if (!wanted) {
+    cloudPoints_.clear();
+    cloudFrame_ = -1;
+    personCloud_->VisibilityOff();
+    return;
+  }
+  if (frame == cloudFrame_) return;
+  cloudFrame_ = frame;
+  cloudPoints_.clear();
+  // The points within a hand's reach of the skeleton's box: the person (and what they touch)
+  // without segmenting; every second pixel keeps it light at 30 frames/s.
+  Eigen::AlignedBox3f near;
+  for (const Eigen::Vector3f& joint : response_->personPose())
+    if (joint.allFinite()) near.extend(joint);
+  auto depth = response_->person().depthFrame(frame);
+  if (!near.isEmpty() && depth) {
+    near.min() -= Eigen::Vector3f::Constant(kCloudReachMetres);
+    near.max() += Eigen::Vector3f::Constant(kCloudReachMetres);
+    std::vector<Eigen::Vector3f> all;
+    depthToCloud(**depth, all, {.stride = 2});
+    for (const Eigen::Vector3f& point : all)
+      if (near.contains(point)) cloudPoints_.push_back(point);
+  }
+  if (cloudPoints_.empty()) {
+    personCloud_->VisibilityOff();
+    return;
+  }
+  vtkPolyDataMapper::SafeDownCast(personCloud_->GetMapper())
+      ->SetInputData(render::makeCloudPolyData(
+          cloudPoints_, render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_))));
+  personCloud_->VisibilityOn();
 }
 
 void ResponsePanel::keyPressEvent(QKeyEvent* event) {

@@ -19,6 +19,7 @@
 #include <optional>
 
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
 
 #include "response/ResponseSession.h"
 #include "segue/render/CharacterScene.h"
@@ -33,6 +34,8 @@ class QToolButton;
 class QVTKOpenGLNativeWidget;
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
+
+class vtkActor;
 
 namespace segue::app {
 
@@ -84,6 +87,10 @@ class ResponsePanel : public QWidget {
   JobSlot& libraryJob() { return jobs_.libraryJob(); }
   const render::CharacterScene& characterScene() const { return *character_; }
   const render::CharacterScene& personScene() const { return *personScene_; }
+  // The person's depth points shown beside their skeleton (those near it); empty when the
+  // capture has no depth or the cloud is off.
+  const std::vector<Eigen::Vector3f>& personCloudPoints() const { return cloudPoints_; }
+  void setCloudShown(bool shown);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -99,6 +106,7 @@ class ResponsePanel : public QWidget {
   void fillMapping();
   void rebuildSession();
   void showNow();
+  void showPersonCloud();
   void appendLog(const ResponseLogEntry& entry);
   void tick();
   void setStatus(const QString& text);
@@ -116,6 +124,7 @@ class ResponsePanel : public QWidget {
   QComboBox* gestureName_ = nullptr;
   QToolButton* saveVocabulary_ = nullptr;
   QToolButton* playButton_ = nullptr;
+  QToolButton* cloudButton_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* mapping_ = nullptr;
   QListWidget* log_ = nullptr;
@@ -129,6 +138,9 @@ class ResponsePanel : public QWidget {
   vtkNew<vtkRenderer> characterOverlay_;
   std::unique_ptr<render::CharacterScene> personScene_;
   std::unique_ptr<render::CharacterScene> character_;
+  vtkSmartPointer<vtkActor> personCloud_;
+  std::vector<Eigen::Vector3f> cloudPoints_;
+  std::int64_t cloudFrame_ = -1;  // the frame whose points are shown
   bool framed_ = false;
   QTimer timer_;
   QElapsedTimer clock_;

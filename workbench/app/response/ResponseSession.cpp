@@ -7,8 +7,10 @@
 namespace segue::app {
 namespace {
 
+// The sensor's skeleton, else the one fitted to a depth-only recording, else any.
 const SkeletonTrack* personTrackOf(const Capture& capture) {
   if (const SkeletonTrack* sensor = capture.track(TrackRole::Sensor)) return sensor;
+  if (const SkeletonTrack* fitted = capture.track(TrackRole::Fitted)) return fitted;
   return capture.tracks().empty() ? nullptr : &capture.tracks().front();
 }
 
@@ -158,12 +160,17 @@ Status ResponseSession::trigger(int clip) {
   return Status::ok();
 }
 
-std::span<const Eigen::Vector3f> ResponseSession::personPose() const {
+std::int64_t ResponseSession::personFrame() const {
   for (std::int64_t f = std::min(nextFrame_, track_->frameCount()) - 1; f >= 0; --f) {
-    if (track_->hasSkeleton(f)) return track_->positions(f);
+    if (track_->hasSkeleton(f)) return f;
     if (nextFrame_ - f > 5) break;  // the person has gone: show nothing stale
   }
-  return {};
+  return -1;
+}
+
+std::span<const Eigen::Vector3f> ResponseSession::personPose() const {
+  const std::int64_t frame = personFrame();
+  return frame < 0 ? std::span<const Eigen::Vector3f>() : track_->positions(frame);
 }
 
 const std::vector<Eigen::Vector3f>& ResponseSession::characterPose() {

@@ -61,6 +61,8 @@ class ResponseSession {
   const Capture& person() const { return *person_; }
   // The person's pose at time(): the latest frame at or before it (empty when it has none).
   std::span<const Eigen::Vector3f> personPose() const;
+  // The frame personPose() shows; -1 when it shows none.
+  std::int64_t personFrame() const;
   // The character's joint positions at time().
   const std::vector<Eigen::Vector3f>& characterPose();
   const Rig& characterRig() const { return library_->library->rig(); }

@@ -399,10 +399,7 @@ TEST_F(WorkbenchTest, TimelineStripClickSelectsCaptureAndFrame) {
   ASSERT_EQ(strips.stripCount(), 2);
   EXPECT_EQ(strips.strip(0).frames, primaryCapture()->frameCount());
   // The middle of the second strip: half-way through the second capture.
-  const int y = strips.sizeHint().height() * 3 / 4;
-  const int x0 = 130;
-  const int x1 = strips.width() - 8;
-  QTest::mouseClick(&strips, Qt::LeftButton, Qt::NoModifier, QPoint((x0 + x1) / 2, y));
+  QTest::mouseClick(&strips, Qt::LeftButton, Qt::NoModifier, strips.stripRect(1).center());
   const auto second = window_->session().capture(1);
   EXPECT_EQ(window_->session().primary().capture, 1);
   EXPECT_NEAR(static_cast<double>(window_->session().primary().frame),

@@ -50,6 +50,8 @@ class TimelineStrips : public QWidget {
 
   // The strip and frame under a widget position (strip -1 when none).
   std::pair<int, std::int64_t> hit(QPoint position) const;
+  // Where strip `index` is drawn, names aside.
+  QRect stripRect(int index) const;
 
   QSize sizeHint() const override;
   QSize minimumSizeHint() const override;
@@ -63,7 +65,6 @@ class TimelineStrips : public QWidget {
   void mouseMoveEvent(QMouseEvent* event) override;
 
  private:
-  QRect stripRect(int index) const;
   void paintLegend(QPainter& painter);
   // Frame f occupies the cell [cellLeft(f), cellLeft(f + 1)) of its strip.
   double cellLeft(const QRect& rect, std::int64_t frame, std::int64_t frames) const;

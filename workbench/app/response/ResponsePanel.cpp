@@ -19,7 +19,6 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
 #include <vtkRenderer.h>
 
 #include "capture/ReestimationController.h"
@@ -277,14 +276,7 @@ QWidget* ResponsePanel::buildViews() {
   personScene_ = std::make_unique<render::CharacterScene>(personRenderer_);
   personScene_->setBodyVisible(false);
   personScene_->setSkeletonColour(render::trackColour(TrackRole::Sensor));
-  personCloud_ = vtkSmartPointer<vtkActor>::New();
-  vtkNew<vtkPolyDataMapper> cloudMapper;
-  cloudMapper->SetColorModeToDirectScalars();
-  cloudMapper->ScalarVisibilityOn();
-  cloudMapper->SetInputData(vtkNew<vtkPolyData>());
-  personCloud_->SetMapper(cloudMapper);
-  personCloud_->GetProperty()->SetPointSize(2.0F);
-  personCloud_->VisibilityOff();
+  personCloud_ = render::makeCloudActor(2.0F);
   personRenderer_->AddActor(personCloud_);
   characterWidget_ =
       makeLiveSceneWidget(splitter, *characterWindow_, *characterRenderer_, QSize(110, 80));

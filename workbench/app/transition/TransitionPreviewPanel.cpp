@@ -207,14 +207,7 @@ QSplitter* TransitionPreviewPanel::buildView() {
   render::attachOverlay(*renderer_, *overlay_);
   scene_ = std::make_unique<render::CharacterScene>(renderer_, overlay_);
   scene_->setSkeletonColour(render::trackColour(TrackRole::Reestimated));
-  cloud_ = vtkSmartPointer<vtkActor>::New();
-  vtkNew<vtkPolyDataMapper> cloudMapper;
-  cloudMapper->SetColorModeToDirectScalars();
-  cloudMapper->ScalarVisibilityOn();
-  cloudMapper->SetInputData(vtkNew<vtkPolyData>());
-  cloud_->SetMapper(cloudMapper);
-  cloud_->GetProperty()->SetPointSize(3.0F);
-  cloud_->VisibilityOff();
+  cloud_ = render::makeCloudActor(3.0F);
   renderer_->AddActor(cloud_);
   auto* splitter = new QSplitter(Qt::Horizontal, this);
   splitter->setChildrenCollapsible(false);

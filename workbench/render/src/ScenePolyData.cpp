@@ -1,10 +1,13 @@
 #include "segue/render/ScenePolyData.h"
 
+#include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
@@ -204,6 +207,18 @@ std::vector<float> distanceToBones(std::span<const Eigen::Vector3f> points,
     distances[static_cast<std::size_t>(k)] = best;
   }
   return distances;
+}
+
+vtkSmartPointer<vtkActor> makeCloudActor(float pointSize) {
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOn();
+  mapper->SetInputData(vtkNew<vtkPolyData>());
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetPointSize(pointSize);
+  actor->VisibilityOff();
+  return actor;
 }
 
 vtkSmartPointer<vtkPolyData> makeCloudPolyData(std::span<const Eigen::Vector3f> points,

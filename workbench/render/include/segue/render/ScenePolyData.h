@@ -19,6 +19,7 @@
 #include "segue/render/ColorMap.h"
 #include "segue/skeleton/JointSet.h"
 
+class vtkActor;
 class vtkPolyData;
 
 namespace segue::render {
@@ -75,6 +76,9 @@ std::vector<float> distanceToBones(std::span<const Eigen::Vector3f> points,
 // Vertices with a "Colors" RGB point array (colours.size() == points.size(), or empty for none).
 vtkSmartPointer<vtkPolyData> makeCloudPolyData(std::span<const Eigen::Vector3f> points,
                                                std::span<const Rgb> colours);
+// An actor for such clouds: hidden, empty, drawn in their own colours as points of `pointSize`
+// pixels (set its mapper's input to show one).
+vtkSmartPointer<vtkActor> makeCloudActor(float pointSize);
 
 // One vertex per joint that is tracked or inferred (inferred ones darker), one line per bone
 // whose ends are both present. Point ids follow the joints that are kept, in joint order.

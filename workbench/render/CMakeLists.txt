@@ -39,9 +39,11 @@ add_library(segue_render STATIC
   src/PlotFigure.cpp
   src/ScenePolyData.cpp
   src/SvgCanvas.cpp
+  src/WalkAnimationExport.cpp
   src/WindowPng.cpp)
 target_include_directories(segue_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(segue_render PUBLIC segue_analysis segue_capture segue_synth VTK::CommonCore VTK::CommonDataModel
+target_link_libraries(segue_render PUBLIC segue_analysis segue_capture segue_synth segue_skinning
+                      nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel
                       PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO PkgConfig::FFMPEG OpenMP::OpenMP_CXX)
 segue_target_warnings(segue_render)
 segue_target_optimised(segue_render)

@@ -15,6 +15,7 @@
 #include "segue/render/AnimationExport.h"
 #include "segue/render/CharacterScene.h"
 #include "segue/render/ScenePolyData.h"
+#include "segue/render/WalkAnimationExport.h"
 #include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/synth/SynthRecipe.h"
 #include "segue/util/AtomicFile.h"
@@ -23,91 +24,13 @@ namespace segue::cli {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr int kMaxReportedHolds = 50;
-
-Json number(double value) {
-  return std::isfinite(value) ? Json(value) : Json(nullptr);
-}
-
-// The camera's colour of every point of a source frame's cloud, for captures whose colour is
-// registered to the depth: the last few frames asked for are kept (a seam asks for two).
-class SourceColours {
- public:
-  SourceColours(const std::vector<WalkAnimationClip>& clips,
-                const std::vector<std::unique_ptr<PersonCloudSequence>>& clouds)
-      : clips_(clips), clouds_(clouds) {}
-
-  bool hasColour(int clip) const {
-    const Capture& capture = *clips_[static_cast<std::size_t>(clip)].entry.capture;
-    return capture.hasColour() && capture.colourRegisteredToDepth() &&
-           capture.intrinsics().has_value() && clouds_[static_cast<std::size_t>(clip)] != nullptr;
-  }
-
-  // Null when the frame has no colour (the capture has none, or its image cannot be read).
-  const std::vector<render::Rgb>* of(int clip, std::int64_t frame) {
-    for (const Entry& entry : kept_) {
-      if (entry.clip == clip && entry.frame == frame) return entry.ok ? &entry.colours : nullptr;
-    }
-    Entry entry{clip, frame, {}, false};
-    if (clip >= 0 && hasColour(clip)) {
-      const Capture& capture = *clips_[static_cast<std::size_t>(clip)].entry.capture;
-      auto image = capture.colourSource()->read(frame);
-      if (image) {
-        const auto points = clouds_[static_cast<std::size_t>(clip)]->points(frame);
-        entry.colours = render::colourByImage(points, *capture.intrinsics(), *image);
-        entry.ok = true;
-      }
-    }
-    if (kept_.size() >= 4) kept_.erase(kept_.begin());
-    kept_.push_back(std::move(entry));
-    return kept_.back().ok ? &kept_.back().colours : nullptr;
-  }
-
- private:
-  struct Entry {
-    int clip;
-    std::int64_t frame;
-    std::vector<render::Rgb> colours;
-    bool ok;
-  };
-  const std::vector<WalkAnimationClip>& clips_;
-  const std::vector<std::unique_ptr<PersonCloudSequence>>& clouds_;
-  std::vector<Entry> kept_;
-};
-
-// The colours of a shown frame's points from their sources; false when a source has none.
-bool colourFrame(const WalkCloudFrame& frame, SourceColours& sources,
-                 std::vector<std::array<std::uint8_t, 3>>& out) {
-  out.clear();
-  std::array<const std::vector<render::Rgb>*, 2> colours{};
-  for (std::size_t side = 0; side < 2; ++side) {
-    const auto& source = frame.sources[side];
-    if (source.clip >= 0) colours[side] = sources.of(source.clip, source.frame);
-  }
-  out.reserve(frame.points.size());
-  for (const std::uint32_t origin : frame.origins) {
-    const std::size_t side = (origin & WalkCloudFrame::kOtherSide) != 0 ? 1 : 0;
-    const std::uint32_t index = origin & ~WalkCloudFrame::kOtherSide;
-    const std::vector<render::Rgb>* c = colours[side];
-    if (c == nullptr || index >= c->size()) return false;
-    const render::Rgb& rgb = (*c)[index];
-    out.push_back({rgb.r, rgb.g, rgb.b});
-  }
-  return !out.empty() && out.size() == frame.points.size();
-}
 
 // The recipe that made a session's synthetic captures: --truth-recipe, else recipe.json beside
 // the first input (a session folder or file).
 std::optional<SynthRecipe> findRecipe(const WalkAnimationOptions& options,
                                       const std::vector<std::string>& inputs) {
   std::filesystem::path file = options.recipe;
-  if (file.empty() && !inputs.empty()) {
-    const std::filesystem::path first = inputs.front();
-    const std::filesystem::path folder =
-        std::filesystem::is_directory(first) ? first : first.parent_path();
-    file = folder / "recipe.json";
-    if (!std::filesystem::exists(file)) return std::nullopt;
-  }
+  if (file.empty() && !inputs.empty()) file = render::recipeBeside(inputs.front());
   if (file.empty()) return std::nullopt;
   auto recipe = readSynthRecipe(file);
   if (!recipe) {
@@ -115,14 +38,6 @@ std::optional<SynthRecipe> findRecipe(const WalkAnimationOptions& options,
     return std::nullopt;
   }
   return std::move(*recipe);
-}
-
-Json measuresJson(const WalkCloudMeasures& m) {
-  return {{"within_clip_jump_median_m", number(m.withinClipMedian)},
-          {"within_clip_jump_p95_m", number(m.withinClipP95)},
-          {"within_clip_pairs", m.withinClipJumps.size()},
-          {"captured_truth_chamfer_m", number(m.capturedTruthMean)},
-          {"captured_truth_surface_m", number(m.capturedSurfaceMean)}};
 }
 
 }  // namespace
@@ -265,120 +180,41 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
   animation.warp = options.pose;
   animation.blend = *seamBlendFromString(options.blend);
   animation.skinning = *skinningMethodFromString(options.skinning);
-  auto animated = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, animation);
-  if (!animated) return reportFailure(kCommand, animated.status());
+  auto created = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, animation);
+  if (!created) return reportFailure(kCommand, created.status());
+  const auto animated = std::make_shared<const WalkCloudAnimation>(std::move(*created));
   auto naive = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, {.warp = false});
   if (!naive) return reportFailure(kCommand, naive.status());
 
-  // The truth, for synthetic captures: the body of the recipe's entry, posed by the walk stitched
-  // from the captures' true skeletons.
-  TruthSource truth;
-  std::optional<StitchedWalk> truthWalk;
-  std::vector<std::unique_ptr<SyntheticBodyClouds>> bodies(clips.size());
-  std::string truthNote = "no synthetic recipe found";
+  std::vector<render::WalkExportClip> exportClips(clips.size());
+  for (std::size_t c = 0; c < clips.size(); ++c)
+    exportClips[c] = {clips[c].name, clips[c].entry.capture.get(), clouds[c].get()};
+  // The truth, for synthetic captures.
+  render::WalkTruth truth{.source = {}, .note = "no synthetic recipe found"};
   if (auto recipe = findRecipe(options, inputs)) {
-    std::vector<const SkeletonTrack*> truthTracks(clips.size(), nullptr);
-    bool complete = true;
-    for (std::size_t c = 0; c < clips.size() && complete; ++c) {
-      const Capture& capture = *clips[c].entry.capture;
-      truthTracks[c] = capture.track(TrackRole::GroundTruth);
-      const SynthSpec* spec = nullptr;
-      for (const SynthSpec& s : recipe->captures) {
-        if (s.captureName() == capture.name()) spec = &s;
-      }
-      if (truthTracks[c] == nullptr || spec == nullptr) {
-        complete = false;
-        truthNote = "capture '" + clips[c].name + "' has no truth track or recipe entry";
-        break;
-      }
-      auto body = BodyModel::create(spec->body);
-      if (!body || !capture.intrinsics()) {
-        complete = false;
-        truthNote = "capture '" + clips[c].name + "': no body model or intrinsics";
-        break;
-      }
-      bodies[c] = std::make_unique<SyntheticBodyClouds>(*body, *capture.intrinsics(),
-                                                        options.segmentation.voxelLeafMetres);
-    }
-    if (complete) {
-      auto stitchedTruth = stitchGraphWalk(walk, graph, truthTracks, stitch);
-      if (stitchedTruth) {
-        truthWalk = std::move(*stitchedTruth);
-        truth = [&](std::int64_t t) {
-          const int clip = animated->plan(t).clip;
-          return bodies[static_cast<std::size_t>(clip)]->truthAt(truthWalk->smoothed.positions(t));
-        };
-        truthNote.clear();
-      } else {
-        truthNote = stitchedTruth.status().describe();
-      }
-    }
+    truth = render::walkTruth(*recipe, exportClips, walk, graph, stitch,
+                              options.segmentation.voxelLeafMetres, animated);
   }
-
-  std::error_code error;
-  std::filesystem::create_directories(options.folder, error);
-  if (error) {
-    return reportFailure(kCommand,
-                         Status(StatusCode::IoError, "cannot create the folder: " + error.message(),
-                                Location{.file = options.folder}));
-  }
-  // The frames, then the measures.
-  SourceColours sourceColours(clips, clouds);
-  std::vector<std::array<std::uint8_t, 3>> colours;
-  std::int64_t colouredFrames = 0;
-  Json holds = Json::array();
-  std::int64_t heldFrames = 0;
-  WalkCloudFrame frame;
+  render::WalkPointColours colours(exportClips);
+  render::WalkExportSettings settings;
+  settings.folder = options.folder;
+  settings.report = std::filesystem::path(options.folder) / "report.json";
+  settings.about = {{"format", "segue-walk-animation"},
+                    {"version", 1},
+                    {"walk", walk.describe(graph)},
+                    {"pose", options.pose},
+                    {"blend", options.blend},
+                    {"skinning", options.skinning},
+                    {"pose_smoothing_frames", options.poseSmoothingFrames},
+                    {"bindings", bindingReport}};
+  const bool drawn = !options.video.empty() || !options.pngFolder.empty();
+  auto exported = render::exportWalkAnimation(walk, *animated, *naive, colours, truth, settings,
+                                              progress.stage(0.0, drawn ? 0.8 : 1.0));
+  if (!exported) return reportFailure(kCommand, exported.status());
   const std::int64_t frames = animated->frameCount();
-  for (std::int64_t t = 0; t < frames; ++t) {
-    if (progress.cancelled())
-      return reportFailure(kCommand, Status(StatusCode::Cancelled, "interrupted"));
-    animated->render(t, frame);
-    if (frame.kind == WalkFrameKind::Held || frame.kind == WalkFrameKind::Empty) {
-      ++heldFrames;
-      if (holds.size() < kMaxReportedHolds) holds.push_back({{"frame", t}, {"note", frame.note}});
-      if (frame.kind == WalkFrameKind::Empty) frame.points.clear();
-    }
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%06lld.ply", static_cast<long long>(t));
-    const std::filesystem::path file = std::filesystem::path(options.folder) / name;
-    Status written;
-    if (frame.points.empty()) {
-      // Nothing to show and nothing earlier to hold: an empty cloud, said in the report.
-      written = writeFileAtomically(file,
-                                    "ply\nformat binary_little_endian 1.0\nelement vertex 0\n"
-                                    "property float x\nproperty float y\nproperty float z\n"
-                                    "end_header\n");
-    } else if (colourFrame(frame, sourceColours, colours)) {
-      ++colouredFrames;
-      written = writePointCloudFile(file, frame.points, colours);
-    } else {
-      written = writePointCloudFile(file, frame.points);
-    }
-    if (!written) return reportFailure(kCommand, written);
-    if (t % 16 == 0 || t + 1 == frames) {
-      progress.report(0.4 * static_cast<double>(t + 1) / static_cast<double>(frames),
-                      "writing the walk's clouds");
-    }
-  }
+  std::error_code error;
   if (!options.video.empty() || !options.pngFolder.empty()) {
-    // Framed on the clouds themselves (the skeleton lies inside the flesh the camera saw).
-    std::vector<Eigen::Vector3f> sample;
-    WalkCloudFrame sampled;
-    for (std::int64_t t = 0; t < frames; t += std::max<std::int64_t>(1, frames / 30)) {
-      animated->render(t, sampled);
-      sample.insert(sample.end(), sampled.points.begin(), sampled.points.end());
-    }
-    Eigen::Vector3f low, high;
-    render::animationBounds(sample, 0.05F, low, high);
-    auto frameSource = render::CloudAnimationRenderer::create(
-        frames,
-        [&](std::int64_t t, std::vector<Eigen::Vector3f>& points) {
-          WalkCloudFrame shown;
-          animated->render(t, shown);
-          points = std::move(shown.points);
-        },
-        low, high, render::AnimationRenderOptions{}, options.orbitDegrees);
+    auto frameSource = render::walkCloudRenderer(animated, options.orbitDegrees);
     if (!frameSource) return reportFailure(kCommand, frameSource.status());
     const double fps = graph.clips()[static_cast<std::size_t>(walk.segments.front().clip)].fps;
     std::unique_ptr<render::AnimationVideoWriter> video;
@@ -410,7 +246,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
         }
       }
       if (t % 16 == 0) {
-        progress.report(0.4 + 0.2 * static_cast<double>(t + 1) / static_cast<double>(frames),
+        progress.report(0.8 + 0.2 * static_cast<double>(t + 1) / static_cast<double>(frames),
                         "drawing the walk");
       }
     }
@@ -418,33 +254,17 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
       if (Status s = video->finish(); !s) return reportFailure(kCommand, s);
     }
   }
-  auto measured = measureWalkClouds(*animated, truth, {}, progress.stage(0.6, 0.8));
-  if (!measured) return reportFailure(kCommand, measured.status());
-  auto cut = measureWalkClouds(*naive, truth, {}, progress.stage(0.8, 1.0));
-  if (!cut) return reportFailure(kCommand, cut.status());
-
-  Json seams = Json::array();
+  const render::WalkExportResult& result = *exported;
   std::printf("animation: %lld frames (%lld held), posing %s, blend %s, skinning %s\n",
-              static_cast<long long>(frames), static_cast<long long>(heldFrames),
+              static_cast<long long>(frames), static_cast<long long>(result.heldFrames),
               options.pose ? "on" : "off", options.blend.c_str(), options.skinning.c_str());
   std::printf("  within-clip jump: median %.4f m, 95th percentile %.4f m\n",
-              measured->withinClipMedian, measured->withinClipP95);
-  for (std::size_t s = 0; s < measured->seams.size(); ++s) {
-    const SeamCloudMeasure& m = measured->seams[s];
-    const SeamCloudMeasure& c = cut->seams[s];
+              result.animation.withinClipMedian, result.animation.withinClipP95);
+  for (std::size_t s = 0; s < result.animation.seams.size(); ++s) {
+    const SeamCloudMeasure& m = result.animation.seams[s];
+    const SeamCloudMeasure& c = result.naive.seams[s];
     const StitchedSeam& seam = animated->seams()[s];
     const WalkConnection& connection = walk.connections[static_cast<std::size_t>(seam.connection)];
-    seams.push_back({{"frame", m.frame},
-                     {"kind", toString(connection.kind)},
-                     {"smoothed_each_side", seam.replacedEachSide},
-                     {"jump_m", number(m.jump)},
-                     {"jump_naive_m", number(c.jump)},
-                     {"within_clip_p95", m.jump <= measured->withinClipP95},
-                     {"truth_chamfer_m", number(m.truthMean)},
-                     {"truth_chamfer_naive_m", number(c.truthMean)},
-                     {"truth_chamfer_p95_m", number(m.truthP95)},
-                     {"truth_surface_m", number(m.surfaceMean)},
-                     {"truth_surface_naive_m", number(c.surfaceMean)}});
     std::printf("  seam after frame %lld (%s, %d smoothed each side): jump %.4f m (naive %.4f)",
                 static_cast<long long>(m.frame), toString(connection.kind), seam.replacedEachSide,
                 m.jump, c.jump);
@@ -455,30 +275,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
     std::printf("\n");
   }
   if (!truth && !options.quiet)
-    std::fprintf(stderr, "segue animate: no truth errors: %s\n", truthNote.c_str());
-  const Json report = {{"format", "segue-walk-animation"},
-                       {"version", 1},
-                       {"walk", walk.describe(graph)},
-                       {"frames", frames},
-                       {"files", "frame_%06d.ply"},
-                       {"pose", options.pose},
-                       {"blend", options.blend},
-                       {"skinning", options.skinning},
-                       {"pose_smoothing_frames", options.poseSmoothingFrames},
-                       {"bindings", bindingReport},
-                       {"held_frames", heldFrames},
-                       {"coloured_frames", colouredFrames},
-                       {"holds", holds},
-                       {"animation", measuresJson(*measured)},
-                       {"naive", measuresJson(*cut)},
-                       {"truth", truth ? Json("synthetic body") : Json(nullptr)},
-                       {"truth_note", truthNote},
-                       {"seams", seams}};
-  if (Status s = writeFileAtomically(std::filesystem::path(options.folder) / "report.json",
-                                     report.dump(2) + "\n");
-      !s) {
-    return reportFailure(kCommand, s);
-  }
+    std::fprintf(stderr, "segue animate: no truth errors: %s\n", truth.note.c_str());
   return kExitOk;
 }
 

@@ -25,11 +25,13 @@ struct SyntheticClip {
   bool colour = false;  // also a colour stream registered to the depth
 };
 
-// Writes each clip as a native capture folder beside `folder`/session.segue.json and returns
+// Writes each clip as a native capture folder beside `folder`/session.segue.json, and the
+// recipe that made them (recipe.json, what truth measures read: the default body), and returns
 // the session file, or the Status that stopped it.
 inline Result<std::filesystem::path> writeSyntheticSession(
     const std::filesystem::path& folder, const std::vector<SyntheticClip>& clips) {
   Session session("synthetic");
+  std::string recipe = R"({"format": "segue-synth-recipe", "version": 1, "captures": [)";
   for (const SyntheticClip& clip : clips) {
     SynthSpec spec;
     spec.motion = clip.motion;
@@ -51,7 +53,11 @@ inline Result<std::filesystem::path> writeSyntheticSession(
     SEGUE_RETURN_IF_ERROR(writeNativeCapture(made->capture, captureFolder, options));
     auto capture = std::make_shared<Capture>(std::move(made->capture));
     SEGUE_RETURN_IF_ERROR(session.addCapture(std::move(capture), captureFolder));
+    recipe += (&clip == &clips.front() ? "\n  " : ",\n  ");
+    recipe += R"({"motion": ")" + clip.motion + R"(", "duration": )" +
+              std::to_string(clip.seconds) + R"(, "seed": )" + std::to_string(clip.seed) + "}";
   }
+  std::ofstream(folder / "recipe.json") << recipe << "\n]}\n";
   const std::filesystem::path file = folder / "session.segue.json";
   SEGUE_RETURN_IF_ERROR(writeSession(session, file));
   return file;
@@ -64,7 +70,7 @@ inline Result<std::filesystem::path> cachedSyntheticSession(
     const std::string& name, const std::vector<SyntheticClip>& clips) {
   const std::filesystem::path root = std::filesystem::path(SEGUE_BINARY_DIR) / "test-sessions";
   const std::filesystem::path folder =
-      root / (name + "-synth" + std::to_string(kSynthFormatVersion));
+      root / (name + "-synth" + std::to_string(kSynthFormatVersion) + "-recipe");
   const std::filesystem::path file = folder / "session.segue.json";
   if (std::filesystem::exists(folder / "complete")) return file;
   const std::filesystem::path partial = root / (name + ".partial-" + std::to_string(::getpid()));

@@ -41,6 +41,7 @@ add_library(segue_workbench_app STATIC
   graph/MotionGraphJob.cpp
   graph/MotionGraphPanel.cpp
   graph/MotionGraphView.cpp
+  graph/WalkTimeline.cpp
   graph/PlayerClouds.cpp
   # The transition preview.
   transition/PreviewExport.cpp

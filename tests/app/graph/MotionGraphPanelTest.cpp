@@ -15,7 +15,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
 
@@ -30,6 +32,7 @@
 #include "graph/GraphPlayerView.h"
 #include "graph/MotionGraphPanel.h"
 #include "graph/MotionGraphView.h"
+#include "graph/WalkTimeline.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/analysis/PoseFeatures.h"
 #include "segue/cloud/PointCloudFile.h"
@@ -49,8 +52,9 @@ class MotionGraphPanelTest : public ::testing::Test {
   static void SetUpTestSuite() {
     // Several repetitions of each motion, so that each clip has a self-loop.
     auto written = test::cachedSyntheticSession(
-        "motion-graph", {{.motion = "swinging_arms", .seconds = 5.0, .seed = 11},
-                         {.motion = "spreading_arms_knees_bent", .seconds = 7.0, .seed = 12}});
+        "motion-graph",
+        {{.motion = "swinging_arms", .seconds = 5.0, .seed = 11},
+         {.motion = "spreading_arms_knees_bent", .seconds = 7.0, .seed = 12, .colour = true}});
     ASSERT_TRUE(written.isOk()) << written.status().describe();
     sessionFile_ = *written;
   }
@@ -551,6 +555,62 @@ TEST_F(MotionGraphPanelTest, HoveringASeamReadsOutHowFarTheCloudJumpsThere) {
   EXPECT_LT(match.captured(1).toDouble(), 50.0);
   EXPECT_GT(match.captured(2).toDouble(), 0.5);
   EXPECT_LT(match.captured(2).toDouble(), 50.0);
+  // The session's recipe is beside it: the truth. Sensor noise and segmentation keep the points
+  // millimetres off the true body, never centimetres.
+  const QRegularExpression truth(
+      QStringLiteral("([0-9.]+) mm from the true body as cut, ([0-9.]+) mm posed"));
+  const QRegularExpressionMatch fromTruth = truth.match(readout);
+  ASSERT_TRUE(fromTruth.hasMatch()) << readout.toStdString();
+  for (int k = 1; k <= 2; ++k) {
+    EXPECT_GT(fromTruth.captured(k).toDouble(), 1.0) << readout.toStdString();
+    EXPECT_LT(fromTruth.captured(k).toDouble(), 20.0) << readout.toStdString();
+  }
+}
+
+TEST_F(MotionGraphPanelTest, TheWalkTimelineMarksEachSeamAndHoveringOneReadsItOut) {
+  WalkTimeline& timeline = panel().walkTimeline();
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  focusPanel();
+  playThrough(e, true);
+  for (int k = 0; k < 6; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);
+  const GraphWalk& walk = panel().player().walk();
+  ASSERT_EQ(walk.segments.size(), 2U);
+  EXPECT_EQ(timeline.frameCount(), walk.frameCount());
+  ASSERT_EQ(timeline.seamCount(), 1);
+  EXPECT_EQ(timeline.seamEdge(0), e);
+  EXPECT_EQ(timeline.seamFrame(0), walk.segments.front().frameCount() - 1);
+  // The tick sits where the seam lies along the strip, and a pointer on it names the edge.
+  const double share =
+      static_cast<double>(timeline.seamFrame(0) + 1) / static_cast<double>(timeline.frameCount());
+  EXPECT_NEAR(timeline.seamX(0) / timeline.width(), share, 0.05);
+  EXPECT_EQ(timeline.seamAt(timeline.seamX(0) + 2.0), 0);
+  EXPECT_EQ(timeline.seamAt(timeline.seamX(0) + 30.0), -1);
+  const QPoint at(static_cast<int>(std::lround(timeline.seamX(0))), timeline.height() / 2);
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(&timeline, &move);
+  const QString readout = panel().findChild<QLabel*>(QStringLiteral("readout"))->text();
+  EXPECT_TRUE(readout.startsWith(QStringLiteral("transition:"))) << readout.toStdString();
+  QEvent leave(QEvent::Leave);
+  QApplication::sendEvent(&timeline, &leave);
+  EXPECT_FALSE(panel()
+                   .findChild<QLabel*>(QStringLiteral("readout"))
+                   ->text()
+                   .startsWith(QStringLiteral("transition:")));
+}
+
+TEST_F(MotionGraphPanelTest, ACaptureWithRegisteredColourPlaysInTheCamerasColours) {
+  panel().setPlayerShows(PlayerShows::CloudCamera);
+  ASSERT_TRUE(waitUntil([&] { return !panel().cloudJob().running(); }, 120000));
+  GraphPlayerView& view = panel().playerView();
+  // The second clip has a colour stream registered to its depth, the first has none: it falls
+  // back to depth.
+  for (int clip = 0; clip < 2; ++clip) {
+    ASSERT_TRUE(panel().player().seek(clip, 30));
+    ASSERT_GT(view.cloudPointCount(), 50);
+    EXPECT_EQ(view.cloudInCameraColour(), clip == 1) << "clip " << clip;
+  }
 }
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {
@@ -579,6 +639,45 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {
                                 std::to_string(frames - 1) + ".ply"));
   ASSERT_TRUE(last) << last.status().describe();
   EXPECT_GT(last->points.size(), 100U);
+  // The report: the seam measured against the clips' own motion, the naive cut and the truth.
+  std::ifstream in(dir / "walk_report.json");
+  ASSERT_TRUE(in) << "no walk_report.json";
+  const auto report = nlohmann::json::parse(in);
+  EXPECT_EQ(report.at("frames").get<std::int64_t>(), frames);
+  // The transition leads into the clip with registered colour: its frames keep the camera's
+  // colours, the other clip's cannot.
+  EXPECT_GT(report.at("coloured_frames").get<std::int64_t>(), 0);
+  EXPECT_LT(report.at("coloured_frames").get<std::int64_t>(), frames);
+  EXPECT_EQ(report.at("truth"), "synthetic body");
+  ASSERT_EQ(report.at("seams").size(), 1U);
+  const auto& seam = report.at("seams").front();
+  EXPECT_EQ(seam.at("kind"), "transition");
+  EXPECT_GT(seam.at("jump_m").get<double>(), 0.0);
+  EXPECT_LT(seam.at("truth_surface_m").get<double>(), 0.02);
+  EXPECT_LT(seam.at("truth_surface_naive_m").get<double>(), 0.05);
+  EXPECT_TRUE(done.front().at(1).toString().contains(QStringLiteral("walk_report.json")));
+}
+
+TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkAsAVideoOfItsClouds) {
+  test::ScratchDir dir("walk-video");
+  const int e = firstEdge(EdgeKind::Transition);
+  ASSERT_GE(e, 0);
+  focusPanel();
+  playThrough(e, true);
+  for (int k = 0; k < 4; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);
+  QSignalSpy done(&panel(), &MotionGraphPanel::walkCloudsExported);
+  QString error;
+  // The clouds are not loaded yet: they load first, then the video is written.
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "walk.ogv").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return done.count() > 0; }, 180000));
+  ASSERT_TRUE(done.front().at(0).toBool()) << done.front().at(1).toString().toStdString();
+  ASSERT_TRUE(std::filesystem::exists(dir / "walk.ogv"));
+  EXPECT_GT(std::filesystem::file_size(dir / "walk.ogv"), 10000U);
+  // A name that is no video is refused by name.
+  EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "walk.avi").string()), &error));
+  EXPECT_TRUE(error.contains(QStringLiteral(".ogv"))) << error.toStdString();
 }
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {

@@ -93,6 +93,10 @@ void GraphPlayerView::showPose(int clip, std::int64_t frame,
 
 void GraphPlayerView::setClouds(std::vector<PlayerCloudClip> clouds) {
   clouds_ = std::move(clouds);
+  std::vector<render::WalkExportClip> colourClips;
+  for (const PlayerCloudClip& clip : clouds_)
+    colourClips.push_back({{}, clip.capture.get(), clip.clouds.get()});
+  cameraColours_ = std::make_unique<render::WalkPointColours>(std::move(colourClips));
   updateActors();
 }
 
@@ -151,9 +155,23 @@ void GraphPlayerView::updateActors() {
   } else {
     input(pose_, vtkNew<vtkPolyData>());
   }
+  cloudInCameraColour_ = false;
   if (hasPose && gatherCloud()) {
     std::vector<render::Rgb> colours;
-    if (shows_ == PlayerShows::CloudBones) {
+    if (shows_ == PlayerShows::CloudCamera && cameraColours_) {
+      // The kept points' colours, in the order frameCloud keeps them.
+      const std::vector<render::Rgb>* image = cameraColours_->ofFrame(clip_, frame_);
+      const auto influences = clouds_[static_cast<std::size_t>(clip_)].binding->influences(frame_);
+      if (image != nullptr && image->size() == influences.size()) {
+        colours.reserve(cloudPoints_.size());
+        for (std::size_t i = 0; i < influences.size(); ++i) {
+          if (!influences[i].dropped()) colours.push_back((*image)[i]);
+        }
+        cloudInCameraColour_ = colours.size() == cloudPoints_.size();
+      }
+      if (!cloudInCameraColour_) colours.clear();
+    }
+    if (colours.empty() && shows_ == PlayerShows::CloudBones) {
       const auto influences = clouds_[static_cast<std::size_t>(clip_)].binding->influences(frame_);
       colours.reserve(cloudPoints_.size());
       for (const PointInfluence& influence : influences) {
@@ -166,7 +184,7 @@ void GraphPlayerView::updateActors() {
         };
         colours.push_back({mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)});
       }
-    } else {
+    } else if (colours.empty()) {
       colours = render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_));
     }
     input(cloud_, render::makeCloudPolyData(cloudPoints_, colours));

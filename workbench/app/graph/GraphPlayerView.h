@@ -29,10 +29,12 @@ class vtkRenderer;
 namespace segue::app {
 
 enum class PlayerShows : std::uint8_t {
-  Skeleton,    // the skeleton alone
-  CloudDepth,  // the person's cloud coloured by depth, and the skeleton
-  CloudBones,  // the cloud coloured by the bone each point is bound to (its nearest bone's
-               // colour blended toward the next one's by weight: joints show the blend)
+  Skeleton,     // the skeleton alone
+  CloudDepth,   // the person's cloud coloured by depth, and the skeleton
+  CloudBones,   // the cloud coloured by the bone each point is bound to (its nearest bone's
+                // colour blended toward the next one's by weight: joints show the blend)
+  CloudCamera,  // the cloud in the camera's colours, where a capture's colour is registered to
+                // its depth (by depth elsewhere)
 };
 
 struct GhostPose {
@@ -61,6 +63,8 @@ class GraphPlayerView : public QWidget {
   // Points of the cloud drawn for the current frame (0 when none), and whether it was posed.
   std::int64_t cloudPointCount() const;
   bool cloudPosed() const { return cloudPosed_; }
+  // Whether the cloud drawn for the current frame took the camera's colours.
+  bool cloudInCameraColour() const { return cloudInCameraColour_; }
   void setGhosts(std::vector<GhostPose> ghosts);
 
   int ghostCount() const { return static_cast<int>(ghosts_.size()); }
@@ -91,6 +95,8 @@ class GraphPlayerView : public QWidget {
   std::vector<Eigen::Vector3f> smoothedPose_;
   PlayerShows shows_ = PlayerShows::Skeleton;
   bool cloudPosed_ = false;
+  bool cloudInCameraColour_ = false;
+  std::unique_ptr<render::WalkPointColours> cameraColours_;  // of clouds_, by clip
   std::vector<vtkSmartPointer<vtkActor>> ghostActors_;
   std::vector<std::shared_ptr<const SkeletonTrack>> tracks_;
   std::vector<GhostPose> ghosts_;

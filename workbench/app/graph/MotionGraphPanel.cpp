@@ -18,6 +18,7 @@
 #include "graph/GraphPlayerView.h"
 #include "graph/MotionGraphColours.h"
 #include "graph/MotionGraphView.h"
+#include "graph/WalkTimeline.h"
 #include "segue/analysis/GraphWalk.h"
 #include "segue/analysis/MotionGraphExport.h"
 #include "segue/animation/Bvh.h"
@@ -29,6 +30,29 @@ namespace segue::app {
 namespace {
 
 constexpr int kMaxCandidates = 9;  // number keys 1-9
+
+// What a walk-cloud export wrote and what its report measured, in a line.
+QString describeWalkExport(const render::WalkExportResult& written,
+                           const std::filesystem::path& file) {
+  QString text = QObject::tr("wrote %1 frames of the walk's clouds beside %2")
+                     .arg(written.frames)
+                     .arg(QString::fromStdString(file.string()));
+  if (written.colouredFrames > 0)
+    text += QObject::tr(", %1 in camera colour").arg(written.colouredFrames);
+  if (written.heldFrames > 0) text += QObject::tr(", %1 held").arg(written.heldFrames);
+  if (!written.measured) return text;
+  int inside = 0;
+  for (const SeamCloudMeasure& seam : written.animation.seams)
+    inside += seam.jump <= written.animation.withinClipP95 ? 1 : 0;
+  text += QObject::tr(
+              "; %1 of %2 seams jump within the clips' own 95th percentile (%3 mm); "
+              "report in %4_report.json")
+              .arg(inside)
+              .arg(written.animation.seams.size())
+              .arg(1000.0 * written.animation.withinClipP95, 0, 'f', 1)
+              .arg(QString::fromStdString(file.stem().string()));
+  return text;
+}
 // The mode box's coverage entry (the others hold TransitionMode values) and its target.
 constexpr int kCoverageMode = 100;
 constexpr double kPanelCoverage = 0.9;
@@ -165,6 +189,10 @@ MotionGraphPanel::MotionGraphPanel(SessionController& session, PipelineParameter
     player_.seek(view_->graph()->nodes()[static_cast<std::size_t>(node)].clip, frame);
   });
   connect(&player_, &GraphPlayer::positionChanged, this, &MotionGraphPanel::playerMoved);
+  connect(&walkVideo_, &PreviewExport::finished, this, [this](bool ok, const QString& message) {
+    playerStatus_->setText(message);
+    emit walkCloudsExported(ok, message);
+  });
   connect(&player_, &GraphPlayer::pickChanged, this, &MotionGraphPanel::updateCandidates);
   connect(&player_, &GraphPlayer::playingChanged, this, [this](bool playing) {
     playButton_->setIcon(
@@ -190,6 +218,10 @@ QWidget* MotionGraphPanel::buildPlayerColumn() {
   showsBox_ = new QComboBox(column);
   layout->addWidget(showsBox_);
   layout->addWidget(playerView_, 1);
+  walkTimeline_ = new WalkTimeline(column);
+  walkTimeline_->setObjectName(QStringLiteral("walkTimeline"));
+  layout->addWidget(walkTimeline_);
+  connect(walkTimeline_, &WalkTimeline::seamHovered, this, &MotionGraphPanel::showHover);
   playButton_ = new QToolButton(column);
   playButton_->setObjectName(QStringLiteral("graphPlayButton"));
   playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
@@ -205,9 +237,11 @@ QWidget* MotionGraphPanel::buildPlayerColumn() {
   showsBox_->addItem(tr("Skeleton"), static_cast<int>(PlayerShows::Skeleton));
   showsBox_->addItem(tr("Cloud"), static_cast<int>(PlayerShows::CloudDepth));
   showsBox_->addItem(tr("Cloud by bone"), static_cast<int>(PlayerShows::CloudBones));
+  showsBox_->addItem(tr("Cloud in colour"), static_cast<int>(PlayerShows::CloudCamera));
   showsBox_->setToolTip(
       tr("What the player shows: the skeleton, or the captured person's cloud (coloured by "
-         "depth, or by the bone each point is bound to), posed onto the smoothed skeleton "
+         "depth, by the bone each point is bound to, or by the camera where the capture has "
+         "registered colour), posed onto the smoothed skeleton "
          "around each seam"));
   showsBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   showsBox_->setMinimumContentsLength(5);
@@ -265,6 +299,7 @@ void MotionGraphPanel::setClouds(std::vector<PlayerCloudClip> clouds) {
   clouds_ = std::move(clouds);
   hoveredJumps_.clear();
   playerView_->setClouds(clouds_);
+  if (!clouds_.empty()) startPendingVideo();
 }
 
 void MotionGraphPanel::setPlayerShows(PlayerShows shows) {
@@ -280,10 +315,12 @@ void MotionGraphPanel::loadClouds() {
     captures.push_back(std::move(capture));
   }
   const auto tracks = result_->tracks;
+  const std::filesystem::path recipe = render::recipeBeside(session_.session().filePath());
   playerStatus_->setText(tr("loading the person's clouds..."));
-  cloudJob_.start([this, captures = std::move(captures),
-                   tracks](const ProgressReporter& progress) -> std::function<void()> {
-    auto loaded = std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, progress));
+  cloudJob_.start([this, captures = std::move(captures), tracks,
+                   recipe](const ProgressReporter& progress) -> std::function<void()> {
+    auto loaded =
+        std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, recipe, progress));
     return [this, loaded] {
       if (!loaded->status) {
         playerStatus_->setText(
@@ -539,6 +576,11 @@ void MotionGraphPanel::showHover(int edge) {
         if (std::isfinite(jump->posed)) {
           text += tr(", %1 mm posed").arg(1000.0 * jump->posed, 0, 'f', 1);
         }
+        if (std::isfinite(jump->truthCut)) {
+          text += tr("; %1 mm from the true body as cut").arg(1000.0 * jump->truthCut, 0, 'f', 1);
+          if (std::isfinite(jump->truthPosed))
+            text += tr(", %1 mm posed").arg(1000.0 * jump->truthPosed, 0, 'f', 1);
+        }
       }
     }
   }
@@ -577,6 +619,8 @@ void MotionGraphPanel::selectEdge(int e) {
 void MotionGraphPanel::playerMoved() {
   const PlayerPosition& at = player_.position();
   view_->setPlayhead(at.clip, at.frame);
+  walkTimeline_->setWalk(player_.walk(), player_.graph().get(),
+                         parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames)));
   playerView_->showPose(at.clip, at.frame,
                         playerView_->shows() == PlayerShows::Skeleton
                             ? std::vector<Eigen::Vector3f>{}
@@ -702,6 +746,9 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
     written = exportWalk(path);
   } else if (file.endsWith(QStringLiteral(".ply"), Qt::CaseInsensitive)) {
     written = exportWalkClouds(path);
+  } else if (file.endsWith(QStringLiteral(".ogv"), Qt::CaseInsensitive) ||
+             file.endsWith(QStringLiteral(".mp4"), Qt::CaseInsensitive)) {
+    written = exportWalkVideo(path);
   } else if (file.endsWith(QStringLiteral(".graphml"), Qt::CaseInsensitive)) {
     written = writeMotionGraphGraphML(*graph, path);
   } else if (file.endsWith(QStringLiteral(".dot"), Qt::CaseInsensitive) ||
@@ -715,7 +762,7 @@ bool MotionGraphPanel::exportTo(const QString& file, QString* error) {
     written = Status(
         StatusCode::Unsupported,
         "motion graphs are written as .json, .graphml, .dot or .npz, the played walk as .bvh "
-        "or .csv, its person clouds as .ply",
+        "or .csv, its person clouds as .ply, or as a video (.ogv, .mp4)",
         {.file = path.string()});
   }
   if (!written && error != nullptr) *error = QString::fromStdString(written.describe());
@@ -739,24 +786,24 @@ Status MotionGraphPanel::exportWalkClouds(const std::filesystem::path& file) {
   std::vector<std::string> names;
   for (const MotionGraphClip& clip : result_->graph.clips())
     names.push_back(clip.name);
+  const std::filesystem::path recipe = render::recipeBeside(session_.session().filePath());
   cloudExportJob_.start([this, result = result_, clouds = clouds_, captures = std::move(captures),
-                         walk, smoothFrames, names,
-                         file](const ProgressReporter& progress) -> std::function<void()> {
+                         walk, smoothFrames, names, file,
+                         recipe](const ProgressReporter& progress) -> std::function<void()> {
     std::vector<PlayerCloudClip> clips = clouds;
     if (clips.empty()) {
-      PlayerClouds loaded = loadPlayerClouds(captures, result->tracks, progress.stage(0.0, 0.3));
+      PlayerClouds loaded =
+          loadPlayerClouds(captures, result->tracks, recipe, progress.stage(0.0, 0.3));
       if (!loaded.status) {
         const QString message = QString::fromStdString(loaded.status.describe());
         return [this, message] { emit walkCloudsExported(false, message); };
       }
       clips = std::move(loaded.clips);
     }
-    const Status written = writeWalkClouds(walk, result->graph, clips, names, smoothFrames, file,
-                                           progress.stage(clouds.empty() ? 0.3 : 0.0, 1.0));
-    const QString message = written ? tr("wrote %1 frames of the walk's clouds beside %2")
-                                          .arg(walk.frameCount())
-                                          .arg(QString::fromStdString(file.string()))
-                                    : QString::fromStdString(written.describe());
+    const auto written = writeWalkClouds(walk, result->graph, clips, names, smoothFrames, file,
+                                         recipe, progress.stage(clouds.empty() ? 0.3 : 0.0, 1.0));
+    const QString message = written ? describeWalkExport(*written, file)
+                                    : QString::fromStdString(written.status().describe());
     const bool ok = written.isOk();
     return [this, ok, message] {
       playerStatus_->setText(message);
@@ -764,6 +811,57 @@ Status MotionGraphPanel::exportWalkClouds(const std::filesystem::path& file) {
     };
   });
   return Status::ok();
+}
+
+Status MotionGraphPanel::exportWalkVideo(const std::filesystem::path& file) {
+  const Location here{.file = file.string()};
+  const GraphWalk walk = player_.walk();
+  if (!result_ || walk.segments.empty() || walk.frameCount() < 2) {
+    return Status(StatusCode::InvalidArgument,
+                  "no walk played yet: play through the graph (Space) before exporting it", here);
+  }
+  if (walkVideo_.running() || pendingVideo_) {
+    return Status(StatusCode::InvalidArgument, "a video of the walk is being written", here);
+  }
+  pendingVideo_ = PendingVideo{walk, file};
+  if (clouds_.empty()) {
+    // The clouds load first; the video starts once they are in (setClouds).
+    if (!cloudJob_.running()) loadClouds();
+    return Status::ok();
+  }
+  startPendingVideo();
+  return Status::ok();
+}
+
+void MotionGraphPanel::startPendingVideo() {
+  if (!pendingVideo_ || clouds_.empty() || !result_) return;
+  const PendingVideo pending = std::move(*pendingVideo_);
+  pendingVideo_.reset();
+  const auto failed = [this](const Status& status) {
+    const QString message = QString::fromStdString(status.describe());
+    playerStatus_->setText(message);
+    emit walkCloudsExported(false, message);
+  };
+  std::vector<std::string> names;
+  for (const MotionGraphClip& clip : result_->graph.clips())
+    names.push_back(clip.name);
+  auto animation = walkCloudAnimation(
+      pending.walk, result_->graph, clouds_, names,
+      parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames)), true, pending.file);
+  if (!animation) return failed(animation.status());
+  auto frames = render::walkCloudRenderer(*animation, 90.0);
+  if (!frames) return failed(frames.status());
+  const double fps =
+      result_->graph.clips()[static_cast<std::size_t>(pending.walk.segments.front().clip)].fps;
+  QString error;
+  if (!walkVideo_.startVideoOf(std::move(*frames), QString::fromStdString(pending.file.string()),
+                               fps, &error)) {
+    playerStatus_->setText(error);
+    emit walkCloudsExported(false, error);
+    return;
+  }
+  playerStatus_->setText(
+      tr("writing the walk's video (%1 frames)...").arg(pending.walk.frameCount()));
 }
 
 Status MotionGraphPanel::exportWalk(const std::filesystem::path& path) const {
@@ -795,7 +893,8 @@ void MotionGraphPanel::chooseExport() {
       tr("Motion graph JSON (*.json);;GraphML (*.graphml);;Graphviz DOT (*.dot);;"
          "NumPy arrays (*.npz);;"
          "Played walk, smoothed, as BVH (*.bvh);;Played walk, smoothed, as track CSV (*.csv);;"
-         "Played walk as the person's clouds, a PLY per frame (*.ply)"));
+         "Played walk as the person's clouds, a PLY per frame, and a report (*.ply);;"
+         "Played walk as a video of the person's clouds (*.ogv *.mp4)"));
   if (file.isEmpty()) return;
   QString error;
   if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export failed"), error);

@@ -26,6 +26,7 @@
 #include "runtime/JobSlot.h"
 #include "session/PipelineParameters.h"
 #include "session/SessionController.h"
+#include "transition/PreviewExport.h"
 
 class QCheckBox;
 class QComboBox;
@@ -37,6 +38,7 @@ namespace segue::app {
 
 class GraphPlayerView;
 class MotionGraphView;
+class WalkTimeline;
 
 class MotionGraphPanel : public QWidget {
   Q_OBJECT
@@ -51,6 +53,7 @@ class MotionGraphPanel : public QWidget {
   MotionGraphView& view() { return *view_; }
   GraphPlayer& player() { return player_; }
   GraphPlayerView& playerView() { return *playerView_; }
+  WalkTimeline& walkTimeline() { return *walkTimeline_; }
   JobSlot& job() { return job_; }
   bool settled() const { return !job_.running() && !debounce_.isActive(); }
   // The graph on display (null before the first one).
@@ -70,8 +73,10 @@ class MotionGraphPanel : public QWidget {
   // .json (docs/motion-graph.md), .graphml or .dot; .bvh or .csv: the walk the player has
   // played, stitched and smoothed with the "Smoothing frames" parameter. False with a message.
   // .ply: the played walk's person clouds, posed at its seams, a file per frame
-  // (<name>_NNNNNN.ply beside `file`), written in the background (progress and cancel in the
-  // status bar); walkCloudsExported() says how it went.
+  // (<name>_NNNNNN.ply beside `file`, in camera colour where registered) and <name>_report.json
+  // (seam jumps against the naive cut, truth errors on synthetic captures), written in the
+  // background (progress and cancel in the status bar). .ogv or .mp4: a video of those clouds.
+  // walkCloudsExported() says how either went.
   bool exportTo(const QString& file, QString* error);
   Status exportWalk(const std::filesystem::path& path) const;
   JobSlot& cloudExportJob() { return cloudExportJob_; }
@@ -103,6 +108,10 @@ class MotionGraphPanel : public QWidget {
   void loadClouds();
   void setClouds(std::vector<PlayerCloudClip> clouds);
   Status exportWalkClouds(const std::filesystem::path& file);
+  // .ogv or .mp4 of the played walk's clouds from a camera turning 90 degrees about the person,
+  // written a frame per event-loop turn once the clouds are loaded.
+  Status exportWalkVideo(const std::filesystem::path& file);
+  void startPendingVideo();
   // The walk's smoothed pose at the player's frame when it lies in a seam's smoothed run.
   std::vector<Eigen::Vector3f> seamPoseNow() const;
   void updateCandidates();
@@ -114,6 +123,7 @@ class MotionGraphPanel : public QWidget {
   QToolButton* exportButton_ = nullptr;
   MotionGraphView* view_ = nullptr;
   GraphPlayerView* playerView_ = nullptr;
+  WalkTimeline* walkTimeline_ = nullptr;
   QToolButton* playButton_ = nullptr;
   QToolButton* stepButton_ = nullptr;
   QCheckBox* followBox_ = nullptr;
@@ -140,6 +150,12 @@ class MotionGraphPanel : public QWidget {
   JobSlot job_{QStringLiteral("motion graph")};
   JobSlot cloudJob_{QStringLiteral("person clouds")};
   JobSlot cloudExportJob_{QStringLiteral("walk clouds export")};
+  struct PendingVideo {
+    GraphWalk walk;
+    std::filesystem::path file;
+  };
+  std::optional<PendingVideo> pendingVideo_;  // waits for the clouds
+  PreviewExport walkVideo_;
 };
 
 }  // namespace segue::app

@@ -3,9 +3,10 @@
 #include "capture/ReestimationJob.h"
 #include "segue/analysis/ConnectionSmoothing.h"
 #include "segue/analysis/TemporalSmoothing.h"
-#include "segue/cloud/PointCloudFile.h"
+#include "segue/cloud/PersonSegmenter.h"
 #include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/skinning/WalkClouds.h"
+#include "segue/synth/SynthRecipe.h"
 
 #include <cmath>
 #include <limits>
@@ -14,8 +15,14 @@ namespace segue::app {
 
 PlayerClouds loadPlayerClouds(const std::vector<std::shared_ptr<const Capture>>& captures,
                               const std::vector<std::shared_ptr<const SkeletonTrack>>& tracks,
+                              const std::filesystem::path& recipe,
                               const ProgressReporter& progress) {
   PlayerClouds out;
+  std::optional<SynthRecipe> synthRecipe;
+  if (!recipe.empty()) {
+    auto read = readSynthRecipe(recipe);
+    if (read) synthRecipe = std::move(*read);  // else no truth: the clouds still play
+  }
   auto clouds = segmentCaptures(captures, progress.stage(0.0, 0.8), out.status);
   if (!clouds) return out;
   out.clips.resize(captures.size());
@@ -46,24 +53,29 @@ PlayerClouds loadPlayerClouds(const std::vector<std::shared_ptr<const Capture>>&
       return out;
     }
     out.droppedPoints += bound->droppedPoints();
-    out.clips[c] = {(*clouds)[c], std::move(poseTrack),
-                    std::make_shared<const CloudBinding>(std::move(*bound))};
+    out.clips[c] = {captures[c], (*clouds)[c], std::move(poseTrack),
+                    std::make_shared<const CloudBinding>(std::move(*bound)), nullptr};
+    if (synthRecipe && capture.track(TrackRole::GroundTruth) != nullptr) {
+      for (const SynthSpec& spec : synthRecipe->captures) {
+        if (spec.captureName() != capture.name()) continue;
+        auto body = BodyModel::create(spec.body);
+        if (body) out.clips[c].trueBody = std::make_shared<const BodyModel>(std::move(*body));
+      }
+    }
   }
   return out;
 }
 
-std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerCloudClip>& clips,
-                                                     const PlayerSeam& seam,
-                                                     std::int64_t framesAfterSeam,
-                                                     int smoothFrames) {
+namespace {
+
+// The smoothed pose near a seam from the two sides' tracks (see seamPose).
+std::optional<std::vector<Eigen::Vector3f>> smoothedSeamPose(const SkeletonTrack* before,
+                                                             const SkeletonTrack* after,
+                                                             const PlayerSeam& seam,
+                                                             std::int64_t framesAfterSeam,
+                                                             int smoothFrames) {
   const int n = smoothFrames;
   if (n <= 0 || framesAfterSeam < -n || framesAfterSeam >= n) return std::nullopt;
-  const auto clipOf = [&](int clip) -> const SkeletonTrack* {
-    if (clip < 0 || clip >= static_cast<int>(clips.size())) return nullptr;
-    return clips[static_cast<std::size_t>(clip)].poseTrack.get();
-  };
-  const SkeletonTrack* before = clipOf(seam.sourceClip);
-  const SkeletonTrack* after = clipOf(seam.targetClip);
   if (before == nullptr || after == nullptr || before->jointCount() != after->jointCount()) {
     return std::nullopt;
   }
@@ -93,6 +105,41 @@ std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerClo
   return std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
 }
 
+const PlayerCloudClip* clipAt(const std::vector<PlayerCloudClip>& clips, int clip) {
+  return clip >= 0 && clip < static_cast<int>(clips.size()) ? &clips[static_cast<std::size_t>(clip)]
+                                                            : nullptr;
+}
+
+// The true pose at a seam's frame: the walk's smoothed true pose, or the true frame itself
+// when smoothing is off or cannot be worked out.
+std::optional<std::vector<Eigen::Vector3f>> trueSeamPose(const SkeletonTrack& before,
+                                                         const SkeletonTrack& after,
+                                                         const PlayerSeam& seam,
+                                                         std::int64_t framesAfterSeam,
+                                                         int smoothFrames) {
+  if (auto smoothed = smoothedSeamPose(&before, &after, seam, framesAfterSeam, smoothFrames))
+    return smoothed;
+  const SkeletonTrack& side = framesAfterSeam < 0 ? before : after;
+  const std::int64_t frame = framesAfterSeam < 0 ? seam.sourceFrame + 1 + framesAfterSeam
+                                                 : seam.targetFrame + 1 + framesAfterSeam;
+  if (frame < 0 || frame >= side.frameCount()) return std::nullopt;
+  const auto pose = side.positions(frame);
+  return std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
+}
+
+}  // namespace
+
+std::optional<std::vector<Eigen::Vector3f>> seamPose(const std::vector<PlayerCloudClip>& clips,
+                                                     const PlayerSeam& seam,
+                                                     std::int64_t framesAfterSeam,
+                                                     int smoothFrames) {
+  const PlayerCloudClip* before = clipAt(clips, seam.sourceClip);
+  const PlayerCloudClip* after = clipAt(clips, seam.targetClip);
+  if (before == nullptr || after == nullptr) return std::nullopt;
+  return smoothedSeamPose(before->poseTrack.get(), after->poseTrack.get(), seam, framesAfterSeam,
+                          smoothFrames);
+}
+
 bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
                 std::span<const Eigen::Vector3f> pose, std::vector<Eigen::Vector3f>& out,
                 bool* posed) {
@@ -119,35 +166,49 @@ bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
 
 std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& clips,
                                            const PlayerSeam& seam, int smoothFrames) {
-  const auto clipAt = [&](int clip) -> const PlayerCloudClip* {
-    return clip >= 0 && clip < static_cast<int>(clips.size())
-               ? &clips[static_cast<std::size_t>(clip)]
-               : nullptr;
-  };
-  const PlayerCloudClip* before = clipAt(seam.sourceClip);
-  const PlayerCloudClip* after = clipAt(seam.targetClip);
+  const PlayerCloudClip* before = clipAt(clips, seam.sourceClip);
+  const PlayerCloudClip* after = clipAt(clips, seam.targetClip);
   if (before == nullptr || after == nullptr) return std::nullopt;
   std::vector<Eigen::Vector3f> a, b;
   if (!frameCloud(*before, seam.sourceFrame, {}, a) ||
       !frameCloud(*after, seam.targetFrame + 1, {}, b)) {
     return std::nullopt;
   }
-  SeamCloudJump jump;
-  jump.cut = chamferDistance(a, b)->mean;
-  jump.posed = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  SeamCloudJump jump{chamferDistance(a, b)->mean, kNaN, kNaN, kNaN};
+  // The truth: both sides' bodies at the walk's smoothed true pose of the two frames.
+  std::vector<BodyPrimitive> bodyBefore, bodyAfter;
+  const SkeletonTrack* trueBefore =
+      before->capture ? before->capture->track(TrackRole::GroundTruth) : nullptr;
+  const SkeletonTrack* trueAfter =
+      after->capture ? after->capture->track(TrackRole::GroundTruth) : nullptr;
+  if (before->trueBody && after->trueBody && trueBefore != nullptr && trueAfter != nullptr) {
+    const auto poseBefore = trueSeamPose(*trueBefore, *trueAfter, seam, -1, smoothFrames);
+    const auto poseAfter = trueSeamPose(*trueBefore, *trueAfter, seam, 0, smoothFrames);
+    if (poseBefore && poseAfter) {
+      bodyPrimitives(*before->trueBody, *poseBefore, bodyBefore);
+      bodyPrimitives(*after->trueBody, *poseAfter, bodyAfter);
+      jump.truthCut =
+          0.5 * (meanSurfaceDistance(a, bodyBefore) + meanSurfaceDistance(b, bodyAfter));
+    }
+  }
   const auto poseBefore = seamPose(clips, seam, -1, smoothFrames);
   const auto poseAfter = seamPose(clips, seam, 0, smoothFrames);
   if (poseBefore && poseAfter && frameCloud(*before, seam.sourceFrame, *poseBefore, a) &&
       frameCloud(*after, seam.targetFrame + 1, *poseAfter, b)) {
     jump.posed = chamferDistance(a, b)->mean;
+    if (!bodyBefore.empty() && !bodyAfter.empty()) {
+      jump.truthPosed =
+          0.5 * (meanSurfaceDistance(a, bodyBefore) + meanSurfaceDistance(b, bodyAfter));
+    }
   }
   return jump;
 }
 
-Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,
-                       const std::vector<PlayerCloudClip>& clips,
-                       const std::vector<std::string>& clipNames, int smoothFrames,
-                       const std::filesystem::path& file, const ProgressReporter& progress) {
+Result<std::shared_ptr<const WalkCloudAnimation>> walkCloudAnimation(
+    const GraphWalk& walk, const MotionGraph& graph, const std::vector<PlayerCloudClip>& clips,
+    const std::vector<std::string>& clipNames, int smoothFrames, bool warp,
+    const std::filesystem::path& file) {
   std::vector<const SkeletonTrack*> tracks;
   std::vector<WalkCloudClip> cloudClips;
   for (std::size_t c = 0; c < clips.size(); ++c) {
@@ -171,26 +232,54 @@ Status writeWalkClouds(const GraphWalk& walk, const MotionGraph& graph,
   auto stitched = stitchGraphWalk(walk, graph, tracks,
                                   StitchOptions{.smoothing = {.replacedFrames = smoothFrames}});
   if (!stitched) return stitched.status();
-  auto animation = WalkCloudAnimation::create(walk, *stitched, std::move(cloudClips), {});
+  WalkCloudOptions options;
+  options.warp = warp;
+  options.blend =
+      SeamBlend::None;  // as segue animate: blending costs accuracy (docs/cloud-animation.md)
+  auto animation = WalkCloudAnimation::create(walk, *stitched, std::move(cloudClips), options);
   if (!animation) return animation.status();
-  const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
-  const std::string stem = file.stem().string();
-  WalkCloudFrame frame;
-  for (std::int64_t t = 0; t < animation->frameCount(); ++t) {
-    if (progress.cancelled()) return Status(StatusCode::Cancelled, "export cancelled");
-    animation->render(t, frame);
-    char suffix[32];
-    std::snprintf(suffix, sizeof(suffix), "_%06lld.ply", static_cast<long long>(t));
-    const std::filesystem::path out = folder / (stem + suffix);
-    if (frame.points.empty()) {
-      return Status(StatusCode::InvalidArgument, "nothing to show: " + frame.note,
-                    Location{.file = out.string(), .frame = t});
-    }
-    SEGUE_RETURN_IF_ERROR(writePointCloudFile(out, frame.points));
-    progress.report(static_cast<double>(t + 1) / static_cast<double>(animation->frameCount()),
-                    "writing the walk's clouds");
+  return std::make_shared<const WalkCloudAnimation>(std::move(*animation));
+}
+
+Result<render::WalkExportResult> writeWalkClouds(
+    const GraphWalk& walk, const MotionGraph& graph, const std::vector<PlayerCloudClip>& clips,
+    const std::vector<std::string>& clipNames, int smoothFrames, const std::filesystem::path& file,
+    const std::filesystem::path& recipe, const ProgressReporter& progress) {
+  auto animation = walkCloudAnimation(walk, graph, clips, clipNames, smoothFrames, true, file);
+  if (!animation) return animation.status();
+  auto naive = walkCloudAnimation(walk, graph, clips, clipNames, smoothFrames, false, file);
+  if (!naive) return naive.status();
+  std::vector<render::WalkExportClip> exportClips(clips.size());
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    exportClips[c] = {c < clipNames.size() ? clipNames[c] : std::to_string(c),
+                      clips[c].capture.get(), clips[c].clouds.get()};
   }
-  return Status::ok();
+  render::WalkTruth truth{.source = {}, .note = "no synthetic recipe beside the session"};
+  if (!recipe.empty()) {
+    auto read = readSynthRecipe(recipe);
+    if (read) {
+      truth = render::walkTruth(*read, exportClips, walk, graph,
+                                StitchOptions{.smoothing = {.replacedFrames = smoothFrames}},
+                                PersonSegmenterOptions{}.voxelLeafMetres, *animation);
+    } else {
+      truth.note = read.status().describe();
+    }
+  }
+  render::WalkPointColours colours(exportClips);
+  render::WalkExportSettings settings;
+  settings.folder = file.parent_path().empty() ? "." : file.parent_path();
+  settings.stem = file.stem().string();
+  settings.report = settings.folder / (settings.stem + "_report.json");
+  settings.about = {{"format", "segue-walk-animation"},
+                    {"version", 1},
+                    {"walk", walk.describe(graph)},
+                    {"pose", true},
+                    {"blend", toString((*animation)->options().blend)},
+                    {"skinning", toString((*animation)->options().skinning)},
+                    {"pose_smoothing_frames", kDefaultPoseSmoothingFrames},
+                    {"smoothing_frames", smoothFrames}};
+  return render::exportWalkAnimation(walk, **animation, **naive, colours, truth, settings,
+                                     progress);
 }
 
 }  // namespace segue::app

@@ -38,16 +38,34 @@ bool PreviewExport::start(const PlayedPreview* preview, const QString& folder,
   auto renderer = render::AnimationRenderer::create(preview->animator->rig().jointSet(),
                                                     preview->result.positions, options);
   if (!renderer) return fail(QString::fromStdString(renderer.status().describe()));
+  return startFrames(std::move(renderer).value(), folder, videoFile, preview->result.sampleRate,
+                     error);
+}
+
+bool PreviewExport::startVideoOf(std::unique_ptr<render::AnimationFrames> frames,
+                                 const QString& file, double fps, QString* error) {
+  if (running()) {
+    if (error != nullptr) *error = tr("an export is running");
+    return false;
+  }
+  return startFrames(std::move(frames), QString(), file, fps, error);
+}
+
+bool PreviewExport::startFrames(std::unique_ptr<render::AnimationFrames> frames,
+                                const QString& folder, const QString& videoFile, double fps,
+                                QString* error) {
   if (!videoFile.isEmpty()) {
-    auto video = render::AnimationVideoWriter::open(**renderer, videoFile.toStdString(),
-                                                    preview->result.sampleRate);
-    if (!video) return fail(QString::fromStdString(video.status().describe()));
+    auto video = render::AnimationVideoWriter::open(*frames, videoFile.toStdString(), fps);
+    if (!video) {
+      if (error != nullptr) *error = QString::fromStdString(video.status().describe());
+      return false;
+    }
     video_ = std::move(video).value();
   } else {
     std::error_code ignored;
     std::filesystem::create_directories(folder.toStdString(), ignored);
   }
-  renderer_ = std::move(renderer).value();
+  renderer_ = std::move(frames);
   folder_ = folder;
   target_ = videoFile.isEmpty() ? folder : videoFile;
   frame_ = 0;
@@ -60,8 +78,8 @@ void PreviewExport::step() {
   if (video_) {
     status = video_->writeFrame(frame_);
   } else {
-    status = renderer_->writeFramePng(
-        frame_, render::sequenceFramePath(folder_.toStdString(), "frame", frame_));
+    status = render::writeAnimationFramePng(
+        *renderer_, frame_, render::sequenceFramePath(folder_.toStdString(), "frame", frame_));
   }
   ++frame_;
   const bool done = frame_ >= renderer_->frameCount();

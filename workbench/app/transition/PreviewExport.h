@@ -1,7 +1,8 @@
 #pragma once
-// Writes a played transition preview as a PNG sequence or an Ogg Theora video, one frame per
-// event-loop turn so that the workbench stays responsive, or as BVH at once. The same code as
-// the command line (render/AnimationExport.h, core Bvh.h); finished() says how it went.
+// Writes a played transition preview as a PNG sequence or a video (.ogv, .mp4), one frame per
+// event-loop turn so that the workbench stays responsive, or as BVH at once; and any other
+// animation's frames as a video the same way (the graph player's walk of clouds). The same code
+// as the command line (render/AnimationExport.h, core Bvh.h); finished() says how it went.
 
 #include <QObject>
 #include <QString>
@@ -11,7 +12,7 @@
 #include <memory>
 
 namespace segue::render {
-class AnimationRenderer;
+class AnimationFrames;
 class AnimationVideoWriter;
 }  // namespace segue::render
 
@@ -33,6 +34,9 @@ class PreviewExport : public QObject {
                         QString* error);
   bool startVideo(const PlayedPreview* preview, const QString& file, int width, int height,
                   QString* error);
+  // Any animation's frames as a video at `fps` frames a second.
+  bool startVideoOf(std::unique_ptr<render::AnimationFrames> frames, const QString& file,
+                    double fps, QString* error);
   static bool writeBvh(const PlayedPreview* preview, const QString& file, QString* error);
   // The preview as a glTF 2.0 skinned skeleton animation (.glb).
   static bool writeGltf(const PlayedPreview* preview, const QString& file, QString* error);
@@ -44,9 +48,11 @@ class PreviewExport : public QObject {
  private:
   bool start(const PlayedPreview* preview, const QString& folder, const QString& videoFile,
              int width, int height, QString* error);
+  bool startFrames(std::unique_ptr<render::AnimationFrames> frames, const QString& folder,
+                   const QString& videoFile, double fps, QString* error);
   void step();
 
-  std::unique_ptr<render::AnimationRenderer> renderer_;
+  std::unique_ptr<render::AnimationFrames> renderer_;
   std::unique_ptr<render::AnimationVideoWriter> video_;
   QString folder_;
   QString target_;

@@ -675,7 +675,7 @@ void TransitionPreviewPanel::loadClouds() {
   caption_->setText(tr("loading the person's clouds..."));
   cloudJob_.start([this, captures = std::move(captures), tracks = std::move(tracks)](
                       const ProgressReporter& progress) -> std::function<void()> {
-    auto loaded = std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, progress));
+    auto loaded = std::make_shared<PlayerClouds>(loadPlayerClouds(captures, tracks, {}, progress));
     return [this, loaded] {
       if (!loaded->status) {
         caption_->setText(tr("no person clouds: %1")

@@ -35,9 +35,10 @@ class TransitionPreviewPanelTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     auto written = test::cachedSyntheticSession(
-        "transition-preview", {{.motion = "greeting", .seconds = 3.5, .seed = 11},
-                               {.motion = "hurray", .seconds = 3.0, .seed = 12},
-                               {.motion = "handshake", .seconds = 3.5, .seed = 13}});
+        "transition-preview",
+        {{.motion = "greeting", .seconds = 3.5, .seed = 11},
+         {.motion = "hurray", .seconds = 3.0, .seed = 12},
+         {.motion = "handshake", .seconds = 3.5, .seed = 13, .colour = true}});
     ASSERT_TRUE(written.isOk()) << written.status().describe();
     sessionFile_ = *written;
   }
@@ -137,6 +138,7 @@ TEST_F(TransitionPreviewPanelTest, TheCloudIsThePersonPosedOntoThePoseShown) {
   panel().setShowCloud(true);
   ASSERT_TRUE(waitUntil([this] { return !panel().cloudJob().running(); }, 120000));
   const double trigger = panel().preview()->request.triggers.front().time;
+  ASSERT_GT(panel().preview()->duration() - 0.1, trigger + 1.0);  // the last frame is clip 2's
   for (const double t : {0.1, trigger + 0.3, panel().preview()->duration() - 0.1}) {
     panel().seek(t);
     const auto& cloud = panel().cloudPoints();
@@ -150,6 +152,13 @@ TEST_F(TransitionPreviewPanelTest, TheCloudIsThePersonPosedOntoThePoseShown) {
     const Eigen::Vector3f spine = panel().shownPose()[1];
     EXPECT_LT((centre - spine).head<2>().norm(), 0.25F) << t;
     EXPECT_FALSE(panel().scene().bodyVisible()) << t;
+    // The handshake (clip 2, which ends the preview) has colour registered to its depth: its
+    // cloud takes the camera's colours; the greeting's, coloured by depth, cannot.
+    if (t < trigger) {
+      EXPECT_FALSE(panel().cloudInCameraColour()) << t;
+    } else if (t > trigger + 1.0) {
+      EXPECT_TRUE(panel().cloudInCameraColour()) << t;
+    }
     if (const char* folder = std::getenv("SEGUE_TEST_GRABS")) {
       panel().grab().save(QString::fromLocal8Bit(folder) +
                           QStringLiteral("/preview-cloud-%1.png").arg(t, 0, 'f', 1));

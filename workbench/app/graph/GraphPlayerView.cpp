@@ -93,10 +93,7 @@ void GraphPlayerView::showPose(int clip, std::int64_t frame,
 
 void GraphPlayerView::setClouds(std::vector<PlayerCloudClip> clouds) {
   clouds_ = std::move(clouds);
-  std::vector<render::WalkExportClip> colourClips;
-  for (const PlayerCloudClip& clip : clouds_)
-    colourClips.push_back({{}, clip.capture.get(), clip.clouds.get()});
-  cameraColours_ = std::make_unique<render::WalkPointColours>(std::move(colourClips));
+  cameraColours_ = cameraColoursOf(clouds_);
   updateActors();
 }
 
@@ -159,16 +156,8 @@ void GraphPlayerView::updateActors() {
   if (hasPose && gatherCloud()) {
     std::vector<render::Rgb> colours;
     if (shows_ == PlayerShows::CloudCamera && cameraColours_) {
-      // The kept points' colours, in the order frameCloud keeps them.
-      const std::vector<render::Rgb>* image = cameraColours_->ofFrame(clip_, frame_);
-      const auto influences = clouds_[static_cast<std::size_t>(clip_)].binding->influences(frame_);
-      if (image != nullptr && image->size() == influences.size()) {
-        colours.reserve(cloudPoints_.size());
-        for (std::size_t i = 0; i < influences.size(); ++i) {
-          if (!influences[i].dropped()) colours.push_back((*image)[i]);
-        }
-        cloudInCameraColour_ = colours.size() == cloudPoints_.size();
-      }
+      colours = frameCameraColours(clouds_, clip_, frame_, *cameraColours_);
+      cloudInCameraColour_ = !colours.empty() && colours.size() == cloudPoints_.size();
       if (!cloudInCameraColour_) colours.clear();
     }
     if (colours.empty() && shows_ == PlayerShows::CloudBones) {

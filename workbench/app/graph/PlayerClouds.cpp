@@ -164,6 +164,31 @@ bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
   return !out.empty();
 }
 
+std::unique_ptr<render::WalkPointColours> cameraColoursOf(
+    const std::vector<PlayerCloudClip>& clips) {
+  std::vector<render::WalkExportClip> colourClips;
+  for (const PlayerCloudClip& clip : clips)
+    colourClips.push_back({{}, clip.capture.get(), clip.clouds.get()});
+  return std::make_unique<render::WalkPointColours>(std::move(colourClips));
+}
+
+std::vector<render::Rgb> frameCameraColours(const std::vector<PlayerCloudClip>& clips,
+                                            int clipIndex, std::int64_t frame,
+                                            render::WalkPointColours& colours) {
+  const PlayerCloudClip* clip = clipAt(clips, clipIndex);
+  if (clip == nullptr || !clip->usable() || frame < 0 || frame >= clip->binding->frameCount())
+    return {};
+  const std::vector<render::Rgb>* image = colours.ofFrame(clipIndex, frame);
+  const auto influences = clip->binding->influences(frame);
+  std::vector<render::Rgb> kept;
+  if (image == nullptr || image->size() != influences.size()) return kept;
+  kept.reserve(influences.size());
+  for (std::size_t i = 0; i < influences.size(); ++i) {
+    if (!influences[i].dropped()) kept.push_back((*image)[i]);
+  }
+  return kept;
+}
+
 std::optional<SeamCloudJump> seamCloudJump(const std::vector<PlayerCloudClip>& clips,
                                            const PlayerSeam& seam, int smoothFrames) {
   const PlayerCloudClip* before = clipAt(clips, seam.sourceClip);

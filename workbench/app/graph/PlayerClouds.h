@@ -58,6 +58,15 @@ bool frameCloud(const PlayerCloudClip& clip, std::int64_t frame,
                 std::span<const Eigen::Vector3f> pose, std::vector<Eigen::Vector3f>& out,
                 bool* posed = nullptr);
 
+// The camera's colour of every point frameCloud keeps of `frame` of clip `clipIndex` (`colours`
+// made over the same clips), when its capture has colour registered to its depth; else empty.
+std::vector<render::Rgb> frameCameraColours(const std::vector<PlayerCloudClip>& clips,
+                                            int clipIndex, std::int64_t frame,
+                                            render::WalkPointColours& colours);
+// Colour lookups over `clips` (kept by the caller beside them).
+std::unique_ptr<render::WalkPointColours> cameraColoursOf(
+    const std::vector<PlayerCloudClip>& clips);
+
 // A seam the player is about to cross or has just crossed: after frame `sourceFrame` of
 // `sourceClip` playback goes on at `targetFrame` + 1 of `targetClip`.
 struct PlayerSeam {

@@ -189,7 +189,8 @@ QHBoxLayout* TransitionPreviewPanel::buildTransport() {
   cloudBox_->setObjectName(QStringLiteral("previewCloudBox"));
   cloudBox_->setToolTip(
       tr("Show the captured person's cloud instead of the synthetic body: the frame the "
-         "dominant clip plays, posed onto the pose shown"));
+         "dominant clip plays, posed onto the pose shown, in the camera's colours where the "
+         "capture has them registered (else by depth)"));
   connect(cloudBox_, &QCheckBox::toggled, this, [this](bool on) {
     if (on && clouds_.empty()) loadClouds();
     showAt(time_);
@@ -684,6 +685,7 @@ void TransitionPreviewPanel::loadClouds() {
         return;
       }
       clouds_ = loaded->clips;
+      cameraColours_ = cameraColoursOf(clouds_);
       updateReadout();
       showAt(time_);
     };
@@ -698,13 +700,17 @@ void TransitionPreviewPanel::showCloud(double time) {
     layer = preview_->animator->dominantLayer(time);
   }
   const PlayerCloudClip* source = nullptr;
+  int sourceCapture = -1;
   std::int64_t frame = -1;
   if (layer && layer->clip >= 0 && layer->clip < static_cast<int>(clips->captureOfClip.size())) {
     const auto clip = static_cast<std::size_t>(layer->clip);
     const auto capture = static_cast<std::size_t>(clips->captureOfClip[clip]);
     const double fps = clips->library->clip(layer->clip).fps();
     frame = clips->firstFrame[clip] + std::llround(layer->clipTime * fps);
-    if (capture < clouds_.size()) source = &clouds_[capture];
+    if (capture < clouds_.size()) {
+      source = &clouds_[capture];
+      sourceCapture = static_cast<int>(capture);
+    }
   }
   // Only posed: a cloud left where its clip was captured would stand apart from the figure.
   if (source != nullptr &&
@@ -712,10 +718,17 @@ void TransitionPreviewPanel::showCloud(double time) {
     frameCloud(*source, frame, shownPose_, cloudPoints_);
   }
   const bool shown = !cloudPoints_.empty();
+  cloudInCameraColour_ = false;
   if (shown) {
+    // The camera's colours where the capture has them registered, else depth.
+    std::vector<render::Rgb> colours;
+    if (cameraColours_)
+      colours = frameCameraColours(clouds_, sourceCapture, frame, *cameraColours_);
+    cloudInCameraColour_ = !colours.empty() && colours.size() == cloudPoints_.size();
+    if (!cloudInCameraColour_)
+      colours = render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_));
     vtkPolyDataMapper::SafeDownCast(cloud_->GetMapper())
-        ->SetInputData(render::makeCloudPolyData(
-            cloudPoints_, render::colourByDepth(cloudPoints_, render::depthRange(cloudPoints_))));
+        ->SetInputData(render::makeCloudPolyData(cloudPoints_, colours));
   }
   cloud_->SetVisibility(shown);
   // The cloud is the person: the synthetic body would hide it.

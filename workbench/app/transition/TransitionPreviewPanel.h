@@ -102,6 +102,8 @@ class TransitionPreviewPanel : public QWidget {
   JobSlot& cloudJob() { return cloudJob_; }
   // The cloud drawn now (empty when none).
   const std::vector<Eigen::Vector3f>& cloudPoints() const { return cloudPoints_; }
+  // Whether it took the camera's colours (its capture has colour registered to its depth).
+  bool cloudInCameraColour() const { return cloudInCameraColour_; }
   // Whether an export spread over the event loop is still writing.
   bool exporting() const { return export_.running(); }
 
@@ -204,6 +206,8 @@ class TransitionPreviewPanel : public QWidget {
   // The person's clouds, by session capture (unusable where none), and the one drawn.
   JobSlot cloudJob_{QStringLiteral("person clouds")};
   std::vector<PlayerCloudClip> clouds_;
+  std::unique_ptr<render::WalkPointColours> cameraColours_;  // of clouds_
+  bool cloudInCameraColour_ = false;
   vtkSmartPointer<vtkActor> cloud_;
   std::vector<Eigen::Vector3f> cloudPoints_;
 };

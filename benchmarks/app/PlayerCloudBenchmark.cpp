@@ -48,7 +48,7 @@ const Frames& frames(double leaf) {
       std::make_shared<const CloudBinding>(bindCloudSequence(*clouds, *track, {}).value());
   entry = std::make_unique<Frames>();
   entry->track = track;
-  entry->clip = {clouds, track, binding};
+  entry->clip = {nullptr, clouds, track, binding, nullptr};
   entry->frames = truth.frameCount();
   entry->pointsPerFrame =
       static_cast<double>(clouds->pointCount()) / static_cast<double>(truth.frameCount());

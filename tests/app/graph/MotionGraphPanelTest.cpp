@@ -610,6 +610,9 @@ TEST_F(MotionGraphPanelTest, ACaptureWithRegisteredColourPlaysInTheCamerasColour
     ASSERT_TRUE(panel().player().seek(clip, 30));
     ASSERT_GT(view.cloudPointCount(), 50);
     EXPECT_EQ(view.cloudInCameraColour(), clip == 1) << "clip " << clip;
+    const QString status = panel().findChild<QLabel*>(QStringLiteral("playerStatus"))->text();
+    EXPECT_EQ(status.contains(QStringLiteral("no colour registered")), clip == 0)
+        << status.toStdString();
   }
 }
 

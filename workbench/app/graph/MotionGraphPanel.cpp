@@ -694,6 +694,10 @@ void MotionGraphPanel::updateCandidates() {
                   .arg(static_cast<double>(branch->framesAway) / clip.fps, 0, 'f', 1)
                   .arg(shownCandidates_.size());
   }
+  if (playerView_->shows() == PlayerShows::CloudCamera && playerView_->cloudPointCount() > 0 &&
+      !playerView_->cloudInCameraColour()) {
+    status += tr("<br>no colour registered to this capture's depth: coloured by depth");
+  }
   playerStatus_->setText(status);
 }
 

@@ -45,6 +45,14 @@ const Frame& frame(double leaf) {
   b.spineTwist = 0.1;
   entry->from = cameraJoints(body, a);
   entry->to = cameraJoints(body, b);
+  // Each forearm and shank a centimetre longer, as a smoothed skeleton may make them.
+  for (const int end : {SynthJoint::WristLeft, SynthJoint::WristRight, SynthJoint::AnkleLeft,
+                        SynthJoint::AnkleRight}) {
+    const auto e = static_cast<std::size_t>(end);
+    const Eigen::Vector3f longer = 0.01F * (entry->to[e] - entry->to[e - 1]).normalized();
+    entry->to[e] += longer;
+    entry->to[e + 1] += longer;
+  }
   const SyntheticBodyClouds render(body, intrinsics, leaf);
   entry->clouds.append(render.truthAt(entry->from).value().cloud, FrameSegmentation::Ok);
   const std::vector<TrackingState> states(20, TrackingState::Tracked);
@@ -68,13 +76,13 @@ void BM_BindFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_BindFrame)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-void poseFrame(benchmark::State& state, SkinningMethod method) {
+void poseFrame(benchmark::State& state, SkinningMethod method, bool stretchBones) {
   const Frame& f = frame(leafOf(state));
   const CloudBinding binding = bindCloudSequence(f.clouds, f.skeleton, {}).value();
   std::vector<BoneMotion> motions;
   std::vector<Eigen::Vector3f> out;
   for (auto _ : state) {
-    boneMotions(JointSet::kinectV1(), f.from, f.to, motions);
+    boneMotions(JointSet::kinectV1(), f.from, f.to, motions, stretchBones);
     out.clear();
     skinPoints(f.clouds.xs(0), f.clouds.ys(0), f.clouds.zs(0), binding.influences(0), motions,
                method, out);
@@ -84,13 +92,30 @@ void poseFrame(benchmark::State& state, SkinningMethod method) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(f.clouds.pointCount()));
 }
 void BM_PoseFrameDualQuaternion(benchmark::State& state) {
-  poseFrame(state, SkinningMethod::DualQuaternion);
+  poseFrame(state, SkinningMethod::DualQuaternion, false);
 }
 void BM_PoseFrameLinear(benchmark::State& state) {
-  poseFrame(state, SkinningMethod::Linear);
+  poseFrame(state, SkinningMethod::Linear, false);
+}
+// The `to` pose's forearms and shanks are a centimetre longer (frame()).
+void BM_PoseFrameDualQuaternionStretched(benchmark::State& state) {
+  poseFrame(state, SkinningMethod::DualQuaternion, true);
+}
+void BM_PoseFrameLinearStretched(benchmark::State& state) {
+  poseFrame(state, SkinningMethod::Linear, true);
 }
 BENCHMARK(BM_PoseFrameDualQuaternion)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_PoseFrameLinear)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_PoseFrameDualQuaternionStretched)
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK(BM_PoseFrameLinearStretched)
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 void BM_SeamJump(benchmark::State& state) {
   const Frame& f = frame(leafOf(state));

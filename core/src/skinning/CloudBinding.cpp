@@ -105,6 +105,107 @@ DualQuaternion toDualQuaternion(const BoneMotion& m) {
           0.5F * Eigen::Vector4f(d.x(), d.y(), d.z(), d.w())};
 }
 
+// The kept points of one frame and where their skinned positions go.
+struct SkinnedPoints {
+  std::span<const float> xs, ys, zs;
+  std::span<const PointInfluence> influences;
+  std::span<const std::uint32_t> slots;  // the kept points' indices; empty when all are kept
+  Eigen::Vector3f* target = nullptr;
+  std::int64_t count = 0;
+  std::size_t source(std::int64_t k) const {
+    return slots.empty() ? static_cast<std::size_t>(k) : slots[static_cast<std::size_t>(k)];
+  }
+};
+
+// A bone's stretch (BoneMotion) in the form the point loop wants: u = p.axis - offset.
+struct BoneStretch {
+  Eigen::Vector3f axis;
+  float offset = 0.0F;
+  Eigen::Vector3f stretch;
+};
+
+std::vector<BoneStretch> boneStretches(std::span<const BoneMotion> motions) {
+  std::vector<BoneStretch> out(motions.size());
+  for (std::size_t b = 0; b < motions.size(); ++b) {
+    out[b] = {motions[b].stretchAxis, motions[b].stretchStart.dot(motions[b].stretchAxis),
+              motions[b].stretch};
+  }
+  return out;
+}
+
+// How far a point of a bone with weight `w` moves along the bone beyond its rigid motion.
+Eigen::Vector3f stretchShift(const BoneStretch& s, float w, const Eigen::Vector3f& p) {
+  const float u = std::clamp(p.dot(s.axis) - s.offset, 0.0F, 1.0F);
+  return (w * (u - 0.5F)) * s.stretch;
+}
+
+template <bool kStretch>
+void skinLinear(const SkinnedPoints& points, std::span<const BoneMotion> motions) {
+  std::vector<Eigen::Matrix3f> rotations(motions.size());
+  for (std::size_t b = 0; b < motions.size(); ++b)
+    rotations[b] = motions[b].rotation.toRotationMatrix();
+  const std::vector<BoneStretch> stretches =
+      kStretch ? boneStretches(motions) : std::vector<BoneStretch>();
+#pragma omp parallel for schedule(static) if (points.count > 8192)
+  for (std::int64_t k = 0; k < points.count; ++k) {
+    const std::size_t i = points.source(k);
+    const PointInfluence& influence = points.influences[i];
+    const Eigen::Vector3f p(points.xs[i], points.ys[i], points.zs[i]);
+    Eigen::Matrix3f rotation = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f translation = Eigen::Vector3f::Zero();
+    for (int n = 0; n < kMaxBoneInfluences; ++n) {
+      const float w = influence.weight(n);
+      if (w == 0.0F) continue;
+      const std::size_t b = influence.bones[static_cast<std::size_t>(n)];
+      rotation += w * rotations[b];
+      translation += w * motions[b].translation;
+      if constexpr (kStretch) translation += stretchShift(stretches[b], w, p);
+    }
+    points.target[k] = rotation * p + translation;
+  }
+}
+
+template <bool kStretch>
+void skinDualQuaternion(const SkinnedPoints& points, std::span<const BoneMotion> motions) {
+  std::vector<DualQuaternion> dual(motions.size());
+  for (std::size_t b = 0; b < motions.size(); ++b)
+    dual[b] = toDualQuaternion(motions[b]);
+  const std::vector<BoneStretch> stretches =
+      kStretch ? boneStretches(motions) : std::vector<BoneStretch>();
+#pragma omp parallel for schedule(static) if (points.count > 8192)
+  for (std::int64_t k = 0; k < points.count; ++k) {
+    const std::size_t i = points.source(k);
+    const PointInfluence& influence = points.influences[i];
+    const Eigen::Vector3f p(points.xs[i], points.ys[i], points.zs[i]);
+    const DualQuaternion& pivot = dual[influence.bones[0]];
+    Eigen::Vector4f real = Eigen::Vector4f::Zero(), dualPart = Eigen::Vector4f::Zero();
+    for (int n = 0; n < kMaxBoneInfluences; ++n) {
+      const float w = influence.weight(n);
+      if (w == 0.0F) continue;
+      const DualQuaternion& q = dual[influence.bones[static_cast<std::size_t>(n)]];
+      // q and -q are one rotation: blend each in the pivot's hemisphere (shortest path).
+      const float signedWeight = q.real.dot(pivot.real) < 0.0F ? -w : w;
+      real += signedWeight * q.real;
+      dualPart += signedWeight * q.dual;
+    }
+    const float norm = real.norm();
+    real /= norm;
+    dualPart /= norm;
+    const Eigen::Quaternionf rotation(real.w(), real.x(), real.y(), real.z());
+    const Eigen::Vector3f r = real.head<3>(), d = dualPart.head<3>();
+    Eigen::Vector3f translation = 2.0F * (real.w() * d - dualPart.w() * r + r.cross(d));
+    if constexpr (kStretch) {
+      for (int n = 0; n < kMaxBoneInfluences; ++n) {
+        const float w = influence.weight(n);
+        if (w != 0.0F)
+          translation +=
+              stretchShift(stretches[influence.bones[static_cast<std::size_t>(n)]], w, p);
+      }
+    }
+    points.target[k] = rotation * p + translation;
+  }
+}
+
 }  // namespace
 
 const char* toString(SkinningMethod method) {
@@ -414,7 +515,8 @@ Result<CloudBinding> loadOrBindCloudSequence(const PersonCloudSequence& clouds,
 }
 
 void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
-                 std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out) {
+                 std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out,
+                 bool stretchBones) {
   static constexpr Anatomy kTrunk[] = {
       Anatomy::Pelvis,       Anatomy::SpineMid,      Anatomy::SpineShoulder, Anatomy::Neck,
       Anatomy::ShoulderLeft, Anatomy::ShoulderRight, Anatomy::HipLeft,       Anatomy::HipRight};
@@ -457,7 +559,7 @@ void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
     if (trunkCount >= 3 && inTrunk(bones[b].first) && inTrunk(bones[b].second)) {
       // A bone inside the trunk moves with the trunk as a whole: its own direction, over a
       // short bone, would turn the sensor's joint jitter into a swing of the whole chest.
-      out[b] = {trunkQuaternion, toMean - trunkQuaternion * fromMean};
+      out[b] = {.rotation = trunkQuaternion, .translation = toMean - trunkQuaternion * fromMean};
       continue;
     }
     const Eigen::Vector3f fromAxis = trunkQuaternion * (from[child] - from[parent]);
@@ -469,7 +571,15 @@ void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
     }
     const Eigen::Vector3f fromMid = 0.5F * (from[child] + from[parent]);
     const Eigen::Vector3f toMid = 0.5F * (to[child] + to[parent]);
-    out[b] = {rotation, toMid - rotation * fromMid};
+    out[b] = {.rotation = rotation, .translation = toMid - rotation * fromMid};
+    const Eigen::Vector3f fromBone = from[child] - from[parent];
+    const float fromLength = fromBone.norm(), toLength = toAxis.norm();
+    if (stretchBones && fromLength > 1e-6F && toLength > 1e-6F) {
+      // The midpoint already lands on the new midpoint: the ends need half the change each.
+      out[b].stretchStart = from[parent];
+      out[b].stretchAxis = fromBone / (fromLength * fromLength);
+      out[b].stretch = (toLength - fromLength) / toLength * toAxis;
+    }
   }
 }
 
@@ -489,57 +599,22 @@ void skinPoints(std::span<const float> xs, std::span<const float> ys, std::span<
       if (!influences[i].dropped()) slots.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  const auto source = [&](std::size_t k) { return slots.empty() ? k : slots[k]; };
-  Eigen::Vector3f* target = out.data() + first;
-  const auto count = static_cast<std::int64_t>(kept);
-
+  const SkinnedPoints points{
+      xs, ys, zs, influences, slots, out.data() + first, static_cast<std::int64_t>(kept)};
+  // Rigid motions take the kernels without the stretch term, so they cost what they did.
+  const bool stretching = std::any_of(motions.begin(), motions.end(), [](const BoneMotion& m) {
+    return m.stretch != Eigen::Vector3f::Zero();
+  });
   if (method == SkinningMethod::Linear) {
-    std::vector<Eigen::Matrix3f> rotations(motions.size());
-    for (std::size_t b = 0; b < motions.size(); ++b)
-      rotations[b] = motions[b].rotation.toRotationMatrix();
-#pragma omp parallel for schedule(static) if (count > 8192)
-    for (std::int64_t k = 0; k < count; ++k) {
-      const std::size_t i = source(static_cast<std::size_t>(k));
-      const PointInfluence& influence = influences[i];
-      const Eigen::Vector3f p(xs[i], ys[i], zs[i]);
-      Eigen::Matrix3f rotation = Eigen::Matrix3f::Zero();
-      Eigen::Vector3f translation = Eigen::Vector3f::Zero();
-      for (int n = 0; n < kMaxBoneInfluences; ++n) {
-        const float w = influence.weight(n);
-        if (w == 0.0F) continue;
-        const std::size_t b = influence.bones[static_cast<std::size_t>(n)];
-        rotation += w * rotations[b];
-        translation += w * motions[b].translation;
-      }
-      target[k] = rotation * p + translation;
+    if (stretching) {
+      skinLinear<true>(points, motions);
+    } else {
+      skinLinear<false>(points, motions);
     }
-    return;
-  }
-  std::vector<DualQuaternion> dual(motions.size());
-  for (std::size_t b = 0; b < motions.size(); ++b)
-    dual[b] = toDualQuaternion(motions[b]);
-#pragma omp parallel for schedule(static) if (count > 8192)
-  for (std::int64_t k = 0; k < count; ++k) {
-    const std::size_t i = source(static_cast<std::size_t>(k));
-    const PointInfluence& influence = influences[i];
-    const DualQuaternion& pivot = dual[influence.bones[0]];
-    Eigen::Vector4f real = Eigen::Vector4f::Zero(), dualPart = Eigen::Vector4f::Zero();
-    for (int n = 0; n < kMaxBoneInfluences; ++n) {
-      const float w = influence.weight(n);
-      if (w == 0.0F) continue;
-      const DualQuaternion& q = dual[influence.bones[static_cast<std::size_t>(n)]];
-      // q and -q are one rotation: blend each in the pivot's hemisphere (shortest path).
-      const float signedWeight = q.real.dot(pivot.real) < 0.0F ? -w : w;
-      real += signedWeight * q.real;
-      dualPart += signedWeight * q.dual;
-    }
-    const float norm = real.norm();
-    real /= norm;
-    dualPart /= norm;
-    const Eigen::Quaternionf rotation(real.w(), real.x(), real.y(), real.z());
-    const Eigen::Vector3f r = real.head<3>(), d = dualPart.head<3>();
-    const Eigen::Vector3f translation = 2.0F * (real.w() * d - dualPart.w() * r + r.cross(d));
-    target[k] = rotation * Eigen::Vector3f(xs[i], ys[i], zs[i]) + translation;
+  } else if (stretching) {
+    skinDualQuaternion<true>(points, motions);
+  } else {
+    skinDualQuaternion<false>(points, motions);
   }
 }
 

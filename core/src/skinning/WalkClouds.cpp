@@ -215,7 +215,8 @@ void WalkCloudAnimation::pose(int clip, std::int64_t clipFrame, std::int64_t wal
   const std::span<const Eigen::Vector3f> target(
       target_.data() + static_cast<std::size_t>(walkFrame) * static_cast<std::size_t>(jointCount_),
       static_cast<std::size_t>(jointCount_));
-  boneMotions(c.skeleton->jointSet(), c.skeleton->positions(clipFrame), target, motions);
+  boneMotions(c.skeleton->jointSet(), c.skeleton->positions(clipFrame), target, motions,
+              options_.stretchBones);
   skinPoints(c.clouds->xs(clipFrame), c.clouds->ys(clipFrame), c.clouds->zs(clipFrame),
              c.binding->influences(clipFrame), motions, options_.skinning, out);
   appendKeptOrigins(c.binding->influences(clipFrame), origins);

@@ -1,8 +1,10 @@
 // Binding points to bones and posing them: exact rigid motions, the blend at a joint, the
-// dual-quaternion blend against the linear one's collapse, dropped background, and the cache.
+// dual-quaternion blend against the linear one's collapse, a stretched bone, dropped
+// background, and the cache.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -67,17 +69,20 @@ TEST(CloudBindingTest, ARigidMotionOfTheWholeBodyMovesEveryPointExactly) {
   const auto binding = bindCloudSequence(clouds, trackOf({joints}), {}).value();
   ASSERT_EQ(binding.status(0), FrameBinding::Bound);
   EXPECT_EQ(binding.droppedPoints(0), 0);
-  std::vector<BoneMotion> motions;
-  boneMotions(JointSet::kinectV1(), joints, moved, motions);
-  for (const SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {
-    std::vector<Eigen::Vector3f> posed;
-    skinPoints(clouds.xs(0), clouds.ys(0), clouds.zs(0), binding.influences(0), motions, method,
-               posed);
-    ASSERT_EQ(posed.size(), cloud.size());
-    double worst = 0.0;
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-      worst = std::max(worst, static_cast<double>((posed[i] - (turn * cloud[i] + shift)).norm()));
-    EXPECT_LT(worst, 1e-4) << toString(method);
+  // A rigid motion changes no bone's length, so stretching bones changes nothing either.
+  for (const bool stretchBones : {false, true}) {
+    std::vector<BoneMotion> motions;
+    boneMotions(JointSet::kinectV1(), joints, moved, motions, stretchBones);
+    for (const SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {
+      std::vector<Eigen::Vector3f> posed;
+      skinPoints(clouds.xs(0), clouds.ys(0), clouds.zs(0), binding.influences(0), motions, method,
+                 posed);
+      ASSERT_EQ(posed.size(), cloud.size());
+      double worst = 0.0;
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        worst = std::max(worst, static_cast<double>((posed[i] - (turn * cloud[i] + shift)).norm()));
+      EXPECT_LT(worst, 1e-4) << toString(method) << (stretchBones ? ", stretching" : "");
+    }
   }
 }
 
@@ -155,6 +160,76 @@ TEST(CloudBindingTest, BendingAnArmFollowsTheTrueSurface) {
     // zero; the voxel leaf is 2 cm.
     EXPECT_LT(error, 0.012) << toString(method);
     EXPECT_LT(error, 0.5 * unposed) << toString(method);
+  }
+}
+
+TEST(CloudBindingTest, AStretchedBoneTakesItsFleshToBothNewEnds) {
+  // The left forearm lengthened by 10 % (the wrist and the hand move along it, the hand's own
+  // length unchanged). On the synthetic body a point of the forearm's flesh at a share u of the
+  // way from the elbow moves u times the change along the arm, and the hand all of it.
+  BodyFixture fixture;
+  const SyntheticBodyClouds fullResolution(fixture.body, fixture.intrinsics, 0.0);
+  const auto from = standingJoints(fixture.body, restPose(fixture.body));
+  const Eigen::Vector3f elbow = from[SynthJoint::ElbowLeft], wrist = from[SynthJoint::WristLeft];
+  const Eigen::Vector3f change = 0.1F * (wrist - elbow);
+  auto to = from;
+  to[SynthJoint::WristLeft] += change;
+  to[SynthJoint::HandLeft] += change;
+  const TruthAt truth = fullResolution.truthAt(from).value();
+  const auto clouds = sequenceOf({truth.cloud});
+  const auto binding = bindCloudSequence(clouds, trackOf({from}), {}).value();
+  // Where each point near the wrist belongs on the lengthened arm, by the primitive it lies on.
+  std::vector<std::size_t> nearWrist;
+  std::vector<Eigen::Vector3f> expected;
+  for (std::size_t i = 0; i < truth.cloud.size(); ++i) {
+    const Eigen::Vector3f& p = truth.cloud[i];
+    if ((p - wrist).norm() > 0.08F) continue;
+    const BodyPrimitive* on = &truth.body.front();
+    for (const BodyPrimitive& primitive : truth.body) {
+      if (std::abs(primitive.signedDistance(p.cast<double>())) <
+          std::abs(on->signedDistance(p.cast<double>())))
+        on = &primitive;
+    }
+    float share = 0.0F;
+    if (on->part == BodyPart::ForearmLeft) {
+      share =
+          std::clamp((p - elbow).dot(wrist - elbow) / (wrist - elbow).squaredNorm(), 0.0F, 1.0F);
+    } else if (on->part == BodyPart::HandLeft) {
+      share = 1.0F;
+    } else {
+      continue;
+    }
+    nearWrist.push_back(i);
+    expected.push_back(p + share * change);
+  }
+  ASSERT_GT(nearWrist.size(), 30U);
+  const double lengthChange = change.norm();
+  for (const SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {
+    struct Miss {
+      double mean = 0.0, worst = 0.0;
+    };
+    const auto miss = [&](bool stretchBones) {
+      std::vector<BoneMotion> motions;
+      boneMotions(JointSet::kinectV1(), from, to, motions, stretchBones);
+      std::vector<Eigen::Vector3f> posed;
+      skinPoints(clouds.xs(0), clouds.ys(0), clouds.zs(0), binding.influences(0), motions, method,
+                 posed);
+      Miss out;
+      for (std::size_t k = 0; k < nearWrist.size(); ++k) {
+        const double d = (posed[nearWrist[k]] - expected[k]).norm();
+        out.mean += d / static_cast<double>(nearWrist.size());
+        out.worst = std::max(out.worst, d);
+      }
+      return out;
+    };
+    const Miss rigid = miss(false), stretched = miss(true);
+    // Rigid, the forearm's midpoint lands on the new midpoint and its wrist end falls short by
+    // up to half the change (less where the hand bone, moved in full, shares the point).
+    EXPECT_GT(rigid.mean, 0.12 * lengthChange) << toString(method);
+    EXPECT_GT(rigid.worst, 0.2 * lengthChange) << toString(method);
+    // Stretched, only the blend with the hand bone near the wrist is left (2 % of 2.6 cm).
+    EXPECT_LT(stretched.mean, 0.04 * lengthChange) << toString(method);
+    EXPECT_LT(stretched.worst, 0.1 * lengthChange) << toString(method);
   }
 }
 

@@ -1,6 +1,7 @@
 // Walks of a synthetic capture's person clouds through its motion graph, against the true body
-// surface at the walk's smoothed pose: posing and blending beat the naive cut, and a seam's
-// jump falls inside the clip's own frame-to-frame motion.
+// surface at the walk's smoothed pose: posing and blending beat the naive cut, a seam's jump
+// falls inside the clip's own frame-to-frame motion, and stretching bones to the skeleton's
+// lengths changes little.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <optional>
 
 #include "segue/analysis/MotionGraphBuilder.h"
+#include "segue/analysis/TemporalSmoothing.h"
 #include "segue/cloud/CaptureSegmentation.h"
 #include "segue/skinning/WalkCloudMetrics.h"
 #include "segue/synth/SyntheticCapture.h"
@@ -102,8 +104,16 @@ TEST(WalkCloudsTest, PosedSeamsLieOnTheTrueBodyAndJumpNoMoreThanTheClipsOwnMotio
   const WalkScene& s = scene();
   const WalkCloudMeasures naive = measure(animate({.warp = false}));
   int smoothedSeams = 0;
-  for (const SeamBlend blend : {SeamBlend::None, SeamBlend::Dissolve, SeamBlend::Morph}) {
-    const WalkCloudMeasures posed = measure(animate({.blend = blend}));
+  struct Variant {
+    const char* name;
+    WalkCloudOptions options;
+  };
+  for (const Variant& variant :
+       {Variant{"none", {.blend = SeamBlend::None}},
+        Variant{"none, stretched bones", {.blend = SeamBlend::None, .stretchBones = true}},
+        Variant{"dissolve", {.blend = SeamBlend::Dissolve}},
+        Variant{"morph", {.blend = SeamBlend::Morph}}}) {
+    const WalkCloudMeasures posed = measure(animate(variant.options));
     ASSERT_EQ(posed.seams.size(), naive.seams.size());
     for (std::size_t i = 0; i < posed.seams.size(); ++i) {
       const SeamCloudMeasure& seam = posed.seams[i];
@@ -115,7 +125,7 @@ TEST(WalkCloudsTest, PosedSeamsLieOnTheTrueBodyAndJumpNoMoreThanTheClipsOwnMotio
       }
       ++smoothedSeams;
       // The table of docs/cloud-animation.md.
-      std::cout << toString(blend) << " seam " << seam.frame << ": surface " << seam.surfaceMean
+      std::cout << variant.name << " seam " << seam.frame << ": surface " << seam.surfaceMean
                 << " (cut " << cut.surfaceMean << "), Chamfer " << seam.truthMean << " (cut "
                 << cut.truthMean << "), jump " << seam.jump << " (cut " << cut.jump
                 << "), within-clip p95 " << naive.withinClipP95 << "\n";
@@ -123,16 +133,61 @@ TEST(WalkCloudsTest, PosedSeamsLieOnTheTrueBodyAndJumpNoMoreThanTheClipsOwnMotio
       // points lie where the body was before smoothing moved it (by a millimetre or more at
       // the seams with a real jump, where posing must halve the error at least).
       EXPECT_LT(seam.surfaceMean, cut.surfaceMean > 0.001 ? 0.5 * cut.surfaceMean : cut.surfaceMean)
-          << toString(blend) << ", seam after walk frame " << seam.frame;
-      EXPECT_LT(seam.surfaceMean, 0.001) << toString(blend);
+          << variant.name << ", seam after walk frame " << seam.frame;
+      EXPECT_LT(seam.surfaceMean, 0.001) << variant.name;
       EXPECT_LE(seam.jump, naive.withinClipP95)
-          << toString(blend) << ", seam after walk frame " << seam.frame;
+          << variant.name << ", seam after walk frame " << seam.frame;
     }
   }
-  EXPECT_GE(smoothedSeams, 6);
+  EXPECT_GE(smoothedSeams, 8);
   EXPECT_EQ(naive.heldFrames, 0);
   // Captured frames are the truth itself here (no sensor noise): the floor of the measures.
   EXPECT_LT(naive.capturedSurfaceMean, 0.0005);
+}
+
+TEST(WalkCloudsTest, WithTheSensorSkeletonStretchingBonesChangesTheSeamsByLittle) {
+  // Posed by the sensor's skeleton (smoothed over time, as `segue animate` poses), whose bone
+  // lengths wander by centimetres from frame to frame: the truth's bones keep their lengths, so
+  // stretching the flesh to the skeleton's follows the skeleton's errors as much as the body.
+  const WalkScene& s = scene();
+  std::vector<SkeletonTrack> sensor;
+  std::vector<CloudBinding> bindings;
+  for (const auto& clip : s.clips) {
+    sensor.push_back(smoothTrackOverTime(clip->sensor(), kDefaultPoseSmoothingFrames).value());
+    bindings.push_back(bindCloudSequence(clip->clouds, sensor.back(), {}).value());
+  }
+  std::vector<const SkeletonTrack*> tracks;
+  std::vector<WalkCloudClip> clips = s.cloudClips();
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    tracks.push_back(&sensor[c]);
+    clips[c].binding = &bindings[c];
+    clips[c].skeleton = &sensor[c];
+  }
+  StitchOptions stitch;
+  stitch.smoothing.replacedFrames = 3;
+  const StitchedWalk posedWalk = stitchGraphWalk(s.walk, s.graph, tracks, stitch).value();
+  const auto measureSensor = [&](bool stretchBones) {
+    return measure(
+        WalkCloudAnimation::create(s.walk, posedWalk, clips,
+                                   {.blend = SeamBlend::None, .stretchBones = stretchBones})
+            .value());
+  };
+  const WalkCloudMeasures rigid = measureSensor(false), stretched = measureSensor(true);
+  int smoothedSeams = 0;
+  for (std::size_t i = 0; i < rigid.seams.size(); ++i) {
+    if (posedWalk.seams[i].replacedEachSide == 0) continue;
+    ++smoothedSeams;
+    const SeamCloudMeasure& a = rigid.seams[i];
+    const SeamCloudMeasure& b = stretched.seams[i];
+    // The table of docs/cloud-animation.md.
+    std::cout << "sensor skeleton, seam " << a.frame << ": surface " << a.surfaceMean
+              << " (stretched " << b.surfaceMean << "), Chamfer " << a.truthMean << " (stretched "
+              << b.truthMean << "), jump " << a.jump << " (stretched " << b.jump << ")\n";
+    EXPECT_NEAR(b.surfaceMean, a.surfaceMean, 0.05 * a.surfaceMean) << "seam " << a.frame;
+    EXPECT_NEAR(b.truthMean, a.truthMean, 0.05 * a.truthMean) << "seam " << a.frame;
+    EXPECT_NEAR(b.jump, a.jump, 0.05 * a.jump) << "seam " << a.frame;
+  }
+  EXPECT_GE(smoothedSeams, 3);
 }
 
 TEST(WalkCloudsTest, AwayFromSeamsTheCapturedCloudIsShownUntouched) {

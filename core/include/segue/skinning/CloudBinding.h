@@ -2,8 +2,9 @@
 // The person's captured points bound to their skeleton, so that a frame's cloud can be posed by
 // another skeleton (docs/cloud-animation.md): every point takes up to four bones with weights
 // that fall off smoothly with the distance to each bone, so that the flesh around an elbow or a
-// shoulder bends with both bones instead of tearing. A pose change moves each bone rigidly
-// (bone transforms below); linear blend or dual-quaternion skinning mixes the bones' motions.
+// shoulder bends with both bones instead of tearing. A pose change moves each bone rigidly,
+// optionally stretched along its axis (bone motions below); linear blend or dual-quaternion
+// skinning mixes the bones' motions.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -124,10 +125,17 @@ Result<CloudBinding> loadOrBindCloudSequence(const PersonCloudSequence& clouds,
                                              const ProgressReporter& progress = {},
                                              bool* fromCache = nullptr);
 
-// A bone's rigid motion from one skeleton to another: x' = rotation * x + translation.
+// A bone's motion from one skeleton to another: x' = rotation * x + translation, and, for a
+// bone that stretches, a shift along its new axis that grows from -stretch / 2 at its start to
+// +stretch / 2 at its end: a point at u = clamp(dot(x - stretchStart, stretchAxis), 0, 1) along
+// the bone (0 at the start, 1 at the end) moves (u - 0.5) * stretch more. A rigid bone has
+// stretch zero.
 struct BoneMotion {
   Eigen::Quaternionf rotation = Eigen::Quaternionf::Identity();
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();
+  Eigen::Vector3f stretchStart = Eigen::Vector3f::Zero();  // the bone's start in the `from` pose
+  Eigen::Vector3f stretchAxis = Eigen::Vector3f::Zero();   // its axis there over length squared
+  Eigen::Vector3f stretch = Eigen::Vector3f::Zero();       // (new length - old) * new unit axis
 };
 
 // The motion of every bone of `joints` (JointSet::bones() order) taking the pose `from` onto
@@ -135,12 +143,16 @@ struct BoneMotion {
 // (pelvis, spine, shoulders, hips: a best-fit rotation and translation), and bones between two
 // trunk joints move with it rigidly; every other bone swings from the trunk's rotation onto its
 // own direction, so a limb keeps the trunk's twist, which joint positions cannot tell, and its
-// midpoint goes to its midpoint, sharing any difference in length between its ends.
+// midpoint goes to its midpoint. With `stretchBones`, such a bone also stretches by its change
+// of length, so that both its ends land on their new joints; trunk bones stay rigid (the trunk's
+// flesh keeps its shape, and a change in the distance between trunk joints is mostly the
+// skeleton's error). Without it, the ends share the change of length.
 void boneMotions(const JointSet& joints, std::span<const Eigen::Vector3f> from,
-                 std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out);
+                 std::span<const Eigen::Vector3f> to, std::vector<BoneMotion>& out,
+                 bool stretchBones = false);
 
 // Poses bound points: appends the skinned position of every kept point (dropped points are
-// skipped) to `out`.
+// skipped) to `out`. Each bone's stretch is weighted like its rigid motion and added after it.
 void skinPoints(std::span<const float> xs, std::span<const float> ys, std::span<const float> zs,
                 std::span<const PointInfluence> influences, std::span<const BoneMotion> motions,
                 SkinningMethod method, std::vector<Eigen::Vector3f>& out);

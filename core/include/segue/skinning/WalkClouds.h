@@ -41,6 +41,10 @@ struct WalkCloudOptions {
   bool warp = true;
   SeamBlend blend = SeamBlend::Dissolve;  // chosen by measurement (docs/cloud-animation.md)
   SkinningMethod skinning = SkinningMethod::DualQuaternion;
+  // Limb bones stretch along their axis to the smoothed skeleton's bone lengths (boneMotions),
+  // instead of moving rigidly with both ends off by half the change. Off: it did not improve the
+  // truth measures (docs/cloud-animation.md, section 5).
+  bool stretchBones = false;
 };
 
 // One clip of the graph: its person clouds, their binding and the skeleton they were bound to

@@ -9,6 +9,7 @@
 
 #include "segue/skinning/CloudBinding.h"
 #include "segue/skinning/WalkCloudMetrics.h"
+#include "segue/skinning/WalkClouds.h"
 #include "segue/synth/BodyKinematics.h"
 
 namespace segue {
@@ -128,6 +129,58 @@ void BM_SeamJump(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(a.size());
 }
 BENCHMARK(BM_SeamJump)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// A long walk's measures: a 30-frame clip of the 2 cm grid body played over and over (a
+// self-loop every 30 frames, three frames smoothed each side), measured without truth. Memory
+// is what this watches (run it alone under /usr/bin/time -v): measuring holds a few frames at a
+// time, not the walk.
+void BM_MeasureWalk(benchmark::State& state) {
+  const Frame& f = frame(0.02);
+  constexpr std::int64_t kClipFrames = 30;
+  const std::int64_t walkFrames = state.range(0);
+  PersonCloudSequence clouds;
+  SkeletonTrack skeleton("clip", TrackRole::GroundTruth, sharedJointSet(JointSet::kinectV1()));
+  const std::vector<TrackingState> states(20, TrackingState::Tracked);
+  const std::vector<float> confidences(20, 1.0F);
+  for (std::int64_t c = 0; c < kClipFrames; ++c) {
+    clouds.append(f.clouds.points(0), FrameSegmentation::Ok);
+    skeleton.appendFrame(static_cast<double>(c) / 30.0, f.from, states, confidences);
+  }
+  const CloudBinding binding = bindCloudSequence(clouds, skeleton, {}).value();
+  GraphWalk walk;
+  // Posing reads the smoothed track and the seams only.
+  StitchedWalk stitched{
+      .raw = skeleton,
+      .smoothed = SkeletonTrack("walk", TrackRole::GroundTruth, skeleton.jointSetPtr()),
+      .seams = {}};
+  for (std::int64_t t = 0; t < walkFrames; t += kClipFrames) {
+    if (!walk.segments.empty()) {
+      walk.connections.push_back({.kind = EdgeKind::SelfLoop, .cost = 0.0F});
+      stitched.seams.push_back({.frame = t - 1,
+                                .connection = static_cast<int>(walk.segments.size()) - 1,
+                                .replacedEachSide = 3,
+                                .jointsSmoothed = 20});
+    }
+    walk.segments.push_back({.clip = 0, .firstFrame = 0, .lastFrame = kClipFrames - 1});
+    for (std::int64_t c = 0; c < kClipFrames; ++c) {
+      // Frames next to a seam are posed onto the other pose, as smoothing would move them.
+      const bool nearSeam = c < 3 || c >= kClipFrames - 3;
+      stitched.smoothed.appendFrame(static_cast<double>(t + c) / 30.0, nearSeam ? f.to : f.from,
+                                    states, confidences);
+    }
+  }
+  const auto animation =
+      WalkCloudAnimation::create(walk, stitched, {{"clip", &clouds, &binding, &skeleton}},
+                                 {.blend = SeamBlend::None})
+          .value();
+  for (auto _ : state) {
+    auto measures = measureWalkClouds(animation, {});
+    benchmark::DoNotOptimize(measures);
+  }
+  state.counters["frames"] = static_cast<double>(animation.frameCount());
+  state.counters["points"] = static_cast<double>(f.clouds.pointCount());
+}
+BENCHMARK(BM_MeasureWalk)->Arg(300)->Arg(3000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace segue

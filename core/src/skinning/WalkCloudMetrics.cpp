@@ -3,9 +3,10 @@
 #include <pcl/filters/voxel_grid.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
-#include <set>
+#include <span>
 
 #include "NearestPoints.h"
 #include "segue/synth/DepthRenderer.h"
@@ -75,20 +76,41 @@ double meanSurfaceDistance(std::span<const Eigen::Vector3f> points,
 
 namespace {
 
-Result<AgainstTruth> againstTruth(std::span<const std::int64_t> frames,
-                                  const std::vector<WalkCloudFrame>& shown,
-                                  const TruthSource& truth) {
+// One shown frame against its truth.
+struct TruthMeasure {
+  Status status = Status::ok();  // the truth's, when it could not be had
+  bool measured = false;         // false for a frame without points
+  double chamferMean = 0.0, chamferP95 = 0.0, surface = 0.0;
+};
+
+TruthMeasure measureAgainstTruth(const WalkCloudAnimation& animation, const TruthSource& truth,
+                                 std::int64_t t, WalkCloudFrame& shown) {
+  TruthMeasure out;
+  auto at = truth(t);
+  if (!at) {
+    out.status = at.status();
+    return out;
+  }
+  animation.render(t, shown);
+  auto d = chamferDistance(shown.points, at->cloud);
+  if (!d) return out;
+  out.measured = true;
+  out.chamferMean = d->mean;
+  out.chamferP95 = d->p95;
+  out.surface = meanSurfaceDistance(shown.points, at->body);
+  return out;
+}
+
+// Frames' truth measures pooled in frame order (so the sums do not depend on the threads).
+Result<AgainstTruth> pooled(std::span<const TruthMeasure> frames) {
   double chamfer = 0.0, worst = 0.0, surface = 0.0;
   AgainstTruth out;
-  for (const std::int64_t t : frames) {
-    auto at = truth(t);
-    if (!at) return at.status();
-    const auto& points = shown[static_cast<std::size_t>(t)].points;
-    auto d = chamferDistance(points, at->cloud);
-    if (!d) continue;
-    chamfer += d->mean;
-    worst = std::max(worst, d->p95);
-    surface += meanSurfaceDistance(points, at->body);
+  for (const TruthMeasure& m : frames) {
+    if (!m.status) return m.status;
+    if (!m.measured) continue;
+    chamfer += m.chamferMean;
+    worst = std::max(worst, m.chamferP95);
+    surface += m.surface;
     ++out.frames;
   }
   if (out.frames > 0) {
@@ -99,8 +121,28 @@ Result<AgainstTruth> againstTruth(std::span<const std::int64_t> frames,
   return out;
 }
 
+// The mean nearest-neighbour distance between walk frames t and t + 1, NaN where one is empty.
+double jumpAfter(const WalkCloudAnimation& animation, std::int64_t t, WalkCloudFrame& a,
+                 WalkCloudFrame& b) {
+  animation.render(t, a);
+  animation.render(t + 1, b);
+  auto d = chamferDistance(a.points, b.points);
+  return d ? d->mean : kNaN;
+}
+
+// The shown frames one seam's measures read.
+struct SeamRun {
+  std::int64_t first = 0, last = 0;  // measured against the truth
+  std::int64_t firstPair = 0;        // jumps from frame firstPair + k to the next, k < pairs
+  std::int64_t pairs = 0;
+};
+
 }  // namespace
 
+// Every jump renders its own two frames, and every truth frame its own, where it is measured:
+// memory holds two frames a thread, however long the walk (pairs at the within-clip stride share
+// no frames; a seam's frames are posed once for each jump they take part in, which costs little
+// beside the jump's nearest-neighbour search).
 Result<WalkCloudMeasures> measureWalkClouds(const WalkCloudAnimation& animation,
                                             const TruthSource& truth,
                                             const WalkCloudMeasureOptions& options,
@@ -110,121 +152,141 @@ Result<WalkCloudMeasures> measureWalkClouds(const WalkCloudAnimation& animation,
   }
   const std::int64_t frames = animation.frameCount();
   // Which frames each measure needs.
-  struct SeamRun {
-    std::int64_t first = 0, last = 0;  // shown frames measured against the truth
-  };
   std::vector<SeamRun> runs;
   std::vector<char> inSeam(static_cast<std::size_t>(frames), 0);
   for (const StitchedSeam& seam : animation.seams()) {
     const int n = std::max(seam.replacedEachSide, 1);
-    SeamRun run{std::max<std::int64_t>(seam.frame - n + 1, 0),
-                std::min<std::int64_t>(seam.frame + n, frames - 1)};
+    SeamRun run{.first = std::max<std::int64_t>(seam.frame - n + 1, 0),
+                .last = std::min<std::int64_t>(seam.frame + n, frames - 1)};
+    run.firstPair = std::max<std::int64_t>(run.first - 1, 0);
+    run.pairs = std::max<std::int64_t>(std::min(run.last, frames - 2) - run.firstPair + 1, 0);
     runs.push_back(run);
-    for (std::int64_t t = std::max<std::int64_t>(run.first - 1, 0);
-         t <= std::min(run.last + 1, frames - 1); ++t)
+    for (std::int64_t t = run.firstPair; t <= std::min(run.last + 1, frames - 1); ++t)
       inSeam[static_cast<std::size_t>(t)] = 1;
   }
-  std::vector<std::int64_t> withinPairs;
+  std::vector<char> needed(inSeam);
+  // Jumps: the within-clip pairs first, then each seam's run.
+  std::vector<std::int64_t> pairs;
   for (std::int64_t t = 0; t + 1 < frames; t += options.withinClipStride) {
     const WalkFramePlan& a = animation.plan(t);
     const WalkFramePlan& b = animation.plan(t + 1);
     if (inSeam[static_cast<std::size_t>(t)] || inSeam[static_cast<std::size_t>(t) + 1]) continue;
     if (a.clip != b.clip || b.frame != a.frame + 1) continue;
-    withinPairs.push_back(t);
+    pairs.push_back(t);
+    needed[static_cast<std::size_t>(t)] = needed[static_cast<std::size_t>(t) + 1] = 1;
   }
+  const std::size_t withinPairs = pairs.size();
+  for (const SeamRun& run : runs) {
+    for (std::int64_t k = 0; k < run.pairs; ++k)
+      pairs.push_back(run.firstPair + k);
+  }
+  // Truth frames: each seam's run, then captured frames spread over the walk.
   std::vector<std::int64_t> truthFrames;
+  std::size_t seamTruthFrames = 0;
   if (truth) {
+    for (const SeamRun& run : runs) {
+      for (std::int64_t t = run.first; t <= run.last; ++t)
+        truthFrames.push_back(t);
+    }
+    seamTruthFrames = truthFrames.size();
     std::vector<std::int64_t> outside;
     for (std::int64_t t = 0; t < frames; ++t) {
       if (!inSeam[static_cast<std::size_t>(t)]) outside.push_back(t);
     }
     const std::size_t want =
         std::min(outside.size(), static_cast<std::size_t>(options.capturedTruthFrames));
-    for (std::size_t i = 0; i < want; ++i)
-      truthFrames.push_back(outside[i * outside.size() / want]);
-  }
-  std::set<std::int64_t> needed;
-  for (const std::int64_t t : withinPairs) {
-    needed.insert(t);
-    needed.insert(t + 1);
-  }
-  for (const SeamRun& run : runs) {
-    for (std::int64_t t = std::max<std::int64_t>(run.first - 1, 0);
-         t <= std::min(run.last + 1, frames - 1); ++t)
-      needed.insert(t);
-  }
-  needed.insert(truthFrames.begin(), truthFrames.end());
-  const std::vector<std::int64_t> order(needed.begin(), needed.end());
-  std::vector<WalkCloudFrame> shown(static_cast<std::size_t>(frames));
-  std::int64_t done = 0;
-#pragma omp parallel for schedule(dynamic, 4)
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    animation.render(order[i], shown[static_cast<std::size_t>(order[i])]);
-#pragma omp critical(segue_walk_measure_progress)
-    {
-      ++done;
-      if (done % 32 == 0) {
-        progress.report(0.6 * static_cast<double>(done) / static_cast<double>(order.size()),
-                        "posing the walk's clouds");
-      }
+    for (std::size_t i = 0; i < want; ++i) {
+      const std::int64_t t = outside[i * outside.size() / want];
+      truthFrames.push_back(t);
+      needed[static_cast<std::size_t>(t)] = 1;
     }
   }
-  if (progress.cancelled()) return Status(StatusCode::Cancelled, "measuring cancelled");
 
   WalkCloudMeasures measures;
+  // A frame that cannot be shown is held (or empty) in its render.
   for (std::int64_t t = 0; t < frames; ++t) {
-    const WalkFrameKind kind = shown[static_cast<std::size_t>(t)].kind;
-    if (needed.count(t) != 0 && (kind == WalkFrameKind::Held || kind == WalkFrameKind::Empty))
-      ++measures.heldFrames;
+    if (needed[static_cast<std::size_t>(t)] && !animation.canShow(t)) ++measures.heldFrames;
   }
-  const auto jump = [&](std::int64_t t) {
-    const auto& a = shown[static_cast<std::size_t>(t)].points;
-    const auto& b = shown[static_cast<std::size_t>(t) + 1].points;
-    auto d = chamferDistance(a, b);
-    return d ? d->mean : kNaN;
+
+  // A truth frame costs about two jumps (the truth's render, then one nearest-neighbour search
+  // each way and the surface distance).
+  const double work = static_cast<double>(pairs.size() + 2 * truthFrames.size());
+  std::int64_t done = 0;
+  std::atomic<bool> cancelled = false;
+  const auto finished = [&](std::int64_t units, const char* message) {
+    if (progress.cancelled()) cancelled = true;
+#pragma omp critical(segue_walk_measure_progress)
+    {
+      const std::int64_t before = done;
+      done += units;
+      if (done / 32 != before / 32) progress.report(static_cast<double>(done) / work, message);
+    }
   };
-  measures.withinClipJumps.resize(withinPairs.size());
-#pragma omp parallel for schedule(dynamic, 4)
-  for (std::size_t i = 0; i < withinPairs.size(); ++i)
-    measures.withinClipJumps[i] = jump(withinPairs[i]);
+
+  std::vector<double> jumps(pairs.size(), kNaN);
+#pragma omp parallel
+  {
+    WalkCloudFrame a, b;
+#pragma omp for schedule(dynamic, 4)
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (cancelled) continue;
+      jumps[i] = jumpAfter(animation, pairs[i], a, b);
+      finished(1, "measuring the walk's jumps between frames");
+    }
+  }
+  std::vector<TruthMeasure> truths(truthFrames.size());
+#pragma omp parallel
+  {
+    WalkCloudFrame shown;
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t i = 0; i < truthFrames.size(); ++i) {
+      if (cancelled) continue;
+      truths[i] = measureAgainstTruth(animation, truth, truthFrames[i], shown);
+      finished(2, "measuring the walk against the truth");
+    }
+  }
+  if (cancelled || progress.cancelled()) {
+    return Status(StatusCode::Cancelled, "measuring cancelled");
+  }
+
+  measures.withinClipJumps.assign(jumps.begin(),
+                                  jumps.begin() + static_cast<std::ptrdiff_t>(withinPairs));
   std::erase_if(measures.withinClipJumps, [](double d) { return std::isnan(d); });
   measures.withinClipMedian = percentile(measures.withinClipJumps, 0.5);
   measures.withinClipP95 = percentile(measures.withinClipJumps, 0.95);
-  progress.report(0.75, "measuring seam jumps");
 
   measures.seams.resize(runs.size());
+  std::size_t pair = withinPairs, truthFrame = 0;
   for (std::size_t s = 0; s < runs.size(); ++s) {
     const StitchedSeam& seam = animation.seams()[s];
+    const SeamRun& run = runs[s];
     SeamCloudMeasure& m = measures.seams[s];
     m.seam = static_cast<int>(s);
     m.frame = seam.frame;
-    m.jumpAtSeam = seam.frame + 1 < frames ? jump(seam.frame) : kNaN;
+    m.jumpAtSeam = kNaN;
     m.jump = 0.0;
-    for (std::int64_t t = std::max<std::int64_t>(runs[s].first - 1, 0);
-         t <= std::min(runs[s].last, frames - 2); ++t) {
-      const double d = jump(t);
+    for (std::int64_t k = 0; k < run.pairs; ++k, ++pair) {
+      const double d = jumps[pair];
+      if (run.firstPair + k == seam.frame) m.jumpAtSeam = d;
       if (!std::isnan(d)) m.jump = std::max(m.jump, d);
     }
     m.truthMean = kNaN;
     m.truthP95 = kNaN;
     m.surfaceMean = kNaN;
     if (!truth) continue;
-    std::vector<std::int64_t> run;
-    for (std::int64_t t = runs[s].first; t <= runs[s].last; ++t)
-      run.push_back(t);
-    auto against = againstTruth(run, shown, truth);
+    const auto count = static_cast<std::size_t>(run.last - run.first + 1);
+    auto against = pooled(std::span(truths).subspan(truthFrame, count));
+    truthFrame += count;
     if (!against) return against.status();
     m.truthMean = against->chamferMean;
     m.truthP95 = against->worstP95;
     m.surfaceMean = against->surfaceMean;
     m.framesMeasured = against->frames;
-    progress.report(0.75 + 0.2 * static_cast<double>(s + 1) / static_cast<double>(runs.size()),
-                    "measuring seams against the truth");
   }
   measures.capturedTruthMean = kNaN;
   measures.capturedSurfaceMean = kNaN;
-  if (truth && !truthFrames.empty()) {
-    auto against = againstTruth(truthFrames, shown, truth);
+  if (truth && truthFrames.size() > seamTruthFrames) {
+    auto against = pooled(std::span(truths).subspan(seamTruthFrames));
     if (!against) return against.status();
     measures.capturedTruthMean = against->chamferMean;
     measures.capturedSurfaceMean = against->surfaceMean;

@@ -1,10 +1,11 @@
 // Walks of a synthetic capture's person clouds through its motion graph, against the true body
 // surface at the walk's smoothed pose: posing and blending beat the naive cut, a seam's jump
-// falls inside the clip's own frame-to-frame motion, and stretching bones to the skeleton's
-// lengths changes little.
+// falls inside the clip's own frame-to-frame motion, stretching bones to the skeleton's lengths
+// changes little, and the measures, rendered frame by frame, equal their definitions.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -239,41 +240,230 @@ TEST(WalkCloudsTest, ABlendedFrameTakesPointsFromBothSidesAndSaysWhichIsWhich) {
   EXPECT_GE(blended, 12);
 }
 
-TEST(WalkCloudsTest, AFrameWithoutAPersonIsHeldAndSaysWhichCaptureAndFrame) {
+// The scene's clips with the person missing from one frame the walk shows outside a seam.
+struct PersonMissing {
+  int clip = 0;
+  std::int64_t clipFrame = 0, walkFrame = 0;
+  PersonCloudSequence clouds;
+  CloudBinding binding;
+  std::vector<WalkCloudClip> clips;
+};
+
+std::unique_ptr<PersonMissing> withPersonMissing() {
   const WalkScene& s = scene();
   const WalkCloudAnimation original = animate({});
-  // The same clouds with the person missing from one frame the walk shows outside a seam.
-  std::int64_t walkFrame = 6;
-  while (original.plan(walkFrame).seam >= 0)
-    ++walkFrame;
-  const int clipIndex = original.plan(walkFrame).clip;
-  const std::int64_t missing = original.plan(walkFrame).frame;
-  const SceneClip& clip = *s.clips[static_cast<std::size_t>(clipIndex)];
-  PersonCloudSequence clouds;
+  auto out = std::make_unique<PersonMissing>();
+  out->walkFrame = 6;
+  while (original.plan(out->walkFrame).seam >= 0)
+    ++out->walkFrame;
+  out->clip = original.plan(out->walkFrame).clip;
+  out->clipFrame = original.plan(out->walkFrame).frame;
+  const SceneClip& clip = *s.clips[static_cast<std::size_t>(out->clip)];
   for (std::int64_t f = 0; f < clip.clouds.frameCount(); ++f) {
-    if (f == missing) {
-      clouds.append({}, FrameSegmentation::NoPerson);
+    if (f == out->clipFrame) {
+      out->clouds.append({}, FrameSegmentation::NoPerson);
     } else {
-      clouds.append(clip.clouds.points(f), clip.clouds.outcome(f));
+      out->clouds.append(clip.clouds.points(f), clip.clouds.outcome(f));
     }
   }
-  const CloudBinding binding = bindCloudSequence(clouds, clip.truth(), {}).value();
-  std::vector<WalkCloudClip> clips = s.cloudClips();
-  clips[static_cast<std::size_t>(clipIndex)].clouds = &clouds;
-  clips[static_cast<std::size_t>(clipIndex)].binding = &binding;
+  out->binding = bindCloudSequence(out->clouds, clip.truth(), {}).value();
+  out->clips = s.cloudClips();
+  out->clips[static_cast<std::size_t>(out->clip)].clouds = &out->clouds;
+  out->clips[static_cast<std::size_t>(out->clip)].binding = &out->binding;
+  return out;
+}
+
+TEST(WalkCloudsTest, AFrameWithoutAPersonIsHeldAndSaysWhichCaptureAndFrame) {
+  const WalkScene& s = scene();
+  const auto missing = withPersonMissing();
   const WalkCloudAnimation animation =
-      WalkCloudAnimation::create(s.walk, *s.stitched, clips, {}).value();
+      WalkCloudAnimation::create(s.walk, *s.stitched, missing->clips, {}).value();
   WalkCloudFrame frame;
-  animation.render(walkFrame, frame);
+  animation.render(missing->walkFrame, frame);
   EXPECT_EQ(frame.kind, WalkFrameKind::Held);
-  EXPECT_NE(frame.note.find("capture 'clip" + std::to_string(clipIndex) + "', frame " +
-                            std::to_string(missing)),
+  EXPECT_NE(frame.note.find("capture 'clip" + std::to_string(missing->clip) + "', frame " +
+                            std::to_string(missing->clipFrame)),
             std::string::npos)
       << frame.note;
   EXPECT_NE(frame.note.find("no person"), std::string::npos) << frame.note;
   WalkCloudFrame previous;
-  animation.render(walkFrame - 1, previous);
+  animation.render(missing->walkFrame - 1, previous);
   EXPECT_EQ(frame.points.size(), previous.points.size());
+}
+
+double percentileOf(std::vector<double> values, double q) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))];
+}
+
+// The measures by their definitions (WalkCloudMetrics.h), from every frame of the walk rendered
+// up front: what measureWalkClouds computed before it rendered frames where it measures them.
+WalkCloudMeasures measuresByDefinition(const WalkCloudAnimation& animation,
+                                       const TruthSource& truth,
+                                       const WalkCloudMeasureOptions& options) {
+  const std::int64_t frames = animation.frameCount();
+  std::vector<WalkCloudFrame> shown(static_cast<std::size_t>(frames));
+  for (std::int64_t t = 0; t < frames; ++t)
+    animation.render(t, shown[static_cast<std::size_t>(t)]);
+  const auto points = [&](std::int64_t t) -> const std::vector<Eigen::Vector3f>& {
+    return shown[static_cast<std::size_t>(t)].points;
+  };
+  const auto jump = [&](std::int64_t t) {
+    auto d = chamferDistance(points(t), points(t + 1));
+    return d ? d->mean : std::nan("");
+  };
+  struct Pooled {
+    double chamfer = std::nan(""), worst = std::nan(""), surface = std::nan("");
+    int frames = 0;
+  };
+  const auto againstTruth = [&](const std::vector<std::int64_t>& ts) {
+    double chamfer = 0.0, worst = 0.0, surface = 0.0;
+    Pooled out;
+    for (const std::int64_t t : ts) {
+      const TruthAt at = truth(t).value();
+      auto d = chamferDistance(points(t), at.cloud);
+      if (!d) continue;
+      chamfer += d->mean;
+      worst = std::max(worst, d->p95);
+      surface += meanSurfaceDistance(points(t), at.body);
+      ++out.frames;
+    }
+    if (out.frames > 0) {
+      out.chamfer = chamfer / out.frames;
+      out.worst = worst;
+      out.surface = surface / out.frames;
+    }
+    return out;
+  };
+  WalkCloudMeasures out;
+  std::vector<char> inSeam(static_cast<std::size_t>(frames), 0), needed(inSeam);
+  std::vector<std::pair<std::int64_t, std::int64_t>> runs;
+  for (const StitchedSeam& seam : animation.seams()) {
+    const int n = std::max(seam.replacedEachSide, 1);
+    runs.emplace_back(std::max<std::int64_t>(seam.frame - n + 1, 0),
+                      std::min<std::int64_t>(seam.frame + n, frames - 1));
+    for (std::int64_t t = std::max<std::int64_t>(runs.back().first - 1, 0);
+         t <= std::min(runs.back().second + 1, frames - 1); ++t)
+      inSeam[static_cast<std::size_t>(t)] = needed[static_cast<std::size_t>(t)] = 1;
+  }
+  for (std::int64_t t = 0; t + 1 < frames; t += options.withinClipStride) {
+    const WalkFramePlan& a = animation.plan(t);
+    const WalkFramePlan& b = animation.plan(t + 1);
+    if (inSeam[static_cast<std::size_t>(t)] || inSeam[static_cast<std::size_t>(t) + 1]) continue;
+    if (a.clip != b.clip || b.frame != a.frame + 1) continue;
+    needed[static_cast<std::size_t>(t)] = needed[static_cast<std::size_t>(t) + 1] = 1;
+    const double d = jump(t);
+    if (!std::isnan(d)) out.withinClipJumps.push_back(d);
+  }
+  out.withinClipMedian = percentileOf(out.withinClipJumps, 0.5);
+  out.withinClipP95 = percentileOf(out.withinClipJumps, 0.95);
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    SeamCloudMeasure m;
+    m.seam = static_cast<int>(s);
+    m.frame = animation.seams()[s].frame;
+    m.jumpAtSeam = m.frame + 1 < frames ? jump(m.frame) : std::nan("");
+    for (std::int64_t t = std::max<std::int64_t>(runs[s].first - 1, 0);
+         t <= std::min(runs[s].second, frames - 2); ++t) {
+      if (!std::isnan(jump(t))) m.jump = std::max(m.jump, jump(t));
+    }
+    std::vector<std::int64_t> run;
+    for (std::int64_t t = runs[s].first; t <= runs[s].second; ++t)
+      run.push_back(t);
+    const Pooled pooled = againstTruth(run);
+    m.truthMean = pooled.chamfer;
+    m.truthP95 = pooled.worst;
+    m.surfaceMean = pooled.surface;
+    m.framesMeasured = pooled.frames;
+    out.seams.push_back(m);
+  }
+  std::vector<std::int64_t> outside, captured;
+  for (std::int64_t t = 0; t < frames; ++t) {
+    if (!inSeam[static_cast<std::size_t>(t)]) outside.push_back(t);
+  }
+  const std::size_t want =
+      std::min(outside.size(), static_cast<std::size_t>(options.capturedTruthFrames));
+  for (std::size_t i = 0; i < want; ++i) {
+    captured.push_back(outside[i * outside.size() / want]);
+    needed[static_cast<std::size_t>(captured.back())] = 1;
+  }
+  const Pooled pooled = againstTruth(captured);
+  out.capturedTruthMean = pooled.chamfer;
+  out.capturedSurfaceMean = pooled.surface;
+  for (std::int64_t t = 0; t < frames; ++t) {
+    const WalkFrameKind kind = shown[static_cast<std::size_t>(t)].kind;
+    if (needed[static_cast<std::size_t>(t)] &&
+        (kind == WalkFrameKind::Held || kind == WalkFrameKind::Empty))
+      ++out.heldFrames;
+  }
+  return out;
+}
+
+// Equal, NaN included: the same frames measured the same way give the same bits.
+void expectSame(double measured, double defined, const std::string& what) {
+  if (std::isnan(defined)) {
+    EXPECT_TRUE(std::isnan(measured)) << what;
+  } else {
+    EXPECT_EQ(measured, defined) << what;
+  }
+}
+
+TEST(WalkCloudsTest, MeasuresRenderedFrameByFrameEqualTheirDefinitions) {
+  const WalkScene& s = scene();
+  // Blended seams and a held frame, measured against the truth.
+  const auto missing = withPersonMissing();
+  const WalkCloudAnimation animation =
+      WalkCloudAnimation::create(s.walk, *s.stitched, missing->clips, {.blend = SeamBlend::Morph})
+          .value();
+  const SyntheticBodyClouds body(s.clips.front()->made.scene->body(),
+                                 *s.clips.front()->made.capture.intrinsics(), 0.02);
+  const TruthSource truth = [&](std::int64_t t) {
+    return body.truthAt(s.stitched->smoothed.positions(t));
+  };
+  const WalkCloudMeasureOptions options{.withinClipStride = 3, .capturedTruthFrames = 8};
+  std::vector<double> reported;
+  const ProgressReporter progress(
+      [&](double fraction, std::string_view) { reported.push_back(fraction); }, {});
+  const WalkCloudMeasures measured = measureWalkClouds(animation, truth, options, progress).value();
+  const WalkCloudMeasures defined = measuresByDefinition(animation, truth, options);
+  EXPECT_EQ(measured.heldFrames, 1);
+  EXPECT_EQ(measured.heldFrames, defined.heldFrames);
+  EXPECT_EQ(measured.withinClipJumps, defined.withinClipJumps);
+  expectSame(measured.withinClipMedian, defined.withinClipMedian, "within-clip median");
+  expectSame(measured.withinClipP95, defined.withinClipP95, "within-clip p95");
+  expectSame(measured.capturedTruthMean, defined.capturedTruthMean, "captured Chamfer");
+  expectSame(measured.capturedSurfaceMean, defined.capturedSurfaceMean, "captured surface");
+  ASSERT_EQ(measured.seams.size(), defined.seams.size());
+  for (std::size_t i = 0; i < defined.seams.size(); ++i) {
+    const SeamCloudMeasure& m = measured.seams[i];
+    const SeamCloudMeasure& d = defined.seams[i];
+    const std::string seam = "seam " + std::to_string(i) + ": ";
+    EXPECT_EQ(m.frame, d.frame);
+    EXPECT_EQ(m.framesMeasured, d.framesMeasured) << seam;
+    expectSame(m.jump, d.jump, seam + "jump");
+    expectSame(m.jumpAtSeam, d.jumpAtSeam, seam + "jump at the seam");
+    expectSame(m.truthMean, d.truthMean, seam + "Chamfer");
+    expectSame(m.truthP95, d.truthP95, seam + "Chamfer p95");
+    expectSame(m.surfaceMean, d.surfaceMean, seam + "surface");
+  }
+  // Progress rises in order to the end.
+  ASSERT_GE(reported.size(), 5U);
+  EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end()));
+  EXPECT_EQ(reported.back(), 1.0);
+}
+
+TEST(WalkCloudsTest, MeasuringStopsWhenCancelled) {
+  const WalkCloudAnimation animation = animate({});
+  const CancellationToken token;
+  int reports = 0;
+  const ProgressReporter progress(
+      [&](double, std::string_view) {
+        if (++reports == 2) token.cancel();
+      },
+      token);
+  const auto measured = measureWalkClouds(animation, {}, {}, progress);
+  ASSERT_FALSE(measured);
+  EXPECT_EQ(measured.status().code(), StatusCode::Cancelled);
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ struct TruthAt {
   std::vector<BodyPrimitive> body;
   std::vector<Eigen::Vector3f> cloud;
 };
+// Called from several threads at once.
 using TruthSource = std::function<Result<TruthAt>(std::int64_t walkFrame)>;
 
 // Mean distance of the points from the body's surface (the nearest primitive's, inside or out):
@@ -79,6 +80,8 @@ struct WalkCloudMeasureOptions {
   int capturedTruthFrames = 24;
 };
 
+// Each measure renders the frames it reads where it reads them, in parallel, so memory holds a
+// few frames a thread however long the walk. Cancelled through `progress`.
 Result<WalkCloudMeasures> measureWalkClouds(const WalkCloudAnimation& animation,
                                             const TruthSource& truth,
                                             const WalkCloudMeasureOptions& options = {},

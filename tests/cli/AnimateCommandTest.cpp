@@ -82,12 +82,18 @@ TEST_F(AnimateCommandTest, TheCachedBindingIsReused) {
                          test::shellQuoted(*scratch_ / "again-1"),
                      scratch_->path());
   ASSERT_EQ(first.exitCode, 0) << first.err;
-  const auto second =
-      test::runSegue("animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --out " +
-                         test::shellQuoted(*scratch_ / "again-2"),
-                     scratch_->path());
+  // Stretching bones poses the same bound clouds: the binding is still the cached one.
+  const auto second = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
+                                         " --walk 2 --stretch-bones --out " +
+                                         test::shellQuoted(*scratch_ / "again-2"),
+                                     scratch_->path());
   ASSERT_EQ(second.exitCode, 0) << second.err;
   EXPECT_NE(second.err.find("(cached)"), std::string::npos) << second.err;
+  const auto report = nlohmann::json::parse(test::readText(*scratch_ / "again-2" / "report.json"));
+  EXPECT_TRUE(report["stretch_bones"].get<bool>());
+  EXPECT_FALSE(
+      nlohmann::json::parse(test::readText(*scratch_ / "again-1" / "report.json"))["stretch_bones"]
+          .get<bool>());
 }
 
 TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {

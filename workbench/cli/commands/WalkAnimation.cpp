@@ -56,6 +56,9 @@ void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool wi
       ->capture_default_str();
   app->add_option("--skinning", options.skinning, "dqs (dual quaternion) or linear")
       ->capture_default_str();
+  app->add_flag("--stretch-bones", options.stretchBones,
+                "Stretch limb bones to the smoothed skeleton's lengths when posing (measured: "
+                "no better than rigid bones, docs/cloud-animation.md)");
   app->add_option("--pose-smoothing", options.poseSmoothingFrames,
                   "Sigma, frames, of the Gaussian that smooths the skeletons posing reads (0: "
                   "the skeletons as they are)")
@@ -180,6 +183,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
   animation.warp = options.pose;
   animation.blend = *seamBlendFromString(options.blend);
   animation.skinning = *skinningMethodFromString(options.skinning);
+  animation.stretchBones = options.stretchBones;
   auto created = WalkCloudAnimation::create(walk, *poseWalk, cloudClips, animation);
   if (!created) return reportFailure(kCommand, created.status());
   const auto animated = std::make_shared<const WalkCloudAnimation>(std::move(*created));
@@ -205,6 +209,7 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
                     {"pose", options.pose},
                     {"blend", options.blend},
                     {"skinning", options.skinning},
+                    {"stretch_bones", options.stretchBones},
                     {"pose_smoothing_frames", options.poseSmoothingFrames},
                     {"bindings", bindingReport}};
   const bool drawn = !options.video.empty() || !options.pngFolder.empty();

@@ -23,6 +23,7 @@ struct WalkAnimationOptions {
   bool pose = true;    // false: the naive cut
   std::string blend = "none";
   std::string skinning = "dqs";
+  bool stretchBones = false;  // limb bones take the smoothed skeleton's lengths
   double poseSmoothingFrames = kDefaultPoseSmoothingFrames;
   std::string video;           // an .ogv of the clouds from an orbiting camera; empty: none
   std::string pngFolder;       // a PNG per frame from the same camera; empty: none

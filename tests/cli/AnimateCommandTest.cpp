@@ -110,6 +110,24 @@ TEST_F(AnimateCommandTest, AVideoFromAnOrbitingCameraIsWritten) {
   EXPECT_EQ(test::readText(video).substr(4, 4), "ftyp");
 }
 
+TEST_F(AnimateCommandTest, PngFramesTakeTheCamerasColoursUnlessAskedForDepth) {
+  std::string frames[2];
+  for (int byDepth = 0; byDepth < 2; ++byDepth) {
+    const auto folder = *scratch_ / (byDepth ? "png-depth" : "png-camera");
+    const auto result = test::runSegue(
+        "animate " + test::shellQuoted(session_.parent_path()) + " --walk 2 --png " +
+            test::shellQuoted(folder) + (byDepth ? " --video-by-depth" : "") + " --out " +
+            test::shellQuoted(*scratch_ / (byDepth ? "png-depth-ply" : "png-camera-ply")) + " -q",
+        scratch_->path());
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    frames[byDepth] = test::readText(folder / "frame_00000.png");
+    ASSERT_GT(frames[byDepth].size(), 1000U);
+  }
+  // The capture's colour is registered: the same frame, seen by the same camera, is drawn in
+  // other colours.
+  EXPECT_NE(frames[0], frames[1]);
+}
+
 TEST_F(AnimateCommandTest, BadInputsAreRefusedByName) {
   const auto avi = test::runSegue("animate " + test::shellQuoted(session_.parent_path()) +
                                       " --walk 2 --video walk.avi --out " +

@@ -150,6 +150,7 @@ void MainWindow::buildGraphAndTransitionPanels() {
   watchJobs(graph_->job());
   watchJobs(graph_->cloudJob());
   watchJobs(graph_->cloudExportJob());
+  watchExport(graph_->walkVideoExport());
   parametersPanel_->watch(graph_->job());
   graph_->setTrackSource([this](int capture) { return reestimation_->track(capture); });
   connect(reestimation_, &ReestimationController::updated, graph_,
@@ -180,6 +181,7 @@ void MainWindow::buildGraphAndTransitionPanels() {
   watchJobs(transition_->sweepJob());
   watchJobs(transition_->previewJob());
   watchJobs(transition_->cloudJob());
+  watchExport(transition_->previewExport());
   parametersPanel_->watch(similarity_->job());
   parametersPanel_->watch(reestimation_->job());
   settledChecks_.push_back([this] { return similarity_->settled(); });
@@ -208,6 +210,7 @@ void MainWindow::buildStatusBar() {
   progress_->hide();
   cancelButton_ = new QToolButton(this);
   cancelButton_->setText(tr("Cancel"));
+  cancelButton_->setObjectName(QStringLiteral("cancelJob"));
   cancelButton_->hide();
   statusText_ = new QLabel(this);
   statusText_->setObjectName(QStringLiteral("statusText"));
@@ -382,9 +385,7 @@ void MainWindow::watchJobs(JobSlot& slot) {
     connect(cancelButton_, &QToolButton::clicked, &slot, &JobSlot::cancel);
   });
   auto hideWhenIdle = [this] {
-    for (const JobSlot* job : jobs_) {
-      if (job->running()) return false;
-    }
+    if (anyWorkRunning()) return false;
     progress_->hide();
     cancelButton_->hide();
     return true;
@@ -403,6 +404,35 @@ void MainWindow::watchJobs(JobSlot& slot) {
           });
 }
 
+bool MainWindow::anyWorkRunning() const {
+  for (const JobSlot* job : jobs_) {
+    if (job->running()) return true;
+  }
+  for (const PreviewExport* exporter : exports_) {
+    if (exporter->running()) return true;
+  }
+  return false;
+}
+
+void MainWindow::watchExport(PreviewExport& exporter) {
+  exports_.push_back(&exporter);
+  connect(&exporter, &PreviewExport::progress, this,
+          [this, &exporter](double fraction, const QString& message) {
+            progress_->show();
+            cancelButton_->show();
+            progress_->setValue(static_cast<int>(fraction * 1000.0));
+            statusText_->setText(message);
+            cancelButton_->disconnect();
+            connect(cancelButton_, &QToolButton::clicked, &exporter, &PreviewExport::cancel);
+          });
+  connect(&exporter, &PreviewExport::finished, this, [this](bool, const QString& message) {
+    if (anyWorkRunning()) return;
+    progress_->hide();
+    cancelButton_->hide();
+    statusText_->setText(message);
+  });
+}
+
 QString MainWindow::timeLeftText(const QElapsedTimer& clock, double fraction) {
   // Only once the rate can be told: a few seconds in and a few per cent done.
   if (!clock.isValid() || fraction < 0.02 || fraction >= 1.0 || clock.elapsed() < 3000) return {};
@@ -413,9 +443,7 @@ QString MainWindow::timeLeftText(const QElapsedTimer& clock, double fraction) {
 }
 
 void MainWindow::showIdleStatus() {
-  for (const JobSlot* job : jobs_) {
-    if (job->running()) return;  // it reports itself, and calls this when it ends
-  }
+  if (anyWorkRunning()) return;  // it reports itself, and calls this when it ends
   // A computation waiting out its short pause (a slider still moving, a session just opened) is
   // not done: say so until it has started and ended.
   if (session_.busy() || !reestimation_->settled() || !similarity_->settled()) {

@@ -23,6 +23,8 @@ class QToolButton;
 
 namespace segue::app {
 
+class PreviewExport;
+
 class CaptureView;
 class CorpusPanel;
 class MotionGraphPanel;
@@ -128,6 +130,10 @@ class MainWindow : public QMainWindow {
   QDockWidget* addPanel(const QString& name, const QString& title, QWidget* widget,
                         Qt::DockWidgetArea area, PanelFit fit = PanelFit::Fills);
   void watchJobs(JobSlot& slot);
+  // An export written on the GUI thread, a frame per event-loop turn: progress and cancel in the
+  // status bar as for jobs.
+  void watchExport(PreviewExport& exporter);
+  bool anyWorkRunning() const;
   void rebuildRecentMenu();
   void updateTitle();
   void showFailure(const QString& title, const QString& message);
@@ -165,6 +171,7 @@ class MainWindow : public QMainWindow {
   QLabel* statusText_ = nullptr;
   std::vector<std::pair<QString, QWidget*>> panels_;
   std::vector<JobSlot*> jobs_;
+  std::vector<PreviewExport*> exports_;
   std::map<const JobSlot*, QElapsedTimer> jobClocks_;  // since each job's last start
   QString lastError_;
   bool layoutRestored_ = false;

@@ -11,6 +11,7 @@
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTest>
+#include <QToolButton>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -681,6 +682,24 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkAsAVideoOfItsClouds) {
   // A name that is no video is refused by name.
   EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "walk.avi").string()), &error));
   EXPECT_TRUE(error.contains(QStringLiteral(".ogv"))) << error.toStdString();
+
+  // Progress shows in the status bar, and its Cancel stops the video and leaves no file. A
+  // longer walk, so that the video is still being written when Cancel is clicked.
+  for (int k = 0; k < 90; ++k)
+    QTest::keyClick(&panel(), Qt::Key_Right);
+  QSignalSpy progress(&panel().walkVideoExport(), &PreviewExport::progress);
+  ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "cancelled.ogv").string()), &error))
+      << error.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return progress.count() > 0; }, 60000));
+  auto* cancel = window_->findChild<QToolButton*>(QStringLiteral("cancelJob"));
+  ASSERT_NE(cancel, nullptr);
+  ASSERT_TRUE(cancel->isVisible());
+  cancel->click();
+  ASSERT_TRUE(waitUntil([&] { return done.count() > 1; }, 10000));
+  EXPECT_FALSE(done.back().at(0).toBool());
+  EXPECT_TRUE(done.back().at(1).toString().contains(QStringLiteral("cancelled")));
+  EXPECT_FALSE(panel().walkVideoExport().running());
+  EXPECT_FALSE(std::filesystem::exists(dir / "cancelled.ogv"));
 }
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {

@@ -853,7 +853,8 @@ void MotionGraphPanel::startPendingVideo() {
       pending.walk, result_->graph, clouds_, names,
       parameters_.intValue(QString::fromLatin1(parameter_keys::kSmoothFrames)), true, pending.file);
   if (!animation) return failed(animation.status());
-  auto frames = render::walkCloudRenderer(*animation, 90.0);
+  auto frames = render::walkCloudRenderer(
+      *animation, 90.0, std::shared_ptr<render::WalkPointColours>(cameraColoursOf(clouds_)));
   if (!frames) return failed(frames.status());
   const double fps =
       result_->graph.clips()[static_cast<std::size_t>(pending.walk.segments.front().clip)].fps;

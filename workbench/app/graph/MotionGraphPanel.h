@@ -80,6 +80,7 @@ class MotionGraphPanel : public QWidget {
   bool exportTo(const QString& file, QString* error);
   Status exportWalk(const std::filesystem::path& path) const;
   JobSlot& cloudExportJob() { return cloudExportJob_; }
+  PreviewExport& walkVideoExport() { return walkVideo_; }
 
   void scheduleRecompute();
   // Where the re-estimated tracks come from (see SimilarityPanel::setTrackSource).

@@ -83,6 +83,11 @@ void PreviewExport::step() {
   }
   ++frame_;
   const bool done = frame_ >= renderer_->frameCount();
+  if (status.isOk() && !done) {
+    emit progress(
+        static_cast<double>(frame_) / static_cast<double>(renderer_->frameCount()),
+        tr("writing %1, frame %2 of %3").arg(target_).arg(frame_).arg(renderer_->frameCount()));
+  }
   if (status.isOk() && done && video_) status = video_->finish();
   if (!status.isOk() || done) {
     timer_.stop();
@@ -93,6 +98,14 @@ void PreviewExport::step() {
                                      ? tr("%1 frames written to %2").arg(frames).arg(target_)
                                      : QString::fromStdString(status.describe()));
   }
+}
+
+void PreviewExport::cancel() {
+  if (!running()) return;
+  timer_.stop();
+  video_.reset();  // before finish(): the partial video is removed
+  renderer_.reset();
+  emit finished(false, tr("writing %1: cancelled").arg(target_));
 }
 
 bool PreviewExport::writeBvh(const PlayedPreview* preview, const QString& file, QString* error) {

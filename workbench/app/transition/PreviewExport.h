@@ -41,8 +41,12 @@ class PreviewExport : public QObject {
   // The preview as a glTF 2.0 skinned skeleton animation (.glb).
   static bool writeGltf(const PlayedPreview* preview, const QString& file, QString* error);
   bool running() const { return renderer_ != nullptr; }
+  // Stops a running export; a video abandoned this way leaves no file. finished() says so.
+  void cancel();
 
  signals:
+  // After every frame written: the share done and what is being written.
+  void progress(double fraction, const QString& message);
   void finished(bool ok, const QString& message);
 
  private:

@@ -106,6 +106,7 @@ class TransitionPreviewPanel : public QWidget {
   bool cloudInCameraColour() const { return cloudInCameraColour_; }
   // Whether an export spread over the event loop is still writing.
   bool exporting() const { return export_.running(); }
+  PreviewExport& previewExport() { return export_; }
 
   // --- export (the same code as the command line: render/AnimationExport.h, core Bvh.h)
   // Starts writing every frame of the preview as folder/<prefix>_NNNNN.png, one frame per

@@ -64,8 +64,11 @@ void addWalkAnimationFlags(CLI::App* app, WalkAnimationOptions& options, bool wi
                   "the skeletons as they are)")
       ->capture_default_str();
   app->add_option("--video", options.video,
-                  "Also a video of the clouds, coloured by depth, from a camera orbiting the "
-                  "person: .mp4 (H.264) or .ogv (Theora) (needs a display; Xvfb will do)");
+                  "Also a video of the clouds, in the camera's colours where a capture's colour "
+                  "is registered (else by depth), from a camera orbiting the person: .mp4 "
+                  "(H.264) or .ogv (Theora) (needs a display; Xvfb will do)");
+  app->add_flag("--video-by-depth", options.videoByDepth,
+                "Colour the video and PNGs by depth even where the camera's colours exist");
   app->add_option("--png", options.pngFolder,
                   "Also a PNG per frame (frame_NNNNN.png) into this folder, from the video's "
                   "camera (needs a display)");
@@ -219,7 +222,9 @@ int runWalkAnimation(const WalkAnimationOptions& options, const std::vector<std:
   const std::int64_t frames = animated->frameCount();
   std::error_code error;
   if (!options.video.empty() || !options.pngFolder.empty()) {
-    auto frameSource = render::walkCloudRenderer(animated, options.orbitDegrees);
+    auto frameSource = render::walkCloudRenderer(
+        animated, options.orbitDegrees,
+        options.videoByDepth ? nullptr : std::make_shared<render::WalkPointColours>(exportClips));
     if (!frameSource) return reportFailure(kCommand, frameSource.status());
     const double fps = graph.clips()[static_cast<std::size_t>(walk.segments.front().clip)].fps;
     std::unique_ptr<render::AnimationVideoWriter> video;

@@ -28,6 +28,7 @@ struct WalkAnimationOptions {
   std::string video;           // an .ogv of the clouds from an orbiting camera; empty: none
   std::string pngFolder;       // a PNG per frame from the same camera; empty: none
   double orbitDegrees = 90.0;  // the camera's turn over the video
+  bool videoByDepth = false;   // the video and PNGs by depth even where colour is registered
   std::string recipe;  // synthetic recipe for the truth; empty: recipe.json beside the session
   PersonSegmenterOptions segmentation;
   bool noCache = false;

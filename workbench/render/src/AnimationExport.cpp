@@ -146,6 +146,8 @@ Status writeAnimationPngSequence(const JointSet& set, std::vector<Eigen::Vector3
 
 struct CloudAnimationRenderer::Impl {
   PointsOf pointsOf;
+  ColoursOf coloursOf;
+  std::vector<Rgb> colours;
   Eigen::Vector3f low, high;
   ValueRange depth;
   double azimuth = 0.0;
@@ -160,7 +162,9 @@ struct CloudAnimationRenderer::Impl {
   void draw(std::int64_t frame) {
     points.clear();
     pointsOf(frame, points);
-    const std::vector<Rgb> colours = colourByDepth(points, depth);
+    colours.clear();
+    if (!coloursOf || !coloursOf(frame, colours) || colours.size() != points.size())
+      colours = colourByDepth(points, depth);
     mapper->SetInputData(makeCloudPolyData(points, colours));
     const double share =
         frames > 1 ? static_cast<double>(frame) / static_cast<double>(frames - 1) : 0.0;
@@ -171,7 +175,7 @@ struct CloudAnimationRenderer::Impl {
 
 Result<std::unique_ptr<CloudAnimationRenderer>> CloudAnimationRenderer::create(
     std::int64_t frames, PointsOf pointsOf, const Eigen::Vector3f& low, const Eigen::Vector3f& high,
-    const AnimationRenderOptions& options, double orbitDegrees) {
+    const AnimationRenderOptions& options, double orbitDegrees, ColoursOf coloursOf) {
   SEGUE_RETURN_IF_ERROR(options.validate());
   if (frames <= 0 || !pointsOf) {
     return Status(StatusCode::InvalidArgument, "a cloud animation needs frames");
@@ -185,6 +189,7 @@ Result<std::unique_ptr<CloudAnimationRenderer>> CloudAnimationRenderer::create(
   renderer->impl_ = std::make_unique<Impl>();
   Impl& impl = *renderer->impl_;
   impl.pointsOf = std::move(pointsOf);
+  impl.coloursOf = std::move(coloursOf);
   impl.low = low;
   impl.high = high;
   impl.azimuth = options.azimuthDegrees;

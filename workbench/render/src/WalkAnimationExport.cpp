@@ -166,7 +166,7 @@ WalkTruth walkTruth(const SynthRecipe& recipe, const std::vector<WalkExportClip>
 
 Result<std::unique_ptr<CloudAnimationRenderer>> walkCloudRenderer(
     std::shared_ptr<const WalkCloudAnimation> animation, double orbitDegrees,
-    const AnimationRenderOptions& options) {
+    std::shared_ptr<WalkPointColours> colours, const AnimationRenderOptions& options) {
   const std::int64_t frames = animation->frameCount();
   // Framed on the clouds themselves (the skeleton lies inside the flesh the camera saw).
   std::vector<Eigen::Vector3f> sample;
@@ -177,14 +177,31 @@ Result<std::unique_ptr<CloudAnimationRenderer>> walkCloudRenderer(
   }
   Eigen::Vector3f low, high;
   animationBounds(sample, 0.05F, low, high);
+  // The frame last drawn, whose points' origins the colours are looked up by.
+  struct Drawn {
+    std::int64_t frame = -1;
+    WalkCloudFrame cloud;
+  };
+  auto drawn = std::make_shared<Drawn>();
+  CloudAnimationRenderer::ColoursOf coloursOf;
+  if (colours) {
+    coloursOf = [drawn, colours](std::int64_t t, std::vector<Rgb>& out) {
+      std::vector<std::array<std::uint8_t, 3>> rgb;
+      if (drawn->frame != t || !colours->colour(drawn->cloud, rgb)) return false;
+      out.reserve(rgb.size());
+      for (const auto& c : rgb)
+        out.push_back({c[0], c[1], c[2]});
+      return true;
+    };
+  }
   return CloudAnimationRenderer::create(
       frames,
-      [animation](std::int64_t t, std::vector<Eigen::Vector3f>& points) {
-        WalkCloudFrame shown;
-        animation->render(t, shown);
-        points = std::move(shown.points);
+      [animation, drawn](std::int64_t t, std::vector<Eigen::Vector3f>& points) {
+        animation->render(t, drawn->cloud);
+        drawn->frame = t;
+        points = drawn->cloud.points;
       },
-      low, high, options, orbitDegrees);
+      low, high, options, orbitDegrees, std::move(coloursOf));
 }
 
 std::filesystem::path walkFramePath(const WalkExportSettings& settings, std::int64_t frame) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "segue/render/ColorMap.h"
 #include "segue/skeleton/JointSet.h"
 #include "segue/util/Progress.h"
 #include "segue/util/Status.h"
@@ -70,15 +71,19 @@ class AnimationRenderer final : public AnimationFrames {
 };
 
 // A point-cloud animation (a person's clouds along a walk): each frame's points, from
-// `pointsOf`, coloured by depth over `depth` (the z range of the whole animation, so colours
-// keep their meaning), seen by a camera framing `low`-`high` that turns `orbitDegrees` about the
-// vertical over the animation, starting at the options' azimuth.
+// `pointsOf`, coloured by `coloursOf` where it gives a colour per point (the camera's), else by
+// depth over the z range of the whole animation (so colours keep their meaning), seen by a
+// camera framing `low`-`high` that turns `orbitDegrees` about the vertical over the animation,
+// starting at the options' azimuth.
 class CloudAnimationRenderer final : public AnimationFrames {
  public:
   using PointsOf = std::function<void(std::int64_t frame, std::vector<Eigen::Vector3f>& points)>;
+  // False (or fewer colours than points): that frame is coloured by depth.
+  using ColoursOf = std::function<bool(std::int64_t frame, std::vector<Rgb>& colours)>;
   static Result<std::unique_ptr<CloudAnimationRenderer>> create(
       std::int64_t frames, PointsOf pointsOf, const Eigen::Vector3f& low,
-      const Eigen::Vector3f& high, const AnimationRenderOptions& options, double orbitDegrees);
+      const Eigen::Vector3f& high, const AnimationRenderOptions& options, double orbitDegrees,
+      ColoursOf coloursOf = {});
   ~CloudAnimationRenderer() override;
   CloudAnimationRenderer(const CloudAnimationRenderer&) = delete;
   CloudAnimationRenderer& operator=(const CloudAnimationRenderer&) = delete;

@@ -102,11 +102,12 @@ Result<WalkExportResult> exportWalkAnimation(const GraphWalk& walk,
                                              const WalkExportSettings& settings,
                                              const ProgressReporter& progress = {});
 
-// The walk's clouds drawn one frame at a time (a video or PNGs of it), coloured by depth, from a
-// camera framing the clouds themselves that turns `orbitDegrees` about the person over the walk.
+// The walk's clouds drawn one frame at a time (a video or PNGs of it), from a camera framing the
+// clouds themselves that turns `orbitDegrees` about the person over the walk: in the camera's
+// colours where `colours` has them for a frame's sources (null: never), else by depth.
 Result<std::unique_ptr<CloudAnimationRenderer>> walkCloudRenderer(
     std::shared_ptr<const WalkCloudAnimation> animation, double orbitDegrees,
-    const AnimationRenderOptions& options = {});
+    std::shared_ptr<WalkPointColours> colours, const AnimationRenderOptions& options = {});
 
 // The file frame `frame` is written to.
 std::filesystem::path walkFramePath(const WalkExportSettings& settings, std::int64_t frame);

@@ -10,18 +10,24 @@
 //       [--samples 12] [--stride 4] [--offset 0] [--peak 2] [--margin 0.9] [--refractory 20]
 //       [--tolerance 10] [--metric discriminant|landmark] [--ridge 0.3] [--threshold T]
 //       [--nearest 3] [--knob margin|threshold] [--min-precision 0.8]
-//       [--respond]
+//       [--respond] [--per-gesture-margins] [--gesture-min-precision 0.8]
 // --respond replays every held-out sequence into the live loop (recogniser and transition
 // engine) and prints the response latency and its parts instead.
 // --curve skips the inner selection and prints the held-out curve only (`segue recognize
 // --evaluate` prints the same curve).
+// --per-gesture-margins also searches a margin per gesture on the same inner folds (the highest
+// pooled recall at inner precision >= --gesture-min-precision, default: that of the default
+// margin) and prints the held-out people at those margins against the default margin, with
+// the other ways of choosing them that were measured.
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -145,16 +151,20 @@ int run(int argc, char** argv) {
   }
   GestureEvaluationOptions options;
   double minPrecision = 0.8;
-  bool curveOnly = false;  // --curve: no inner selection, the held-out curve alone (fast)
-  bool respond = false;    // --respond: the live loop's latency at the default setting
+  bool curveOnly = false;   // --curve: no inner selection, the held-out curve alone (fast)
+  bool respond = false;     // --respond: the live loop's latency at the default setting
+  bool perGesture = false;  // --per-gesture-margins: a margin per gesture, chosen by the inner loop
+  double gestureMinPrecision = 0.0;  // 0: the default margin's own inner precision
   for (int i = 2; i < argc; ++i) {
     curveOnly = curveOnly || std::string(argv[i]) == "--curve";
     respond = respond || std::string(argv[i]) == "--respond";
+    perGesture = perGesture || std::string(argv[i]) == "--per-gesture-margins";
   }
   for (int i = 2; i + 1 < argc; ++i) {
     const std::string flag = argv[i];
     const double value = std::atof(argv[i + 1]);
     if (flag == "--min-precision") minPrecision = value;
+    if (flag == "--gesture-min-precision") gestureMinPrecision = value;
     if (flag == "--samples") options.spec.windowSamples = static_cast<int>(value);
     if (flag == "--stride") options.spec.sampleStride = static_cast<int>(value);
     if (flag == "--offset") options.spec.detectionOffset = static_cast<int>(value);
@@ -182,6 +192,10 @@ int run(int argc, char** argv) {
     }
   }
   options.values = defaultSweep(options.knob, options.spec.metric);
+  if (perGesture && (curveOnly || options.knob != GestureKnob::Margin)) {
+    std::fprintf(stderr, "--per-gesture-margins needs the inner selection over the margin\n");
+    return 2;
+  }
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(argv[1])) {
     if (entry.path().extension() == ".csv") files.push_back(entry.path());
@@ -222,6 +236,38 @@ int run(int argc, char** argv) {
   }
   GestureSweep curve;
   GestureSweep atChosen;  // each held-out person at the setting chosen without them
+  // Per-gesture margins, each way of choosing them from the inner folds (the default first).
+  struct MarginRule {
+    std::string name;
+    std::function<std::vector<double>(const HeldOutTraces&, const GestureSweep&)> choose;
+  };
+  std::vector<MarginRule> rules;
+  rules.push_back({gestureMinPrecision > 0.0
+                       ? "search, inner precision >= " + std::to_string(gestureMinPrecision)
+                       : std::string("search, inner precision >= the default margin's"),
+                   [&](const HeldOutTraces& traces, const GestureSweep&) {
+                     return searchGestureMargins(traces, options,
+                                                 gestureMinPrecision > 0.0
+                                                     ? std::optional<double>(gestureMinPrecision)
+                                                     : std::nullopt);
+                   }});
+  for (const int gain : {5, 15}) {
+    rules.push_back({"search, default's precision, steps of >= " + std::to_string(gain) + " hits",
+                     [&options, gain](const HeldOutTraces& traces, const GestureSweep&) {
+                       return searchGestureMargins(traces, options, std::nullopt, gain);
+                     }});
+  }
+  for (const double floor : {0.8, 0.85}) {
+    rules.push_back({"search, inner precision >= " + std::to_string(floor).substr(0, 4),
+                     [&options, floor](const HeldOutTraces& traces, const GestureSweep&) {
+                       return searchGestureMargins(traces, options, floor);
+                     }});
+  }
+  rules.push_back({"each gesture's own precision >= 0.80 in the sweep",
+                   [](const HeldOutTraces&, const GestureSweep& sweep) {
+                     return perGestureMargins(sweep, 0.8);
+                   }});
+  std::vector<GestureSweep> atGestureMargins(rules.size());
   for (const std::string& person : people) {
     std::vector<const GroupedTrack*> training;
     std::vector<const GroupedTrack*> tests;
@@ -233,22 +279,65 @@ int run(int argc, char** argv) {
     // Inner leave-one-person-out on the training people picks the knob's setting.
     std::size_t chosen = 0;
     std::vector<GestureScore> innerTotals;
+    GestureSweep innerSweep;
+    Result<HeldOutTraces> innerTraces = Status(StatusCode::Internal, "not run");
     if (!curveOnly) {
-      Result<GestureSweep> inner = leaveOneGroupOut(trainingCopies, options);
-      if (!inner) {
-        std::fprintf(stderr, "%s\n", inner.status().describe().c_str());
+      innerTraces = traceLeaveOneGroupOut(trainingCopies, options.spec);
+      if (!innerTraces) {
+        std::fprintf(stderr, "%s\n", innerTraces.status().describe().c_str());
         return 1;
       }
-      innerTotals = inner->totals();
+      innerSweep.knob = options.knob;
+      innerSweep.values = options.values;
+      for (const double value : options.values) {
+        innerSweep.perGesture.push_back(scoreTraces(
+            *innerTraces, withKnob(options.detector, options.knob, value), options.tolerance));
+      }
+      innerTotals = innerSweep.totals();
       chosen = precisionOperatingPoint(innerTotals, minPrecision);
     }
-    Result<GestureSweep> heldOut = sweepHeldOut(training, tests, options);
+    std::vector<TaggedTrack> trainingTagged;
+    for (const GroupedTrack* track : training)
+      trainingTagged.push_back(track->tagged);
+    Result<GestureVocabulary> vocabulary =
+        GestureVocabulary::fromTagged(trainingTagged, options.spec);
+    if (!vocabulary) {
+      std::fprintf(stderr, "%s\n", vocabulary.status().describe().c_str());
+      return 1;
+    }
+    Result<GestureSweep> heldOut = sweepVocabulary(*vocabulary, tests, options);
     if (!heldOut) {
       std::fprintf(stderr, "%s\n", heldOut.status().describe().c_str());
       return 1;
     }
     curve.add(*heldOut);
     if (curveOnly) continue;
+    if (perGesture) {
+      for (std::size_t k = 0; k < rules.size(); ++k) {
+        GestureDetectorOptions detector = options.detector;
+        const auto chooseStart = std::chrono::steady_clock::now();
+        detector.gestureMargins = rules[k].choose(*innerTraces, innerSweep);
+        const double chooseSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - chooseStart).count();
+        std::printf("held out %s, %s (%.1f s):", person.c_str(), rules[k].name.c_str(),
+                    chooseSeconds);
+        for (std::size_t g = 0; g < detector.gestureMargins.size(); ++g) {
+          std::printf(" %s %.2f", vocabulary->gestures()[g].name.c_str(),
+                      detector.gestureMargins[g]);
+        }
+        std::printf("\n");
+        Result<std::vector<GestureScore>> scores =
+            scoreVocabulary(*vocabulary, tests, detector, options.tolerance);
+        if (!scores) {
+          std::fprintf(stderr, "%s\n", scores.status().describe().c_str());
+          return 1;
+        }
+        GestureSweep fold;
+        fold.values = {static_cast<double>(k)};
+        fold.perGesture = {std::move(*scores)};
+        atGestureMargins[k].add(fold);
+      }
+    }
     GestureSweep at;
     at.knob = options.knob;
     at.values = {options.values[chosen]};
@@ -270,6 +359,30 @@ int run(int argc, char** argv) {
         "(%d actions, %d detections)\n",
         total.precision(), total.recall(), total.f1(), total.actions, total.detections);
     printScores(chosenPerGesture);
+  }
+  if (perGesture) {
+    const auto defaultAt = static_cast<std::size_t>(
+        std::find_if(curve.values.begin(), curve.values.end(),
+                     [&](double m) { return std::abs(m - options.detector.margin) < 1e-9; }) -
+        curve.values.begin());
+    if (defaultAt < curve.values.size()) {
+      const GestureScore global = totalScore(curve.perGesture[defaultAt]);
+      std::printf(
+          "\nheld out at the default margin %.2f for every gesture: precision %.3f, recall %.3f, "
+          "F1 %.3f (%d detections)\n",
+          options.detector.margin, global.precision(), global.recall(), global.f1(),
+          global.detections);
+      printScores(curve.perGesture[defaultAt]);
+    }
+    std::printf("\nheld out at per-gesture margins chosen on the inner folds:\n");
+    for (std::size_t k = 0; k < rules.size(); ++k) {
+      const GestureScore total = totalScore(atGestureMargins[k].perGesture.front());
+      std::printf("  %-52s precision %.3f recall %.3f F1 %.3f (%d detections)\n",
+                  rules[k].name.c_str(), total.precision(), total.recall(), total.f1(),
+                  total.detections);
+    }
+    std::printf("\nper gesture at per-gesture margins (%s):\n", rules[0].name.c_str());
+    printScores(atGestureMargins[0].perGesture.front());
   }
   std::printf("\nprecision/recall over the %s (held-out people, one setting for all):\n",
               toString(options.knob));

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "segue/capture/Msrc12Reader.h"
@@ -62,8 +63,34 @@ std::vector<double> defaultSweep(GestureKnob knob, GestureMetric metric) {
 }
 
 GestureDetectorOptions withKnob(GestureDetectorOptions detector, GestureKnob knob, double value) {
-  (knob == GestureKnob::Margin ? detector.margin : detector.threshold) = value;
+  if (knob == GestureKnob::Margin) {
+    detector.margin = value;
+    detector.gestureMargins.clear();
+  } else {
+    detector.threshold = value;
+  }
   return detector;
+}
+
+Result<std::vector<GestureScore>> scoreVocabulary(const GestureVocabulary& vocabulary,
+                                                  const std::vector<const GroupedTrack*>& tests,
+                                                  const GestureDetectorOptions& detector,
+                                                  int tolerance) {
+  std::vector<Result<GestureTrace>> traces(tests.size(), Status(StatusCode::Internal, "not run"));
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t i = 0; i < tests.size(); ++i)
+    traces[i] = scoreTrack(vocabulary, *tests[i]->tagged.track);
+  std::vector<GestureScore> scores;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (!traces[i]) {
+      return Status(traces[i].status().code(),
+                    "'" + tests[i]->tagged.name + "': " + traces[i].status().message());
+    }
+    scoreEvents(vocabulary, detectEvents(*traces[i], detector), tests[i]->tagged.actions, tolerance,
+                scores);
+  }
+  if (scores.empty()) scoreEvents(vocabulary, {}, {}, 0, scores);
+  return scores;
 }
 
 Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
@@ -110,9 +137,9 @@ Result<GestureSweep> sweepHeldOut(const std::vector<const GroupedTrack*>& traini
   return sweepVocabulary(*vocabulary, tests, options);
 }
 
-Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
-                                      const GestureEvaluationOptions& options,
-                                      const ProgressReporter& progress) {
+Result<HeldOutTraces> traceLeaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
+                                            const GestureFeatureSpec& spec,
+                                            const ProgressReporter& progress) {
   std::map<std::string, std::vector<const GroupedTrack*>> byGroup;
   for (const GroupedTrack& track : tracks)
     byGroup[track.group].push_back(&track);
@@ -121,32 +148,76 @@ Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
                   "leave-one-person-out needs recordings of at least two people (found " +
                       std::to_string(byGroup.size()) + ")");
   }
-  GestureSweep total;
-  std::size_t done = 0;
+  HeldOutTraces traces;
+  traces.vocabularies.reserve(byGroup.size());
   for (const auto& [group, heldOut] : byGroup) {
     if (progress.cancelled()) return Status(StatusCode::Cancelled, "evaluation cancelled");
-    progress.report(static_cast<double>(done) / static_cast<double>(byGroup.size()),
-                    "holding out " + group);
-    std::vector<const GroupedTrack*> training;
+    progress.report(
+        static_cast<double>(traces.vocabularies.size()) / static_cast<double>(byGroup.size()),
+        "holding out " + group);
+    std::vector<TaggedTrack> training;
     for (const GroupedTrack& track : tracks) {
-      if (track.group != group) training.push_back(&track);
+      if (track.group != group) training.push_back(track.tagged);
     }
-    Result<GestureSweep> sweep = sweepHeldOut(training, heldOut, options);
-    if (!sweep) return sweep.status();
+    Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(training, spec);
+    if (!vocabulary) return vocabulary.status();
     // Vocabularies built without some gesture would list fewer; the protocol needs every
     // gesture performed by more than one person.
-    if (!total.perGesture.empty() &&
-        sweep->perGesture.front().size() != total.perGesture.front().size()) {
+    if (!traces.vocabularies.empty() &&
+        vocabulary->gestures().size() != traces.vocabularies.front().gestures().size()) {
       return Status(StatusCode::InvalidArgument,
                     "without " + group +
                         " the vocabulary lacks a gesture: every gesture needs "
                         "examples of at least two people");
     }
-    total.add(*sweep);
-    ++done;
+    traces.vocabularies.push_back(std::move(*vocabulary));
+    const GestureVocabulary& fold = traces.vocabularies.back();
+    std::vector<Result<GestureTrace>> scored(heldOut.size(),
+                                             Status(StatusCode::Internal, "not run"));
+#pragma omp parallel for schedule(dynamic)
+    for (std::size_t i = 0; i < heldOut.size(); ++i)
+      scored[i] = scoreTrack(fold, *heldOut[i]->tagged.track);
+    for (std::size_t i = 0; i < heldOut.size(); ++i) {
+      if (!scored[i]) {
+        return Status(scored[i].status().code(),
+                      "'" + heldOut[i]->tagged.name + "': " + scored[i].status().message());
+      }
+      traces.entries.push_back({heldOut[i], traces.vocabularies.size() - 1, std::move(*scored[i])});
+    }
   }
   progress.report(1.0, "evaluated");
-  return total;
+  return traces;
+}
+
+std::vector<GestureScore> scoreTraces(const HeldOutTraces& traces,
+                                      const GestureDetectorOptions& detector, int tolerance) {
+  std::vector<GestureScore> scores;
+  for (const HeldOutTraces::Entry& entry : traces.entries) {
+    scoreEvents(traces.vocabularies[entry.vocabulary], detectEvents(entry.trace, detector),
+                entry.track->tagged.actions, tolerance, scores);
+  }
+  if (scores.empty() && !traces.vocabularies.empty())
+    scoreEvents(traces.vocabularies.front(), {}, {}, 0, scores);
+  return scores;
+}
+
+Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
+                                      const GestureEvaluationOptions& options,
+                                      const ProgressReporter& progress) {
+  Result<HeldOutTraces> traces = traceLeaveOneGroupOut(tracks, options.spec, progress);
+  if (!traces) return traces.status();
+  GestureSweep sweep;
+  sweep.knob = options.knob;
+  sweep.values = options.values;
+  if (sweep.values.empty()) {
+    sweep.values.push_back(options.knob == GestureKnob::Margin ? options.detector.margin
+                                                               : options.detector.threshold);
+  }
+  for (const double value : sweep.values) {
+    sweep.perGesture.push_back(
+        scoreTraces(*traces, withKnob(options.detector, options.knob, value), options.tolerance));
+  }
+  return sweep;
 }
 
 std::size_t precisionOperatingPoint(const std::vector<GestureScore>& totals, double minPrecision) {
@@ -163,6 +234,95 @@ std::size_t precisionOperatingPoint(const std::vector<GestureScore>& totals, dou
     }
   }
   return chosen;
+}
+
+std::vector<double> perGestureMargins(const GestureSweep& marginSweep, double minPrecision) {
+  std::vector<double> margins;
+  if (marginSweep.perGesture.empty()) return margins;
+  for (std::size_t g = 0; g < marginSweep.perGesture.front().size(); ++g) {
+    std::vector<GestureScore> row;  // this gesture at each margin
+    row.reserve(marginSweep.values.size());
+    for (const std::vector<GestureScore>& scores : marginSweep.perGesture)
+      row.push_back(scores[g]);
+    margins.push_back(marginSweep.values[precisionOperatingPoint(row, minPrecision)]);
+  }
+  return margins;
+}
+
+namespace {
+
+// Pooled precision and recall of one table on the traces, ordered by the search's aim: a table
+// that keeps the precision floor beats one that does not; among those that keep it, the higher
+// recall (then precision); among those that do not, the higher precision.
+struct TableScore {
+  bool keepsFloor = false;
+  int truePositives = 0;
+  int detections = 0;
+  double precision = 0.0;
+
+  bool betterThan(const TableScore& other) const {
+    if (keepsFloor != other.keepsFloor) return keepsFloor;
+    if (keepsFloor && truePositives != other.truePositives)
+      return truePositives > other.truePositives;
+    return precision > other.precision + 1e-12;
+  }
+};
+
+TableScore scoreTable(const HeldOutTraces& traces, const GestureDetectorOptions& detector,
+                      int tolerance, double floor) {
+  const GestureScore total = totalScore(scoreTraces(traces, detector, tolerance));
+  return {total.precision() >= floor, total.truePositives, total.detections, total.precision()};
+}
+
+}  // namespace
+
+std::vector<double> searchGestureMargins(const HeldOutTraces& traces,
+                                         const GestureEvaluationOptions& options,
+                                         std::optional<double> minPrecision, int minGain) {
+  if (traces.vocabularies.empty()) return {};
+  const std::vector<double> grid = options.values.empty()
+                                       ? defaultSweep(GestureKnob::Margin, options.spec.metric)
+                                       : options.values;
+  GestureDetectorOptions detector = options.detector;
+  detector.gestureMargins.assign(traces.vocabularies.front().gestures().size(),
+                                 options.detector.margin);
+  const double floor = minPrecision.value_or(
+      totalScore(scoreTraces(traces, detector, options.tolerance)).precision());
+  TableScore current = scoreTable(traces, detector, options.tolerance, floor);
+  // Steepest ascent, one gesture's margin at a time: every step is a measured gain, and it stops
+  // where no single change helps. Bounded, as each step adds a true positive or precision.
+  for (int step = 0; step < 1000; ++step) {
+    std::optional<std::pair<std::size_t, double>> bestChange;
+    TableScore best = current;
+    for (std::size_t g = 0; g < detector.gestureMargins.size(); ++g) {
+      const double kept = detector.gestureMargins[g];
+      for (const double margin : grid) {
+        if (std::abs(margin - kept) < 1e-9) continue;
+        detector.gestureMargins[g] = margin;
+        const TableScore tried = scoreTable(traces, detector, options.tolerance, floor);
+        const bool enough = !tried.keepsFloor || !current.keepsFloor ||
+                            tried.truePositives >= current.truePositives + minGain;
+        if (enough && tried.betterThan(best)) {
+          best = tried;
+          bestChange = {g, margin};
+        }
+      }
+      detector.gestureMargins[g] = kept;
+    }
+    if (!bestChange) break;
+    detector.gestureMargins[bestChange->first] = bestChange->second;
+    current = best;
+  }
+  return detector.gestureMargins;
+}
+
+Result<std::vector<double>> chooseGestureMargins(const std::vector<GroupedTrack>& tracks,
+                                                 const GestureEvaluationOptions& options,
+                                                 std::optional<double> minPrecision,
+                                                 const ProgressReporter& progress) {
+  Result<HeldOutTraces> traces = traceLeaveOneGroupOut(tracks, options.spec, progress);
+  if (!traces) return traces.status();
+  return searchGestureMargins(*traces, options, minPrecision);
 }
 
 }  // namespace segue

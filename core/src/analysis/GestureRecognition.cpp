@@ -305,16 +305,34 @@ Status GestureVocabulary::prepareMetric() {
   return Status::ok();
 }
 
+Status GestureVocabulary::setGestureMargins(std::vector<double> margins) {
+  if (!margins.empty() && margins.size() != gestures_.size()) {
+    return invalid(std::to_string(margins.size()) + " gesture margins for " +
+                   std::to_string(gestures_.size()) + " gestures");
+  }
+  for (std::size_t g = 0; g < margins.size(); ++g) {
+    if (!(margins[g] > 0.0 && margins[g] <= 1.0)) {
+      return invalid("gesture '" + gestures_[g].name + "': its margin must be in (0, 1]");
+    }
+  }
+  gestureMargins_ = std::move(margins);
+  return Status::ok();
+}
+
 std::string GestureVocabulary::toJson() const {
   json gestures = json::array();
-  for (const GestureClass& gesture : gestures_) {
+  for (std::size_t g = 0; g < gestures_.size(); ++g) {
+    const GestureClass& gesture = gestures_[g];
     json examples = json::array();
     for (const GestureExample& example : gesture.examples) {
       examples.push_back({{"source", example.source},
                           {"action_frame", example.actionFrame},
                           {"window", example.window}});
     }
-    gestures.push_back({{"name", gesture.name}, {"examples", examples}});
+    json entry = {{"name", gesture.name}};
+    if (!gestureMargins_.empty()) entry["margin"] = gestureMargins_[g];
+    entry["examples"] = std::move(examples);
+    gestures.push_back(std::move(entry));
   }
   json background = json::array();
   for (const GestureExample& example : background_)
@@ -420,6 +438,17 @@ Result<GestureVocabulary> GestureVocabulary::fromJson(std::string_view text,
       vocabulary.gestures_.push_back(std::move(entry));
     }
     if (vocabulary.gestures_.empty()) return bad("the vocabulary has no gestures");
+    // Per-gesture margins came later: a file has one for every gesture or none.
+    std::vector<double> margins;
+    for (const json& gesture : root.at("gestures")) {
+      if (gesture.contains("margin")) margins.push_back(gesture.at("margin").get<double>());
+    }
+    if (!margins.empty() && margins.size() != vocabulary.gestures_.size()) {
+      return bad("some gestures have a margin and others not: give one for every gesture or none");
+    }
+    if (Status set = vocabulary.setGestureMargins(std::move(margins)); !set) {
+      return bad(set.message());
+    }
     // Windows of the classes that never trigger.
     auto readWindows = [&](const json& windows, const std::string& what,
                            std::vector<GestureExample>& into) -> Status {
@@ -586,6 +615,12 @@ GestureDetectorOptions defaultDetectorOptions(GestureMetric metric) {
   return options;
 }
 
+GestureDetectorOptions detectorOptionsFor(const GestureVocabulary& vocabulary,
+                                          GestureDetectorOptions options) {
+  if (options.gestureMargins.empty()) options.gestureMargins = vocabulary.gestureMargins();
+  return options;
+}
+
 std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,
                                                   std::span<const float> scores) {
   // A candidate: the best gesture, below the threshold and clearly below the runner-up.
@@ -608,7 +643,7 @@ std::optional<GestureEvent> GestureDetector::push(std::int64_t frame,
   }
   if (!std::isnan(background)) second = std::min(second, background);
   if (best >= 0 && frame >= quietUntil_ && bestScore < options_.threshold &&
-      (!std::isfinite(second) || bestScore <= options_.margin * second)) {
+      (!std::isfinite(second) || bestScore <= options_.marginOf(best) * second)) {
     const double confidence = std::isfinite(second) && second > 0.0F
                                   ? 1.0 - static_cast<double>(bestScore) / second
                                   : 1.0;

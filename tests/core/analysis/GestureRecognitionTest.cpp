@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "MotionTestClips.h"
@@ -158,6 +159,60 @@ TEST(GestureDetector, FiresOnceAtTheBottomOfADipAfterItsLookAhead) {
     EXPECT_FALSE(strict.push(f, std::vector<float>{0.3F, 1.0F, 0.32F}));
     EXPECT_FALSE(strict.push(f, std::vector<float>{kNaN, kNaN, kNaN}));
   }
+}
+
+TEST(GestureDetector, APerGestureMarginReplacesTheGlobalOneForThatGestureOnly) {
+  GestureDetectorOptions options;
+  options.peakFrames = 0;
+  // Each gesture in turn beats the other by 0.85, inside the default margin of 0.8's reach only
+  // for a gesture whose own margin is looser.
+  const std::vector<float> firstWins{0.85F, 1.0F, 2.0F};
+  const std::vector<float> secondWins{1.0F, 0.85F, 2.0F};
+  auto fires = [](const GestureDetectorOptions& o, const std::vector<float>& scores) {
+    GestureDetector detector(o);
+    return detector.push(0, scores).has_value();
+  };
+  EXPECT_FALSE(fires(options, firstWins));
+  EXPECT_FALSE(fires(options, secondWins));
+  options.gestureMargins = {0.9, 0.8};
+  EXPECT_TRUE(fires(options, firstWins));
+  EXPECT_FALSE(fires(options, secondWins));
+  EXPECT_DOUBLE_EQ(options.marginOf(0), 0.9);
+  EXPECT_DOUBLE_EQ(options.marginOf(1), 0.8);
+  GestureDetector detector(options);
+  const std::optional<GestureEvent> event = detector.push(0, firstWins);
+  ASSERT_TRUE(event);
+  EXPECT_NEAR(event->confidence, 0.15, 1e-6);  // at least 1 - its own margin
+}
+
+TEST(GestureVocabulary, PerGestureMarginsRoundTripAndOldFilesHaveNone) {
+  const Tagged t = taggedTrack();
+  Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(t.tagged, {});
+  ASSERT_TRUE(vocabulary.isOk()) << vocabulary.status().describe();
+  EXPECT_TRUE(vocabulary->gestureMargins().empty());          // built without: the global margin
+  EXPECT_FALSE(vocabulary->setGestureMargins({0.9}).isOk());  // one per gesture
+  EXPECT_FALSE(vocabulary->setGestureMargins({0.9, 1.5}).isOk());  // within (0, 1]
+  ASSERT_TRUE(vocabulary->setGestureMargins({0.9, 0.7}).isOk());
+  Result<GestureVocabulary> again = GestureVocabulary::fromJson(vocabulary->toJson(), "v.json");
+  ASSERT_TRUE(again.isOk()) << again.status().describe();
+  EXPECT_EQ(again->gestureMargins(), (std::vector<double>{0.9, 0.7}));
+  EXPECT_EQ(again->toJson(), vocabulary->toJson());
+  // The detector takes them unless it was given its own.
+  EXPECT_EQ(detectorOptionsFor(*again, {}).gestureMargins, again->gestureMargins());
+  GestureDetectorOptions own;
+  own.gestureMargins = {0.5, 0.5};
+  EXPECT_EQ(detectorOptionsFor(*again, own).gestureMargins, own.gestureMargins);
+
+  nlohmann::json root = nlohmann::json::parse(vocabulary->toJson());
+  root["gestures"][0].erase("margin");
+  Result<GestureVocabulary> partial = GestureVocabulary::fromJson(root.dump(), "v.json");
+  ASSERT_FALSE(partial.isOk());
+  EXPECT_NE(partial.status().message().find("every gesture or none"), std::string::npos)
+      << partial.status().message();
+  root["gestures"][1].erase("margin");  // as files from before per-gesture margins
+  Result<GestureVocabulary> old = GestureVocabulary::fromJson(root.dump(), "v.json");
+  ASSERT_TRUE(old.isOk()) << old.status().describe();
+  EXPECT_TRUE(old->gestureMargins().empty());
 }
 
 TEST(GestureRecognition, FindsTheTaggedActionsOfAnotherTakeAndStaysSilentWithoutSkeleton) {

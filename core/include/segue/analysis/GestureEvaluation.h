@@ -4,6 +4,7 @@
 // action point of the same gesture count. Shared by `segue recognize --evaluate` and the
 // evaluation program under benchmarks/evaluation.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,15 @@ struct GestureEvaluationOptions {
 // The values a sweep covers: margins 0.5 .. 1.0; thresholds 0.2 .. 3.0 for the discriminant
 // metric's spreads, 0.1 .. 0.8 torso lengths for the landmark metric.
 std::vector<double> defaultSweep(GestureKnob knob, GestureMetric metric);
-// `detector` with the knob set to `value`.
+// `detector` with the knob set to `value`; the margin knob sets one margin for every gesture.
 GestureDetectorOptions withKnob(GestureDetectorOptions detector, GestureKnob knob, double value);
+
+// Every track of `tests` streamed frame by frame through `vocabulary`, its events scored with
+// `detector` as it is (per-gesture margins included).
+Result<std::vector<GestureScore>> scoreVocabulary(const GestureVocabulary& vocabulary,
+                                                  const std::vector<const GroupedTrack*>& tests,
+                                                  const GestureDetectorOptions& detector,
+                                                  int tolerance);
 
 // Every track of `tests` streamed frame by frame through `vocabulary`, its events scored at each
 // value of the knob.
@@ -67,8 +75,52 @@ Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
                                       const GestureEvaluationOptions& options,
                                       const ProgressReporter& progress = {});
 
+// The scores of every track through the vocabulary built without its group: what a
+// leave-one-group-out needs to try many detector settings without scoring the streams again.
+struct HeldOutTraces {
+  struct Entry {
+    const GroupedTrack* track = nullptr;
+    std::size_t vocabulary = 0;  // the fold's, in `vocabularies`
+    GestureTrace trace;
+  };
+  std::vector<GestureVocabulary> vocabularies;  // one per group, each without it
+  std::vector<Entry> entries;
+};
+// InvalidArgument with fewer than two groups, or when a fold's vocabulary lacks a gesture.
+Result<HeldOutTraces> traceLeaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
+                                            const GestureFeatureSpec& spec,
+                                            const ProgressReporter& progress = {});
+// Every entry's events at `detector`, summed per gesture.
+std::vector<GestureScore> scoreTraces(const HeldOutTraces& traces,
+                                      const GestureDetectorOptions& detector, int tolerance);
+
 // The operating point for precision: the value with the highest recall whose precision reaches
 // `minPrecision`; when none does, the one of the highest precision.
 std::size_t precisionOperatingPoint(const std::vector<GestureScore>& totals, double minPrecision);
+
+// Per gesture, the margin of a sweep of one margin for all at that gesture's own precision
+// operating point (highest recall at precision >= minPrecision, else the most precise). Measured
+// and not the default: a gesture's false detections in another's recordings were pre-empted there
+// by the other's own event, so lowering the other's margin exposes them (docs/recognition.md).
+std::vector<double> perGestureMargins(const GestureSweep& marginSweep, double minPrecision);
+
+// Per-gesture margins searched on held-out traces, starting from options.detector's margin for
+// every gesture: repeatedly the one change of one gesture's margin (to a value of
+// options.values, the default sweep when empty) that most raises the pooled recall while the
+// pooled precision stays at or above `minPrecision` (nullopt: the starting margin's own pooled
+// precision, so the table never does worse than one margin for all on these folds). Every try
+// runs the detector itself, so the gestures' interactions are counted. A step must gain at
+// least `minGain` true positives (fewer, larger steps fit the folds' people less closely).
+std::vector<double> searchGestureMargins(const HeldOutTraces& traces,
+                                         const GestureEvaluationOptions& options,
+                                         std::optional<double> minPrecision = std::nullopt,
+                                         int minGain = 1);
+
+// The per-gesture margins chosen on `tracks` alone: traceLeaveOneGroupOut, then
+// searchGestureMargins. InvalidArgument with fewer than two groups.
+Result<std::vector<double>> chooseGestureMargins(const std::vector<GroupedTrack>& tracks,
+                                                 const GestureEvaluationOptions& options,
+                                                 std::optional<double> minPrecision = std::nullopt,
+                                                 const ProgressReporter& progress = {});
 
 }  // namespace segue

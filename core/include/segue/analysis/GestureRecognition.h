@@ -131,6 +131,11 @@ class GestureVocabulary {
   const std::vector<GestureClass>& gestures() const { return gestures_; }
   const std::vector<GestureExample>& background() const { return background_; }
   const std::vector<GestureClass>& nearMisses() const { return nearMisses_; }
+  // Per gesture (in gestures()' order), the detector margin chosen for it when the vocabulary
+  // was built (GestureDetectorOptions::gestureMargins); empty when none was chosen.
+  const std::vector<double>& gestureMargins() const { return gestureMargins_; }
+  // InvalidArgument unless empty or one margin in (0, 1] per gesture.
+  Status setGestureMargins(std::vector<double> margins);
   int featureSize() const { return featureSize_; }
   std::size_t exampleCount() const;
 
@@ -152,6 +157,7 @@ class GestureVocabulary {
   Eigen::MatrixXf projection_;
   std::vector<Eigen::MatrixXf> projected_;
   std::vector<GestureClass> nearMisses_;
+  std::vector<double> gestureMargins_;
 };
 
 // Per frame, per gesture: the mean landmark distance (torso lengths) between the window ending
@@ -192,25 +198,38 @@ struct GestureDetectorOptions {
   // ... when it is at most this times the next gesture's and every non-triggering class's score
   // (background, near misses). The precision knob: lower is surer and rarer.
   double margin = 0.8;
+  // Per gesture (the vocabulary's order), the margin that replaces `margin` for that gesture
+  // when it is the best: gestures whose windows lie close to another's rarely win by the global
+  // margin, others stay precise well beyond it. Empty: `margin` for every gesture.
+  std::vector<double> gestureMargins;
   int peakFrames = 2;         // look-ahead to find the dip's lowest point (declared latency)
   int refractoryFrames = 20;  // after an event, none for this many frames
+
+  double marginOf(int gesture) const {
+    return static_cast<std::size_t>(gesture) < gestureMargins.size()
+               ? gestureMargins[static_cast<std::size_t>(gesture)]
+               : margin;
+  }
 };
 
 // The measured operating point of each metric (docs/recognition.md).
 GestureDetectorOptions defaultDetectorOptions(GestureMetric metric);
+// `options` with the vocabulary's per-gesture margins, when it has them and `options` has none.
+GestureDetectorOptions detectorOptionsFor(const GestureVocabulary& vocabulary,
+                                          GestureDetectorOptions options);
 
 struct GestureEvent {
   int gesture = 0;
   std::int64_t frame = 0;         // the frame at which it is emitted (stream time of the decision)
   std::int64_t matchedFrame = 0;  // the frame whose window matched (peakFrames or fewer before)
   double distance = 0.0;
-  // 1 - distance / the runner-up's (next gesture, background, near miss), in [1 - margin, 1]:
-  // how clearly this gesture won.
+  // 1 - distance / the runner-up's (next gesture, background, near miss), in
+  // [1 - the gesture's margin, 1]: how clearly this gesture won.
   double confidence = 0.0;
 };
 
 // Turns score streams into events: within a dip of one gesture's score below the threshold
-// (and below `margin` times every other gesture's and the background's score), the lowest
+// (and below its margin times every other gesture's and the background's score), the lowest
 // point, once peakFrames frames later have not gone lower. Silent while scores are NaN.
 class GestureDetector {
  public:

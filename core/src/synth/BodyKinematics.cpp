@@ -131,8 +131,10 @@ void poseBody(const BodyModel& body, const PoseAngles& angles, BodyPose& pose) {
     const double mirror = side == 0 ? 1.0 : -1.0;
     const int hip = side == 0 ? J::HipLeft : J::HipRight;
     place(hip, J::HipCenter, w[J::HipCenter]);
-    const Vector3d plantedAnkle(mirror * angles.stanceHalfWidth, body.ankleHeight(),
-                                angles.stanceForward);
+    Vector3d plantedAnkle(mirror * angles.stanceHalfWidth, body.ankleHeight(),
+                          angles.stanceForward);
+    // Only a turned stance is rotated, so every other pose keeps its exact bits.
+    if (angles.stanceTurn != 0.0) plantedAnkle = rotY(angles.stanceTurn) * plantedAnkle;
     Vector3d knee;
     Vector3d ankle;
     Matrix3d thighFrame;
@@ -145,7 +147,9 @@ void poseBody(const BodyModel& body, const PoseAngles& angles, BodyPose& pose) {
     p[static_cast<std::size_t>(hip + 1)] = knee;
     w[static_cast<std::size_t>(hip + 2)] = shankFrame;
     p[static_cast<std::size_t>(hip + 2)] = ankle;
-    place(hip + 3, hip + 2, rotY(mirror * angles.toeOut));
+    place(hip + 3, hip + 2,
+          angles.stanceTurn != 0.0 ? Matrix3d(rotY(angles.stanceTurn + mirror * angles.toeOut))
+                                   : rotY(mirror * angles.toeOut));
   }
 }
 

@@ -81,6 +81,13 @@ void castRays(const Intrinsics& k, const RenderScene& scene, const DepthNoisePar
           label = bodyCount + static_cast<int>(p);
         }
       }
+      for (std::size_t s = 0; s < scene.solids.size(); ++s) {
+        if (intersectSolid(origin, direction, scene.solids[s], 0.0, hit) && hit.t < best) {
+          best = hit.t;
+          normal = hit.normal;
+          label = bodyCount + static_cast<int>(scene.planes.size() + s);
+        }
+      }
       for (int c = 0; c < candidateCount; ++c) {
         const int i = rowCandidates[static_cast<std::size_t>(c)];
         const auto& box = boxes[static_cast<std::size_t>(i)];
@@ -175,8 +182,8 @@ Status RenderScene::validate() const {
   if (body.size() > static_cast<std::size_t>(kMaxPrimitives)) {
     return Status(StatusCode::InvalidArgument, "a render scene holds at most 256 primitives");
   }
-  if (body.size() + planes.size() > 32000) {
-    return Status(StatusCode::InvalidArgument, "too many planes in a render scene");
+  if (body.size() + planes.size() + solids.size() > 32000) {
+    return Status(StatusCode::InvalidArgument, "too many planes or solids in a render scene");
   }
   return Status::ok();
 }

@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-constexpr std::array<MotionInfo, 8> kCatalogue{{
+constexpr std::array<MotionInfo, 10> kCatalogue{{
     {MotionKind::StretchingArms, "stretching_arms", "001", 4.2,
      "arms rise forward to overhead, a stretch up, arms come down"},
     {MotionKind::SpreadingArmsKneesBent, "spreading_arms_knees_bent", "001", 3.2,
@@ -28,6 +28,11 @@ constexpr std::array<MotionInfo, 8> kCatalogue{{
      "from ready, both hands shoot up into a V, shake, and come back"},
     {MotionKind::Handshake, "handshake", "000", 3.0,
      "from ready, the right hand reaches forward, pumps three times, withdraws"},
+    {MotionKind::TurningSide, "turning_side", "-", 5.0,
+     "turns a quarter to the left, right side to the camera and the left arm behind the body, "
+     "swings the arms, turns back"},
+    {MotionKind::Crouching, "crouching", "-", 4.0,
+     "crouches down, hips back and low, trunk leaning forward, arms reaching forward, stands up"},
 }};
 
 }  // namespace

@@ -196,6 +196,46 @@ PoseAngles handshake(PoseAngles pose, double phase, double amplitude, const doub
   return pose;
 }
 
+PoseAngles turningSide(PoseAngles pose, double phase, double amplitude, const double* style) {
+  // The person steps round a quarter turn to the left, so the right side faces the camera and
+  // the left arm is behind the trunk; while turned the arms swing forward and back twice (the
+  // near arm in the image plane, the far one mostly hidden), then the person turns back.
+  const double turn = envelope(phase, 0.25, 0.75);
+  const double angle = std::min(amplitude * (90.0 + 4.0 * style[0]), 100.0) * kDeg * turn;
+  pose.yaw = angle;
+  pose.stanceTurn = angle;
+  const double swing = oscillation(phase, 0.3, 0.7, 2.0);
+  for (int side = 0; side < 2; ++side) {
+    ArmAngles& arm = side == 0 ? pose.left : pose.right;
+    const double mirror = side == 0 ? -1.0 : 1.0;  // the arms swing in opposition, as in walking
+    arm.flexion = mirror * (35.0 + 5.0 * style[1]) * kDeg * swing;
+    arm.elbow += 10.0 * kDeg * std::abs(swing);
+  }
+  pose.neckTurn = -15.0 * kDeg * turn;  // the head stays half turned toward the camera
+  return pose;
+}
+
+PoseAngles crouching(PoseAngles pose, const BodyModel& body, double phase, double amplitude,
+                     const double* style) {
+  // Down into a crouch with the heels on the floor: hips back and low, knees bent past a right
+  // angle, trunk leaning forward, arms reaching forward for balance; a pause at the bottom,
+  // then up again.
+  const double w = envelope(phase, 0.4, 0.6);
+  const double scale = body.parameters().heightMetres / 1.75;
+  const double depth = std::min(amplitude * (1.0 + 0.05 * style[0]), 1.1);
+  pose.rootOffset.y() -= 0.36 * scale * depth * w;
+  pose.rootOffset.z() -= 0.12 * scale * depth * w;
+  pose.lean = 28.0 * kDeg * depth * w;
+  pose.spineFlexion = (12.0 + 3.0 * style[1]) * kDeg * w;
+  pose.neckFlexion = -20.0 * kDeg * w;  // eyes stay on the camera
+  for (int side = 0; side < 2; ++side) {
+    ArmAngles& arm = side == 0 ? pose.left : pose.right;
+    arm.flexion = (105.0 + 4.0 * style[2]) * kDeg * w;  // the trunk leans, so about level
+    arm.elbow = lerp(arm.elbow, 15.0 * kDeg, w);
+  }
+  return pose;
+}
+
 }  // namespace
 
 PoseAngles motionBasePose(const BodyModel& body, MotionKind kind) {
@@ -245,6 +285,10 @@ PoseAngles motionRepetitionPose(const BodyModel& body, MotionKind kind, double p
       return hurray(base, body, phase, a, s);
     case MotionKind::Handshake:
       return handshake(base, phase, a, s);
+    case MotionKind::TurningSide:
+      return turningSide(base, phase, a, s);
+    case MotionKind::Crouching:
+      return crouching(base, body, phase, a, s);
   }
   return base;
 }

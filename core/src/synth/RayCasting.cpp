@@ -89,6 +89,76 @@ bool intersectPlane(const Vector3d& origin, const Vector3d& direction, const Pla
   return true;
 }
 
+bool intersectSolid(const Vector3d& origin, const Vector3d& direction, const Solid& solid,
+                    double minT, RayHit& hit) {
+  // In the solid's own frame: a box is three slabs, a cylinder a disc in x-z swept along y.
+  const Vector3d o = solid.axes.transpose() * (origin - solid.centre);
+  const Vector3d d = solid.axes.transpose() * direction;
+  const Vector3d& half = solid.halfExtents;
+  double enter = -INFINITY;
+  double leave = INFINITY;
+  Vector3d enterNormal = Vector3d::Zero();
+  Vector3d leaveNormal = Vector3d::Zero();
+  // Clips [enter, leave] to the slab |o_i + t d_i| <= h along local axis i.
+  auto slab = [&](int i, double h) {
+    if (std::abs(d[i]) < 1e-15) return std::abs(o[i]) <= h;
+    const double t0 = (-h - o[i]) / d[i];
+    const double t1 = (h - o[i]) / d[i];
+    const double sign = d[i] > 0.0 ? -1.0 : 1.0;  // the face the ray enters through
+    const double tEntry = std::min(t0, t1);
+    const double tExit = std::max(t0, t1);
+    if (tEntry > enter) {
+      enter = tEntry;
+      enterNormal = Vector3d::Unit(i) * sign;
+    }
+    if (tExit < leave) {
+      leave = tExit;
+      leaveNormal = Vector3d::Unit(i) * -sign;
+    }
+    return enter <= leave;
+  };
+  if (solid.shape == Solid::Shape::Box) {
+    if (!slab(0, half.x()) || !slab(1, half.y()) || !slab(2, half.z())) return false;
+  } else {
+    if (!slab(1, half.y())) return false;
+    // The infinite cylinder x^2 + z^2 <= r^2.
+    const double a = d.x() * d.x() + d.z() * d.z();
+    const double b = o.x() * d.x() + o.z() * d.z();
+    const double c = o.x() * o.x() + o.z() * o.z() - half.x() * half.x();
+    if (a < 1e-15) {
+      if (c > 0.0) return false;
+    } else {
+      const double discriminant = b * b - a * c;
+      if (discriminant < 0.0) return false;
+      const double root = std::sqrt(discriminant);
+      const double t0 = (-b - root) / a;
+      const double t1 = (-b + root) / a;
+      if (t0 > enter) {
+        enter = t0;
+        enterNormal = Vector3d(o.x() + t0 * d.x(), 0.0, o.z() + t0 * d.z()).normalized();
+      }
+      if (t1 < leave) {
+        leave = t1;
+        leaveNormal = Vector3d(o.x() + t1 * d.x(), 0.0, o.z() + t1 * d.z()).normalized();
+      }
+      if (enter > leave) return false;
+    }
+  }
+  // The camera is outside every solid, so the entry is the hit; the exit only when the ray
+  // starts inside (minT past the entry).
+  if (enter > minT) {
+    hit.t = enter;
+    hit.normal = solid.axes * enterNormal;
+    return true;
+  }
+  if (leave > minT) {
+    hit.t = leave;
+    hit.normal = solid.axes * leaveNormal;
+    return true;
+  }
+  return false;
+}
+
 bool intersectPrimitive(const Vector3d& origin, const Vector3d& direction,
                         const BodyPrimitive& primitive, double minT, RayHit& hit) {
   if (primitive.shape == BodyPrimitive::Shape::Capsule) {

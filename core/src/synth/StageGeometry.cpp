@@ -36,6 +36,63 @@ Status StageLayout::validate() const {
   return Status::ok();
 }
 
+Status Occluder::validate() const {
+  if (!(distanceMetres >= 0.6 && distanceMetres <= 20.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder distance must be in 0.6..20 m",
+                  Location{.field = "distance"});
+  }
+  if (!(std::abs(lateralMetres) <= 10.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder lateral offset beyond 10 m",
+                  Location{.field = "lateral"});
+  }
+  if (!(bottomMetres >= 0.0 && bottomMetres <= 5.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder bottom must be in 0..5 m above the floor",
+                  Location{.field = "bottom"});
+  }
+  if (!(heightMetres > 0.0 && heightMetres <= 5.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder height must be in (0, 5] m",
+                  Location{.field = "height"});
+  }
+  const bool box = shape == Shape::Box;
+  if (box && !(widthMetres > 0.0 && widthMetres <= 10.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder width must be in (0, 10] m",
+                  Location{.field = "width"});
+  }
+  if (box && !(depthMetres > 0.0 && depthMetres <= 10.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder depth must be in (0, 10] m",
+                  Location{.field = "depth"});
+  }
+  if (!box && !(radiusMetres > 0.0 && radiusMetres <= 2.0)) {
+    return Status(StatusCode::InvalidArgument, "occluder radius must be in (0, 2] m",
+                  Location{.field = "radius"});
+  }
+  // The camera must see it from outside: its near side stays 0.3 m ahead of the lens.
+  const double nearSide = distanceMetres - (box ? depthMetres / 2.0 : radiusMetres);
+  if (!(nearSide >= 0.3)) {
+    return Status(StatusCode::InvalidArgument,
+                  "the occluder's near side must stand at least 0.3 m in front of the camera",
+                  Location{.field = "distance"});
+  }
+  return Status::ok();
+}
+
+Solid StageGeometry::solidOf(const Occluder& occluder) const {
+  // Level camera frame: x right, y down, z forward, floor at y = camera height.
+  Solid solid;
+  solid.shape = occluder.shape == Occluder::Shape::Box ? Solid::Shape::Box : Solid::Shape::Cylinder;
+  const double halfHeight = occluder.heightMetres / 2.0;
+  const Eigen::Vector3d levelCentre(occluder.lateralMetres,
+                                    cameraHeightMetres - occluder.bottomMetres - halfHeight,
+                                    occluder.distanceMetres);
+  solid.centre = tilt * levelCentre;
+  solid.axes = tilt;
+  solid.halfExtents =
+      occluder.shape == Occluder::Shape::Box
+          ? Eigen::Vector3d(occluder.widthMetres / 2.0, halfHeight, occluder.depthMetres / 2.0)
+          : Eigen::Vector3d(occluder.radiusMetres, halfHeight, occluder.radiusMetres);
+  return solid;
+}
+
 StageGeometry StageGeometry::from(const CameraRig& camera, const StageLayout& stage) {
   // Level camera frame L: optical axes before the pitch, origin at the camera, floor at y = h.
   // Stage -> L flips y and z (stage y is up and z points at the camera), turns by the yaw and
@@ -58,6 +115,8 @@ StageGeometry StageGeometry::from(const CameraRig& camera, const StageLayout& st
   g.floor.offset = -camera.heightMetres;
   g.wall.normal = tilt * Eigen::Vector3d(0.0, 0.0, -1.0);
   g.wall.offset = -stage.wallDistanceMetres;
+  g.tilt = tilt;
+  g.cameraHeightMetres = camera.heightMetres;
   return g;
 }
 

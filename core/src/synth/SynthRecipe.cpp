@@ -41,6 +41,51 @@ bool validName(const std::string& name) {
          });
 }
 
+// One entry of "occluders": {"shape": "box" | "cylinder", "distance", "lateral", "bottom",
+// "height", and "width", "depth" (boxes) or "radius" (cylinders), metres}.
+Status parseOccluder(const Json& value, const fs::path& file, const std::string& where,
+                     Occluder& occluder) {
+  if (!value.is_object()) return malformed(file, where, "expected an object");
+  if (!value.contains("shape") || !value["shape"].is_string()) {
+    return malformed(file, where + ".shape", "expected \"box\" or \"cylinder\"");
+  }
+  const std::string shape = value["shape"].get<std::string>();
+  if (shape != "box" && shape != "cylinder") {
+    return malformed(file, where + ".shape",
+                     "unknown shape '" + shape + "'; expected \"box\" or \"cylinder\"");
+  }
+  occluder.shape = shape == "box" ? Occluder::Shape::Box : Occluder::Shape::Cylinder;
+  const bool box = occluder.shape == Occluder::Shape::Box;
+  struct NumberKey {
+    const char* name;
+    double* target;
+    bool applies;
+  };
+  const NumberKey numbers[] = {
+      {"distance", &occluder.distanceMetres, true}, {"lateral", &occluder.lateralMetres, true},
+      {"bottom", &occluder.bottomMetres, true},     {"height", &occluder.heightMetres, true},
+      {"width", &occluder.widthMetres, box},        {"depth", &occluder.depthMetres, box},
+      {"radius", &occluder.radiusMetres, !box},
+  };
+  for (const auto& [key, entry] : value.items()) {
+    if (key == "shape") continue;
+    const std::string field = where + "." + key;
+    const NumberKey* match = nullptr;
+    for (const NumberKey& n : numbers) {
+      if (key == n.name) match = &n;
+    }
+    if (match == nullptr) return malformed(file, field, "unknown key '" + key + "'");
+    if (!match->applies) {
+      return malformed(file, field, "'" + key + "' does not apply to a " + shape);
+    }
+    if (!entry.is_number() || !std::isfinite(entry.get<double>())) {
+      return malformed(file, field, "expected a number (metres)");
+    }
+    *match->target = entry.get<double>();
+  }
+  return Status::ok();
+}
+
 // Applies one recipe key to a spec. `where` names the entry for messages ("captures[2]").
 Status applyKey(SynthSpec& spec, const std::string& key, const Json& value, const fs::path& file,
                 const std::string& where) {
@@ -73,6 +118,16 @@ Status applyKey(SynthSpec& spec, const std::string& key, const Json& value, cons
   if (key == "colour") {
     if (!value.is_boolean()) return malformed(file, field, "expected true or false");
     spec.colour = value.get<bool>();
+    return Status::ok();
+  }
+  if (key == "occluders") {
+    if (!value.is_array()) return malformed(file, field, "expected an array of occluders");
+    std::vector<Occluder> occluders(value.size());
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      SEGUE_RETURN_IF_ERROR(
+          parseOccluder(value[i], file, field + "[" + std::to_string(i) + "]", occluders[i]));
+    }
+    spec.occluders = std::move(occluders);
     return Status::ok();
   }
   if (key == "width" || key == "height") {

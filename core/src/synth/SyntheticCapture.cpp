@@ -29,6 +29,19 @@ Status SynthSpec::validate() const {
   SEGUE_RETURN_IF_ERROR(stage.validate());
   SEGUE_RETURN_IF_ERROR(depthNoise.validate());
   SEGUE_RETURN_IF_ERROR(sensorErrors.validate());
+  for (std::size_t i = 0; i < occluders.size(); ++i) {
+    Status valid = occluders[i].validate();
+    if (!valid) {
+      const std::string where = "occluders[" + std::to_string(i) + "]";
+      const std::string& field = valid.where().field;
+      return Status(valid.code(), valid.message(),
+                    Location{.field = field.empty() ? where : where + "." + field});
+    }
+  }
+  if (occluders.size() > 16) {
+    return Status(StatusCode::InvalidArgument, "at most 16 occluders",
+                  Location{.field = "occluders"});
+  }
   return Status::ok();
 }
 
@@ -41,7 +54,21 @@ SynthScene::SynthScene(SynthSpec spec, BodyModel body, MotionTimeline timeline, 
       body_(std::move(body)),
       timeline_(std::move(timeline)),
       stage_(StageGeometry::from(spec_.camera, spec_.stage)),
-      frameCount_(frames) {}
+      frameCount_(frames) {
+  for (const Occluder& occluder : spec_.occluders)
+    occluderSolids_.push_back(stage_.solidOf(occluder));
+}
+
+bool SynthScene::hiddenByOccluder(const Eigen::Vector3d& point) const {
+  if (point.z() <= 0.0) return false;
+  const Eigen::Vector3d direction = point / point.z();  // z = 1: t is the depth
+  RayHit hit;
+  for (const Solid& solid : occluderSolids_) {
+    if (intersectSolid(Eigen::Vector3d::Zero(), direction, solid, 0.0, hit) && hit.t < point.z())
+      return true;
+  }
+  return false;
+}
 
 Result<std::shared_ptr<const SynthScene>> SynthScene::create(const SynthSpec& spec) {
   SEGUE_RETURN_IF_ERROR(spec.validate());
@@ -84,7 +111,7 @@ Status SynthScene::render(std::int64_t frame, const DepthNoiseParameters& noise,
   }
   bodyPrimitivesAt(frame, primitives);
   const auto planeList = planes();
-  const RenderScene scene{primitives, planeList};
+  const RenderScene scene{primitives, planeList, occluderSolids_};
   renderDepth(spec_.camera.intrinsics, scene, noise, spec_.seed, frame, workspace, depth);
   return Status::ok();
 }
@@ -145,8 +172,10 @@ Result<ColourFrame> SynthScene::renderColour(std::int64_t frame, RenderWorkspace
       base = clothingColour(primitives[static_cast<std::size_t>(label)].part);
     } else if (label == bodyLabels) {
       base = {150.0F, 138.0F, 118.0F};  // floor
-    } else {
+    } else if (label == bodyLabels + 1) {
       base = {206.0F, 204.0F, 196.0F};  // wall
+    } else {
+      base = {128.0F, 84.0F, 52.0F};  // an occluder: brown wood
     }
     // Lit from the camera: a surface facing it is brightest.
     const float shade = 0.3F + 0.7F * std::abs(incidence[i]);

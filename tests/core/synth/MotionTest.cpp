@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -37,11 +38,12 @@ double maxOver(const std::vector<BodyPose>& poses,
   return best;
 }
 
-TEST(Motion, CatalogueNamesTheEightMotions) {
+TEST(Motion, CatalogueNamesThePapersMotionsAndTheHarderOnes) {
   const std::set<std::string> expected{"stretching_arms", "spreading_arms_knees_bent",
                                        "swinging_arms",   "deep_breathing",
                                        "ready",           "greeting",
-                                       "hurray",          "handshake"};
+                                       "hurray",          "handshake",
+                                       "turning_side",    "crouching"};
   std::set<std::string> names;
   for (const MotionInfo& info : motionCatalogue()) {
     names.insert(info.name);
@@ -162,6 +164,42 @@ TEST(Motion, GesturesLookLikeTheirNames) {
                       return p.joints[J::HandRight].z() - p.joints[J::HipCenter].z();
                     }),
             0.45);
+}
+
+TEST(Motion, HarderMotionsTurnAndCrouch) {
+  // Turning to the side: the shoulders end up along the line of sight (stage z), the left arm
+  // behind the trunk, and the feet turn with the body.
+  const auto turning = sample(MotionKind::TurningSide, 12.0);
+  EXPECT_GT(maxOver(turning,
+                    [](const BodyPose& p) {
+                      const Eigen::Vector3d across =
+                          p.joints[J::ShoulderLeft] - p.joints[J::ShoulderRight];
+                      return std::abs(across.z()) / across.norm();
+                    }),
+            0.98);
+  EXPECT_GT(maxOver(turning,
+                    [](const BodyPose& p) {
+                      return p.joints[J::HipRight].z() - p.joints[J::HipLeft].z();
+                    }),
+            0.15);                     // the right side toward the camera
+  for (const BodyPose& p : turning) {  // the feet stay under the hips: no crossed legs
+    EXPECT_LT((p.joints[J::AnkleLeft] - p.joints[J::AnkleRight]).norm(), 0.4);
+  }
+
+  // Crouching: the hips sink a third of a metre with the heels down and the hands forward.
+  const auto crouching = sample(MotionKind::Crouching, 12.0);
+  const double standing = crouching.front().joints[J::HipCenter].y();
+  EXPECT_GT(
+      maxOver(crouching, [&](const BodyPose& p) { return standing - p.joints[J::HipCenter].y(); }),
+      0.3);
+  EXPECT_GT(maxOver(crouching,
+                    [](const BodyPose& p) {
+                      return p.joints[J::HandLeft].z() - p.joints[J::HipCenter].z();
+                    }),
+            0.5);
+  for (const BodyPose& p : crouching) {
+    EXPECT_NEAR((p.joints[J::FootLeft] - crouching.front().joints[J::FootLeft]).norm(), 0.0, 1e-9);
+  }
 }
 
 TEST(Motion, RepetitionsResembleEachOtherSoLoopsExist) {

@@ -36,6 +36,43 @@ TEST(RayCasting, CapsuleSideAtKnownDistance) {
                                 0.0, hit));
 }
 
+TEST(RayCasting, BoxAndCylinderSolids) {
+  // A box 1 m wide, 0.6 m high and 0.4 m deep centred 2.2 m ahead: its front face is at 2.0.
+  Solid box;
+  box.centre = {0.0, 0.3, 2.2};
+  box.halfExtents = {0.5, 0.3, 0.2};
+  RayHit hit;
+  ASSERT_TRUE(intersectSolid(kOrigin, {0.1, 0.1, 1.0}, box, 0.0, hit));
+  EXPECT_NEAR(hit.t, 2.0, 1e-12);
+  EXPECT_NEAR(hit.normal.z(), -1.0, 1e-12);
+  EXPECT_FALSE(intersectSolid(kOrigin, {0.0, -0.1, 1.0}, box, 0.0, hit));  // above it
+  // Lowered by 0.2 m, the camera looks down on its top face (y = 0.2, normal up: -y).
+  Solid low = box;
+  low.centre.y() = 0.5;
+  ASSERT_TRUE(intersectSolid(kOrigin, {0.0, 0.2 / 2.2, 1.0}, low, 0.0, hit));
+  EXPECT_NEAR(hit.t, 2.2, 1e-12);
+  EXPECT_NEAR(hit.normal.y(), -1.0, 1e-12);
+  EXPECT_FALSE(intersectSolid(kOrigin, {0.3, 0.1, 1.0}, box, 0.0, hit));  // beside it
+  // A box turned 90 degrees about y swaps its width and depth.
+  Solid turned = box;
+  turned.axes = Eigen::AngleAxisd(M_PI / 2.0, Vector3d::UnitY()).toRotationMatrix();
+  ASSERT_TRUE(intersectSolid(kOrigin, {0.0, 0.1, 1.0}, turned, 0.0, hit));
+  EXPECT_NEAR(hit.t, 1.7, 1e-12);
+
+  // An upright cylinder of radius 0.1 at x = 0.2, z = 2, from y = -1 to y = 1.
+  Solid pillar;
+  pillar.shape = Solid::Shape::Cylinder;
+  pillar.centre = {0.2, 0.0, 2.0};
+  pillar.halfExtents = {0.1, 1.0, 0.1};
+  ASSERT_TRUE(intersectSolid(kOrigin, {0.1, 0.0, 1.0}, pillar, 0.0, hit));
+  const Vector3d p = hit.t * Vector3d(0.1, 0.0, 1.0);
+  EXPECT_NEAR(std::hypot(p.x() - 0.2, p.z() - 2.0), 0.1, 1e-12);
+  EXPECT_NEAR(hit.normal.y(), 0.0, 1e-12);
+  EXPECT_LT(hit.normal.z(), 0.0);                                            // facing the camera
+  EXPECT_FALSE(intersectSolid(kOrigin, {0.1, 0.6, 1.0}, pillar, 0.0, hit));  // below its foot
+  EXPECT_FALSE(intersectSolid(kOrigin, {0.0, 0.0, 1.0}, pillar, 0.0, hit));  // beside it
+}
+
 TEST(RayCasting, DegenerateCapsuleIsASphere) {
   RayHit hit;
   ASSERT_TRUE(

@@ -88,6 +88,63 @@ TEST(SynthRecipe, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(readSynthRecipe("/nonexistent/recipe.json").status().code(), StatusCode::NotFound);
 }
 
+TEST(SynthRecipe, OccludersParseAndBadOnesNameTheirEntryAndKey) {
+  const SynthRecipe recipe = tiny(R"({
+    "format": "segue-synth-recipe", "version": 1,
+    "defaults": {"duration": 1.0, "width": 80, "height": 60,
+                 "occluders": [{"shape": "box", "distance": 2.1, "height": 0.6, "width": 1.2}]},
+    "captures": [
+      {"name": "table", "motion": "ready"},
+      {"name": "pillar", "motion": "ready", "occluders": [
+        {"shape": "cylinder", "distance": 2.2, "lateral": -0.2, "radius": 0.1, "height": 2.4},
+        {"shape": "box", "distance": 1.5, "bottom": 0.45, "height": 0.45, "depth": 0.05}]},
+      {"name": "open", "motion": "ready", "occluders": []}
+    ]
+  })");
+  ASSERT_EQ(recipe.captures.size(), 3U);
+  ASSERT_EQ(recipe.captures[0].occluders.size(), 1U);
+  const Occluder& table = recipe.captures[0].occluders[0];
+  EXPECT_EQ(table.shape, Occluder::Shape::Box);
+  EXPECT_DOUBLE_EQ(table.distanceMetres, 2.1);
+  EXPECT_DOUBLE_EQ(table.heightMetres, 0.6);
+  EXPECT_DOUBLE_EQ(table.widthMetres, 1.2);
+  EXPECT_DOUBLE_EQ(table.depthMetres, Occluder{}.depthMetres);  // unset keys keep defaults
+  ASSERT_EQ(recipe.captures[1].occluders.size(), 2U);  // an entry's list replaces the default
+  const Occluder& pillar = recipe.captures[1].occluders[0];
+  EXPECT_EQ(pillar.shape, Occluder::Shape::Cylinder);
+  EXPECT_DOUBLE_EQ(pillar.lateralMetres, -0.2);
+  EXPECT_DOUBLE_EQ(pillar.radiusMetres, 0.1);
+  EXPECT_DOUBLE_EQ(recipe.captures[1].occluders[1].bottomMetres, 0.45);
+  EXPECT_TRUE(recipe.captures[2].occluders.empty());
+  EXPECT_TRUE(SynthSpec{}.occluders.empty());  // none unless a recipe asks
+
+  auto fieldOf = [](const std::string& occluders) {
+    auto parsed = parseSynthRecipe(
+        R"({"format": "segue-synth-recipe", "version": 1, "captures": [{"motion": "ready"}, )"
+        R"({"motion": "hurray", "occluders": )" +
+            occluders + "}]}",
+        "r.json");
+    EXPECT_FALSE(parsed.isOk()) << occluders;
+    if (parsed.isOk()) return std::string();
+    EXPECT_EQ(parsed.status().where().file, "r.json");
+    return parsed.status().where().field;
+  };
+  EXPECT_EQ(fieldOf(R"({"shape": "box"})"), "captures[1].occluders");
+  EXPECT_EQ(fieldOf(R"([7])"), "captures[1].occluders[0]");
+  EXPECT_EQ(fieldOf(R"([{"distance": 2}])"), "captures[1].occluders[0].shape");
+  EXPECT_EQ(fieldOf(R"([{"shape": "sphere"}])"), "captures[1].occluders[0].shape");
+  EXPECT_EQ(fieldOf(R"([{"shape": "box", "radius": 0.1}])"), "captures[1].occluders[0].radius");
+  EXPECT_EQ(fieldOf(R"([{"shape": "cylinder", "width": 1}])"), "captures[1].occluders[0].width");
+  EXPECT_EQ(fieldOf(R"([{"shape": "box", "colour": 1}])"), "captures[1].occluders[0].colour");
+  EXPECT_EQ(fieldOf(R"([{"shape": "box", "height": "tall"}])"), "captures[1].occluders[0].height");
+  EXPECT_EQ(fieldOf(R"([{"shape": "box"}, {"shape": "box", "height": -1}])"),
+            "captures[1].occluders[1].height");
+  EXPECT_EQ(fieldOf(R"([{"shape": "cylinder", "radius": 0}])"), "captures[1].occluders[0].radius");
+  // In front of the lens: the camera would stand inside it.
+  EXPECT_EQ(fieldOf(R"([{"shape": "box", "distance": 0.6, "depth": 1.0}])"),
+            "captures[1].occluders[0].distance");
+}
+
 TEST(SynthRecipe, GeneratesOnceThenIsUpToDate) {
   test::ScratchDir scratch("synth-recipe");
   const fs::path out = scratch / "captures";

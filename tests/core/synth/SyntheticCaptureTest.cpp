@@ -256,5 +256,77 @@ TEST(SyntheticCapture, DepthCloudShowsThePersonWhereTheTruthIs) {
   }
 }
 
+// A table in front of the legs: its pixels are nearer than the body they hide, it never enters
+// the truth or the sensor track, and an occluder out of view changes no pixel.
+TEST(SyntheticCapture, AnOccluderHidesTheLegsAndStaysOutOfTheTruth) {
+  const SynthSpec plain = small(specFor("spreading_arms_knees_bent", 1.0, 5));
+  SynthSpec withTable = plain;
+  withTable.colour = true;
+  Occluder table;  // top at 0.6 m, 2.0-2.4 m from the camera: hides the shanks at 2.6 m
+  table.distanceMetres = 2.2;
+  table.depthMetres = 0.4;
+  table.widthMetres = 1.2;
+  table.heightMetres = 0.6;
+  withTable.occluders = {table};
+  const SyntheticCapture a = make(plain);
+  const SyntheticCapture b = make(withTable);
+  const SkeletonTrack& truthA = *a.capture.track(TrackRole::GroundTruth);
+  const SkeletonTrack& truthB = *b.capture.track(TrackRole::GroundTruth);
+  const SkeletonTrack& sensorA = *a.capture.track(TrackRole::Sensor);
+  const SkeletonTrack& sensorB = *b.capture.track(TrackRole::Sensor);
+  for (std::int64_t f = 0; f < truthA.frameCount(); ++f) {
+    for (int j = 0; j < J::Count; ++j) {
+      ASSERT_EQ(truthA.position(f, j), truthB.position(f, j));
+      ASSERT_EQ(sensorA.position(f, j), sensorB.position(f, j));
+    }
+  }
+
+  const std::int64_t frame = 12;
+  RenderWorkspace hiddenView;
+  RenderWorkspace openView;
+  ASSERT_TRUE(b.scene->renderFrame(frame, hiddenView));
+  ASSERT_TRUE(a.scene->renderFrame(frame, openView));
+  const Intrinsics k = *b.capture.intrinsics();
+  ASSERT_EQ(b.scene->occluderSolids().size(), 1U);
+  for (int joint : {static_cast<int>(J::KneeLeft), static_cast<int>(J::AnkleLeft),
+                    static_cast<int>(J::AnkleRight)}) {
+    const Eigen::Vector3d p = truthB.position(frame, joint).cast<double>();
+    EXPECT_TRUE(b.scene->hiddenByOccluder(p)) << joint;
+    const Eigen::Vector2d uv = k.project(p.cast<float>());
+    const int u = static_cast<int>(std::lround(uv.x()));
+    const int v = static_cast<int>(std::lround(uv.y()));
+    const auto pixel = static_cast<std::size_t>(v * k.width + u);
+    // The table's front face, 2.0 m away, in front of the leg; without it, the leg itself.
+    EXPECT_NEAR(hiddenView.exactDepth()[pixel], 2.0, 1e-3) << joint;
+    EXPECT_GT(openView.exactDepth()[pixel], 2.45) << joint;
+  }
+  // The head is never hidden by a table.
+  EXPECT_FALSE(b.scene->hiddenByOccluder(truthB.position(frame, J::Head).cast<double>()));
+
+  // The exact render labels the table after the body and the two planes; colour shows wood.
+  const RenderWorkspace& workspace = hiddenView;
+  const auto colour = b.capture.colourFrame(frame);
+  ASSERT_TRUE(colour) << colour.status().describe();
+  const int tableLabel = kBodyPrimitiveCount + 2;
+  std::int64_t tablePixels = 0;
+  for (std::size_t i = 0; i < workspace.surfaces().size(); ++i) {
+    if (workspace.surfaces()[i] != tableLabel) continue;
+    ++tablePixels;
+    const std::uint8_t* rgb = colour->rgb().data() + i * 3;
+    EXPECT_GT(rgb[0], rgb[2]);  // brown, not the shirt's blue or the grey wall
+  }
+  EXPECT_GT(tablePixels, 160 * 120 / 10);
+
+  // An occluder far to the side changes no pixel: the noise draws do not depend on the scene.
+  SynthSpec aside = plain;
+  Occluder pillar;
+  pillar.shape = Occluder::Shape::Cylinder;
+  pillar.lateralMetres = 9.0;
+  pillar.distanceMetres = 2.0;
+  aside.occluders = {pillar};
+  const SyntheticCapture c = make(aside);
+  EXPECT_EQ(depthOf(c, frame), depthOf(a, frame));
+}
+
 }  // namespace
 }  // namespace segue

@@ -42,6 +42,9 @@ struct PoseAngles {
   double stanceHalfWidth = 0.0;
   double stanceForward = 0.0;
   double toeOut = 0.0;
+  // The stance turned about the vertical through the stance centre, to the person's left: feet
+  // that have stepped round with a body turning to the side.
+  double stanceTurn = 0.0;
 };
 
 // A posed body in the stage frame: joint positions and, per joint, the orientation of the bone

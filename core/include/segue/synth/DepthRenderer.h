@@ -54,10 +54,12 @@ struct DepthNoiseParameters {
   }
 };
 
-// What a render sees: body primitives then planes; pixel surface labels index this order.
+// What a render sees: body primitives, planes, then solids that are not the person (occluders);
+// pixel surface labels index this order.
 struct RenderScene {
   std::span<const BodyPrimitive> body;
   std::span<const Plane> planes;
+  std::span<const Solid> solids{};
   static constexpr int kMaxPrimitives = 256;
   Status validate() const;
 };

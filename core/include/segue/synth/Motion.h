@@ -27,12 +27,15 @@ enum class MotionKind : std::uint8_t {
   Greeting,
   Hurray,
   Handshake,
+  // Harder poses for the fit than either paper's: a limb hidden behind the body, deep bends.
+  TurningSide,
+  Crouching,
 };
 
 struct MotionInfo {
   MotionKind kind;
   const char* name;      // as on the command line and in recipes: "stretching_arms"
-  const char* paper;     // "001" or "000"
+  const char* paper;     // "001" or "000"; "-" for motions of neither paper
   double periodSeconds;  // nominal duration of one repetition
   const char* description;
 };

@@ -4,6 +4,7 @@
 // is the depth z itself, which is what a depth camera reports.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <span>
 
 #include "segue/synth/BodyModel.h"
@@ -15,6 +16,17 @@ struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitY();
   double offset = 0.0;
   double signedDistance(const Eigen::Vector3d& p) const { return normal.dot(p) - offset; }
+};
+
+// A solid standing in the scene that is not the person (an occluder: a table, a pillar). The
+// box has half extents along the unit columns of `axes`; the cylinder's axis is the second
+// column, with radius halfExtents.x() and half height halfExtents.y().
+struct Solid {
+  enum class Shape : std::uint8_t { Box, Cylinder };
+  Shape shape = Shape::Box;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
 };
 
 struct RayHit {
@@ -32,6 +44,8 @@ bool intersectEllipsoid(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
                         const Eigen::Vector3d& radii, double minT, RayHit& hit);
 bool intersectPlane(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                     const Plane& plane, double minT, RayHit& hit);
+bool intersectSolid(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                    const Solid& solid, double minT, RayHit& hit);
 bool intersectPrimitive(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                         const BodyPrimitive& primitive, double minT, RayHit& hit);
 

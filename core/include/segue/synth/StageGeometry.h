@@ -28,6 +28,23 @@ struct StageLayout {
   Status validate() const;            // the wall must stand at least 0.6 m behind the person
 };
 
+// Something standing between the camera and the person that is not the person: a table or a
+// chair back hiding the legs, a pillar hiding one side. It is rendered into depth (and colour)
+// and is never part of the truth. Placed on the floor, upright, its faces square to the
+// camera's view along the floor.
+struct Occluder {
+  enum class Shape : std::uint8_t { Box, Cylinder };
+  Shape shape = Shape::Box;
+  double distanceMetres = 2.0;  // along the floor, camera to the occluder's centre
+  double lateralMetres = 0.0;   // toward the camera's right
+  double bottomMetres = 0.0;    // lower face above the floor (a chair back floats)
+  double heightMetres = 0.75;
+  double widthMetres = 1.0;    // box: across the view
+  double depthMetres = 0.4;    // box: along the view
+  double radiusMetres = 0.15;  // cylinder
+  Status validate() const;
+};
+
 // The rigid map from the stage frame of BodyKinematics.h (origin on the floor under the
 // person, x to the person's left, y up, z toward the camera) to the camera's optical frame,
 // and the floor and wall planes in the optical frame.
@@ -43,6 +60,12 @@ struct StageGeometry {
   }
   // The world's up direction in the optical frame (the floor normal).
   Eigen::Vector3d up() const { return floor.normal; }
+  // An occluder as the renderer sees it, in the optical frame.
+  Solid solidOf(const Occluder& occluder) const;
+
+  // The camera's tilt: level camera frame (optical axes before the pitch) -> optical frame.
+  Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
+  double cameraHeightMetres = 1.0;
 };
 
 }  // namespace segue

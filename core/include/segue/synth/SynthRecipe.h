@@ -13,7 +13,9 @@
 // Keys of "defaults" and of each capture: name, motion, duration (s), seed, severity, noise
 // (bool), colour (bool), width, height (pixels; the Kinect v1 field of view is kept),
 // body_height (m), girth, camera_height (m), camera_pitch_deg, person_distance (m),
-// person_lateral (m), person_yaw_deg, wall_distance (m).
+// person_lateral (m), person_yaw_deg, wall_distance (m), occluders (an array of
+// {"shape": "box" | "cylinder", distance, lateral, bottom, height, and width, depth for a box or
+// radius for a cylinder, metres on the floor from the camera}; none by default).
 
 #include <cstdint>
 #include <filesystem>

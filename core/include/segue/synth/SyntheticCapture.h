@@ -43,6 +43,9 @@ struct SynthSpec {
   // Also a colour image per frame from the depth camera's viewpoint (a Kinect recording with
   // registration on): clothes and skin by body part, floor and wall, shaded by incidence.
   bool colour = false;
+  // Things between the camera and the person (none by default): in depth and colour, never in
+  // the truth. The sensor skeleton does not see them (its errors are those of SensorErrors).
+  std::vector<Occluder> occluders;
 
   Status validate() const;
   std::int64_t frameCount() const;  // duration x fps, rounded
@@ -69,6 +72,10 @@ class SynthScene {
   void bodyPrimitivesAt(std::int64_t frame, std::vector<BodyPrimitive>& out) const;
   // Floor then wall, camera frame.
   std::array<Plane, 2> planes() const { return {stage_.floor, stage_.wall}; }
+  // The spec's occluders, camera frame, in the spec's order.
+  std::span<const Solid> occluderSolids() const { return occluderSolids_; }
+  // True when an occluder stands between the camera and the camera-frame point.
+  bool hiddenByOccluder(const Eigen::Vector3d& point) const;
 
   // Renders one depth frame; the workspace keeps what was hit (see RenderWorkspace).
   Result<DepthFrame> renderFrame(std::int64_t frame, RenderWorkspace& workspace) const;
@@ -89,6 +96,7 @@ class SynthScene {
   MotionTimeline timeline_;
   StageGeometry stage_;
   std::int64_t frameCount_ = 0;
+  std::vector<Solid> occluderSolids_;
 };
 
 // A few render workspaces reused between reads, so concurrent reads never share buffers.

@@ -53,7 +53,7 @@ bool validFrame(const std::shared_ptr<const SkeletonTrack>& track, std::int64_t 
 GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 70));
+  vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 52));
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
   cloud_ = makeSkeletonActor(3.0, 1.0);
   cloud_->GetProperty()->SetRenderPointsAsSpheres(false);

@@ -85,39 +85,6 @@ std::vector<FrameResult> segmentFrames(const Capture& capture, const SkeletonTra
   return results;
 }
 
-// The plane most sample frames agree on: each oriented with the camera on its positive side,
-// the component-wise median, then only the planes within 10 degrees and 5 cm of it; none when
-// fewer than half the sampled frames found an agreeing plane.
-std::optional<Eigen::Vector4f> consensusPlane(std::vector<Eigen::Vector4f> planes,
-                                              std::size_t sampled) {
-  if (planes.size() < 3 || 2 * planes.size() < sampled) return std::nullopt;
-  for (Eigen::Vector4f& plane : planes) {
-    if (plane[3] < 0.0F) plane = -plane;
-  }
-  const auto median = [](const std::vector<Eigen::Vector4f>& of) {
-    Eigen::Vector4f m;
-    for (int c = 0; c < 4; ++c) {
-      std::vector<float> values;
-      for (const auto& plane : of)
-        values.push_back(plane[c]);
-      std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
-                       values.end());
-      m[c] = values[values.size() / 2];
-    }
-    const float norm = m.head<3>().norm();
-    return norm > 0.0F ? Eigen::Vector4f(m / norm) : m;
-  };
-  const Eigen::Vector4f first = median(planes);
-  std::vector<Eigen::Vector4f> agreeing;
-  const float cosLimit = std::cos(10.0F * static_cast<float>(std::numbers::pi) / 180.0F);
-  for (const auto& plane : planes) {
-    if (plane.head<3>().dot(first.head<3>()) >= cosLimit && std::abs(plane[3] - first[3]) <= 0.05F)
-      agreeing.push_back(plane);
-  }
-  if (agreeing.size() < 3 || 2 * agreeing.size() < sampled) return std::nullopt;
-  return median(agreeing);
-}
-
 // The person's size in a frame, for telling a glitch from a body in motion.
 struct CloudSize {
   double points = 0.0;
@@ -179,6 +146,36 @@ void markImplausibleFrames(std::vector<FrameResult>& results, double fps) {
 }
 
 }  // namespace
+
+std::optional<Eigen::Vector4f> consensusPlane(std::vector<Eigen::Vector4f> planes,
+                                              std::size_t sampled) {
+  if (planes.size() < 3 || 2 * planes.size() < sampled) return std::nullopt;
+  for (Eigen::Vector4f& plane : planes) {
+    if (plane[3] < 0.0F) plane = -plane;
+  }
+  const auto median = [](const std::vector<Eigen::Vector4f>& of) {
+    Eigen::Vector4f m;
+    for (int c = 0; c < 4; ++c) {
+      std::vector<float> values;
+      for (const auto& plane : of)
+        values.push_back(plane[c]);
+      std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
+                       values.end());
+      m[c] = values[values.size() / 2];
+    }
+    const float norm = m.head<3>().norm();
+    return norm > 0.0F ? Eigen::Vector4f(m / norm) : m;
+  };
+  const Eigen::Vector4f first = median(planes);
+  std::vector<Eigen::Vector4f> agreeing;
+  const float cosLimit = std::cos(10.0F * static_cast<float>(std::numbers::pi) / 180.0F);
+  for (const auto& plane : planes) {
+    if (plane.head<3>().dot(first.head<3>()) >= cosLimit && std::abs(plane[3] - first[3]) <= 0.05F)
+      agreeing.push_back(plane);
+  }
+  if (agreeing.size() < 3 || 2 * agreeing.size() < sampled) return std::nullopt;
+  return median(agreeing);
+}
 
 Result<PersonCloudSequence> segmentCapture(const Capture& capture, const SkeletonTrack& seedTrack,
                                            const PersonSegmenterOptions& options,

@@ -358,6 +358,84 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
   return CalibratedBody{std::move(body).value(), bonesFromSensor, calibration.front()};
 }
 
+SkeletonTracker::SkeletonTracker(CapsuleBody body, const SkeletonFittingOptions& options,
+                                 PointSetView firstPoints)
+    : body_(std::make_unique<CapsuleBody>(std::move(body))),
+      options_(options),
+      fitter_(*body_, options.fit),
+      lastJoints_(body_->rig().toPositions(freshStartPoses(*body_, firstPoints).front())),
+      tracked_(static_cast<std::size_t>(body_->rig().jointCount()), TrackingState::Tracked),
+      notTracked_(static_cast<std::size_t>(body_->rig().jointCount()), TrackingState::NotTracked) {}
+
+FittedFrame SkeletonTracker::track(PointSetView points, const PersonSilhouette* silhouette,
+                                   const SkeletonTrack* sensor, std::int64_t sensorFrame) {
+  FittedFrame frame;
+  frame.points = static_cast<std::int64_t>(points.size);
+  auto notTrackedFrame = [&](NotTrackedReason reason) {
+    frame.status = FittedFrameStatus::NotTracked;
+    frame.reason = reason;
+    previous_.reset();
+    return frame;
+  };
+  if (points.empty()) return notTrackedFrame(NotTrackedReason::NoPoints);
+  if (static_cast<int>(points.size) < options_.minimumPoints)
+    return notTrackedFrame(NotTrackedReason::TooFewPoints);
+  const FitFrameData data{points, silhouette,
+                          previous_ ? std::span<const Eigen::Vector3f>(lastJoints_)
+                                    : std::span<const Eigen::Vector3f>()};
+  std::optional<PoseFit> chosen;
+  bool fresh = false;
+  if (previous_) {
+    PoseFit fit = fitter_.fit(*previous_, data);
+    if (!lost(fit.cost, options_)) chosen = std::move(fit);
+  }
+  if (!chosen) {
+    std::vector<LocalPose> starts = freshStartPoses(*body_, points);
+    if (auto pose = sensorPose(*body_, sensor, sensorFrame)) starts.push_back(*pose);
+    if (previous_) {
+      // The last pose, moved onto this frame's points (a person who stepped aside), and the
+      // last pose with the arms reset to each start's (an arm caught in a wrong fold).
+      LocalPose moved = *previous_;
+      moved.rootTranslation += pointCentroid(points) - previousCentroid_;
+      const std::size_t standing = starts.size();
+      for (std::size_t s = 0; s < std::min<std::size_t>(standing, 4); ++s) {
+        LocalPose armsReset = moved;
+        for (int shoulder :
+             {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ShoulderRight)}) {
+          for (int j = shoulder; j < shoulder + 4; ++j)
+            armsReset.localRotations[static_cast<std::size_t>(j)] =
+                starts[s].localRotations[static_cast<std::size_t>(j)];
+        }
+        starts.push_back(std::move(armsReset));
+      }
+      starts.push_back(std::move(moved));
+    }
+    Candidate best = bestOf(fitter_, starts, data);
+    if (!lost(best.fit.cost, options_)) {
+      chosen = std::move(best.fit);
+      fresh = true;
+    } else {
+      frame.meanSurfaceMetres = best.fit.cost.meanSurfaceMetres;
+      frame.outsideFraction = best.fit.cost.outsideFraction;
+      frame.unexplainedFraction = best.fit.cost.unexplainedFraction;
+      return notTrackedFrame(NotTrackedReason::PoorFit);
+    }
+  }
+  frame.status = fresh ? FittedFrameStatus::Reinitialised : FittedFrameStatus::Tracked;
+  frame.meanSurfaceMetres = chosen->cost.meanSurfaceMetres;
+  frame.outsideFraction = chosen->cost.outsideFraction;
+  frame.unexplainedFraction = chosen->cost.unexplainedFraction;
+  frame.iterations = chosen->iterations;
+  lastJoints_ = chosen->joints;
+  previous_ = chosen->pose;
+  previousCentroid_ = pointCentroid(points);
+  return frame;
+}
+
+const std::vector<TrackingState>& SkeletonTracker::states(const FittedFrame& frame) const {
+  return frame.status == FittedFrameStatus::NotTracked ? notTracked_ : tracked_;
+}
+
 Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
                                      const SkeletonFittingOptions& options,
                                      const ProgressReporter& progress) {
@@ -366,30 +444,19 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
   auto calibrated = calibrateBody(input, options);
   if (!calibrated) return calibrated.status();
   const auto frameCount = static_cast<std::int64_t>(input.clouds.size());
-  auto silhouetteFor = [&](std::int64_t f) {
-    return input.intrinsics
-               ? silhouetteOf(input.clouds[static_cast<std::size_t>(f)], *input.intrinsics, options)
-               : PersonSilhouette();
-  };
   const bool bonesFromSensor = calibrated->bonesFromSensor;
   const std::int64_t firstFrame = calibrated->firstFrame;
-  std::optional<CapsuleBody> body = std::move(calibrated->body);
+  SkeletonTracker tracker(std::move(calibrated->body), options,
+                          input.clouds[static_cast<std::size_t>(firstFrame)]);
 
   // Step 2: every frame, from the previous fit; a fresh start where tracking is lost.
   SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted, sharedJointSet(JointSet::kinectV1())),
                   {},
                   {},
-                  body};
+                  tracker.body()};
   out.frames.resize(static_cast<std::size_t>(frameCount));
   out.track.reserve(frameCount);
-  const ArticulatedFitter fitter(*out.body, options.fit);
-  const int jointCount = out.body->rig().jointCount();
-  std::vector<Eigen::Vector3f> lastJoints = out.body->rig().toPositions(
-      freshStartPoses(*out.body, input.clouds[static_cast<std::size_t>(firstFrame)]).front());
-  std::optional<LocalPose> previous;
-  std::vector<TrackingState> tracked(static_cast<std::size_t>(jointCount), TrackingState::Tracked);
-  std::vector<TrackingState> notTracked(static_cast<std::size_t>(jointCount),
-                                        TrackingState::NotTracked);
+  const int jointCount = tracker.body().rig().jointCount();
   std::vector<float> ones(static_cast<std::size_t>(jointCount), 1.0F),
       zeros(static_cast<std::size_t>(jointCount), 0.0F);
   double surfaceSum = 0.0;
@@ -400,77 +467,18 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
           static_cast<double>(f) / static_cast<double>(std::max<std::int64_t>(frameCount, 1)),
           "fitting " + input.captureName);
     }
-    FittedFrame& frame = out.frames[static_cast<std::size_t>(f)];
     const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
-    frame.points = static_cast<std::int64_t>(points.size);
-    const double timestamp = input.timestamps[static_cast<std::size_t>(f)];
-    auto notTrackedFrame = [&](NotTrackedReason reason) {
-      frame.status = FittedFrameStatus::NotTracked;
-      frame.reason = reason;
-      out.track.appendFrame(timestamp, lastJoints, notTracked, zeros);
-      previous.reset();
-    };
-    if (points.empty()) {
-      notTrackedFrame(NotTrackedReason::NoPoints);
-      continue;
-    }
-    if (static_cast<int>(points.size) < options.minimumPoints) {
-      notTrackedFrame(NotTrackedReason::TooFewPoints);
-      continue;
-    }
-    const PersonSilhouette silhouette = silhouetteFor(f);
-    const FitFrameData data{points, &silhouette,
-                            previous ? std::span<const Eigen::Vector3f>(lastJoints)
-                                     : std::span<const Eigen::Vector3f>()};
-    std::optional<PoseFit> chosen;
-    bool fresh = false;
-    if (previous) {
-      PoseFit fit = fitter.fit(*previous, data);
-      if (!lost(fit.cost, options)) chosen = std::move(fit);
-    }
-    if (!chosen) {
-      std::vector<LocalPose> starts = freshStartPoses(*out.body, points);
-      if (auto pose = sensorPose(*out.body, input.sensor, f)) starts.push_back(*pose);
-      if (previous) {
-        // The last pose, moved onto this frame's points (a person who stepped aside), and the
-        // last pose with the arms reset to each start's (an arm caught in a wrong fold).
-        LocalPose moved = *previous;
-        moved.rootTranslation +=
-            pointCentroid(points) - pointCentroid(input.clouds[static_cast<std::size_t>(f - 1)]);
-        const std::size_t standing = starts.size();
-        for (std::size_t s = 0; s < std::min<std::size_t>(standing, 4); ++s) {
-          LocalPose armsReset = moved;
-          for (int shoulder :
-               {static_cast<int>(J::ShoulderLeft), static_cast<int>(J::ShoulderRight)}) {
-            for (int j = shoulder; j < shoulder + 4; ++j)
-              armsReset.localRotations[static_cast<std::size_t>(j)] =
-                  starts[s].localRotations[static_cast<std::size_t>(j)];
-          }
-          starts.push_back(std::move(armsReset));
-        }
-        starts.push_back(std::move(moved));
-      }
-      Candidate best = bestOf(fitter, starts, data);
-      if (!lost(best.fit.cost, options)) {
-        chosen = std::move(best.fit);
-        fresh = true;
-      } else {
-        frame.meanSurfaceMetres = best.fit.cost.meanSurfaceMetres;
-        frame.outsideFraction = best.fit.cost.outsideFraction;
-        frame.unexplainedFraction = best.fit.cost.unexplainedFraction;
-        notTrackedFrame(NotTrackedReason::PoorFit);
-        continue;
-      }
-    }
-    frame.status = fresh ? FittedFrameStatus::Reinitialised : FittedFrameStatus::Tracked;
-    frame.meanSurfaceMetres = chosen->cost.meanSurfaceMetres;
-    frame.outsideFraction = chosen->cost.outsideFraction;
-    frame.unexplainedFraction = chosen->cost.unexplainedFraction;
-    frame.iterations = chosen->iterations;
-    surfaceSum += frame.meanSurfaceMetres;
-    lastJoints = chosen->joints;
-    previous = chosen->pose;
-    out.track.appendFrame(timestamp, lastJoints, tracked, ones);
+    // The silhouette only where the tracker fits.
+    const bool fittable = !points.empty() && static_cast<int>(points.size) >= options.minimumPoints;
+    const PersonSilhouette silhouette = input.intrinsics && fittable
+                                            ? silhouetteOf(points, *input.intrinsics, options)
+                                            : PersonSilhouette();
+    FittedFrame& frame = out.frames[static_cast<std::size_t>(f)];
+    frame = tracker.track(points, &silhouette, input.sensor, f);
+    const bool fitted = frame.status != FittedFrameStatus::NotTracked;
+    if (fitted) surfaceSum += frame.meanSurfaceMetres;
+    out.track.appendFrame(input.timestamps[static_cast<std::size_t>(f)], tracker.joints(),
+                          tracker.states(frame), fitted ? ones : zeros);
   }
 
   SkeletonFitSummary& s = out.summary;
@@ -480,11 +488,11 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
     if (frame.status == FittedFrameStatus::Reinitialised) ++s.reinitialised;
     if (frame.status == FittedFrameStatus::NotTracked) ++s.notTracked;
   }
-  const std::int64_t fitted = s.tracked + s.reinitialised;
-  s.meanSurfaceMetres = fitted > 0 ? surfaceSum / static_cast<double>(fitted) : 0.0;
+  const std::int64_t fittedFrames = s.tracked + s.reinitialised;
+  s.meanSurfaceMetres = fittedFrames > 0 ? surfaceSum / static_cast<double>(fittedFrames) : 0.0;
   s.fitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  s.heightMetres = out.body->height();
-  s.girth = out.body->girth();
+  s.heightMetres = tracker.body().height();
+  s.girth = tracker.body().girth();
   s.bonesFromSensor = bonesFromSensor;
   progress.report(1.0, "fitted " + input.captureName);
   return out;

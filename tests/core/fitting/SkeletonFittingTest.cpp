@@ -11,6 +11,7 @@
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/capture/NativeFormat.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/fitting/LiveFitting.h"
 #include "segue/fitting/ReestimationRefinement.h"
 #include "segue/fitting/SkeletonFitting.h"
 #include "segue/synth/SyntheticCapture.h"
@@ -201,6 +202,72 @@ TEST(SkeletonFittingTest, TheFittedTrackRoundTripsThroughTheNativeFormat) {
                 fit.track.states(f)[static_cast<std::size_t>(j)]);
     }
   }
+}
+
+// A capture's depth frames streamed one at a time into the live fitter (`blank`: frames
+// replaced by an empty image, the person gone), collected as a track.
+struct LiveRun {
+  SkeletonTrack track{"live", TrackRole::Fitted, sharedJointSet(JointSet::kinectV1())};
+  std::vector<LiveFit> fits;
+};
+LiveRun streamLive(const Scene& s, std::int64_t blankFrom = -1, std::int64_t blankTo = -1) {
+  LiveRun run;
+  auto fitter = LiveSkeletonFitter::create({}).value();
+  const std::vector<float> ones(20, 1.0F);
+  for (std::int64_t f = 0; f < s.truth().frameCount(); ++f) {
+    const bool blank = f >= blankFrom && f < blankTo;
+    const DepthFrame empty(s.intrinsics());
+    const DepthFrame& frame = blank ? empty : **s.made.capture.depthFrame(f);
+    LiveFit fit = fitter->next(frame, s.sensor().timestamp(f)).value();
+    run.track.appendFrame(fit.timestamp, fit.joints, fit.states, ones);
+    run.fits.push_back(std::move(fit));
+  }
+  return run;
+}
+
+TEST(LiveSkeletonFitter, FollowsAStreamFrameByFrameAsCloselyAsTheWholeCapturesFit) {
+  const Scene& s = scene("swinging_arms");
+  const LiveRun live = streamLive(s);
+  // The build is measured on the first frames with a person (five, the calibration limit),
+  // which are shown as calibrating; every frame after is fitted.
+  int calibrating = 0, fitted = 0;
+  for (const LiveFit& fit : live.fits) {
+    calibrating += fit.calibrating ? 1 : 0;
+    fitted += fit.fit.status != FittedFrameStatus::NotTracked ? 1 : 0;
+  }
+  EXPECT_EQ(calibrating, SkeletonFittingOptions{}.calibrationFrameLimit - 1);
+  EXPECT_GE(fitted, static_cast<int>(live.fits.size()) - calibrating - 2);
+  const SkeletonFit whole = depthOnlyFit(s, s.views);
+  const double liveError = meanJointError(live.track, s.truth(), 0, live.track.frameCount());
+  const double wholeError = meanJointError(whole.track, s.truth(), 0, whole.track.frameCount());
+  std::printf("live fit: %d calibrating, %d of %zu fitted, MPJPE %.4f m (whole capture %.4f m)\n",
+              calibrating, fitted, live.fits.size(), liveError, wholeError);
+  EXPECT_LT(liveError, 0.05);
+  // The stream segments each frame around the last fit instead of the sensor's skeleton.
+  EXPECT_LT(liveError, wholeError + 0.01) << "whole capture " << wholeError;
+}
+
+TEST(LiveSkeletonFitter, APersonWhoLeavesIsNotTrackedAndIsFollowedAgainOnReturn) {
+  const Scene& s = scene("swinging_arms");
+  const LiveRun live = streamLive(s, 40, 46);
+  for (std::int64_t f = 40; f < 46; ++f) {
+    EXPECT_EQ(live.fits[static_cast<std::size_t>(f)].fit.status, FittedFrameStatus::NotTracked);
+    EXPECT_EQ(live.fits[static_cast<std::size_t>(f)].fit.reason, NotTrackedReason::NoPoints);
+  }
+  // Back within ten frames, and within 5 cm of the truth from there on.
+  std::int64_t back = -1;
+  for (std::int64_t f = 46; f < 56 && back < 0; ++f) {
+    if (live.fits[static_cast<std::size_t>(f)].fit.status != FittedFrameStatus::NotTracked)
+      back = f;
+  }
+  ASSERT_GE(back, 0) << "not tracked again within 10 frames";
+  EXPECT_LT(meanJointError(live.track, s.truth(), back, live.track.frameCount()), 0.05);
+  // A stream whose time goes back is refused.
+  auto fitter = LiveSkeletonFitter::create({}).value();
+  ASSERT_TRUE(fitter->next(**s.made.capture.depthFrame(0), 1.0).isOk());
+  const auto late = fitter->next(**s.made.capture.depthFrame(1), 0.5);
+  ASSERT_FALSE(late.isOk());
+  EXPECT_NE(late.status().message().find("arrived after"), std::string::npos);
 }
 
 }  // namespace

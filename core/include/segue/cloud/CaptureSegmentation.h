@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "segue/capture/Capture.h"
@@ -42,6 +43,12 @@ Result<PersonCloudSequence> segmentCapture(const Capture& capture, const Skeleto
                                            const PersonSegmenterOptions& options,
                                            const ProgressReporter& progress = {},
                                            CaptureSegmentationStatistics* statistics = nullptr);
+
+// The plane most of `sampled` frames agree on (`planes`: those they found): each oriented with
+// the camera on its positive side, the component-wise median, then only the planes within 10
+// degrees and 5 cm of it; none when fewer than half the sampled frames found an agreeing plane.
+std::optional<Eigen::Vector4f> consensusPlane(std::vector<Eigen::Vector4f> planes,
+                                              std::size_t sampled);
 
 // Seeds for a capture without a skeleton (a depth-only recording): the person is followed
 // through the frames, each frame segmented quickly (every `followStride`-th pixel) from a single

@@ -5,6 +5,7 @@
 // skeleton, when there is one), and marked not tracked, with the reason, when nothing fits.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -114,6 +115,38 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
 Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
                                      const SkeletonFittingOptions& options,
                                      const ProgressReporter& progress = {});
+
+// Follows one person from frame to frame on a calibrated body: each frame is fitted from the
+// previous fit, or from fresh starts (and the last pose moved onto the new points) where
+// tracking was lost or has not started. What fitSkeletonTrack runs over a capture, and what a
+// live fit runs as frames arrive. Not copyable: the fitter holds the body.
+class SkeletonTracker {
+ public:
+  // `firstPoints`: the first frame that shows the person, where the joints start out.
+  SkeletonTracker(CapsuleBody body, const SkeletonFittingOptions& options,
+                  PointSetView firstPoints);
+  SkeletonTracker(const SkeletonTracker&) = delete;
+  SkeletonTracker& operator=(const SkeletonTracker&) = delete;
+
+  // Fits one frame's points; `sensor` (may be null) offers frame `sensorFrame` of a sensor
+  // skeleton as one more fresh start.
+  FittedFrame track(PointSetView points, const PersonSilhouette* silhouette,
+                    const SkeletonTrack* sensor = nullptr, std::int64_t sensorFrame = 0);
+  // The joints of the last fit (held through frames not tracked).
+  const std::vector<Eigen::Vector3f>& joints() const { return lastJoints_; }
+  // Every joint Tracked after a fit, NotTracked after a frame that was not.
+  const std::vector<TrackingState>& states(const FittedFrame& frame) const;
+  const CapsuleBody& body() const { return *body_; }
+
+ private:
+  std::unique_ptr<CapsuleBody> body_;  // where the fitter points
+  SkeletonFittingOptions options_;
+  ArticulatedFitter fitter_;
+  std::optional<LocalPose> previous_;  // the last fit's pose; none after a frame not tracked
+  Eigen::Vector3f previousCentroid_ = Eigen::Vector3f::Zero();  // of the last fit's points
+  std::vector<Eigen::Vector3f> lastJoints_;
+  std::vector<TrackingState> tracked_, notTracked_;
+};
 
 // The poses a fit may start from when nothing is known: the body standing at the points'
 // centroid with the arms at four heights (hanging, half raised, horizontal, overhead), one arm

@@ -367,14 +367,7 @@ Result<PersonCloudSequence> loadOrSegmentCapture(const Capture& capture,
   return sequence;
 }
 
-Result<Eigen::Vector3f> centreSeed(const Capture& capture) {
-  if (!capture.hasDepth() || capture.frameCount() == 0) {
-    return Status(StatusCode::InvalidArgument,
-                  "capture '" + capture.name() + "' has no depth frames to find a person in");
-  }
-  auto depth = capture.depthFrame(0);
-  if (!depth) return depth.status();
-  const DepthFrame& frame = **depth;
+std::optional<Eigen::Vector3f> centreSeed(const DepthFrame& frame) {
   const Intrinsics& k = frame.intrinsics();
   std::vector<std::uint16_t> readings;
   for (int v = 2 * k.height / 5; v < 3 * k.height / 5; ++v) {
@@ -383,15 +376,27 @@ Result<Eigen::Vector3f> centreSeed(const Capture& capture) {
       if (mm != 0) readings.push_back(mm);
     }
   }
-  if (readings.empty()) {
-    return Status(StatusCode::InvalidArgument,
-                  "the first depth frame of '" + capture.name() +
-                      "' has no reading in the middle of the image: give a seed point");
-  }
+  if (readings.empty()) return std::nullopt;
   std::nth_element(readings.begin(),
                    readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2),
                    readings.end());
   return k.unproject(k.cx, k.cy, readings[readings.size() / 2] / 1000.0);
+}
+
+Result<Eigen::Vector3f> centreSeed(const Capture& capture) {
+  if (!capture.hasDepth() || capture.frameCount() == 0) {
+    return Status(StatusCode::InvalidArgument,
+                  "capture '" + capture.name() + "' has no depth frames to find a person in");
+  }
+  auto depth = capture.depthFrame(0);
+  if (!depth) return depth.status();
+  const std::optional<Eigen::Vector3f> seed = centreSeed(**depth);
+  if (!seed) {
+    return Status(StatusCode::InvalidArgument,
+                  "the first depth frame of '" + capture.name() +
+                      "' has no reading in the middle of the image: give a seed point");
+  }
+  return *seed;
 }
 
 Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f& firstSeed,

@@ -7,21 +7,6 @@
 namespace segue {
 namespace {
 
-std::optional<Eigen::Vector3f> middleOf(const DepthFrame& frame) {
-  const Intrinsics& k = frame.intrinsics();
-  std::vector<std::uint16_t> readings;
-  for (int v = 2 * k.height / 5; v < 3 * k.height / 5; ++v) {
-    for (int u = 2 * k.width / 5; u < 3 * k.width / 5; ++u) {
-      const std::uint16_t mm = frame.at(u, v);
-      if (mm != 0) readings.push_back(mm);
-    }
-  }
-  if (readings.empty()) return std::nullopt;
-  const auto middle = readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2);
-  std::nth_element(readings.begin(), middle, readings.end());
-  return k.unproject(k.cx, k.cy, *middle / 1000.0);
-}
-
 Eigen::Vector3f centroid(const std::vector<Eigen::Vector3f>& points) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : points)
@@ -52,7 +37,7 @@ Result<std::unique_ptr<LiveSkeletonFitter>> LiveSkeletonFitter::create(
 }
 
 std::vector<Eigen::Vector3f> LiveSkeletonFitter::personPoints(const DepthFrame& frame) {
-  if (!seed_) seed_ = middleOf(frame);
+  if (!seed_) seed_ = centreSeed(frame);
   if (!seed_) return {};
   // Around the whole last fit while tracking (a raised arm stays the person's), else around
   // where the person was last seen.

@@ -62,6 +62,8 @@ Result<SkeletonTrack> followPerson(const Capture& capture, const Eigen::Vector3f
 // Where to look for the person in a capture's first frame when nothing says: the median depth
 // of the middle fifth of the image, at its centre.
 Result<Eigen::Vector3f> centreSeed(const Capture& capture);
+// The same in one depth frame; none when the middle of the image has no reading.
+std::optional<Eigen::Vector3f> centreSeed(const DepthFrame& frame);
 
 // What identifies the capture's data on disk: the name, size and modification time of every file
 // under its source folder (the cache folder aside), or of its source file; empty when it has no

@@ -172,11 +172,13 @@ Result<HeldOutTraces> traceLeaveOneGroupOut(const std::vector<GroupedTrack>& tra
     }
     traces.vocabularies.push_back(std::move(*vocabulary));
     const GestureVocabulary& fold = traces.vocabularies.back();
-    std::vector<Result<GestureTrace>> scored(heldOut.size(),
+    // A structured binding cannot be named inside an OpenMP region (clang): a plain reference.
+    const std::vector<const GroupedTrack*>& streamed = heldOut;
+    std::vector<Result<GestureTrace>> scored(streamed.size(),
                                              Status(StatusCode::Internal, "not run"));
 #pragma omp parallel for schedule(dynamic)
-    for (std::size_t i = 0; i < heldOut.size(); ++i)
-      scored[i] = scoreTrack(fold, *heldOut[i]->tagged.track);
+    for (std::size_t i = 0; i < streamed.size(); ++i)
+      scored[i] = scoreTrack(fold, *streamed[i]->tagged.track);
     for (std::size_t i = 0; i < heldOut.size(); ++i) {
       if (!scored[i]) {
         return Status(scored[i].status().code(),

@@ -93,13 +93,10 @@ Result<std::vector<GestureScore>> scoreVocabulary(const GestureVocabulary& vocab
   return scores;
 }
 
-Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
-                                     const std::vector<const GroupedTrack*>& tests,
-                                     const GestureEvaluationOptions& options) {
-  std::vector<Result<GestureTrace>> traces(tests.size(), Status(StatusCode::Internal, "not run"));
-#pragma omp parallel for schedule(dynamic)
-  for (std::size_t i = 0; i < tests.size(); ++i)
-    traces[i] = scoreTrack(vocabulary, *tests[i]->tagged.track);
+namespace {
+
+// The knob and the values a sweep runs over: the options' values, else the detector's own.
+GestureSweep emptySweep(const GestureEvaluationOptions& options) {
   GestureSweep sweep;
   sweep.knob = options.knob;
   sweep.values = options.values;
@@ -107,6 +104,19 @@ Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
     sweep.values.push_back(options.knob == GestureKnob::Margin ? options.detector.margin
                                                                : options.detector.threshold);
   }
+  return sweep;
+}
+
+}  // namespace
+
+Result<GestureSweep> sweepVocabulary(const GestureVocabulary& vocabulary,
+                                     const std::vector<const GroupedTrack*>& tests,
+                                     const GestureEvaluationOptions& options) {
+  std::vector<Result<GestureTrace>> traces(tests.size(), Status(StatusCode::Internal, "not run"));
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t i = 0; i < tests.size(); ++i)
+    traces[i] = scoreTrack(vocabulary, *tests[i]->tagged.track);
+  GestureSweep sweep = emptySweep(options);
   sweep.perGesture.resize(sweep.values.size());
   for (std::size_t t = 0; t < sweep.values.size(); ++t) {
     const GestureDetectorOptions detector =
@@ -208,13 +218,7 @@ Result<GestureSweep> leaveOneGroupOut(const std::vector<GroupedTrack>& tracks,
                                       const ProgressReporter& progress) {
   Result<HeldOutTraces> traces = traceLeaveOneGroupOut(tracks, options.spec, progress);
   if (!traces) return traces.status();
-  GestureSweep sweep;
-  sweep.knob = options.knob;
-  sweep.values = options.values;
-  if (sweep.values.empty()) {
-    sweep.values.push_back(options.knob == GestureKnob::Margin ? options.detector.margin
-                                                               : options.detector.threshold);
-  }
+  GestureSweep sweep = emptySweep(options);
   for (const double value : sweep.values) {
     sweep.perGesture.push_back(
         scoreTraces(*traces, withKnob(options.detector, options.knob, value), options.tolerance));

@@ -127,6 +127,18 @@ class MotionGraphPanelTest : public ::testing::Test {
     QApplication::processEvents();
   }
 
+  // Plays through the graph's first transition and `framesAfter` frames past it (Right key);
+  // returns the edge, or -1 when the graph has none.
+  int playPastFirstTransition(int framesAfter) {
+    const int e = firstEdge(EdgeKind::Transition);
+    if (e < 0) return -1;
+    focusPanel();
+    playThrough(e, true);
+    for (int k = 0; k < framesAfter; ++k)
+      QTest::keyClick(&panel(), Qt::Key_Right);
+    return e;
+  }
+
   // Plays (with the Right key) from a few frames before `edge` leaves its node, picking it
   // with its number key when `pick`, until the jump; returns the position after it.
   PlayerPosition playThrough(int e, bool pick) {
@@ -570,12 +582,8 @@ TEST_F(MotionGraphPanelTest, HoveringASeamReadsOutHowFarTheCloudJumpsThere) {
 
 TEST_F(MotionGraphPanelTest, TheWalkTimelineMarksEachSeamAndHoveringOneReadsItOut) {
   WalkTimeline& timeline = panel().walkTimeline();
-  const int e = firstEdge(EdgeKind::Transition);
+  const int e = playPastFirstTransition(6);
   ASSERT_GE(e, 0);
-  focusPanel();
-  playThrough(e, true);
-  for (int k = 0; k < 6; ++k)
-    QTest::keyClick(&panel(), Qt::Key_Right);
   const GraphWalk& walk = panel().player().walk();
   ASSERT_EQ(walk.segments.size(), 2U);
   EXPECT_EQ(timeline.frameCount(), walk.frameCount());
@@ -622,12 +630,8 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {
   QString error;
   EXPECT_FALSE(panel().exportTo(QString::fromStdString((dir / "none.ply").string()), &error));
   EXPECT_TRUE(error.contains(QStringLiteral("no walk played"))) << error.toStdString();
-  const int e = firstEdge(EdgeKind::Transition);
+  const int e = playPastFirstTransition(6);
   ASSERT_GE(e, 0);
-  focusPanel();
-  playThrough(e, true);
-  for (int k = 0; k < 6; ++k)
-    QTest::keyClick(&panel(), Qt::Key_Right);
   const std::int64_t frames = panel().player().walk().frameCount();
   QSignalSpy done(&panel(), &MotionGraphPanel::walkCloudsExported);
   ASSERT_TRUE(panel().exportTo(QString::fromStdString((dir / "walk.ply").string()), &error))
@@ -664,12 +668,8 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalksCloudsAsAPlySequence) {
 
 TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkAsAVideoOfItsClouds) {
   test::ScratchDir dir("walk-video");
-  const int e = firstEdge(EdgeKind::Transition);
+  const int e = playPastFirstTransition(4);
   ASSERT_GE(e, 0);
-  focusPanel();
-  playThrough(e, true);
-  for (int k = 0; k < 4; ++k)
-    QTest::keyClick(&panel(), Qt::Key_Right);
   QSignalSpy done(&panel(), &MotionGraphPanel::walkCloudsExported);
   QString error;
   // The clouds are not loaded yet: they load first, then the video is written.
@@ -710,12 +710,8 @@ TEST_F(MotionGraphPanelTest, ExportsThePlayedWalkSmoothedAsCsvAndBvh) {
   EXPECT_TRUE(error.contains(QStringLiteral("no walk played"))) << error.toStdString();
   EXPECT_FALSE(std::filesystem::exists(dir / "none.csv"));
 
-  const int e = firstEdge(EdgeKind::Transition);
+  const int e = playPastFirstTransition(6);
   ASSERT_GE(e, 0);
-  focusPanel();
-  playThrough(e, true);
-  for (int k = 0; k < 6; ++k)
-    QTest::keyClick(&panel(), Qt::Key_Right);  // a few frames past the seam
   const GraphWalk& walk = panel().player().walk();
   ASSERT_EQ(walk.segments.size(), 2U);
   PipelineParameters& parameters = window_->parameters();

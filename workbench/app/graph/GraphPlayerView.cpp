@@ -25,12 +25,7 @@ namespace {
 constexpr std::size_t kMaxGhosts = 9;  // number keys 1-9
 
 vtkSmartPointer<vtkActor> makeSkeletonActor(double pointSize, double lineWidth) {
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetColorModeToDirectScalars();
-  mapper->ScalarVisibilityOn();
-  mapper->SetInputData(vtkNew<vtkPolyData>());
-  actor->SetMapper(mapper);
+  vtkSmartPointer<vtkActor> actor = render::makeDirectColourActor();
   vtkProperty* property = actor->GetProperty();
   property->SetRenderPointsAsSpheres(true);
   property->SetPointSize(static_cast<float>(pointSize));
@@ -55,9 +50,7 @@ GraphPlayerView::GraphPlayerView(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   vtkWidget_ = makeLiveSceneWidget(this, *window_, *renderer_, QSize(100, 52));
   vtkWidget_->setFocusPolicy(Qt::NoFocus);  // keys belong to the panel (play, pick)
-  cloud_ = makeSkeletonActor(3.0, 1.0);
-  cloud_->GetProperty()->SetRenderPointsAsSpheres(false);
-  cloud_->VisibilityOff();
+  cloud_ = render::makeCloudActor(3.0F);
   renderer_->AddActor(cloud_);
   pose_ = makeSkeletonActor(10.0, 4.0);
   renderer_->AddActor(pose_);

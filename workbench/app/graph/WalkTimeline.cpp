@@ -25,6 +25,7 @@ WalkTimeline::WalkTimeline(QWidget* parent) : QWidget(parent) {
 }
 
 void WalkTimeline::clear() {
+  graph_ = nullptr;
   segments_.clear();
   seams_.clear();
   frames_ = 0;
@@ -33,6 +34,19 @@ void WalkTimeline::clear() {
 }
 
 void WalkTimeline::setWalk(const GraphWalk& walk, const MotionGraph* graph, int smoothFrames) {
+  // Called on every played frame: while the walk only grows its last segment, its seams (which
+  // end the earlier segments) stay as they are.
+  if (graph == graph_ && std::max(smoothFrames, 0) == smoothFrames_ && !segments_.empty() &&
+      walk.segments.size() == segments_.size() &&
+      std::equal(segments_.begin(), segments_.end() - 1, walk.segments.begin()) &&
+      walk.segments.back().clip == segments_.back().clip &&
+      walk.segments.back().firstFrame == segments_.back().firstFrame) {
+    frames_ += walk.segments.back().frameCount() - segments_.back().frameCount();
+    segments_.back() = walk.segments.back();
+    update();
+    return;
+  }
+  graph_ = graph;
   segments_ = walk.segments;
   seams_.clear();
   frames_ = 0;

@@ -54,6 +54,7 @@ class WalkTimeline : public QWidget {
   };
   double xOfFrame(double frame) const;
 
+  const MotionGraph* graph_ = nullptr;  // the seams' edges were looked up in
   std::vector<WalkSegment> segments_;
   std::vector<Seam> seams_;
   std::int64_t frames_ = 0;

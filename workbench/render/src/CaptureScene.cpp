@@ -21,16 +21,6 @@ namespace segue::render {
 
 namespace {
 
-vtkSmartPointer<vtkActor> makeActor() {
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetColorModeToDirectScalars();
-  mapper->ScalarVisibilityOn();
-  mapper->SetInputData(vtkNew<vtkPolyData>());
-  actor->SetMapper(mapper);
-  return actor;
-}
-
 vtkPolyData* inputOf(vtkActor* actor) {
   return vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
 }
@@ -44,11 +34,13 @@ std::size_t slot(TrackRole role) {
 }  // namespace
 
 CaptureScene::CaptureScene(vtkRenderer* renderer, vtkRenderer* overlay)
-    : renderer_(renderer), overlay_(overlay != nullptr ? overlay : renderer), cloud_(makeActor()) {
+    : renderer_(renderer),
+      overlay_(overlay != nullptr ? overlay : renderer),
+      cloud_(makeDirectColourActor()) {
   cloud_->GetProperty()->SetPointSize(2.0F);
   renderer_->AddActor(cloud_);
   for (auto& skeleton : skeletons_) {
-    skeleton = makeActor();
+    skeleton = makeDirectColourActor();
     vtkProperty* property = skeleton->GetProperty();
     property->SetRenderPointsAsSpheres(true);
     property->SetPointSize(12.0F);

@@ -209,13 +209,18 @@ std::vector<float> distanceToBones(std::span<const Eigen::Vector3f> points,
   return distances;
 }
 
-vtkSmartPointer<vtkActor> makeCloudActor(float pointSize) {
+vtkSmartPointer<vtkActor> makeDirectColourActor() {
   auto actor = vtkSmartPointer<vtkActor>::New();
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetColorModeToDirectScalars();
   mapper->ScalarVisibilityOn();
   mapper->SetInputData(vtkNew<vtkPolyData>());
   actor->SetMapper(mapper);
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> makeCloudActor(float pointSize) {
+  vtkSmartPointer<vtkActor> actor = makeDirectColourActor();
   actor->GetProperty()->SetPointSize(pointSize);
   actor->VisibilityOff();
   return actor;

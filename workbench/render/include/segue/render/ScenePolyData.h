@@ -76,8 +76,10 @@ std::vector<float> distanceToBones(std::span<const Eigen::Vector3f> points,
 // Vertices with a "Colors" RGB point array (colours.size() == points.size(), or empty for none).
 vtkSmartPointer<vtkPolyData> makeCloudPolyData(std::span<const Eigen::Vector3f> points,
                                                std::span<const Rgb> colours);
-// An actor for such clouds: hidden, empty, drawn in their own colours as points of `pointSize`
-// pixels (set its mapper's input to show one).
+// An actor with an empty input that draws its input in the input's own point colours (the
+// "Colors" array): what clouds and skeletons are shown with (set its mapper's input).
+vtkSmartPointer<vtkActor> makeDirectColourActor();
+// One for such clouds: hidden, as points of `pointSize` pixels.
 vtkSmartPointer<vtkActor> makeCloudActor(float pointSize);
 
 // One vertex per joint that is tracked or inferred (inferred ones darker), one line per bone

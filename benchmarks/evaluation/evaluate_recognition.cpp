@@ -8,11 +8,14 @@
 //
 //   evaluate_recognition <folder of MSRC-12 .csv + .tagstream> [--curve] [--min-precision 0.9]
 //       [--samples 12] [--stride 4] [--offset 0] [--peak 2] [--margin 0.9] [--refractory 20]
-//       [--tolerance 10] [--metric discriminant|landmark] [--ridge 0.3] [--threshold T]
+//       [--tolerance 10] [--metric discriminant|landmark|dtw] [--ridge 0.3] [--threshold T]
 //       [--nearest 3] [--knob margin|threshold] [--min-precision 0.8]
-//       [--respond] [--per-gesture-margins] [--gesture-min-precision 0.8]
+//       [--respond] [--per-gesture-margins] [--gesture-min-precision 0.8] [--grid]
 // --respond replays every held-out sequence into the live loop (recogniser and transition
 // engine) and prints the response latency and its parts instead.
+// --grid also chooses the threshold and the margin together on the inner folds (every pair of
+// their default sweeps; for precision by the same rule, and for the highest inner F1) and prints
+// the held-out people at both pairs.
 // --curve skips the inner selection and prints the held-out curve only (`segue recognize
 // --evaluate` prints the same curve).
 // --per-gesture-margins also searches a margin per gesture on the same inner folds (the highest
@@ -154,11 +157,13 @@ int run(int argc, char** argv) {
   bool curveOnly = false;   // --curve: no inner selection, the held-out curve alone (fast)
   bool respond = false;     // --respond: the live loop's latency at the default setting
   bool perGesture = false;  // --per-gesture-margins: a margin per gesture, chosen by the inner loop
+  bool grid = false;        // --grid: threshold and margin chosen together by the inner loop
   double gestureMinPrecision = 0.0;  // 0: the default margin's own inner precision
   for (int i = 2; i < argc; ++i) {
     curveOnly = curveOnly || std::string(argv[i]) == "--curve";
     respond = respond || std::string(argv[i]) == "--respond";
     perGesture = perGesture || std::string(argv[i]) == "--per-gesture-margins";
+    grid = grid || std::string(argv[i]) == "--grid";
   }
   for (int i = 2; i + 1 < argc; ++i) {
     const std::string flag = argv[i];
@@ -173,8 +178,10 @@ int run(int argc, char** argv) {
     if (flag == "--background-gap") options.spec.backgroundGap = static_cast<int>(value);
     if (flag == "--background-stride") options.spec.backgroundStride = static_cast<int>(value);
     if (flag == "--metric") {
-      options.spec.metric = std::string(argv[i + 1]) == "landmark" ? GestureMetric::Landmark
-                                                                   : GestureMetric::Discriminant;
+      const std::string metric = argv[i + 1];
+      options.spec.metric = metric == "landmark" ? GestureMetric::Landmark
+                            : metric == "dtw"    ? GestureMetric::Dtw
+                                                 : GestureMetric::Discriminant;
     }
     if (flag == "--tolerance") options.tolerance = static_cast<int>(value);
   }
@@ -196,6 +203,23 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "--per-gesture-margins needs the inner selection over the margin\n");
     return 2;
   }
+  if (grid && curveOnly) {
+    std::fprintf(stderr, "--grid needs the inner selection\n");
+    return 2;
+  }
+  // --grid: every pair of the threshold's and the margin's default sweeps.
+  std::vector<GestureDetectorOptions> gridPairs;
+  if (grid) {
+    for (const double threshold : defaultSweep(GestureKnob::Threshold, options.spec.metric)) {
+      for (const double margin : defaultSweep(GestureKnob::Margin, options.spec.metric)) {
+        gridPairs.push_back(withKnob(withKnob(options.detector, GestureKnob::Threshold, threshold),
+                                     GestureKnob::Margin, margin));
+      }
+    }
+  }
+  // Each held-out person at the pair chosen for precision (the rule of the one-knob selection),
+  // then at the pair of the highest inner F1.
+  std::array<GestureSweep, 2> atGrid;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(argv[1])) {
     if (entry.path().extension() == ".csv") files.push_back(entry.path());
@@ -312,6 +336,38 @@ int run(int argc, char** argv) {
     }
     curve.add(*heldOut);
     if (curveOnly) continue;
+    if (grid) {
+      std::vector<GestureScore> innerPairs;
+      innerPairs.reserve(gridPairs.size());
+      for (const GestureDetectorOptions& pair : gridPairs)
+        innerPairs.push_back(totalScore(scoreTraces(*innerTraces, pair, options.tolerance)));
+      std::size_t forF1 = 0;
+      for (std::size_t k = 0; k < innerPairs.size(); ++k) {
+        if (innerPairs[k].f1() > innerPairs[forF1].f1()) forF1 = k;
+      }
+      const std::array<std::size_t, 2> picks{precisionOperatingPoint(innerPairs, minPrecision),
+                                             forF1};
+      for (std::size_t rule = 0; rule < picks.size(); ++rule) {
+        const GestureDetectorOptions& pair = gridPairs[picks[rule]];
+        Result<std::vector<GestureScore>> scores =
+            scoreVocabulary(*vocabulary, tests, pair, options.tolerance);
+        if (!scores) {
+          std::fprintf(stderr, "%s\n", scores.status().describe().c_str());
+          return 1;
+        }
+        const GestureScore total = totalScore(*scores);
+        std::printf(
+            "held out %s, %s: threshold %.2f margin %.2f (inner precision %.3f, recall %.3f): "
+            "precision %.3f, recall %.3f, F1 %.3f\n",
+            person.c_str(), rule == 0 ? "pair for precision" : "pair for F1", pair.threshold,
+            pair.margin, innerPairs[picks[rule]].precision(), innerPairs[picks[rule]].recall(),
+            total.precision(), total.recall(), total.f1());
+        GestureSweep fold;
+        fold.values = {0.0};
+        fold.perGesture = {std::move(*scores)};
+        atGrid[rule].add(fold);
+      }
+    }
     if (perGesture) {
       for (std::size_t k = 0; k < rules.size(); ++k) {
         GestureDetectorOptions detector = options.detector;
@@ -359,6 +415,17 @@ int run(int argc, char** argv) {
         "(%d actions, %d detections)\n",
         total.precision(), total.recall(), total.f1(), total.actions, total.detections);
     printScores(chosenPerGesture);
+  }
+  if (grid) {
+    for (std::size_t rule = 0; rule < atGrid.size(); ++rule) {
+      const GestureScore total = totalScore(atGrid[rule].perGesture.front());
+      std::printf(
+          "\nleave-one-person-out, threshold and margin chosen together %s: precision %.3f, "
+          "recall %.3f, F1 %.3f (%d actions, %d detections)\n",
+          rule == 0 ? "for precision" : "for F1", total.precision(), total.recall(), total.f1(),
+          total.actions, total.detections);
+      printScores(atGrid[rule].perGesture.front());
+    }
   }
   if (perGesture) {
     const auto defaultAt = static_cast<std::size_t>(

@@ -4,4 +4,5 @@ segue_add_module(analysis SOURCES ${analysisSources} DEPENDS capture PRIVATE_LIB
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/DistMotionTileKernel.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/FitAccuracy.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/ExemplarSearch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/SubsequenceDtw.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

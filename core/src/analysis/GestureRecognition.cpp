@@ -40,12 +40,14 @@ std::string nearMissName(const std::string& gesture, int offset) {
 }
 
 const char* metricName(GestureMetric metric) {
+  if (metric == GestureMetric::Dtw) return "dtw";
   return metric == GestureMetric::Discriminant ? "discriminant" : "landmark";
 }
 
 std::optional<GestureMetric> metricFromName(const std::string& name) {
   if (name == "discriminant") return GestureMetric::Discriminant;
   if (name == "landmark") return GestureMetric::Landmark;
+  if (name == "dtw") return GestureMetric::Dtw;
   return std::nullopt;
 }
 
@@ -253,6 +255,22 @@ Result<GestureVocabulary> GestureVocabulary::fromTagged(std::span<const TaggedTr
 Status GestureVocabulary::prepareMetric() {
   projection_.resize(0, 0);
   projected_.clear();
+  dtwTemplates_ = DtwTemplateSet();
+  if (spec_.metric == GestureMetric::Dtw) {
+    // Every example of every gesture is a template: at 12 poses each, one frame costs about
+    // 12,000 pose distances for MSRC-12, cheap enough that no medoids are needed.
+    std::vector<const float*> windows;
+    std::vector<int> classes;
+    for (std::size_t g = 0; g < gestures_.size(); ++g) {
+      for (const GestureExample& example : gestures_[g].examples) {
+        windows.push_back(example.window.data());
+        classes.push_back(static_cast<int>(g));
+      }
+    }
+    dtwTemplates_ = DtwTemplateSet::build(windows, classes, static_cast<int>(gestures_.size()),
+                                          spec_.windowSamples, featureSize_ / 3);
+    return Status::ok();
+  }
   if (spec_.metric != GestureMetric::Discriminant) return Status::ok();
   std::vector<const std::vector<GestureExample>*> classes;
   for (const GestureClass& gesture : gestures_)
@@ -407,7 +425,7 @@ Result<GestureVocabulary> GestureVocabulary::fromJson(std::string_view text,
     // Vocabularies written before the discriminant metric compared landmarks.
     const std::string metric = root.value("metric", std::string("landmark"));
     const std::optional<GestureMetric> parsed = metricFromName(metric);
-    if (!parsed) return bad("unknown metric '" + metric + "' (landmark or discriminant)");
+    if (!parsed) return bad("unknown metric '" + metric + "' (landmark, discriminant or dtw)");
     spec.metric = *parsed;
     spec.ridge = root.value("ridge", spec.ridge);
     spec.nearest = root.value("nearest", spec.nearest);
@@ -503,6 +521,8 @@ GestureScorer::GestureScorer(const GestureVocabulary& vocabulary, GesturePoseNor
   window_.resize(static_cast<std::size_t>(spec.windowSamples) *
                  static_cast<std::size_t>(vocabulary.featureSize()));
   scores_.assign(vocabulary.gestures().size() + 1, kNaN);
+  if (spec.metric == GestureMetric::Dtw)
+    dtw_ = SubsequenceDtw(vocabulary.dtwTemplates(), spec.sampleStride, spec.nearest);
 }
 
 Result<GestureScorer> GestureScorer::create(const GestureVocabulary& vocabulary,
@@ -525,6 +545,12 @@ std::span<const float> GestureScorer::push(std::span<const Eigen::Vector3f> posi
   historyValid_[slot] =
       normaliser_.normalise(positions, states, history_.data() + slot * size) ? 1 : 0;
   ++pushed_;
+  if (vocabulary_->spec().metric == GestureMetric::Dtw) {
+    dtw_.push(historyValid_[slot] != 0 ? history_.data() + slot * size : nullptr,
+              std::span<float>(scores_.data(), scores_.size() - 1));
+    scores_.back() = kNaN;
+    return scores_;
+  }
   return score();
 }
 
@@ -532,6 +558,11 @@ std::span<const float> GestureScorer::pushMissing() {
   const auto frames = historyValid_.size();
   historyValid_[static_cast<std::size_t>(pushed_ % static_cast<std::int64_t>(frames))] = 0;
   ++pushed_;
+  if (vocabulary_->spec().metric == GestureMetric::Dtw) {
+    dtw_.push(nullptr, std::span<float>(scores_.data(), scores_.size() - 1));
+    scores_.back() = kNaN;
+    return scores_;
+  }
   return score();
 }
 
@@ -611,6 +642,14 @@ GestureDetectorOptions defaultDetectorOptions(GestureMetric metric) {
   if (metric == GestureMetric::Landmark) {  // torso lengths
     options.threshold = 0.5;
     options.margin = 0.9;
+  }
+  if (metric == GestureMetric::Dtw) {  // torso lengths per template pose
+    // The inner leave-one-person-out's choice for F1 (no setting reaches precision 0.8).
+    options.threshold = 0.5;
+    options.margin = 0.75;
+    // One sampling stride: the costs of the frames between two template samples are of other
+    // phases of the stream's warping, and the dip's lowest point is judged over all of them.
+    options.peakFrames = 4;
   }
   return options;
 }

@@ -10,6 +10,7 @@ find_package(EXPAT REQUIRED)  # GraphML export is checked with a real XML parser
 segue_add_test(test_motion_graph
                SOURCES TransitionEdgesTest.cpp MotionGraphTest.cpp MotionGraphExportTest.cpp
                        GraphWalkTest.cpp MotionGraphCoverageTest.cpp GestureRecognitionTest.cpp
+                       GestureSubsequenceDtwTest.cpp
                LIBS segue_analysis nlohmann_json::nlohmann_json EXPAT::EXPAT LABELS unit)
 # Fit accuracy and exemplar re-estimation on synthetic scenes (pruned search == brute force).
 segue_add_test(test_reestimation SOURCES FitAccuracyTest.cpp ExemplarReestimatorTest.cpp

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "segue/analysis/SubsequenceDtw.h"
 #include "segue/capture/SkeletonTrack.h"
 #include "segue/skeleton/JointSet.h"
 #include "segue/util/Status.h"
@@ -38,6 +39,12 @@ enum class GestureMetric {
   // gestures and the background as classes): the directions that tell gestures apart, scaled to
   // their spread within a gesture. Scores are in those spreads (root mean square per axis).
   Discriminant,
+  // Open-begin subsequence DTW (SPRING) of the stream against every example, pose by pose
+  // (segue/analysis/SubsequenceDtw.h): the alignment cost of the whole example to the stretch of
+  // the stream ending now, per template pose, in mean landmark distances (torso lengths). The
+  // examples are sampled every sampleStride frames, and so is the stream's warping. Gestures
+  // only: the background and near misses are not scored (the score after the gestures is NaN).
+  Dtw,
 };
 
 struct GestureFeatureSpec {
@@ -144,6 +151,9 @@ class GestureVocabulary {
   // misses. Empty for the landmark metric.
   const Eigen::MatrixXf& projection() const { return projection_; }
   const std::vector<Eigen::MatrixXf>& projectedExamples() const { return projected_; }
+  // DTW metric: the gestures' examples as templates (classes: gestures() in order). Empty for
+  // the other metrics.
+  const DtwTemplateSet& dtwTemplates() const { return dtwTemplates_; }
 
  private:
   // Derives what the metric needs from the examples (after they are built or read).
@@ -156,13 +166,16 @@ class GestureVocabulary {
   std::vector<GestureExample> background_;
   Eigen::MatrixXf projection_;
   std::vector<Eigen::MatrixXf> projected_;
+  DtwTemplateSet dtwTemplates_;
   std::vector<GestureClass> nearMisses_;
   std::vector<double> gestureMargins_;
 };
 
 // Per frame, per gesture: the mean landmark distance (torso lengths) between the window ending
 // at this frame and the gesture's nearest example, then (one more entry) the nearest background
-// window. NaN until a full window with a skeleton in every sampled frame has been seen.
+// window. NaN until a full window with a skeleton in every sampled frame has been seen. The DTW
+// metric gives, per gesture, its examples' alignment costs ending at this frame (NaN only for a
+// frame without a skeleton) and NaN for the background.
 class GestureScorer {
  public:
   // InvalidArgument when the joint set is not the vocabulary's (by name) or lacks a landmark.
@@ -188,6 +201,7 @@ class GestureScorer {
   std::int64_t pushed_ = 0;
   std::vector<float> window_;
   Eigen::VectorXf projectedWindow_;
+  SubsequenceDtw dtw_;  // the DTW metric's columns
   std::vector<float> scores_;
 };
 

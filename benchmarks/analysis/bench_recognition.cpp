@@ -1,7 +1,8 @@
 // The gesture recogniser's cost per frame on one core: a vocabulary of MSRC-12 people 1-5
 // (12 gestures, every tagged action, the background and near-miss windows) scoring person 6's
-// recordings frame by frame, as the live loop does. Both metrics: the discriminant one (the
-// default) and the landmark one it was chosen against.
+// recordings frame by frame, as the live loop does. Every metric: the discriminant one (the
+// default), the landmark one it was chosen against, and the subsequence-DTW baseline (one DTW
+// column of every example per frame).
 
 #include <benchmark/benchmark.h>
 
@@ -77,8 +78,12 @@ void BM_RecogniseFrameDiscriminant(benchmark::State& state) {
 void BM_RecogniseFrameLandmark(benchmark::State& state) {
   scorePerFrame(state, GestureMetric::Landmark);
 }
+void BM_RecogniseFrameDtw(benchmark::State& state) {
+  scorePerFrame(state, GestureMetric::Dtw);
+}
 BENCHMARK(BM_RecogniseFrameDiscriminant)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RecogniseFrameLandmark)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RecogniseFrameDtw)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace segue

@@ -138,5 +138,53 @@ TEST(Msrc12Recognition, PerGestureMarginsChosenOnFivePeopleRecogniseTheSixth) {
     EXPECT_LE(std::abs(latency), 10);
 }
 
+// The subsequence-DTW baseline (SPRING against every example of people 1-5) on person 6 at its
+// operating point: well below the default method's precision, as docs/recognition.md reports.
+TEST(Msrc12Recognition, TheSubsequenceDtwBaselineOnTheSixthPerson) {
+  SEGUE_REQUIRE_SHARED_DATA("msrc12_dev", folder);
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() == ".csv") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Capture> captures;
+  std::vector<GroupedTrack> training;
+  std::vector<GroupedTrack> person6;
+  captures.reserve(files.size());
+  for (const auto& file : files) {
+    Result<Capture> capture = readMsrc12(file);
+    ASSERT_TRUE(capture.isOk()) << capture.status().describe();
+    captures.push_back(std::move(*capture));
+    GroupedTrack grouped{{file.stem().string(), &captures.back().tracks()[0], {}},
+                         performerOf(file.stem().string())};
+    for (const FrameMarker& marker : captures.back().markers())
+      grouped.tagged.actions.emplace_back(marker.frame, marker.label);
+    (grouped.group == "p6" ? person6 : training).push_back(std::move(grouped));
+  }
+  std::vector<TaggedTrack> tagged;
+  for (const GroupedTrack& track : training)
+    tagged.push_back(track.tagged);
+  GestureFeatureSpec spec;
+  spec.metric = GestureMetric::Dtw;
+  Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(tagged, spec);
+  ASSERT_TRUE(vocabulary.isOk()) << vocabulary.status().describe();
+  EXPECT_EQ(vocabulary->dtwTemplates().templateCount(),
+            static_cast<int>(vocabulary->exampleCount()));
+  std::vector<const GroupedTrack*> tests;
+  for (const GroupedTrack& track : person6)
+    tests.push_back(&track);
+  const GestureDetectorOptions detector = defaultDetectorOptions(GestureMetric::Dtw);
+  const GestureScore total = totalScore(scoreVocabulary(*vocabulary, tests, detector, 10).value());
+  std::cout << "person 6, subsequence DTW: precision " << total.precision() << ", recall "
+            << total.recall() << ", F1 " << total.f1() << " (" << total.actions << " actions, "
+            << total.detections << " detections)\n";
+  EXPECT_GE(total.actions, 190);
+  EXPECT_GE(total.precision(), 0.30);  // measured 0.390 (recall 0.487)
+  EXPECT_LE(total.precision(), 0.50);  // below the default method's 0.746 on this person
+  EXPECT_GE(total.f1(), 0.36);         // measured 0.433
+  for (const std::int64_t latency : total.latencies)
+    EXPECT_LE(std::abs(latency), 10);
+}
+
 }  // namespace
 }  // namespace segue

@@ -644,7 +644,7 @@ GestureDetectorOptions defaultDetectorOptions(GestureMetric metric) {
     options.margin = 0.9;
   }
   if (metric == GestureMetric::Dtw) {  // torso lengths per template pose
-    // The inner leave-one-person-out's choice for F1 (no setting reaches precision 0.8).
+    // The inner leave-one-person-out's choice for F1 (precision 0.8 keeps 3 % of the recall).
     options.threshold = 0.5;
     options.margin = 0.75;
     // One sampling stride: the costs of the frames between two template samples are of other

@@ -270,7 +270,8 @@ Result<LiveFrame> OpenNi2Stream::next(int timeoutMilliseconds) {
         for (std::uint16_t& value : values)
           value = static_cast<std::uint16_t>(value / 10U);
       }
-      return LiveFrame{DepthFrame(intrinsics_, std::move(values)), latestColour_};
+      return LiveFrame{DepthFrame(intrinsics_, std::move(values)), latestColour_,
+                       frame.getTimestamp()};
     }
   });
 }

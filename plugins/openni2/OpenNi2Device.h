@@ -4,6 +4,7 @@
 // OpenNI2 is initialised once per process and never shut down: some drivers (the Dummy
 // device) do not join their threads on stop, and OpenNI::shutdown() can then hang.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -28,6 +29,7 @@ Result<std::vector<OpenNi2DeviceInfo>> listOpenNi2Devices();
 struct LiveFrame {
   DepthFrame depth;
   ColourFrame colour;
+  std::uint64_t timestampMicroseconds = 0;  // the device's clock, of the depth frame
 };
 
 // An open device with its depth stream (1 mm or 100 um) and, when asked for and present, its

@@ -122,10 +122,12 @@ class OpenNi2Preview final : public LivePreview {
  public:
   explicit OpenNi2Preview(std::unique_ptr<OpenNi2Stream> stream) : stream_(std::move(stream)) {}
   Intrinsics intrinsics() const override { return stream_->intrinsics(); }
-  Result<DepthFrame> nextFrame(int timeoutMilliseconds) override {
+  Result<LiveSourceFrame> nextFrame(int timeoutMilliseconds) override {
     auto frame = stream_->next(timeoutMilliseconds);
     if (!frame) return frame.status();
-    return std::move(frame->depth);
+    return LiveSourceFrame{.depth = std::move(frame->depth),
+                           .timestamp = static_cast<double>(frame->timestampMicroseconds) * 1e-6,
+                           .skeleton = std::nullopt};
   }
 
  private:

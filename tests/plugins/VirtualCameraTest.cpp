@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 
 #include "OniRecording.h"
@@ -319,11 +321,22 @@ TEST_F(VirtualCamera, PreviewStreamsFramesWithoutRecording) {
   auto preview = live->openPreview("openni2://segue-virtual://" + folder_.string(), {});
   ASSERT_TRUE(preview) << preview.status().describe();
   EXPECT_EQ((*preview)->intrinsics().width, kWidth);
+  EXPECT_FALSE((*preview)->givesSkeletons()) << "OpenNI2 has no body tracker";
   std::vector<std::vector<std::uint16_t>> frames;
+  double lastTimestamp = -1.0;
   for (int i = 0; i < 8; ++i) {
     auto frame = (*preview)->nextFrame(2000);
     ASSERT_TRUE(frame) << frame.status().describe();
-    frames.push_back(pixelsOf(*frame));
+    frames.push_back(pixelsOf(frame->depth));
+    EXPECT_FALSE(frame->skeleton.has_value());
+    // The device's clock: whole frame periods apart (the camera plays at the capture's 15
+    // frames/s; a slow reader may miss a frame).
+    if (lastTimestamp >= 0.0) {
+      const double periods = (frame->timestamp - lastTimestamp) * 15.0;
+      EXPECT_GE(periods, 0.99);
+      EXPECT_NEAR(periods, std::round(periods), 0.01);
+    }
+    lastTimestamp = frame->timestamp;
   }
   expectSourceFramesInOrder(frames);
   // A file importer has no preview: a clear refusal.

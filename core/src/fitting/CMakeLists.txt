@@ -2,5 +2,6 @@
 segue_add_module(fitting
   SOURCES CapsuleBody.cpp PersonSilhouette.cpp ArticulatedFit.cpp SkeletonFitting.cpp
           ReestimationRefinement.cpp CaptureFitting.cpp LiveFitting.cpp
+          LivePersonStream.cpp
   DEPENDS analysis cloud skeleton synth
   PRIVATE_LIBS OpenMP::OpenMP_CXX)

@@ -43,11 +43,33 @@ std::vector<Eigen::Vector3f> LiveSkeletonFitter::personPoints(const DepthFrame& 
   // where the person was last seen.
   std::vector<Eigen::Vector3f> seeds;
   if (lastTracked_ && tracker_) seeds = tracker_->joints();
-  if (seeds.empty()) seeds.push_back(*seed_);
+  if (seeds.empty()) seeds = standingColumn(*seed_);
   auto person = segmenter_.run(frame, seeds);
-  if (person && !planesFixed_) learnPlanes(person->statistics);
+  if (person && !planesFixed_) {
+    learnPlanes(person->statistics);
+    // Fixed just now: this frame again, without the planes it found alone.
+    if (planesFixed_) person = segmenter_.run(frame, standingColumn(*seed_));
+  }
   if (!person || person->points.empty()) return {};
   return std::move(person->points);
+}
+
+// Before the first fit, once the floor is known: seeds up the vertical line through `seed`, from
+// the floor to a standing person's shoulders. Hands held before the belly hide the pelvis and
+// part the legs from the body in the cloud, and the segmenter joins a part only when seeds lie
+// on it (as a skeleton's joints do while tracking).
+std::vector<Eigen::Vector3f> LiveSkeletonFitter::standingColumn(const Eigen::Vector3f& seed) const {
+  std::vector<Eigen::Vector3f> seeds{seed};
+  const std::optional<Eigen::Vector4f>& known = segmenter_.options().knownFloor;
+  if (!planesFixed_ || !known) return seeds;
+  Eigen::Vector4f floor = *known / known->head<3>().norm();
+  if (floor[3] < 0.0F) floor = -floor;  // the camera, at the origin, on the side above it
+  const Eigen::Vector3f up = floor.head<3>();
+  const Eigen::Vector3f onFloor = seed - (up.dot(seed) + floor[3]) * up;
+  constexpr float kStepMetres = 0.15F, kTopMetres = 1.5F;
+  for (float height = kStepMetres; height <= kTopMetres; height += kStepMetres)
+    seeds.push_back(onFloor + height * up);
+  return seeds;
 }
 
 void LiveSkeletonFitter::learnPlanes(const SegmentationStatistics& statistics) {
@@ -102,6 +124,13 @@ Result<LiveFit> LiveSkeletonFitter::next(const DepthFrame& frame, double timesta
                         count);
     }
     seed_ = centroid(points);
+    if (!planesFixed_) {
+      // A frame segmented before the floor and wall are fixed can keep a piece of either, or
+      // lose part of the person to a plane found through them: the build waits for them.
+      LiveFit waiting = notTracked(timestamp, NotTrackedReason::None, count);
+      waiting.calibrating = true;
+      return waiting;
+    }
     calibrationClouds_.push_back(points);
     calibrationTimes_.push_back(timestamp);
     const bool complete =

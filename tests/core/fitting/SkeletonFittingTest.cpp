@@ -228,14 +228,16 @@ LiveRun streamLive(const Scene& s, std::int64_t blankFrom = -1, std::int64_t bla
 TEST(LiveSkeletonFitter, FollowsAStreamFrameByFrameAsCloselyAsTheWholeCapturesFit) {
   const Scene& s = scene("swinging_arms");
   const LiveRun live = streamLive(s);
-  // The build is measured on the first frames with a person (five, the calibration limit),
-  // which are shown as calibrating; every frame after is fitted.
+  // The floor and wall are learnt on the first ten frames, then the build is measured on the
+  // next frames with a person (five, the calibration limit); all of them are shown as
+  // calibrating, and every frame after is fitted.
   int calibrating = 0, fitted = 0;
   for (const LiveFit& fit : live.fits) {
     calibrating += fit.calibrating ? 1 : 0;
     fitted += fit.fit.status != FittedFrameStatus::NotTracked ? 1 : 0;
   }
-  EXPECT_EQ(calibrating, SkeletonFittingOptions{}.calibrationFrameLimit - 1);
+  EXPECT_EQ(calibrating, LiveSkeletonFitter::kPlaneFrames - 1 +
+                             SkeletonFittingOptions{}.calibrationFrameLimit - 1);
   EXPECT_GE(fitted, static_cast<int>(live.fits.size()) - calibrating - 2);
   const SkeletonFit whole = depthOnlyFit(s, s.views);
   const double liveError = meanJointError(live.track, s.truth(), 0, live.track.frameCount());

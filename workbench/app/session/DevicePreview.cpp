@@ -116,7 +116,7 @@ void DevicePreview::readFrames(QString source) {
       fail(QString::fromStdString(frame.status().describe()));
       return;
     }
-    depthToCloud(*frame, points, CloudOptions{.stride = kStride});
+    depthToCloud(frame->depth, points, CloudOptions{.stride = kStride});
     if (!range || !range->valid()) range = render::depthRange(points);
     std::vector<render::Rgb> colours = render::colourByDepth(points, *range);
     bool wanted = false;
@@ -126,8 +126,8 @@ void DevicePreview::readFrames(QString source) {
       latest->fresh = true;
       latest->points.swap(points);
       latest->colours = std::move(colours);
-      latest->width = frame->width();
-      latest->height = frame->height();
+      latest->width = frame->depth.width();
+      latest->height = frame->depth.height();
       ++latest->framesRead;
     }
     if (wanted) {

@@ -39,6 +39,9 @@ struct LiveFit {
 
 class LiveSkeletonFitter {
  public:
+  // Frames whose floor and wall are pooled before fixing them; the build is measured after.
+  static constexpr int kPlaneFrames = 10;
+
   static Result<std::unique_ptr<LiveSkeletonFitter>> create(const LiveFittingOptions& options);
 
   // Fits the next frame of the stream (timestamps must not go back). An error only for a bad
@@ -52,9 +55,9 @@ class LiveSkeletonFitter {
   explicit LiveSkeletonFitter(const LiveFittingOptions& options);
   // The person's points of `frame`, segmented around the last fit or the seed.
   std::vector<Eigen::Vector3f> personPoints(const DepthFrame& frame);
+  std::vector<Eigen::Vector3f> standingColumn(const Eigen::Vector3f& seed) const;
   LiveFit notTracked(double timestamp, NotTrackedReason reason, std::int64_t points) const;
   void learnPlanes(const SegmentationStatistics& statistics);
-  static constexpr int kPlaneFrames = 10;  // frames whose planes are pooled before fixing them
 
   LiveFittingOptions options_;
   PersonSegmenter segmenter_;

@@ -21,7 +21,7 @@
 namespace segue {
 
 // Raised whenever an interface below changes shape; the loader refuses other versions.
-inline constexpr int kPluginApiVersion = 2;
+inline constexpr int kPluginApiVersion = 3;
 
 // Named options a user passes to an importer or exporter ("scale=0.01", "width=640").
 // Values stay text so each plugin parses (and validates) what it understands.
@@ -65,14 +65,31 @@ struct PluginOptionInfo {
   std::string description;  // includes the default
 };
 
-// A live source streaming for a preview: a device opened, nothing recorded. Used from one
-// thread at a time; destroying it closes the device.
+// A skeleton a live source's own tracker found in a depth frame (a device with a body tracker),
+// in the Kinect v1 joint order (JointSet::kinectV1()), camera frame, metres.
+struct LiveSkeleton {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<TrackingState> states;
+};
+
+// One frame of a live source: its depth, when the device took it, and the skeleton its tracker
+// found, if it has one (OpenNI2 has none: Segue fits one, see LivePersonStream).
+struct LiveSourceFrame {
+  DepthFrame depth;
+  double timestamp = 0.0;  // seconds on the device's clock; increasing
+  std::optional<LiveSkeleton> skeleton;
+};
+
+// A live source streaming for a preview or a live loop: a device opened, nothing recorded. Used
+// from one thread at a time; destroying it closes the device.
 class LivePreview {
  public:
   virtual ~LivePreview() = default;
   virtual Intrinsics intrinsics() const = 0;
-  // The next depth frame; an error when none comes within the timeout.
-  virtual Result<DepthFrame> nextFrame(int timeoutMilliseconds) = 0;
+  // The next frame; an error when none comes within the timeout.
+  virtual Result<LiveSourceFrame> nextFrame(int timeoutMilliseconds) = 0;
+  // Whether frames carry the source's own skeletons (a body tracker), so none need fitting.
+  virtual bool givesSkeletons() const { return false; }
 };
 
 // Opens captures of one format. canOpen() must be cheap (extension plus a look at the first

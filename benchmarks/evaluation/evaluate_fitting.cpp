@@ -6,6 +6,8 @@
 //   evaluate_fitting <capture folder | session file>...
 //   SEGUE_FIT_REFINE=1 evaluate_fitting ...      the paper's re-estimation, then refined
 //   SEGUE_FIT_TRUTH_PASS=1 evaluate_fitting ...  how often the true skeleton passes 0.1 m
+//   SEGUE_FIT_OCCLUDERS=1 evaluate_fitting ...    free space from the depth behind occluders
+//   SEGUE_FIT_NO_FLOOR=1 evaluate_fitting ...     the build from the lowest point, not the floor
 //   evaluate_fitting --recipe R.json              captures of a synth recipe, built in memory
 //                                                 (occluders, harder motions): the depth-only
 //                                                 fit on joints the camera sees and on joints
@@ -24,6 +26,7 @@
 
 #include "segue/analysis/PersonCloudViews.h"
 #include "segue/cloud/CaptureSegmentation.h"
+#include "segue/fitting/CaptureFitting.h"
 #include "segue/fitting/ReestimationRefinement.h"
 #include "segue/fitting/SkeletonFitting.h"
 #include "segue/session/Session.h"
@@ -130,11 +133,23 @@ int evaluate(const std::filesystem::path& folder, const std::string& name) {
   }
   std::printf("| %s | %lld | %.3f |", name.c_str(), static_cast<long long>(sensor->frameCount()),
               mpjpe(*sensor, *truth).mean());
+  // SEGUE_FIT_NO_FLOOR: the fit without the floor (the build from the lowest point), to compare;
+  // SEGUE_FIT_OCCLUDERS: with occludersFromDepth (free space behind occluders from the depth).
+  const std::optional<Eigen::Vector4f> floor = std::getenv("SEGUE_FIT_NO_FLOOR") != nullptr
+                                                   ? std::nullopt
+                                                   : personFloor(*capture, views, segmentation);
+  const DepthSource* depth = capture->depthSource();
   for (bool fromSensor : {false, true}) {
     SkeletonFittingOptions options;
     options.bonesFromSensor = fromSensor;
-    SkeletonFitInput input{name, views, sensor->timestamps(), capture->depthSource()->intrinsics(),
-                           fromSensor ? sensor : nullptr};
+    options.occludersFromDepth = std::getenv("SEGUE_FIT_OCCLUDERS") != nullptr;
+    SkeletonFitInput input{name,
+                           views,
+                           sensor->timestamps(),
+                           capture->depthSource()->intrinsics(),
+                           fromSensor ? sensor : nullptr,
+                           floor,
+                           depth};
     auto fit = fitSkeletonTrack(input, options);
     if (!fit) {
       std::printf(" %s |", fit.status().message().c_str());
@@ -262,8 +277,20 @@ int evaluateRecipe(const std::filesystem::path& file) {
                    100.0 * static_cast<double>(occluderPoints) /
                        static_cast<double>(std::max<std::int64_t>(personPoints, 1)));
     }
-    auto fit =
-        fitSkeletonTrack({name, views, sensor.timestamps(), spec.camera.intrinsics, nullptr}, {});
+    const std::optional<Eigen::Vector4f> floor = std::getenv("SEGUE_FIT_NO_FLOOR") != nullptr
+                                                     ? std::nullopt
+                                                     : personFloor(made->capture, views);
+    const DepthSource* depth = made->capture.depthSource();
+    SkeletonFittingOptions options;
+    options.occludersFromDepth = std::getenv("SEGUE_FIT_OCCLUDERS") != nullptr;
+    if (floor) {
+      std::fprintf(stderr, "%s: floor (%.3f, %.3f, %.3f), %.3f m from the camera\n", name.c_str(),
+                   (*floor)[0], (*floor)[1], (*floor)[2], std::abs((*floor)[3]));
+    } else {
+      std::fprintf(stderr, "%s: no floor found\n", name.c_str());
+    }
+    auto fit = fitSkeletonTrack(
+        {name, views, sensor.timestamps(), spec.camera.intrinsics, nullptr, floor, depth}, options);
     if (!fit) {
       std::printf("| %s | %s |\n", name.c_str(), fit.status().message().c_str());
       ++failures;
@@ -368,8 +395,8 @@ int evaluateRecipe(const std::filesystem::path& file) {
         later.mean(), s.heightMetres, s.girth, s.framesPerSecond());
     // The same frames with the sensor skeleton's bone lengths: the build does not depend on
     // seeing the feet.
-    auto withBones =
-        fitSkeletonTrack({name, views, sensor.timestamps(), spec.camera.intrinsics, &sensor}, {});
+    auto withBones = fitSkeletonTrack(
+        {name, views, sensor.timestamps(), spec.camera.intrinsics, &sensor, floor, depth}, options);
     if (withBones) {
       const auto& b = withBones->summary;
       std::printf(

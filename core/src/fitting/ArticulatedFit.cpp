@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "segue/synth/BodyModel.h"
 
@@ -52,6 +53,8 @@ Status ArticulatedFitOptions::validate() const {
   if (!(huberMetres > 0.0)) return bad("the Huber distance must be positive");
   if (!(outlierMetres > huberMetres)) return bad("the outlier distance must exceed the Huber one");
   if (!(unexplainedMetres > 0.0)) return bad("the unexplained distance must be positive");
+  if (!(occluderMarginMetres >= 0.0) || !(floorBandMetres >= 0.0))
+    return bad("the occluder margin and the floor band must not be negative");
   if (!(freeSpaceWeight >= 0.0) || !(temporalWeight >= 0.0) || !(jointLimitWeight >= 0.0))
     return bad("weights must not be negative");
   if (axisSamples < 2 || axisSamples > 16) return bad("axis samples must lie in 2-16");
@@ -200,7 +203,33 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
   cost.unexplainedFraction =
       pointCount > 0 ? static_cast<double>(unexplained) / static_cast<double>(pointCount) : 0.0;
 
-  // Free space: axis samples inside the silhouette.
+  // Free space: axis samples inside the silhouette, unless something nearer hides them: where
+  // the depth image reads a surface well in front of a sample, and in front of the whole person
+  // (an occluder stands between the camera and the person), the camera did not see past it.
+  float nearestPoint = std::numeric_limits<float>::infinity();
+  if (data.depth != nullptr) {
+    for (std::size_t i = 0; i < data.points.size; ++i)
+      nearestPoint = std::min(nearestPoint, data.points.z[i]);
+  }
+  const auto hiddenBehind = [&](const Eigen::Vector3f& q, float radius) {
+    if (data.depth == nullptr || data.depth->empty() || !(q.z() > 0.0F)) return false;
+    const Eigen::Vector2d uv = data.depth->intrinsics().project(q);
+    const auto u = static_cast<int>(std::lround(uv.x()));
+    const auto v = static_cast<int>(std::lround(uv.y()));
+    if (u < 0 || v < 0 || u >= data.depth->width() || v >= data.depth->height()) return false;
+    const std::uint16_t millimetres = data.depth->at(u, v);
+    const double reading = 0.001 * static_cast<double>(millimetres);
+    // Between the capsule's front and its axis the reading may be the body itself.
+    const double front = static_cast<double>(q.z()) - static_cast<double>(radius);
+    const double nearer = std::min(front, static_cast<double>(nearestPoint));
+    if (millimetres == 0 || !(reading < nearer - options_.occluderMarginMetres)) return false;
+    if (data.floor) {
+      const Eigen::Vector3d seen = q.cast<double>() * (reading / static_cast<double>(q.z()));
+      const Eigen::Vector4d& plane = data.floor->cast<double>();
+      if (std::abs(plane.head<3>().dot(seen) + plane[3]) < options_.floorBandMetres) return false;
+    }
+    return true;
+  };
   Eigen::Index row = pointCount;
   if (freeSpace) {
     const double scale = options_.freeSpaceWeight / static_cast<double>(sampleRows);
@@ -212,6 +241,8 @@ FitCost ArticulatedFitter::linearisation(const LocalPose& pose, const FitFrameDa
             (1.0F - static_cast<float>(s)) * work.capsuleA[static_cast<std::size_t>(c)] +
             static_cast<float>(s) * work.capsuleB[static_cast<std::size_t>(c)];
         Eigen::Vector3f gradient;
+        if (hiddenBehind(q, capsules[static_cast<std::size_t>(c)].radius))
+          continue;  // no residual: its row stays zero
         const float e = data.silhouette->distance(q, withJacobian ? &gradient : nullptr);
         if (e > 0.02F) ++outside;
         work.error[row] = e;

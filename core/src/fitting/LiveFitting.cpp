@@ -149,13 +149,18 @@ Result<LiveFit> LiveSkeletonFitter::next(const DepthFrame& frame, double timesta
       views.push_back(set.view());
     SkeletonFittingOptions calibration = options_.fitting;
     calibration.bonesFromSensor = false;  // a stream has no sensor skeleton to size bones by
-    const SkeletonFitInput input{"live", views, calibrationTimes_, intrinsics_, nullptr};
+    // The floor the person stands on sizes the build: the one fixed for the stream, else the
+    // one the frames so far agree on.
+    const std::optional<Eigen::Vector4f> floor =
+        planesFixed_ ? segmenter_.options().knownFloor
+                     : consensusPlane(floors_, static_cast<std::size_t>(planeFrames_));
+    const SkeletonFitInput input{"live", views, calibrationTimes_, intrinsics_, nullptr, floor};
     auto body = calibrateBody(input, calibration);
     calibrationClouds_.clear();
     calibrationTimes_.clear();
     if (!body) return body.status();
-    tracker_ =
-        std::make_unique<SkeletonTracker>(std::move(body->body), options_.fitting, views.front());
+    tracker_ = std::make_unique<SkeletonTracker>(std::move(body->body), options_.fitting,
+                                                 views.front(), floor);
   }
 
   const PointSet set = PointSet::fromPoints(points);
@@ -163,7 +168,8 @@ Result<LiveFit> LiveSkeletonFitter::next(const DepthFrame& frame, double timesta
       enough ? silhouetteOf(set.view(), *intrinsics_, options_.fitting) : PersonSilhouette();
   LiveFit out;
   out.timestamp = timestamp;
-  out.fit = tracker_->track(set.view(), &silhouette);
+  out.fit = tracker_->track(set.view(), &silhouette, nullptr, 0,
+                            options_.fitting.occludersFromDepth ? &frame : nullptr);
   lastTracked_ = out.fit.status != FittedFrameStatus::NotTracked;
   // Only a fitted frame moves the seed: a cluster nothing fits (the floor, a wall) must not
   // draw the search away from the person.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "segue/synth/BodyModel.h"
 
@@ -69,6 +70,49 @@ double heightFromPoints(std::span<const PointSetView> frames) {
                    extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
                    extents.end());
   return extents[extents.size() / 2];
+}
+
+// The height of a person standing on `floor` (median over frames of the highest point's height
+// above it): the soles are on the floor whether or not anything hides the legs. Also the median
+// height of the lowest point, which says how much of the body the camera sees from the floor up.
+struct FloorHeights {
+  double top = 0.0, lowest = 0.0;
+};
+std::optional<FloorHeights> heightsAboveFloor(std::span<const PointSetView> frames,
+                                              Eigen::Vector4f floor) {
+  if (floor[3] < 0.0F) floor = -floor;  // the camera, at the origin, above it
+  std::vector<double> tops, lows;
+  for (const PointSetView& points : frames) {
+    if (points.empty()) continue;
+    double top = -std::numeric_limits<double>::infinity();
+    double low = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < points.size; ++i) {
+      const double h = static_cast<double>(floor[0] * points.x[i] + floor[1] * points.y[i] +
+                                           floor[2] * points.z[i] + floor[3]);
+      top = std::max(top, h);
+      low = std::min(low, h);
+    }
+    tops.push_back(top);
+    lows.push_back(low);
+  }
+  if (tops.empty()) return std::nullopt;
+  auto median = [](std::vector<double>& values) {
+    std::nth_element(values.begin(),
+                     values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+    return values[values.size() / 2];
+  };
+  return FloorHeights{median(tops), median(lows)};
+}
+
+// Frame f of the input's depth, when the options ask for it, the input has depth and the frame
+// can be read (a frame that cannot is fitted without: its free space is the silhouette's alone).
+std::optional<DepthFrame> depthOf(const SkeletonFitInput& input,
+                                  const SkeletonFittingOptions& options, std::int64_t f) {
+  if (!options.occludersFromDepth || input.depth == nullptr || f >= input.depth->frameCount())
+    return std::nullopt;
+  auto frame = input.depth->read(f);
+  if (!frame) return std::nullopt;
+  return std::move(frame).value();
 }
 
 struct Candidate {
@@ -275,8 +319,11 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     }
   }
   std::vector<PersonSilhouette> calibrationSilhouettes;
-  for (std::int64_t f : calibration)
+  std::vector<std::optional<DepthFrame>> calibrationDepth;
+  for (std::int64_t f : calibration) {
     calibrationSilhouettes.push_back(silhouetteFor(f));
+    calibrationDepth.push_back(depthOf(input, options, f));
+  }
   // The first body tried searches every start on every calibration frame; later candidates
   // (another height or girth) start from the poses it found, which is most of the search's cost.
   std::vector<LocalPose> calibrationPoses;
@@ -286,7 +333,11 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     const bool search = calibrationPoses.empty();
     for (std::size_t i = 0; i < calibration.size(); ++i) {
       const PointSetView points = input.clouds[static_cast<std::size_t>(calibration[i])];
-      const FitFrameData data{points, &calibrationSilhouettes[i], {}};
+      const FitFrameData data{points,
+                              &calibrationSilhouettes[i],
+                              {},
+                              calibrationDepth[i] ? &*calibrationDepth[i] : nullptr,
+                              input.floor};
       if (search) {
         std::vector<LocalPose> starts = freshStartPoses(candidate, points);
         if (auto pose = sensorPose(candidate, input.sensor, calibration[i]))
@@ -312,16 +363,26 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
     return factors[best] + 0.5 * step * (a - c) / denominator;
   };
   if (!body) {
-    const double spanned = heightFromPoints([&] {
-      std::vector<PointSetView> views;
-      for (std::int64_t f : calibration)
-        views.push_back(input.clouds[static_cast<std::size_t>(f)]);
-      return views;
-    }());
+    std::vector<PointSetView> calibrationViews;
+    for (std::int64_t f : calibration)
+      calibrationViews.push_back(input.clouds[static_cast<std::size_t>(f)]);
+    const double spanned = heightFromPoints(calibrationViews);
+    // Standing on a known floor, the person is as tall as their top is high above it, seen down
+    // to the floor or not. Where the feet are seen (the lowest point within twice the band the
+    // segmentation removes with the floor) both measures agree (1.717 and 1.721 m on the open
+    // stage), and the span is kept; where something hides the legs, only the floor's is right.
+    // The height must be an adult's (the range the span is clamped to).
+    std::optional<double> fromFloor;
+    if (input.floor) {
+      const auto heights = heightsAboveFloor(calibrationViews, *input.floor);
+      if (heights && heights->lowest > 2.0 * options.floorBandMetres && heights->top >= 1.2 &&
+          heights->top <= 2.2)
+        fromFloor = heights->top;
+    }
     // A person cut off by the image's bottom edge (a close-up of the upper body) spans less
     // than their height: then the heights of adults are searched instead.
     bool cutOff = false;
-    if (input.intrinsics) {
+    if (input.intrinsics && !fromFloor) {
       const Intrinsics& k = *input.intrinsics;
       for (std::int64_t f : calibration) {
         const PointSetView points = input.clouds[static_cast<std::size_t>(f)];
@@ -331,7 +392,9 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
         }
       }
     }
-    const double guess = cutOff ? 1.7 : std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
+    const double guess = fromFloor ? *fromFloor
+                         : cutOff  ? 1.7
+                                   : std::clamp(spanned + options.floorBandMetres, 1.2, 2.2);
     const std::vector<double> factors =
         cutOff ? std::vector<double>{0.85, 0.91, 0.97, 1.03, 1.09, 1.15} : std::vector<double>{1.0};
     std::vector<double> costs(factors.size());
@@ -359,16 +422,18 @@ Result<CalibratedBody> calibrateBody(const SkeletonFitInput& input,
 }
 
 SkeletonTracker::SkeletonTracker(CapsuleBody body, const SkeletonFittingOptions& options,
-                                 PointSetView firstPoints)
+                                 PointSetView firstPoints, std::optional<Eigen::Vector4f> floor)
     : body_(std::make_unique<CapsuleBody>(std::move(body))),
       options_(options),
       fitter_(*body_, options.fit),
       lastJoints_(body_->rig().toPositions(freshStartPoses(*body_, firstPoints).front())),
       tracked_(static_cast<std::size_t>(body_->rig().jointCount()), TrackingState::Tracked),
-      notTracked_(static_cast<std::size_t>(body_->rig().jointCount()), TrackingState::NotTracked) {}
+      notTracked_(static_cast<std::size_t>(body_->rig().jointCount()), TrackingState::NotTracked),
+      floor_(floor) {}
 
 FittedFrame SkeletonTracker::track(PointSetView points, const PersonSilhouette* silhouette,
-                                   const SkeletonTrack* sensor, std::int64_t sensorFrame) {
+                                   const SkeletonTrack* sensor, std::int64_t sensorFrame,
+                                   const DepthFrame* depth) {
   FittedFrame frame;
   frame.points = static_cast<std::int64_t>(points.size);
   auto notTrackedFrame = [&](NotTrackedReason reason) {
@@ -382,7 +447,8 @@ FittedFrame SkeletonTracker::track(PointSetView points, const PersonSilhouette* 
     return notTrackedFrame(NotTrackedReason::TooFewPoints);
   const FitFrameData data{points, silhouette,
                           previous_ ? std::span<const Eigen::Vector3f>(lastJoints_)
-                                    : std::span<const Eigen::Vector3f>()};
+                                    : std::span<const Eigen::Vector3f>(),
+                          depth, floor_};
   std::optional<PoseFit> chosen;
   bool fresh = false;
   if (previous_) {
@@ -447,7 +513,7 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
   const bool bonesFromSensor = calibrated->bonesFromSensor;
   const std::int64_t firstFrame = calibrated->firstFrame;
   SkeletonTracker tracker(std::move(calibrated->body), options,
-                          input.clouds[static_cast<std::size_t>(firstFrame)]);
+                          input.clouds[static_cast<std::size_t>(firstFrame)], input.floor);
 
   // Step 2: every frame, from the previous fit; a fresh start where tracking is lost.
   SkeletonFit out{SkeletonTrack("fitted", TrackRole::Fitted, sharedJointSet(JointSet::kinectV1())),
@@ -473,8 +539,9 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
     const PersonSilhouette silhouette = input.intrinsics && fittable
                                             ? silhouetteOf(points, *input.intrinsics, options)
                                             : PersonSilhouette();
+    const std::optional<DepthFrame> depth = fittable ? depthOf(input, options, f) : std::nullopt;
     FittedFrame& frame = out.frames[static_cast<std::size_t>(f)];
-    frame = tracker.track(points, &silhouette, input.sensor, f);
+    frame = tracker.track(points, &silhouette, input.sensor, f, depth ? &*depth : nullptr);
     const bool fitted = frame.status != FittedFrameStatus::NotTracked;
     if (fitted) surfaceSum += frame.meanSurfaceMetres;
     out.track.appendFrame(input.timestamps[static_cast<std::size_t>(f)], tracker.joints(),

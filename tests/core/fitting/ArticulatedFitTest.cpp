@@ -174,6 +174,39 @@ TEST(ArticulatedFitTest, JointLimitsHoldTheElbowBack) {
   EXPECT_LT(angle, 90.0 * M_PI / 180.0 + 0.05);
 }
 
+TEST(ArticulatedFitTest, ABodyBehindANearerSurfaceIsNotInFreeSpace) {
+  // The body stands 0.3 m beside the person's silhouette, so that much of it projects outside.
+  const CapsuleBody body = CapsuleBody::fromHeight(1.75).value();
+  const ArticulatedFitter fitter(body, {});
+  const LocalPose truth = body.standingPose(Eigen::Vector3f(0.0F, 0.0F, 2.5F));
+  const PointSet points = surfacePoints(body, truth, 60, 41);
+  const PersonSilhouette silhouette = PersonSilhouette::fromPoints(points.view(), kCamera, 2, 1);
+  LocalPose aside = truth;
+  aside.rootTranslation.x() += 0.3F;
+  auto costWith = [&](const DepthFrame* depth) {
+    return fitter.evaluate(aside, {points.view(), &silhouette, {}, depth});
+  };
+  auto everywhere = [](double metres) {
+    return DepthFrame(kCamera,
+                      std::vector<std::uint16_t>(static_cast<std::size_t>(320 * 240),
+                                                 static_cast<std::uint16_t>(metres * 1000.0)));
+  };
+  const FitCost open = costWith(nullptr);
+  EXPECT_GT(open.freeSpace, 0.0);
+  EXPECT_GT(open.outsideFraction, 0.1);
+  // A wall behind the body: the camera saw past it, as without a depth image.
+  const DepthFrame wall = everywhere(4.0);
+  EXPECT_EQ(costWith(&wall).freeSpace, open.freeSpace);
+  // A surface at the body's own depth (its front, or the floor at its feet) hides nothing.
+  const DepthFrame own = everywhere(2.45);
+  EXPECT_EQ(costWith(&own).freeSpace, open.freeSpace);
+  // Something nearer in front of all of it: nothing was seen there, so nothing is pushed.
+  const DepthFrame screen = everywhere(1.8);
+  EXPECT_EQ(costWith(&screen).freeSpace, 0.0);
+  EXPECT_EQ(costWith(&screen).outsideFraction, 0.0);
+  EXPECT_EQ(costWith(&screen).data, open.data);
+}
+
 TEST(ArticulatedFitOptionsTest, RefusesNonsense) {
   ArticulatedFitOptions options;
   EXPECT_TRUE(options.validate());

@@ -7,7 +7,8 @@
 // - data: every point's distance to the body surface (its nearest capsule), Huber-robust, points
 //   farther than `outlierMetres` from every capsule left out;
 // - free space: sample points along every capsule axis must project inside the person's
-//   silhouette (PersonSilhouette); outside, the camera saw past the body there;
+//   silhouette (PersonSilhouette); outside, the camera saw past the body there, unless the
+//   depth image shows something nearer there (an occluder: behind it, nothing was seen);
 // - temporal: joints stay near the previous frame's;
 // - joint limits: elbows and knees bend at most `hingeLimitDegrees`, the spine and the neck
 //   base at most `spineLimitDegrees` from their rest.
@@ -16,10 +17,12 @@
 // rotation vector). A step rotates that joint's subtree about the joint, in the world frame.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "segue/analysis/FitAccuracy.h"
+#include "segue/capture/DepthFrame.h"
 #include "segue/fitting/CapsuleBody.h"
 #include "segue/fitting/PersonSilhouette.h"
 #include "segue/util/Status.h"
@@ -33,6 +36,14 @@ struct ArticulatedFitOptions {
   // A point farther than this from the surface is not explained by the pose (FitCost).
   double unexplainedMetres = 0.05;
   double freeSpaceWeight = 1.0;  // per axis sample, against the mean over points
+  // An axis sample is hidden (not in free space) where the depth image reads a surface this much
+  // nearer than its capsule's front (the axis less the radius) and than the person's nearest
+  // point: beyond the depth noise, so that the body's own surface (where the segmentation dropped
+  // it) does not hide the body, and only something between the camera and the person does.
+  double occluderMarginMetres = 0.05;
+  // A reading this close to the floor (FitFrameData::floor) is the floor: it hides nothing of a
+  // body that stands on it (a foot below the floor is not hidden but impossible).
+  double floorBandMetres = 0.06;
   int axisSamples = 3;           // per capsule, for the free-space term
   double temporalWeight = 0.02;  // per joint
   double jointLimitWeight = 1.0;
@@ -50,6 +61,7 @@ struct FitCost {
   std::int64_t inliers = 0;          // points within outlierMetres of the body
   double meanSurfaceMetres = 0.0;    // mean |distance to the surface| over the inliers
   double outsideFraction = 0.0;      // share of axis samples outside the silhouette by > 2 cm
+                                     // (and not hidden behind a nearer surface)
   double unexplainedFraction = 0.0;  // share of points farther than unexplainedMetres
 };
 
@@ -61,11 +73,15 @@ struct PoseFit {
 };
 
 // What a fit works on. `silhouette` may be empty (no depth intrinsics): no free-space term.
-// `previousJoints` empty: no temporal term.
+// `previousJoints` empty: no temporal term. `depth` (may be null): the frame the points were
+// segmented from, which tells where something nearer than the body hides it; `floor` (n, d with
+// n.p + d = 0, |n| = 1), when known, is told apart from such occluders.
 struct FitFrameData {
   PointSetView points;
   const PersonSilhouette* silhouette = nullptr;
   std::span<const Eigen::Vector3f> previousJoints;
+  const DepthFrame* depth = nullptr;
+  std::optional<Eigen::Vector4f> floor;
 };
 
 class ArticulatedFitter {

@@ -30,8 +30,18 @@ Result<SegmentationSeeds> segmentationSeedsFor(const Capture& capture,
                                                const PersonSegmenterOptions& options,
                                                const ProgressReporter& progress = {});
 
+// The floor the person stands on, as the segmentation finds it: the plane most of up to eight
+// frames with a person (spread over the capture) agree on (consensusPlane), each frame's floor
+// searched by the segmenter seeded at its person's centroid; none when too few agree (no floor
+// in view, a capture without depth).
+std::optional<Eigen::Vector4f> personFloor(const Capture& capture,
+                                           std::span<const PointSetView> clouds,
+                                           const PersonSegmenterOptions& options = {});
+
 // Fits the skeleton to the person's points of every frame of `capture` (`clouds`: one per
-// frame), timed by the sensor track's timestamps where there is one, else by the frame rate.
+// frame), timed by the sensor track's timestamps where there is one, else by the frame rate;
+// the build is measured from the person's floor (personFloor, with the voxel leaf of
+// `options`) when one is found.
 Result<SkeletonFit> fitPersonClouds(const Capture& capture, std::span<const PointSetView> clouds,
                                     const SkeletonFittingOptions& options,
                                     const ProgressReporter& progress = {});

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "segue/analysis/FitAccuracy.h"
+#include "segue/capture/Capture.h"
 #include "segue/capture/DepthFrame.h"
 #include "segue/capture/SkeletonTrack.h"
 #include "segue/fitting/ArticulatedFit.h"
@@ -40,6 +41,12 @@ struct SkeletonFittingOptions {
   // The segmentation removes the floor with the points this close to it, so the soles are
   // missing from the person's points: added to the height they span.
   double floorBandMetres = 0.06;
+  // Read each frame's depth (SkeletonFitInput::depth) so that a body part behind an occluder (a
+  // table, a pillar) is not in free space and is not pulled into the visible silhouette
+  // (ArticulatedFitOptions::occluderMarginMetres). Off by default: it helps behind occluders
+  // (docs/fitting.md, section 5) but moved the fit on an open stage (stretching_arms, 0.031 ->
+  // 0.035 m), for reasons not yet found.
+  bool occludersFromDepth = false;
   // Edge of a silhouette cell in depth pixels; 0 picks one from the voxel leaf of the clouds.
   int silhouetteCellPixels = 0;
   double voxelLeafMetres = 0.02;  // of the person clouds, for the silhouette's cell size
@@ -96,6 +103,14 @@ struct SkeletonFitInput {
   std::span<const double> timestamps;     // one per frame, seconds
   std::optional<Intrinsics> intrinsics;   // the depth camera's: enables the free-space term
   const SkeletonTrack* sensor = nullptr;  // optional: bone lengths and fresh starts
+  // The floor the person stands on (n.x, n.y, n.z, d with n.p + d = 0, |n| = 1), when the
+  // segmentation found one: the depth-only build is measured from it, not from the lowest
+  // visible point, so that a person whose legs something hides is not taken for a short one.
+  std::optional<Eigen::Vector4f> floor;
+  // The depth frames the clouds were segmented from (frame f for cloud f), when at hand: with
+  // SkeletonFittingOptions::occludersFromDepth, where something nearer than the person hides part
+  // of the body, that part is not in free space.
+  const DepthSource* depth = nullptr;
 };
 
 struct CalibratedBody {
@@ -122,16 +137,18 @@ Result<SkeletonFit> fitSkeletonTrack(const SkeletonFitInput& input,
 // live fit runs as frames arrive. Not copyable: the fitter holds the body.
 class SkeletonTracker {
  public:
-  // `firstPoints`: the first frame that shows the person, where the joints start out.
-  SkeletonTracker(CapsuleBody body, const SkeletonFittingOptions& options,
-                  PointSetView firstPoints);
+  // `firstPoints`: the first frame that shows the person, where the joints start out; `floor`:
+  // the one the person stands on, when known (its readings hide nothing of the body).
+  SkeletonTracker(CapsuleBody body, const SkeletonFittingOptions& options, PointSetView firstPoints,
+                  std::optional<Eigen::Vector4f> floor = std::nullopt);
   SkeletonTracker(const SkeletonTracker&) = delete;
   SkeletonTracker& operator=(const SkeletonTracker&) = delete;
 
   // Fits one frame's points; `sensor` (may be null) offers frame `sensorFrame` of a sensor
-  // skeleton as one more fresh start.
+  // skeleton as one more fresh start; `depth` (may be null) is the frame the points came from.
   FittedFrame track(PointSetView points, const PersonSilhouette* silhouette,
-                    const SkeletonTrack* sensor = nullptr, std::int64_t sensorFrame = 0);
+                    const SkeletonTrack* sensor = nullptr, std::int64_t sensorFrame = 0,
+                    const DepthFrame* depth = nullptr);
   // The joints of the last fit (held through frames not tracked).
   const std::vector<Eigen::Vector3f>& joints() const { return lastJoints_; }
   // Every joint Tracked after a fit, NotTracked after a frame that was not.
@@ -146,6 +163,7 @@ class SkeletonTracker {
   Eigen::Vector3f previousCentroid_ = Eigen::Vector3f::Zero();  // of the last fit's points
   std::vector<Eigen::Vector3f> lastJoints_;
   std::vector<TrackingState> tracked_, notTracked_;
+  std::optional<Eigen::Vector4f> floor_;
 };
 
 // The poses a fit may start from when nothing is known: the body standing at the points'

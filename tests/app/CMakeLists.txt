@@ -46,6 +46,15 @@ if(SEGUE_OPENNI2_ROOT)
   add_dependencies(test_app_record segue_all_plugins segue_virtual_camera)
 endif()
 
+# The Response panel with a live person: the virtual camera, found by OpenNI2 in openni2/.
+if(SEGUE_OPENNI2_ROOT)
+  segue_add_test(test_app_response_live
+    SOURCES main.cpp response/ResponseLivePersonTest.cpp
+    LIBS segue_workbench_app Qt5::Test
+    LABELS gui ENVIRONMENT "LD_LIBRARY_PATH=${SEGUE_OPENNI2_ROOT}")
+  add_dependencies(test_app_response_live segue_all_plugins segue_virtual_camera)
+endif()
+
 # The Response panel on real MSRC-12 recordings (../shared/data/msrc12_dev).
 segue_add_test(test_app_response
   SOURCES main.cpp response/ResponsePanelTest.cpp

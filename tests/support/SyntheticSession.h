@@ -23,6 +23,7 @@ struct SyntheticClip {
   std::uint64_t seed = 1;
   int width = 160;      // depth image size (4:3); small keeps rendering fast in debug builds
   bool colour = false;  // also a colour stream registered to the depth
+  double fps = 30.0;    // the camera's frame rate
 };
 
 // Writes each clip as a native capture folder beside `folder`/session.segue.json, and the
@@ -38,6 +39,7 @@ inline Result<std::filesystem::path> writeSyntheticSession(
     spec.durationSeconds = clip.seconds;
     spec.seed = clip.seed;
     spec.colour = clip.colour;
+    spec.camera.fps = clip.fps;
     const double scale = clip.width / 640.0;
     spec.camera.intrinsics = Intrinsics{.width = clip.width,
                                         .height = clip.width * 3 / 4,

@@ -50,6 +50,7 @@ add_library(segue_workbench_app STATIC
   transition/TransitionPreview.cpp
   transition/TransitionPreviewPanel.cpp
   # The live loop: a capture played as the person, recognised gestures driving the character.
+  response/LivePersonFeed.cpp
   response/ResponsePanel.cpp
   response/ResponseSession.cpp
   response/ResponseStrip.cpp

@@ -26,9 +26,12 @@ LivePersonStream::LivePersonStream(std::unique_ptr<LivePreview> source,
     : source_(std::move(source)), fitter_(std::move(fitter)) {}
 
 Result<LivePersonFrame> LivePersonStream::next(int timeoutMilliseconds) {
-  auto read = source_->nextFrame(timeoutMilliseconds);
-  if (!read) return read.status();
-  LiveSourceFrame& frame = *read;
+  auto frame = read(timeoutMilliseconds);
+  if (!frame) return frame.status();
+  return process(std::move(*frame));
+}
+
+Result<LivePersonFrame> LivePersonStream::process(LiveSourceFrame frame) {
   if (firstTimestamp_ && frame.timestamp < lastTimestamp_) {
     return Status(StatusCode::Malformed, "live source went back in time: frame " +
                                              std::to_string(framesRead_) + " at " +

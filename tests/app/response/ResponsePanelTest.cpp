@@ -97,7 +97,7 @@ TEST_F(ResponsePanelTest, TheCharacterAnswersEachRecognisedRepetitionOfTheFirstR
   // The strip's data: a lead per gesture for every frame fed.
   EXPECT_EQ(response.leads().size(), response.frameTimes().size() * 3);
   EXPECT_EQ(response.frameTimes().size(),
-            static_cast<std::size_t>(response.personTrack().frameCount()));
+            static_cast<std::size_t>(response.personTrack()->frameCount()));
   // The character is posed with the body, the person as a skeleton.
   EXPECT_GT(panel().characterScene().bodyPrimitiveCount(), 0);
   EXPECT_GT(panel().personScene().skeletonJointCount(), 0);

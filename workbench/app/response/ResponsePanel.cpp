@@ -4,6 +4,7 @@
 #include <QFileDialog>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QListWidget>
@@ -28,6 +29,7 @@
 #include "segue/render/CaptureScene.h"
 #include "segue/render/Palette.h"
 #include "segue/render/ScenePolyData.h"
+#include "session/RecordDialog.h"
 
 namespace segue::app {
 
@@ -35,6 +37,8 @@ namespace {
 
 constexpr int kFrameIntervalMs = 33;
 constexpr float kCloudReachMetres = 0.25F;  // beyond the skeleton's box: hands, hair, clothes
+constexpr int kLiveEntry = -1;              // the person box's data for the live source
+constexpr float kLiveRoomMetres = 0.8F;     // room around a live person's first pose, framed
 
 // Every `step`-th pose of a track, for framing the camera on where the person goes.
 std::vector<Eigen::Vector3f> sampledPositions(const SkeletonTrack& track, std::int64_t step) {
@@ -107,6 +111,11 @@ ResponsePanel::ResponsePanel(SessionController& session, ReestimationController&
   });
   connect(&reestimation_, &ReestimationController::updated, this,
           [this] { jobs_.scheduleLibrary(ClipFrames::Repetition); });
+  connect(&feed_, &LivePersonFeed::failed, this, [this](const QString& message) {
+    drainLive();  // what came before the failure still counts
+    setPlaying(false);
+    setStatus(tr("Live person stopped: %1").arg(message));
+  });
   for (QWidget* child : std::initializer_list<QWidget*>{personBox_, playButton_, mapping_, log_,
                                                         personWidget_, characterWidget_})
     child->installEventFilter(this);
@@ -136,6 +145,14 @@ QWidget* ResponsePanel::buildControls() {
   personBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   personBox_->setMinimumContentsLength(8);
   layout->addWidget(personBox_, 1);
+  auto* device = new QToolButton(row);
+  device->setObjectName(QStringLiteral("responseDevice"));
+  device->setText(tr("Device..."));
+  device->setToolTip(
+      tr("A live depth camera plays the person: its skeleton, or one fitted to its depth as "
+         "each frame arrives"));
+  layout->addWidget(device);
+  connect(device, &QToolButton::clicked, this, &ResponsePanel::chooseLiveSource);
   vocabularyRow->addWidget(new QLabel(tr("Vocabulary:"), row));
   auto* open = new QToolButton(row);
   open->setText(tr("Open..."));
@@ -316,8 +333,34 @@ void ResponsePanel::fillPeople() {
   personBox_->clear();
   for (int k = 0; k < session_.captureCount(); ++k)
     personBox_->addItem(session_.captureName(k), k);
+  if (!liveSource_.isEmpty()) personBox_->addItem(tr("live: %1").arg(liveSource_), kLiveEntry);
   personBox_->setCurrentIndex(previous >= 0 && previous < personBox_->count() ? previous : 0);
   rebuildSession();
+}
+
+void ResponsePanel::chooseLiveSource() {
+  bool chosen = false;
+  const QStringList offered = RecordDialog::offeredSources();
+  const QString text =
+      QInputDialog::getItem(this, tr("Live person"),
+                            tr("Device (segue plugins --devices lists them; a URI can be typed):"),
+                            offered, 0, true, &chosen);
+  if (chosen && !text.trimmed().isEmpty()) setLiveSource(RecordDialog::sourceOf(text));
+}
+
+void ResponsePanel::setLiveSource(const QString& source) {
+  liveSource_ = source.trimmed();
+  const QSignalBlocker block(personBox_);
+  const int existing = personBox_->findData(kLiveEntry);
+  if (existing >= 0) personBox_->removeItem(existing);
+  personBox_->addItem(tr("live: %1").arg(liveSource_), kLiveEntry);
+  personBox_->setItemData(personBox_->count() - 1, liveSource_, Qt::ToolTipRole);
+  personBox_->setCurrentIndex(personBox_->count() - 1);
+  rebuildSession();
+}
+
+bool ResponsePanel::liveSelected() const {
+  return personBox_->currentIndex() >= 0 && personBox_->currentData().toInt() == kLiveEntry;
 }
 
 void ResponsePanel::setPerson(int capture) {
@@ -326,7 +369,7 @@ void ResponsePanel::setPerson(int capture) {
 }
 
 int ResponsePanel::person() const {
-  return personBox_->currentIndex() < 0 ? -1 : personBox_->currentData().toInt();
+  return personBox_->currentIndex() < 0 ? -1 : std::max(-1, personBox_->currentData().toInt());
 }
 
 bool ResponsePanel::loadVocabulary(const QString& file, QString* error) {
@@ -343,7 +386,10 @@ bool ResponsePanel::buildVocabularyFromSession(QString* error) {
   std::vector<std::shared_ptr<const Capture>> captures;
   for (int k = 0; k < session_.captureCount(); ++k)
     captures.push_back(session_.capture(k));
-  auto built = ResponseSession::vocabularyFromCaptures(captures, person(), marked_);
+  // A live person is seen through a fitted skeleton (unless the device tracks one): examples
+  // from fitted tracks where captures have them.
+  auto built = ResponseSession::vocabularyFromCaptures(
+      captures, person(), marked_, liveSelected() ? TrackRole::Fitted : TrackRole::Sensor);
   if (!built) {
     if (error != nullptr) *error = QString::fromStdString(built.status().describe());
     return false;
@@ -416,17 +462,24 @@ int ResponsePanel::clipOfGesture(int gesture) const {
 // A fresh person, recogniser and character from the current choices.
 void ResponsePanel::rebuildSession() {
   setPlaying(false);
+  feed_.take();  // frames of the last stream belong to no one now
+  feed_.takeCloud();
+  cloudPoints_.clear();
   response_.reset();
   log_->clear();
   framed_ = false;
   cloudFrame_ = -1;  // another person: their own points
   const int capture = person();
-  if (!vocabulary_ || capture < 0 || !jobs_.library() || !jobs_.library()->library) {
+  const bool live = liveSelected();
+  if (!vocabulary_ || (capture < 0 && !live) || !jobs_.library() || !jobs_.library()->library) {
     strip_->setData(nullptr, nullptr, {}, {}, 0.0);
     return;
   }
-  auto created = ResponseSession::create(jobs_.library(), vocabulary_, session_.capture(capture),
-                                         clipOfGesture_, TransitionParameters{});
+  auto created =
+      live ? ResponseSession::createLive(jobs_.library(), vocabulary_, liveSource_.toStdString(),
+                                         clipOfGesture_, TransitionParameters{})
+           : ResponseSession::create(jobs_.library(), vocabulary_, session_.capture(capture),
+                                     clipOfGesture_, TransitionParameters{});
   if (!created) {
     setStatus(QString::fromStdString(created.status().describe()));
     strip_->setData(nullptr, nullptr, {}, {}, 0.0);
@@ -437,11 +490,18 @@ void ResponsePanel::rebuildSession() {
   for (const GestureClass& gesture : vocabulary_->gestures())
     names.push_back(QString::fromStdString(gesture.name));
   strip_->setGestures(std::move(names), 1.0 - response_->margin());
-  setStatus(tr("%1 gestures from %2; %3 plays the person (%4 s)")
-                .arg(vocabulary_->gestures().size())
-                .arg(vocabularySource_)
-                .arg(session_.captureName(capture))
-                .arg(response_->duration(), 0, 'f', 1));
+  if (live) {
+    setStatus(tr("%1 gestures from %2; the person is live from %3: Play (space) streams it")
+                  .arg(vocabulary_->gestures().size())
+                  .arg(vocabularySource_)
+                  .arg(liveSource_));
+  } else {
+    setStatus(tr("%1 gestures from %2; %3 plays the person (%4 s)")
+                  .arg(vocabulary_->gestures().size())
+                  .arg(vocabularySource_)
+                  .arg(session_.captureName(capture))
+                  .arg(response_->duration(), 0, 'f', 1));
+  }
   showNow();
 }
 
@@ -451,7 +511,15 @@ void ResponsePanel::restart() {
 
 void ResponsePanel::setPlaying(bool playing) {
   if (playing == this->playing()) return;
-  if (playing && response_) {
+  if (playing && response_ && response_->live()) {
+    // Its clock goes on from where the last stream stopped.
+    liveOffset_ =
+        response_->frameTimes().empty() ? 0.0 : response_->time() + kFrameIntervalMs * 1e-3;
+    feed_.start(liveSource_, true);
+    liveStatusClock_.invalidate();
+    setStatus(tr("Opening %1 ...").arg(liveSource_));
+    timer_.start();
+  } else if (playing && response_) {
     if (response_->time() >= response_->duration()) rebuildSession();
     if (!response_) return;
     clockStart_ = response_->time();
@@ -459,6 +527,10 @@ void ResponsePanel::setPlaying(bool playing) {
     timer_.start();
   } else {
     timer_.stop();
+    if (feed_.running() || feed_.framesRead() > 0) {
+      feed_.stop();
+      drainLive();
+    }
   }
   playButton_->setText(this->playing() ? tr("Pause") : tr("Play"));
 }
@@ -466,6 +538,10 @@ void ResponsePanel::setPlaying(bool playing) {
 void ResponsePanel::tick() {
   if (!response_) {
     setPlaying(false);
+    return;
+  }
+  if (response_->live()) {
+    drainLive();
     return;
   }
   const double now = clockStart_ + static_cast<double>(clock_.elapsed()) / 1000.0;
@@ -480,6 +556,54 @@ void ResponsePanel::advanceTo(double time) {
   for (std::size_t k = before; k < response_->log().size(); ++k)
     appendLog(response_->log()[k]);
   showNow();
+}
+
+void ResponsePanel::drainLive() {
+  if (!response_ || !response_->live()) return;
+  const std::vector<LivePersonFeed::Frame> frames = feed_.take();
+  const std::size_t before = response_->log().size();
+  for (const LivePersonFeed::Frame& frame : frames)
+    response_->pushLive(liveOffset_ + frame.time, frame.joints, frame.states);
+  for (std::size_t k = before; k < response_->log().size(); ++k)
+    appendLog(response_->log()[k]);
+  if (std::optional<std::vector<Eigen::Vector3f>> cloud = feed_.takeCloud();
+      cloud && cloudButton_->isChecked()) {
+    cloudPoints_ = std::move(*cloud);
+    showCloudPoints();
+  }
+  if (!frames.empty()) {
+    updateLiveStatus(frames.back());
+    showNow();
+  }
+}
+
+// Twice a second: what the device gives and what the fit makes of it.
+void ResponsePanel::updateLiveStatus(const LivePersonFeed::Frame& last) {
+  if (liveStatusClock_.isValid() && liveStatusClock_.elapsed() < 500) return;
+  liveStatusClock_.start();
+  QString skeleton;
+  if (last.source == LiveSkeletonSource::Device) {
+    skeleton =
+        last.joints.empty() ? tr("no skeleton from the device") : tr("the device's skeleton");
+  } else if (last.fit && last.fit->calibrating) {
+    skeleton = tr("measuring the person's build: stand in view");
+  } else if (last.fit && last.fit->fit.status == FittedFrameStatus::NotTracked) {
+    skeleton =
+        last.fit->fit.reason == NotTrackedReason::None
+            ? tr("learning the floor: stand in view")
+            : tr("not tracked (%1)").arg(QString::fromLatin1(toString(last.fit->fit.reason)));
+  } else {
+    skeleton =
+        tr("skeleton fitted to the depth, %1 ms a frame").arg(last.fitSeconds * 1e3, 0, 'f', 1);
+  }
+  const std::int64_t dropped = feed_.framesDropped();
+  setStatus(
+      tr("Live from %1: %2 s, %3 frames%4; %5")
+          .arg(liveSource_)
+          .arg(response_->time(), 0, 'f', 1)
+          .arg(feed_.framesRead())
+          .arg(dropped > 0 ? tr(" (%1 dropped: the fit fell behind)").arg(dropped) : QString())
+          .arg(skeleton));
 }
 
 void ResponsePanel::triggerNow(int clip) {
@@ -524,16 +648,19 @@ void ResponsePanel::setStatus(const QString& text) {
 
 void ResponsePanel::showNow() {
   if (!response_) return;
-  const SkeletonTrack& track = response_->personTrack();
-  if (!framed_) {
+  const std::span<const Eigen::Vector3f> pose = response_->personPose();
+  // A live person is framed on their first pose, with room to move.
+  if (!framed_ && (!response_->live() || !pose.empty())) {
     // Each camera frames where its figure goes over the whole recording, once, so that it stays
     // put while playing.
     framed_ = true;
     Eigen::Vector3f low;
     Eigen::Vector3f high;
-    const std::vector<Eigen::Vector3f> person = sampledPositions(track, 10);
+    const std::vector<Eigen::Vector3f> person =
+        response_->personTrack() ? sampledPositions(*response_->personTrack(), 10)
+                                 : std::vector<Eigen::Vector3f>(pose.begin(), pose.end());
     if (!person.empty()) {
-      render::animationBounds(person, 0.15F, low, high);
+      render::animationBounds(person, response_->live() ? kLiveRoomMetres : 0.15F, low, high);
       personScene_->frame(low, high);
     }
     const ClipLibrary& clips = *response_->library().library;
@@ -551,11 +678,11 @@ void ResponsePanel::showNow() {
       character_->frame(low, high);
     }
   }
-  const std::span<const Eigen::Vector3f> pose = response_->personPose();
   if (pose.empty()) {
     personScene_->clear();
   } else {
-    personScene_->setPose(pose, track.jointSet());
+    personScene_->setPose(pose, response_->personTrack() ? response_->personTrack()->jointSet()
+                                                         : JointSet::kinectV1());
   }
   showPersonCloud();
   character_->setPose(response_->characterPose(), response_->characterRig().jointSet());
@@ -574,13 +701,19 @@ void ResponsePanel::showNow() {
 
 void ResponsePanel::setCloudShown(bool shown) {
   if (cloudButton_->isChecked() != shown) cloudButton_->setChecked(shown);  // comes back here
+  if (response_ && response_->live()) {
+    if (!shown) cloudPoints_.clear();  // the next frame brings one again
+    showCloudPoints();
+    return;
+  }
   cloudFrame_ = -1;
   if (response_) showNow();
 }
 
 void ResponsePanel::showPersonCloud() {
+  if (response_ && response_->live()) return;  // the feed's clouds come in drainLive()
   const std::int64_t frame = response_ ? response_->personFrame() : -1;
-  const bool wanted = cloudButton_->isChecked() && frame >= 0 && response_->person().hasDepth();
+  const bool wanted = cloudButton_->isChecked() && frame >= 0 && response_->person()->hasDepth();
   if (!wanted) {
     cloudPoints_.clear();
     cloudFrame_ = -1;
@@ -590,21 +723,14 @@ void ResponsePanel::showPersonCloud() {
   if (frame == cloudFrame_) return;
   cloudFrame_ = frame;
   cloudPoints_.clear();
-  // The points within a hand's reach of the skeleton's box: the person (and what they touch)
-  // without segmenting; every second pixel keeps it light at 30 frames/s.
-  Eigen::AlignedBox3f near;
-  for (const Eigen::Vector3f& joint : response_->personPose())
-    if (joint.allFinite()) near.extend(joint);
-  auto depth = response_->person().depthFrame(frame);
-  if (!near.isEmpty() && depth) {
-    near.min() -= Eigen::Vector3f::Constant(kCloudReachMetres);
-    near.max() += Eigen::Vector3f::Constant(kCloudReachMetres);
-    std::vector<Eigen::Vector3f> all;
-    depthToCloud(**depth, all, {.stride = 2});
-    for (const Eigen::Vector3f& point : all)
-      if (near.contains(point)) cloudPoints_.push_back(point);
-  }
-  if (cloudPoints_.empty()) {
+  // Every second pixel keeps it light at 30 frames/s.
+  if (auto depth = response_->person()->depthFrame(frame))
+    cloudPoints_ = pointsAroundSkeleton(**depth, response_->personPose(), kCloudReachMetres, 2);
+  showCloudPoints();
+}
+
+void ResponsePanel::showCloudPoints() {
+  if (cloudPoints_.empty() || !cloudButton_->isChecked()) {
     personCloud_->VisibilityOff();
     return;
   }

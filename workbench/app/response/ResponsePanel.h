@@ -10,6 +10,10 @@
 //
 // The vocabulary comes from a file (segue recognize --build) or from the session's other
 // captures' markers; the person's own capture is always left out of it.
+//
+// The person can also be live (Device...): a depth camera's frames, each given a skeleton as it
+// arrives (the device's own, or one fitted to its depth: OpenNI2 devices have no tracker), fed
+// to the same recogniser; Play streams, Pause releases the device.
 
 #include <QElapsedTimer>
 #include <QTimer>
@@ -21,6 +25,7 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
+#include "response/LivePersonFeed.h"
 #include "response/ResponseSession.h"
 #include "segue/render/CharacterScene.h"
 #include "session/SessionController.h"
@@ -52,6 +57,10 @@ class ResponsePanel : public QWidget {
 
   // --- what the controls do
   void setPerson(int capture);
+  // A live source (openni2://<URI>, as File > Record from device offers) plays the person.
+  void setLiveSource(const QString& source);
+  bool liveSelected() const;
+  const LivePersonFeed& liveFeed() const { return feed_; }
   // Reads a vocabulary file; false (and the reason in `error`) when it cannot be used.
   bool loadVocabulary(const QString& file, QString* error);
   // Learns the gestures from the markers of the session's captures other than the person's and
@@ -71,6 +80,8 @@ class ResponsePanel : public QWidget {
   void restart();
   // Plays to person time `time` at once (no waiting: for tests and scripts).
   void advanceTo(double time);
+  // A live person: feeds the frames the device has given since the last call.
+  void drainLive();
   void triggerNow(int clip);
 
   // --- state
@@ -107,6 +118,9 @@ class ResponsePanel : public QWidget {
   void rebuildSession();
   void showNow();
   void showPersonCloud();
+  void showCloudPoints();
+  void chooseLiveSource();
+  void updateLiveStatus(const LivePersonFeed::Frame& last);
   void appendLog(const ResponseLogEntry& entry);
   void tick();
   void setStatus(const QString& text);
@@ -119,6 +133,10 @@ class ResponsePanel : public QWidget {
   std::vector<int> clipOfGesture_;
   std::vector<ResponseSession::MarkedAction> marked_;
   std::optional<ResponseSession> response_;
+  QString liveSource_;  // the live entry of the person box; empty: none
+  LivePersonFeed feed_;
+  double liveOffset_ = 0.0;  // person time of this stream's first frame (after a pause)
+  QElapsedTimer liveStatusClock_;
 
   QComboBox* personBox_ = nullptr;
   QComboBox* gestureName_ = nullptr;

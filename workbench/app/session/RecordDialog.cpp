@@ -144,11 +144,15 @@ bool RecordDialog::registration() const {
   return registrationBox_->isEnabled() && registrationBox_->isChecked();
 }
 
-QString RecordDialog::source() const {
+QString RecordDialog::sourceOf(const QString& entry) {
   // Offered entries carry a description after two spaces.
-  const QString text = sourceBox_->currentText().trimmed();
+  const QString text = entry.trimmed();
   const int description = text.indexOf(QStringLiteral("  "));
   return description < 0 ? text : text.left(description);
+}
+
+QString RecordDialog::source() const {
+  return sourceOf(sourceBox_->currentText());
 }
 
 std::int64_t RecordDialog::frames() const {

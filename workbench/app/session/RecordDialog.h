@@ -43,6 +43,8 @@ class RecordDialog final : public QDialog {
   // The sources offered: each importer's connected devices ("<uri>  (<vendor> <name>)"), then
   // OpenNI2's Dummy test device when the OpenNI2 plugin is loaded.
   static QStringList offeredSources();
+  // The source of an offered entry (or of a typed URI): the text before its description.
+  static QString sourceOf(const QString& entry);
 
  private:
   void updateOk();

@@ -44,6 +44,13 @@ class LivePersonStream {
   // The next frame of the source, with the person's skeleton. An error when the source gives
   // none within the timeout or goes back in time.
   Result<LivePersonFrame> next(int timeoutMilliseconds);
+  // The person's skeleton in `frame`, read from the source elsewhere (one thread reads the
+  // device while another fits, so that a slow fit delays frames instead of losing them).
+  Result<LivePersonFrame> process(LiveSourceFrame frame);
+  // Reads the source's next frame without fitting it (the reading half of next()).
+  Result<LiveSourceFrame> read(int timeoutMilliseconds) {
+    return source_->nextFrame(timeoutMilliseconds);
+  }
 
   bool fitsSkeletons() const { return fitter_ != nullptr; }
   Intrinsics intrinsics() const { return source_->intrinsics(); }

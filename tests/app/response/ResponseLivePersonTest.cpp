@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -135,6 +136,10 @@ TEST(ResponseLivePerson, ADepthCameraPlaysThePersonFittedFrameByFrameIntoTheReco
   ASSERT_TRUE(waitUntil([&] { return panel.personCloudPoints().size() > 100; }, 5000));
   EXPECT_TRUE(panel.statusText().contains(QStringLiteral("Live from")))
       << panel.statusText().toStdString();
+
+  if (const char* shots = std::getenv("SEGUE_TEST_SCREENSHOTS")) {
+    window->grab().save(QString::fromLocal8Bit(shots) + QStringLiteral("/response-live.png"));
+  }
 
   // Space pauses and releases the device; the clock stops.
   QTest::keyClick(&panel, Qt::Key_Space);

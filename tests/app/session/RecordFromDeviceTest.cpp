@@ -213,7 +213,13 @@ TEST_F(RecordFromDevice, ARecordingOfAPersonGetsAFittedSkeletonNearTheTruth) {
   }
   ASSERT_GT(joints, 20 * fitted->jointCount() * 9 / 10) << "most frames tracked";
   EXPECT_LT(sum / static_cast<double>(joints), 0.06) << "mean joint error, m";
-  // The capture view offers the fitted track.
+  // The capture view shows the fitted track where it has a skeleton (the first frame may not:
+  // a fresh start there can fail, and the next frame starts again).
+  std::int64_t firstTracked = 0;
+  while (firstTracked < fitted->frameCount() && !fitted->hasSkeleton(firstTracked))
+    ++firstTracked;
+  EXPECT_LE(firstTracked, 1);
+  window->session().setPrimaryFrame(firstTracked);
   EXPECT_TRUE(waitUntil(
       [&] { return window->mainView().scene().skeletonJointCount(TrackRole::Fitted) > 0; }, 30000));
 }

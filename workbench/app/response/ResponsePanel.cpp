@@ -486,6 +486,9 @@ void ResponsePanel::rebuildSession() {
     return;
   }
   response_.emplace(std::move(*created));
+  // The person in their skeleton's colour: a live one is fitted (devices here have no tracker).
+  personScene_->setSkeletonColour(
+      render::trackColour(live ? TrackRole::Fitted : response_->personTrack()->role()));
   std::vector<QString> names;
   for (const GestureClass& gesture : vocabulary_->gestures())
     names.push_back(QString::fromStdString(gesture.name));

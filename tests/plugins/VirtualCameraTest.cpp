@@ -339,6 +339,13 @@ TEST_F(VirtualCamera, PreviewStreamsFramesWithoutRecording) {
     lastTimestamp = frame->timestamp;
   }
   expectSourceFramesInOrder(frames);
+  // Through the registry: the importer that claims the source streams it; a source nobody
+  // claims is named in the refusal.
+  EXPECT_TRUE(registry.openPreview("openni2://segue-virtual://" + folder_.string()));
+  auto unclaimed = registry.openPreview("nowhere://camera");
+  ASSERT_FALSE(unclaimed);
+  EXPECT_EQ(unclaimed.status().code(), StatusCode::NotFound);
+  EXPECT_NE(unclaimed.status().describe().find("nowhere://camera"), std::string::npos);
   // A file importer has no preview: a clear refusal.
   auto none = registry.importer("oni")->openPreview("take.oni", {});
   ASSERT_FALSE(none);

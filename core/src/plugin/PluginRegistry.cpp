@@ -216,6 +216,16 @@ const CaptureExporter* PluginRegistry::exporterFor(const std::filesystem::path& 
   });
 }
 
+Result<std::unique_ptr<LivePreview>> PluginRegistry::openPreview(
+    const std::string& source, const PluginOptions& options) const {
+  const CaptureImporter* chosen = importerFor(source);
+  if (chosen == nullptr) {
+    return Status(StatusCode::NotFound, "no importer reads this live source (see segue plugins)",
+                  Location{source});
+  }
+  return chosen->openPreview(source, options);
+}
+
 Result<Capture> PluginRegistry::open(const std::filesystem::path& path,
                                      const PluginOptions& options,
                                      std::string_view importerName) const {

@@ -74,13 +74,7 @@ void LivePersonFeed::run(QString source, bool cloud) {
     QMetaObject::invokeMethod(
         this, [this, message] { emit failed(message); }, Qt::QueuedConnection);
   };
-  const PluginRegistry& registry = processPluginRegistry();
-  const CaptureImporter* importer = registry.importerFor(source.toStdString());
-  if (importer == nullptr) {
-    fail(tr("No importer reads %1").arg(source));
-    return;
-  }
-  auto preview = importer->openPreview(source.toStdString(), {});
+  auto preview = processPluginRegistry().openPreview(source.toStdString());
   if (!preview) {
     fail(QString::fromStdString(preview.status().describe()));
     return;

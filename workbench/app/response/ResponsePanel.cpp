@@ -530,10 +530,8 @@ void ResponsePanel::setPlaying(bool playing) {
     timer_.start();
   } else {
     timer_.stop();
-    if (feed_.running() || feed_.framesRead() > 0) {
-      feed_.stop();
-      drainLive();
-    }
+    feed_.stop();  // a live person's device is released; nothing when none streams
+    drainLive();
   }
   playButton_->setText(this->playing() ? tr("Pause") : tr("Play"));
 }

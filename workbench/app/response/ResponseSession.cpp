@@ -161,10 +161,11 @@ void ResponseSession::feed(double at, std::span<const Eigen::Vector3f> positions
   if (liveTrack_) {
     const auto joints = static_cast<std::size_t>(liveTrack_->jointCount());
     static const std::vector<float> kNoConfidence(joints, 0.0F);
+    static const std::vector<float> kConfident(joints, 1.0F);
     static const std::vector<TrackingState> kNotTracked(joints, TrackingState::NotTracked);
     static const std::vector<Eigen::Vector3f> kNowhere(joints, Eigen::Vector3f::Zero());
     if (positions.size() == joints) {
-      liveTrack_->appendFrame(at, positions, states, std::vector<float>(joints, 1.0F));
+      liveTrack_->appendFrame(at, positions, states, kConfident);
     } else {
       liveTrack_->appendFrame(at, kNowhere, kNotTracked, kNoConfidence);
     }

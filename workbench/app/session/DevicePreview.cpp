@@ -96,13 +96,7 @@ void DevicePreview::readFrames(QString source) {
     QMetaObject::invokeMethod(
         this, [this] { showLatest(); }, Qt::QueuedConnection);
   };
-  const PluginRegistry& registry = processPluginRegistry();
-  const CaptureImporter* importer = registry.importerFor(source.toStdString());
-  if (importer == nullptr) {
-    fail(tr("No importer reads %1").arg(source));
-    return;
-  }
-  auto preview = importer->openPreview(source.toStdString(), {});
+  auto preview = processPluginRegistry().openPreview(source.toStdString());
   if (!preview) {
     fail(QString::fromStdString(preview.status().describe()));
     return;

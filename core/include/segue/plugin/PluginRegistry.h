@@ -77,6 +77,10 @@ class PluginRegistry {
   // becomes a Status; the path must exist.
   Result<Capture> open(const std::filesystem::path& path, const PluginOptions& options = {},
                        std::string_view importerName = {}) const;
+  // Streams a live source (openni2://<URI>) with the importer that claims it, for a preview or a
+  // live person; NotFound naming the source when no importer does.
+  Result<std::unique_ptr<LivePreview>> openPreview(const std::string& source,
+                                                   const PluginOptions& options = {}) const;
   // Writes with the exporter for the path's extension (or the named one).
   Status write(const Capture& capture, const SkeletonTrack* track,
                const std::filesystem::path& path, const PluginOptions& options = {},

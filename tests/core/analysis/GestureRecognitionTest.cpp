@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "MotionTestClips.h"
+#include "TaggedMotion.h"
 #include "TestPaths.h"
 
 namespace segue {
@@ -64,25 +65,8 @@ TEST(GesturePoseNormaliser, FeaturesIgnorePositionHeadingAndBodySize) {
   EXPECT_FALSE(normaliser->normalise(track.positions(0), states, a.data()));
 }
 
-// Two "gestures" of one synthetic motion: actions tagged at its phases 20 and 60.
-struct Tagged {
-  SkeletonTrack track;
-  std::vector<TaggedTrack> tagged;
-};
-Tagged taggedTrack() {
-  const test::ArticulatedMotion motion(9);
-  Tagged t{test::sampleMotion(motion, "train", 400, 0.0, 30.0, 0.002, 3), {}};
-  TaggedTrack entry{"train", &t.track, {}};
-  for (std::int64_t f = 60; f < 380; f += 80) {
-    entry.actions.emplace_back(f, "raise");
-    entry.actions.emplace_back(f + 40, "lower");
-  }
-  t.tagged.push_back(entry);
-  return t;
-}
-
 TEST(GestureVocabulary, BuildsExamplesAndBackgroundAndRoundTripsThroughJson) {
-  const Tagged t = taggedTrack();
+  const test::TaggedMotion t = test::taggedMotion();
   int skipped = -1;
   Result<GestureVocabulary> vocabulary =
       GestureVocabulary::fromTagged(t.tagged, GestureFeatureSpec{}, &skipped);
@@ -103,7 +87,7 @@ TEST(GestureVocabulary, BuildsExamplesAndBackgroundAndRoundTripsThroughJson) {
 }
 
 TEST(GestureVocabulary, BadFilesAreRefusedNamingTheProblem) {
-  const Tagged t = taggedTrack();
+  const test::TaggedMotion t = test::taggedMotion();
   const std::string good = GestureVocabulary::fromTagged(t.tagged, GestureFeatureSpec{})->toJson();
   struct Case {
     std::string from, to, expected;
@@ -186,7 +170,7 @@ TEST(GestureDetector, APerGestureMarginReplacesTheGlobalOneForThatGestureOnly) {
 }
 
 TEST(GestureVocabulary, PerGestureMarginsRoundTripAndOldFilesHaveNone) {
-  const Tagged t = taggedTrack();
+  const test::TaggedMotion t = test::taggedMotion();
   Result<GestureVocabulary> vocabulary = GestureVocabulary::fromTagged(t.tagged, {});
   ASSERT_TRUE(vocabulary.isOk()) << vocabulary.status().describe();
   EXPECT_TRUE(vocabulary->gestureMargins().empty());          // built without: the global margin
@@ -216,7 +200,7 @@ TEST(GestureVocabulary, PerGestureMarginsRoundTripAndOldFilesHaveNone) {
 }
 
 TEST(GestureRecognition, FindsTheTaggedActionsOfAnotherTakeAndStaysSilentWithoutSkeleton) {
-  const Tagged t = taggedTrack();
+  const test::TaggedMotion t = test::taggedMotion();
   Result<GestureVocabulary> vocabulary =
       GestureVocabulary::fromTagged(t.tagged, GestureFeatureSpec{});
   ASSERT_TRUE(vocabulary.isOk());
@@ -258,7 +242,7 @@ TEST(GestureRecognition, FindsTheTaggedActionsOfAnotherTakeAndStaysSilentWithout
 
 TEST(GestureScoring, MatchesEachActionOnceWithinTheTolerance) {
   GestureVocabulary vocabulary =
-      *GestureVocabulary::fromTagged(taggedTrack().tagged, GestureFeatureSpec{});
+      *GestureVocabulary::fromTagged(test::taggedMotion().tagged, GestureFeatureSpec{});
   // Gesture 1 is "raise". Two detections near the action at 100: one matches, one is extra;
   // one 20 frames late is a false positive.
   const std::vector<GestureEvent> events{

@@ -14,29 +14,12 @@
 #include <vector>
 
 #include "MotionTestClips.h"
+#include "TaggedMotion.h"
 #include "segue/analysis/GestureRecognition.h"
 #include "segue/analysis/SubsequenceDtw.h"
 
 namespace segue {
 namespace {
-
-// Two "gestures" of one synthetic motion, as the recogniser's own tests: "raise" at frames 60,
-// 140, 220, 300 and "lower" 40 frames after each.
-struct Training {
-  SkeletonTrack track;
-  std::vector<TaggedTrack> tagged;
-};
-Training training() {
-  const test::ArticulatedMotion motion(9);
-  Training t{test::sampleMotion(motion, "train", 400, 0.0, 30.0, 0.002, 3), {}};
-  TaggedTrack entry{"train", &t.track, {}};
-  for (std::int64_t f = 60; f < 380; f += 80) {
-    entry.actions.emplace_back(f, "raise");
-    entry.actions.emplace_back(f + 40, "lower");
-  }
-  t.tagged.push_back(entry);
-  return t;
-}
 
 // The DTW metric, each gesture scored by its single nearest example: the synthetic examples are
 // four different stretches of one motion, not repetitions of one movement.
@@ -165,7 +148,7 @@ TEST(SubsequenceDtw, AReachPerformedSlowerIsFoundWhereTheFixedWindowMissesIt) {
 }
 
 TEST(SubsequenceDtw, NeverCostsMoreThanTheWindowEndingAtTheSameFrame) {
-  const Training t = training();
+  const test::TaggedMotion t = test::taggedMotion();
   const GestureVocabulary dtw = GestureVocabulary::fromTagged(t.tagged, dtwSpec()).value();
   GestureFeatureSpec landmarkSpec = dtwSpec();
   landmarkSpec.metric = GestureMetric::Landmark;
@@ -199,7 +182,7 @@ TEST(SubsequenceDtw, NeverCostsMoreThanTheWindowEndingAtTheSameFrame) {
 }
 
 TEST(SubsequenceDtw, TheMetricRoundTripsThroughTheVocabularyFile) {
-  const Training t = training();
+  const test::TaggedMotion t = test::taggedMotion();
   const GestureVocabulary built = GestureVocabulary::fromTagged(t.tagged, dtwSpec()).value();
   EXPECT_NE(built.toJson().find("\"metric\":\"dtw\""), std::string::npos);
   Result<GestureVocabulary> read = GestureVocabulary::fromJson(built.toJson(), "v.json");
